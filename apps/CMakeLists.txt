@@ -1,0 +1,13 @@
+find_package(CLI11 REQUIRED)
+
+# The CLI: main.cc plus one <name>_command.cc per subcommand group.
+file(GLOB warmstart_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(warmstart ${warmstart_app_sources})
+target_link_libraries(warmstart PRIVATE CLI11::CLI11 ${CMAKE_DL_LIBS})
+foreach(lib warmstart_common warmstart_mapping warmstart_optimizer warmstart_worlds
+            warmstart_sensors warmstart_initializers warmstart_sim warmstart_learning
+            warmstart_reports warmstart_sweep)
+  if(TARGET ${lib})
+    target_link_libraries(warmstart PRIVATE ${lib})
+  endif()
+endforeach()

@@ -1,0 +1,13 @@
+find_package(benchmark REQUIRED)
+
+# warmstart_add_benchmark(NAME source.cc LIBS lib...)
+function(warmstart_add_benchmark name source)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+endfunction()
+
+if(TARGET warmstart_optimizer AND TARGET warmstart_worlds)
+  warmstart_add_benchmark(optimizer_benchmark optimizer_benchmark.cc
+                          LIBS warmstart_optimizer warmstart_worlds)
+endif()

@@ -1,0 +1,223 @@
+#include "common/json_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace warmstart {
+namespace {
+
+std::string Describe(const nlohmann::json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+bool IsFiniteNumber(const nlohmann::json& value) {
+  return value.is_number() && std::isfinite(value.get<double>());
+}
+
+}  // namespace
+
+JsonObjectReader::JsonObjectReader(const nlohmann::json& value, std::string source,
+                                   std::string path)
+    : value_(value), source_(std::move(source)), path_(std::move(path)) {
+  if (!value_.is_object()) {
+    throw InputError(source_ + ": " + (path_.empty() ? std::string("top level") : path_) +
+                     ": expected an object, got " + Describe(value_));
+  }
+}
+
+std::string JsonObjectReader::KeyPath(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+void JsonObjectReader::Fail(const std::string& key, const std::string& expected,
+                            const nlohmann::json& got) const {
+  throw InputError(source_ + ": " + KeyPath(key) + ": expected " + expected + ", got " +
+                   Describe(got));
+}
+
+bool JsonObjectReader::Has(const std::string& key) const { return value_.contains(key); }
+
+const nlohmann::json& JsonObjectReader::Required(const std::string& key) {
+  known_keys_.insert(key);
+  auto it = value_.find(key);
+  if (it == value_.end()) {
+    throw InputError(source_ + ": " + KeyPath(key) + ": required key is missing");
+  }
+  return *it;
+}
+
+double JsonObjectReader::Number(const std::string& key) {
+  const auto& v = Required(key);
+  if (!IsFiniteNumber(v)) Fail(key, "a finite number", v);
+  return v.get<double>();
+}
+
+double JsonObjectReader::Number(const std::string& key, double default_value) {
+  known_keys_.insert(key);
+  return Has(key) ? Number(key) : default_value;
+}
+
+double JsonObjectReader::PositiveNumber(const std::string& key) {
+  double x = Number(key);
+  if (!(x > 0)) Fail(key, "a number > 0", value_.at(key));
+  return x;
+}
+
+double JsonObjectReader::PositiveNumber(const std::string& key, double default_value) {
+  known_keys_.insert(key);
+  return Has(key) ? PositiveNumber(key) : default_value;
+}
+
+double JsonObjectReader::NonNegativeNumber(const std::string& key, double default_value) {
+  known_keys_.insert(key);
+  if (!Has(key)) return default_value;
+  double x = Number(key);
+  if (!(x >= 0)) Fail(key, "a number >= 0", value_.at(key));
+  return x;
+}
+
+int JsonObjectReader::Integer(const std::string& key) {
+  const auto& v = Required(key);
+  if (!v.is_number_integer()) Fail(key, "an integer", v);
+  return v.get<int>();
+}
+
+int JsonObjectReader::Integer(const std::string& key, int default_value) {
+  known_keys_.insert(key);
+  return Has(key) ? Integer(key) : default_value;
+}
+
+bool JsonObjectReader::Bool(const std::string& key, bool default_value) {
+  known_keys_.insert(key);
+  if (!Has(key)) return default_value;
+  const auto& v = value_.at(key);
+  if (!v.is_boolean()) Fail(key, "true or false", v);
+  return v.get<bool>();
+}
+
+std::string JsonObjectReader::String(const std::string& key) {
+  const auto& v = Required(key);
+  if (!v.is_string()) Fail(key, "a string", v);
+  return v.get<std::string>();
+}
+
+std::string JsonObjectReader::String(const std::string& key, const std::string& default_value) {
+  known_keys_.insert(key);
+  return Has(key) ? String(key) : default_value;
+}
+
+std::string JsonObjectReader::Choice(const std::string& key,
+                                     const std::vector<std::string>& allowed,
+                                     const std::string& default_value) {
+  std::string value = String(key, default_value);
+  for (const auto& a : allowed) {
+    if (a == value) return value;
+  }
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+  Fail(key, "one of " + list, value);
+}
+
+Eigen::VectorXd JsonObjectReader::Vector(const std::string& key, int size) {
+  const auto& v = Required(key);
+  std::string expected = size < 0 ? std::string("an array of finite numbers")
+                                  : "an array of " + std::to_string(size) + " finite numbers";
+  if (!v.is_array() || (size >= 0 && static_cast<int>(v.size()) != size)) Fail(key, expected, v);
+  Eigen::VectorXd out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!IsFiniteNumber(v[i])) Fail(key, expected, v);
+    out(i) = v[i].get<double>();
+  }
+  return out;
+}
+
+Eigen::Vector3d JsonObjectReader::Vector3(const std::string& key) { return Vector(key, 3); }
+
+Eigen::MatrixXd JsonObjectReader::Columns(const std::string& key, int rows) {
+  const auto& v = Required(key);
+  std::string expected = "an array of [" + std::to_string(rows) + " finite numbers] arrays";
+  if (!v.is_array()) Fail(key, expected, v);
+  Eigen::MatrixXd out(rows, v.size());
+  for (size_t c = 0; c < v.size(); ++c) {
+    const auto& col = v[c];
+    if (!col.is_array() || static_cast<int>(col.size()) != rows) Fail(key, expected, v);
+    for (int r = 0; r < rows; ++r) {
+      if (!IsFiniteNumber(col[r])) Fail(key, expected, v);
+      out(r, c) = col[r].get<double>();
+    }
+  }
+  return out;
+}
+
+const nlohmann::json& JsonObjectReader::Raw(const std::string& key) { return Required(key); }
+
+JsonObjectReader JsonObjectReader::Object(const std::string& key) {
+  const auto& v = Required(key);
+  if (!v.is_object()) Fail(key, "an object", v);
+  return JsonObjectReader(v, source_, KeyPath(key));
+}
+
+std::vector<JsonObjectReader> JsonObjectReader::ObjectArray(const std::string& key) {
+  const auto& v = Required(key);
+  if (!v.is_array()) Fail(key, "an array of objects", v);
+  std::vector<JsonObjectReader> out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    std::string item = KeyPath(key) + "[" + std::to_string(i) + "]";
+    out.emplace_back(v[i], source_, item);
+  }
+  return out;
+}
+
+void JsonObjectReader::ExpectSchema(const std::string& expected) {
+  const auto& v = Required("schema");
+  if (!v.is_string() || v.get<std::string>() != expected) Fail("schema", "\"" + expected + "\"", v);
+}
+
+void JsonObjectReader::ExpectNoUnknownKeys() const {
+  for (auto it = value_.begin(); it != value_.end(); ++it) {
+    if (!known_keys_.count(it.key())) {
+      std::string known;
+      for (const auto& k : known_keys_) known += (known.empty() ? "" : ", ") + k;
+      throw InputError(source_ + ": " + KeyPath(it.key()) + ": unknown key (known keys: " +
+                       known + ")");
+    }
+  }
+}
+
+nlohmann::json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return nlohmann::json::parse(buffer.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+}
+
+void WriteJsonFile(const std::string& path, const nlohmann::json& value) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path + ": cannot write file");
+  out << value.dump(2) << "\n";
+  if (!out) throw InputError(path + ": write failed");
+}
+
+nlohmann::json ToJson(const Eigen::VectorXd& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) out.push_back(v(i));
+  return out;
+}
+
+nlohmann::json ToJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json ColumnsToJson(const Eigen::MatrixXd& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int c = 0; c < m.cols(); ++c) out.push_back(ToJson(Eigen::VectorXd(m.col(c))));
+  return out;
+}
+
+}  // namespace warmstart

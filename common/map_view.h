@@ -1,0 +1,26 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "common/state.h"
+
+namespace warmstart {
+
+enum class Occupancy { kFree, kOccupied, kUnknown };
+
+// What the optimizer and the initializers may ask of a map. Implementations: the known-map
+// ESDF of a world (worlds/known_map.h) and the online map built from depth images (mapping/).
+// All queries are const and safe to call from several threads at once.
+class MapView {
+ public:
+  virtual ~MapView() = default;
+  // Signed distance in metres to the nearest obstacle surface (negative inside). When
+  // `gradient` is not null it receives d(distance)/d(p), the gradient of the same interpolant
+  // that gives the distance. Outside bounds() the distance is that of the nearest point inside.
+  virtual double Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const = 0;
+  virtual Occupancy At(const Eigen::Vector3d& p) const = 0;
+  virtual AlignedBox bounds() const = 0;
+  virtual double resolution() const = 0;  // m per cell
+};
+
+}  // namespace warmstart

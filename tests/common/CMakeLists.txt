@@ -1,0 +1,2 @@
+warmstart_add_test(json_reader_test json_reader_test.cc LIBS warmstart_common)
+warmstart_add_test(trajectory_test trajectory_test.cc LIBS warmstart_common)
