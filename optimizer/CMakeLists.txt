@@ -1,0 +1,7 @@
+add_library(warmstart_optimizer
+  banded_system.cc
+  cost.cc
+  minco.cc
+  optimizer.cc
+)
+target_link_libraries(warmstart_optimizer PUBLIC warmstart_common)

@@ -1,0 +1,65 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "common/map_view.h"
+#include "optimizer/minco.h"
+
+namespace warmstart::optimizer {
+
+enum class PenaltyKind {
+  kCubic,       // max(0, x)^3, the reference code's choice
+  kSmoothedL1,  // 0 for x <= 0, (mu - x/2) (x/mu)^3 for x < mu, x - mu/2 beyond (GCOPTER-style)
+};
+
+// The cost K = w_e effort + w_t time + w_o obstacle + w_d dynamics of the paper. Obstacle and
+// dynamics terms are time integrals sampled by the trapezoid rule at `samples_per_piece` equal
+// sub-intervals of each piece (times j T_i / K), so the sampled cost is smooth in T_i.
+struct CostConfig {
+  double weight_effort = 1.0;        // w_e, on the integral of squared jerk
+  double weight_time = 1.0;          // w_t, on the total duration (s)
+  double weight_obstacle = 10000.0;  // w_o
+  double weight_dynamics = 1.0;      // w_d
+  double safe_distance_m = 0.7;      // obstacle penalty starts below this clearance
+  double max_speed_mps = 1.0;        // speed limit of the dynamics penalty
+  double max_acceleration_mps2 = 0;  // acceleration limit; 0 disables it (reference: none)
+  int samples_per_piece = 32;        // trapezoid sub-intervals per piece
+  PenaltyKind penalty = PenaltyKind::kCubic;
+  double smoothing = 0.01;           // mu of the smoothed-L1 penalty, in the penalty's units
+};
+
+// Unweighted terms and the weighted total.
+struct CostTerms {
+  double effort = 0;    // integral of squared jerk, m^2/s^5
+  double time_s = 0;    // total duration
+  double obstacle = 0;  // time integral of the obstacle penalty
+  double dynamics = 0;  // time integral of the speed (and acceleration) penalties
+  double total = 0;
+};
+
+// Evaluates the cost of the trajectory held by `minco`, and when the gradient pointers are not
+// null, its partial derivatives with respect to the coefficients (6M x D) and the explicit
+// dependence on the durations (M). For D = 2 the trajectory lies in the plane z = altitude_m.
+class CostEvaluator {
+ public:
+  CostEvaluator(const CostConfig& config, const MapView* map, double altitude_m)
+      : config_(config), map_(map), altitude_m_(altitude_m) {}
+
+  CostTerms Evaluate(const Minco& minco, Eigen::MatrixXd* grad_coefficients,
+                     Eigen::VectorXd* grad_durations) const;
+
+  const CostConfig& config() const { return config_; }
+
+ private:
+  template <int kDim>
+  CostTerms EvaluateFixed(const Minco& minco, Eigen::MatrixXd* grad_coefficients,
+                          Eigen::VectorXd* grad_durations) const;
+  // Penalty value and derivative for a violation x.
+  double Penalty(double x, double* derivative) const;
+
+  CostConfig config_;
+  const MapView* map_;
+  double altitude_m_;
+};
+
+}  // namespace warmstart::optimizer

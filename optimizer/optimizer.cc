@@ -1,0 +1,356 @@
+#include "optimizer/optimizer.h"
+
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <LBFGS.h>
+
+namespace warmstart::optimizer {
+
+const char* ToString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kMaxIterations: return "max_iterations";
+    case SolveStatus::kLineSearchFailed: return "line_search_failed";
+    case SolveStatus::kInvalidInput: return "invalid_input";
+    case SolveStatus::kNonFiniteCost: return "non_finite_cost";
+  }
+  return "unknown";
+}
+
+const char* ToString(LineSearchKind kind) {
+  switch (kind) {
+    case LineSearchKind::kBacktrackingArmijo: return "backtracking_armijo";
+    case LineSearchKind::kBacktrackingWolfe: return "backtracking_wolfe";
+    case LineSearchKind::kBracketing: return "bracketing";
+    case LineSearchKind::kNocedalWright: return "nocedal_wright";
+  }
+  return "unknown";
+}
+
+namespace {
+
+double ThreadCpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+struct NonFiniteError {};
+
+Eigen::MatrixXd BoundaryMatrix(const State& state, int dimension) {
+  Eigen::MatrixXd m(dimension, 3);
+  m.col(0) = state.position.head(dimension);
+  m.col(1) = state.velocity.head(dimension);
+  m.col(2) = state.acceleration.head(dimension);
+  return m;
+}
+
+// The objective seen by L-BFGS: x = [vec(Q) (column-major, D x (M-1)); tau (M)] or, for a
+// spatial-only solve, x = vec(Q) with the durations held fixed.
+class Objective {
+ public:
+  Objective(const PlanningProblem& problem, const OptimizerConfig& config,
+            const Eigen::VectorXd& fixed_durations_s)
+      : problem_(problem),
+        config_(config),
+        evaluator_(config.cost, problem.map, problem.start.position.z()),
+        fixed_durations_s_(fixed_durations_s) {
+    minco_.SetConditions(BoundaryMatrix(problem.start, problem.dimension),
+                         BoundaryMatrix(problem.target, problem.dimension), problem.piece_count);
+  }
+
+  int waypoint_count() const { return problem_.dimension * (problem_.piece_count - 1); }
+
+  Eigen::VectorXd Pack(const InitialGuess& guess) const {
+    Eigen::VectorXd x(waypoint_count() + (config_.optimize_durations ? problem_.piece_count : 0));
+    x.head(waypoint_count()) = Eigen::Map<const Eigen::VectorXd>(guess.waypoints.data(),
+                                                                 waypoint_count());
+    if (config_.optimize_durations) {
+      for (int i = 0; i < problem_.piece_count; ++i) {
+        x(waypoint_count() + i) = config_.time_map.Tau(guess.durations_s(i));
+      }
+    }
+    return x;
+  }
+
+  InitialGuess Unpack(const Eigen::VectorXd& x) const {
+    InitialGuess guess;
+    guess.waypoints = Eigen::Map<const Eigen::MatrixXd>(x.data(), problem_.dimension,
+                                                        problem_.piece_count - 1);
+    if (config_.optimize_durations) {
+      guess.durations_s.resize(problem_.piece_count);
+      for (int i = 0; i < problem_.piece_count; ++i) {
+        guess.durations_s(i) = config_.time_map.Duration(x(waypoint_count() + i));
+      }
+    } else {
+      guess.durations_s = fixed_durations_s_;
+    }
+    return guess;
+  }
+
+  // Cost and gradient at x; throws NonFiniteError on NaN/inf.
+  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
+    ++evaluations_;
+    const CostTerms terms = EvaluateAt(x, &grad);
+    if (!std::isfinite(terms.total) || !grad.allFinite()) throw NonFiniteError{};
+    if (terms.total < best_cost_) {
+      best_cost_ = terms.total;
+      best_x_ = x;
+      ++improvements_;
+    }
+    return terms.total;
+  }
+
+  CostTerms EvaluateAt(const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
+    const InitialGuess params = Unpack(x);
+    minco_.SetParameters(params.waypoints, params.durations_s);
+    Eigen::MatrixXd grad_c;
+    Eigen::VectorXd grad_t_explicit;
+    const CostTerms terms = evaluator_.Evaluate(minco_, grad ? &grad_c : nullptr,
+                                                grad ? &grad_t_explicit : nullptr);
+    if (!grad) return terms;
+    Eigen::MatrixXd grad_q;
+    Eigen::VectorXd grad_t;
+    minco_.PropagateGradient(grad_c, grad_t_explicit, &grad_q, &grad_t);
+    grad->resize(x.size());
+    grad->head(waypoint_count()) = Eigen::Map<const Eigen::VectorXd>(grad_q.data(),
+                                                                     waypoint_count());
+    if (config_.optimize_durations) {
+      for (int i = 0; i < problem_.piece_count; ++i) {
+        const double tau = x(waypoint_count() + i);
+        (*grad)(waypoint_count() + i) = grad_t(i) * config_.time_map.Derivative(tau);
+      }
+    }
+    return terms;
+  }
+
+  int evaluations() const { return evaluations_; }
+  int improvements() const { return improvements_; }
+  const Eigen::VectorXd& best_x() const { return best_x_; }
+
+ private:
+  const PlanningProblem& problem_;
+  const OptimizerConfig& config_;
+  CostEvaluator evaluator_;
+  Eigen::VectorXd fixed_durations_s_;
+  Minco minco_;
+  int evaluations_ = 0;
+  int improvements_ = 0;
+  double best_cost_ = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_x_;
+};
+
+template <template <class> class LineSearch>
+int RunLbfgs(const SolverConfig& solver, int linesearch_condition, Objective& objective,
+             Eigen::VectorXd& x, double& fx) {
+  LBFGSpp::LBFGSParam<double> param;
+  param.m = solver.memory;
+  param.epsilon = solver.gradient_tolerance;
+  param.epsilon_rel = 0;
+  param.past = solver.past;
+  param.delta = solver.relative_cost_tolerance;
+  param.max_iterations = solver.max_iterations;
+  param.max_linesearch = solver.max_line_search;
+  param.linesearch = linesearch_condition;
+  LBFGSpp::LBFGSSolver<double, LineSearch> lbfgs(param);
+  return lbfgs.minimize(objective, x, fx);
+}
+
+int RunConfiguredLbfgs(const SolverConfig& solver, Objective& objective, Eigen::VectorXd& x,
+                       double& fx) {
+  switch (solver.line_search) {
+    case LineSearchKind::kBacktrackingArmijo:
+      return RunLbfgs<LBFGSpp::LineSearchBacktracking>(
+          solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_ARMIJO, objective, x, fx);
+    case LineSearchKind::kBacktrackingWolfe:
+      return RunLbfgs<LBFGSpp::LineSearchBacktracking>(
+          solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE, objective, x, fx);
+    case LineSearchKind::kBracketing:
+      return RunLbfgs<LBFGSpp::LineSearchBracketing>(
+          solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE, objective, x, fx);
+    case LineSearchKind::kNocedalWright:
+      return RunLbfgs<LBFGSpp::LineSearchNocedalWright>(
+          solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE, objective, x, fx);
+  }
+  return 0;
+}
+
+// Checks shape and finiteness; moves durations strictly inside the time bounds (when they are
+// optimized) and counts how many moved. Returns an error message, empty when valid.
+std::string PrepareGuess(const PlanningProblem& problem, const OptimizerConfig& config,
+                         InitialGuess* guess, int* clamped) {
+  const int m = problem.piece_count;
+  if (guess->waypoints.rows() != problem.dimension || guess->waypoints.cols() != m - 1 ||
+      guess->durations_s.size() != m) {
+    return "guess has waypoints " + std::to_string(guess->waypoints.rows()) + "x" +
+           std::to_string(guess->waypoints.cols()) + " and " +
+           std::to_string(guess->durations_s.size()) + " durations; expected " +
+           std::to_string(problem.dimension) + "x" + std::to_string(m - 1) + " and " +
+           std::to_string(m);
+  }
+  if (!guess->waypoints.allFinite() || !guess->durations_s.allFinite()) {
+    return "guess has non-finite values";
+  }
+  if ((guess->durations_s.array() <= 0).any()) return "guess has a duration <= 0";
+  *clamped = 0;
+  if (config.optimize_durations) {
+    const double margin = 1e-3 * (config.time_map.max_s - config.time_map.min_s);
+    for (int i = 0; i < m; ++i) {
+      const double t = guess->durations_s(i);
+      const double inside =
+          std::clamp(t, config.time_map.min_s + margin, config.time_map.max_s - margin);
+      if (inside != t) ++*clamped;
+      guess->durations_s(i) = inside;
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem,
+                                      const InitialGuess& guess_in) const {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuMs();
+  CandidateResult result;
+  SolveStats& stats = result.stats;
+  auto finish = [&] {
+    stats.wall_time_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
+            .count();
+    stats.cpu_time_ms = ThreadCpuMs() - cpu_start;
+    return result;
+  };
+
+  InitialGuess guess = guess_in;
+  const std::string invalid = PrepareGuess(problem, config_, &guess, &stats.clamped_durations);
+  if (!invalid.empty()) {
+    stats.status = SolveStatus::kInvalidInput;
+    stats.message = invalid;
+    return finish();
+  }
+
+  Objective objective(problem, config_, guess.durations_s);
+  Eigen::VectorXd x = objective.Pack(guess);
+  stats.initial = objective.EvaluateAt(x, nullptr);
+  if (!std::isfinite(stats.initial.total)) {
+    stats.status = SolveStatus::kNonFiniteCost;
+    stats.message = "the initial guess has a non-finite cost";
+    return finish();
+  }
+
+  double fx = 0;
+  try {
+    if (x.size() > 0) {
+      stats.iterations = RunConfiguredLbfgs(config_.solver, objective, x, fx);
+    }
+    stats.status = SolveStatus::kConverged;
+  } catch (const NonFiniteError&) {
+    stats.status = SolveStatus::kNonFiniteCost;
+    stats.message = "the cost or its gradient became non-finite";
+    stats.evaluations = objective.evaluations();
+    return finish();
+  } catch (const std::exception& e) {
+    // LBFGSpp may leave x at a rejected trial point: take the best iterate seen instead.
+    stats.status = SolveStatus::kLineSearchFailed;
+    stats.message = e.what();
+    stats.iterations = std::max(0, objective.improvements() - 1);
+    x = objective.best_x();
+  }
+  stats.evaluations = objective.evaluations();
+
+  Eigen::VectorXd grad;
+  stats.final = objective.EvaluateAt(x, &grad);
+  if (!std::isfinite(stats.final.total) || !grad.allFinite()) {
+    stats.status = SolveStatus::kNonFiniteCost;
+    stats.message = "the final cost or its gradient is non-finite";
+    return finish();
+  }
+  if (stats.status == SolveStatus::kConverged &&
+      stats.iterations >= config_.solver.max_iterations &&
+      grad.norm() > config_.solver.gradient_tolerance) {
+    stats.status = SolveStatus::kMaxIterations;
+  }
+  result.solution = objective.Unpack(x);
+  result.trajectory = MakeTrajectory(problem, result.solution);
+  return finish();
+}
+
+OptimizeResult MincoOptimizer::Optimize(const PlanningProblem& problem,
+                                        const std::vector<InitialGuess>& guesses) const {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = ThreadCpuMs();
+  OptimizeResult result;
+  for (const auto& guess : guesses) {
+    result.candidates.push_back(Solve(problem, guess));
+    const auto& candidate = result.candidates.back();
+    if (!candidate.stats.ok()) continue;
+    if (result.best_index < 0 ||
+        candidate.stats.final.total < result.best().stats.final.total) {
+      result.best_index = static_cast<int>(result.candidates.size()) - 1;
+    }
+  }
+  result.wall_time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
+          .count();
+  result.cpu_time_ms = ThreadCpuMs() - cpu_start;
+  return result;
+}
+
+CostTerms MincoOptimizer::Evaluate(const PlanningProblem& problem,
+                                   const InitialGuess& guess_in) const {
+  InitialGuess guess = guess_in;
+  int clamped = 0;
+  const std::string invalid = PrepareGuess(problem, config_, &guess, &clamped);
+  if (!invalid.empty()) {
+    CostTerms bad;
+    bad.total = std::numeric_limits<double>::quiet_NaN();
+    return bad;
+  }
+  Objective objective(problem, config_, guess.durations_s);
+  return objective.EvaluateAt(objective.Pack(guess), nullptr);
+}
+
+Trajectory MakeTrajectory(const PlanningProblem& problem, const InitialGuess& solution) {
+  Minco minco;
+  minco.SetConditions(BoundaryMatrix(problem.start, problem.dimension),
+                      BoundaryMatrix(problem.target, problem.dimension), problem.piece_count);
+  minco.SetParameters(solution.waypoints, solution.durations_s);
+  std::vector<PolynomialPiece> pieces(problem.piece_count);
+  for (int i = 0; i < problem.piece_count; ++i) {
+    pieces[i].duration_s = solution.durations_s(i);
+    pieces[i].coefficients.setZero();
+    pieces[i].coefficients.topRows(problem.dimension) =
+        minco.coefficients().middleRows(6 * i, 6).transpose();
+    if (problem.dimension == 2) pieces[i].coefficients(2, 0) = problem.start.position.z();
+  }
+  return Trajectory(std::move(pieces));
+}
+
+InitialGuess UniformGuess(const PlanningProblem& problem, double max_speed_mps,
+                          double total_duration_s) {
+  const int m = problem.piece_count;
+  const int dim = problem.dimension;
+  const Eigen::VectorXd start = problem.start.position.head(dim);
+  const Eigen::VectorXd target = problem.target.position.head(dim);
+  InitialGuess guess;
+  guess.waypoints.resize(dim, m - 1);
+  for (int i = 1; i < m; ++i) {
+    guess.waypoints.col(i - 1) = start + (target - start) * (static_cast<double>(i) / m);
+  }
+  Eigen::VectorXd shares = Eigen::VectorXd::Ones(m);
+  if (m >= 2) {
+    shares(0) = 1.5;
+    shares(m - 1) = 1.5;
+  }
+  const double total =
+      total_duration_s > 0 ? total_duration_s : (target - start).norm() / max_speed_mps;
+  guess.durations_s = shares * (total / shares.sum());
+  return guess;
+}
+
+}  // namespace warmstart::optimizer

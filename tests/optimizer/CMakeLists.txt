@@ -1,0 +1,5 @@
+set(optimizer_test_libs warmstart_optimizer GTest::gmock)
+warmstart_add_test(banded_system_test banded_system_test.cc LIBS ${optimizer_test_libs})
+warmstart_add_test(minco_test minco_test.cc LIBS ${optimizer_test_libs})
+warmstart_add_test(cost_test cost_test.cc LIBS ${optimizer_test_libs})
+warmstart_add_test(optimizer_test optimizer_test.cc LIBS ${optimizer_test_libs})

@@ -1,0 +1,160 @@
+#include "optimizer/optimizer.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "optimizer/minco.h"
+#include "tests/optimizer/disc_map.h"
+
+namespace warmstart::optimizer {
+namespace {
+
+PlanningProblem StraightProblem(const MapView* map) {
+  PlanningProblem problem;
+  problem.start.position = Eigen::Vector3d(0, 0, 2);
+  problem.start.velocity = Eigen::Vector3d(0.5, 0, 0);
+  problem.target.position = Eigen::Vector3d(5, 0, 2);
+  problem.target.velocity = Eigen::Vector3d(0.8, 0, 0);
+  problem.piece_count = 3;
+  problem.dimension = 2;
+  problem.map = map;
+  return problem;
+}
+
+TEST(OptimizerTest, SpatialOnlyFreeSpaceReproducesOnePieceMinimumJerk) {
+  testing::DiscMap empty({});
+  for (int dim : {2, 3}) {
+    PlanningProblem problem = StraightProblem(&empty);
+    problem.dimension = dim;
+    problem.target.position = Eigen::Vector3d(5, 1, 2.5);
+    problem.target.acceleration = Eigen::Vector3d(0.1, -0.2, 0);
+    OptimizerConfig config;
+    config.optimize_durations = false;
+    config.cost.weight_dynamics = 0;
+    config.solver.gradient_tolerance = 1e-10;
+    config.solver.relative_cost_tolerance = 0;
+    config.solver.past = 0;
+    InitialGuess guess = UniformGuess(problem, 1.0);
+    guess.waypoints.row(1).array() += 0.7;  // start away from the answer
+    const double total_s = guess.durations_s.sum();
+
+    MincoOptimizer optimizer(config);
+    const CandidateResult result = optimizer.Solve(problem, guess);
+    ASSERT_TRUE(result.stats.ok()) << result.stats.message;
+
+    Minco one_piece;
+    Eigen::MatrixXd head(dim, 3), tail(dim, 3);
+    head << problem.start.position.head(dim), problem.start.velocity.head(dim),
+        problem.start.acceleration.head(dim);
+    tail << problem.target.position.head(dim), problem.target.velocity.head(dim),
+        problem.target.acceleration.head(dim);
+    one_piece.SetConditions(head, tail, 1);
+    one_piece.SetParameters(Eigen::MatrixXd(dim, 0), Eigen::VectorXd::Constant(1, total_s));
+    for (double t = 0; t <= total_s; t += 0.05) {
+      const Eigen::VectorXd expected =
+          one_piece.coefficients().transpose() * MonomialBasis(t, 0);
+      const Eigen::VectorXd actual = result.trajectory.Evaluate(t, 0).head(dim);
+      EXPECT_LT((actual - expected).norm(), 1e-6) << "t=" << t << " D=" << dim;
+    }
+  }
+}
+
+TEST(OptimizerTest, ObstacleOnTheStraightLineEndsCollisionFree) {
+  testing::DiscMap map({{2.5, 0.05, 0.4}});
+  const PlanningProblem problem = StraightProblem(&map);
+  MincoOptimizer optimizer(OptimizerConfig{});
+  const InitialGuess guess = UniformGuess(problem, 1.0);
+  ASSERT_GT(optimizer.Evaluate(problem, guess).obstacle, 0);  // the guess collides
+  const CandidateResult result = optimizer.Solve(problem, guess);
+  ASSERT_TRUE(result.stats.ok()) << result.stats.message;
+  EXPECT_LT(result.stats.final.total, result.stats.initial.total);
+  double min_clearance = 1e9;
+  for (double t = 0; t <= result.trajectory.duration_s(); t += 0.01) {
+    min_clearance = std::min(min_clearance, map.Distance(result.trajectory.Evaluate(t, 0), nullptr));
+  }
+  // A penalty method settles where the penalty's pull balances the rest of the cost: the
+  // residual intrusion into the 0.7 m safety margin is a few centimetres at w_o = 10000.
+  EXPECT_GT(min_clearance, 0.7 - 0.05);
+  EXPECT_GT(result.stats.iterations, 0);
+  EXPECT_GT(result.stats.evaluations, result.stats.iterations);
+}
+
+TEST(OptimizerTest, OptimizeKeepsTheCheapestCandidateAndRecordsEach) {
+  testing::DiscMap map({{2.5, 0.0, 0.4}});
+  const PlanningProblem problem = StraightProblem(&map);
+  MincoOptimizer optimizer(OptimizerConfig{});
+  InitialGuess straight = UniformGuess(problem, 1.0);
+  InitialGuess left = straight, right = straight;
+  left.waypoints.row(1).array() += 0.8;
+  right.waypoints.row(1).array() -= 0.8;
+  InitialGuess broken = straight;
+  broken.durations_s.resize(1);
+  const OptimizeResult result = optimizer.Optimize(problem, {straight, left, right, broken});
+  ASSERT_EQ(result.candidates.size(), 4u);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result.candidates[3].stats.status, SolveStatus::kInvalidInput);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LE(result.best().stats.final.total, result.candidates[i].stats.final.total);
+  }
+}
+
+class NanMap : public testing::DiscMap {
+ public:
+  NanMap() : DiscMap({}) {}
+  double Distance(const Eigen::Vector3d&, Eigen::Vector3d* gradient) const override {
+    if (gradient) gradient->setZero();
+    return std::nan("");
+  }
+};
+
+TEST(OptimizerTest, NonFiniteCostIsAStatusNotATrajectory) {
+  NanMap map;
+  const PlanningProblem problem = StraightProblem(&map);
+  MincoOptimizer optimizer(OptimizerConfig{});
+  const CandidateResult result = optimizer.Solve(problem, UniformGuess(problem, 1.0));
+  EXPECT_EQ(result.stats.status, SolveStatus::kNonFiniteCost);
+  EXPECT_TRUE(result.trajectory.empty());
+  EXPECT_FALSE(optimizer.Optimize(problem, {UniformGuess(problem, 1.0)}).ok());
+}
+
+TEST(OptimizerTest, InvalidGuessesAreRejected) {
+  testing::DiscMap map({});
+  const PlanningProblem problem = StraightProblem(&map);
+  MincoOptimizer optimizer(OptimizerConfig{});
+  InitialGuess nan_guess = UniformGuess(problem, 1.0);
+  nan_guess.waypoints(0, 0) = std::nan("");
+  EXPECT_EQ(optimizer.Solve(problem, nan_guess).stats.status, SolveStatus::kInvalidInput);
+  InitialGuess negative = UniformGuess(problem, 1.0);
+  negative.durations_s(1) = -1;
+  EXPECT_EQ(optimizer.Solve(problem, negative).stats.status, SolveStatus::kInvalidInput);
+}
+
+TEST(OptimizerTest, DurationsStayInsideTheTimeBounds) {
+  testing::DiscMap map({});
+  PlanningProblem problem = StraightProblem(&map);
+  problem.target.position = Eigen::Vector3d(40, 0, 2);  // far: wants long pieces
+  MincoOptimizer optimizer(OptimizerConfig{});
+  InitialGuess guess = UniformGuess(problem, 1.0);  // 40 s total: beyond 3 x 5 s, clamped
+  const CandidateResult result = optimizer.Solve(problem, guess);
+  ASSERT_TRUE(result.stats.ok());
+  EXPECT_GT(result.stats.clamped_durations, 0);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(result.solution.durations_s(i), 0.5);
+    EXPECT_LT(result.solution.durations_s(i), 5.0);
+  }
+}
+
+TEST(UniformGuessTest, EvenWaypointsAndLongerEndPieces) {
+  testing::DiscMap map({});
+  const PlanningProblem problem = StraightProblem(&map);
+  const InitialGuess guess = UniformGuess(problem, 1.0);
+  EXPECT_NEAR(guess.waypoints(0, 0), 5.0 / 3, 1e-12);
+  EXPECT_NEAR(guess.waypoints(0, 1), 10.0 / 3, 1e-12);
+  EXPECT_NEAR(guess.durations_s.sum(), 5.0, 1e-12);
+  EXPECT_NEAR(guess.durations_s(0), 1.5 * guess.durations_s(1), 1e-12);
+  EXPECT_NEAR(guess.durations_s(2), 1.5 * guess.durations_s(1), 1e-12);
+}
+
+}  // namespace
+}  // namespace warmstart::optimizer
