@@ -1,5 +1,6 @@
 add_library(warmstart_optimizer
   banded_system.cc
+  config_json.cc
   cost.cc
   minco.cc
   optimizer.cc

@@ -13,6 +13,22 @@ namespace {
 constexpr int kJointRowOrder[6] = {3, 4, 0, 0, 1, 2};
 constexpr int kWaypointRow = 2;  // offset of the "position = waypoint" row in a joint block
 
+// Falling factorials k! / (k - order)! for k, order in 0..5.
+constexpr double kFalling[6][6] = {{1, 1, 1, 1, 1, 1},     {0, 1, 2, 3, 4, 5},
+                                   {0, 0, 2, 6, 12, 20},   {0, 0, 0, 6, 24, 60},
+                                   {0, 0, 0, 0, 24, 120},  {0, 0, 0, 0, 0, 120}};
+
+// Powers t^0 .. t^5.
+struct Powers {
+  explicit Powers(double t) {
+    p[0] = 1;
+    for (int k = 1; k < 6; ++k) p[k] = p[k - 1] * t;
+  }
+  // Entry k of the order-th derivative of the monomial basis.
+  double Basis(int order, int k) const { return k < order ? 0.0 : kFalling[order][k] * p[k - order]; }
+  double p[6];
+};
+
 }  // namespace
 
 void Minco::SetConditions(const Eigen::MatrixXd& head, const Eigen::MatrixXd& tail,
@@ -29,7 +45,7 @@ void Minco::SetParameters(const Eigen::MatrixXd& waypoints, const Eigen::VectorX
   waypoints_ = waypoints;
   durations_s_ = durations_s;
   BuildSystem();
-  coefficients_ = RightHandSide();
+  FillRightHandSide(&coefficients_);
   system_.Solve(&coefficients_);
 }
 
@@ -46,16 +62,16 @@ void ForEachSystemEntry(const Eigen::VectorXd& durations_s, Setter set) {
     for (int r = 0; r < 6; ++r) {
       const int row = 6 * i + 3 + r;
       const int order = kJointRowOrder[r];
-      const auto end_basis = MonomialBasis(durations_s(i), order);
-      for (int k = order; k < 6; ++k) set(row, 6 * i + k, end_basis(k));
+      const Powers powers(durations_s(i));
+      for (int k = order; k < 6; ++k) set(row, 6 * i + k, powers.Basis(order, k));
       if (r != kWaypointRow) {  // continuity: minus the next piece's derivative at t = 0
-        set(row, 6 * (i + 1) + order, -MonomialBasis(0.0, order)(order));
+        set(row, 6 * (i + 1) + order, -kFalling[order][order]);
       }
     }
   }
   for (int order = 0; order < 3; ++order) {
-    const auto end_basis = MonomialBasis(durations_s(m - 1), order);
-    for (int k = order; k < 6; ++k) set(6 * m - 3 + order, 6 * (m - 1) + k, end_basis(k));
+    const Powers powers(durations_s(m - 1));
+    for (int k = order; k < 6; ++k) set(6 * m - 3 + order, 6 * (m - 1) + k, powers.Basis(order, k));
   }
 }
 
@@ -67,12 +83,17 @@ void Minco::BuildSystem() {
   system_.Factorize();
 }
 
-Eigen::MatrixXd Minco::RightHandSide() const {
+void Minco::FillRightHandSide(Eigen::MatrixXd* b) const {
   const int m = piece_count_;
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(6 * m, dimension());
-  b.topRows(3) = head_.transpose();
-  for (int i = 0; i + 1 < m; ++i) b.row(6 * i + 3 + kWaypointRow) = waypoints_.col(i).transpose();
-  b.bottomRows(3) = tail_.transpose();
+  b->setZero(6 * m, dimension());
+  b->topRows(3) = head_.transpose();
+  for (int i = 0; i + 1 < m; ++i) b->row(6 * i + 3 + kWaypointRow) = waypoints_.col(i).transpose();
+  b->bottomRows(3) = tail_.transpose();
+}
+
+Eigen::MatrixXd Minco::RightHandSide() const {
+  Eigen::MatrixXd b;
+  FillRightHandSide(&b);
   return b;
 }
 
@@ -115,27 +136,36 @@ void Minco::PropagateGradient(const Eigen::MatrixXd& grad_coefficients,
                               Eigen::MatrixXd* grad_waypoints,
                               Eigen::VectorXd* grad_durations) const {
   const int m = piece_count_;
+  const int dim = dimension();
   // Adjoint: G = A^{-T} dK/dC; then dK/dQ_i = G(waypoint row of joint i) and
   // dK/dT_i = explicit - sum over the rows r that depend on T_i of G_r . (dA_r/dT_i C).
-  Eigen::MatrixXd adjoint = grad_coefficients;
-  system_.SolveTransposed(&adjoint);
-  grad_waypoints->resize(dimension(), m - 1);
+  adjoint_ = grad_coefficients;
+  system_.SolveTransposed(&adjoint_);
+  grad_waypoints->resize(dim, m - 1);
   *grad_durations = grad_durations_explicit;
+  // (dA_r/dT_i C) for a row constraining derivative `order` of piece i is derivative order + 1
+  // of piece i at its end.
+  auto end_derivative_dot = [&](int piece, const Powers& powers, int order, int adjoint_row) {
+    double dot = 0;
+    for (int d = 0; d < dim; ++d) {
+      double value = 0;
+      for (int k = order + 1; k < 6; ++k) {
+        value += powers.Basis(order + 1, k) * coefficients_(6 * piece + k, d);
+      }
+      dot += adjoint_(adjoint_row, d) * value;
+    }
+    return dot;
+  };
   for (int i = 0; i < m; ++i) {
-    const double t = durations_s_(i);
-    const auto piece = coefficients_.middleRows(6 * i, 6);
+    const Powers powers(durations_s_(i));
     if (i + 1 < m) {
-      grad_waypoints->col(i) = adjoint.row(6 * i + 3 + kWaypointRow).transpose();
+      grad_waypoints->col(i) = adjoint_.row(6 * i + 3 + kWaypointRow).transpose();
       for (int r = 0; r < 6; ++r) {
-        const int order = kJointRowOrder[r];
-        const Eigen::RowVectorXd d_row =
-            MonomialBasis(t, order + 1).transpose() * piece;  // (dA_r/dT_i) C
-        (*grad_durations)(i) -= adjoint.row(6 * i + 3 + r).dot(d_row);
+        (*grad_durations)(i) -= end_derivative_dot(i, powers, kJointRowOrder[r], 6 * i + 3 + r);
       }
     } else {
       for (int order = 0; order < 3; ++order) {
-        const Eigen::RowVectorXd d_row = MonomialBasis(t, order + 1).transpose() * piece;
-        (*grad_durations)(i) -= adjoint.row(6 * m - 3 + order).dot(d_row);
+        (*grad_durations)(i) -= end_derivative_dot(i, powers, order, 6 * m - 3 + order);
       }
     }
   }

@@ -42,6 +42,7 @@ class Minco {
 
  private:
   void BuildSystem();
+  void FillRightHandSide(Eigen::MatrixXd* b) const;
 
   int piece_count_ = 0;
   Eigen::MatrixXd head_, tail_;
@@ -49,6 +50,7 @@ class Minco {
   Eigen::VectorXd durations_s_;
   BandedSystem system_;
   Eigen::MatrixXd coefficients_;
+  mutable Eigen::MatrixXd adjoint_;  // scratch of PropagateGradient, kept to avoid reallocation
 };
 
 }  // namespace warmstart::optimizer

@@ -3,3 +3,4 @@ warmstart_add_test(banded_system_test banded_system_test.cc LIBS ${optimizer_tes
 warmstart_add_test(minco_test minco_test.cc LIBS ${optimizer_test_libs})
 warmstart_add_test(cost_test cost_test.cc LIBS ${optimizer_test_libs})
 warmstart_add_test(optimizer_test optimizer_test.cc LIBS ${optimizer_test_libs})
+warmstart_add_test(config_json_test config_json_test.cc LIBS ${optimizer_test_libs})
