@@ -4,14 +4,14 @@ namespace warmstart::optimizer {
 namespace {
 
 const std::vector<std::string> kPenaltyNames = {"cubic", "smoothed_l1"};
-const std::vector<std::string> kLineSearchNames = {"nocedal_wright", "backtracking_armijo",
-                                                   "backtracking_wolfe", "bracketing"};
+const std::vector<std::string> kLineSearchNames = {"bracketing", "backtracking_armijo",
+                                                   "backtracking_wolfe", "nocedal_wright"};
 
 LineSearchKind LineSearchFromName(const std::string& name) {
   if (name == "backtracking_armijo") return LineSearchKind::kBacktrackingArmijo;
   if (name == "backtracking_wolfe") return LineSearchKind::kBacktrackingWolfe;
-  if (name == "bracketing") return LineSearchKind::kBracketing;
-  return LineSearchKind::kNocedalWright;
+  if (name == "nocedal_wright") return LineSearchKind::kNocedalWright;
+  return LineSearchKind::kBracketing;
 }
 
 }  // namespace
@@ -103,6 +103,7 @@ nlohmann::json ToJson(const SolveStats& s) {
           {"wall_time_ms", s.wall_time_ms},
           {"cpu_time_ms", s.cpu_time_ms},
           {"clamped_durations", s.clamped_durations},
+          {"non_finite_evaluations", s.non_finite_evaluations},
           {"initial_cost", ToJson(s.initial)},
           {"final_cost", ToJson(s.final)}};
 }

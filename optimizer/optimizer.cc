@@ -39,8 +39,6 @@ double ThreadCpuMs() {
   return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-struct NonFiniteError {};
-
 Eigen::MatrixXd BoundaryMatrix(const State& state, int dimension) {
   Eigen::MatrixXd m(dimension, 3);
   m.col(0) = state.position.head(dimension);
@@ -92,11 +90,17 @@ class Objective {
     return guess;
   }
 
-  // Cost and gradient at x; throws NonFiniteError on NaN/inf.
+  // Cost and gradient at x. A trial point with a non-finite cost or gradient (a line search
+  // overshooting by orders of magnitude) reads as +inf so that the line search steps back; it
+  // is counted, and never becomes an iterate.
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     ++evaluations_;
     const CostTerms terms = EvaluateAt(x, &grad);
-    if (!std::isfinite(terms.total) || !grad.allFinite()) throw NonFiniteError{};
+    if (!std::isfinite(terms.total) || !grad.allFinite()) {
+      ++non_finite_evaluations_;
+      grad.setZero(x.size());
+      return std::numeric_limits<double>::infinity();
+    }
     if (terms.total < best_cost_) {
       best_cost_ = terms.total;
       best_x_ = x;
@@ -129,6 +133,7 @@ class Objective {
   }
 
   int evaluations() const { return evaluations_; }
+  int non_finite_evaluations() const { return non_finite_evaluations_; }
   int improvements() const { return improvements_; }
   const Eigen::VectorXd& best_x() const { return best_x_; }
 
@@ -139,6 +144,7 @@ class Objective {
   Eigen::VectorXd fixed_durations_s_;
   Minco minco_;
   int evaluations_ = 0;
+  int non_finite_evaluations_ = 0;
   int improvements_ = 0;
   double best_cost_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x_;
@@ -249,11 +255,6 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem,
       stats.iterations = RunConfiguredLbfgs(config_.solver, objective, x, fx);
     }
     stats.status = SolveStatus::kConverged;
-  } catch (const NonFiniteError&) {
-    stats.status = SolveStatus::kNonFiniteCost;
-    stats.message = "the cost or its gradient became non-finite";
-    stats.evaluations = objective.evaluations();
-    return finish();
   } catch (const std::exception& e) {
     // LBFGSpp may leave x at a rejected trial point: take the best iterate seen instead.
     stats.status = SolveStatus::kLineSearchFailed;
@@ -262,6 +263,12 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem,
     x = objective.best_x();
   }
   stats.evaluations = objective.evaluations();
+  stats.non_finite_evaluations = objective.non_finite_evaluations();
+  if (objective.best_x().size() != x.size()) {  // no finite evaluation at all
+    stats.status = SolveStatus::kNonFiniteCost;
+    stats.message = "every evaluation of the cost or its gradient was non-finite";
+    return finish();
+  }
 
   Eigen::VectorXd grad;
   stats.final = objective.EvaluateAt(x, &grad);

@@ -15,10 +15,11 @@
 namespace warmstart::optimizer {
 
 enum class LineSearchKind {
-  kNocedalWright,       // strong Wolfe conditions, Nocedal & Wright's bracketing zoom (default)
+  kBracketing,          // bracketing to the weak Wolfe conditions (default: fewest evaluations
+                        // and no failures on the piecewise-smooth obstacle costs we tried)
   kBacktrackingArmijo,  // sufficient decrease only
   kBacktrackingWolfe,   // backtracking / expansion until the weak Wolfe conditions hold
-  kBracketing,          // bracketing to the weak Wolfe conditions
+  kNocedalWright,       // strong Wolfe conditions, Nocedal & Wright's zoom
 };
 
 // L-BFGS settings (LBFGSpp). Termination: gradient norm <= gradient_tolerance, or a relative
@@ -30,7 +31,7 @@ struct SolverConfig {
   int past = 3;                           // LBFGSpp `past`; 0 disables the cost test
   int memory = 8;                         // correction pairs kept
   int max_line_search = 64;               // trials per line search
-  LineSearchKind line_search = LineSearchKind::kNocedalWright;
+  LineSearchKind line_search = LineSearchKind::kBracketing;
 };
 
 struct OptimizerConfig {
@@ -67,6 +68,7 @@ struct SolveStats {
   double wall_time_ms = 0;
   double cpu_time_ms = 0;  // thread CPU time
   int clamped_durations = 0;  // guess durations moved inside the open time bounds
+  int non_finite_evaluations = 0;  // trial points whose cost read as +inf
   CostTerms initial;
   CostTerms final;
   bool ok() const {

@@ -10,11 +10,11 @@ using ::testing::HasSubstr;
 
 TEST(OptimizerConfigJsonTest, OverridesAndRoundTrips) {
   auto j = nlohmann::json::parse(
-      R"({"weight_obstacle": 500, "line_search": "bracketing", "optimize_durations": false,
+      R"({"weight_obstacle": 500, "line_search": "backtracking_wolfe", "optimize_durations": false,
           "max_piece_duration_s": 4.0, "penalty": "smoothed_l1"})");
   const OptimizerConfig c = OptimizerConfigFromJson(JsonObjectReader(j, "p.json"), {});
   EXPECT_EQ(c.cost.weight_obstacle, 500);
-  EXPECT_EQ(c.solver.line_search, LineSearchKind::kBracketing);
+  EXPECT_EQ(c.solver.line_search, LineSearchKind::kBacktrackingWolfe);
   EXPECT_FALSE(c.optimize_durations);
   EXPECT_EQ(c.time_map.max_s, 4.0);
   EXPECT_EQ(c.cost.penalty, PenaltyKind::kSmoothedL1);

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "optimizer/time_map.h"
-#include "tests/optimizer/disc_map.h"
+#include "tests/support/disc_map.h"
 
 namespace warmstart::optimizer {
 namespace {

@@ -1,0 +1,214 @@
+#include "initializers/astar_initializer.h"
+
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "initializers/guess_shapes.h"
+#include "initializers/initializer_info.h"
+
+namespace warmstart {
+
+void AstarConfig::Read(JsonObjectReader* r) {
+  resolution_m = r->PositiveNumber("resolution_m", resolution_m);
+  clearance_m = r->NonNegativeNumber("clearance_m", clearance_m);
+  margin_m = r->NonNegativeNumber("margin_m", margin_m);
+  max_expansions = r->Integer("max_expansions", max_expansions);
+  if (max_expansions < 1) r->Fail("max_expansions", "an integer >= 1", max_expansions);
+  shortcut = r->Bool("shortcut", shortcut);
+}
+
+nlohmann::json AstarConfig::ToJson() const {
+  return {{"resolution_m", resolution_m}, {"clearance_m", clearance_m}, {"margin_m", margin_m},
+          {"max_expansions", max_expansions}, {"shortcut", shortcut}};
+}
+
+namespace {
+
+// The search grid: cells of size resolution over a box; index = x + nx (y + ny z).
+struct Grid {
+  Eigen::Vector3d origin;
+  double resolution;
+  Eigen::Vector3i size;
+  double altitude;  // z of every cell centre for 2D
+  int dim;
+
+  int Count() const { return size.x() * size.y() * size.z(); }
+  Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const {
+    Eigen::Vector3i c;
+    for (int a = 0; a < 3; ++a) {
+      c(a) = std::clamp(static_cast<int>(std::floor((p(a) - origin(a)) / resolution)), 0,
+                        size(a) - 1);
+    }
+    return c;
+  }
+  int Index(const Eigen::Vector3i& c) const { return c.x() + size.x() * (c.y() + size.y() * c.z()); }
+  Eigen::Vector3i Cell(int index) const {
+    return Eigen::Vector3i(index % size.x(), (index / size.x()) % size.y(),
+                           index / (size.x() * size.y()));
+  }
+  Eigen::Vector3d Centre(int index) const {
+    Eigen::Vector3d p = origin + (Cell(index).cast<double>().array() + 0.5).matrix() * resolution;
+    if (dim == 2) p.z() = altitude;
+    return p;
+  }
+};
+
+}  // namespace
+
+AstarInitializer::PathResult AstarInitializer::FindPath(const Observation& obs,
+                                                        const Deadline& deadline) const {
+  PathResult out;
+  const MapView& map = *obs.map;
+  const int dim = obs.dimension;
+  Eigen::Vector3d start = obs.start.position, target = obs.target.position;
+  if (dim == 2) target.z() = start.z();
+
+  Grid grid;
+  grid.dim = dim;
+  grid.resolution = config_.resolution_m;
+  grid.altitude = start.z();
+  const AlignedBox bounds = map.bounds();
+  Eigen::Vector3d lo = start.cwiseMin(target).array() - config_.margin_m;
+  Eigen::Vector3d hi = start.cwiseMax(target).array() + config_.margin_m;
+  lo = lo.cwiseMax(bounds.min).cwiseMin(start.cwiseMin(target));  // keep start/target inside
+  hi = hi.cwiseMin(bounds.max).cwiseMax(start.cwiseMax(target));
+  grid.origin = lo;
+  for (int a = 0; a < 3; ++a) {
+    grid.size(a) = std::max(1, static_cast<int>(std::ceil((hi(a) - lo(a)) / grid.resolution)));
+  }
+  if (dim == 2) grid.size.z() = 1;
+
+  const double start_clearance = map.Distance(start, nullptr);
+  const double target_clearance = map.Distance(target, nullptr);
+  const double clearance =
+      std::min({config_.clearance_m, start_clearance - 1e-3, target_clearance - 1e-3});
+  out.clearance_used_m = clearance;
+
+  const int count = grid.Count();
+  std::vector<int8_t> blocked(count, -1);  // -1 not yet asked, 0 free, 1 blocked
+  auto is_blocked = [&](int index) {
+    if (blocked[index] < 0) blocked[index] = map.Distance(grid.Centre(index), nullptr) < clearance;
+    return blocked[index] == 1;
+  };
+
+  // Neighbour offsets: 8 in 2D, 26 in 3D.
+  std::vector<Eigen::Vector3i> offsets;
+  for (int dz = (dim == 3 ? -1 : 0); dz <= (dim == 3 ? 1 : 0); ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (dx || dy || dz) offsets.emplace_back(dx, dy, dz);
+
+  const int start_index = grid.Index(grid.CellOf(start));
+  const int goal_index = grid.Index(grid.CellOf(target));
+  const Eigen::Vector3d goal_centre = grid.Centre(goal_index);
+  std::vector<double> cost(count, std::numeric_limits<double>::infinity());
+  std::vector<int> parent(count, -1);
+  std::vector<char> closed(count, 0);
+  using Entry = std::pair<double, int>;  // (f, index)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  cost[start_index] = 0;
+  open.emplace((grid.Centre(start_index) - goal_centre).norm(), start_index);
+  blocked[start_index] = 0;
+  blocked[goal_index] = 0;
+
+  bool found = false;
+  while (!open.empty()) {
+    const int current = open.top().second;
+    open.pop();
+    if (closed[current]) continue;
+    closed[current] = 1;
+    ++out.expanded_nodes;
+    if (current == goal_index) {
+      found = true;
+      break;
+    }
+    if ((out.expanded_nodes & 255) == 0 && deadline.expired()) {
+      out.status = InitStatus::kTimeout;
+      return out;
+    }
+    if (out.expanded_nodes >= config_.max_expansions) break;
+    const Eigen::Vector3i cell = grid.Cell(current);
+    for (const auto& offset : offsets) {
+      const Eigen::Vector3i next = cell + offset;
+      if ((next.array() < 0).any() || (next.array() >= grid.size.array()).any()) continue;
+      const int index = grid.Index(next);
+      if (closed[index] || is_blocked(index)) continue;
+      const double step = offset.cast<double>().norm() * grid.resolution;
+      const double g = cost[current] + step;
+      if (g < cost[index]) {
+        cost[index] = g;
+        parent[index] = current;
+        open.emplace(g + (grid.Centre(index) - goal_centre).norm(), index);
+      }
+    }
+  }
+  if (!found) {
+    out.status = InitStatus::kNoPath;
+    return out;
+  }
+  out.grid_length_m = cost[goal_index];
+
+  // Start, the cell centres between, target.
+  std::vector<Eigen::Vector3d> path;
+  for (int index = parent[goal_index]; index >= 0 && index != start_index; index = parent[index]) {
+    path.push_back(grid.Centre(index));
+  }
+  path.push_back(start);
+  std::reverse(path.begin(), path.end());
+  path.push_back(target);
+
+  auto visible = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * grid.resolution))));
+    for (int k = 1; k < steps; ++k) {
+      if (map.Distance(a + (b - a) * (static_cast<double>(k) / steps), nullptr) < clearance) {
+        return false;
+      }
+    }
+    return true;
+  };
+  std::vector<Eigen::Vector3d> kept = {path.front()};
+  if (config_.shortcut) {
+    size_t i = 0;
+    while (i + 1 < path.size()) {
+      size_t j = i + 1;
+      while (j + 1 < path.size() && visible(path[i], path[j + 1])) ++j;
+      kept.push_back(path[j]);
+      i = j;
+    }
+  } else {
+    kept = path;
+  }
+  out.points.resize(dim, kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) out.points.col(k) = kept[k].head(dim);
+  out.status = InitStatus::kOk;
+  return out;
+}
+
+InitResult AstarInitializer::Initialize(const Observation& obs, const Deadline& deadline) const {
+  const PathResult path = FindPath(obs, deadline);
+  InitResult result;
+  result.status = path.status;
+  result.metrics["expanded_nodes"] = path.expanded_nodes;
+  result.metrics["clearance_used_m"] = path.clearance_used_m;
+  if (path.status != InitStatus::kOk) {
+    result.message = path.status == InitStatus::kTimeout ? "A* ran out of time"
+                                                         : "A* found no path to the target";
+    return result;
+  }
+  const double length = PolylineLength(path.points);
+  result.metrics["path_length_m"] = length;
+  InitialGuess guess;
+  guess.waypoints = WaypointsAlongPolyline(path.points, obs.piece_count);
+  guess.durations_s =
+      ClampDurations(obs, BaselineDurations(obs.piece_count, length / obs.max_speed_mps));
+  result.candidates.push_back(std::move(guess));
+  return result;
+}
+
+InitializerInfo AstarInitializerInfo() {
+  return MakeInitializerInfo<AstarConfig, AstarInitializer>(
+      "astar", "Paper Geo: A* on the map, line-of-sight shortcut, waypoints by arc length");
+}
+
+}  // namespace warmstart

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "initializers/initializer.h"
+#include "common/json_reader.h"
+#include "initializers/registry.h"
+
+namespace warmstart {
+
+// The paper's Geo guess: A* on a grid over the map (8-connected in 2D, 26 in 3D, Euclidean
+// heuristic, binary heap), blocked where the map's distance is below clearance_m (unknown space
+// as the map's policy makes it), line-of-sight shortcutting, then M-1 waypoints by arc length;
+// durations as `uniform`, from the path length. When the start or the target itself lies
+// closer than clearance_m to an obstacle the clearance is lowered to let the search leave it
+// (metric clearance_used_m).
+struct AstarConfig {
+  double resolution_m = 0.1;  // grid cell size
+  double clearance_m = 0.5;   // cells nearer an obstacle than this are blocked
+  double margin_m = 3.0;      // the grid spans the start-target box grown by this margin
+  int max_expansions = 500000;
+  bool shortcut = true;       // line-of-sight shortcutting of the grid path
+  void Read(JsonObjectReader* reader);
+  nlohmann::json ToJson() const;
+};
+
+class AstarInitializer : public Initializer {
+ public:
+  explicit AstarInitializer(AstarConfig config) : config_(config) {}
+  InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+
+  struct PathResult {
+    InitStatus status = InitStatus::kNoPath;
+    Eigen::MatrixXd points;      // D x N: start, cell centres, target (after shortcutting)
+    double grid_length_m = 0;    // length of the grid path before shortcutting
+    int expanded_nodes = 0;
+    double clearance_used_m = 0;
+  };
+  // The path alone, for tests and for the waypoint picking.
+  PathResult FindPath(const Observation& obs, const Deadline& deadline) const;
+
+ private:
+  AstarConfig config_;
+};
+
+InitializerInfo AstarInitializerInfo();
+
+}  // namespace warmstart

@@ -1,0 +1,18 @@
+#include "initializers/astar_initializer.h"
+#include "initializers/multistart_initializer.h"
+#include "initializers/previous_initializer.h"
+#include "initializers/registry.h"
+#include "initializers/uniform_initializer.h"
+
+namespace warmstart {
+
+// Every built-in initializer, one line each, sorted by name. No self-registering statics: an
+// entry missing here is missing everywhere, visibly.
+void RegisterBuiltinInitializers(InitializerRegistry* registry) {
+  registry->Add(AstarInitializerInfo());
+  registry->Add(MultistartInitializerInfo());
+  registry->Add(PreviousInitializerInfo());
+  registry->Add(UniformInitializerInfo());
+}
+
+}  // namespace warmstart

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <vector>
+
+#include "initializers/initializer.h"
+#include "common/json_reader.h"
+#include "initializers/registry.h"
+
+namespace warmstart {
+
+// The paper's expert: straight-line waypoints, and the same shifted sideways (left positive)
+// by each offset; the optimizer optimizes every candidate and keeps the cheapest.
+struct MultistartConfig {
+  std::vector<double> offsets_m = {0.0, 0.6, -0.6};   // lateral shift of every waypoint
+  std::vector<double> duration_shares = {1.5, 1.0, 1.5};  // used when it has M entries
+  double duration_scale_s = 2.5;                      // duration_i = share_i x scale
+  void Read(JsonObjectReader* reader);
+  nlohmann::json ToJson() const;
+};
+
+class MultistartInitializer : public Initializer {
+ public:
+  explicit MultistartInitializer(MultistartConfig config) : config_(std::move(config)) {}
+  InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+
+ private:
+  MultistartConfig config_;
+};
+
+InitializerInfo MultistartInitializerInfo();
+
+}  // namespace warmstart

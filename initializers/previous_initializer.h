@@ -1,0 +1,32 @@
+#pragma once
+
+#include "initializers/initializer.h"
+#include "common/json_reader.h"
+#include "initializers/registry.h"
+#include "initializers/uniform_initializer.h"
+
+namespace warmstart {
+
+// Warm start from the previous accepted trajectory: its remaining part from the new start,
+// extended in a straight line to the new target, with waypoints at equal arc-length fractions
+// and durations taken from the previous trajectory's own timing (the extension flown at max
+// speed). Without a previous trajectory it falls back to `uniform` (metric fallback_uniform=1).
+struct PreviousConfig {
+  double min_remaining_s = 0.3;  // a shorter remainder counts as no previous trajectory
+  void Read(JsonObjectReader* reader);
+  nlohmann::json ToJson() const;
+};
+
+class PreviousInitializer : public Initializer {
+ public:
+  explicit PreviousInitializer(PreviousConfig config) : config_(config) {}
+  InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+
+ private:
+  PreviousConfig config_;
+  UniformInitializer fallback_;
+};
+
+InitializerInfo PreviousInitializerInfo();
+
+}  // namespace warmstart

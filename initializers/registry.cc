@@ -1,0 +1,77 @@
+#include "initializers/registry.h"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "common/error.h"
+
+namespace warmstart {
+
+const char* ToString(InitStatus status) {
+  switch (status) {
+    case InitStatus::kOk: return "ok";
+    case InitStatus::kNoPath: return "no_path";
+    case InitStatus::kTimeout: return "timeout";
+    case InitStatus::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+void InitializerRegistry::Add(InitializerInfo info) {
+  if (Contains(info.name)) {
+    throw std::invalid_argument("initializer \"" + info.name + "\" is already registered");
+  }
+  if (!info.factory) throw std::invalid_argument("initializer \"" + info.name + "\" has no factory");
+  infos_.push_back(std::move(info));
+}
+
+bool InitializerRegistry::Contains(std::string_view name) const {
+  return std::any_of(infos_.begin(), infos_.end(),
+                     [&](const InitializerInfo& i) { return i.name == name; });
+}
+
+const InitializerInfo& InitializerRegistry::Info(std::string_view name) const {
+  for (const auto& info : infos_) {
+    if (info.name == name) return info;
+  }
+  std::string known;
+  for (const auto& n : Names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown initializer \"" + std::string(name) + "\" (known: " + known + ")");
+}
+
+std::unique_ptr<Initializer> InitializerRegistry::Make(std::string_view name,
+                                                       const nlohmann::json& params,
+                                                       const std::string& source) const {
+  const InitializerInfo& info = Info(name);
+  if (!info.available) {
+    throw InputError("initializer \"" + info.name + "\" is not available: " +
+                     info.unavailable_reason);
+  }
+  const nlohmann::json object = params.is_null() ? nlohmann::json::object() : params;
+  return info.factory(object, source);
+}
+
+std::vector<std::string> InitializerRegistry::Names() const {
+  std::vector<std::string> names;
+  for (const auto& info : infos_) names.push_back(info.name);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void LoadInitializerPlugin(const std::string& path, InitializerRegistry* registry) {
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) throw InputError(path + ": cannot load plugin: " + dlerror());
+  using RegisterFn = void (*)(InitializerRegistry*);
+  auto fn = reinterpret_cast<RegisterFn>(dlsym(handle, "warmstart_register_initializers"));
+  if (!fn) {
+    dlclose(handle);
+    throw InputError(path + ": not a warmstart plugin: it does not define "
+                     "extern \"C\" void warmstart_register_initializers("
+                     "warmstart::InitializerRegistry*)");
+  }
+  fn(registry);  // the library stays loaded: its initializers live in it
+}
+
+}  // namespace warmstart

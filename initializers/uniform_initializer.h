@@ -1,0 +1,30 @@
+#pragma once
+
+#include "initializers/initializer.h"
+#include "common/json_reader.h"
+#include "initializers/registry.h"
+
+namespace warmstart {
+
+// The paper's Baseline: waypoints evenly spaced on the start-target segment; equal durations,
+// the first and last 1.5x longer.
+struct UniformConfig {
+  double total_duration_s = 0;  // total of the durations; 0: start-target distance / max speed
+  void Read(JsonObjectReader* reader);
+  nlohmann::json ToJson() const;
+};
+
+class UniformInitializer : public Initializer {
+ public:
+  explicit UniformInitializer(UniformConfig config = {}) : config_(config) {}
+  InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+  // The guess itself, for initializers that fall back to it.
+  InitialGuess Guess(const Observation& obs) const;
+
+ private:
+  UniformConfig config_;
+};
+
+InitializerInfo UniformInitializerInfo();
+
+}  // namespace warmstart

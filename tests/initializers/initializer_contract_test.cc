@@ -1,0 +1,156 @@
+// One contract every registered initializer must honour, run over every name in the registry.
+#include <gtest/gtest.h>
+
+#include "initializers/planner.h"
+#include "initializers/registry.h"
+#include "tests/support/disc_map.h"
+
+namespace warmstart {
+namespace {
+
+struct ContractCase {
+  std::string label;
+  testing::DiscMap map;
+};
+
+std::vector<ContractCase> Cases() {
+  std::vector<testing::DiscMap::Disc> wall;
+  for (double y = -1.5; y <= 1.5; y += 0.3) wall.push_back({2.5, y, 0.2});
+  return {
+      {"free space", testing::DiscMap({})},
+      {"one wall", testing::DiscMap(wall)},
+      {"poles", testing::DiscMap({{1.5, 0.3, 0.3}, {2.6, -0.6, 0.4}, {3.4, 0.9, 0.25},
+                                  {4.2, -0.2, 0.3}, {2.0, 2.0, 0.5}})},
+  };
+}
+
+Observation MakeObservation(const MapView* map, const Trajectory* previous) {
+  Observation obs;
+  obs.start.position = Eigen::Vector3d(0, 0, 2);
+  obs.start.velocity = Eigen::Vector3d(0.6, 0.1, 0);
+  obs.target.position = Eigen::Vector3d(5, 0.2, 2);
+  obs.target.velocity = Eigen::Vector3d(0.8, 0, 0);
+  obs.map = map;
+  obs.previous = previous;
+  obs.previous_time_at_start_s = 1.0;
+  obs.seed = 17;
+  return obs;
+}
+
+void ExpectValidCandidates(const Observation& obs, const InitResult& result,
+                           const std::string& where) {
+  if (result.status != InitStatus::kOk) {
+    EXPECT_FALSE(result.message.empty()) << where << ": a failure must say why";
+    return;
+  }
+  ASSERT_FALSE(result.candidates.empty()) << where;
+  for (const auto& c : result.candidates) {
+    EXPECT_EQ(c.waypoints.rows(), obs.dimension) << where;
+    EXPECT_EQ(c.waypoints.cols(), obs.piece_count - 1) << where;
+    ASSERT_EQ(c.durations_s.size(), obs.piece_count) << where;
+    EXPECT_TRUE(c.waypoints.allFinite()) << where;
+    EXPECT_TRUE(c.durations_s.allFinite()) << where;
+    for (int i = 0; i < obs.piece_count; ++i) {
+      EXPECT_GE(c.durations_s(i), obs.min_piece_duration_s) << where;
+      EXPECT_LE(c.durations_s(i), obs.max_piece_duration_s) << where;
+    }
+  }
+}
+
+bool SameResult(const InitResult& a, const InitResult& b) {
+  if (a.status != b.status || a.candidates.size() != b.candidates.size()) return false;
+  for (size_t i = 0; i < a.candidates.size(); ++i) {
+    if (a.candidates[i].waypoints != b.candidates[i].waypoints ||
+        a.candidates[i].durations_s != b.candidates[i].durations_s) {
+      return false;
+    }
+  }
+  return true;
+}
+
+class InitializerContractTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override { RegisterBuiltinInitializers(&registry_); }
+  InitializerRegistry registry_;
+};
+
+TEST_P(InitializerContractTest, FiniteCandidatesOfTheRightShapeOnEveryProblem) {
+  const auto initializer = registry_.Make(GetParam());
+  for (auto& c : Cases()) {
+    for (int dim : {2, 3}) {
+      for (int pieces : {1, 3, 5}) {
+        // A previous plan through the same problem, for initializers that use one.
+        Observation seed_obs = MakeObservation(&c.map, nullptr);
+        seed_obs.start.position.x() = -1.0;
+        seed_obs.dimension = dim;
+        seed_obs.piece_count = pieces;
+        Planner planner("uniform", registry_.Make("uniform"),
+                        optimizer::MincoOptimizer(optimizer::OptimizerConfig{}));
+        seed_obs.target.position.x() = 4.5;
+        const PlanResult previous = planner.Plan(seed_obs, Deadline::Never());
+        ASSERT_TRUE(previous.ok);
+
+        Observation obs = MakeObservation(&c.map, &previous.trajectory);
+        obs.dimension = dim;
+        obs.piece_count = pieces;
+        const std::string where = GetParam() + " on " + c.label + " D=" + std::to_string(dim) +
+                                  " M=" + std::to_string(pieces);
+        ExpectValidCandidates(obs, initializer->Initialize(obs, Deadline::Never()), where);
+      }
+    }
+  }
+}
+
+TEST_P(InitializerContractTest, HonoursAnExpiredDeadline) {
+  const auto initializer = registry_.Make(GetParam());
+  auto cases = Cases();
+  const Observation obs = MakeObservation(&cases[2].map, nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  const InitResult result = initializer->Initialize(obs, Deadline::Expired());
+  const double elapsed_ms = std::chrono::duration<double, std::milli>(
+                                std::chrono::steady_clock::now() - start).count();
+  // Either it answers at once (constant-time initializers) or it reports the timeout.
+  EXPECT_TRUE(result.status == InitStatus::kOk || result.status == InitStatus::kTimeout)
+      << ToString(result.status);
+  EXPECT_LT(elapsed_ms, 1000.0);
+  ExpectValidCandidates(obs, result, GetParam() + " with an expired deadline");
+}
+
+TEST_P(InitializerContractTest, SameSeedSameOutput) {
+  const auto initializer = registry_.Make(GetParam());
+  auto cases = Cases();
+  const Observation obs = MakeObservation(&cases[2].map, nullptr);
+  EXPECT_TRUE(SameResult(initializer->Initialize(obs, Deadline::Never()),
+                         initializer->Initialize(obs, Deadline::Never())));
+}
+
+TEST_P(InitializerContractTest, ItsCandidatesOptimize) {
+  auto cases = Cases();
+  const Observation obs = MakeObservation(&cases[2].map, nullptr);
+  Planner planner(GetParam(), registry_.Make(GetParam()),
+                  optimizer::MincoOptimizer(optimizer::OptimizerConfig{}));
+  const PlanResult result = planner.Plan(obs, Deadline::Never());
+  ASSERT_TRUE(result.ok);
+  EXPECT_EQ(result.optimization.candidates.size(), result.guesses.size());
+}
+
+std::vector<std::string> AllNames() {
+  InitializerRegistry registry;
+  RegisterBuiltinInitializers(&registry);
+  std::vector<std::string> names;
+  for (const auto& name : registry.Names()) {
+    if (registry.Info(name).available) names.push_back(name);
+  }
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryRegisteredInitializer, InitializerContractTest,
+                         ::testing::ValuesIn(AllNames()),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& ch : name) if (!isalnum(ch)) ch = '_';
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace warmstart
