@@ -158,29 +158,18 @@ AstarInitializer::PathResult AstarInitializer::FindPath(const Observation& obs,
   std::reverse(path.begin(), path.end());
   path.push_back(target);
 
-  auto visible = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * grid.resolution))));
-    for (int k = 1; k < steps; ++k) {
-      if (map.Distance(a + (b - a) * (static_cast<double>(k) / steps), nullptr) < clearance) {
-        return false;
-      }
-    }
-    return true;
-  };
-  std::vector<Eigen::Vector3d> kept = {path.front()};
+  out.points.resize(dim, path.size());
+  for (size_t k = 0; k < path.size(); ++k) out.points.col(k) = path[k].head(dim);
   if (config_.shortcut) {
-    size_t i = 0;
-    while (i + 1 < path.size()) {
-      size_t j = i + 1;
-      while (j + 1 < path.size() && visible(path[i], path[j + 1])) ++j;
-      kept.push_back(path[j]);
-      i = j;
-    }
-  } else {
-    kept = path;
+    out.points = ShortcutPolyline(
+        out.points,
+        [&](const Eigen::VectorXd& p) {
+          Eigen::Vector3d q = start;
+          q.head(dim) = p;
+          return map.Distance(q, nullptr) >= clearance;
+        },
+        0.5 * grid.resolution);
   }
-  out.points.resize(dim, kept.size());
-  for (size_t k = 0; k < kept.size(); ++k) out.points.col(k) = kept[k].head(dim);
   out.status = InitStatus::kOk;
   return out;
 }

@@ -1,5 +1,6 @@
 #include "initializers/astar_initializer.h"
 #include "initializers/multistart_initializer.h"
+#include "initializers/ompl_initializer.h"
 #include "initializers/previous_initializer.h"
 #include "initializers/registry.h"
 #include "initializers/uniform_initializer.h"
@@ -11,6 +12,7 @@ namespace warmstart {
 void RegisterBuiltinInitializers(InitializerRegistry* registry) {
   registry->Add(AstarInitializerInfo());
   registry->Add(MultistartInitializerInfo());
+  registry->Add(OmplInitializerInfo());
   registry->Add(PreviousInitializerInfo());
   registry->Add(UniformInitializerInfo());
 }

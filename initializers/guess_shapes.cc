@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace warmstart {
 
@@ -65,6 +66,29 @@ Eigen::MatrixXd WaypointsAlongPolyline(const Eigen::MatrixXd& polyline, int piec
     }
   }
   return waypoints;
+}
+
+Eigen::MatrixXd ShortcutPolyline(const Eigen::MatrixXd& polyline,
+                                 const std::function<bool(const Eigen::VectorXd&)>& is_free,
+                                 double check_step_m) {
+  auto visible = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / check_step_m)));
+    for (int k = 1; k < steps; ++k) {
+      if (!is_free(a + (b - a) * (static_cast<double>(k) / steps))) return false;
+    }
+    return true;
+  };
+  std::vector<int> kept = {0};
+  const int last = static_cast<int>(polyline.cols()) - 1;
+  for (int i = 0; i < last;) {
+    int j = i + 1;
+    while (j < last && visible(polyline.col(i), polyline.col(j + 1))) ++j;
+    kept.push_back(j);
+    i = j;
+  }
+  Eigen::MatrixXd out(polyline.rows(), kept.size());
+  for (size_t k = 0; k < kept.size(); ++k) out.col(k) = polyline.col(kept[k]);
+  return out;
 }
 
 Eigen::VectorXd LeftNormal(const Observation& obs) {

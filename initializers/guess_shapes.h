@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+
 #include <Eigen/Core>
 
 #include "common/initial_guess.h"
@@ -19,6 +21,11 @@ Eigen::MatrixXd WaypointsAlongPolyline(const Eigen::MatrixXd& polyline, int piec
                                        const Eigen::VectorXd* vertex_times = nullptr,
                                        Eigen::VectorXd* waypoint_times = nullptr);
 double PolylineLength(const Eigen::MatrixXd& polyline);
+// Greedy line-of-sight shortcutting of a polyline (D x N): from each kept vertex, jump to the
+// farthest following vertex whose straight segment is free, checked every check_step_m.
+Eigen::MatrixXd ShortcutPolyline(const Eigen::MatrixXd& polyline,
+                                 const std::function<bool(const Eigen::VectorXd&)>& is_free,
+                                 double check_step_m);
 // Unit vector in the horizontal plane, 90 degrees left of the start-target direction (D rows).
 Eigen::VectorXd LeftNormal(const Observation& obs);
 

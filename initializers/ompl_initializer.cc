@@ -1,0 +1,220 @@
+#include "initializers/ompl_initializer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <random>
+
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/fmt/FMT.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include "initializers/guess_shapes.h"
+#include "initializers/initializer_info.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace warmstart {
+namespace {
+
+using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
+
+const std::map<std::string, PlannerFactory>& Planners() {
+  static const auto* planners = new std::map<std::string, PlannerFactory>{
+      {"BITstar", [](auto si) { return std::make_shared<og::BITstar>(si); }},
+      {"EST", [](auto si) { return std::make_shared<og::EST>(si); }},
+      {"FMT", [](auto si) { return std::make_shared<og::FMT>(si); }},
+      {"InformedRRTstar", [](auto si) { return std::make_shared<og::InformedRRTstar>(si); }},
+      {"LazyPRMstar", [](auto si) { return std::make_shared<og::LazyPRMstar>(si); }},
+      {"PRM", [](auto si) { return std::make_shared<og::PRM>(si); }},
+      {"PRMstar", [](auto si) { return std::make_shared<og::PRMstar>(si); }},
+      {"RRT", [](auto si) { return std::make_shared<og::RRT>(si); }},
+      {"RRTConnect", [](auto si) { return std::make_shared<og::RRTConnect>(si); }},
+      {"RRTstar", [](auto si) { return std::make_shared<og::RRTstar>(si); }},
+  };
+  return *planners;
+}
+
+const std::vector<std::string> kRefusedPlanners = {"KPIECE1", "BKPIECE1", "LBKPIECE1", "ProjEST",
+                                                   "SBL",     "pSBL",     "PDST",      "STRIDE"};
+
+// Uniform sampling in the space's bounds from a generator seeded per run.
+class SeededSampler : public ob::StateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, uint64_t seed) : ob::StateSampler(space), rng_(seed) {}
+  void sampleUniform(ob::State* state) override {
+    const auto& bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    auto* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (size_t i = 0; i < bounds.low.size(); ++i) {
+      values[i] = bounds.low[i] + (bounds.high[i] - bounds.low[i]) * Unit();
+    }
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    const auto& bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    auto* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    const auto* centre = near->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (size_t i = 0; i < bounds.low.size(); ++i) {
+      values[i] = std::clamp(centre[i] + distance * (2 * Unit() - 1), bounds.low[i], bounds.high[i]);
+    }
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stddev) override {
+    const auto& bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    auto* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    const auto* centre = mean->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (size_t i = 0; i < bounds.low.size(); ++i) {
+      // Box-Muller from our own uniforms, so the sequence depends only on the seed.
+      const double u1 = std::max(Unit(), 1e-300), u2 = Unit();
+      const double normal = std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+      values[i] = std::clamp(centre[i] + stddev * normal, bounds.low[i], bounds.high[i]);
+    }
+  }
+
+ private:
+  double Unit() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
+  std::mt19937_64 rng_;
+};
+
+}  // namespace
+
+std::vector<std::string> OmplPlannerNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, factory] : Planners()) names.push_back(name);
+  return names;
+}
+
+void OmplConfig::Read(JsonObjectReader* r) {
+  planner = r->String("planner", planner);
+  if (std::find(kRefusedPlanners.begin(), kRefusedPlanners.end(), planner) !=
+      kRefusedPlanners.end()) {
+    r->Fail("planner",
+            "a planner that does not use projections (Debian's OMPL 1.5.2 with Eigen 3.4 aborts "
+            "inside KPIECE-family/projection planners)",
+            planner);
+  }
+  if (!Planners().count(planner)) {
+    std::string known;
+    for (const auto& n : OmplPlannerNames()) known += (known.empty() ? "" : ", ") + n;
+    r->Fail("planner", "one of " + known, planner);
+  }
+  time_budget_ms = r->PositiveNumber("time_budget_ms", time_budget_ms);
+  clearance_m = r->NonNegativeNumber("clearance_m", clearance_m);
+  margin_m = r->NonNegativeNumber("margin_m", margin_m);
+  range_m = r->NonNegativeNumber("range_m", range_m);
+}
+
+nlohmann::json OmplConfig::ToJson() const {
+  return {{"planner", planner}, {"time_budget_ms", time_budget_ms}, {"clearance_m", clearance_m},
+          {"margin_m", margin_m}, {"range_m", range_m}};
+}
+
+InitResult OmplInitializer::Initialize(const Observation& obs, const Deadline& deadline) const {
+  static std::once_flag quiet;
+  std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
+  InitResult result;
+  const int dim = obs.dimension;
+  const MapView& map = *obs.map;
+  Eigen::Vector3d start = obs.start.position, target = obs.target.position;
+  if (dim == 2) target.z() = start.z();
+  const double clearance = std::min({config_.clearance_m, map.Distance(start, nullptr) - 1e-3,
+                                     map.Distance(target, nullptr) - 1e-3});
+  result.metrics["clearance_used_m"] = clearance;
+  const double budget_ms = std::min(config_.time_budget_ms, deadline.remaining_ms());
+  if (budget_ms <= 0) {
+    result.status = InitStatus::kTimeout;
+    result.message = "no time left for OMPL";
+    return result;
+  }
+
+  auto space = std::make_shared<ob::RealVectorStateSpace>(dim);
+  ob::RealVectorBounds bounds(dim);
+  const AlignedBox map_bounds = map.bounds();
+  for (int a = 0; a < dim; ++a) {
+    const double lo = std::min(start(a), target(a)) - config_.margin_m;
+    const double hi = std::max(start(a), target(a)) + config_.margin_m;
+    bounds.setLow(a, std::min(std::max(lo, map_bounds.min(a)), std::min(start(a), target(a))));
+    bounds.setHigh(a, std::max(std::min(hi, map_bounds.max(a)), std::max(start(a), target(a))));
+  }
+  space->setBounds(bounds);
+  const uint64_t seed = obs.seed;
+  space->setStateSamplerAllocator(
+      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
+
+  og::SimpleSetup setup(space);
+  auto to_point = [&](const ob::State* state) {
+    Eigen::Vector3d p = start;
+    const auto* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (int a = 0; a < dim; ++a) p(a) = values[a];
+    return p;
+  };
+  setup.setStateValidityChecker(
+      [&](const ob::State* state) { return map.Distance(to_point(state), nullptr) >= clearance; });
+  const double extent = space->getMaximumExtent();
+  const double resolution = map.resolution() > 0 ? map.resolution() : 0.1;
+  setup.getSpaceInformation()->setStateValidityCheckingResolution(0.5 * resolution / extent);
+  ob::ScopedState<> start_state(space), goal_state(space);
+  for (int a = 0; a < dim; ++a) {
+    start_state[a] = start(a);
+    goal_state[a] = target(a);
+  }
+  setup.setStartAndGoalStates(start_state, goal_state, 1e-6);
+  ob::PlannerPtr planner = Planners().at(config_.planner)(setup.getSpaceInformation());
+  if (config_.range_m > 0 && planner->params().hasParam("range")) {
+    planner->params().setParam("range", std::to_string(config_.range_m));
+  }
+  setup.setPlanner(planner);
+
+  const ob::PlannerStatus status = setup.solve(ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(budget_ms * 1e-3),
+      ob::exactSolnPlannerTerminationCondition(setup.getProblemDefinition())));
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    result.status = deadline.expired() || status == ob::PlannerStatus::TIMEOUT
+                        ? InitStatus::kTimeout
+                        : InitStatus::kNoPath;
+    result.message = std::string("OMPL ") + config_.planner + ": " + status.asString();
+    return result;
+  }
+  const auto& path = setup.getSolutionPath();
+  Eigen::MatrixXd points(dim, path.getStateCount());
+  for (size_t k = 0; k < path.getStateCount(); ++k) {
+    points.col(k) = to_point(path.getState(k)).head(dim);
+  }
+  points = ShortcutPolyline(
+      points,
+      [&](const Eigen::VectorXd& p) {
+        Eigen::Vector3d q = start;
+        q.head(dim) = p;
+        return map.Distance(q, nullptr) >= clearance;
+      },
+      0.5 * resolution);
+  const double length = PolylineLength(points);
+  result.metrics["path_length_m"] = length;
+  result.metrics["path_vertices"] = static_cast<double>(points.cols());
+  InitialGuess guess;
+  guess.waypoints = WaypointsAlongPolyline(points, obs.piece_count);
+  guess.durations_s =
+      ClampDurations(obs, BaselineDurations(obs.piece_count, length / obs.max_speed_mps));
+  result.candidates.push_back(std::move(guess));
+  result.status = InitStatus::kOk;
+  return result;
+}
+
+InitializerInfo OmplInitializerInfo() {
+  return MakeInitializerInfo<OmplConfig, OmplInitializer>(
+      "ompl", "Any OMPL 1.5 geometric planner by name (default RRTConnect), path shortcut");
+}
+
+}  // namespace warmstart

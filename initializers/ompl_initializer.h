@@ -1,0 +1,48 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/json_reader.h"
+#include "initializers/initializer.h"
+#include "initializers/registry.h"
+
+namespace warmstart {
+
+// Geometric guess from any OMPL 1.5 geometric planner named in the config, on the same validity
+// check as `astar` (map distance >= clearance_m), within a time budget; the path is shortcut
+// by line of sight and M-1 waypoints are picked by arc length; durations as `uniform`.
+//
+// Determinism: sampling uses a state sampler seeded from Observation::seed, the planner stops
+// at its first exact solution (or at the budget), and shortcutting is deterministic, so
+// planners that draw no other random numbers (RRTConnect, RRT with goal bias aside, PRM...)
+// repeat exactly for a seed as long as they finish within the budget. Planners with their own
+// internal random choices (e.g. goal bias of RRT*) draw those from OMPL's process-wide RNG.
+//
+// Projection-based planners (KPIECE family, ProjEST, SBL, PDST, STRIDE) abort inside Debian's
+// OMPL 1.5.2 with Eigen 3.4 and are refused when the config is read.
+struct OmplConfig {
+  std::string planner = "RRTConnect";
+  double time_budget_ms = 50;  // planner time limit (the deadline also bounds it)
+  double clearance_m = 0.5;
+  double margin_m = 3.0;       // the sampling box: start-target box grown by this much
+  double range_m = 0;          // planner step (0: OMPL's default)
+  void Read(JsonObjectReader* reader);
+  nlohmann::json ToJson() const;
+};
+
+// The planner names `ompl` accepts.
+std::vector<std::string> OmplPlannerNames();
+
+class OmplInitializer : public Initializer {
+ public:
+  explicit OmplInitializer(OmplConfig config) : config_(std::move(config)) {}
+  InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+
+ private:
+  OmplConfig config_;
+};
+
+InitializerInfo OmplInitializerInfo();
+
+}  // namespace warmstart
