@@ -1,0 +1,1 @@
+warmstart_add_test(esdf_test esdf_test.cc LIBS warmstart_mapping)
