@@ -1,1 +1,5 @@
+find_package(PNG REQUIRED)
 warmstart_add_test(esdf_test esdf_test.cc LIBS warmstart_mapping)
+warmstart_add_test(mapping_config_test mapping_config_test.cc LIBS warmstart_mapping)
+warmstart_add_test(occupancy_map_test occupancy_map_test.cc LIBS warmstart_mapping)
+warmstart_add_test(map_io_test map_io_test.cc LIBS warmstart_mapping PNG::PNG)

@@ -1,0 +1,329 @@
+#include "mapping/occupancy_map.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+namespace warmstart::mapping {
+namespace {
+
+constexpr uint8_t kTraced = 1;  // a ray from the camera centre to this end cell was traced
+constexpr uint8_t kHit = 2;
+constexpr uint8_t kMiss = 4;
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+MappingConfig Validated(MappingConfig config) {
+  config.Validate();
+  return config;
+}
+
+EsdfMap InitialMap(const MappingConfig& config) {
+  const GridGeometry g = config.Geometry();
+  const uint8_t unknown_is_obstacle = config.unknown_policy == UnknownPolicy::kFree ? 0 : 1;
+  return EsdfMap(g, std::vector<uint8_t>(g.num_cells(), static_cast<uint8_t>(Occupancy::kUnknown)),
+                 std::vector<uint8_t>(g.num_cells(), unknown_is_obstacle), config.Esdf());
+}
+
+}  // namespace
+
+OccupancyMap::OccupancyMap(MappingConfig config)
+    : config_(Validated(std::move(config))),
+      geometry_(config_.Geometry()),
+      working_(InitialMap(config_)),
+      log_odds_(geometry_.num_cells(), 0.0f),
+      flags_(geometry_.num_cells(), 0) {
+  current_ = std::make_shared<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0);
+  published_ = current_;
+}
+
+std::shared_ptr<const EsdfSnapshot> OccupancyMap::Snapshot() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return published_;
+}
+
+double OccupancyMap::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  return Snapshot()->Distance(p, gradient);
+}
+
+Occupancy OccupancyMap::At(const Eigen::Vector3d& p) const { return Snapshot()->At(p); }
+
+Occupancy OccupancyMap::Classify(float log_odds) const {
+  if (log_odds > config_.occupied_threshold_log_odds) return Occupancy::kOccupied;
+  if (log_odds < config_.free_threshold_log_odds) return Occupancy::kFree;
+  return Occupancy::kUnknown;
+}
+
+bool OccupancyMap::InView(const Eigen::Vector3i& cell) const {
+  if (!have_view_) return false;
+  Eigen::Vector3d c = geometry_.CellCenter(cell.x(), cell.y(), cell.z());
+  if (geometry_.is_2d()) {
+    c.z() = std::clamp(camera_origin_m_.z(), config_.band_min_z_m, config_.band_max_z_m);
+  }
+  const Eigen::Vector3d p = T_camera_world_ * c;
+  if (!(p.z() > 0) || p.squaredNorm() > config_.max_range_m * config_.max_range_m) return false;
+  const double u = intrinsics_.fx_px * p.x() / p.z() + intrinsics_.cx_px;
+  const double v = intrinsics_.fy_px * p.y() / p.z() + intrinsics_.cy_px;
+  return u >= 0 && u < intrinsics_.width_px && v >= 0 && v < intrinsics_.height_px;
+}
+
+bool OccupancyMap::ObstacleFor(Occupancy state, const Eigen::Vector3i& cell) const {
+  switch (state) {
+    case Occupancy::kOccupied:
+      return true;
+    case Occupancy::kFree:
+      return false;
+    case Occupancy::kUnknown:
+      break;
+  }
+  switch (config_.unknown_policy) {
+    case UnknownPolicy::kFree:
+      return false;
+    case UnknownPolicy::kOccupied:
+      return true;
+    case UnknownPolicy::kOptimisticWithinView:
+      return !InView(cell);
+  }
+  return true;
+}
+
+CellBox OccupancyMap::ViewBox() const {
+  // The in-view region lies inside the pyramid from the camera centre to the image corners at
+  // z-depth max_range_m.
+  const double z = config_.max_range_m;
+  const double w = intrinsics_.width_px, h = intrinsics_.height_px;
+  const Eigen::Isometry3d T_world_camera = T_camera_world_.inverse();
+  CellBox box = CellBox::Empty();
+  auto extend = [&](const Eigen::Vector3d& p_camera) {
+    Eigen::Vector3d p = T_world_camera * p_camera;
+    Eigen::Vector3i c = geometry_.CellOf(p);
+    box.Extend(c);
+  };
+  extend(Eigen::Vector3d::Zero());
+  for (double u : {0.0, w}) {
+    for (double v : {0.0, h}) {
+      extend(Eigen::Vector3d((u - intrinsics_.cx_px) / intrinsics_.fx_px * z,
+                             (v - intrinsics_.cy_px) / intrinsics_.fy_px * z, z));
+    }
+  }
+  return box.Dilated(1, geometry_);
+}
+
+void OccupancyMap::PrepareFrame(const DepthImage& depth, const Eigen::Isometry3d& T_world_camera) {
+  T_camera_world_ = T_world_camera.inverse();
+  camera_origin_m_ = T_world_camera.translation();
+  intrinsics_ = depth.intrinsics;
+  have_view_ = true;
+  previous_view_box_ = view_box_;
+  view_box_ = ViewBox();
+  const CameraIntrinsics& in = depth.intrinsics;
+  const bool same = pixel_rays_stride_ == config_.pixel_stride &&
+                    in.width_px == pixel_rays_for_.width_px &&
+                    in.height_px == pixel_rays_for_.height_px && in.fx_px == pixel_rays_for_.fx_px &&
+                    in.fy_px == pixel_rays_for_.fy_px && in.cx_px == pixel_rays_for_.cx_px &&
+                    in.cy_px == pixel_rays_for_.cy_px;
+  if (same) return;
+  pixel_rays_.clear();
+  for (int v = 0; v < in.height_px; v += config_.pixel_stride) {
+    for (int u = 0; u < in.width_px; u += config_.pixel_stride) {
+      PixelRay r;
+      r.pixel = static_cast<int64_t>(v) * in.width_px + u;
+      r.x = static_cast<float>((u + 0.5 - in.cx_px) / in.fx_px);
+      r.y = static_cast<float>((v + 0.5 - in.cy_px) / in.fy_px);
+      r.norm = std::sqrt(r.x * r.x + r.y * r.y + 1.0f);
+      pixel_rays_.push_back(r);
+    }
+  }
+  pixel_rays_for_ = in;
+  pixel_rays_stride_ = config_.pixel_stride;
+}
+
+void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
+  const Eigen::Matrix3d R = T_camera_world_.rotation().transpose();
+  const Eigen::Vector3d o = camera_origin_m_;
+  const bool is_2d = geometry_.is_2d();
+  const AlignedBox grid = geometry_.Bounds();
+  Eigen::Vector3d lo = grid.min, hi = grid.max;
+  if (is_2d) {
+    lo.z() = config_.band_min_z_m;
+    hi.z() = config_.band_max_z_m;
+  }
+  const double inv_res = 1.0 / geometry_.resolution_m;
+  const Eigen::Vector3i last = geometry_.size_cells - Eigen::Vector3i::Ones();
+  const float* depth_m = depth.depth_m.data();
+  for (const PixelRay& pr : pixel_rays_) {
+    const float z = depth_m[pr.pixel];
+    if (!(z > 0)) continue;  // NaN or non-positive: invalid pixel
+    const double length_m = static_cast<double>(z) * pr.norm;
+    if (length_m < config_.min_range_m) continue;
+    ++stats->rays;
+    bool hit = length_m <= config_.max_range_m;
+    const double s_end = hit ? static_cast<double>(z) : config_.max_range_m / pr.norm;
+    const Eigen::Vector3d dir = R * Eigen::Vector3d(pr.x, pr.y, 1.0);
+    // Clip o + s * dir, s in [0, s_end], to the box (slab method).
+    double s0 = 0.0, s1 = s_end;
+    bool empty = false;
+    for (int a = 0; a < 3 && !empty; ++a) {
+      if (std::abs(dir[a]) < 1e-12) {
+        empty = o[a] < lo[a] || o[a] > hi[a];
+        continue;
+      }
+      const double ta = (lo[a] - o[a]) / dir[a], tb = (hi[a] - o[a]) / dir[a];
+      s0 = std::max(s0, std::min(ta, tb));
+      s1 = std::min(s1, std::max(ta, tb));
+      empty = s0 > s1;
+    }
+    if (empty) continue;
+    if (s1 < s_end) hit = false;  // the return lies outside the map (or the band)
+    const Eigen::Vector3d end_m = o + s1 * dir;
+    Eigen::Vector3i end = geometry_.CellOf(end_m).cwiseMax(Eigen::Vector3i::Zero()).cwiseMin(last);
+    Eigen::Vector3d start_cells = (o + s0 * dir - geometry_.origin_m) * inv_res;
+    if (is_2d) start_cells.z() = 0.5;
+    stats->rays_traced += Trace(start_cells, end, hit, s0 == 0.0) ? 1 : 0;
+  }
+}
+
+bool OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector3i& end, bool hit,
+                         bool from_camera) {
+  uint8_t* flags = flags_.data();
+  auto mark = [&](int64_t index, uint8_t bit) {
+    if (flags[index] == 0) touched_.push_back(index);
+    flags[index] |= bit;
+  };
+  const int64_t end_index = geometry_.Index(end);
+  if (from_camera) {
+    // Every ray from the camera centre to this end cell traces the same cells.
+    if (flags[end_index] & kTraced) {
+      mark(end_index, hit ? kHit : kMiss);
+      return false;
+    }
+    mark(end_index, kTraced);
+  }
+  const Eigen::Vector3i last = geometry_.size_cells - Eigen::Vector3i::Ones();
+  Eigen::Vector3i cell;
+  for (int a = 0; a < 3; ++a) {
+    cell[a] = std::clamp(static_cast<int>(std::floor(start_cells[a])), 0, last[a]);
+  }
+  const int64_t strides[3] = {1, geometry_.size_cells.x(),
+                              int64_t{geometry_.size_cells.x()} * geometry_.size_cells.y()};
+  int remaining[3];
+  int step[3];
+  double t_max[3], t_delta[3];
+  for (int a = 0; a < 3; ++a) {
+    const int diff = end[a] - cell[a];
+    remaining[a] = std::abs(diff);
+    step[a] = diff > 0 ? 1 : -1;
+    const double d = (end[a] + 0.5) - start_cells[a];
+    t_delta[a] = std::abs(d) > 1e-12 ? 1.0 / std::abs(d) : std::numeric_limits<double>::infinity();
+    const double to_boundary = step[a] > 0 ? cell[a] + 1.0 - start_cells[a]
+                                           : start_cells[a] - cell[a];
+    t_max[a] = remaining[a] > 0 ? std::max(0.0, to_boundary) * t_delta[a]
+                                : std::numeric_limits<double>::infinity();
+  }
+  int64_t index = geometry_.Index(cell);
+  int total = remaining[0] + remaining[1] + remaining[2];
+  for (; total > 0; --total) {
+    mark(index, kMiss);
+    int a = 0;
+    if (remaining[1] > 0 && (remaining[a] == 0 || t_max[1] < t_max[a])) a = 1;
+    if (remaining[2] > 0 && (remaining[a] == 0 || t_max[2] < t_max[a])) a = 2;
+    index += step[a] * strides[a];
+    --remaining[a];
+    t_max[a] = remaining[a] > 0 ? t_max[a] + t_delta[a] : std::numeric_limits<double>::infinity();
+  }
+  mark(end_index, hit ? kHit : kMiss);
+  return true;
+}
+
+void OccupancyMap::ApplyUpdates(IntegrationStats* stats) {
+  const float hit = static_cast<float>(config_.hit_log_odds);
+  const float miss = static_cast<float>(config_.miss_log_odds);
+  const float lo = static_cast<float>(config_.min_log_odds);
+  const float hi = static_cast<float>(config_.max_log_odds);
+  for (const int64_t index : touched_) {
+    const uint8_t f = flags_[index];
+    flags_[index] = 0;
+    if ((f & (kHit | kMiss)) == 0) continue;
+    const float old_l = log_odds_[index];
+    const float new_l = (f & kHit) ? std::min(old_l + hit, hi) : std::max(old_l + miss, lo);
+    if (new_l == old_l) continue;
+    ++stats->cells_updated;
+    log_odds_[index] = new_l;
+    const Occupancy state = Classify(new_l);
+    const Eigen::Vector3i cell = geometry_.CellOfIndex(index);
+    const bool obstacle = ObstacleFor(state, cell);
+    if (state != working_.StateAtCell(index) || obstacle != working_.ObstacleAtCell(index)) {
+      working_.SetCell(index, state, obstacle);
+      stats->changed.Extend(cell);
+      ++stats->cells_changed;
+    }
+  }
+  touched_.clear();
+}
+
+void OccupancyMap::UpdateViewDependentCells(IntegrationStats* stats) {
+  CellBox box = view_box_;
+  box.Extend(previous_view_box_);
+  for (int k = box.min.z(); k < box.max.z(); ++k) {
+    for (int j = box.min.y(); j < box.max.y(); ++j) {
+      for (int i = box.min.x(); i < box.max.x(); ++i) {
+        const int64_t index = geometry_.Index(i, j, k);
+        if (working_.StateAtCell(index) != Occupancy::kUnknown) continue;
+        const Eigen::Vector3i cell(i, j, k);
+        const bool obstacle = !InView(cell);
+        if (obstacle != working_.ObstacleAtCell(index)) {
+          working_.SetCell(index, Occupancy::kUnknown, obstacle);
+          stats->changed.Extend(cell);
+          ++stats->cells_changed;
+        }
+      }
+    }
+  }
+}
+
+void OccupancyMap::Publish(double stamp_s, IntegrationStats* stats) {
+  const auto start = std::chrono::steady_clock::now();
+  std::shared_ptr<EsdfSnapshot> next;
+  if (spare_ && spare_.use_count() == 1) {
+    // No reader holds the spare any more; the acquire fence orders our writes after their
+    // last reads (their reference-count decrements are release operations).
+    std::atomic_thread_fence(std::memory_order_acquire);
+    next = std::move(spare_);
+    next->Assign(working_, frames_integrated_, stamp_s);
+  } else {
+    next = std::make_shared<EsdfSnapshot>(working_, config_.unknown_policy, frames_integrated_,
+                                          stamp_s);
+  }
+  {
+    std::lock_guard<std::mutex> lock(publish_mutex_);
+    published_ = next;
+  }
+  spare_ = std::move(current_);
+  current_ = std::move(next);
+  stats->publish_ms = MsSince(start);
+}
+
+IntegrationStats OccupancyMap::Integrate(const DepthImage& depth,
+                                         const Eigen::Isometry3d& T_world_camera) {
+  IntegrationStats stats;
+  auto start = std::chrono::steady_clock::now();
+  PrepareFrame(depth, T_world_camera);
+  CastRays(depth, &stats);
+  ApplyUpdates(&stats);
+  if (config_.unknown_policy == UnknownPolicy::kOptimisticWithinView) {
+    UpdateViewDependentCells(&stats);
+  }
+  stats.raycast_ms = MsSince(start);
+  start = std::chrono::steady_clock::now();
+  stats.esdf_region = working_.RecomputeDistances(stats.changed);
+  stats.esdf_ms = MsSince(start);
+  ++frames_integrated_;
+  Publish(depth.stamp_s, &stats);
+  return stats;
+}
+
+}  // namespace warmstart::mapping
