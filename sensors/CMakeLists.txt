@@ -1,0 +1,10 @@
+find_package(embree 3 REQUIRED)
+find_package(PNG REQUIRED)
+
+add_library(warmstart_sensors
+  depth_camera.cc
+  depth_png.cc
+)
+target_include_directories(warmstart_sensors PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(warmstart_sensors PUBLIC warmstart_worlds warmstart_common
+                      PRIVATE embree PNG::PNG Threads::Threads)

@@ -1,0 +1,442 @@
+#include "sensors/depth_camera.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cstring>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "common/error.h"
+
+namespace warmstart::sensors {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One convex solid, in a form cheap to intersect.
+struct Primitive {
+  enum Kind { kBox, kCylinder, kCone, kSphere } kind = kBox;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // box/sphere centre; cylinder/cone axis xy
+  double cos_yaw = 1, sin_yaw = 0;                   // box
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();    // box half extents
+  double radius = 0;                                 // cylinder/cone base/sphere
+  double z_lo = 0, z_hi = 0;                         // cylinder span; cone base (lo), apex (hi)
+  AlignedBox bounds;
+};
+
+std::vector<Primitive> Primitives(const worlds::World& world) {
+  std::vector<Primitive> out;
+  for (const auto& obstacle : world.obstacles) {
+    if (const auto* b = std::get_if<worlds::BoxObstacle>(&obstacle)) {
+      Primitive p;
+      p.kind = Primitive::kBox;
+      p.center = b->center;
+      p.cos_yaw = std::cos(b->yaw_rad);
+      p.sin_yaw = std::sin(b->yaw_rad);
+      p.half = 0.5 * b->size;
+      p.bounds = worlds::BoundingBox(obstacle);
+      out.push_back(p);
+    } else if (const auto* c = std::get_if<worlds::CylinderObstacle>(&obstacle)) {
+      Primitive p;
+      p.kind = Primitive::kCylinder;
+      p.center = c->center;
+      p.radius = c->radius;
+      p.z_lo = c->center.z() - 0.5 * c->height;
+      p.z_hi = c->center.z() + 0.5 * c->height;
+      p.bounds = worlds::BoundingBox(obstacle);
+      out.push_back(p);
+    } else if (const auto* t = std::get_if<worlds::TreeObstacle>(&obstacle)) {
+      Primitive trunk;
+      trunk.kind = Primitive::kCylinder;
+      trunk.center = t->base;
+      trunk.radius = t->trunk_radius;
+      trunk.z_lo = t->base.z();
+      trunk.z_hi = t->base.z() + t->height;
+      Primitive crown = trunk;
+      crown.kind = Primitive::kCone;
+      crown.radius = t->crown_radius;
+      crown.z_lo = t->base.z() + worlds::kTreeCrownBaseFraction * t->height;
+      for (Primitive* p : {&trunk, &crown}) {
+        Eigen::Vector3d r(p->radius, p->radius, 0);
+        p->bounds.min = Eigen::Vector3d(p->center.x(), p->center.y(), p->z_lo) - r;
+        p->bounds.max = Eigen::Vector3d(p->center.x(), p->center.y(), p->z_hi) + r;
+        out.push_back(*p);
+      }
+    } else if (const auto* s = std::get_if<worlds::SphereObstacle>(&obstacle)) {
+      Primitive p;
+      p.kind = Primitive::kSphere;
+      p.center = s->center;
+      p.radius = s->radius;
+      p.bounds = worlds::BoundingBox(obstacle);
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+// An interval of the ray parameter.
+struct Span {
+  double lo = -kInf, hi = kInf;
+  bool empty() const { return !(lo <= hi); }
+  void Clip(double a, double b) {
+    lo = std::max(lo, a);
+    hi = std::min(hi, b);
+  }
+};
+
+// Clips `span` to the slab lo <= o + d t <= hi.
+void ClipSlab(double o, double d, double lo, double hi, Span* span) {
+  if (d == 0) {
+    if (o < lo || o > hi) span->lo = kInf, span->hi = -kInf;
+    return;
+  }
+  double t0 = (lo - o) / d, t1 = (hi - o) / d;
+  if (t0 > t1) std::swap(t0, t1);
+  span->Clip(t0, t1);
+}
+
+// Interval of t where the ray is inside the primitive (all primitives are convex).
+Span Inside(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  Span span;
+  switch (p.kind) {
+    case Primitive::kBox: {
+      Eigen::Vector3d r = o - p.center;
+      double lox = p.cos_yaw * r.x() + p.sin_yaw * r.y();
+      double loy = -p.sin_yaw * r.x() + p.cos_yaw * r.y();
+      double ldx = p.cos_yaw * d.x() + p.sin_yaw * d.y();
+      double ldy = -p.sin_yaw * d.x() + p.cos_yaw * d.y();
+      ClipSlab(lox, ldx, -p.half.x(), p.half.x(), &span);
+      ClipSlab(loy, ldy, -p.half.y(), p.half.y(), &span);
+      ClipSlab(r.z(), d.z(), -p.half.z(), p.half.z(), &span);
+      return span;
+    }
+    case Primitive::kSphere: {
+      Eigen::Vector3d r = o - p.center;
+      double a = d.squaredNorm(), b = r.dot(d), c = r.squaredNorm() - p.radius * p.radius;
+      double disc = b * b - a * c;
+      if (disc < 0) return Span{kInf, -kInf};
+      double s = std::sqrt(disc);
+      return Span{(-b - s) / a, (-b + s) / a};
+    }
+    case Primitive::kCylinder: {
+      ClipSlab(o.z(), d.z(), p.z_lo, p.z_hi, &span);
+      if (span.empty()) return span;
+      double rx = o.x() - p.center.x(), ry = o.y() - p.center.y();
+      double a = d.x() * d.x() + d.y() * d.y();
+      double b = rx * d.x() + ry * d.y();
+      double c = rx * rx + ry * ry - p.radius * p.radius;
+      if (a == 0) {
+        if (c > 0) return Span{kInf, -kInf};
+        return span;
+      }
+      double disc = b * b - a * c;
+      if (disc < 0) return Span{kInf, -kInf};
+      double s = std::sqrt(disc);
+      span.Clip((-b - s) / a, (-b + s) / a);
+      return span;
+    }
+    case Primitive::kCone: {
+      ClipSlab(o.z(), d.z(), p.z_lo, p.z_hi, &span);
+      if (span.empty()) return span;
+      // Inside: rho <= k w with w = z_hi - z >= 0 (guaranteed by the slab), k = R / height.
+      // f(t) = rho^2 - k^2 w^2 = A t^2 + 2 B t + C <= 0 describes the double cone.
+      double k = p.radius / (p.z_hi - p.z_lo), k2 = k * k;
+      double rx = o.x() - p.center.x(), ry = o.y() - p.center.y(), w0 = p.z_hi - o.z();
+      double A = d.x() * d.x() + d.y() * d.y() - k2 * d.z() * d.z();
+      double B = rx * d.x() + ry * d.y() + k2 * w0 * d.z();
+      double C = rx * rx + ry * ry - k2 * w0 * w0;
+      if (A == 0) {
+        if (B == 0) return C <= 0 ? span : Span{kInf, -kInf};
+        double t = -C / (2 * B);
+        if (B > 0) span.Clip(-kInf, t); else span.Clip(t, kInf);
+        return span;
+      }
+      double disc = B * B - A * C;
+      if (A > 0) {
+        if (disc < 0) return Span{kInf, -kInf};
+        double s = std::sqrt(disc);
+        span.Clip((-B - s) / A, (-B + s) / A);
+        return span;
+      }
+      // A < 0: f <= 0 outside the roots; the slab keeps only the lower nappe's part.
+      if (disc <= 0) return span;
+      double s = std::sqrt(disc);
+      double r1 = (-B + s) / A, r2 = (-B - s) / A;  // r1 < r2 since A < 0
+      Span below = span, above = span;
+      below.Clip(-kInf, r1);
+      above.Clip(r2, kInf);
+      if (below.empty()) return above;
+      if (above.empty()) return below;
+      // Both non-empty: keep the one lying in the lower nappe (w >= 0 at its middle).
+      double tm = 0.5 * (below.lo + below.hi);
+      return (p.z_hi - (o.z() + d.z() * tm) >= 0) ? below : above;
+    }
+  }
+  return span;
+}
+
+// First surface crossing in [tnear, tfar), or +inf.
+double FirstHit(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                double tnear, double tfar) {
+  Span s = Inside(p, o, d);
+  if (s.empty()) return kInf;
+  double t = s.lo >= tnear ? s.lo : s.hi;
+  return (t >= tnear && t < tfar) ? t : kInf;
+}
+
+void BoundsCallback(const RTCBoundsFunctionArguments* args) {
+  const auto* prims = static_cast<const std::vector<Primitive>*>(args->geometryUserPtr);
+  const AlignedBox& b = (*prims)[args->primID].bounds;
+  constexpr double kPadM = 1e-4;  // float rounding must never cull a hit
+  args->bounds_o->lower_x = static_cast<float>(b.min.x() - kPadM);
+  args->bounds_o->lower_y = static_cast<float>(b.min.y() - kPadM);
+  args->bounds_o->lower_z = static_cast<float>(b.min.z() - kPadM);
+  args->bounds_o->upper_x = static_cast<float>(b.max.x() + kPadM);
+  args->bounds_o->upper_y = static_cast<float>(b.max.y() + kPadM);
+  args->bounds_o->upper_z = static_cast<float>(b.max.z() + kPadM);
+}
+
+void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
+  const auto* prims = static_cast<const std::vector<Primitive>*>(args->geometryUserPtr);
+  const Primitive& prim = (*prims)[args->primID];
+  const unsigned n = args->N;
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
+  for (unsigned i = 0; i < n; ++i) {
+    if (args->valid[i] != -1) continue;
+    Eigen::Vector3d o(RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i),
+                      RTCRayN_org_z(ray, n, i));
+    Eigen::Vector3d d(RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i),
+                      RTCRayN_dir_z(ray, n, i));
+    double t = FirstHit(prim, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i));
+    if (!(t < kInf)) continue;
+    RTCRayN_tfar(ray, n, i) = static_cast<float>(t);
+    RTCHitN_Ng_x(hit, n, i) = 0;
+    RTCHitN_Ng_y(hit, n, i) = 0;
+    RTCHitN_Ng_z(hit, n, i) = 1;
+    RTCHitN_u(hit, n, i) = 0;
+    RTCHitN_v(hit, n, i) = 0;
+    RTCHitN_primID(hit, n, i) = args->primID;
+    RTCHitN_geomID(hit, n, i) = args->geomID;
+    RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+  }
+}
+
+void ErrorCallback(void* user, RTCError code, const char* message) {
+  auto* text = static_cast<std::string*>(user);
+  *text = "Embree error " + std::to_string(static_cast<int>(code)) + ": " +
+          (message ? message : "");
+}
+
+uint64_t SplitMix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+double Unit(std::mt19937_64& rng) {  // (0, 1]
+  return (static_cast<double>(rng() >> 11) + 1.0) * (1.0 / 9007199254740992.0);
+}
+
+void Validate(const CameraConfig& c) {
+  auto fail = [](const std::string& key, const std::string& expected, double got) {
+    throw InputError("camera config: " + key + ": expected " + expected + ", got " +
+                     std::to_string(got));
+  };
+  if (c.width_px <= 0) fail("width_px", "an integer > 0", c.width_px);
+  if (c.height_px <= 0) fail("height_px", "an integer > 0", c.height_px);
+  if (!(c.horizontal_fov_deg > 0 && c.horizontal_fov_deg < 180)) {
+    fail("horizontal_fov_deg", "a number in (0, 180)", c.horizontal_fov_deg);
+  }
+  if (!(c.vertical_fov_deg > 0 && c.vertical_fov_deg < 180)) {
+    fail("vertical_fov_deg", "a number in (0, 180)", c.vertical_fov_deg);
+  }
+  if (!(c.min_range_m >= 0)) fail("min_range_m", "a number >= 0", c.min_range_m);
+  if (!(c.max_range_m > c.min_range_m) || !std::isfinite(c.max_range_m)) {
+    fail("max_range_m", "a finite number > min_range_m", c.max_range_m);
+  }
+  if (!(c.noise_stddev_per_m2 >= 0)) {
+    fail("noise_stddev_per_m2", "a number >= 0", c.noise_stddev_per_m2);
+  }
+  if (c.num_threads < 1) fail("num_threads", "an integer >= 1", c.num_threads);
+}
+
+}  // namespace
+
+struct DepthCamera::Impl {
+  std::vector<Primitive> primitives;
+  std::string error;  // last message from the device's error callback
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+};
+
+Eigen::Isometry3d DefaultCameraMount() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R;
+  // Columns: the camera axes x, y, z expressed in the body frame.
+  R.col(0) = Eigen::Vector3d(0, -1, 0);
+  R.col(1) = Eigen::Vector3d(0, 0, -1);
+  R.col(2) = Eigen::Vector3d(1, 0, 0);
+  T.linear() = R;
+  return T;
+}
+
+CameraIntrinsics IntrinsicsOf(const CameraConfig& config) {
+  CameraIntrinsics k;
+  k.width_px = config.width_px;
+  k.height_px = config.height_px;
+  k.fx_px = 0.5 * config.width_px / std::tan(0.5 * config.horizontal_fov_deg * kPi / 180.0);
+  k.fy_px = 0.5 * config.height_px / std::tan(0.5 * config.vertical_fov_deg * kPi / 180.0);
+  k.cx_px = 0.5 * config.width_px;
+  k.cy_px = 0.5 * config.height_px;
+  return k;
+}
+
+DepthCamera::DepthCamera(const worlds::World& world, CameraConfig config)
+    : config_(std::move(config)), impl_(new Impl) {
+  Validate(config_);
+  intrinsics_ = IntrinsicsOf(config_);
+  impl_->primitives = Primitives(world);
+  impl_->device = rtcNewDevice("threads=1");
+  if (!impl_->device) {
+    throw std::runtime_error("Embree: cannot create device (error " +
+                             std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
+  }
+  rtcSetDeviceErrorFunction(impl_->device, ErrorCallback, &impl_->error);
+  impl_->scene = rtcNewScene(impl_->device);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  if (!impl_->primitives.empty()) {
+    RTCGeometry geometry = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geometry, static_cast<unsigned>(impl_->primitives.size()));
+    rtcSetGeometryUserData(geometry, &impl_->primitives);
+    rtcSetGeometryBoundsFunction(geometry, BoundsCallback, &impl_->primitives);
+    rtcSetGeometryIntersectFunction(geometry, IntersectCallback);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(impl_->scene, geometry);
+    rtcReleaseGeometry(geometry);
+  }
+  rtcCommitScene(impl_->scene);
+  if (!impl_->error.empty()) throw std::runtime_error(impl_->error);
+}
+
+DepthCamera::~DepthCamera() = default;
+DepthCamera::DepthCamera(DepthCamera&&) noexcept = default;
+DepthCamera& DepthCamera::operator=(DepthCamera&&) noexcept = default;
+
+DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double stamp_s) const {
+  DepthImage image;
+  image.intrinsics = intrinsics_;
+  image.stamp_s = stamp_s;
+  const int width = intrinsics_.width_px, height = intrinsics_.height_px;
+  image.depth_m.assign(static_cast<size_t>(width) * height, DepthImage::kNoReturn);
+
+  const Eigen::Isometry3d T_world_camera = T_world_body * config_.T_body_camera;
+  const Eigen::Matrix3d R = T_world_camera.linear();
+  const Eigen::Vector3f origin = T_world_camera.translation().cast<float>();
+  const float tnear = static_cast<float>(config_.min_range_m);
+  const float tfar = static_cast<float>(config_.max_range_m);
+  const double inv_fx = 1.0 / intrinsics_.fx_px, inv_fy = 1.0 / intrinsics_.fy_px;
+  const bool noisy = config_.noise_stddev_per_m2 > 0;
+  uint64_t stamp_bits = 0;
+  static_assert(sizeof(stamp_bits) == sizeof(stamp_s));
+  std::memcpy(&stamp_bits, &stamp_s, sizeof(stamp_bits));
+  const uint64_t noise_seed = SplitMix(config_.noise_seed ^ SplitMix(stamp_bits));
+  RTCScene scene = impl_->scene;
+  float* out = image.depth_m.data();
+
+  constexpr int kPacket = 8;
+  constexpr int kRowsPerBlock = 8;
+  const int blocks = (height + kRowsPerBlock - 1) / kRowsPerBlock;
+  const int threads = std::min(config_.num_threads, blocks);
+
+  auto trace_rows = [&](int first_block) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCRayHit8 packet;
+    alignas(32) int valid[kPacket];
+    for (int block = first_block; block < blocks; block += threads) {
+      for (int v = block * kRowsPerBlock; v < std::min(height, (block + 1) * kRowsPerBlock);
+           ++v) {
+        const Eigen::Vector3d row_dir = R * Eigen::Vector3d(0, (v + 0.5 - intrinsics_.cy_px) *
+                                                                   inv_fy, 1.0);
+        const Eigen::Vector3d du = R.col(0) * inv_fx;
+        for (int u0 = 0; u0 < width; u0 += kPacket) {
+          for (int i = 0; i < kPacket; ++i) {
+            const int u = u0 + i;
+            valid[i] = u < width ? -1 : 0;
+            const Eigen::Vector3d dir = row_dir + du * (u + 0.5 - intrinsics_.cx_px);
+            packet.ray.org_x[i] = origin.x();
+            packet.ray.org_y[i] = origin.y();
+            packet.ray.org_z[i] = origin.z();
+            packet.ray.dir_x[i] = static_cast<float>(dir.x());
+            packet.ray.dir_y[i] = static_cast<float>(dir.y());
+            packet.ray.dir_z[i] = static_cast<float>(dir.z());
+            packet.ray.tnear[i] = tnear;
+            packet.ray.tfar[i] = tfar;
+            packet.ray.time[i] = 0;
+            packet.ray.mask[i] = 0xFFFFFFFFu;
+            packet.ray.id[i] = static_cast<unsigned>(i);
+            packet.ray.flags[i] = 0;
+            packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+            packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+          }
+          rtcIntersect8(valid, scene, &context, &packet);
+          for (int i = 0; i < kPacket && u0 + i < width; ++i) {
+            if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
+              out[static_cast<size_t>(v) * width + u0 + i] = packet.ray.tfar[i];
+            }
+          }
+        }
+        if (noisy) {
+          std::mt19937_64 rng(noise_seed ^ SplitMix(static_cast<uint64_t>(v)));
+          for (int u = 0; u < width; ++u) {
+            float& z = out[static_cast<size_t>(v) * width + u];
+            // Box-Muller; draw for every pixel so the stream does not depend on the scene.
+            double g = std::sqrt(-2.0 * std::log(Unit(rng))) * std::cos(2.0 * kPi * Unit(rng));
+            if (std::isfinite(z)) z += static_cast<float>(config_.noise_stddev_per_m2 * z * z * g);
+          }
+        }
+      }
+    }
+  };
+
+  if (threads <= 1) {
+    trace_rows(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(trace_rows, t);
+    trace_rows(0);
+    for (auto& th : pool) th.join();
+  }
+  return image;
+}
+
+double HitFraction(const DepthImage& image) {
+  if (image.depth_m.empty()) return 0;
+  size_t hits = 0;
+  for (float z : image.depth_m) hits += std::isfinite(z) ? 1 : 0;
+  return static_cast<double>(hits) / image.depth_m.size();
+}
+
+Eigen::Isometry3d PoseFromYaw(const Eigen::Vector3d& position_m, double yaw_rad) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = position_m;
+  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T;
+}
+
+}  // namespace warmstart::sensors

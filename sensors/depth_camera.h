@@ -1,0 +1,68 @@
+#pragma once
+
+// A pinhole depth camera that ray-casts the exact geometry of a World with Embree 3. Obstacles
+// are Embree user geometries with analytic ray-box, ray-cylinder, ray-cone and ray-sphere
+// intersection, so the depth is exact up to float ray storage (~1e-6 m at 10 m). Embree types
+// stay inside depth_camera.cc.
+
+#include <cstdint>
+#include <memory>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "common/depth_image.h"
+#include "worlds/world.h"
+
+namespace warmstart::sensors {
+
+// The default mount: camera at the body origin looking along body x; camera z = body x,
+// camera x = -body y, camera y = -body z.
+Eigen::Isometry3d DefaultCameraMount();
+
+struct CameraConfig {
+  int width_px = 640;                 // image width
+  int height_px = 480;                // image height
+  double horizontal_fov_deg = 87.0;   // full horizontal field of view (RealSense D435 depth)
+  double vertical_fov_deg = 58.0;     // full vertical field of view
+  double min_range_m = 0.2;           // z-depth below which nothing is returned
+  double max_range_m = 10.0;          // z-depth beyond which nothing is returned
+  Eigen::Isometry3d T_body_camera = DefaultCameraMount();  // camera pose in the body frame
+  double noise_stddev_per_m2 = 0.0;   // Gaussian noise sigma = this * depth^2 (0: no noise)
+  uint64_t noise_seed = 0;            // noise of one Render call: f(noise_seed, stamp_s)
+  int num_threads = 1;                // threads tracing rows (>= 1)
+};
+
+// Intrinsics of the configured pinhole: fx = (width/2) / tan(hfov/2), cx = width/2, same in y.
+CameraIntrinsics IntrinsicsOf(const CameraConfig& config);
+
+class DepthCamera {
+ public:
+  // Builds the ray-tracing scene of `world` once. InputError for an invalid config (sizes <= 0,
+  // FOV outside (0, 180), ranges not 0 <= min < max, noise < 0, threads < 1).
+  DepthCamera(const worlds::World& world, CameraConfig config = {});
+  ~DepthCamera();
+  DepthCamera(DepthCamera&&) noexcept;
+  DepthCamera& operator=(DepthCamera&&) noexcept;
+
+  // Renders z-depth (metres along the optical axis) from the body pose; pixels whose ray hits
+  // nothing with depth in [min_range_m, max_range_m) hold +inf. Thread-safe (const).
+  DepthImage Render(const Eigen::Isometry3d& T_world_body, double stamp_s) const;
+
+  const CameraConfig& config() const { return config_; }
+  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+
+ private:
+  struct Impl;
+  CameraConfig config_;
+  CameraIntrinsics intrinsics_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Fraction of pixels with a finite depth.
+double HitFraction(const DepthImage& image);
+
+// Body pose at position p with yaw about world z (no roll or pitch).
+Eigen::Isometry3d PoseFromYaw(const Eigen::Vector3d& position_m, double yaw_rad);
+
+}  // namespace warmstart::sensors

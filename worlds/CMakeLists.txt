@@ -1,0 +1,13 @@
+find_package(fcl REQUIRED)
+find_package(sdformat12 REQUIRED)
+
+add_library(warmstart_worlds
+  collision_world.cc
+  scene_generator.cc
+  sdf_import.cc
+  top_view_svg.cc
+  world.cc
+  world_json.cc
+)
+target_include_directories(warmstart_worlds PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(warmstart_worlds PUBLIC warmstart_common PRIVATE fcl sdformat12::sdformat12)

@@ -1,0 +1,48 @@
+#pragma once
+
+// Ground-truth collision checking against a World's true geometry. Collision queries go through
+// FCL (boxes with yaw, cylinders, cones for tree crowns, spheres); clearance uses the exact
+// analytic distances of world.h behind a bounding-box prefilter, and FclDistance offers FCL's
+// own distance for cross-checking. All queries are const and thread-safe.
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "worlds/world.h"
+
+namespace warmstart::worlds {
+
+class CollisionWorld {
+ public:
+  explicit CollisionWorld(const World& world);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+
+  // True when a sphere of radius_m centred at p touches or overlaps any obstacle (FCL).
+  bool SphereCollides(const Eigen::Vector3d& p, double radius_m) const;
+  // Signed distance from p to the nearest obstacle surface (negative inside; +inf when the
+  // world has no obstacles). Exact analytic distance, see SignedDistance in world.h.
+  double Clearance(const Eigen::Vector3d& p) const;
+  // The same distance computed by FCL (distance between a point-sized sphere and each part,
+  // GJK/EPA signed distance inside). Slower; for validation.
+  double FclDistance(const Eigen::Vector3d& p) const;
+  // Index of the first sample of a sampled trajectory at which a sphere of radius_m collides,
+  // or nullopt when none does.
+  std::optional<size_t> SweptCheck(const std::vector<Eigen::Vector3d>& points,
+                                   double radius_m) const;
+
+  size_t part_count() const;  // FCL objects (a tree is two: trunk and crown)
+  const World& world() const { return world_; }
+
+ private:
+  struct Impl;
+  World world_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace warmstart::worlds

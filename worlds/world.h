@@ -1,0 +1,100 @@
+#pragma once
+
+// The true geometry of a scene: obstacles, start, goal and bounds. Every consumer of the true
+// geometry (the depth camera, the collision checker, the known-map rasteriser) uses the exact
+// shape definitions and distance functions declared here.
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/state.h"
+
+namespace warmstart::worlds {
+
+// A box, yawed about the vertical axis through its centre.
+struct BoxObstacle {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // geometric centre, m
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();    // full edge lengths along its own x, y, z, m
+  double yaw_rad = 0;                                // rotation about world z
+};
+
+// A vertical cylinder (axis along world z).
+struct CylinderObstacle {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // geometric centre, m
+  double radius = 0.5;  // m
+  double height = 1.0;  // full length along z, m
+};
+
+// A pine-like tree: the union of
+//   - a trunk: vertical cylinder of radius trunk_radius from base.z to base.z + height, and
+//   - a crown: solid vertical cone whose base circle (radius crown_radius) lies at
+//     z = base.z + kTreeCrownBaseFraction * height and whose apex is at base.z + height.
+// Both are centred on the vertical line through `base`.
+struct TreeObstacle {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  // centre of the trunk's bottom, m
+  double trunk_radius = 0.2;  // m
+  double height = 5.0;  // m
+  double crown_radius = 1.2;  // m
+};
+inline constexpr double kTreeCrownBaseFraction = 0.35;
+
+// A sphere (used for SDF import of sphere geometry).
+struct SphereObstacle {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.5;  // m
+};
+
+using Obstacle = std::variant<BoxObstacle, CylinderObstacle, TreeObstacle, SphereObstacle>;
+
+struct World {
+  std::string name;
+  Eigen::Vector3d start = Eigen::Vector3d(0, 0, 2);  // m
+  Eigen::Vector3d goal = Eigen::Vector3d(30, 0, 2);  // m
+  AlignedBox bounds;                                 // the flyable / mapped volume
+  std::vector<Obstacle> obstacles;
+};
+
+// "box", "cylinder", "tree" or "sphere".
+std::string TypeName(const Obstacle& obstacle);
+
+// Exact signed Euclidean distance from `p` to the obstacle's surface, negative inside. For a
+// tree (a union of two solids) the value is exact outside and on the surface; inside it is
+// minus the penetration depth into the deeper of the two parts (a lower bound on the true depth).
+double SignedDistance(const Obstacle& obstacle, const Eigen::Vector3d& p);
+bool ContainsPoint(const Obstacle& obstacle, const Eigen::Vector3d& p);
+
+// Horizontal cross-section at altitude z: signed 2D distance from (x, y) to the obstacle's
+// intersection with the plane at height z (negative inside), or +inf when the obstacle does not
+// reach that altitude. Exact except inside trees (see SignedDistance).
+double SignedDistanceAtAltitude(const Obstacle& obstacle, const Eigen::Vector2d& xy, double z);
+
+// Axis-aligned bounding box of the obstacle.
+AlignedBox BoundingBox(const Obstacle& obstacle);
+
+// The footprint: the vertical projection of the obstacle onto the ground plane. Either a disc
+// (cylinders, trees, spheres) or a yawed rectangle (boxes).
+struct Footprint {
+  bool is_disc = true;
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  double radius_m = 0;                                  // disc
+  Eigen::Vector2d half_size = Eigen::Vector2d::Zero();  // rectangle, along its own axes
+  double yaw_rad = 0;                                   // rectangle
+};
+Footprint FootprintOf(const Obstacle& obstacle);
+// Signed 2D distance from `xy` to the footprint (negative inside).
+double SignedDistance(const Footprint& footprint, const Eigen::Vector2d& xy);
+// Distance between two footprints' boundaries (0 when they touch or overlap).
+double Gap(const Footprint& a, const Footprint& b);
+
+// Whole-world queries (minimum over obstacles; +inf for an empty world). These loop over the
+// obstacles with a bounding-box prefilter; for many queries on large worlds use CollisionWorld.
+double SignedDistance(const World& world, const Eigen::Vector3d& p);
+// True when p lies inside (or on) any obstacle. Cheap enough for rasterising a grid.
+bool Occupied(const World& world, const Eigen::Vector3d& p);
+// Minimum of SignedDistanceAtAltitude over the obstacles; +inf when none reaches altitude z.
+double SignedDistanceAtAltitude(const World& world, const Eigen::Vector2d& xy, double z);
+
+}  // namespace warmstart::worlds

@@ -1,0 +1,111 @@
+#include "worlds/world_json.h"
+
+#include "common/json_reader.h"
+
+namespace warmstart::worlds {
+namespace {
+
+Eigen::Vector3d PositiveVector3(JsonObjectReader& r, const std::string& key) {
+  Eigen::Vector3d v = r.Vector3(key);
+  if (!(v.array() > 0).all()) r.Fail(key, "3 numbers > 0", r.Raw(key));
+  return v;
+}
+
+Obstacle ObstacleFromJson(JsonObjectReader& r) {
+  r.String("type");  // required
+  std::string type = r.Choice("type", {"box", "cylinder", "tree", "sphere"}, "");
+  Obstacle out;
+  if (type == "box") {
+    BoxObstacle b;
+    b.center = r.Vector3("center");
+    b.size = PositiveVector3(r, "size");
+    b.yaw_rad = r.Number("yaw", 0.0);
+    out = b;
+  } else if (type == "cylinder") {
+    CylinderObstacle c;
+    c.center = r.Vector3("center");
+    c.radius = r.PositiveNumber("radius");
+    c.height = r.PositiveNumber("height");
+    out = c;
+  } else if (type == "tree") {
+    TreeObstacle t;
+    t.base = r.Vector3("base");
+    t.trunk_radius = r.PositiveNumber("trunk_radius");
+    t.height = r.PositiveNumber("height");
+    t.crown_radius = r.PositiveNumber("crown_radius");
+    out = t;
+  } else {
+    SphereObstacle s;
+    s.center = r.Vector3("center");
+    s.radius = r.PositiveNumber("radius");
+    out = s;
+  }
+  r.ExpectNoUnknownKeys();
+  return out;
+}
+
+}  // namespace
+
+World WorldFromJson(const nlohmann::json& json, const std::string& source) {
+  JsonObjectReader r(json, source);
+  r.ExpectSchema(kWorldSchema);
+  World world;
+  world.name = r.String("name", "");
+  world.start = r.Vector3("start");
+  world.goal = r.Vector3("goal");
+  {
+    JsonObjectReader b = r.Object("bounds");
+    world.bounds.min = b.Vector3("min");
+    world.bounds.max = b.Vector3("max");
+    if (!(world.bounds.min.array() <= world.bounds.max.array()).all()) {
+      b.Fail("max", "each coordinate >= min", b.Raw("max"));
+    }
+    b.ExpectNoUnknownKeys();
+  }
+  for (auto& o : r.ObjectArray("obstacles")) world.obstacles.push_back(ObstacleFromJson(o));
+  r.ExpectNoUnknownKeys();
+  return world;
+}
+
+nlohmann::json ObstacleToJson(const Obstacle& obstacle) {
+  nlohmann::json j;
+  j["type"] = TypeName(obstacle);
+  if (const auto* b = std::get_if<BoxObstacle>(&obstacle)) {
+    j["center"] = ToJson(b->center);
+    j["size"] = ToJson(b->size);
+    j["yaw"] = b->yaw_rad;
+  } else if (const auto* c = std::get_if<CylinderObstacle>(&obstacle)) {
+    j["center"] = ToJson(c->center);
+    j["radius"] = c->radius;
+    j["height"] = c->height;
+  } else if (const auto* t = std::get_if<TreeObstacle>(&obstacle)) {
+    j["base"] = ToJson(t->base);
+    j["trunk_radius"] = t->trunk_radius;
+    j["height"] = t->height;
+    j["crown_radius"] = t->crown_radius;
+  } else if (const auto* s = std::get_if<SphereObstacle>(&obstacle)) {
+    j["center"] = ToJson(s->center);
+    j["radius"] = s->radius;
+  }
+  return j;
+}
+
+nlohmann::json WorldToJson(const World& world) {
+  nlohmann::json j;
+  j["schema"] = kWorldSchema;
+  j["name"] = world.name;
+  j["start"] = ToJson(world.start);
+  j["goal"] = ToJson(world.goal);
+  j["bounds"] = {{"min", ToJson(world.bounds.min)}, {"max", ToJson(world.bounds.max)}};
+  j["obstacles"] = nlohmann::json::array();
+  for (const auto& o : world.obstacles) j["obstacles"].push_back(ObstacleToJson(o));
+  return j;
+}
+
+World LoadWorld(const std::string& path) { return WorldFromJson(ReadJsonFile(path), path); }
+
+void SaveWorld(const World& world, const std::string& path) {
+  WriteJsonFile(path, WorldToJson(world));
+}
+
+}  // namespace warmstart::worlds

@@ -1,0 +1,37 @@
+#pragma once
+
+// The warmstart.world/1 format:
+// {
+//   "schema": "warmstart.world/1",
+//   "name": "poles-seed-1",
+//   "start": [x, y, z], "goal": [x, y, z],                      (m)
+//   "bounds": {"min": [x, y, z], "max": [x, y, z]},              (m)
+//   "obstacles": [
+//     {"type": "box", "center": [x, y, z], "size": [sx, sy, sz], "yaw": rad},   (yaw optional, 0)
+//     {"type": "cylinder", "center": [x, y, z], "radius": r, "height": h},
+//     {"type": "tree", "base": [x, y, z], "trunk_radius": r, "height": h, "crown_radius": R},
+//     {"type": "sphere", "center": [x, y, z], "radius": r}
+//   ]
+// }
+// Centres are geometric centres. Reading is strict: unknown keys, wrong types, non-finite
+// numbers, sizes <= 0 and bounds with min > max are InputErrors naming the source and the key.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "worlds/world.h"
+
+namespace warmstart::worlds {
+
+inline constexpr char kWorldSchema[] = "warmstart.world/1";
+
+// `source` names where the JSON came from (a file name) for error messages.
+World WorldFromJson(const nlohmann::json& json, const std::string& source);
+nlohmann::json WorldToJson(const World& world);
+nlohmann::json ObstacleToJson(const Obstacle& obstacle);
+
+World LoadWorld(const std::string& path);
+void SaveWorld(const World& world, const std::string& path);
+
+}  // namespace warmstart::worlds
