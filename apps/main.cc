@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   warmstart::apps::AddSolveCommand(&app, &exit_code);
+  warmstart::apps::AddWorldCommands(&app, &exit_code);
+  warmstart::apps::AddRenderCommand(&app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -256,9 +256,11 @@ World GenerateScene(const std::string& scene_name, uint64_t seed,
     hi = hi.cwiseMax(b.max);
   }
   const double kMarginM = 2.0;
-  world.bounds.min = Eigen::Vector3d(lo.x() - kMarginM, lo.y() - kMarginM, 0.0);
-  world.bounds.max = Eigen::Vector3d(hi.x() + kMarginM, hi.y() + kMarginM,
-                                     std::max(hi.z(), 4.0) + 1.0);
+  // Whole metres, so that map grids of common resolutions align with the bounds.
+  world.bounds.min = Eigen::Vector3d(std::floor(lo.x() - kMarginM), std::floor(lo.y() - kMarginM),
+                                     0.0);
+  world.bounds.max = Eigen::Vector3d(std::ceil(hi.x() + kMarginM), std::ceil(hi.y() + kMarginM),
+                                     std::ceil(std::max(hi.z(), 4.0) + 1.0));
   return world;
 }
 

@@ -1,0 +1,88 @@
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.h"
+#include "common/error.h"
+#include "sensors/depth_camera.h"
+#include "sensors/depth_png.h"
+#include "worlds/scene_generator.h"
+#include "worlds/world_json.h"
+
+namespace warmstart::apps {
+
+void AddRenderCommand(CLI::App* app, int* exit_code) {
+  struct Options {
+    std::string world_file, scene, output;
+    uint64_t seed = 0;
+    std::vector<double> pose;
+    bool json = false;
+    int threads = 1;
+    int width = 640, height = 480;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app->add_subcommand("render", "Render one depth image of a world");
+  auto* world_opt = cmd->add_option("--world", opt->world_file, "world file (warmstart.world/1)");
+  auto* scene_opt = cmd->add_option("--scene", opt->scene, "generate this scene instead");
+  world_opt->excludes(scene_opt);
+  cmd->add_option("--seed", opt->seed, "seed for --scene");
+  cmd->add_option("--pose", opt->pose, "body pose x,y,z,yaw (m, m, m, rad)")
+      ->delimiter(',')
+      ->expected(4)
+      ->required();
+  cmd->add_option("-o,--output", opt->output, "16-bit PNG to write (millimetres, 0 = no return)");
+  cmd->add_flag("--json", opt->json, "print the statistics as JSON");
+  cmd->add_option("--threads", opt->threads, "ray-tracing threads");
+  cmd->add_option("--width", opt->width, "image width (px)");
+  cmd->add_option("--height", opt->height, "image height (px)");
+  cmd->callback([opt, exit_code] {
+    worlds::World world;
+    std::string source;
+    if (!opt->world_file.empty()) {
+      world = worlds::LoadWorld(opt->world_file);
+      source = opt->world_file;
+    } else if (!opt->scene.empty()) {
+      world = worlds::GenerateScene(opt->scene, opt->seed);
+      source = opt->scene + " seed " + std::to_string(opt->seed);
+    } else {
+      throw InputError("render: give --world FILE or --scene NAME [--seed N]");
+    }
+    sensors::CameraConfig config;
+    config.num_threads = opt->threads;
+    config.width_px = opt->width;
+    config.height_px = opt->height;
+    auto t0 = std::chrono::steady_clock::now();
+    sensors::DepthCamera camera(world, config);
+    auto t1 = std::chrono::steady_clock::now();
+    Eigen::Isometry3d pose = sensors::PoseFromYaw(
+        Eigen::Vector3d(opt->pose[0], opt->pose[1], opt->pose[2]), opt->pose[3]);
+    DepthImage image = camera.Render(pose, 0.0);
+    auto t2 = std::chrono::steady_clock::now();
+    if (!opt->output.empty()) sensors::WriteDepthPng(opt->output, image);
+    const double build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    const double render_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+    const double hit_fraction = sensors::HitFraction(image);
+    if (opt->json) {
+      nlohmann::json j = {{"world", source},
+                          {"width_px", image.width()},
+                          {"height_px", image.height()},
+                          {"threads", opt->threads},
+                          {"scene_build_time_ms", build_ms},
+                          {"render_time_ms", render_ms},
+                          {"hit_fraction", hit_fraction}};
+      if (!opt->output.empty()) j["output"] = opt->output;
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << "rendered " << image.width() << "x" << image.height() << " in " << render_ms
+                << " ms (scene build " << build_ms << " ms), hit fraction " << hit_fraction
+                << (opt->output.empty() ? std::string() : ", wrote " + opt->output) << "\n";
+    }
+    *exit_code = 0;
+  });
+}
+
+}  // namespace warmstart::apps

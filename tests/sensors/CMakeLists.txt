@@ -1,0 +1,2 @@
+warmstart_add_test(depth_camera_test depth_camera_test.cc LIBS warmstart_sensors)
+warmstart_add_test(depth_png_test depth_png_test.cc LIBS warmstart_sensors)

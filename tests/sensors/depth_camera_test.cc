@@ -1,0 +1,285 @@
+#include "sensors/depth_camera.h"
+
+#include <cmath>
+#include <functional>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "worlds/scene_generator.h"
+
+namespace warmstart::sensors {
+namespace {
+
+using ::testing::HasSubstr;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTol = 1e-4;
+
+worlds::World WallAt(double x_m) {
+  worlds::World w;
+  worlds::BoxObstacle b;
+  b.center = Eigen::Vector3d(x_m + 0.5, 0, 2);
+  b.size = Eigen::Vector3d(1, 40, 10);
+  w.obstacles.push_back(b);
+  return w;
+}
+
+// The world-frame direction of pixel (u, v) scaled so that its camera z component is 1.
+Eigen::Vector3d PixelRay(const DepthCamera& camera, const Eigen::Isometry3d& T_world_body,
+                         int u, int v) {
+  const CameraIntrinsics& k = camera.intrinsics();
+  Eigen::Vector3d c((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px, 1.0);
+  return (T_world_body * camera.config().T_body_camera).linear() * c;
+}
+
+// Independent reference: sphere tracing with the exact signed distance of world.h.
+double TraceDepth(const worlds::World& w, const Eigen::Vector3d& origin,
+                  const Eigen::Vector3d& dir, double t_min, double t_max) {
+  double t = t_min;
+  const double speed = dir.norm();
+  for (int i = 0; i < 100000 && t < t_max; ++i) {
+    double d = worlds::SignedDistance(w, origin + t * dir);
+    if (d < 1e-9) return t;
+    t += d / speed;
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+TEST(DepthCameraTest, DefaultConfigAndIntrinsics) {
+  DepthCamera camera(worlds::World{});
+  const CameraIntrinsics& k = camera.intrinsics();
+  EXPECT_EQ(k.width_px, 640);
+  EXPECT_EQ(k.height_px, 480);
+  EXPECT_NEAR(k.fx_px, 320 / std::tan(43.5 * kPi / 180), 1e-9);
+  EXPECT_NEAR(k.fy_px, 240 / std::tan(29.0 * kPi / 180), 1e-9);
+  EXPECT_EQ(k.cx_px, 320);
+  EXPECT_EQ(k.cy_px, 240);
+  DepthImage image = camera.Render(Eigen::Isometry3d::Identity(), 1.5);
+  EXPECT_EQ(image.width(), 640);
+  EXPECT_EQ(image.height(), 480);
+  EXPECT_EQ(image.depth_m.size(), 640u * 480u);
+  EXPECT_EQ(image.stamp_s, 1.5);
+  for (float z : image.depth_m) ASSERT_TRUE(std::isinf(z));  // nothing to hit
+  EXPECT_EQ(HitFraction(image), 0.0);
+}
+
+TEST(DepthCameraTest, ConfiguredSizeAndFov) {
+  CameraConfig config;
+  config.width_px = 320;
+  config.height_px = 200;
+  config.horizontal_fov_deg = 90;
+  config.vertical_fov_deg = 60;
+  DepthCamera camera(WallAt(3), config);
+  EXPECT_NEAR(camera.intrinsics().fx_px, 160, 1e-9);
+  EXPECT_NEAR(camera.intrinsics().fy_px, 100 / std::tan(kPi / 6), 1e-9);
+  DepthImage image = camera.Render(PoseFromYaw({0, 0, 2}, 0), 0);
+  EXPECT_EQ(image.width(), 320);
+  EXPECT_EQ(image.height(), 200);
+  EXPECT_EQ(image.intrinsics.fx_px, camera.intrinsics().fx_px);
+}
+
+TEST(DepthCameraTest, WallAtKnownDistanceHasConstantZDepth) {
+  DepthCamera camera(WallAt(5));
+  DepthImage image = camera.Render(PoseFromYaw({0, 0, 2}, 0), 0);
+  for (int v = 0; v < image.height(); ++v) {
+    for (int u = 0; u < image.width(); ++u) ASSERT_NEAR(image.at(u, v), 5.0, kTol) << u << "," << v;
+  }
+  EXPECT_EQ(HitFraction(image), 1.0);
+  // Turned around, the wall is behind the camera.
+  EXPECT_EQ(HitFraction(camera.Render(PoseFromYaw({0, 0, 2}, kPi), 0)), 0.0);
+  // A wall along y = 4 seen with yaw 90 deg.
+  worlds::World side;
+  worlds::BoxObstacle b;
+  b.center = Eigen::Vector3d(0, 4.5, 2);
+  b.size = Eigen::Vector3d(40, 1, 10);
+  side.obstacles.push_back(b);
+  DepthImage turned = DepthCamera(side).Render(PoseFromYaw({1, 0, 2}, kPi / 2), 0);
+  EXPECT_NEAR(turned.at(17, 400), 4.0, kTol);
+}
+
+TEST(DepthCameraTest, BeyondRangeAndTooCloseAreNoReturn) {
+  DepthCamera far(WallAt(12));
+  EXPECT_EQ(HitFraction(far.Render(PoseFromYaw({0, 0, 2}, 0), 0)), 0.0);
+  CameraConfig config;
+  config.min_range_m = 0.5;
+  DepthCamera near(WallAt(0.3), config);  // the camera sees the wall at 0.3 m: below min range
+  // The ray continues inside the wall and leaves it through the far face at 1.3 m: a camera
+  // inside an obstacle sees the inside of its surface.
+  DepthImage image = near.Render(PoseFromYaw({0, 0, 2}, 0), 0);
+  EXPECT_NEAR(image.at(320, 240), 1.3, kTol);
+}
+
+TEST(DepthCameraTest, CylinderStraightAhead) {
+  worlds::World w;
+  worlds::CylinderObstacle c;
+  c.center = Eigen::Vector3d(6, 0, 2);
+  c.radius = 0.5;
+  c.height = 4;
+  w.obstacles.push_back(c);
+  DepthCamera camera(w);
+  const Eigen::Isometry3d T = PoseFromYaw({0, 0, 2}, 0);
+  DepthImage image = camera.Render(T, 0);
+  int hits = 0;
+  for (int v = 0; v < image.height(); v += 3) {
+    for (int u = 0; u < image.width(); u += 3) {
+      Eigen::Vector3d d = PixelRay(camera, T, u, v);
+      // Ray (t d_x, t d_y, 2 + t d_z) against (x - 6)^2 + y^2 = 0.25, |z - 2| <= 2.
+      double a = d.x() * d.x() + d.y() * d.y(), b = -6 * d.x(), cc = 36 - 0.25;
+      double disc = b * b - a * cc;
+      double expected = std::numeric_limits<double>::infinity();
+      if (disc >= 0) {
+        double t = (-b - std::sqrt(disc)) / a;
+        if (std::abs(t * d.z()) <= 2) expected = t;
+      }
+      if (std::isinf(expected)) {
+        ASSERT_TRUE(std::isinf(image.at(u, v))) << u << "," << v;
+      } else {
+        ASSERT_NEAR(image.at(u, v), expected, kTol) << u << "," << v;
+        ++hits;
+      }
+    }
+  }
+  EXPECT_GT(hits, 100);
+  // The centre pixel is 0.5 px off the axis: nearly the front of the cylinder.
+  EXPECT_NEAR(image.at(320, 240), 5.5, 1e-3);
+}
+
+void ExpectMatchesSphereTracing(const worlds::World& w, const Eigen::Isometry3d& T, int step) {
+  DepthCamera camera(w);
+  DepthImage image = camera.Render(T, 0);
+  int hits = 0;
+  for (int v = 0; v < image.height(); v += step) {
+    for (int u = 0; u < image.width(); u += step) {
+      Eigen::Vector3d d = PixelRay(camera, T, u, v);
+      double expected = TraceDepth(w, T.translation(), d, 0.2, 10.0);
+      if (std::isinf(expected)) {
+        ASSERT_TRUE(std::isinf(image.at(u, v))) << u << "," << v << " got " << image.at(u, v);
+      } else {
+        ASSERT_NEAR(image.at(u, v), expected, kTol) << u << "," << v;
+        ++hits;
+      }
+    }
+  }
+  EXPECT_GT(hits, 50);
+}
+
+TEST(DepthCameraTest, BoxSeenAtAnAngle) {
+  worlds::World w;
+  worlds::BoxObstacle b;
+  b.center = Eigen::Vector3d(4, 1, 1.5);
+  b.size = Eigen::Vector3d(2, 1, 3);
+  b.yaw_rad = 0.7;
+  w.obstacles.push_back(b);
+  ExpectMatchesSphereTracing(w, PoseFromYaw({0, -0.5, 2}, 0.3), 5);
+  // One face pixel by hand: the ray through the box's near face plane.
+  DepthCamera camera(w);
+  const Eigen::Isometry3d T = PoseFromYaw({0, -0.5, 2}, 0.3);
+  DepthImage image = camera.Render(T, 0);
+  Eigen::Vector3d n(std::cos(0.7), std::sin(0.7), 0);  // local +x face normal
+  Eigen::Vector3d m(-std::sin(0.7), std::cos(0.7), 0);  // local +y face normal
+  int checked = 0;
+  for (int u = 0; u < 640; u += 10) {
+    Eigen::Vector3d d = PixelRay(camera, T, u, 240);
+    for (const auto& [normal, half] : {std::pair{-n, 1.0}, std::pair{-m, 0.5}}) {
+      Eigen::Vector3d on_plane = b.center + half * normal;
+      double t = (on_plane - T.translation()).dot(normal) / d.dot(normal);
+      Eigen::Vector3d hit = T.translation() + t * d;
+      if (d.dot(normal) < 0 && worlds::SignedDistance(w.obstacles[0], hit) > -1e-9 &&
+          worlds::SignedDistance(w.obstacles[0], hit) < 1e-9) {
+        EXPECT_NEAR(image.at(u, 240), t, kTol) << u;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 5);
+}
+
+TEST(DepthCameraTest, TreesAndSpheresMatchSphereTracing) {
+  worlds::World w;
+  worlds::TreeObstacle t;
+  t.base = Eigen::Vector3d(5, 0.5, 0);
+  t.height = 5;
+  t.crown_radius = 1.4;
+  t.trunk_radius = 0.25;
+  w.obstacles.push_back(t);
+  w.obstacles.push_back(worlds::SphereObstacle{Eigen::Vector3d(4, -2, 2.5), 0.6});
+  ExpectMatchesSphereTracing(w, PoseFromYaw({0, 0, 2}, 0), 4);
+  // From above, looking down at the crown: the body pitched down.
+  Eigen::Isometry3d pitched = PoseFromYaw({2, 0.5, 6}, 0);
+  pitched.linear() = pitched.linear() * Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitY());
+  ExpectMatchesSphereTracing(w, pitched, 4);
+}
+
+TEST(DepthCameraTest, GeneratedScenesMatchSphereTracing) {
+  for (const char* scene : {"forest", "bricks", "random-9"}) {
+    SCOPED_TRACE(scene);
+    ExpectMatchesSphereTracing(worlds::GenerateScene(scene, 4), PoseFromYaw({0, 0, 2}, 0), 11);
+  }
+}
+
+TEST(DepthCameraTest, CustomMountLooksBackwards) {
+  CameraConfig config;
+  config.T_body_camera.linear() =
+      Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      DefaultCameraMount().linear();
+  config.T_body_camera.translation() = Eigen::Vector3d(-0.1, 0, 0);
+  DepthCamera camera(WallAt(-8), config);  // near face at x = -7.5... centre at -7.5
+  // The wall box spans x in [-8, -7]; its face toward the camera is x = -7.
+  DepthImage image = camera.Render(PoseFromYaw({0, 0, 2}, 0), 0);
+  EXPECT_NEAR(image.at(100, 100), 7.0 - 0.1, kTol);
+}
+
+TEST(DepthCameraTest, ThreadCountDoesNotChangeTheImage) {
+  worlds::World w = worlds::GenerateScene("poles", 3);
+  CameraConfig one, three;
+  three.num_threads = 3;
+  DepthImage a = DepthCamera(w, one).Render(PoseFromYaw({0, 0, 2}, 0), 0);
+  DepthImage b = DepthCamera(w, three).Render(PoseFromYaw({0, 0, 2}, 0), 0);
+  EXPECT_EQ(a.depth_m, b.depth_m);
+  EXPECT_GT(HitFraction(a), 0.1);
+}
+
+TEST(DepthCameraTest, NoiseIsSeededPerCallAndScalesWithDepthSquared) {
+  CameraConfig config;
+  config.noise_stddev_per_m2 = 0.002;
+  config.noise_seed = 9;
+  config.num_threads = 2;
+  DepthCamera camera(WallAt(4), config);
+  auto T = PoseFromYaw({0, 0, 2}, 0);
+  DepthImage a = camera.Render(T, 1.0), b = camera.Render(T, 1.0), c = camera.Render(T, 2.0);
+  EXPECT_EQ(a.depth_m, b.depth_m);
+  EXPECT_NE(a.depth_m, c.depth_m);
+  double sum = 0, sum2 = 0;
+  for (float z : a.depth_m) {
+    sum += z - 4.0;
+    sum2 += (z - 4.0) * (z - 4.0);
+  }
+  const double n = a.depth_m.size();
+  double mean = sum / n, stddev = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 0.001);
+  EXPECT_NEAR(stddev, 0.002 * 16, 0.002 * 16 * 0.05);
+}
+
+TEST(DepthCameraTest, InvalidConfigIsInputError) {
+  auto error_of = [](const std::function<void(CameraConfig&)>& edit) {
+    CameraConfig config;
+    edit(config);
+    try {
+      DepthCamera camera(worlds::World{}, config);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(error_of([](CameraConfig& c) { c.width_px = 0; }), HasSubstr("width_px"));
+  EXPECT_THAT(error_of([](CameraConfig& c) { c.horizontal_fov_deg = 180; }),
+              HasSubstr("horizontal_fov_deg: expected a number in (0, 180)"));
+  EXPECT_THAT(error_of([](CameraConfig& c) { c.max_range_m = 0.1; }), HasSubstr("max_range_m"));
+  EXPECT_THAT(error_of([](CameraConfig& c) { c.num_threads = 0; }), HasSubstr("num_threads"));
+  EXPECT_THAT(error_of([](CameraConfig& c) { c.noise_stddev_per_m2 = -1; }),
+              HasSubstr("noise_stddev_per_m2"));
+}
+
+}  // namespace
+}  // namespace warmstart::sensors

@@ -1,0 +1,6 @@
+warmstart_add_test(world_test world_test.cc LIBS warmstart_worlds)
+warmstart_add_test(scene_generator_test scene_generator_test.cc LIBS warmstart_worlds)
+warmstart_add_test(world_json_test world_json_test.cc LIBS warmstart_worlds)
+warmstart_add_test(sdf_import_test sdf_import_test.cc LIBS warmstart_worlds)
+warmstart_add_test(collision_world_test collision_world_test.cc LIBS warmstart_worlds)
+warmstart_add_test(top_view_svg_test top_view_svg_test.cc LIBS warmstart_worlds)
