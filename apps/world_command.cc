@@ -42,8 +42,9 @@ void AddWorldCommands(CLI::App* app, int* exit_code) {
   generate->add_option("--width", gen->width, "override: footprint width range MIN,MAX (m)")
       ->delimiter(',')
       ->expected(2);
-  generate->add_option("--region", gen->region,
-                       "override: obstacle centre region XMIN,XMAX,YMIN,YMAX (m)")
+  generate
+      ->add_option("--region", gen->region,
+                   "override: obstacle centre region XMIN,XMAX,YMIN,YMAX (m)")
       ->delimiter(',')
       ->expected(4);
   generate->add_option("--spacing", gen->spacing, "override: minimum gap between obstacles (m)");
@@ -52,8 +53,8 @@ void AddWorldCommands(CLI::App* app, int* exit_code) {
     if (gen->count >= 0) overrides.count = gen->count;
     if (gen->width.size() == 2) overrides.width_range_m = {gen->width[0], gen->width[1]};
     if (gen->region.size() == 4) {
-      overrides.region = worlds::Region2d{gen->region[0], gen->region[1], gen->region[2],
-                                          gen->region[3]};
+      overrides.region =
+          worlds::Region2d{gen->region[0], gen->region[1], gen->region[2], gen->region[3]};
     }
     if (gen->spacing >= 0) overrides.min_spacing_m = gen->spacing;
     WriteWorld(worlds::GenerateScene(gen->scene, gen->seed, overrides), gen->output);
@@ -88,14 +89,14 @@ void AddWorldCommands(CLI::App* app, int* exit_code) {
   import->add_option("-o,--output", *sdf_out, "output file (default: stdout)");
   import->callback([sdf_in, sdf_out, exit_code] {
     worlds::SdfImportResult result = worlds::ImportSdfWorld(*sdf_in);
-    for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
-    WriteWorld(result.world, *sdf_out);
-    if (!sdf_out->empty()) {
-      std::cerr << "imported " << result.world.obstacles.size() << " obstacles, skipped "
-                << result.warnings.size() << " (see warnings)\n";
-    }
-    *exit_code = 0;
-  });
-}
+  for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
+  WriteWorld(result.world, *sdf_out);
+  if (!sdf_out->empty()) {
+    std::cerr << "imported " << result.world.obstacles.size() << " obstacles ("
+              << result.warnings.size() << " warnings)\n";
+  }
+  *exit_code = 0;
+});
+}  // namespace warmstart::apps
 
 }  // namespace warmstart::apps

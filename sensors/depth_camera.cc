@@ -3,8 +3,8 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -155,7 +155,10 @@ Span Inside(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d&
       if (A == 0) {
         if (B == 0) return C <= 0 ? span : Span{kInf, -kInf};
         double t = -C / (2 * B);
-        if (B > 0) span.Clip(-kInf, t); else span.Clip(t, kInf);
+        if (B > 0)
+          span.Clip(-kInf, t);
+        else
+          span.Clip(t, kInf);
         return span;
       }
       double disc = B * B - A * C;
@@ -211,10 +214,8 @@ void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
   RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
   for (unsigned i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
-    Eigen::Vector3d o(RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i),
-                      RTCRayN_org_z(ray, n, i));
-    Eigen::Vector3d d(RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i),
-                      RTCRayN_dir_z(ray, n, i));
+    Eigen::Vector3d o(RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i));
+    Eigen::Vector3d d(RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i));
     double t = FirstHit(prim, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i));
     if (!(t < kInf)) continue;
     RTCRayN_tfar(ray, n, i) = static_cast<float>(t);
@@ -231,8 +232,8 @@ void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
 
 void ErrorCallback(void* user, RTCError code, const char* message) {
   auto* text = static_cast<std::string*>(user);
-  *text = "Embree error " + std::to_string(static_cast<int>(code)) + ": " +
-          (message ? message : "");
+  *text =
+      "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "");
 }
 
 uint64_t SplitMix(uint64_t x) {
@@ -369,10 +370,9 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
     RTCRayHit8 packet;
     alignas(32) int valid[kPacket];
     for (int block = first_block; block < blocks; block += threads) {
-      for (int v = block * kRowsPerBlock; v < std::min(height, (block + 1) * kRowsPerBlock);
-           ++v) {
-        const Eigen::Vector3d row_dir = R * Eigen::Vector3d(0, (v + 0.5 - intrinsics_.cy_px) *
-                                                                   inv_fy, 1.0);
+      for (int v = block * kRowsPerBlock; v < std::min(height, (block + 1) * kRowsPerBlock); ++v) {
+        const Eigen::Vector3d row_dir =
+            R * Eigen::Vector3d(0, (v + 0.5 - intrinsics_.cy_px) * inv_fy, 1.0);
         const Eigen::Vector3d du = R.col(0) * inv_fx;
         for (int u0 = 0; u0 < width; u0 += kPacket) {
           for (int i = 0; i < kPacket; ++i) {

@@ -5,11 +5,10 @@
 // intersection, so the depth is exact up to float ray storage (~1e-6 m at 10 m). Embree types
 // stay inside depth_camera.cc.
 
-#include <cstdint>
-#include <memory>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
 
 #include "common/depth_image.h"
 #include "worlds/world.h"
@@ -21,16 +20,16 @@ namespace warmstart::sensors {
 Eigen::Isometry3d DefaultCameraMount();
 
 struct CameraConfig {
-  int width_px = 640;                 // image width
-  int height_px = 480;                // image height
-  double horizontal_fov_deg = 87.0;   // full horizontal field of view (RealSense D435 depth)
-  double vertical_fov_deg = 58.0;     // full vertical field of view
-  double min_range_m = 0.2;           // z-depth below which nothing is returned
-  double max_range_m = 10.0;          // z-depth beyond which nothing is returned
+  int width_px = 640;                // image width
+  int height_px = 480;               // image height
+  double horizontal_fov_deg = 87.0;  // full horizontal field of view (RealSense D435 depth)
+  double vertical_fov_deg = 58.0;    // full vertical field of view
+  double min_range_m = 0.2;          // z-depth below which nothing is returned
+  double max_range_m = 10.0;         // z-depth beyond which nothing is returned
   Eigen::Isometry3d T_body_camera = DefaultCameraMount();  // camera pose in the body frame
-  double noise_stddev_per_m2 = 0.0;   // Gaussian noise sigma = this * depth^2 (0: no noise)
-  uint64_t noise_seed = 0;            // noise of one Render call: f(noise_seed, stamp_s)
-  int num_threads = 1;                // threads tracing rows (>= 1)
+  double noise_stddev_per_m2 = 0.0;  // Gaussian noise sigma = this * depth^2 (0: no noise)
+  uint64_t noise_seed = 0;           // noise of one Render call: f(noise_seed, stamp_s)
+  int num_threads = 1;               // threads tracing rows (>= 1)
 };
 
 // Intrinsics of the configured pinhole: fx = (width/2) / tan(hfov/2), cx = width/2, same in y.

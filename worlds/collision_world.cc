@@ -1,9 +1,5 @@
 #include "worlds/collision_world.h"
 
-#include <algorithm>
-#include <cmath>
-#include <limits>
-
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cone.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -11,6 +7,10 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace warmstart::worlds {
 namespace {
@@ -51,8 +51,7 @@ CollisionWorld::CollisionWorld(const World& world) : world_(world), impl_(new Im
   for (const auto& obstacle : world_.obstacles) {
     impl_->obstacle_boxes.push_back(BoundingBox(obstacle));
     if (const auto* b = std::get_if<BoxObstacle>(&obstacle)) {
-      impl_->parts.push_back(
-          MakePart(std::make_shared<fcl::Boxd>(b->size), b->center, b->yaw_rad));
+      impl_->parts.push_back(MakePart(std::make_shared<fcl::Boxd>(b->size), b->center, b->yaw_rad));
     } else if (const auto* c = std::get_if<CylinderObstacle>(&obstacle)) {
       impl_->parts.push_back(
           MakePart(std::make_shared<fcl::Cylinderd>(c->radius, c->height), c->center, 0));
@@ -62,9 +61,8 @@ CollisionWorld::CollisionWorld(const World& world) : world_(world), impl_(new Im
       // FCL's cone is centred on its axis midpoint, base at -lz/2, apex at +lz/2.
       double crown_height = (1.0 - kTreeCrownBaseFraction) * t->height;
       double z_mid = t->base.z() + kTreeCrownBaseFraction * t->height + 0.5 * crown_height;
-      impl_->parts.push_back(
-          MakePart(std::make_shared<fcl::Coned>(t->crown_radius, crown_height),
-                   Eigen::Vector3d(t->base.x(), t->base.y(), z_mid), 0));
+      impl_->parts.push_back(MakePart(std::make_shared<fcl::Coned>(t->crown_radius, crown_height),
+                                      Eigen::Vector3d(t->base.x(), t->base.y(), z_mid), 0));
     } else if (const auto* s = std::get_if<SphereObstacle>(&obstacle)) {
       impl_->parts.push_back(MakePart(std::make_shared<fcl::Sphered>(s->radius), s->center, 0));
     }

@@ -5,12 +5,11 @@
 // analytic distances of world.h behind a bounding-box prefilter, and FclDistance offers FCL's
 // own distance for cross-checking. All queries are const and thread-safe.
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "worlds/world.h"
 

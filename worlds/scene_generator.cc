@@ -161,8 +161,8 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
     if (!(r.x_max_m >= r.x_min_m) || !(r.y_max_m >= r.y_min_m) || !std::isfinite(r.x_min_m) ||
         !std::isfinite(r.x_max_m) || !std::isfinite(r.y_min_m) || !std::isfinite(r.y_max_m)) {
       throw InputError(where + "region: expected finite x_min <= x_max and y_min <= y_max, got x " +
-                       Format(r.x_min_m) + ".." + Format(r.x_max_m) + ", y " +
-                       Format(r.y_min_m) + ".." + Format(r.y_max_m));
+                       Format(r.x_min_m) + ".." + Format(r.x_max_m) + ", y " + Format(r.y_min_m) +
+                       ".." + Format(r.y_max_m));
     }
     p.region = r;
   }
@@ -176,8 +176,7 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
   return p;
 }
 
-World GenerateScene(const std::string& scene_name, uint64_t seed,
-                    const SceneOverrides& overrides) {
+World GenerateScene(const std::string& scene_name, uint64_t seed, const SceneOverrides& overrides) {
   const SceneParameters params = ResolveSceneParameters(scene_name, overrides);
   const Family family = FamilyOf(scene_name);
   World world;
@@ -188,12 +187,12 @@ World GenerateScene(const std::string& scene_name, uint64_t seed,
   std::mt19937_64 rng(seed);
   const Region2d& r = params.region;
   auto impossible = [&](int most_placed, const std::string& why) {
-    return InputError("scene \"" + scene_name + "\": cannot place " +
-                      std::to_string(params.count) + " obstacles of width " +
-                      Format(params.width_min_m) + "-" + Format(params.width_max_m) +
-                      " m with min spacing " + Format(params.min_spacing_m) + " m in x " +
-                      Format(r.x_min_m) + ".." + Format(r.x_max_m) + ", y " + Format(r.y_min_m) +
-                      ".." + Format(r.y_max_m) + " (" + why + std::to_string(most_placed) + ")");
+    return InputError("scene \"" + scene_name + "\": cannot place " + std::to_string(params.count) +
+                      " obstacles of width " + Format(params.width_min_m) + "-" +
+                      Format(params.width_max_m) + " m with min spacing " +
+                      Format(params.min_spacing_m) + " m in x " + Format(r.x_min_m) + ".." +
+                      Format(r.x_max_m) + ", y " + Format(r.y_min_m) + ".." + Format(r.y_max_m) +
+                      " (" + why + std::to_string(most_placed) + ")");
   };
   // Packing bound: discs of diameter (width + spacing) around the centres are disjoint and lie
   // in the region grown by half that diameter.
@@ -239,8 +238,8 @@ World GenerateScene(const std::string& scene_name, uint64_t seed,
     placed_all = !stuck;
   }
   if (!placed_all) {
-    throw impossible(most_placed, "at most this many fit in " + std::to_string(kLayoutAttempts) +
-                                      " attempts: ");
+    throw impossible(most_placed,
+                     "at most this many fit in " + std::to_string(kLayoutAttempts) + " attempts: ");
   }
 
   // Bounds: the start, the goal and every obstacle, with a margin; from the ground up.
@@ -257,8 +256,8 @@ World GenerateScene(const std::string& scene_name, uint64_t seed,
   }
   const double kMarginM = 2.0;
   // Whole metres, so that map grids of common resolutions align with the bounds.
-  world.bounds.min = Eigen::Vector3d(std::floor(lo.x() - kMarginM), std::floor(lo.y() - kMarginM),
-                                     0.0);
+  world.bounds.min =
+      Eigen::Vector3d(std::floor(lo.x() - kMarginM), std::floor(lo.y() - kMarginM), 0.0);
   world.bounds.max = Eigen::Vector3d(std::ceil(hi.x() + kMarginM), std::ceil(hi.y() + kMarginM),
                                      std::ceil(std::max(hi.z(), 4.0) + 1.0));
   return world;

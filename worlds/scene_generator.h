@@ -22,10 +22,10 @@ struct Region2d {
 
 // Optional changes to a scene family's parameters, for making new families.
 struct SceneOverrides {
-  std::optional<int> count;                              // number of obstacles
+  std::optional<int> count;                                // number of obstacles
   std::optional<std::pair<double, double>> width_range_m;  // footprint width [min, max]
-  std::optional<Region2d> region;                        // where obstacle centres are drawn
-  std::optional<double> min_spacing_m;                   // minimum gap between footprints
+  std::optional<Region2d> region;                          // where obstacle centres are drawn
+  std::optional<double> min_spacing_m;                     // minimum gap between footprints
 };
 
 // The parameters a generator runs with (a family's defaults with the overrides applied).

@@ -1,9 +1,7 @@
 #include "worlds/sdf_import.h"
 
-#include <cmath>
-#include <sstream>
-
 #include <Eigen/Geometry>
+#include <cmath>
 #include <sdf/Box.hh>
 #include <sdf/Collision.hh>
 #include <sdf/Cylinder.hh>
@@ -14,6 +12,7 @@
 #include <sdf/Root.hh>
 #include <sdf/Sphere.hh>
 #include <sdf/World.hh>
+#include <sstream>
 
 #include "common/error.h"
 
@@ -32,15 +31,24 @@ Eigen::Isometry3d ToEigen(const ignition::math::Pose3d& pose) {
 
 std::string GeometryName(sdf::GeometryType type) {
   switch (type) {
-    case sdf::GeometryType::EMPTY: return "empty";
-    case sdf::GeometryType::BOX: return "box";
-    case sdf::GeometryType::CYLINDER: return "cylinder";
-    case sdf::GeometryType::PLANE: return "plane";
-    case sdf::GeometryType::SPHERE: return "sphere";
-    case sdf::GeometryType::MESH: return "mesh";
-    case sdf::GeometryType::HEIGHTMAP: return "heightmap";
-    case sdf::GeometryType::CAPSULE: return "capsule";
-    case sdf::GeometryType::ELLIPSOID: return "ellipsoid";
+    case sdf::GeometryType::EMPTY:
+      return "empty";
+    case sdf::GeometryType::BOX:
+      return "box";
+    case sdf::GeometryType::CYLINDER:
+      return "cylinder";
+    case sdf::GeometryType::PLANE:
+      return "plane";
+    case sdf::GeometryType::SPHERE:
+      return "sphere";
+    case sdf::GeometryType::MESH:
+      return "mesh";
+    case sdf::GeometryType::HEIGHTMAP:
+      return "heightmap";
+    case sdf::GeometryType::CAPSULE:
+      return "capsule";
+    case sdf::GeometryType::ELLIPSOID:
+      return "ellipsoid";
   }
   return "unknown";
 }

@@ -23,10 +23,10 @@ std::string TopViewSvg(const World& world, double pixels_per_m) {
       << "\" height=\"" << height_m << "\" fill=\"white\" stroke=\"grey\"/>\n";
   for (const auto& obstacle : world.obstacles) {
     if (const auto* box = std::get_if<BoxObstacle>(&obstacle)) {
-      svg << "<rect class=\"box\" x=\"" << -0.5 * box->size.x() << "\" y=\""
-          << -0.5 * box->size.y() << "\" width=\"" << box->size.x() << "\" height=\""
-          << box->size.y() << "\" transform=\"translate(" << box->center.x() << ","
-          << box->center.y() << ") rotate(" << box->yaw_rad * 180.0 / 3.14159265358979323846
+      svg << "<rect class=\"box\" x=\"" << -0.5 * box->size.x() << "\" y=\"" << -0.5 * box->size.y()
+          << "\" width=\"" << box->size.x() << "\" height=\"" << box->size.y()
+          << "\" transform=\"translate(" << box->center.x() << "," << box->center.y() << ") rotate("
+          << box->yaw_rad * 180.0 / 3.14159265358979323846
           << ")\" fill=\"#8c6d46\" stroke=\"black\"/>\n";
     } else if (const auto* tree = std::get_if<TreeObstacle>(&obstacle)) {
       svg << "<circle class=\"tree\" cx=\"" << tree->base.x() << "\" cy=\"" << tree->base.y()
@@ -35,9 +35,8 @@ std::string TopViewSvg(const World& world, double pixels_per_m) {
           << tree->trunk_radius << "\" fill=\"#5b3a1e\"/>\n";
     } else {
       Footprint f = FootprintOf(obstacle);
-      svg << "<circle class=\"" << TypeName(obstacle) << "\" cx=\"" << f.center.x()
-          << "\" cy=\"" << f.center.y() << "\" r=\"" << f.radius_m
-          << "\" fill=\"#7f7f9f\" stroke=\"black\"/>\n";
+      svg << "<circle class=\"" << TypeName(obstacle) << "\" cx=\"" << f.center.x() << "\" cy=\""
+          << f.center.y() << "\" r=\"" << f.radius_m << "\" fill=\"#7f7f9f\" stroke=\"black\"/>\n";
     }
   }
   svg << "<circle class=\"start\" cx=\"" << world.start.x() << "\" cy=\"" << world.start.y()

@@ -59,8 +59,8 @@ double ConeDistance(const Eigen::Vector2d& axis_xy, double radius, double z_base
   Eigen::Vector2d q((p.head<2>() - axis_xy).norm(), p.z());
   double d = std::min(SegmentDistance(q, {0, z_base}, {radius, z_base}),
                       SegmentDistance(q, {radius, z_base}, {0, z_apex}));
-  bool inside = q.y() >= z_base && q.y() <= z_apex &&
-                q.x() <= radius * (z_apex - q.y()) / (z_apex - z_base);
+  bool inside =
+      q.y() >= z_base && q.y() <= z_apex && q.x() <= radius * (z_apex - q.y()) / (z_apex - z_base);
   return inside ? -d : d;
 }
 
@@ -78,20 +78,20 @@ std::string TypeName(const Obstacle& obstacle) {
 
 double SignedDistance(const Obstacle& obstacle, const Eigen::Vector3d& p) {
   return std::visit(
-      Overloaded{
-          [&](const BoxObstacle& b) { return BoxDistance(b, p); },
-          [&](const CylinderObstacle& c) {
-            return CylinderDistance(c.center.head<2>(), c.radius, c.center.z() - 0.5 * c.height,
-                                    c.center.z() + 0.5 * c.height, p);
-          },
-          [&](const TreeObstacle& t) {
-            double trunk = CylinderDistance(t.base.head<2>(), t.trunk_radius, t.base.z(),
-                                            t.base.z() + t.height, p);
-            double crown = ConeDistance(t.base.head<2>(), t.crown_radius, CrownBase(t),
-                                        t.base.z() + t.height, p);
-            return std::min(trunk, crown);
-          },
-          [&](const SphereObstacle& s) { return (p - s.center).norm() - s.radius; }},
+      Overloaded{[&](const BoxObstacle& b) { return BoxDistance(b, p); },
+                 [&](const CylinderObstacle& c) {
+                   return CylinderDistance(c.center.head<2>(), c.radius,
+                                           c.center.z() - 0.5 * c.height,
+                                           c.center.z() + 0.5 * c.height, p);
+                 },
+                 [&](const TreeObstacle& t) {
+                   double trunk = CylinderDistance(t.base.head<2>(), t.trunk_radius, t.base.z(),
+                                                   t.base.z() + t.height, p);
+                   double crown = ConeDistance(t.base.head<2>(), t.crown_radius, CrownBase(t),
+                                               t.base.z() + t.height, p);
+                   return std::min(trunk, crown);
+                 },
+                 [&](const SphereObstacle& s) { return (p - s.center).norm() - s.radius; }},
       obstacle);
 }
 
@@ -104,8 +104,7 @@ double SignedDistanceAtAltitude(const Obstacle& obstacle, const Eigen::Vector2d&
       Overloaded{
           [&](const BoxObstacle& b) {
             if (std::abs(z - b.center.z()) > 0.5 * b.size.z()) return kInf;
-            return BoxSdf<2>(ToLocal(xy - b.center.head<2>(), b.yaw_rad),
-                             0.5 * b.size.head<2>());
+            return BoxSdf<2>(ToLocal(xy - b.center.head<2>(), b.yaw_rad), 0.5 * b.size.head<2>());
           },
           [&](const CylinderObstacle& c) {
             if (std::abs(z - c.center.z()) > 0.5 * c.height) return kInf;
@@ -132,25 +131,24 @@ double SignedDistanceAtAltitude(const Obstacle& obstacle, const Eigen::Vector2d&
 
 AlignedBox BoundingBox(const Obstacle& obstacle) {
   return std::visit(
-      Overloaded{
-          [](const BoxObstacle& b) {
-            double c = std::abs(std::cos(b.yaw_rad)), s = std::abs(std::sin(b.yaw_rad));
-            Eigen::Vector3d half(0.5 * (c * b.size.x() + s * b.size.y()),
-                                 0.5 * (s * b.size.x() + c * b.size.y()), 0.5 * b.size.z());
-            return AlignedBox{b.center - half, b.center + half};
-          },
-          [](const CylinderObstacle& c) {
-            Eigen::Vector3d half(c.radius, c.radius, 0.5 * c.height);
-            return AlignedBox{c.center - half, c.center + half};
-          },
-          [](const TreeObstacle& t) {
-            double r = std::max(t.trunk_radius, t.crown_radius);
-            return AlignedBox{t.base - Eigen::Vector3d(r, r, 0),
-                              t.base + Eigen::Vector3d(r, r, t.height)};
-          },
-          [](const SphereObstacle& s) {
-            return AlignedBox{s.center.array() - s.radius, s.center.array() + s.radius};
-          }},
+      Overloaded{[](const BoxObstacle& b) {
+                   double c = std::abs(std::cos(b.yaw_rad)), s = std::abs(std::sin(b.yaw_rad));
+                   Eigen::Vector3d half(0.5 * (c * b.size.x() + s * b.size.y()),
+                                        0.5 * (s * b.size.x() + c * b.size.y()), 0.5 * b.size.z());
+                   return AlignedBox{b.center - half, b.center + half};
+                 },
+                 [](const CylinderObstacle& c) {
+                   Eigen::Vector3d half(c.radius, c.radius, 0.5 * c.height);
+                   return AlignedBox{c.center - half, c.center + half};
+                 },
+                 [](const TreeObstacle& t) {
+                   double r = std::max(t.trunk_radius, t.crown_radius);
+                   return AlignedBox{t.base - Eigen::Vector3d(r, r, 0),
+                                     t.base + Eigen::Vector3d(r, r, t.height)};
+                 },
+                 [](const SphereObstacle& s) {
+                   return AlignedBox{s.center.array() - s.radius, s.center.array() + s.radius};
+                 }},
       obstacle);
 }
 
@@ -197,9 +195,8 @@ std::array<Eigen::Vector2d, 4> Corners(const Footprint& f) {
 bool RectanglesOverlap(const Footprint& a, const Footprint& b) {
   auto ca = Corners(a), cb = Corners(b);
   for (double yaw : {a.yaw_rad, b.yaw_rad}) {
-    for (const Eigen::Vector2d& axis :
-         {Eigen::Vector2d(std::cos(yaw), std::sin(yaw)),
-          Eigen::Vector2d(-std::sin(yaw), std::cos(yaw))}) {
+    for (const Eigen::Vector2d& axis : {Eigen::Vector2d(std::cos(yaw), std::sin(yaw)),
+                                        Eigen::Vector2d(-std::sin(yaw), std::cos(yaw))}) {
       double a_lo = kInf, a_hi = -kInf, b_lo = kInf, b_hi = -kInf;
       for (const auto& v : ca) {
         a_lo = std::min(a_lo, v.dot(axis));

@@ -4,11 +4,10 @@
 // geometry (the depth camera, the collision checker, the known-map rasteriser) uses the exact
 // shape definitions and distance functions declared here.
 
+#include <Eigen/Core>
 #include <string>
 #include <variant>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "common/state.h"
 
@@ -24,8 +23,8 @@ struct BoxObstacle {
 // A vertical cylinder (axis along world z).
 struct CylinderObstacle {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // geometric centre, m
-  double radius = 0.5;  // m
-  double height = 1.0;  // full length along z, m
+  double radius = 0.5;                               // m
+  double height = 1.0;                               // full length along z, m
 };
 
 // A pine-like tree: the union of
@@ -35,9 +34,9 @@ struct CylinderObstacle {
 // Both are centred on the vertical line through `base`.
 struct TreeObstacle {
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // centre of the trunk's bottom, m
-  double trunk_radius = 0.2;  // m
-  double height = 5.0;  // m
-  double crown_radius = 1.2;  // m
+  double trunk_radius = 0.2;                       // m
+  double height = 5.0;                             // m
+  double crown_radius = 1.2;                       // m
 };
 inline constexpr double kTreeCrownBaseFraction = 0.35;
 

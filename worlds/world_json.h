@@ -16,9 +16,8 @@
 // Centres are geometric centres. Reading is strict: unknown keys, wrong types, non-finite
 // numbers, sizes <= 0 and bounds with min > max are InputErrors naming the source and the key.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "worlds/world.h"
 

@@ -11,3 +11,11 @@ if(TARGET warmstart_optimizer AND TARGET warmstart_worlds)
   warmstart_add_benchmark(optimizer_benchmark optimizer_benchmark.cc
                           LIBS warmstart_optimizer warmstart_worlds)
 endif()
+
+if(TARGET warmstart_sensors)
+  warmstart_add_benchmark(render_benchmark render_benchmark.cc LIBS warmstart_sensors)
+endif()
+if(TARGET warmstart_worlds)
+  warmstart_add_benchmark(collision_world_benchmark collision_world_benchmark.cc
+                          LIBS warmstart_worlds)
+endif()

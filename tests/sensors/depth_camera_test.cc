@@ -1,10 +1,10 @@
 #include "sensors/depth_camera.h"
 
-#include <cmath>
-#include <functional>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
 
 #include "common/error.h"
 #include "worlds/scene_generator.h"
@@ -26,16 +26,16 @@ worlds::World WallAt(double x_m) {
 }
 
 // The world-frame direction of pixel (u, v) scaled so that its camera z component is 1.
-Eigen::Vector3d PixelRay(const DepthCamera& camera, const Eigen::Isometry3d& T_world_body,
-                         int u, int v) {
+Eigen::Vector3d PixelRay(const DepthCamera& camera, const Eigen::Isometry3d& T_world_body, int u,
+                         int v) {
   const CameraIntrinsics& k = camera.intrinsics();
   Eigen::Vector3d c((u + 0.5 - k.cx_px) / k.fx_px, (v + 0.5 - k.cy_px) / k.fy_px, 1.0);
   return (T_world_body * camera.config().T_body_camera).linear() * c;
 }
 
 // Independent reference: sphere tracing with the exact signed distance of world.h.
-double TraceDepth(const worlds::World& w, const Eigen::Vector3d& origin,
-                  const Eigen::Vector3d& dir, double t_min, double t_max) {
+double TraceDepth(const worlds::World& w, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                  double t_min, double t_max) {
   double t = t_min;
   const double speed = dir.norm();
   for (int i = 0; i < 100000 && t < t_max; ++i) {
@@ -176,7 +176,7 @@ TEST(DepthCameraTest, BoxSeenAtAnAngle) {
   DepthCamera camera(w);
   const Eigen::Isometry3d T = PoseFromYaw({0, -0.5, 2}, 0.3);
   DepthImage image = camera.Render(T, 0);
-  Eigen::Vector3d n(std::cos(0.7), std::sin(0.7), 0);  // local +x face normal
+  Eigen::Vector3d n(std::cos(0.7), std::sin(0.7), 0);   // local +x face normal
   Eigen::Vector3d m(-std::sin(0.7), std::cos(0.7), 0);  // local +y face normal
   int checked = 0;
   for (int u = 0; u < 640; u += 10) {

@@ -1,10 +1,10 @@
 #include "sensors/depth_png.h"
 
-#include <fstream>
-#include <limits>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <limits>
 
 #include "common/error.h"
 

@@ -1,8 +1,8 @@
 #include "worlds/collision_world.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "worlds/scene_generator.h"
 
@@ -81,17 +81,18 @@ TEST(CollisionWorldTest, SphereCollisionAtTheBoundaryPlusMinusOneMillimetre) {
   const double slant_len = std::hypot(1.3, 6 * 0.65);
   Eigen::Vector2d slant_normal(6 * 0.65 / slant_len, 1.3 / slant_len);  // (rho, z) outward
   const Probe probes[] = {
-      {Eigen::Vector3d(5, 0, 1.5) + 0.5 * ny, ny},                             // box face
-      {Eigen::Vector3d(5, 0, 3.0), Eigen::Vector3d::UnitZ()},                  // box top
-      {Eigen::Vector3d(10.4, 2, 2.5), Eigen::Vector3d::UnitX()},               // cylinder side
-      {Eigen::Vector3d(10, 2, 5), Eigen::Vector3d::UnitZ()},                   // cylinder cap
-      {Eigen::Vector3d(15, -1.2, 1.0), -Eigen::Vector3d::UnitY()},             // trunk
-      {Eigen::Vector3d(15 + 0.65, -1, 2.1 + 0.5 * 3.9),                        // crown slant
+      {Eigen::Vector3d(5, 0, 1.5) + 0.5 * ny, ny},                  // box face
+      {Eigen::Vector3d(5, 0, 3.0), Eigen::Vector3d::UnitZ()},       // box top
+      {Eigen::Vector3d(10.4, 2, 2.5), Eigen::Vector3d::UnitX()},    // cylinder side
+      {Eigen::Vector3d(10, 2, 5), Eigen::Vector3d::UnitZ()},        // cylinder cap
+      {Eigen::Vector3d(15, -1.2, 1.0), -Eigen::Vector3d::UnitY()},  // trunk
+      {Eigen::Vector3d(15 + 0.65, -1, 2.1 + 0.5 * 3.9),             // crown slant
        Eigen::Vector3d(slant_normal.x(), 0, slant_normal.y())},
-      {Eigen::Vector3d(20, 0, 2.8), Eigen::Vector3d::UnitZ()},                 // sphere
+      {Eigen::Vector3d(20, 0, 2.8), Eigen::Vector3d::UnitZ()},  // sphere
   };
   for (const auto& probe : probes) {
-    ASSERT_NEAR(SignedDistance(w, probe.surface_point), 0.0, 1e-9) << probe.surface_point.transpose();
+    ASSERT_NEAR(SignedDistance(w, probe.surface_point), 0.0, 1e-9)
+        << probe.surface_point.transpose();
     Eigen::Vector3d out = probe.surface_point + (r + eps) * probe.outward;
     Eigen::Vector3d in = probe.surface_point + (r - eps) * probe.outward;
     EXPECT_FALSE(cw.SphereCollides(out, r)) << probe.surface_point.transpose();

@@ -1,9 +1,9 @@
 #include "worlds/scene_generator.h"
 
-#include <functional>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <functional>
 
 #include "common/error.h"
 #include "worlds/world_json.h"
@@ -32,8 +32,7 @@ double WidthOf(const std::string& scene, const Obstacle& o) {
   return 0;
 }
 
-void ExpectHonoursParameters(const std::string& scene, const World& w,
-                             const SceneParameters& p) {
+void ExpectHonoursParameters(const std::string& scene, const World& w, const SceneParameters& p) {
   ASSERT_EQ(static_cast<int>(w.obstacles.size()), p.count) << scene;
   EXPECT_EQ(w.start, Eigen::Vector3d(0, 0, 2));
   EXPECT_EQ(w.goal, Eigen::Vector3d(30, 0, 2));
@@ -101,7 +100,8 @@ TEST(SceneGeneratorTest, FamiliesUseTheirShapes) {
     const auto& b = std::get<BoxObstacle>(o);
     EXPECT_EQ(b.size, Eigen::Vector3d(3, 1, 3));
     bool listed_yaw = false;
-    for (double yaw : {0.0, 43.0, 90.0, 111.0}) listed_yaw |= std::abs(b.yaw_rad - yaw * kDeg) < 1e-12;
+    for (double yaw : {0.0, 43.0, 90.0, 111.0})
+      listed_yaw |= std::abs(b.yaw_rad - yaw * kDeg) < 1e-12;
     EXPECT_TRUE(listed_yaw) << b.yaw_rad;
   }
   int boxes = 0, cylinders = 0;
@@ -179,7 +179,8 @@ TEST(SceneGeneratorTest, UniformRealIsPortable) {
     EXPECT_LT(x, 3);
   }
   // The first value of the stream is fixed by mt19937_64's standard definition.
-  EXPECT_EQ(UniformReal(b, 0, 1), static_cast<double>(std::mt19937_64(7)() >> 11) / 9007199254740992.0);
+  EXPECT_EQ(UniformReal(b, 0, 1),
+            static_cast<double>(std::mt19937_64(7)() >> 11) / 9007199254740992.0);
   std::mt19937_64 c(1);
   for (int i = 0; i < 100; ++i) {
     int k = UniformIndex(c, 4);

@@ -1,11 +1,11 @@
 #include "worlds/sdf_import.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <fstream>
 #include <functional>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "common/error.h"
 
@@ -132,7 +132,8 @@ TEST(SdfImportTest, UnreadableFilesAreInputErrors) {
     }
     return std::string();
   };
-  EXPECT_THAT(error_of("/nonexistent/x.world"), HasSubstr("/nonexistent/x.world: no SDFormat world"));
+  EXPECT_THAT(error_of("/nonexistent/x.world"),
+              HasSubstr("/nonexistent/x.world: no SDFormat world"));
   std::string model_only = WriteFile("model.sdf", R"(<?xml version="1.0"?>
 <sdf version="1.7"><model name="m"><link name="l"/></model></sdf>)");
   EXPECT_THAT(error_of(model_only), HasSubstr("model.sdf: no SDFormat world"));

@@ -1,10 +1,10 @@
 #include "worlds/top_view_svg.h"
 
-#include <fstream>
-#include <sstream>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
 
 #include "worlds/scene_generator.h"
 

@@ -1,11 +1,11 @@
 #include "worlds/world_json.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <functional>
 #include <limits>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "common/json_reader.h"
@@ -79,17 +79,23 @@ TEST(WorldJsonTest, MalformedInputNamesFileAndKey) {
               HasSubstr("w.json: colour: unknown key"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["obstacles"][1]["radius_m"] = 1; }),
               HasSubstr("w.json: obstacles[1].radius_m: unknown key"));
-  EXPECT_THAT(error_with([](nlohmann::json& j) { j["bounds"]["mid"] = {0, 0, 0}; }),
+  EXPECT_THAT(error_with([](nlohmann::json& j) {
+                j["bounds"]["mid"] = {0, 0, 0};
+              }),
               HasSubstr("w.json: bounds.mid: unknown key"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["obstacles"][1]["radius"] = "big"; }),
               HasSubstr("w.json: obstacles[1].radius: expected a finite number, got \"big\""));
-  EXPECT_THAT(error_with([](nlohmann::json& j) { j["start"] = {0, 0}; }),
+  EXPECT_THAT(error_with([](nlohmann::json& j) {
+                j["start"] = {0, 0};
+              }),
               HasSubstr("w.json: start: expected an array of 3 finite numbers"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["obstacles"] = 3; }),
               HasSubstr("w.json: obstacles: expected an array of objects"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["obstacles"][1]["radius"] = -0.5; }),
               HasSubstr("w.json: obstacles[1].radius: expected a number > 0, got -0.5"));
-  EXPECT_THAT(error_with([](nlohmann::json& j) { j["obstacles"][0]["size"] = {1, -1, 1}; }),
+  EXPECT_THAT(error_with([](nlohmann::json& j) {
+                j["obstacles"][0]["size"] = {1, -1, 1};
+              }),
               HasSubstr("w.json: obstacles[0].size: expected 3 numbers > 0, got [1,-1,1]"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["obstacles"][2]["height"] = 0; }),
               HasSubstr("w.json: obstacles[2].height: expected a number > 0"));
@@ -108,7 +114,9 @@ TEST(WorldJsonTest, MalformedInputNamesFileAndKey) {
               HasSubstr("obstacles[0].type: required key is missing"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["schema"] = "warmstart.world/2"; }),
               HasSubstr("w.json: schema: expected \"warmstart.world/1\""));
-  EXPECT_THAT(error_with([](nlohmann::json& j) { j["bounds"]["max"] = {-5, 0, 0}; }),
+  EXPECT_THAT(error_with([](nlohmann::json& j) {
+                j["bounds"]["max"] = {-5, 0, 0};
+              }),
               HasSubstr("w.json: bounds.max: expected each coordinate >= min"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j.erase("goal"); }),
               HasSubstr("w.json: goal: required key is missing"));

@@ -1,8 +1,8 @@
 #include "worlds/world.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace warmstart::worlds {
 namespace {
@@ -48,7 +48,7 @@ TEST(SignedDistanceTest, TreeTrunkAndCrown) {
   EXPECT_NEAR(SignedDistance(t, Eigen::Vector3d(0, 0, 11)), 1.0, 1e-12);
   // Perpendicular to the slant from a point outside the crown at mid-height.
   Eigen::Vector2d slant = Eigen::Vector2d(-2, 6.5).normalized();  // base rim -> apex
-  Eigen::Vector2d normal(slant.y(), -slant.x());                   // outward
+  Eigen::Vector2d normal(slant.y(), -slant.x());                  // outward
   Eigen::Vector2d on = Eigen::Vector2d(2, 3.5) + 0.5 * std::hypot(2, 6.5) * slant;
   Eigen::Vector2d q = on + 0.3 * normal;
   EXPECT_NEAR(SignedDistance(t, Eigen::Vector3d(q.x(), 0, q.y())), 0.3, 1e-12);
