@@ -93,6 +93,13 @@ bool CollisionWorld::SphereCollides(const Eigen::Vector3d& p, double radius_m) c
   return false;
 }
 
+bool CollisionWorld::Occupied(const Eigen::Vector3d& p) const {
+  for (size_t i = 0; i < world_.obstacles.size(); ++i) {
+    if (impl_->obstacle_boxes[i].Contains(p) && ContainsPoint(world_.obstacles[i], p)) return true;
+  }
+  return false;
+}
+
 double CollisionWorld::Clearance(const Eigen::Vector3d& p) const {
   const size_t n = world_.obstacles.size();
   if (n == 0) return kInf;

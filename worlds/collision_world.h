@@ -24,6 +24,9 @@ class CollisionWorld {
 
   // True when a sphere of radius_m centred at p touches or overlaps any obstacle (FCL).
   bool SphereCollides(const Eigen::Vector3d& p, double radius_m) const;
+  // True when p lies inside or on an obstacle (exact geometry, cached bounding boxes): the fast
+  // path for rasterising a known map at cell centres.
+  bool Occupied(const Eigen::Vector3d& p) const;
   // Signed distance from p to the nearest obstacle surface (negative inside; +inf when the
   // world has no obstacles). Exact analytic distance, see SignedDistance in world.h.
   double Clearance(const Eigen::Vector3d& p) const;

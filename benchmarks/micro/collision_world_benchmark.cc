@@ -56,6 +56,33 @@ void BM_FclDistanceRandom9(benchmark::State& state) {
 }
 BENCHMARK(BM_FclDistanceRandom9)->Unit(benchmark::kMicrosecond);
 
+// Rasterising the known map of random-9 at z = 2 m, 0.1 m cells (the optimizer team's use).
+void BM_RasteriseRandom9(benchmark::State& state) {
+  const auto world = warmstart::worlds::GenerateScene("random-9", 1);
+  warmstart::worlds::CollisionWorld cw(world);
+  const bool use_collision_world = state.range(0) == 1;
+  const double res = 0.1;
+  const int nx = static_cast<int>((world.bounds.max.x() - world.bounds.min.x()) / res);
+  const int ny = static_cast<int>((world.bounds.max.y() - world.bounds.min.y()) / res);
+  for (auto _ : state) {
+    int occupied = 0;
+    for (int ix = 0; ix < nx; ++ix) {
+      for (int iy = 0; iy < ny; ++iy) {
+        Eigen::Vector3d p(world.bounds.min.x() + (ix + 0.5) * res,
+                          world.bounds.min.y() + (iy + 0.5) * res, 2.0);
+        occupied += use_collision_world ? cw.Occupied(p) : warmstart::worlds::Occupied(world, p);
+      }
+    }
+    benchmark::DoNotOptimize(occupied);
+  }
+  state.SetItemsProcessed(state.iterations() * nx * ny);
+}
+BENCHMARK(BM_RasteriseRandom9)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("collision_world")
+    ->Unit(benchmark::kMillisecond);
+
 void BM_GenerateRandom9(benchmark::State& state) {
   uint64_t seed = 0;
   for (auto _ : state) {

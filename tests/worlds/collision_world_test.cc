@@ -125,6 +125,7 @@ TEST(CollisionWorldTest, CollisionAgreesWithClearanceOnGeneratedScenes) {
       double d = cw.Clearance(p);
       const double r = 0.3;
       if (std::abs(d - r) < 1e-3) continue;  // too close to call for GJK
+      EXPECT_EQ(cw.Occupied(p), Occupied(w, p));
       EXPECT_EQ(cw.SphereCollides(p, r), d < r) << scene << " " << p.transpose() << " d=" << d;
     }
   }
