@@ -2,11 +2,20 @@
 
 #include <CLI/CLI.hpp>
 
+#include "initializers/registry.h"
+
 namespace warmstart::apps {
+
+// What every command may use: the initializer registry (built-ins plus --plugin libraries).
+struct AppContext {
+  InitializerRegistry registry;
+};
 
 // Each subcommand group adds itself to the app; the callback runs the command and sets the exit
 // code through CLI11's exceptions or the returned value in `exit_code`.
-void AddSolveCommand(CLI::App* app, int* exit_code);
+void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code);
+// `list`: every registered initializer with its summary and config defaults.
+void AddListCommand(CLI::App* app, AppContext* context, int* exit_code);
 // `world generate | list | show | import-sdf`.
 void AddWorldCommands(CLI::App* app, int* exit_code);
 // `render`: one depth image of a world from a pose.

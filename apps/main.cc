@@ -1,17 +1,51 @@
 // The warmstart command-line tool: parses arguments and calls the libraries.
+#include <cstring>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "apps/commands.h"
 #include "common/error.h"
 
+namespace {
+
+// Plugins must be loaded before the subcommands run, so --plugin is read ahead of CLI11.
+std::vector<std::string> PluginPaths(int argc, char** argv) {
+  std::vector<std::string> paths;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--plugin") == 0 && i + 1 < argc) {
+      paths.push_back(argv[++i]);
+    } else if (std::strncmp(argv[i], "--plugin=", 9) == 0) {
+      paths.push_back(argv[i] + 9);
+    }
+  }
+  return paths;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"warmstart: benchmark harness for learned initialization of drone trajectory "
                "optimization"};
   app.require_subcommand(1);
+  std::vector<std::string> plugin_paths;
+  app.add_option("--plugin", plugin_paths,
+                 "shared library defining warmstart_register_initializers (repeatable)");
   int exit_code = 0;
-  warmstart::apps::AddSolveCommand(&app, &exit_code);
+  warmstart::apps::AppContext context;
+  try {
+    warmstart::RegisterBuiltinInitializers(&context.registry);
+    for (const auto& path : PluginPaths(argc, argv)) {
+      warmstart::LoadInitializerPlugin(path, &context.registry);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  warmstart::apps::AddSolveCommand(&app, &context, &exit_code);
+  warmstart::apps::AddListCommand(&app, &context, &exit_code);
   warmstart::apps::AddWorldCommands(&app, &exit_code);
   warmstart::apps::AddRenderCommand(&app, &exit_code);
   try {

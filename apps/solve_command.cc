@@ -1,10 +1,184 @@
+#include <cmath>
+#include <iostream>
+#include <memory>
+
 #include "apps/commands.h"
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "initializers/planner.h"
+#include "optimizer/config_json.h"
+#include "worlds/known_map.h"
+#include "worlds/problem_file.h"
 
 namespace warmstart::apps {
+namespace {
 
-void AddSolveCommand(CLI::App* app, int* exit_code) {
+// An initializer that returns the problem file's own initial guess.
+class GivenGuessInitializer : public Initializer {
+ public:
+  explicit GivenGuessInitializer(InitialGuess guess) : guess_(std::move(guess)) {}
+  InitResult Initialize(const Observation&, const Deadline&) const override {
+    InitResult result;
+    result.status = InitStatus::kOk;
+    result.candidates = {guess_};
+    return result;
+  }
+
+ private:
+  InitialGuess guess_;
+};
+
+nlohmann::json GuessToJson(const InitialGuess& guess) {
+  return {{"waypoints", ColumnsToJson(guess.waypoints)}, {"durations_s", ToJson(guess.durations_s)}};
+}
+
+nlohmann::json SamplesToJson(const Trajectory& trajectory, double step_s) {
+  nlohmann::json samples = nlohmann::json::array();
+  if (trajectory.empty()) return samples;
+  const int count = static_cast<int>(std::floor(trajectory.duration_s() / step_s + 1e-9));
+  for (int k = 0; k <= count; ++k) {
+    const double t = k * step_s;
+    samples.push_back({{"t", t},
+                       {"position", ToJson(trajectory.Evaluate(t, 0))},
+                       {"velocity", ToJson(trajectory.Evaluate(t, 1))}});
+  }
+  return samples;
+}
+
+}  // namespace
+
+void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
+  struct Options {
+    std::string problem_file;
+    std::string initializer;
+    std::string params = "{}";
+    std::string output;
+    uint64_t seed = 0;
+    double init_budget_ms = 0;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
   auto* cmd = app->add_subcommand("solve", "Optimize one planning problem (warmstart.problem/1)");
-  cmd->callback([exit_code] { *exit_code = 1; });
+  cmd->add_option("--problem", opt->problem_file, "problem file")->required();
+  cmd->add_option("--initializer", opt->initializer,
+                  "registered initializer (default: the problem's initial_guess, else uniform)");
+  cmd->add_option("--params", opt->params, "initializer config as a JSON object");
+  cmd->add_option("--seed", opt->seed, "seed for randomised initializers");
+  cmd->add_option("--init-budget-ms", opt->init_budget_ms,
+                  "initializer deadline in ms (0: none)");
+  cmd->add_flag("--json", opt->json, "print the warmstart.solve/1 JSON object");
+  cmd->add_option("-o,--output", opt->output, "also write the JSON object to this file");
+  cmd->callback([opt, context, exit_code] {
+    const worlds::ProblemFile problem = worlds::LoadProblemFile(opt->problem_file);
+    const optimizer::OptimizerConfig config = optimizer::OptimizerConfigFromJson(
+        JsonObjectReader(problem.optimizer_overrides, problem.source, "optimizer"), {});
+    worlds::CheckGuessDurations(problem, config.time_map.min_s, config.time_map.max_s);
+
+    std::unique_ptr<MapView> map;
+    if (problem.map_source == "known") {
+      worlds::KnownMapConfig map_config;
+      map_config.altitude_m = problem.start.position.z();
+      map_config.dimension = problem.dimension;
+      map = worlds::MakeKnownMap(problem.world, map_config);
+    } else {
+      throw InputError(problem.source + ": map_source: \"depth\" is not available in this build "
+                       "yet; use \"known\"");
+    }
+
+    Observation obs;
+    obs.T_world_body = problem.pose;
+    obs.body_velocity = problem.pose.linear().transpose() * problem.velocity;
+    obs.start = problem.start;
+    obs.target = problem.target;
+    obs.map = map.get();
+    obs.piece_count = problem.pieces;
+    obs.dimension = problem.dimension;
+    obs.seed = opt->seed;
+    ApplyOptimizerSettings(config, &obs);
+
+    std::string initializer_name = opt->initializer;
+    std::unique_ptr<Initializer> initializer;
+    nlohmann::json initializer_config = nlohmann::json::object();
+    if (initializer_name.empty() && problem.initial_guess) {
+      initializer_name = "initial_guess";
+      initializer = std::make_unique<GivenGuessInitializer>(*problem.initial_guess);
+    } else {
+      if (initializer_name.empty()) initializer_name = "uniform";
+      nlohmann::json params;
+      try {
+        params = nlohmann::json::parse(opt->params);
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(std::string("--params: expected a JSON object: ") + e.what());
+      }
+      initializer = context->registry.Make(initializer_name, params, "--params");
+      initializer_config = params;
+    }
+    const Planner planner(initializer_name, std::move(initializer),
+                          optimizer::MincoOptimizer(config));
+    const Deadline deadline =
+        opt->init_budget_ms > 0 ? Deadline::InMs(opt->init_budget_ms) : Deadline::Never();
+    const PlanResult result = planner.Plan(obs, deadline);
+
+    nlohmann::json out;
+    out["schema"] = "warmstart.solve/1";
+    out["problem_file"] = problem.source;
+    out["initializer"] = initializer_name;
+    out["initializer_params"] = initializer_config;
+    out["map_source"] = problem.map_source;
+    out["seed"] = opt->seed;
+    out["init_status"] = ToString(result.init.status);
+    out["init_message"] = result.init.message;
+    out["init_metrics"] = result.init.metrics;
+    out["used_fallback"] = result.used_fallback;
+    out["ok"] = result.ok;
+    out["init_time_ms"] = result.init_time_ms;
+    out["opt_time_ms"] = result.opt_time_ms;
+    out["total_time_ms"] = result.total_time_ms;
+    out["init_cpu_ms"] = result.init_cpu_ms;
+    out["opt_cpu_ms"] = result.opt_cpu_ms;
+    nlohmann::json candidates = nlohmann::json::array();
+    for (size_t i = 0; i < result.optimization.candidates.size(); ++i) {
+      const auto& c = result.optimization.candidates[i];
+      nlohmann::json entry = optimizer::ToJson(c.stats);
+      entry["initial_guess"] = GuessToJson(result.guesses[i]);
+      if (c.stats.ok()) entry["solution"] = GuessToJson(c.solution);
+      candidates.push_back(entry);
+    }
+    out["candidates"] = candidates;
+    out["best_candidate"] = result.optimization.best_index;
+    if (result.optimization.ok()) {
+      const auto& best = result.optimization.best();
+      out["status"] = optimizer::ToString(best.stats.status);
+      out["iterations"] = best.stats.iterations;
+      out["evaluations"] = best.stats.evaluations;
+      out["cost"] = optimizer::ToJson(best.stats.final);
+      out["initial_cost"] = optimizer::ToJson(best.stats.initial);
+      out["initial_guess"] = GuessToJson(result.guesses[result.optimization.best_index]);
+      out["solution"] = GuessToJson(best.solution);
+    } else {
+      out["status"] = result.optimization.candidates.empty()
+                          ? "no_candidates"
+                          : optimizer::ToString(result.optimization.candidates.front().stats.status);
+    }
+    out["samples"] = SamplesToJson(result.trajectory, 0.1);
+    out["optimizer"] = optimizer::ToJson(config);
+
+    if (!opt->output.empty()) WriteJsonFile(opt->output, out);
+    if (opt->json) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << "solve " << problem.source << " with " << initializer_name << ": "
+                << out["status"].get<std::string>();
+      if (result.optimization.ok()) {
+        std::cout << ", iterations " << out["iterations"] << ", cost "
+                  << out["cost"]["total"].get<double>();
+      }
+      std::cout << ", init " << result.init_time_ms << " ms, opt " << result.opt_time_ms
+                << " ms, total " << result.total_time_ms << " ms"
+                << (result.used_fallback ? " (fell back to uniform)" : "") << "\n";
+    }
+    *exit_code = result.ok ? 0 : 1;
+  });
 }
 
 }  // namespace warmstart::apps

@@ -136,6 +136,12 @@ Eigen::VectorXd JsonObjectReader::Vector(const std::string& key, int size) {
 
 Eigen::Vector3d JsonObjectReader::Vector3(const std::string& key) { return Vector(key, 3); }
 
+Eigen::Vector3d JsonObjectReader::Vector3(const std::string& key,
+                                          const Eigen::Vector3d& default_value) {
+  known_keys_.insert(key);
+  return Has(key) ? Vector3(key) : default_value;
+}
+
 Eigen::MatrixXd JsonObjectReader::Columns(const std::string& key, int rows) {
   const auto& v = Required(key);
   std::string expected = "an array of [" + std::to_string(rows) + " finite numbers] arrays";

@@ -38,6 +38,7 @@ class JsonObjectReader {
   // Array of finite numbers; `size` < 0 accepts any length.
   Eigen::VectorXd Vector(const std::string& key, int size);
   Eigen::Vector3d Vector3(const std::string& key);
+  Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& default_value);
   // An array of points, each an array of `rows` numbers: [[x0, y0], [x1, y1], ...] becomes a
   // rows x count matrix with one column per point.
   Eigen::MatrixXd Columns(const std::string& key, int rows);

@@ -3,6 +3,8 @@ find_package(sdformat12 REQUIRED)
 
 add_library(warmstart_worlds
   collision_world.cc
+  known_map.cc
+  problem_file.cc
   scene_generator.cc
   sdf_import.cc
   top_view_svg.cc
@@ -10,4 +12,4 @@ add_library(warmstart_worlds
   world_json.cc
 )
 target_include_directories(warmstart_worlds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(warmstart_worlds PUBLIC warmstart_common PRIVATE fcl sdformat12::sdformat12)
+target_link_libraries(warmstart_worlds PUBLIC warmstart_common warmstart_mapping PRIVATE fcl sdformat12::sdformat12)
