@@ -5,6 +5,9 @@
 #include <random>
 
 #include "optimizer/minco.h"
+#include "optimizer/optimizer.h"
+#include "worlds/known_map.h"
+#include "worlds/scene_generator.h"
 
 namespace {
 
@@ -34,6 +37,64 @@ void BM_MincoCoefficientsAndGradient(benchmark::State& state) {
   state.SetComplexityN(pieces);
 }
 BENCHMARK(BM_MincoCoefficientsAndGradient)->Arg(3)->Arg(10)->Arg(30)->Arg(100)->Complexity();
+
+// The paper problem: M = 3, D = 2, 32 samples a piece, a poles map, the uniform guess, over a
+// set of replanning-like problems (5 m hops along the start-goal line through scene 1).
+void BM_SolvePaperProblemPoles(benchmark::State& state) {
+  using namespace warmstart;
+  const worlds::World world = worlds::GenerateScene("poles", 1);
+  const auto map = worlds::MakeKnownMap(world, worlds::KnownMapConfig{});
+  const optimizer::MincoOptimizer solver{optimizer::OptimizerConfig{}};
+  std::vector<optimizer::PlanningProblem> problems;
+  for (double x = 0; x + 5 <= 30; x += 1.0) {
+    optimizer::PlanningProblem p;
+    p.start.position = Eigen::Vector3d(x, 0, 2);
+    p.start.velocity = Eigen::Vector3d(0.8, 0, 0);
+    p.target.position = Eigen::Vector3d(x + 5, 0, 2);
+    p.target.velocity = Eigen::Vector3d(0.8, 0, 0);
+    p.map = map.get();
+    if (map->Distance(p.start.position, nullptr) < 0.3) continue;
+    if (map->Distance(p.target.position, nullptr) < 0.3) continue;
+    problems.push_back(p);
+  }
+  size_t i = 0;
+  int64_t iterations = 0;
+  for (auto _ : state) {
+    const auto& p = problems[i++ % problems.size()];
+    const auto result = solver.Solve(p, optimizer::UniformGuess(p, 1.0));
+    iterations += result.stats.iterations;
+    benchmark::DoNotOptimize(result.stats.final.total);
+  }
+  state.counters["problems"] = static_cast<double>(problems.size());
+  state.counters["mean_iterations"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_SolvePaperProblemPoles)->Unit(benchmark::kMicrosecond)->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+
+// One cost + gradient evaluation of the paper problem (the unit of work L-BFGS repeats).
+void BM_CostEvaluationPoles(benchmark::State& state) {
+  using namespace warmstart;
+  const worlds::World world = worlds::GenerateScene("poles", 1);
+  const auto map = worlds::MakeKnownMap(world, worlds::KnownMapConfig{});
+  optimizer::Minco minco;
+  Eigen::MatrixXd head = Eigen::MatrixXd::Zero(2, 3), tail = Eigen::MatrixXd::Zero(2, 3);
+  head.col(0) << 11, 0;
+  head.col(1) << 0.8, 0;
+  tail.col(0) << 16, 0;
+  tail.col(1) << 0.8, 0;
+  minco.SetConditions(head, tail, 3);
+  Eigen::MatrixXd q(2, 2);
+  q << 12.7, 14.3, 0.2, 0.2;
+  minco.SetParameters(q, Eigen::Vector3d(1.875, 1.25, 1.875));
+  const optimizer::CostEvaluator evaluator(optimizer::CostConfig{}, map.get(), 2.0);
+  Eigen::MatrixXd grad_c;
+  Eigen::VectorXd grad_t;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(evaluator.Evaluate(minco, &grad_c, &grad_t).total);
+  }
+}
+BENCHMARK(BM_CostEvaluationPoles);
 
 }  // namespace
 

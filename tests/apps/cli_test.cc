@@ -1,0 +1,143 @@
+// End-to-end tests of the warmstart binary: exit codes, outputs, and the error messages users see.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct RunResult {
+  int exit_code;
+  std::string output;  // stdout and stderr together
+};
+
+RunResult RunCli(const std::string& args) {
+  const std::string command = std::string(WARMSTART_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string WriteFile(const std::string& name, const std::string& text) {
+  // Tests run in parallel processes: keep their files apart.
+  const std::string path = ::testing::TempDir() + "/" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
+                           name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kGoodProblem = R"({
+  "schema": "warmstart.problem/1",
+  "world": {"schema": "warmstart.world/1", "name": "one pole", "start": [0, 0, 2], "goal": [5, 0, 2],
+            "bounds": {"min": [-2, -4, 0], "max": [8, 4, 5]},
+            "obstacles": [{"type": "cylinder", "center": [2.5, 0.1, 2], "radius": 0.4, "height": 4}]},
+  "start": {"position": [0, 0, 2], "velocity": [0.5, 0, 0]},
+  "target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]}
+})";
+
+TEST(CliSolveTest, SolvesAndPrintsTheSolveRecord) {
+  const std::string problem = WriteFile("good.json", kGoodProblem);
+  const RunResult r = RunCli("solve --problem " + problem + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["schema"], "warmstart.solve/1");
+  EXPECT_EQ(j["initializer"], "uniform");
+  for (const char* key : {"status", "iterations", "evaluations", "init_time_ms", "opt_time_ms",
+                          "total_time_ms", "cost", "initial_guess", "solution", "samples"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_GT(j["samples"].size(), 10u);
+  EXPECT_NEAR(j["samples"][1]["t"].get<double>(), 0.1, 1e-12);
+  EXPECT_LT(j["cost"]["total"].get<double>(), j["initial_cost"]["total"].get<double>());
+}
+
+TEST(CliSolveTest, EveryInitializerSolvesTheExampleProblem) {
+  for (const char* name : {"uniform", "astar", "ompl", "multistart", "previous"}) {
+    const RunResult r = RunCli(std::string("solve --problem ") + EXAMPLES_DIR +
+                            "/problems/poles.json --initializer " + name);
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("converged")) << name;
+  }
+}
+
+TEST(CliSolveTest, BadProblemFilesNameFileKeyAndExpectation) {
+  struct Case {
+    std::string edit_from, edit_to, message;
+  };
+  const std::vector<Case> cases = {
+      {R"("schema": "warmstart.problem/1",)", R"("schema": "warmstart.problem/1", "colour": 1,)",
+       "colour: unknown key"},
+      {R"("target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]})", R"("target": {})",
+       "target.position: required key is missing"},
+      {R"("velocity": [0.5, 0, 0])", R"("velocity": "fast")",
+       "start.velocity: expected an array of 3 finite numbers"},
+      {R"("start": {"position": [0, 0, 2])", R"("start": {"position": [0, 1e999, 2])",
+       "bad.json"},
+      {R"("start": {"position": [0, 0, 2])", R"("start": {"position": [2.5, 0.1, 2])",
+       "start.position: expected a point outside every obstacle"},
+      {R"("radius": 0.4)", R"("radius": -0.4)", "radius"},
+      {R"("target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]})",
+       R"("target": {"position": [5, 0, 2]}, "initial_guess": {"waypoints": [[2, 1], [3, 1]], "durations_s": [9, 1, 1]})",
+       "initial_guess.durations_s[0]: expected a duration in [0.5"},
+      {R"("target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]})",
+       R"("target": {"position": [5, 0, 2]}, "optimizer": {"weight_time": -1})",
+       "optimizer.weight_time: expected a number >= 0"},
+  };
+  for (const auto& c : cases) {
+    std::string text = kGoodProblem;
+    const auto at = text.find(c.edit_from);
+    ASSERT_NE(at, std::string::npos) << c.edit_from;
+    text.replace(at, c.edit_from.size(), c.edit_to);
+    const std::string path = WriteFile("bad.json", text);
+    const RunResult r = RunCli("solve --problem " + path);
+    EXPECT_EQ(r.exit_code, 2) << c.message << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr("bad.json")) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message)) << r.output;
+  }
+  const RunResult missing = RunCli("solve --problem /nonexistent/p.json");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.output, HasSubstr("/nonexistent/p.json: cannot open"));
+}
+
+TEST(CliSolveTest, UnknownInitializerListsTheKnownOnes) {
+  const std::string problem = WriteFile("good.json", kGoodProblem);
+  const RunResult r = RunCli("solve --problem " + problem + " --initializer nope");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("unknown initializer \"nope\" (known: astar"));
+}
+
+TEST(CliListTest, ListsEveryInitializerWithDefaults) {
+  const RunResult r = RunCli("list --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  std::vector<std::string> names;
+  for (const auto& entry : j) names.push_back(entry["name"]);
+  EXPECT_THAT(names, ::testing::IsSupersetOf({"astar", "multistart", "ompl", "previous", "uniform"}));
+}
+
+TEST(CliPluginTest, PluginInitializersAppearAndRun) {
+  const RunResult listed = RunCli(std::string("--plugin ") + GOOD_PLUGIN_PATH + " list");
+  ASSERT_EQ(listed.exit_code, 0) << listed.output;
+  EXPECT_THAT(listed.output, HasSubstr("plugin-uniform"));
+  const std::string problem = WriteFile("good.json", kGoodProblem);
+  const RunResult solved = RunCli(std::string("--plugin ") + GOOD_PLUGIN_PATH + " solve --problem " +
+                               problem + " --initializer plugin-uniform");
+  EXPECT_EQ(solved.exit_code, 0) << solved.output;
+  const RunResult bad = RunCli("--plugin /nonexistent/libp.so list");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("/nonexistent/libp.so: cannot load plugin"));
+}
+
+}  // namespace
