@@ -34,6 +34,25 @@ endforeach()
 
 add_subdirectory(apps)
 
+# The CMake package plugin authors use: find_package(warmstart) gives
+# warmstart::warmstart_initializers (with the optimizer and common types it needs) and the
+# headers under include/warmstart. See docs/adding-an-initializer.md.
+include(CMakePackageConfigHelpers)
+install(TARGETS warmstart RUNTIME DESTINATION bin)
+install(TARGETS warmstart_common warmstart_optimizer warmstart_initializers
+        EXPORT warmstartTargets ARCHIVE DESTINATION lib)
+install(DIRECTORY common optimizer initializers DESTINATION include/warmstart
+        FILES_MATCHING PATTERN "*.h")
+install(EXPORT warmstartTargets NAMESPACE warmstart:: DESTINATION lib/cmake/warmstart)
+configure_package_config_file(cmake/warmstartConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/warmstartConfig.cmake
+                              INSTALL_DESTINATION lib/cmake/warmstart)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/warmstartConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/warmstartConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/warmstartConfigVersion.cmake
+        DESTINATION lib/cmake/warmstart)
+
 if(WARMSTART_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -2,5 +2,6 @@ add_library(warmstart_common
   json_reader.cc
   trajectory.cc
 )
-target_include_directories(warmstart_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(warmstart_common PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:include/warmstart>)
 target_link_libraries(warmstart_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -338,26 +338,4 @@ Trajectory MakeTrajectory(const PlanningProblem& problem, const InitialGuess& so
   return Trajectory(std::move(pieces));
 }
 
-InitialGuess UniformGuess(const PlanningProblem& problem, double max_speed_mps,
-                          double total_duration_s) {
-  const int m = problem.piece_count;
-  const int dim = problem.dimension;
-  const Eigen::VectorXd start = problem.start.position.head(dim);
-  const Eigen::VectorXd target = problem.target.position.head(dim);
-  InitialGuess guess;
-  guess.waypoints.resize(dim, m - 1);
-  for (int i = 1; i < m; ++i) {
-    guess.waypoints.col(i - 1) = start + (target - start) * (static_cast<double>(i) / m);
-  }
-  Eigen::VectorXd shares = Eigen::VectorXd::Ones(m);
-  if (m >= 2) {
-    shares(0) = 1.5;
-    shares(m - 1) = 1.5;
-  }
-  const double total =
-      total_duration_s > 0 ? total_duration_s : (target - start).norm() / max_speed_mps;
-  guess.durations_s = shares * (total / shares.sum());
-  return guess;
-}
-
 }  // namespace warmstart::optimizer

@@ -114,10 +114,4 @@ class MincoOptimizer {
 // Builds the 3D trajectory of a solution (D = 2: z fixed at altitude_m).
 Trajectory MakeTrajectory(const PlanningProblem& problem, const InitialGuess& solution);
 
-// The paper's Baseline guess: waypoints evenly spaced on the start-target segment; equal
-// durations with the first and last 1.5x longer, summing to distance / max_speed_mps (or to
-// total_duration_s when > 0).
-InitialGuess UniformGuess(const PlanningProblem& problem, double max_speed_mps,
-                          double total_duration_s = 0);
-
 }  // namespace warmstart::optimizer

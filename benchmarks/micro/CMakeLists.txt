@@ -7,9 +7,9 @@ function(warmstart_add_benchmark name source)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
 endfunction()
 
-if(TARGET warmstart_optimizer AND TARGET warmstart_worlds)
+if(TARGET warmstart_initializers AND TARGET warmstart_worlds)
   warmstart_add_benchmark(optimizer_benchmark optimizer_benchmark.cc
-                          LIBS warmstart_optimizer warmstart_worlds)
+                          LIBS warmstart_initializers warmstart_worlds)
 endif()
 
 if(TARGET warmstart_sensors)

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "initializers/uniform_initializer.h"
 #include "optimizer/minco.h"
 #include "optimizer/optimizer.h"
 #include "worlds/known_map.h"
@@ -57,11 +58,18 @@ void BM_SolvePaperProblemPoles(benchmark::State& state) {
     if (map->Distance(p.target.position, nullptr) < 0.3) continue;
     problems.push_back(p);
   }
+  std::vector<InitialGuess> guesses;
+  for (const auto& p : problems) {
+    Observation obs;
+    obs.start = p.start;
+    obs.target = p.target;
+    guesses.push_back(UniformInitializer().Guess(obs));
+  }
   size_t i = 0;
   int64_t iterations = 0;
   for (auto _ : state) {
-    const auto& p = problems[i++ % problems.size()];
-    const auto result = solver.Solve(p, optimizer::UniformGuess(p, 1.0));
+    const size_t k = i++ % problems.size();
+    const auto result = solver.Solve(problems[k], guesses[k]);
     iterations += result.stats.iterations;
     benchmark::DoNotOptimize(result.stats.final.total);
   }

@@ -15,3 +15,4 @@ target_compile_definitions(registry_test PRIVATE
   GOOD_PLUGIN_PATH="$<TARGET_FILE:test_good_plugin>"
   BAD_PLUGIN_PATH="$<TARGET_FILE:test_bad_plugin>")
 warmstart_add_test(ompl_initializer_test ompl_initializer_test.cc LIBS ${init_test_libs})
+warmstart_add_test(uniform_initializer_test uniform_initializer_test.cc LIBS ${init_test_libs})

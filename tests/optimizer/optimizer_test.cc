@@ -10,6 +10,20 @@
 namespace warmstart::optimizer {
 namespace {
 
+// Waypoints evenly spaced on the start-target segment, durations 1.5 : 1 : ... : 1.5 summing
+// to distance / speed (the paper's baseline shape; the initializer lives in initializers/).
+InitialGuess UniformGuess(const PlanningProblem& problem, double speed_mps) {
+  const int m = problem.piece_count, dim = problem.dimension;
+  const Eigen::VectorXd a = problem.start.position.head(dim), b = problem.target.position.head(dim);
+  InitialGuess guess;
+  guess.waypoints.resize(dim, m - 1);
+  for (int i = 1; i < m; ++i) guess.waypoints.col(i - 1) = a + (b - a) * (double(i) / m);
+  Eigen::VectorXd shares = Eigen::VectorXd::Ones(m);
+  if (m >= 2) shares(0) = shares(m - 1) = 1.5;
+  guess.durations_s = shares * ((b - a).norm() / speed_mps / shares.sum());
+  return guess;
+}
+
 PlanningProblem StraightProblem(const MapView* map) {
   PlanningProblem problem;
   problem.start.position = Eigen::Vector3d(0, 0, 2);
@@ -143,17 +157,6 @@ TEST(OptimizerTest, DurationsStayInsideTheTimeBounds) {
     EXPECT_GT(result.solution.durations_s(i), 0.5);
     EXPECT_LT(result.solution.durations_s(i), 5.0);
   }
-}
-
-TEST(UniformGuessTest, EvenWaypointsAndLongerEndPieces) {
-  testing::DiscMap map({});
-  const PlanningProblem problem = StraightProblem(&map);
-  const InitialGuess guess = UniformGuess(problem, 1.0);
-  EXPECT_NEAR(guess.waypoints(0, 0), 5.0 / 3, 1e-12);
-  EXPECT_NEAR(guess.waypoints(0, 1), 10.0 / 3, 1e-12);
-  EXPECT_NEAR(guess.durations_s.sum(), 5.0, 1e-12);
-  EXPECT_NEAR(guess.durations_s(0), 1.5 * guess.durations_s(1), 1e-12);
-  EXPECT_NEAR(guess.durations_s(2), 1.5 * guess.durations_s(1), 1e-12);
 }
 
 }  // namespace
