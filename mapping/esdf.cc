@@ -11,67 +11,79 @@
 namespace warmstart::mapping {
 namespace {
 
-constexpr float kNoSite = std::numeric_limits<float>::infinity();
+constexpr int32_t kNoSite = std::numeric_limits<int32_t>::max();
 constexpr double kInfD = std::numeric_limits<double>::infinity();
 
 // Squared distance along one contiguous line to the nearest site (a cell whose obstacle flag
 // equals kSiteValue), by a forward and a backward scan; kNoSite when the line has no site.
 template <bool kSiteValue>
-void LineScan(const uint8_t* obstacle, int n, float* out) {
+void LineScan(const uint8_t* obstacle, int n, int32_t* out) {
   int last = -1;
   for (int q = 0; q < n; ++q) {
     if ((obstacle[q] != 0) == kSiteValue) last = q;
-    out[q] = last < 0 ? kNoSite : static_cast<float>(q - last);
+    out[q] = last < 0 ? kNoSite : q - last;
   }
   last = -1;
   for (int q = n - 1; q >= 0; --q) {
     if ((obstacle[q] != 0) == kSiteValue) last = q;
-    if (last >= 0) out[q] = std::min(out[q], static_cast<float>(last - q));
-    out[q] = out[q] == kNoSite ? kNoSite : out[q] * out[q];
+    int32_t d = out[q];
+    if (last >= 0) d = std::min(d, last - q);
+    out[q] = d == kNoSite ? kNoSite : d * d;
   }
 }
 
-// Lower envelope of the parabolas (x - q)^2 + f[q] over the finite f[q] (Felzenszwalb and
-// Huttenlocher 2012), sampled at x = 0..n-1 into d. v and z are scratch of n and n + 1.
-void EnvelopeTransform(const float* f, int n, float* d, int* v, double* z) {
+// Lower envelope of the parabolas (x - q)^2 + f[q] over the sites f[q] != kNoSite
+// (Felzenszwalb and Huttenlocher 2012), sampled at x = 0..n-1 into d. Exact integer arithmetic:
+// the intersection abscissae are kept as fractions num / den (den > 0) and compared by
+// cross-multiplication. v, num and den are scratch of n entries.
+void EnvelopeTransform(const int32_t* f, int n, int32_t* d, int* v, int64_t* num, int64_t* den) {
   int k = -1;
   for (int q = 0; q < n; ++q) {
     if (f[q] == kNoSite) continue;
-    const double fq = f[q] + static_cast<double>(q) * q;
-    double s = -kInfD;
-    while (k >= 0) {
+    const int64_t fq = f[q] + int64_t{q} * q;
+    if (k < 0) {
+      k = 0;
+      v[0] = q;
+      continue;  // z[0] = -inf, never compared
+    }
+    int64_t s_num, s_den;
+    while (true) {
       const int vk = v[k];
-      s = (fq - (f[vk] + static_cast<double>(vk) * vk)) / (2.0 * (q - vk));
-      if (s > z[k]) break;
+      s_num = fq - (f[vk] + int64_t{vk} * vk);
+      s_den = 2 * int64_t{q - vk};
+      // Keep parabola k when the new intersection lies right of z[k] (always for k == 0).
+      if (k == 0 || s_num * den[k] > num[k] * s_den) break;
       --k;
     }
-    if (k < 0) s = -kInfD;
     ++k;
     v[k] = q;
-    z[k] = s;
+    num[k] = s_num;
+    den[k] = s_den;
   }
   if (k < 0) {
     std::fill(d, d + n, kNoSite);
     return;
   }
-  z[k + 1] = kInfD;
   int j = 0;
   for (int q = 0; q < n; ++q) {
-    while (z[j + 1] < q) ++j;
-    const double dq = q - v[j];
-    d[q] = static_cast<float>(dq * dq + f[v[j]]);
+    while (j < k && num[j + 1] < q * den[j + 1]) ++j;  // z[j + 1] < q
+    const int32_t dq = q - v[j];
+    d[q] = dq * dq + f[v[j]];
   }
 }
 
-// Squared distances (in cells) from every cell of `window` to the nearest site of the window.
+// Squared distances (in cells) to the nearest site of `window`, valid for the cells of `write`
+// (the passes after the first skip the lines the later passes and `write` do not need);
+// `out` is indexed in window-local order.
 template <bool kSiteValue>
 void SquaredEdt(const GridGeometry& g, const std::vector<uint8_t>& obstacle,
-                const CellBox& window, std::vector<float>* out) {
+                const CellBox& window, const CellBox& write, std::vector<int32_t>* out) {
   const Eigen::Vector3i w = window.max - window.min;
+  const Eigen::Vector3i r0 = write.min - window.min, r1 = write.max - window.min;
   const int64_t wxy = int64_t{w.x()} * w.y();
   out->resize(wxy * w.z());
-  float* sq = out->data();
-  // Pass 1: x, linear scans straight from the obstacle grid.
+  int32_t* sq = out->data();
+  // Pass 1: x, linear scans straight from the obstacle grid, over the whole window.
   for (int k = 0; k < w.z(); ++k) {
     for (int j = 0; j < w.y(); ++j) {
       const uint8_t* row = obstacle.data() + g.Index(window.min.x(), window.min.y() + j,
@@ -79,24 +91,51 @@ void SquaredEdt(const GridGeometry& g, const std::vector<uint8_t>& obstacle,
       LineScan<kSiteValue>(row, w.x(), sq + j * int64_t{w.x()} + k * wxy);
     }
   }
-  // Passes 2 and 3: y and z, lower envelopes.
   const int max_len = std::max(w.y(), w.z());
-  std::vector<float> f(max_len), d(max_len);
+  std::vector<int32_t> f(max_len), d(max_len);
   std::vector<int> v(max_len);
-  std::vector<double> z(max_len + 1);
-  for (int axis = 1; axis <= 2; ++axis) {
-    const int n = w[axis];
-    if (n <= 1) continue;
-    const int64_t stride = axis == 1 ? w.x() : wxy;
-    const int outer = axis == 1 ? w.z() : w.y();
-    const int64_t outer_stride = axis == 1 ? wxy : w.x();
-    for (int o = 0; o < outer; ++o) {
-      for (int i = 0; i < w.x(); ++i) {
-        float* line = sq + o * outer_stride + i;
-        for (int q = 0; q < n; ++q) f[q] = line[q * stride];
-        EnvelopeTransform(f.data(), n, d.data(), v.data(), z.data());
-        for (int q = 0; q < n; ++q) line[q * stride] = d[q];
+  std::vector<int64_t> num(max_len), den(max_len);
+  // One pass over the line starting at `line` (n cells, `stride` apart). Lines made only of
+  // sites (all 0) or without any site are left as they are. Lines with few non-sites take a
+  // direct search outward from each non-site (the answer is 0 at sites, and the search stops
+  // once the offset alone exceeds the best value found); the others the lower envelope.
+  auto envelope = [&](int32_t* line, int n, int64_t stride) {
+    int non_sites = 0;
+    bool no_site = true;
+    for (int q = 0; q < n; ++q) {
+      const int32_t x = line[q * stride];
+      f[q] = x;
+      non_sites += x != 0;
+      no_site &= x == kNoSite;
+    }
+    if (non_sites == 0 || no_site) return;
+    if (non_sites * 8 <= n) {
+      for (int q = 0; q < n; ++q) {
+        if (f[q] == 0) continue;
+        int64_t best = f[q];  // kNoSite is larger than any reachable value
+        for (int o = 1; int64_t{o} * o < best; ++o) {
+          const int64_t o2 = int64_t{o} * o;
+          if (q - o >= 0 && f[q - o] != kNoSite) best = std::min(best, o2 + f[q - o]);
+          if (q + o < n && f[q + o] != kNoSite) best = std::min(best, o2 + f[q + o]);
+          if (q - o < 0 && q + o >= n) break;
+        }
+        line[q * stride] = static_cast<int32_t>(best);
       }
+      return;
+    }
+    EnvelopeTransform(f.data(), n, d.data(), v.data(), num.data(), den.data());
+    for (int q = 0; q < n; ++q) line[q * stride] = d[q];
+  };
+  // Pass 2: y, for the x range of `write` over the window's z range.
+  if (w.y() > 1) {
+    for (int k = 0; k < w.z(); ++k) {
+      for (int i = r0.x(); i < r1.x(); ++i) envelope(sq + k * wxy + i, w.y(), w.x());
+    }
+  }
+  // Pass 3: z, for the x-y footprint of `write`.
+  if (w.z() > 1) {
+    for (int j = r0.y(); j < r1.y(); ++j) {
+      for (int i = r0.x(); i < r1.x(); ++i) envelope(sq + j * int64_t{w.x()} + i, w.z(), wxy);
     }
   }
 }
@@ -131,12 +170,6 @@ Eigen::Vector3i GridGeometry::CellOfIndex(int64_t index) const {
   const int k = static_cast<int>(index / nxy);
   const int64_t rest = index - k * nxy;
   return {static_cast<int>(rest % size_cells.x()), static_cast<int>(rest / size_cells.x()), k};
-}
-
-Eigen::Vector3i GridGeometry::CellOf(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d u = (p - origin_m) / resolution_m;
-  return {static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
-          is_2d() ? 0 : static_cast<int>(std::floor(u.z()))};
 }
 
 AlignedBox GridGeometry::Bounds() const {
@@ -211,9 +244,9 @@ void ComputeSignedDistances(const GridGeometry& geometry, const std::vector<uint
   assert(static_cast<int64_t>(obstacle.size()) == geometry.num_cells());
   assert(static_cast<int64_t>(distance_m->size()) == geometry.num_cells());
   // thread_local scratch: the transforms run often on the same sizes.
-  thread_local std::vector<float> to_obstacle, to_free;
-  SquaredEdt<true>(geometry, obstacle, window, &to_obstacle);
-  SquaredEdt<false>(geometry, obstacle, window, &to_free);
+  thread_local std::vector<int32_t> to_obstacle, to_free;
+  SquaredEdt<true>(geometry, obstacle, window, write, &to_obstacle);
+  SquaredEdt<false>(geometry, obstacle, window, write, &to_free);
 
   const double res = geometry.resolution_m;
   const double shift = options.half_cell_shift ? 0.5 * res : 0.0;
@@ -230,11 +263,11 @@ void ComputeSignedDistances(const GridGeometry& geometry, const std::vector<uint
       for (int i = 0; i < write.max.x() - write.min.x(); ++i) {
         const int64_t g = global0 + i;
         const bool is_obstacle = obstacle[g] != 0;
-        const float sq = is_obstacle ? to_free[local0 + i] : to_obstacle[local0 + i];
+        const int32_t sq = is_obstacle ? to_free[local0 + i] : to_obstacle[local0 + i];
         double magnitude = cap;
         if (sq != kNoSite) {
           magnitude =
-              std::min(static_cast<double>(static_cast<float>(std::sqrt(double{sq}) * res)) -
+              std::min(static_cast<double>(static_cast<float>(std::sqrt(static_cast<double>(sq)) * res)) -
                            shift,
                        cap);
         }

@@ -18,6 +18,7 @@
 // Each value is computed as float(sqrt(double(squared cell distance)) * resolution_m) (then
 // shifted and capped in double and converted to float once), so callers can reproduce it.
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -47,7 +48,11 @@ struct GridGeometry {
     return origin_m + (Eigen::Vector3d(i, j, k).array() + 0.5).matrix() * resolution_m;
   }
   // The cell containing p (not clamped; may lie outside the grid). For 2D grids z is 0.
-  Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const;
+  Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d u = (p - origin_m) / resolution_m;
+    return {static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
+            is_2d() ? 0 : static_cast<int>(std::floor(u.z()))};
+  }
   bool ContainsCell(const Eigen::Vector3i& c) const {
     return (c.array() >= 0).all() && (c.array() < size_cells.array()).all();
   }

@@ -128,6 +128,8 @@ void OccupancyMap::PrepareFrame(const DepthImage& depth, const Eigen::Isometry3d
                     in.cy_px == pixel_rays_for_.cy_px;
   if (same) return;
   pixel_rays_.clear();
+  pixel_rays_.reserve(static_cast<size_t>((in.height_px + config_.pixel_stride - 1) / config_.pixel_stride) *
+                      ((in.width_px + config_.pixel_stride - 1) / config_.pixel_stride));
   for (int v = 0; v < in.height_px; v += config_.pixel_stride) {
     for (int u = 0; u < in.width_px; u += config_.pixel_stride) {
       PixelRay r;

@@ -11,3 +11,7 @@ if(TARGET warmstart_optimizer AND TARGET warmstart_worlds)
   warmstart_add_benchmark(optimizer_benchmark optimizer_benchmark.cc
                           LIBS warmstart_optimizer warmstart_worlds)
 endif()
+
+if(TARGET warmstart_mapping)
+  warmstart_add_benchmark(mapping_benchmark mapping_benchmark.cc LIBS warmstart_mapping)
+endif()
