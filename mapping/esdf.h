@@ -84,8 +84,9 @@ struct EsdfOptions {
   bool half_cell_shift = false;
 };
 
-// Exact separable Euclidean distance transform (a linear scan along x, then the
-// Felzenszwalb-Huttenlocher lower envelope of parabolas along y and z), computed on the
+// Exact separable Euclidean distance transform (a linear scan along x, then along y and z the
+// Felzenszwalb-Huttenlocher lower envelope of parabolas in exact integer arithmetic, or a direct
+// outward search on lines that are almost all sites; both exact), computed on the
 // obstacle cells inside `window` only and written, with the convention above, to `distance_m`
 // for the cells of `write` (which must lie inside `window`). `obstacle` and `distance_m` hold
 // one entry per cell of the whole grid (1 = obstacle). With a finite max_distance_m, a window
