@@ -76,8 +76,8 @@ void EnvelopeTransform(const int32_t* f, int n, int32_t* d, int* v, int64_t* num
 // (the passes after the first skip the lines the later passes and `write` do not need);
 // `out` is indexed in window-local order.
 template <bool kSiteValue>
-void SquaredEdt(const GridGeometry& g, const std::vector<uint8_t>& obstacle,
-                const CellBox& window, const CellBox& write, std::vector<int32_t>* out) {
+void SquaredEdt(const GridGeometry& g, const std::vector<uint8_t>& obstacle, const CellBox& window,
+                const CellBox& write, std::vector<int32_t>* out) {
   const Eigen::Vector3i w = window.max - window.min;
   const Eigen::Vector3i r0 = write.min - window.min, r1 = write.max - window.min;
   const int64_t wxy = int64_t{w.x()} * w.y();
@@ -86,8 +86,8 @@ void SquaredEdt(const GridGeometry& g, const std::vector<uint8_t>& obstacle,
   // Pass 1: x, linear scans straight from the obstacle grid, over the whole window.
   for (int k = 0; k < w.z(); ++k) {
     for (int j = 0; j < w.y(); ++j) {
-      const uint8_t* row = obstacle.data() + g.Index(window.min.x(), window.min.y() + j,
-                                                     window.min.z() + k);
+      const uint8_t* row =
+          obstacle.data() + g.Index(window.min.x(), window.min.y() + j, window.min.z() + k);
       LineScan<kSiteValue>(row, w.x(), sq + j * int64_t{w.x()} + k * wxy);
     }
   }
@@ -236,8 +236,8 @@ CellBox CellBox::Dilated(int cells, const GridGeometry& g) const {
 }
 
 void ComputeSignedDistances(const GridGeometry& geometry, const std::vector<uint8_t>& obstacle,
-                            const CellBox& window, const CellBox& write,
-                            const EsdfOptions& options, std::vector<float>* distance_m) {
+                            const CellBox& window, const CellBox& write, const EsdfOptions& options,
+                            std::vector<float>* distance_m) {
   if (write.empty()) return;
   assert((write.min.array() >= window.min.array()).all() &&
          (write.max.array() <= window.max.array()).all());
@@ -256,9 +256,9 @@ void ComputeSignedDistances(const GridGeometry& geometry, const std::vector<uint
   float* out = distance_m->data();
   for (int k = write.min.z(); k < write.max.z(); ++k) {
     for (int j = write.min.y(); j < write.max.y(); ++j) {
-      const int64_t local0 = (write.min.x() - window.min.x()) +
-                             int64_t{w.x()} * ((j - window.min.y()) +
-                                               int64_t{w.y()} * (k - window.min.z()));
+      const int64_t local0 =
+          (write.min.x() - window.min.x()) +
+          int64_t{w.x()} * ((j - window.min.y()) + int64_t{w.y()} * (k - window.min.z()));
       const int64_t global0 = geometry.Index(write.min.x(), j, k);
       for (int i = 0; i < write.max.x() - write.min.x(); ++i) {
         const int64_t g = global0 + i;
@@ -266,10 +266,10 @@ void ComputeSignedDistances(const GridGeometry& geometry, const std::vector<uint
         const int32_t sq = is_obstacle ? to_free[local0 + i] : to_obstacle[local0 + i];
         double magnitude = cap;
         if (sq != kNoSite) {
-          magnitude =
-              std::min(static_cast<double>(static_cast<float>(std::sqrt(static_cast<double>(sq)) * res)) -
-                           shift,
-                       cap);
+          magnitude = std::min(
+              static_cast<double>(static_cast<float>(std::sqrt(static_cast<double>(sq)) * res)) -
+                  shift,
+              cap);
         }
         out[g] = static_cast<float>(is_obstacle ? -magnitude : magnitude);
       }
@@ -294,8 +294,8 @@ EsdfMap::EsdfMap(GridGeometry geometry, std::vector<uint8_t> occupied, EsdfOptio
   Init();
 }
 
-EsdfMap::EsdfMap(GridGeometry geometry, std::vector<uint8_t> states,
-                 std::vector<uint8_t> obstacle, EsdfOptions options)
+EsdfMap::EsdfMap(GridGeometry geometry, std::vector<uint8_t> states, std::vector<uint8_t> obstacle,
+                 EsdfOptions options)
     : geometry_(std::move(geometry)),
       options_(options),
       states_(std::move(states)),
@@ -365,8 +365,7 @@ double EsdfMap::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) co
   const float* c = d + sx.offset + sy.offset + sz.offset;
   const double v000 = c[0], v100 = c[sx.step], v010 = c[sy.step], v110 = c[sx.step + sy.step];
   const float* cz = c + sz.step;
-  const double v001 = cz[0], v101 = cz[sx.step], v011 = cz[sy.step],
-               v111 = cz[sx.step + sy.step];
+  const double v001 = cz[0], v101 = cz[sx.step], v011 = cz[sy.step], v111 = cz[sx.step + sy.step];
   const double tx = sx.t, ty = sy.t, tz = sz.t;
   // Interpolate along x, then y, then z.
   const double a00 = v000 + tx * (v100 - v000), a10 = v010 + tx * (v110 - v010);

@@ -18,12 +18,11 @@
 // Each value is computed as float(sqrt(double(squared cell distance)) * resolution_m) (then
 // shifted and capped in double and converted to float once), so callers can reproduce it.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "common/map_view.h"
 #include "common/state.h"
@@ -31,14 +30,12 @@
 namespace warmstart::mapping {
 
 struct GridGeometry {
-  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  // min corner of cell (0, 0, 0), world
-  double resolution_m = 0.1;                           // edge length of one cell
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();     // min corner of cell (0, 0, 0), world
+  double resolution_m = 0.1;                              // edge length of one cell
   Eigen::Vector3i size_cells = Eigen::Vector3i(0, 0, 1);  // cells per axis; z == 1: 2D grid
 
   bool is_2d() const { return size_cells.z() == 1; }
-  int64_t num_cells() const {
-    return int64_t{size_cells.x()} * size_cells.y() * size_cells.z();
-  }
+  int64_t num_cells() const { return int64_t{size_cells.x()} * size_cells.y() * size_cells.z(); }
   int64_t Index(int i, int j, int k) const {
     return i + int64_t{size_cells.x()} * (j + int64_t{size_cells.y()} * k);
   }
@@ -71,8 +68,8 @@ struct CellBox {
   static CellBox Empty() { return {Eigen::Vector3i::Zero(), Eigen::Vector3i::Zero()}; }
   bool empty() const { return (max.array() <= min.array()).any(); }
   int64_t num_cells() const;
-  void Extend(const Eigen::Vector3i& c);        // grow to contain cell c
-  void Extend(const CellBox& other);            // grow to contain `other`
+  void Extend(const Eigen::Vector3i& c);                    // grow to contain cell c
+  void Extend(const CellBox& other);                        // grow to contain `other`
   CellBox Dilated(int cells, const GridGeometry& g) const;  // grown in x, y (and z if 3D), clipped
   CellBox Clipped(const GridGeometry& g) const;
 };
@@ -93,8 +90,8 @@ struct EsdfOptions {
 // that contains `write` dilated by ceil(max_distance_m / resolution_m) cells gives the same
 // values as the whole grid: this is how sub-regions are recomputed after local changes.
 void ComputeSignedDistances(const GridGeometry& geometry, const std::vector<uint8_t>& obstacle,
-                            const CellBox& window, const CellBox& write,
-                            const EsdfOptions& options, std::vector<float>* distance_m);
+                            const CellBox& window, const CellBox& write, const EsdfOptions& options,
+                            std::vector<float>* distance_m);
 
 // An immutable-by-contract grid of occupancy states and signed distances; implements MapView.
 //

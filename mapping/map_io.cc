@@ -25,7 +25,8 @@ std::vector<uint8_t> ByteArray(JsonObjectReader* r, const std::string& key, int6
                                int max_value) {
   const nlohmann::json& a = r->Raw(key);
   if (!a.is_array() || static_cast<int64_t>(a.size()) != n) {
-    r->Fail(key, "an array of " + std::to_string(n) + " integers", a.is_array() ? nlohmann::json(a.size()) : a);
+    r->Fail(key, "an array of " + std::to_string(n) + " integers",
+            a.is_array() ? nlohmann::json(a.size()) : a);
   }
   std::vector<uint8_t> out(n);
   for (int64_t i = 0; i < n; ++i) {
@@ -41,7 +42,9 @@ std::vector<uint8_t> ByteArray(JsonObjectReader* r, const std::string& key, int6
 
 std::array<uint8_t, 3> EsdfColor(double d, double scale) {
   const double t = std::clamp(d / scale, -1.0, 1.0);
-  auto byte = [](double x) { return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255)); };
+  auto byte = [](double x) {
+    return static_cast<uint8_t>(std::lround(std::clamp(x, 0.0, 1.0) * 255));
+  };
   if (t < 0) {  // white -> dark red
     const double s = -t;
     return {byte(1.0 - 0.6 * s), byte(1.0 - s), byte(1.0 - s)};
@@ -79,15 +82,14 @@ nlohmann::json MapToJson(const EsdfMap& map, std::string_view unknown_policy_nam
 }
 
 nlohmann::json MapToJson(const EsdfSnapshot& snapshot) {
-  nlohmann::json j = MapToJson(static_cast<const EsdfMap&>(snapshot),
-                               snapshot.unknown_policy_name());
+  nlohmann::json j =
+      MapToJson(static_cast<const EsdfMap&>(snapshot), snapshot.unknown_policy_name());
   j["frames_integrated"] = snapshot.frames_integrated();
   j["stamp_s"] = snapshot.stamp_s();
   return j;
 }
 
-void WriteJson(const EsdfMap& map, std::string_view unknown_policy_name,
-               const std::string& path) {
+void WriteJson(const EsdfMap& map, std::string_view unknown_policy_name, const std::string& path) {
   WriteJsonFile(path, MapToJson(map, unknown_policy_name));
 }
 

@@ -14,10 +14,9 @@
 //    optional "frames_integrated", "stamp_s" (snapshots of an OccupancyMap)}
 // PNG (8-bit RGB, libpng): one pixel block per cell of a z layer, image up = +y, right = +x.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 #include "mapping/esdf.h"
 #include "mapping/occupancy_map.h"

@@ -30,17 +30,17 @@ std::string_view UnknownPolicyName(UnknownPolicy policy) {
 }
 
 UnknownPolicy ParseUnknownPolicy(const std::string& name) {
-  for (UnknownPolicy p : {UnknownPolicy::kFree, UnknownPolicy::kOccupied,
-                          UnknownPolicy::kOptimisticWithinView}) {
+  for (UnknownPolicy p :
+       {UnknownPolicy::kFree, UnknownPolicy::kOccupied, UnknownPolicy::kOptimisticWithinView}) {
     if (UnknownPolicyName(p) == name) return p;
   }
-  throw InputError("unknown_policy: expected one of \"free\", \"occupied\", "
-                   "\"optimistic-within-view\", got \"" + name + "\"");
+  throw InputError(
+      "unknown_policy: expected one of \"free\", \"occupied\", "
+      "\"optimistic-within-view\", got \"" +
+      name + "\"");
 }
 
-std::string_view MapLayoutName(MapLayout layout) {
-  return layout == MapLayout::k2d ? "2d" : "3d";
-}
+std::string_view MapLayoutName(MapLayout layout) { return layout == MapLayout::k2d ? "2d" : "3d"; }
 
 void MappingConfig::Validate() const {
   if (!(resolution_m > 0) || !std::isfinite(resolution_m)) {
@@ -124,8 +124,8 @@ MappingConfig MappingConfigFromJson(const nlohmann::json& json, const std::strin
   c.occupied_threshold_log_odds =
       r.NonNegativeNumber("occupied_threshold_log_odds", c.occupied_threshold_log_odds);
   c.free_threshold_log_odds = r.Number("free_threshold_log_odds", c.free_threshold_log_odds);
-  c.unknown_policy = ParseUnknownPolicy(r.Choice(
-      "unknown_policy", {"free", "occupied", "optimistic-within-view"}, "free"));
+  c.unknown_policy = ParseUnknownPolicy(
+      r.Choice("unknown_policy", {"free", "occupied", "optimistic-within-view"}, "free"));
   c.esdf_max_distance_m = r.NonNegativeNumber("esdf_max_distance_m", c.esdf_max_distance_m);
   c.esdf_half_cell_shift = r.Bool("esdf_half_cell_shift", c.esdf_half_cell_shift);
   r.ExpectNoUnknownKeys();

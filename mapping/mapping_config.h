@@ -1,10 +1,9 @@
 #pragma once
 
-#include <string>
-#include <string_view>
-
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
 
 #include "mapping/esdf.h"
 
@@ -43,20 +42,20 @@ struct MappingConfig {
   double resolution_m = 0.1;                       // cell edge length
   Eigen::Vector3d bounds_min_m{-5.0, -12.0, 0.0};  // map box min corner, world (z: 3d only)
   Eigen::Vector3d bounds_max_m{35.0, 12.0, 4.0};   // map box max corner, world (z: 3d only)
-  double band_min_z_m = 1.5;  // 2d: returns with z in [band_min_z_m, band_max_z_m] are hits,
-  double band_max_z_m = 2.5;  //     and rays clear cells only while inside this band
-  int pixel_stride = 2;       // integrate every pixel_stride-th pixel along u and along v
-  double max_range_m = 6.0;   // ray length limit from the camera centre; farther returns and
-                              // no-return pixels clear free space up to here, mark nothing
-  double min_range_m = 0.05;  // returns closer than this are ignored (sensor blind zone)
-  double hit_log_odds = 0.85;     // added to a cell that holds a return in a frame
-  double miss_log_odds = -0.4;    // added to a cell a ray passes through (and no return in it)
-  double min_log_odds = -2.0;     // clamp, so an obstacle that appears is seen quickly
-  double max_log_odds = 3.5;      // clamp, so a seen obstacle survives a few misfires
+  double band_min_z_m = 1.5;    // 2d: returns with z in [band_min_z_m, band_max_z_m] are hits,
+  double band_max_z_m = 2.5;    //     and rays clear cells only while inside this band
+  int pixel_stride = 2;         // integrate every pixel_stride-th pixel along u and along v
+  double max_range_m = 6.0;     // ray length limit from the camera centre; farther returns and
+                                // no-return pixels clear free space up to here, mark nothing
+  double min_range_m = 0.05;    // returns closer than this are ignored (sensor blind zone)
+  double hit_log_odds = 0.85;   // added to a cell that holds a return in a frame
+  double miss_log_odds = -0.4;  // added to a cell a ray passes through (and no return in it)
+  double min_log_odds = -2.0;   // clamp, so an obstacle that appears is seen quickly
+  double max_log_odds = 3.5;    // clamp, so a seen obstacle survives a few misfires
   double occupied_threshold_log_odds = 0.2;  // occupied when log-odds > this (>= 0)
   double free_threshold_log_odds = -0.2;     // free when log-odds < this (<= 0); else unknown
   UnknownPolicy unknown_policy = UnknownPolicy::kFree;  // see UnknownPolicy
-  double esdf_max_distance_m = 2.0;  // ESDF truncation (|distance| capped); 0: untruncated
+  double esdf_max_distance_m = 2.0;   // ESDF truncation (|distance| capped); 0: untruncated
   bool esdf_half_cell_shift = false;  // see mapping/esdf.h
 
   // Throws InputError naming the offending field and value.

@@ -4,6 +4,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <string>
+
+#include "common/error.h"
 
 namespace warmstart::mapping {
 namespace {
@@ -39,6 +42,9 @@ OccupancyMap::OccupancyMap(MappingConfig config)
       flags_(geometry_.num_cells(), 0) {
   current_ = std::make_shared<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0);
   published_ = current_;
+  // The second buffer, allocated (and its pages touched) now rather than in the first frame.
+  spare_ = std::make_shared<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0);
+  touched_.reserve(1 << 16);
 }
 
 std::shared_ptr<const EsdfSnapshot> OccupancyMap::Snapshot() const {
@@ -120,28 +126,6 @@ void OccupancyMap::PrepareFrame(const DepthImage& depth, const Eigen::Isometry3d
   have_view_ = true;
   previous_view_box_ = view_box_;
   view_box_ = ViewBox();
-  const CameraIntrinsics& in = depth.intrinsics;
-  const bool same = pixel_rays_stride_ == config_.pixel_stride &&
-                    in.width_px == pixel_rays_for_.width_px &&
-                    in.height_px == pixel_rays_for_.height_px && in.fx_px == pixel_rays_for_.fx_px &&
-                    in.fy_px == pixel_rays_for_.fy_px && in.cx_px == pixel_rays_for_.cx_px &&
-                    in.cy_px == pixel_rays_for_.cy_px;
-  if (same) return;
-  pixel_rays_.clear();
-  pixel_rays_.reserve(static_cast<size_t>((in.height_px + config_.pixel_stride - 1) / config_.pixel_stride) *
-                      ((in.width_px + config_.pixel_stride - 1) / config_.pixel_stride));
-  for (int v = 0; v < in.height_px; v += config_.pixel_stride) {
-    for (int u = 0; u < in.width_px; u += config_.pixel_stride) {
-      PixelRay r;
-      r.pixel = static_cast<int64_t>(v) * in.width_px + u;
-      r.x = static_cast<float>((u + 0.5 - in.cx_px) / in.fx_px);
-      r.y = static_cast<float>((v + 0.5 - in.cy_px) / in.fy_px);
-      r.norm = std::sqrt(r.x * r.x + r.y * r.y + 1.0f);
-      pixel_rays_.push_back(r);
-    }
-  }
-  pixel_rays_for_ = in;
-  pixel_rays_stride_ = config_.pixel_stride;
 }
 
 void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
@@ -157,35 +141,45 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
   const double inv_res = 1.0 / geometry_.resolution_m;
   const Eigen::Vector3i last = geometry_.size_cells - Eigen::Vector3i::Ones();
   const float* depth_m = depth.depth_m.data();
-  for (const PixelRay& pr : pixel_rays_) {
-    const float z = depth_m[pr.pixel];
-    if (!(z > 0)) continue;  // NaN or non-positive: invalid pixel
-    const double length_m = static_cast<double>(z) * pr.norm;
-    if (length_m < config_.min_range_m) continue;
-    ++stats->rays;
-    bool hit = length_m <= config_.max_range_m;
-    const double s_end = hit ? static_cast<double>(z) : config_.max_range_m / pr.norm;
-    const Eigen::Vector3d dir = R * Eigen::Vector3d(pr.x, pr.y, 1.0);
-    // Clip o + s * dir, s in [0, s_end], to the box (slab method).
-    double s0 = 0.0, s1 = s_end;
-    bool empty = false;
-    for (int a = 0; a < 3 && !empty; ++a) {
-      if (std::abs(dir[a]) < 1e-12) {
-        empty = o[a] < lo[a] || o[a] > hi[a];
-        continue;
+  const CameraIntrinsics& in = depth.intrinsics;
+  const int stride = config_.pixel_stride;
+  const double inv_fx = 1.0 / in.fx_px, inv_fy = 1.0 / in.fy_px;
+  for (int pv = 0; pv < in.height_px; pv += stride) {
+    const double ray_y = (pv + 0.5 - in.cy_px) * inv_fy;
+    for (int pu = 0; pu < in.width_px; pu += stride) {
+      const float z = depth_m[static_cast<int64_t>(pv) * in.width_px + pu];
+      if (!(z > 0)) continue;  // NaN or non-positive: invalid pixel
+      const double ray_x = (pu + 0.5 - in.cx_px) * inv_fx;
+      // Direction (ray_x, ray_y, 1) in the camera frame; its length per metre of z-depth.
+      const double norm = std::sqrt(ray_x * ray_x + ray_y * ray_y + 1.0);
+      const double length_m = static_cast<double>(z) * norm;
+      if (length_m < config_.min_range_m) continue;
+      ++stats->rays;
+      bool hit = length_m <= config_.max_range_m;
+      const double s_end = hit ? static_cast<double>(z) : config_.max_range_m / norm;
+      const Eigen::Vector3d dir = R * Eigen::Vector3d(ray_x, ray_y, 1.0);
+      // Clip o + s * dir, s in [0, s_end], to the box (slab method).
+      double s0 = 0.0, s1 = s_end;
+      bool empty = false;
+      for (int a = 0; a < 3 && !empty; ++a) {
+        if (std::abs(dir[a]) < 1e-12) {
+          empty = o[a] < lo[a] || o[a] > hi[a];
+          continue;
+        }
+        const double ta = (lo[a] - o[a]) / dir[a], tb = (hi[a] - o[a]) / dir[a];
+        s0 = std::max(s0, std::min(ta, tb));
+        s1 = std::min(s1, std::max(ta, tb));
+        empty = s0 > s1;
       }
-      const double ta = (lo[a] - o[a]) / dir[a], tb = (hi[a] - o[a]) / dir[a];
-      s0 = std::max(s0, std::min(ta, tb));
-      s1 = std::min(s1, std::max(ta, tb));
-      empty = s0 > s1;
+      if (empty) continue;
+      if (s1 < s_end) hit = false;  // the return lies outside the map (or the band)
+      const Eigen::Vector3d end_m = o + s1 * dir;
+      Eigen::Vector3i end =
+          geometry_.CellOf(end_m).cwiseMax(Eigen::Vector3i::Zero()).cwiseMin(last);
+      Eigen::Vector3d start_cells = (o + s0 * dir - geometry_.origin_m) * inv_res;
+      if (is_2d) start_cells.z() = 0.5;
+      stats->rays_traced += Trace(start_cells, end, hit, s0 == 0.0) ? 1 : 0;
     }
-    if (empty) continue;
-    if (s1 < s_end) hit = false;  // the return lies outside the map (or the band)
-    const Eigen::Vector3d end_m = o + s1 * dir;
-    Eigen::Vector3i end = geometry_.CellOf(end_m).cwiseMax(Eigen::Vector3i::Zero()).cwiseMin(last);
-    Eigen::Vector3d start_cells = (o + s0 * dir - geometry_.origin_m) * inv_res;
-    if (is_2d) start_cells.z() = 0.5;
-    stats->rays_traced += Trace(start_cells, end, hit, s0 == 0.0) ? 1 : 0;
   }
 }
 
@@ -221,8 +215,8 @@ bool OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector
     step[a] = diff > 0 ? 1 : -1;
     const double d = (end[a] + 0.5) - start_cells[a];
     t_delta[a] = std::abs(d) > 1e-12 ? 1.0 / std::abs(d) : std::numeric_limits<double>::infinity();
-    const double to_boundary = step[a] > 0 ? cell[a] + 1.0 - start_cells[a]
-                                           : start_cells[a] - cell[a];
+    const double to_boundary =
+        step[a] > 0 ? cell[a] + 1.0 - start_cells[a] : start_cells[a] - cell[a];
     t_max[a] = remaining[a] > 0 ? std::max(0.0, to_boundary) * t_delta[a]
                                 : std::numeric_limits<double>::infinity();
   }
@@ -311,6 +305,14 @@ void OccupancyMap::Publish(double stamp_s, IntegrationStats* stats) {
 
 IntegrationStats OccupancyMap::Integrate(const DepthImage& depth,
                                          const Eigen::Isometry3d& T_world_camera) {
+  const CameraIntrinsics& in = depth.intrinsics;
+  if (in.width_px < 1 || in.height_px < 1 || !(in.fx_px > 0) || !(in.fy_px > 0) ||
+      depth.depth_m.size() != static_cast<size_t>(in.width_px) * in.height_px) {
+    throw InputError("OccupancyMap::Integrate: depth image: expected " +
+                     std::to_string(in.width_px) + " x " + std::to_string(in.height_px) +
+                     " pixels with fx, fy > 0, got " + std::to_string(depth.depth_m.size()) +
+                     " pixels");
+  }
   IntegrationStats stats;
   auto start = std::chrono::steady_clock::now();
   PrepareFrame(depth, T_world_camera);

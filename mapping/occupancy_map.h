@@ -9,14 +9,13 @@
 // once and query it: its Distance() is the fast path. OccupancyMap's own MapView methods fetch
 // the latest snapshot on every call (a mutex and a reference-count increment each).
 
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <mutex>
-#include <utility>
 #include <string_view>
+#include <utility>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "common/depth_image.h"
 #include "common/map_view.h"
@@ -29,8 +28,7 @@ namespace warmstart::mapping {
 // the unknown-space policy) and signed distances, plus what produced them.
 class EsdfSnapshot : public EsdfMap {
  public:
-  EsdfSnapshot(const EsdfMap& map, UnknownPolicy policy, int64_t frames_integrated,
-               double stamp_s)
+  EsdfSnapshot(const EsdfMap& map, UnknownPolicy policy, int64_t frames_integrated, double stamp_s)
       : EsdfMap(map), policy_(policy), frames_integrated_(frames_integrated), stamp_s_(stamp_s) {}
 
   UnknownPolicy unknown_policy() const { return policy_; }
@@ -52,10 +50,10 @@ class EsdfSnapshot : public EsdfMap {
 };
 
 struct IntegrationStats {
-  int64_t rays = 0;            // pixels used (valid depth, after the stride)
-  int64_t rays_traced = 0;     // distinct rays traced (rays ending in the same cell share one)
-  int64_t cells_updated = 0;   // cells whose log-odds this frame changed
-  int64_t cells_changed = 0;   // cells whose EDT obstacle mask or state changed
+  int64_t rays = 0;           // pixels used (valid depth, after the stride)
+  int64_t rays_traced = 0;    // distinct rays traced (rays ending in the same cell share one)
+  int64_t cells_updated = 0;  // cells whose log-odds this frame changed
+  int64_t cells_changed = 0;  // cells whose EDT obstacle mask or state changed
   CellBox changed = CellBox::Empty();      // bounding box of those cells
   CellBox esdf_region = CellBox::Empty();  // cells whose distances were recomputed
   double raycast_ms = 0, esdf_ms = 0, publish_ms = 0;
@@ -130,15 +128,6 @@ class OccupancyMap : public MapView {
   bool have_view_ = false;
   CellBox view_box_ = CellBox::Empty();  // cells that may be in view for the current frame
   CellBox previous_view_box_ = CellBox::Empty();
-  // Camera-frame ray directions (x, y, 1) of the used pixels, cached for the intrinsics.
-  struct PixelRay {
-    int64_t pixel;  // index into DepthImage::depth_m
-    float x, y;     // direction (x, y, 1)
-    float norm;     // |(x, y, 1)|: ray length per metre of z-depth
-  };
-  std::vector<PixelRay> pixel_rays_;
-  CameraIntrinsics pixel_rays_for_;
-  int pixel_rays_stride_ = 0;
 
   mutable std::mutex publish_mutex_;
   std::shared_ptr<const EsdfSnapshot> published_;  // guarded by publish_mutex_

@@ -1,10 +1,10 @@
 // Mapping micro-benchmarks: one 640x480 depth frame (stride 2) of a cluttered scene integrated
 // plus the ESDF update, 2D and 3D; full distance transforms; Distance + gradient queries.
 
+#include <benchmark/benchmark.h>
+
 #include <random>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 #include "mapping/esdf.h"
 #include "mapping/occupancy_map.h"
@@ -23,7 +23,8 @@ std::vector<Box> ClutteredScene() {
   for (int i = 0; i < 40; ++i) {
     const Eigen::Vector3d c(x(rng), y(rng), 0.0);
     const double sx = w(rng), sy = w(rng);
-    boxes.push_back({c - Eigen::Vector3d(sx / 2, sy / 2, 0), c + Eigen::Vector3d(sx / 2, sy / 2, h(rng))});
+    boxes.push_back(
+        {c - Eigen::Vector3d(sx / 2, sy / 2, 0), c + Eigen::Vector3d(sx / 2, sy / 2, h(rng))});
   }
   boxes.push_back({Eigen::Vector3d(-5, -12, -1), Eigen::Vector3d(35, 12, 0)});  // the ground
   return boxes;

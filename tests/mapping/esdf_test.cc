@@ -1,10 +1,10 @@
 #include "mapping/esdf.h"
 
-#include <cmath>
-#include <random>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
 
 #include "common/error.h"
 
@@ -34,8 +34,7 @@ std::vector<float> BruteForce(const GridGeometry& g, const std::vector<uint8_t>&
                               const EsdfOptions& options) {
   const double res = g.resolution_m;
   const double shift = options.half_cell_shift ? 0.5 * res : 0.0;
-  const double cap =
-      std::min(options.max_distance_m, g.size_cells.cast<double>().norm() * res);
+  const double cap = std::min(options.max_distance_m, g.size_cells.cast<double>().norm() * res);
   std::vector<float> out(g.num_cells());
   for (int64_t a = 0; a < g.num_cells(); ++a) {
     const Eigen::Vector3i ca = g.CellOfIndex(a);
@@ -65,8 +64,8 @@ void ExpectExact(const GridGeometry& g, const std::vector<uint8_t>& grid,
   int mismatches = 0;
   for (int64_t i = 0; i < g.num_cells(); ++i) {
     if (map.DistanceAtCell(i) != expected[i] && ++mismatches < 5) {
-      ADD_FAILURE() << "cell " << g.CellOfIndex(i).transpose() << ": esdf "
-                    << map.DistanceAtCell(i) << " vs brute force " << expected[i];
+      ADD_FAILURE() << "cell " << g.CellOfIndex(i).transpose() << ": esdf " << map.DistanceAtCell(i)
+                    << " vs brute force " << expected[i];
     }
     // The interpolant passes through the cell-centre values.
     const Eigen::Vector3i c = g.CellOfIndex(i);
@@ -132,8 +131,7 @@ TEST(EsdfTest, SubRegionRecomputationEqualsFullTransform) {
             const int64_t idx = g.Index(c);
             const bool obstacle = rng() % 3 == 0;
             grid[idx] = obstacle;
-            incremental.SetCell(idx, obstacle ? Occupancy::kOccupied : Occupancy::kFree,
-                                obstacle);
+            incremental.SetCell(idx, obstacle ? Occupancy::kOccupied : Occupancy::kFree, obstacle);
             changed.Extend(c);
           }
         }

@@ -1,15 +1,13 @@
 #include "mapping/map_io.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <png.h>
-
 #include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "common/json_reader.h"

@@ -1,9 +1,9 @@
 #include "mapping/mapping_config.h"
 
-#include <functional>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <functional>
 
 #include "common/error.h"
 
@@ -49,15 +49,25 @@ TEST(MappingConfigTest, LoadsStrictJsonAndRoundTrips) {
 }
 
 TEST(MappingConfigTest, ErrorsNameTheKeyAndValue) {
-  EXPECT_THAT(ErrorOf([] { MappingConfigFromJson({{"colour", 1}}, "m.json"); }),
+  EXPECT_THAT(ErrorOf([] {
+                MappingConfigFromJson({{"colour", 1}}, "m.json");
+              }),
               HasSubstr("m.json: colour: unknown key"));
-  EXPECT_THAT(ErrorOf([] { MappingConfigFromJson({{"unknown_policy", "maybe"}}, "m.json"); }),
+  EXPECT_THAT(ErrorOf([] {
+                MappingConfigFromJson({{"unknown_policy", "maybe"}}, "m.json");
+              }),
               HasSubstr("optimistic-within-view"));
-  EXPECT_THAT(ErrorOf([] { MappingConfigFromJson({{"pixel_stride", 0}}, "m.json"); }),
+  EXPECT_THAT(ErrorOf([] {
+                MappingConfigFromJson({{"pixel_stride", 0}}, "m.json");
+              }),
               HasSubstr("m.json: pixel_stride: expected an integer >= 1, got 0"));
-  EXPECT_THAT(ErrorOf([] { MappingConfigFromJson({{"resolution_m", -1}}, "m.json"); }),
+  EXPECT_THAT(ErrorOf([] {
+                MappingConfigFromJson({{"resolution_m", -1}}, "m.json");
+              }),
               HasSubstr("resolution_m: expected a number > 0, got -1"));
-  EXPECT_THAT(ErrorOf([] { MappingConfigFromJson({{"max_log_odds", 0.1}}, "m.json"); }),
+  EXPECT_THAT(ErrorOf([] {
+                MappingConfigFromJson({{"max_log_odds", 0.1}}, "m.json");
+              }),
               HasSubstr("m.json: MappingConfig: max_log_odds: expected a number > "
                         "occupied_threshold_log_odds, got 0.1"));
   EXPECT_THAT(ErrorOf([] { ParseUnknownPolicy("none"); }), HasSubstr("got \"none\""));
@@ -67,8 +77,8 @@ TEST(MappingConfigTest, PolicyNames) {
   EXPECT_EQ(UnknownPolicyName(UnknownPolicy::kFree), "free");
   EXPECT_EQ(UnknownPolicyName(UnknownPolicy::kOccupied), "occupied");
   EXPECT_EQ(UnknownPolicyName(UnknownPolicy::kOptimisticWithinView), "optimistic-within-view");
-  for (auto p : {UnknownPolicy::kFree, UnknownPolicy::kOccupied,
-                 UnknownPolicy::kOptimisticWithinView}) {
+  for (auto p :
+       {UnknownPolicy::kFree, UnknownPolicy::kOccupied, UnknownPolicy::kOptimisticWithinView}) {
     EXPECT_EQ(ParseUnknownPolicy(std::string(UnknownPolicyName(p))), p);
   }
 }

@@ -1,11 +1,11 @@
 #include "mapping/occupancy_map.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <random>
 #include <thread>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "tests/mapping/synthetic_depth.h"
@@ -39,8 +39,7 @@ class OccupancyMapTest : public ::testing::TestWithParam<MapLayout> {
 TEST_P(OccupancyMapTest, SingleWallMarksWallOccupiedFrontFreeBehindUnknown) {
   OccupancyMap map(Config());
   const Eigen::Isometry3d pose = CameraPose(Eigen::Vector3d(0, 0, 2), 0.0);
-  const IntegrationStats stats =
-      map.Integrate(RenderBoxes(D435Intrinsics(), pose, {kWall}), pose);
+  const IntegrationStats stats = map.Integrate(RenderBoxes(D435Intrinsics(), pose, {kWall}), pose);
   EXPECT_EQ(stats.rays, 320 * 240);
   EXPECT_GT(stats.rays_traced, 0);
   EXPECT_LT(stats.rays_traced, stats.rays);
@@ -53,8 +52,8 @@ TEST_P(OccupancyMapTest, SingleWallMarksWallOccupiedFrontFreeBehindUnknown) {
     EXPECT_EQ(snap->At(p), Occupancy::kFree) << p.transpose();
   }
   // Behind it, and outside the field of view.
-  for (const Eigen::Vector3d& p : {P(4.15, 0.05), P(5.0, 0.05), P(7.0, 0.5), P(2.0, 8.0),
-                                   P(-1.0, 0.05)}) {
+  for (const Eigen::Vector3d& p :
+       {P(4.15, 0.05), P(5.0, 0.05), P(7.0, 0.5), P(2.0, 8.0), P(-1.0, 0.05)}) {
     EXPECT_EQ(snap->At(p), Occupancy::kUnknown) << p.transpose();
   }
   // Only the wall's first cell column is occupied.
@@ -123,12 +122,12 @@ TEST_P(OccupancyMapTest, ReturnsBeyondRangeClearUpToRangeOnly) {
 }
 
 TEST_P(OccupancyMapTest, UnknownPoliciesGiveTheDocumentedDistances) {
-  const Eigen::Vector3d behind_wall = P(4.85, 0.05);  // unseen, inside the frustum
+  const Eigen::Vector3d behind_wall = P(4.85, 0.05);     // unseen, inside the frustum
   const Eigen::Vector3d behind_camera = P(-3.05, 0.05);  // unseen, outside the frustum
   const Eigen::Isometry3d pose = CameraPose(Eigen::Vector3d(0, 0, 2), 0.0);
   std::map<UnknownPolicy, std::shared_ptr<const EsdfSnapshot>> snaps;
-  for (UnknownPolicy policy : {UnknownPolicy::kFree, UnknownPolicy::kOccupied,
-                               UnknownPolicy::kOptimisticWithinView}) {
+  for (UnknownPolicy policy :
+       {UnknownPolicy::kFree, UnknownPolicy::kOccupied, UnknownPolicy::kOptimisticWithinView}) {
     MappingConfig c = Config();
     c.unknown_policy = policy;
     OccupancyMap map(c);
@@ -156,8 +155,8 @@ TEST_P(OccupancyMapTest, UnknownPoliciesGiveTheDocumentedDistances) {
   // optimistic-within-view: free inside the frustum, obstacle outside.
   EXPECT_NEAR(snaps[UnknownPolicy::kOptimisticWithinView]->Distance(behind_wall, nullptr), 0.8,
               1e-5);
-  EXPECT_NEAR(snaps[UnknownPolicy::kOptimisticWithinView]->Distance(behind_camera, nullptr),
-              -cap, 1e-6);
+  EXPECT_NEAR(snaps[UnknownPolicy::kOptimisticWithinView]->Distance(behind_camera, nullptr), -cap,
+              1e-6);
   // Before any frame: everything unknown.
   MappingConfig c = Config();
   c.unknown_policy = UnknownPolicy::kOccupied;
@@ -190,8 +189,8 @@ TEST_P(OccupancyMapTest, ReadersNeverSeeATornMap) {
       ASSERT_EQ(recomputed.distances_m(), held) << "frame " << s->frames_integrated();
       for (int n = 0; n < 1000; ++n) {
         Eigen::Vector3d gradient;
-        ASSERT_TRUE(std::isfinite(map.Distance(Eigen::Vector3d(x(rng), y(rng), z(rng)),
-                                               &gradient)));
+        ASSERT_TRUE(
+            std::isfinite(map.Distance(Eigen::Vector3d(x(rng), y(rng), z(rng)), &gradient)));
       }
       ASSERT_EQ(s->distances_m(), held);  // unchanged while held
       ++verified;
@@ -214,8 +213,7 @@ TEST_P(OccupancyMapTest, ReadersNeverSeeATornMap) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Layouts, OccupancyMapTest,
-                         ::testing::Values(MapLayout::k2d, MapLayout::k3d),
-                         [](const auto& info) {
+                         ::testing::Values(MapLayout::k2d, MapLayout::k3d), [](const auto& info) {
                            return info.param == MapLayout::k2d ? "Grid2d" : "Voxels3d";
                          });
 
@@ -231,6 +229,19 @@ TEST(OccupancyMap2dTest, OnlyReturnsInTheBandAreHits) {
   EXPECT_EQ(map.At(Eigen::Vector3d(3.05, 0.05, 0)), Occupancy::kOccupied);
   EXPECT_NE(map.At(Eigen::Vector3d(3.05, -2.0, 0)), Occupancy::kOccupied);
   EXPECT_NE(map.At(Eigen::Vector3d(3.05, 2.0, 0)), Occupancy::kOccupied);
+}
+
+TEST(OccupancyMapConfigTest, RejectsAMalformedDepthImage) {
+  OccupancyMap map{MappingConfig{}};
+  DepthImage image;
+  image.intrinsics = D435Intrinsics();
+  image.depth_m.assign(10, 1.0f);
+  try {
+    map.Integrate(image, Eigen::Isometry3d::Identity());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("expected 640 x 480 pixels"));
+  }
 }
 
 TEST(OccupancyMapConfigTest, RejectsInvalidConfig) {

@@ -3,12 +3,11 @@
 // Analytic depth images of axis-aligned boxes, for mapping tests and benchmarks (the mapping
 // module never sees worlds/; these boxes are test fixtures).
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "common/depth_image.h"
 
@@ -38,8 +37,8 @@ inline Eigen::Isometry3d CameraPose(const Eigen::Vector3d& position, double yaw_
   camera_in_body.col(1) = Eigen::Vector3d(0, 0, -1);  // y down
   camera_in_body.col(2) = Eigen::Vector3d(1, 0, 0);   // z forward
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-               camera_in_body;
+  T.linear() =
+      Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * camera_in_body;
   T.translation() = position;
   return T;
 }
@@ -54,9 +53,9 @@ inline DepthImage RenderBoxes(const CameraIntrinsics& in, const Eigen::Isometry3
   for (int v = 0; v < in.height_px; ++v) {
     for (int u = 0; u < in.width_px; ++u) {
       // Direction with camera-frame z = 1: the ray parameter is the z-depth.
-      const Eigen::Vector3d d = T_world_camera.linear() *
-                                Eigen::Vector3d((u + 0.5 - in.cx_px) / in.fx_px,
-                                                (v + 0.5 - in.cy_px) / in.fy_px, 1.0);
+      const Eigen::Vector3d d =
+          T_world_camera.linear() *
+          Eigen::Vector3d((u + 0.5 - in.cx_px) / in.fx_px, (v + 0.5 - in.cy_px) / in.fy_px, 1.0);
       double best = std::numeric_limits<double>::infinity();
       for (const Box& b : boxes) {
         double t0 = 0, t1 = best;
