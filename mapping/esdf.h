@@ -18,11 +18,11 @@
 // Each value is computed as float(sqrt(double(squared cell distance)) * resolution_m) (then
 // shifted and capped in double and converted to float once), so callers can reproduce it.
 
+#include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "common/map_view.h"
 #include "common/state.h"
@@ -30,14 +30,12 @@
 namespace warmstart::mapping {
 
 struct GridGeometry {
-  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();  // min corner of cell (0, 0, 0), world
-  double resolution_m = 0.1;                           // edge length of one cell
+  Eigen::Vector3d origin_m = Eigen::Vector3d::Zero();     // min corner of cell (0, 0, 0), world
+  double resolution_m = 0.1;                              // edge length of one cell
   Eigen::Vector3i size_cells = Eigen::Vector3i(0, 0, 1);  // cells per axis; z == 1: 2D grid
 
   bool is_2d() const { return size_cells.z() == 1; }
-  int64_t num_cells() const {
-    return int64_t{size_cells.x()} * size_cells.y() * size_cells.z();
-  }
+  int64_t num_cells() const { return int64_t{size_cells.x()} * size_cells.y() * size_cells.z(); }
   int64_t Index(int i, int j, int k) const {
     return i + int64_t{size_cells.x()} * (j + int64_t{size_cells.y()} * k);
   }
@@ -47,7 +45,11 @@ struct GridGeometry {
     return origin_m + (Eigen::Vector3d(i, j, k).array() + 0.5).matrix() * resolution_m;
   }
   // The cell containing p (not clamped; may lie outside the grid). For 2D grids z is 0.
-  Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const;
+  Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d u = (p - origin_m) / resolution_m;
+    return {static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
+            is_2d() ? 0 : static_cast<int>(std::floor(u.z()))};
+  }
   bool ContainsCell(const Eigen::Vector3i& c) const {
     return (c.array() >= 0).all() && (c.array() < size_cells.array()).all();
   }
@@ -66,8 +68,8 @@ struct CellBox {
   static CellBox Empty() { return {Eigen::Vector3i::Zero(), Eigen::Vector3i::Zero()}; }
   bool empty() const { return (max.array() <= min.array()).any(); }
   int64_t num_cells() const;
-  void Extend(const Eigen::Vector3i& c);        // grow to contain cell c
-  void Extend(const CellBox& other);            // grow to contain `other`
+  void Extend(const Eigen::Vector3i& c);                    // grow to contain cell c
+  void Extend(const CellBox& other);                        // grow to contain `other`
   CellBox Dilated(int cells, const GridGeometry& g) const;  // grown in x, y (and z if 3D), clipped
   CellBox Clipped(const GridGeometry& g) const;
 };
@@ -79,16 +81,17 @@ struct EsdfOptions {
   bool half_cell_shift = false;
 };
 
-// Exact separable Euclidean distance transform (a linear scan along x, then the
-// Felzenszwalb-Huttenlocher lower envelope of parabolas along y and z), computed on the
+// Exact separable Euclidean distance transform (a linear scan along x, then along y and z the
+// Felzenszwalb-Huttenlocher lower envelope of parabolas in exact integer arithmetic, or a direct
+// outward search on lines that are almost all sites; both exact), computed on the
 // obstacle cells inside `window` only and written, with the convention above, to `distance_m`
 // for the cells of `write` (which must lie inside `window`). `obstacle` and `distance_m` hold
 // one entry per cell of the whole grid (1 = obstacle). With a finite max_distance_m, a window
 // that contains `write` dilated by ceil(max_distance_m / resolution_m) cells gives the same
 // values as the whole grid: this is how sub-regions are recomputed after local changes.
 void ComputeSignedDistances(const GridGeometry& geometry, const std::vector<uint8_t>& obstacle,
-                            const CellBox& window, const CellBox& write,
-                            const EsdfOptions& options, std::vector<float>* distance_m);
+                            const CellBox& window, const CellBox& write, const EsdfOptions& options,
+                            std::vector<float>* distance_m);
 
 // An immutable-by-contract grid of occupancy states and signed distances; implements MapView.
 //

@@ -19,3 +19,7 @@ if(TARGET warmstart_worlds)
   warmstart_add_benchmark(collision_world_benchmark collision_world_benchmark.cc
                           LIBS warmstart_worlds)
 endif()
+
+if(TARGET warmstart_mapping)
+  warmstart_add_benchmark(mapping_benchmark mapping_benchmark.cc LIBS warmstart_mapping)
+endif()
