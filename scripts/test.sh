@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds (Release) and runs the whole test suite.
+# Installs dependencies, builds (Release), runs the whole test suite, then builds and runs the
+# out-of-tree plugin example against the installed package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+bash scripts/check-plugin-example.sh build
