@@ -1,0 +1,185 @@
+#include "benchmarks/sweep/sweep_config.h"
+
+#include <filesystem>
+#include <set>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+
+namespace warmstart::sweep {
+namespace {
+
+const std::vector<std::string> kExperiments = {"flights", "solves", "latency"};
+
+SceneSpec ReadScene(const nlohmann::json& entry, const std::string& source,
+                    const std::string& path, const std::string& base_directory) {
+  SceneSpec scene;
+  if (entry.is_string()) {
+    scene.generator = entry.get<std::string>();
+    scene.label = scene.generator;
+    return scene;
+  }
+  JsonObjectReader r(entry, source, path);
+  if (r.Has("scene") == r.Has("world_file")) {
+    throw InputError(source + ": " + path + ": expected exactly one of \"scene\" or \"world_file\"");
+  }
+  if (r.Has("scene")) {
+    scene.generator = r.String("scene");
+    if (r.Has("overrides")) scene.overrides = r.Object("overrides").json();
+    scene.label = r.String("label", scene.generator);
+  } else {
+    std::filesystem::path file = r.String("world_file");
+    if (file.is_relative()) file = std::filesystem::path(base_directory) / file;
+    scene.world_file = file.lexically_normal().string();
+    scene.label = r.String("label", file.stem().string());
+  }
+  r.ExpectNoUnknownKeys();
+  return scene;
+}
+
+PlannerSpec ReadPlanner(const nlohmann::json& entry, const std::string& source,
+                        const std::string& path) {
+  PlannerSpec planner;
+  if (entry.is_string()) {
+    planner.initializer = entry.get<std::string>();
+    planner.label = planner.initializer;
+    return planner;
+  }
+  JsonObjectReader r(entry, source, path);
+  planner.initializer = r.String("initializer");
+  planner.label = r.String("label", planner.initializer);
+  if (r.Has("params")) planner.params = r.Object("params").json();
+  if (r.Has("flight")) planner.flight = r.Object("flight").json();
+  r.ExpectNoUnknownKeys();
+  return planner;
+}
+
+// FNV-1a, 64 bit: stable across platforms and runs.
+uint64_t Fnv1a(const std::string& text) {
+  uint64_t hash = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+}  // namespace
+
+SweepConfig SweepConfigFromJson(const nlohmann::json& json, const std::string& source) {
+  JsonObjectReader r(json, source);
+  r.ExpectSchema(kSweepSchema);
+  SweepConfig config;
+  config.source = source;
+  config.raw = json;
+  config.name = r.String("name");
+  config.experiment = r.Choice("experiment", kExperiments, config.experiment);
+  const std::string base = std::filesystem::path(source).parent_path().string();
+  const auto& scenes = r.Raw("scenes");
+  if (!scenes.is_array() || scenes.empty()) r.Fail("scenes", "a non-empty array", scenes);
+  std::set<std::string> scene_labels;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    const std::string path = "scenes[" + std::to_string(i) + "]";
+    config.scenes.push_back(ReadScene(scenes[i], source, path, base.empty() ? "." : base));
+    if (!scene_labels.insert(config.scenes.back().label).second) {
+      throw InputError(source + ": " + path + ".label: expected a unique scene label, got \"" +
+                       config.scenes.back().label + "\" twice");
+    }
+  }
+  if (r.Has("world_seeds")) {
+    const auto& seeds = r.Raw("world_seeds");
+    if (!seeds.is_array() || seeds.empty()) r.Fail("world_seeds", "a non-empty array of integers >= 0", seeds);
+    config.world_seeds.clear();
+    for (const auto& s : seeds) {
+      if (!s.is_number_unsigned()) r.Fail("world_seeds", "a non-empty array of integers >= 0", seeds);
+      config.world_seeds.push_back(s.get<uint64_t>());
+    }
+  }
+  config.runs_per_cell = r.Integer("runs_per_cell", config.runs_per_cell);
+  if (config.runs_per_cell < 1) r.Fail("runs_per_cell", "an integer >= 1", config.runs_per_cell);
+  const auto& planners = r.Raw("planners");
+  if (!planners.is_array() || planners.empty()) r.Fail("planners", "a non-empty array", planners);
+  std::set<std::string> labels;
+  for (size_t i = 0; i < planners.size(); ++i) {
+    const std::string path = "planners[" + std::to_string(i) + "]";
+    PlannerSpec planner = ReadPlanner(planners[i], source, path);
+    if (!labels.insert(planner.label).second) {
+      throw InputError(source + ": " + path + ".label: expected a unique planner label, got \"" +
+                       planner.label + "\" twice");
+    }
+    config.planners.push_back(std::move(planner));
+  }
+  if (r.Has("flight")) config.flight = r.Object("flight").json();
+  if (r.Has("optimizer")) config.optimizer = r.Object("optimizer").json();
+  if (r.Has("map")) config.map = r.Object("map").json();
+  r.ExpectNoUnknownKeys();
+  return config;
+}
+
+SweepConfig LoadSweepConfig(const std::string& path) {
+  return SweepConfigFromJson(ReadJsonFile(path), path);
+}
+
+nlohmann::json ToJson(const SweepConfig& c) {
+  nlohmann::json scenes = nlohmann::json::array();
+  for (const auto& s : c.scenes) {
+    nlohmann::json entry = {{"label", s.label}};
+    if (!s.generator.empty()) {
+      entry["scene"] = s.generator;
+      entry["overrides"] = s.overrides;
+    } else {
+      entry["world_file"] = s.world_file;
+    }
+    scenes.push_back(entry);
+  }
+  nlohmann::json planners = nlohmann::json::array();
+  for (const auto& p : c.planners) {
+    planners.push_back({{"label", p.label}, {"initializer", p.initializer}, {"params", p.params},
+                        {"flight", p.flight}});
+  }
+  return {{"schema", kSweepSchema}, {"name", c.name},       {"experiment", c.experiment},
+          {"scenes", scenes},       {"world_seeds", c.world_seeds},
+          {"runs_per_cell", c.runs_per_cell},               {"planners", planners},
+          {"flight", c.flight},     {"optimizer", c.optimizer}, {"map", c.map}};
+}
+
+std::string ConfigHash(const SweepConfig& config) {
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx",
+                static_cast<unsigned long long>(Fnv1a(ToJson(config).dump())));
+  return hex;
+}
+
+uint64_t RunSeed(uint64_t world_seed, int run_index) {
+  // splitmix64 of the pair: well-mixed, stable, independent of the planner.
+  uint64_t z = world_seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(run_index) + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return (z ^ (z >> 31)) & 0xFFFFFFFFull;  // 32 bits: readable in records
+}
+
+std::vector<RunSpec> ExpandRuns(const SweepConfig& config) {
+  const std::string hash = ConfigHash(config);
+  std::vector<RunSpec> runs;
+  for (const auto& scene : config.scenes) {
+    for (uint64_t world_seed : config.world_seeds) {
+      for (int run = 0; run < config.runs_per_cell; ++run) {
+        for (const auto& planner : config.planners) {
+          RunSpec spec;
+          spec.index = static_cast<int>(runs.size());
+          spec.scene = scene;
+          spec.world_seed = world_seed;
+          spec.run_index = run;
+          spec.run_seed = RunSeed(world_seed, run);
+          spec.planner = planner;
+          spec.key = hash + "|" + scene.label + "|" + std::to_string(world_seed) + "|" +
+                     std::to_string(spec.run_seed) + "|" + planner.label;
+          runs.push_back(std::move(spec));
+        }
+      }
+    }
+  }
+  return runs;
+}
+
+}  // namespace warmstart::sweep

@@ -1,0 +1,247 @@
+#include "benchmarks/sweep/sweep_runner.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "common/error.h"
+#include "common/json_reader.h"
+
+namespace warmstart::sweep {
+namespace {
+
+std::string CommandOutput(const std::string& command) {
+  std::string out;
+  if (FILE* pipe = popen(command.c_str(), "r")) {
+    char buffer[256];
+    while (fgets(buffer, sizeof(buffer), pipe)) out += buffer;
+    pclose(pipe);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  }
+  return "unknown";
+}
+
+// Appends whole lines to a file, each followed by fsync.
+class DurableAppender {
+ public:
+  explicit DurableAppender(const std::string& path) : path_(path) {
+    fd_ = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd_ < 0) throw InputError(path + ": cannot open for appending");
+  }
+  ~DurableAppender() {
+    if (fd_ >= 0) close(fd_);
+  }
+  void Append(const std::string& line) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::string text = line + "\n";
+    size_t written = 0;
+    while (written < text.size()) {
+      const ssize_t n = write(fd_, text.data() + written, text.size() - written);
+      if (n < 0) throw std::runtime_error(path_ + ": write failed");
+      written += static_cast<size_t>(n);
+    }
+    fsync(fd_);
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::mutex mutex_;
+};
+
+std::string FormatSeconds(double s) {
+  std::ostringstream out;
+  const int total = static_cast<int>(s + 0.5);
+  if (total >= 3600) out << total / 3600 << "h";
+  if (total >= 60) out << std::setw(total >= 3600 ? 2 : 1) << std::setfill('0') << (total / 60) % 60 << "m";
+  out << std::setw(total >= 60 ? 2 : 1) << std::setfill('0') << total % 60 << "s";
+  return out.str();
+}
+
+}  // namespace
+
+nlohmann::json RunEnvironment() {
+  char host[256] = {0};
+  gethostname(host, sizeof(host) - 1);
+  std::string revision =
+      CommandOutput("git -C '" WARMSTART_SOURCE_DIR "' rev-parse HEAD 2>/dev/null");
+  if (revision.empty()) revision = "unknown";
+  const bool dirty =
+      !CommandOutput("git -C '" WARMSTART_SOURCE_DIR "' status --porcelain 2>/dev/null").empty();
+  return {{"git_revision", revision},
+          {"git_dirty", dirty},
+          {"build_type", WARMSTART_BUILD_TYPE},
+          {"host", host},
+          {"cpu", CpuModel()},
+          {"hardware_threads", std::thread::hardware_concurrency()}};
+}
+
+std::vector<std::string> RecordedKeys(const std::string& runs_path) {
+  std::vector<std::string> keys;
+  std::ifstream in(runs_path);
+  if (!in) return keys;
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  size_t begin = 0;
+  int line_number = 0;
+  size_t good_end = 0;
+  while (begin < text.size()) {
+    const size_t end = text.find('\n', begin);
+    ++line_number;
+    if (end == std::string::npos) break;  // a torn last line: dropped below
+    const std::string line = text.substr(begin, end - begin);
+    if (!line.empty()) {
+      nlohmann::json record;
+      try {
+        record = nlohmann::json::parse(line);
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(runs_path + ":" + std::to_string(line_number) + ": not a JSON record");
+      }
+      if (!record.is_object() || !record.contains("key") || !record["key"].is_string()) {
+        throw InputError(runs_path + ":" + std::to_string(line_number) +
+                         ": expected a run record with a \"key\"");
+      }
+      keys.push_back(record["key"].get<std::string>());
+    }
+    begin = end + 1;
+    good_end = begin;
+  }
+  if (good_end < text.size()) {  // truncate the torn line so that appends start clean
+    std::filesystem::resize_file(runs_path, good_end);
+  }
+  return keys;
+}
+
+SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
+                      const RunFunction& run, std::ostream& progress) {
+  if (options.shard_count < 1 || options.shard_index < 1 ||
+      options.shard_index > options.shard_count) {
+    throw InputError("--shard: expected K/N with 1 <= K <= N, got " +
+                     std::to_string(options.shard_index) + "/" +
+                     std::to_string(options.shard_count));
+  }
+  if (options.jobs < 1) throw InputError("--jobs: expected an integer >= 1");
+  std::filesystem::create_directories(options.out_dir);
+  const std::string runs_path = options.out_dir + "/runs.jsonl";
+  if (!options.resume && std::filesystem::exists(runs_path) &&
+      std::filesystem::file_size(runs_path) > 0) {
+    throw InputError(runs_path + ": already holds runs; pass --resume to continue that sweep, or "
+                     "choose another --out");
+  }
+  const std::vector<std::string> recorded = RecordedKeys(runs_path);
+  const std::set<std::string> done(recorded.begin(), recorded.end());
+
+  std::vector<RunSpec> todo;
+  SweepSummary summary;
+  for (const auto& spec : ExpandRuns(config)) {
+    if (spec.index % options.shard_count != options.shard_index - 1) continue;
+    ++summary.total;
+    if (done.count(spec.key)) {
+      ++summary.skipped;
+      continue;
+    }
+    todo.push_back(spec);
+  }
+
+  nlohmann::json sweep_record = {{"schema", "warmstart.sweep-run/1"},
+                                 {"config", ToJson(config)},
+                                 {"config_hash", ConfigHash(config)},
+                                 {"config_file", config.source},
+                                 {"environment", RunEnvironment()},
+                                 {"jobs", options.jobs},
+                                 {"shard", std::to_string(options.shard_index) + "/" +
+                                               std::to_string(options.shard_count)},
+                                 {"runs_in_shard", summary.total}};
+  WriteJsonFile(options.out_dir + "/sweep.json", sweep_record);
+
+  DurableAppender appender(runs_path);
+  std::atomic<int> next{0}, finished{0}, failed{0}, errors{0};
+  std::mutex progress_mutex;
+  const bool live = !options.force_plain_progress && isatty(STDERR_FILENO) && &progress == &std::cerr;
+  const auto start = std::chrono::steady_clock::now();
+  const std::string hash = ConfigHash(config);
+
+  auto report = [&](const RunSpec& spec, bool success) {
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    const int n = finished.load();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = n > 0 ? elapsed / n * (static_cast<int>(todo.size()) - n) : 0;
+    std::ostringstream line;
+    line << "[" << n + summary.skipped << "/" << summary.total << "] failures " << failed.load()
+         << "  elapsed " << FormatSeconds(elapsed) << "  eta " << FormatSeconds(eta);
+    if (live) {
+      progress << "\r" << line.str() << "   " << std::flush;
+    } else {
+      progress << line.str() << "  " << spec.scene.label << " seed " << spec.world_seed << " run "
+               << spec.run_index << " " << spec.planner.label << (success ? " ok" : " FAILED")
+               << "\n";
+    }
+  };
+
+  auto worker = [&] {
+    for (;;) {
+      const int i = next.fetch_add(1);
+      if (i >= static_cast<int>(todo.size())) return;
+      const RunSpec& spec = todo[i];
+      nlohmann::json record;
+      try {
+        record = run(spec);
+      } catch (const std::exception& e) {
+        record = {{"schema", "warmstart.flight/1"},
+                  {"success", false},
+                  {"failure_reason", "error"},
+                  {"error", e.what()}};
+        ++errors;
+      }
+      record["key"] = spec.key;
+      record["config_hash"] = hash;
+      record["sweep"] = config.name;
+      record["scene"] = spec.scene.label;
+      record["world_seed"] = spec.world_seed;
+      record["run_seed"] = spec.run_seed;
+      record["run_index"] = spec.run_index;
+      record["planner"] = spec.planner.label;
+      record["initializer"] = spec.planner.initializer;
+      const bool success = record.value("success", false);
+      if (!success) ++failed;
+      appender.Append(record.dump());
+      ++finished;
+      report(spec, success);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(options.jobs, std::max<size_t>(1, todo.size())); ++j) {
+    threads.emplace_back(worker);
+  }
+  for (auto& t : threads) t.join();
+  if (live && !todo.empty()) progress << "\n";
+  summary.ran = finished.load();
+  summary.failed = failed.load();
+  summary.errors = errors.load();
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace warmstart::sweep

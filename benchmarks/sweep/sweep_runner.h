@@ -1,0 +1,50 @@
+#pragma once
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "benchmarks/sweep/sweep_config.h"
+
+namespace warmstart::sweep {
+
+struct SweepOptions {
+  std::string out_dir;
+  int jobs = 1;             // flights in parallel (threads)
+  bool resume = false;      // skip runs already in out_dir/runs.jsonl
+  int shard_index = 1;      // run the shard_index-th (1-based) of shard_count disjoint parts
+  int shard_count = 1;
+  bool force_plain_progress = false;  // plain progress lines even on a terminal
+};
+
+// Flies (or solves) one run and returns its record; may throw: the runner records the error
+// as a failed run and goes on.
+using RunFunction = std::function<nlohmann::json(const RunSpec&)>;
+
+struct SweepSummary {
+  int total = 0;    // runs in this shard
+  int skipped = 0;  // already recorded (resume)
+  int ran = 0;
+  int failed = 0;   // unsuccessful runs among those ran (errors included)
+  int errors = 0;   // runs that threw
+  double wall_s = 0;
+};
+
+// Runs every run of the shard not yet recorded, `jobs` at a time. Each finished record, with
+// the run's identity (key, config_hash, scene, world_seed, run_seed, run_index, planner,
+// initializer) merged in, is appended to out_dir/runs.jsonl and fsync'ed, so a crash or kill
+// loses at most the runs in progress. out_dir/sweep.json holds the resolved config and where it
+// ran. Without `resume`, an existing runs.jsonl is an error (nothing is overwritten).
+SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
+                      const RunFunction& run, std::ostream& progress);
+
+// The keys recorded in a runs.jsonl; a torn last line (a killed writer) is dropped from the
+// file. A malformed complete line is an InputError naming file and line.
+std::vector<std::string> RecordedKeys(const std::string& runs_path);
+
+// Where the sweep ran: git revision, build type, host, CPU.
+nlohmann::json RunEnvironment();
+
+}  // namespace warmstart::sweep

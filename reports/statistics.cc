@@ -1,0 +1,105 @@
+#include "reports/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+
+namespace warmstart::reports {
+
+double Mean(const std::vector<double>& values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return std::accumulate(values.begin(), values.end(), 0.0) / values.size();
+}
+
+double Median(const std::vector<double>& values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> sorted = values;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t n = sorted.size();
+  return n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+}
+
+Interval WilsonInterval(int successes, int trials, double z) {
+  if (trials <= 0) return {0, 1};
+  const double n = trials, p = successes / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+Interval BootstrapMeanInterval(const std::vector<double>& values, int resamples, uint64_t seed) {
+  if (values.empty()) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    return {nan, nan};
+  }
+  std::mt19937_64 rng(seed);
+  std::vector<double> means(resamples);
+  for (int r = 0; r < resamples; ++r) {
+    double sum = 0;
+    for (size_t i = 0; i < values.size(); ++i) sum += values[rng() % values.size()];
+    means[r] = sum / values.size();
+  }
+  std::sort(means.begin(), means.end());
+  auto at = [&](double q) {
+    const double position = q * (resamples - 1);
+    const size_t lo = static_cast<size_t>(std::floor(position));
+    const size_t hi = std::min(lo + 1, means.size() - 1);
+    return means[lo] + (position - lo) * (means[hi] - means[lo]);
+  };
+  return {at(0.025), at(0.975)};
+}
+
+double WilcoxonSignedRankP(const std::vector<double>& differences) {
+  std::vector<double> d;
+  for (double x : differences) {
+    if (x != 0 && std::isfinite(x)) d.push_back(x);
+  }
+  const int n = static_cast<int>(d.size());
+  if (n == 0) return 1.0;
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return std::abs(d[a]) < std::abs(d[b]); });
+  std::vector<double> rank(n);
+  bool ties = false;
+  double tie_term = 0;  // sum of t^3 - t over tie groups
+  for (int i = 0; i < n;) {
+    int j = i;
+    while (j + 1 < n && std::abs(d[order[j + 1]]) == std::abs(d[order[i]])) ++j;
+    const double average = 0.5 * (i + j) + 1;
+    for (int k = i; k <= j; ++k) rank[order[k]] = average;
+    const int t = j - i + 1;
+    if (t > 1) {
+      ties = true;
+      tie_term += static_cast<double>(t) * t * t - t;
+    }
+    i = j + 1;
+  }
+  double w_plus = 0;
+  for (int i = 0; i < n; ++i) {
+    if (d[i] > 0) w_plus += rank[i];
+  }
+  const double total = n * (n + 1) / 2.0;
+  if (n <= 25 && !ties) {
+    // Exact: number of subsets of {1..n} with each rank sum, by dynamic programming.
+    const int max_sum = n * (n + 1) / 2;
+    std::vector<double> count(max_sum + 1, 0.0);
+    count[0] = 1;
+    for (int r = 1; r <= n; ++r) {
+      for (int s = max_sum; s >= r; --s) count[s] += count[s - r];
+    }
+    const double w = std::min(w_plus, total - w_plus);
+    double tail = 0;
+    for (int s = 0; s <= static_cast<int>(std::floor(w + 1e-9)); ++s) tail += count[s];
+    return std::min(1.0, 2 * tail / std::pow(2.0, n));
+  }
+  const double mean = total / 2;
+  const double variance = n * (n + 1) * (2 * n + 1) / 24.0 - tie_term / 48.0;
+  if (variance <= 0) return 1.0;
+  const double z = (std::abs(w_plus - mean) - 0.5) / std::sqrt(variance);
+  return std::min(1.0, std::erfc(std::max(0.0, z) / std::sqrt(2.0)));
+}
+
+}  // namespace warmstart::reports

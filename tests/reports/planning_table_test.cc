@@ -1,0 +1,95 @@
+#include "reports/planning_table.h"
+
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace warmstart::reports {
+namespace {
+
+using ::testing::HasSubstr;
+
+nlohmann::json Flight(const std::string& scene, const std::string& planner, int run, bool success,
+                      double cost, double time_ms, double iterations) {
+  return {{"schema", "warmstart.flight/1"}, {"key", scene + planner + std::to_string(run)},
+          {"scene", scene}, {"planner", planner}, {"world_seed", 1}, {"run_seed", run},
+          {"success", success}, {"trajectory_cost", cost}, {"mean_replan_time_ms", time_ms},
+          {"mean_iterations", iterations}};
+}
+
+// Two scenes, two planners, four paired runs each; "neural" needs 25% fewer iterations.
+std::vector<nlohmann::json> FixedRuns() {
+  std::vector<nlohmann::json> runs;
+  for (const char* scene : {"poles", "forest"}) {
+    for (int run = 0; run < 4; ++run) {
+      const double base = 10 + run;
+      runs.push_back(Flight(scene, "uniform", run, run != 3, 38 + run, 0.4 + 0.1 * run, base));
+      runs.push_back(Flight(scene, "neural", run, true, 37 + run, 0.3 + 0.1 * run, 0.75 * base));
+    }
+  }
+  return runs;
+}
+
+TEST(PlanningTableTest, StatisticsMatchHandComputedValues) {
+  const PlanningTable table = BuildPlanningTable(FixedRuns(), "uniform");
+  EXPECT_EQ(table.scenes, (std::vector<std::string>{"poles", "forest", "all"}));
+  const PlanningCell* uniform = table.Find("poles", "uniform");
+  ASSERT_NE(uniform, nullptr);
+  EXPECT_EQ(uniform->flights, 4);
+  EXPECT_EQ(uniform->successes, 3);
+  EXPECT_DOUBLE_EQ(uniform->success_rate, 0.75);
+  EXPECT_DOUBLE_EQ(uniform->cost.mean_successful, 39);        // (38 + 39 + 40) / 3
+  EXPECT_DOUBLE_EQ(uniform->cost.mean_all, 39.5);
+  EXPECT_DOUBLE_EQ(uniform->iterations.mean_successful, 11);  // (10 + 11 + 12) / 3
+  EXPECT_DOUBLE_EQ(uniform->iterations.median_all, 11.5);
+  EXPECT_FALSE(uniform->has_comparison);
+  const PlanningCell* neural = table.Find("poles", "neural");
+  ASSERT_TRUE(neural->has_comparison);
+  EXPECT_EQ(neural->iterations_vs_reference.pairs, 4);
+  EXPECT_NEAR(neural->iterations_vs_reference.relative_change, -0.25, 1e-12);
+  EXPECT_NEAR(neural->iterations_vs_reference.wilcoxon_p, 2.0 / 16, 1e-12);  // n = 4, all lower
+  const PlanningCell* all = table.Find("all", "neural");
+  EXPECT_EQ(all->flights, 8);
+  // 8 pairs whose differences come in 4 tied pairs: the normal approximation, variance
+  // 8*9*17/24 - 4*6/48 = 50.5, W+ = 0 against a mean of 18.
+  EXPECT_NEAR(all->iterations_vs_reference.wilcoxon_p,
+              std::erfc((18 - 0.5) / std::sqrt(50.5) / std::sqrt(2.0)), 1e-12);
+}
+
+TEST(PlanningTableTest, LatexIsBalancedBooktabsAndBoldsTheBest) {
+  const std::string tex = PlanningLatex(BuildPlanningTable(FixedRuns(), "uniform"));
+  int depth = 0;
+  for (char c : tex) {
+    depth += c == '{' ? 1 : c == '}' ? -1 : 0;
+    ASSERT_GE(depth, 0);
+  }
+  EXPECT_EQ(depth, 0);
+  EXPECT_THAT(tex, HasSubstr("\\toprule"));
+  EXPECT_THAT(tex, HasSubstr("\\midrule"));
+  EXPECT_THAT(tex, HasSubstr("\\bottomrule"));
+  EXPECT_THAT(tex, HasSubstr("\\begin{tabular}{cccc}"));
+  // poles: success uniform 0.75 vs neural 1.00 -> neural bold; iterations 8.25 (neural) bold.
+  EXPECT_THAT(tex, HasSubstr("Success Rate & 0.75 & \\textbf{1.00}"));
+  EXPECT_THAT(tex, HasSubstr("Avg. Opt. Iterations & 11.00 & \\textbf{8.62}"));
+  // Every row of the tabular has the same number of columns.
+  size_t pos = 0;
+  while ((pos = tex.find("Avg.", pos)) != std::string::npos) {
+    const size_t end = tex.find("\\\\", pos);
+    EXPECT_EQ(std::count(tex.begin() + pos, tex.begin() + end, '&'), 2);
+    pos = end;
+  }
+}
+
+TEST(PlanningTableTest, MarkdownHasPairedChangesAndJsonHasEveryCell) {
+  const PlanningTable table = BuildPlanningTable(FixedRuns(), "uniform");
+  const std::string md = PlanningMarkdown(table);
+  EXPECT_THAT(md, HasSubstr("| poles | Success Rate | 0.75 | **1.00** |"));
+  EXPECT_THAT(md, HasSubstr("-25.0% (p=0.125)"));
+  const auto j = PlanningJson(table);
+  EXPECT_EQ(j["schema"], "warmstart.report/1");
+  EXPECT_EQ(j["cells"].size(), 6u);
+}
+
+}  // namespace
+}  // namespace warmstart::reports

@@ -1,0 +1,58 @@
+#include "reports/statistics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace warmstart::reports {
+namespace {
+
+TEST(StatisticsTest, MeanAndMedian) {
+  EXPECT_DOUBLE_EQ(Mean({1, 2, 6}), 3);
+  EXPECT_DOUBLE_EQ(Median({5, 1, 3}), 3);
+  EXPECT_DOUBLE_EQ(Median({4, 1, 3, 2}), 2.5);
+  EXPECT_TRUE(std::isnan(Mean({})));
+}
+
+TEST(StatisticsTest, WilsonIntervalMatchesHandComputation) {
+  // p = 0.8, n = 10, z = 1.96: centre 0.99208 / 1.38416, half 0.313624 / 1.38416.
+  const Interval i = WilsonInterval(8, 10);
+  EXPECT_NEAR(i.low, 0.490156, 1e-5);
+  EXPECT_NEAR(i.high, 0.943318, 1e-5);
+  const Interval all = WilsonInterval(20, 20);
+  EXPECT_NEAR(all.high, 1.0, 1e-12);
+  EXPECT_NEAR(all.low, 20.0 / (20 + 3.8416), 1e-4);
+}
+
+TEST(StatisticsTest, WilcoxonExactSmallSamples) {
+  EXPECT_NEAR(WilcoxonSignedRankP({1, 2, 3, 4, 5}), 2.0 / 32, 1e-12);
+  // Ranks 1..6, W- = 1 + 4 = 5; 10 of the 64 sign patterns have a rank sum <= 5.
+  EXPECT_NEAR(WilcoxonSignedRankP({-1, 2, 3, -4, 5, 6}), 20.0 / 64, 1e-12);
+  EXPECT_NEAR(WilcoxonSignedRankP({0, 0, 1, 2, 3, 4, 5}), 2.0 / 32, 1e-12);  // zeros dropped
+  EXPECT_EQ(WilcoxonSignedRankP({0, 0}), 1.0);
+}
+
+TEST(StatisticsTest, WilcoxonNormalApproximationWithTies) {
+  // 30 equal positive differences: W+ = 465, mean 232.5, variance 2363.75 - 26970/48.
+  std::vector<double> d(30, 1.0);
+  const double z = (465 - 232.5 - 0.5) / std::sqrt(2363.75 - 26970.0 / 48);
+  EXPECT_NEAR(WilcoxonSignedRankP(d), std::erfc(z / std::sqrt(2.0)), 1e-12);
+  // Symmetric differences: no evidence at all.
+  EXPECT_GT(WilcoxonSignedRankP({-3, -2, -1, 1, 2, 3, -1, 1, -2, 2, 3, -3, 4, -4, 5, -5, 6, -6,
+                                 7, -7, 8, -8, 9, -9, 10, -10, 11, -11}),
+            0.9);
+}
+
+TEST(StatisticsTest, BootstrapIntervalIsDeterministicAndCoversTheMean) {
+  const std::vector<double> v = {3, 5, 4, 6, 5, 4, 7, 5, 4, 6};
+  const Interval a = BootstrapMeanInterval(v, 2000, 7), b = BootstrapMeanInterval(v, 2000, 7);
+  EXPECT_EQ(a.low, b.low);
+  EXPECT_EQ(a.high, b.high);
+  EXPECT_LT(a.low, Mean(v));
+  EXPECT_GT(a.high, Mean(v));
+  EXPECT_GT(a.low, 4.0);
+  EXPECT_LT(a.high, 5.9);
+}
+
+}  // namespace
+}  // namespace warmstart::reports
