@@ -1,0 +1,71 @@
+#include "benchmarks/sweep/sweep_config.h"
+
+#include <functional>
+#include <set>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+
+namespace warmstart::sweep {
+namespace {
+
+using ::testing::HasSubstr;
+
+nlohmann::json Config() {
+  return nlohmann::json::parse(R"({
+    "schema": "warmstart.sweep/1", "name": "t",
+    "scenes": ["poles", {"scene": "random-4", "label": "r4", "overrides": {"count": 5}}],
+    "world_seeds": [1, 2], "runs_per_cell": 3,
+    "planners": ["uniform", {"initializer": "astar", "label": "Geo", "params": {"clearance_m": 0.4}}],
+    "optimizer": {"max_iterations": 50}})");
+}
+
+TEST(SweepConfigTest, ExpandsAPairedDesign) {
+  const SweepConfig config = SweepConfigFromJson(Config(), "s.json");
+  const auto runs = ExpandRuns(config);
+  ASSERT_EQ(runs.size(), 2u * 2 * 3 * 2);
+  std::set<std::string> keys;
+  for (const auto& r : runs) keys.insert(r.key);
+  EXPECT_EQ(keys.size(), runs.size());
+  // Both planners of a cell share the run seed; different runs differ.
+  EXPECT_EQ(runs[0].run_seed, runs[1].run_seed);
+  EXPECT_NE(runs[0].planner.label, runs[1].planner.label);
+  EXPECT_NE(runs[0].run_seed, runs[2].run_seed);
+  EXPECT_EQ(runs[1].planner.params["clearance_m"], 0.4);
+  EXPECT_EQ(runs.back().scene.label, "r4");
+}
+
+TEST(SweepConfigTest, HashChangesWithTheConfig) {
+  auto a = Config(), b = Config();
+  b["runs_per_cell"] = 4;
+  EXPECT_NE(ConfigHash(SweepConfigFromJson(a, "s")), ConfigHash(SweepConfigFromJson(b, "s")));
+  EXPECT_EQ(ConfigHash(SweepConfigFromJson(a, "s")), ConfigHash(SweepConfigFromJson(a, "s")));
+}
+
+TEST(SweepConfigTest, BadConfigsNameFileAndKey) {
+  auto error_of = [](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json j = Config();
+    edit(j);
+    try {
+      SweepConfigFromJson(j, "s.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(error_of([](auto& j) { j["colour"] = 1; }), HasSubstr("s.json: colour: unknown key"));
+  EXPECT_THAT(error_of([](auto& j) { j["runs_per_cell"] = 0; }), HasSubstr("runs_per_cell"));
+  EXPECT_THAT(error_of([](auto& j) { j["planners"].push_back("uniform"); }),
+              HasSubstr("planners[2].label: expected a unique planner label"));
+  EXPECT_THAT(error_of([](auto& j) { j["scenes"][1]["bogus"] = 1; }),
+              HasSubstr("scenes[1].bogus: unknown key"));
+  EXPECT_THAT(error_of([](auto& j) { j["experiment"] = "party"; }), HasSubstr("experiment"));
+  EXPECT_THAT(error_of([](auto& j) { j["world_seeds"] = {-1}; }), HasSubstr("world_seeds"));
+  EXPECT_THAT(error_of([](auto& j) { j.erase("planners"); }),
+              HasSubstr("planners: required key is missing"));
+}
+
+}  // namespace
+}  // namespace warmstart::sweep
