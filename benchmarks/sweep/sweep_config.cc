@@ -49,7 +49,7 @@ PlannerSpec ReadPlanner(const nlohmann::json& entry, const std::string& source,
   planner.initializer = r.String("initializer");
   planner.label = r.String("label", planner.initializer);
   if (r.Has("params")) planner.params = r.Object("params").json();
-  if (r.Has("flight")) planner.flight = r.Object("flight").json();
+  if (r.Has("overrides")) planner.overrides = r.Object("overrides").json();
   r.ExpectNoUnknownKeys();
   return planner;
 }
@@ -135,7 +135,7 @@ nlohmann::json ToJson(const SweepConfig& c) {
   nlohmann::json planners = nlohmann::json::array();
   for (const auto& p : c.planners) {
     planners.push_back({{"label", p.label}, {"initializer", p.initializer}, {"params", p.params},
-                        {"flight", p.flight}});
+                        {"overrides", p.overrides}});
   }
   return {{"schema", kSweepSchema}, {"name", c.name},       {"experiment", c.experiment},
           {"scenes", scenes},       {"world_seeds", c.world_seeds},

@@ -23,7 +23,8 @@ struct PlannerSpec {
   std::string label;
   std::string initializer;
   nlohmann::json params = nlohmann::json::object();
-  nlohmann::json flight = nlohmann::json::object();  // per-planner flight overrides
+  // Per-planner config sections on top of the sweep's: {"flight": {...}, "optimizer": {...}}.
+  nlohmann::json overrides = nlohmann::json::object();
 };
 
 // `warmstart.sweep/1`. Every planner sees the same worlds, goals and noise for the same run
