@@ -1,0 +1,187 @@
+#!/usr/bin/env python3
+"""Figures from warmstart sweep directories (Debian's python3-matplotlib).
+
+  scripts/plot_report.py DIR [DIR ...] -o FIG_DIR [--traces TRACE.json ...]
+
+Writes, as PNG and PDF:
+  iterations.*      box plots of mean L-BFGS iterations per flight, per scene and planner
+  replan_time.*     box plots of mean replanning time (ms) per flight, per scene and planner
+  success.*         success rate per scene and planner, with Wilson 95% intervals
+  flight-<name>.*   for each --traces file (from `warmstart fly --trace`): top view with the
+                    initial guesses dashed and the optimized trajectories solid
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load_runs(directories):
+    runs = []
+    for directory in directories:
+        path = os.path.join(directory, "runs.jsonl")
+        with open(path) as f:
+            for number, line in enumerate(f, 1):
+                if not line.endswith("\n"):
+                    break  # torn last line of an interrupted sweep
+                line = line.strip()
+                if not line:
+                    continue
+                try:
+                    runs.append(json.loads(line))
+                except json.JSONDecodeError as e:
+                    sys.exit(f"{path}:{number}: not a JSON record ({e})")
+    return runs
+
+
+def ordered(values):
+    seen = []
+    for v in values:
+        if v not in seen:
+            seen.append(v)
+    return seen
+
+
+def wilson(successes, n, z=1.96):
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    denominator = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denominator
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denominator
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def save(fig, out_dir, name):
+    for ext in ("png", "pdf"):
+        fig.savefig(os.path.join(out_dir, f"{name}.{ext}"), dpi=150, bbox_inches="tight")
+    plt.close(fig)
+
+
+def box_plot(runs, key, ylabel, out_dir, name):
+    scenes = ordered(r.get("scene", "?") for r in runs)
+    planners = ordered(r.get("planner", "?") for r in runs)
+    fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(scenes) * len(planners) / 2), 4))
+    width = 0.8 / max(1, len(planners))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for j, planner in enumerate(planners):
+        data, positions = [], []
+        for i, scene in enumerate(scenes):
+            values = [r[key] for r in runs
+                      if r.get("scene") == scene and r.get("planner") == planner
+                      and isinstance(r.get(key), (int, float)) and r.get("success")]
+            data.append(values if values else [float("nan")])
+            positions.append(i + (j - (len(planners) - 1) / 2) * width)
+        parts = ax.boxplot(data, positions=positions, widths=width * 0.9, patch_artist=True,
+                           showfliers=False)
+        for box in parts["boxes"]:
+            box.set_facecolor(colours[j % len(colours)])
+            box.set_alpha(0.7)
+        ax.plot([], [], color=colours[j % len(colours)], linewidth=8, alpha=0.7, label=planner)
+    ax.set_xticks(range(len(scenes)))
+    ax.set_xticklabels(scenes, rotation=30, ha="right")
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{ylabel} per successful flight")
+    ax.legend(fontsize="small")
+    ax.grid(axis="y", alpha=0.3)
+    save(fig, out_dir, name)
+
+
+def success_bars(runs, out_dir):
+    scenes = ordered(r.get("scene", "?") for r in runs)
+    planners = ordered(r.get("planner", "?") for r in runs)
+    fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(scenes) * len(planners)), 4))
+    width = 0.8 / max(1, len(planners))
+    for j, planner in enumerate(planners):
+        rates, lows, highs, xs = [], [], [], []
+        for i, scene in enumerate(scenes):
+            cell = [r for r in runs if r.get("scene") == scene and r.get("planner") == planner]
+            n = len(cell)
+            k = sum(1 for r in cell if r.get("success"))
+            rate = k / n if n else 0.0
+            low, high = wilson(k, n)
+            rates.append(rate)
+            lows.append(rate - low)
+            highs.append(high - rate)
+            xs.append(i + (j - (len(planners) - 1) / 2) * width)
+        ax.bar(xs, rates, width * 0.9, yerr=[lows, highs], capsize=2, label=planner, alpha=0.8)
+    ax.set_xticks(range(len(scenes)))
+    ax.set_xticklabels(scenes, rotation=30, ha="right")
+    ax.set_ylim(0, 1.05)
+    ax.set_ylabel("success rate")
+    ax.set_title("Success rate (Wilson 95% intervals)")
+    ax.legend(fontsize="small")
+    ax.grid(axis="y", alpha=0.3)
+    save(fig, out_dir, "success")
+
+
+def draw_obstacle(ax, o):
+    kind = o.get("type")
+    if kind == "box":
+        cx, cy = o["center"][0], o["center"][1]
+        sx, sy = o["size"][0] / 2, o["size"][1] / 2
+        c, s = math.cos(o.get("yaw", 0.0)), math.sin(o.get("yaw", 0.0))
+        corners = [(cx + c * x - s * y, cy + s * x + c * y)
+                   for x, y in ((-sx, -sy), (sx, -sy), (sx, sy), (-sx, sy))]
+        ax.add_patch(plt.Polygon(corners, color="0.45"))
+    elif kind in ("cylinder", "sphere"):
+        ax.add_patch(plt.Circle((o["center"][0], o["center"][1]), o["radius"], color="0.45"))
+    elif kind == "tree":
+        ax.add_patch(plt.Circle((o["base"][0], o["base"][1]), o["crown_radius"], color="0.7"))
+        ax.add_patch(plt.Circle((o["base"][0], o["base"][1]), o["trunk_radius"], color="0.35"))
+
+
+def flight_figure(trace_path, out_dir):
+    with open(trace_path) as f:
+        trace = json.load(f)
+    fig, ax = plt.subplots(figsize=(10, 4))
+    for o in trace.get("world", {}).get("obstacles", []):
+        draw_obstacle(ax, o)
+    for plan in trace.get("plans", []):
+        for guess in plan.get("initial_guesses", []):
+            xs = [p[0] for p in guess]
+            ys = [p[1] for p in guess]
+            ax.plot(xs, ys, "--", color="tab:blue", linewidth=0.8, alpha=0.7)
+        samples = plan.get("trajectory", [])
+        if samples:
+            ax.plot([p[0] for p in samples], [p[1] for p in samples], "-", color="tab:green",
+                    linewidth=1.0, alpha=0.8)
+    flown = trace.get("states", [])
+    if flown:
+        ax.plot([s["position"][0] for s in flown], [s["position"][1] for s in flown], "-",
+                color="black", linewidth=1.5, label="flown")
+    ax.plot([], [], "--", color="tab:blue", label="initial guesses")
+    ax.plot([], [], "-", color="tab:green", label="optimized")
+    ax.set_aspect("equal")
+    ax.legend(fontsize="small", loc="upper left")
+    ax.set_title(os.path.splitext(os.path.basename(trace_path))[0])
+    save(fig, out_dir, "flight-" + os.path.splitext(os.path.basename(trace_path))[0])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("directories", nargs="*")
+    parser.add_argument("-o", "--out", required=True)
+    parser.add_argument("--traces", nargs="*", default=[])
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    if args.directories:
+        runs = [r for r in load_runs(args.directories) if r.get("schema") == "warmstart.flight/1"]
+        if not runs:
+            sys.exit("no flight records in " + ", ".join(args.directories))
+        box_plot(runs, "mean_iterations", "mean L-BFGS iterations", args.out, "iterations")
+        box_plot(runs, "mean_replan_time_ms", "mean replanning time (ms)", args.out, "replan_time")
+        success_bars(runs, args.out)
+    for trace in args.traces:
+        flight_figure(trace, args.out)
+
+
+if __name__ == "__main__":
+    main()
