@@ -20,5 +20,7 @@ void AddListCommand(CLI::App* app, AppContext* context, int* exit_code);
 void AddWorldCommands(CLI::App* app, int* exit_code);
 // `render`: one depth image of a world from a pose.
 void AddRenderCommand(CLI::App* app, int* exit_code);
+// `map`: an occupancy map and ESDF built from depth images rendered at a list of poses.
+void AddMapCommand(CLI::App* app, int* exit_code);
 
 }  // namespace warmstart::apps

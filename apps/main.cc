@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   warmstart::apps::AddListCommand(&app, &context, &exit_code);
   warmstart::apps::AddWorldCommands(&app, &exit_code);
   warmstart::apps::AddRenderCommand(&app, &exit_code);
+  warmstart::apps::AddMapCommand(&app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

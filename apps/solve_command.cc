@@ -6,7 +6,12 @@
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "initializers/planner.h"
+#include "mapping/esdf.h"
+#include "mapping/mapping_config.h"
+#include "mapping/occupancy_map.h"
 #include "optimizer/config_json.h"
+#include "sensors/depth_camera.h"
+#include "sensors/view_integration.h"
 #include "worlds/known_map.h"
 #include "worlds/problem_file.h"
 
@@ -74,18 +79,38 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
         JsonObjectReader(problem.optimizer_overrides, problem.source, "optimizer"), {});
     worlds::CheckGuessDurations(problem, config.time_map.min_s, config.time_map.max_s);
 
-    std::unique_ptr<MapView> map;
+    // The map the planner sees: the true world rasterised ("known"), or an online map built
+    // from one depth view at the drone pose ("depth").
+    std::shared_ptr<const MapView> map;
+    std::string map_policy = "known";
+    DepthImage depth;
+    nlohmann::json depth_map_info;
     if (problem.map_source == "known") {
       worlds::KnownMapConfig map_config;
       map_config.altitude_m = problem.start.position.z();
       map_config.dimension = problem.dimension;
       map = worlds::MakeKnownMap(problem.world, map_config);
     } else {
-      throw InputError(problem.source + ": map_source: \"depth\" is not available in this build "
-                       "yet; use \"known\"");
+      const sensors::DepthCamera camera(problem.world);
+      mapping::OccupancyMap occupancy(sensors::MappingConfigForWorld(
+          problem.world, problem.dimension, problem.start.position.z()));
+      sensors::IntegratedView view = sensors::RenderAndIntegrate(camera, problem.pose, 0.0, &occupancy);
+      depth = std::move(view.depth);
+      const auto snapshot = occupancy.Snapshot();
+      const mapping::CellCounts counts = mapping::CountCells(*snapshot);
+      map_policy = std::string(snapshot->unknown_policy_name());
+      depth_map_info = {{"mapping", mapping::ToJson(occupancy.config())},
+                        {"hit_fraction", sensors::HitFraction(depth)},
+                        {"occupied_cells", counts.occupied},
+                        {"free_cells", counts.free},
+                        {"unknown_cells", counts.unknown},
+                        {"render_time_ms", view.render_ms},
+                        {"integrate_time_ms", view.integrate_ms}};
+      map = snapshot;
     }
 
     Observation obs;
+    if (problem.map_source != "known") obs.depth = &depth;
     obs.T_world_body = problem.pose;
     obs.body_velocity = problem.pose.linear().transpose() * problem.velocity;
     obs.start = problem.start;
@@ -125,6 +150,8 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
     out["initializer"] = initializer_name;
     out["initializer_params"] = initializer_config;
     out["map_source"] = problem.map_source;
+    out["map_policy"] = map_policy;
+    if (!depth_map_info.is_null()) out["depth_map"] = depth_map_info;
     out["seed"] = opt->seed;
     out["init_status"] = ToString(result.init.status);
     out["init_message"] = result.init.message;

@@ -388,4 +388,22 @@ Occupancy EsdfMap::At(const Eigen::Vector3d& p) const {
   return static_cast<Occupancy>(states_[geometry_.Index(c)]);
 }
 
+CellCounts CountCells(const EsdfMap& map) {
+  CellCounts counts;
+  for (uint8_t s : map.states()) {
+    switch (static_cast<Occupancy>(s)) {
+      case Occupancy::kFree:
+        ++counts.free;
+        break;
+      case Occupancy::kOccupied:
+        ++counts.occupied;
+        break;
+      default:
+        ++counts.unknown;
+        break;
+    }
+  }
+  return counts;
+}
+
 }  // namespace warmstart::mapping

@@ -151,4 +151,10 @@ class EsdfMap : public MapView {
   int64_t stride_y_ = 0, stride_z_ = 0;
 };
 
+// How many cells of a map are in each occupancy state.
+struct CellCounts {
+  int64_t free = 0, occupied = 0, unknown = 0;
+};
+CellCounts CountCells(const EsdfMap& map);
+
 }  // namespace warmstart::mapping

@@ -4,7 +4,8 @@ find_package(PNG REQUIRED)
 add_library(warmstart_sensors
   depth_camera.cc
   depth_png.cc
+  view_integration.cc
 )
 target_include_directories(warmstart_sensors PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(warmstart_sensors PUBLIC warmstart_worlds warmstart_common
+target_link_libraries(warmstart_sensors PUBLIC warmstart_worlds warmstart_mapping warmstart_common
                       PRIVATE embree PNG::PNG Threads::Threads)

@@ -118,6 +118,110 @@ TEST(CliSolveTest, UnknownInitializerListsTheKnownOnes) {
   EXPECT_THAT(r.output, HasSubstr("unknown initializer \"nope\" (known: astar"));
 }
 
+TEST(CliSolveTest, DepthMapSolveUsesOneRenderedViewAndRecordsThePolicy) {
+  std::string text = kGoodProblem;
+  const std::string from = R"("start": {"position": [0, 0, 2])";
+  text.replace(text.find(from), from.size(),
+               R"("map_source": "depth", "pose": {"position": [0, 0, 2], "yaw_rad": 0},
+  "start": {"position": [0, 0, 2])");
+  const std::string problem = WriteFile("depth.json", text);
+  const RunResult r = RunCli("solve --problem " + problem + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["map_source"], "depth");
+  EXPECT_EQ(j["map_policy"], "free");
+  EXPECT_EQ(j["status"], "converged");
+  ASSERT_TRUE(j.contains("depth_map"));
+  EXPECT_GT(j["depth_map"]["occupied_cells"].get<int>(), 10);  // the pole ahead
+  EXPECT_GT(j["depth_map"]["free_cells"].get<int>(), 100);
+  EXPECT_GT(j["depth_map"]["hit_fraction"].get<double>(), 0.0);
+  EXPECT_EQ(j["depth_map"]["mapping"]["layout"], "2d");
+  EXPECT_EQ(j["depth_map"]["mapping"]["band_min_z_m"], 1.5);
+  // The known map records its own policy name.
+  const RunResult known = RunCli("solve --problem " + WriteFile("good.json", kGoodProblem) + " --json");
+  ASSERT_EQ(known.exit_code, 0) << known.output;
+  EXPECT_EQ(nlohmann::json::parse(known.output)["map_policy"], "known");
+  EXPECT_FALSE(nlohmann::json::parse(known.output).contains("depth_map"));
+}
+
+const char* kPoses = R"([{"position": [0, 0, 2], "yaw_rad": 0}, [1, 0, 2, 0], [2, 0, 2, 0.1]])";
+
+TEST(CliMapTest, WritesJsonAndPngMaps) {
+  const std::string poses = WriteFile("poses.json", kPoses);
+  const std::string json_path = ::testing::TempDir() + "/cli-map.json";
+  const RunResult r =
+      RunCli("map --scene poles --seed 1 --poses " + poses + " -o " + json_path + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto stats = nlohmann::json::parse(r.output);
+  EXPECT_EQ(stats["frames"], 3);
+  EXPECT_EQ(stats["unknown_policy"], "free");
+  EXPECT_GT(stats["occupied_cells"].get<int>(), 10);
+  EXPECT_GT(stats["free_cells"].get<int>(), 1000);
+  EXPECT_GT(stats["unknown_cells"].get<int>(), 1000);
+  std::ifstream in(json_path);
+  ASSERT_TRUE(in) << json_path;
+  const auto map = nlohmann::json::parse(in);
+  EXPECT_EQ(map["schema"], "warmstart.map/1");
+  EXPECT_EQ(map["frames_integrated"], 3);
+  EXPECT_EQ(map["unknown_policy"], "free");
+  int occupied = 0;
+  for (const auto& code : map["occupancy"]) occupied += code == 1 ? 1 : 0;
+  EXPECT_EQ(occupied, stats["occupied_cells"].get<int>());
+
+  // PNG, with a mapping file and a --set override on top; plain-text summary.
+  const std::string config = WriteFile("mapping.json", R"({"unknown_policy": "occupied"})");
+  const std::string png_path = ::testing::TempDir() + "/cli-map.png";
+  const RunResult png = RunCli("map --scene poles --seed 1 --poses " + poses + " -o " + png_path +
+                               " --mapping " + config + " --set resolution_m=0.2");
+  ASSERT_EQ(png.exit_code, 0) << png.output;
+  EXPECT_THAT(png.output, HasSubstr("mapped 3 frames of poles seed 1 into 200x120x1 cells"));
+  EXPECT_THAT(png.output, HasSubstr("unknown occupied"));
+  EXPECT_THAT(png.output, HasSubstr("occupied "));
+  EXPECT_THAT(png.output, HasSubstr("ms/frame"));
+  EXPECT_TRUE(std::ifstream(png_path).good());
+  EXPECT_TRUE(std::ifstream(::testing::TempDir() + "/cli-map-esdf.png").good());
+}
+
+TEST(CliMapTest, BadInputNamesFileAndEntry) {
+  struct Case {
+    std::string poses, extra, message;
+  };
+  const std::vector<Case> cases = {
+      {R"({"position": [0, 0, 2]})", "", "poses.json: top level: expected an array of poses"},
+      {R"([[0, 0, 2, 0], [1, 0, 2]])", "", "poses.json: [1]: expected [x, y, z, yaw_rad]"},
+      {R"([[0, 0, 2, 0], "north"])", "", "poses.json: [1]: expected {\"position\""},
+      {R"([{"position": [0, 0], "yaw_rad": 0}])", "", "poses.json: [0].position: expected"},
+      {R"([{"position": [0, 0, 2], "yaw_rad": 0, "roll": 1}])", "",
+       "poses.json: [0].roll: unknown key"},
+      {R"([{"position": [0, 0, 2]}])", "", "poses.json: [0].yaw_rad: required key is missing"},
+      {"[]", "", "poses.json: expected at least one pose"},
+      {"[[0, 0, 2, 0]]", "--set colour=1", "--set: colour: unknown key"},
+      {"[[0, 0, 2, 0]]", "--set unknown_policy=maybe", "--set: unknown_policy"},
+  };
+  for (const auto& c : cases) {
+    const std::string poses = WriteFile("poses.json", c.poses);
+    const RunResult r = RunCli("map --scene poles --seed 1 --poses " + poses + " -o " +
+                               ::testing::TempDir() + "/bad-map.json " + c.extra);
+    EXPECT_EQ(r.exit_code, 2) << c.message << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message)) << r.output;
+  }
+  const std::string poses = WriteFile("poses.json", kPoses);
+  const RunResult extension = RunCli("map --scene poles --poses " + poses + " -o map.txt");
+  EXPECT_EQ(extension.exit_code, 2);
+  EXPECT_THAT(extension.output, HasSubstr("--output: expected a file name ending in .json or .png"));
+  const std::string config = WriteFile("mapping.json", R"({"resolution_m": 0})");
+  const RunResult bad_config = RunCli("map --scene poles --poses " + poses + " -o " +
+                                      ::testing::TempDir() + "/bad-map.json --mapping " + config);
+  EXPECT_EQ(bad_config.exit_code, 2);
+  EXPECT_THAT(bad_config.output, HasSubstr("mapping.json: resolution_m: expected"));
+  const RunResult no_world = RunCli("map --poses " + poses + " -o map.json");
+  EXPECT_EQ(no_world.exit_code, 2);
+  EXPECT_THAT(no_world.output, HasSubstr("give --world FILE or --scene NAME"));
+  const RunResult missing = RunCli("map --scene poles --poses /nonexistent/poses.json -o map.json");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.output, HasSubstr("/nonexistent/poses.json: cannot open"));
+}
+
 TEST(CliListTest, ListsEveryInitializerWithDefaults) {
   const RunResult r = RunCli("list --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -1,0 +1,168 @@
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "mapping/esdf.h"
+#include "mapping/map_io.h"
+#include "mapping/mapping_config.h"
+#include "mapping/occupancy_map.h"
+#include "sensors/depth_camera.h"
+#include "sensors/view_integration.h"
+#include "worlds/scene_generator.h"
+#include "worlds/world_json.h"
+
+namespace warmstart::apps {
+namespace {
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The mapping config: defaults, then the --mapping file, then each --set KEY=VALUE (VALUE is
+// JSON, or a plain string such as `occupied`).
+mapping::MappingConfig ResolveMappingConfig(const std::string& file,
+                                            const std::vector<std::string>& sets) {
+  mapping::MappingConfig config;
+  if (!file.empty()) config = mapping::MappingConfigFromJson(ReadJsonFile(file), file);
+  if (sets.empty()) return config;
+  nlohmann::json merged = mapping::ToJson(config);
+  for (const std::string& set : sets) {
+    const auto eq = set.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("--set: expected KEY=VALUE, got \"" + set + "\"");
+    }
+    const std::string key = set.substr(0, eq), text = set.substr(eq + 1);
+    nlohmann::json value;
+    try {
+      value = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception&) {
+      value = text;  // a bare word: a string
+    }
+    merged[key] = value;
+  }
+  return mapping::MappingConfigFromJson(merged, "--set");
+}
+
+}  // namespace
+
+void AddMapCommand(CLI::App* app, int* exit_code) {
+  struct Options {
+    std::string world_file, scene, poses_file, output, mapping_file;
+    std::vector<std::string> sets;
+    uint64_t seed = 0;
+    int threads = 1;
+    double png_z_m = 2.0;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app->add_subcommand(
+      "map", "Build an occupancy map and ESDF from depth images rendered at a list of poses");
+  auto* world_opt = cmd->add_option("--world", opt->world_file, "world file (warmstart.world/1)");
+  auto* scene_opt = cmd->add_option("--scene", opt->scene, "generate this scene instead");
+  world_opt->excludes(scene_opt);
+  cmd->add_option("--seed", opt->seed, "seed for --scene");
+  cmd->add_option("--poses", opt->poses_file,
+                  "JSON array of body poses: {\"position\": [x, y, z], \"yaw_rad\": r} or "
+                  "[x, y, z, yaw]")
+      ->required();
+  cmd->add_option("-o,--output", opt->output,
+                  "map to write: .json (warmstart.map/1) or .png (occupancy; the ESDF goes to "
+                  "<name>-esdf.png)")
+      ->required();
+  cmd->add_option("--mapping", opt->mapping_file, "mapping config (JSON object of MappingConfig)");
+  cmd->add_option("--set", opt->sets, "override one mapping config key: KEY=VALUE (repeatable)");
+  cmd->add_option("--threads", opt->threads, "ray-tracing threads");
+  cmd->add_option("--png-z", opt->png_z_m, "3d maps: height (m) of the layer drawn in a .png");
+  cmd->add_flag("--json", opt->json, "print the statistics as JSON");
+  cmd->callback([opt, exit_code] {
+    using Clock = std::chrono::steady_clock;
+    const bool to_json = EndsWith(opt->output, ".json");
+    const bool to_png = EndsWith(opt->output, ".png");
+    if (!to_json && !to_png) {
+      throw InputError("--output: expected a file name ending in .json or .png, got \"" +
+                       opt->output + "\"");
+    }
+    worlds::World world;
+    std::string source;
+    if (!opt->world_file.empty()) {
+      world = worlds::LoadWorld(opt->world_file);
+      source = opt->world_file;
+    } else if (!opt->scene.empty()) {
+      world = worlds::GenerateScene(opt->scene, opt->seed);
+      source = opt->scene + " seed " + std::to_string(opt->seed);
+    } else {
+      throw InputError("map: give --world FILE or --scene NAME [--seed N]");
+    }
+    const std::vector<Eigen::Isometry3d> poses = sensors::LoadPoses(opt->poses_file);
+    if (poses.empty()) throw InputError(opt->poses_file + ": expected at least one pose, got []");
+    const mapping::MappingConfig config = ResolveMappingConfig(opt->mapping_file, opt->sets);
+
+    sensors::CameraConfig camera_config;
+    camera_config.num_threads = opt->threads;
+    const auto t0 = Clock::now();
+    const sensors::DepthCamera camera(world, camera_config);
+    const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    mapping::OccupancyMap map(config);
+    double render_ms = 0, integrate_ms = 0;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const sensors::IntegratedView view =
+          sensors::RenderAndIntegrate(camera, poses[i], static_cast<double>(i), &map);
+      render_ms += view.render_ms;
+      integrate_ms += view.integrate_ms;
+    }
+    const auto snapshot = map.Snapshot();
+    const mapping::CellCounts counts = mapping::CountCells(*snapshot);
+
+    std::vector<std::string> written;
+    if (to_json) {
+      mapping::WriteJson(*snapshot, opt->output);
+      written.push_back(opt->output);
+    } else {
+      mapping::PngOptions png;
+      png.z_m = opt->png_z_m;
+      mapping::WritePng(*snapshot, opt->output, png);
+      png.layer = mapping::PngLayer::kEsdf;
+      const std::string esdf_path =
+          opt->output.substr(0, opt->output.size() - std::string(".png").size()) + "-esdf.png";
+      mapping::WritePng(*snapshot, esdf_path, png);
+      written = {opt->output, esdf_path};
+    }
+
+    const Eigen::Vector3i size = snapshot->geometry().size_cells;
+    if (opt->json) {
+      const nlohmann::json j = {{"world", source},
+                                {"frames", snapshot->frames_integrated()},
+                                {"layout", std::string(mapping::MapLayoutName(config.layout))},
+                                {"resolution_m", config.resolution_m},
+                                {"size_cells", {size.x(), size.y(), size.z()}},
+                                {"unknown_policy", std::string(snapshot->unknown_policy_name())},
+                                {"occupied_cells", counts.occupied},
+                                {"free_cells", counts.free},
+                                {"unknown_cells", counts.unknown},
+                                {"scene_build_time_ms", build_ms},
+                                {"render_time_ms", render_ms},
+                                {"integrate_time_ms", integrate_ms},
+                                {"output", written}};
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << "mapped " << snapshot->frames_integrated() << " frames of " << source << " into "
+                << size.x() << "x" << size.y() << "x" << size.z() << " cells ("
+                << mapping::MapLayoutName(config.layout) << ", " << config.resolution_m
+                << " m, unknown " << snapshot->unknown_policy_name() << "): occupied "
+                << counts.occupied << ", free " << counts.free << ", unknown " << counts.unknown
+                << "; render " << render_ms << " ms, integrate " << integrate_ms << " ms ("
+                << integrate_ms / static_cast<double>(poses.size()) << " ms/frame), wrote";
+      for (const auto& path : written) std::cout << " " << path;
+      std::cout << "\n";
+    }
+    *exit_code = 0;
+  });
+}
+
+}  // namespace warmstart::apps
