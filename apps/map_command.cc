@@ -21,7 +21,8 @@ namespace warmstart::apps {
 namespace {
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // The mapping config: defaults, then the --mapping file, then each --set KEY=VALUE (VALUE is

@@ -94,7 +94,8 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
       const sensors::DepthCamera camera(problem.world);
       mapping::OccupancyMap occupancy(sensors::MappingConfigForWorld(
           problem.world, problem.dimension, problem.start.position.z()));
-      sensors::IntegratedView view = sensors::RenderAndIntegrate(camera, problem.pose, 0.0, &occupancy);
+      sensors::IntegratedView view =
+          sensors::RenderAndIntegrate(camera, problem.pose, 0.0, &occupancy);
       depth = std::move(view.depth);
       const auto snapshot = occupancy.Snapshot();
       const mapping::CellCounts counts = mapping::CountCells(*snapshot);

@@ -71,8 +71,8 @@ std::vector<Eigen::Isometry3d> PosesFromJson(const nlohmann::json& json,
         throw InputError(source + ": " + path +
                          ": expected [x, y, z, yaw_rad] (4 finite numbers), got " + got);
       }
-      position = Eigen::Vector3d(entry[0].get<double>(), entry[1].get<double>(),
-                                 entry[2].get<double>());
+      position =
+          Eigen::Vector3d(entry[0].get<double>(), entry[1].get<double>(), entry[2].get<double>());
       yaw_rad = entry[3].get<double>();
     } else if (entry.is_object()) {
       JsonObjectReader reader(entry, source, path);
@@ -82,9 +82,11 @@ std::vector<Eigen::Isometry3d> PosesFromJson(const nlohmann::json& json,
     } else {
       std::string got = entry.dump();
       if (got.size() > 60) got = got.substr(0, 57) + "...";
-      throw InputError(source + ": " + path +
-                       ": expected {\"position\": [x, y, z], \"yaw_rad\": r} or [x, y, z, yaw_rad], "
-                       "got " + got);
+      throw InputError(
+          source + ": " + path +
+          ": expected {\"position\": [x, y, z], \"yaw_rad\": r} or [x, y, z, yaw_rad], "
+          "got " +
+          got);
     }
     poses.push_back(PoseFromYaw(position, yaw_rad));
   }

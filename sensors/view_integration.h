@@ -26,7 +26,8 @@ struct IntegratedView {
 };
 
 // The camera's world pose for a body pose: T_world_body * camera.config().T_body_camera.
-Eigen::Isometry3d CameraPoseInWorld(const DepthCamera& camera, const Eigen::Isometry3d& T_world_body);
+Eigen::Isometry3d CameraPoseInWorld(const DepthCamera& camera,
+                                    const Eigen::Isometry3d& T_world_body);
 
 // Renders the view from T_world_body (stamped stamp_s) and integrates it into `map`.
 IntegratedView RenderAndIntegrate(const DepthCamera& camera, const Eigen::Isometry3d& T_world_body,
@@ -36,8 +37,7 @@ IntegratedView RenderAndIntegrate(const DepthCamera& camera, const Eigen::Isomet
 // layout with base's band width centred on altitude_m, for dimension 3 the 3d layout. InputError
 // for any other dimension.
 mapping::MappingConfig MappingConfigForWorld(const worlds::World& world, int dimension,
-                                             double altitude_m,
-                                             mapping::MappingConfig base = {});
+                                             double altitude_m, mapping::MappingConfig base = {});
 
 // A list of body poses (no roll or pitch), e.g. the views `warmstart map` integrates: a JSON
 // array whose entries are each {"position": [x, y, z], "yaw_rad": r} (both required, no other

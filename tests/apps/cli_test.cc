@@ -138,7 +138,8 @@ TEST(CliSolveTest, DepthMapSolveUsesOneRenderedViewAndRecordsThePolicy) {
   EXPECT_EQ(j["depth_map"]["mapping"]["layout"], "2d");
   EXPECT_EQ(j["depth_map"]["mapping"]["band_min_z_m"], 1.5);
   // The known map records its own policy name.
-  const RunResult known = RunCli("solve --problem " + WriteFile("good.json", kGoodProblem) + " --json");
+  const RunResult known =
+      RunCli("solve --problem " + WriteFile("good.json", kGoodProblem) + " --json");
   ASSERT_EQ(known.exit_code, 0) << known.output;
   EXPECT_EQ(nlohmann::json::parse(known.output)["map_policy"], "known");
   EXPECT_FALSE(nlohmann::json::parse(known.output).contains("depth_map"));
@@ -208,7 +209,8 @@ TEST(CliMapTest, BadInputNamesFileAndEntry) {
   const std::string poses = WriteFile("poses.json", kPoses);
   const RunResult extension = RunCli("map --scene poles --poses " + poses + " -o map.txt");
   EXPECT_EQ(extension.exit_code, 2);
-  EXPECT_THAT(extension.output, HasSubstr("--output: expected a file name ending in .json or .png"));
+  EXPECT_THAT(extension.output,
+              HasSubstr("--output: expected a file name ending in .json or .png"));
   const std::string config = WriteFile("mapping.json", R"({"resolution_m": 0})");
   const RunResult bad_config = RunCli("map --scene poles --poses " + poses + " -o " +
                                       ::testing::TempDir() + "/bad-map.json --mapping " + config);

@@ -228,11 +228,6 @@ OccupancyMap* PolesFlightTest::map_ = nullptr;
 std::vector<Eigen::Vector3d>* PolesFlightTest::poses_ = nullptr;
 double PolesFlightTest::half_fov_rad_ = 0;
 
-TEST_F(PolesFlightTest, TheLineIsCollisionFree) {
-  const worlds::CollisionWorld collision(*world_);
-  for (const Eigen::Vector3d& p : *poses_) EXPECT_GT(collision.Clearance(p), 0.1) << p.transpose();
-}
-
 TEST_F(PolesFlightTest, EveryOccupiedCellLiesOnATrueObstacleSurface) {
   const auto snap = map_->Snapshot();
   const GridGeometry& g = snap->geometry();
@@ -278,15 +273,20 @@ TEST_F(PolesFlightTest, AlmostAllOfTheVisibleObstacleSurfaceIsOccupied) {
   const double fraction = facing > 0 ? static_cast<double>(found) / facing : 0.0;
   std::string first_missed;
   for (size_t k = 0; k < missed.size() && k < 10; ++k) {
-    first_missed += " (" + std::to_string(missed[k].x()) + ", " + std::to_string(missed[k].y()) + ")";
+    first_missed +=
+        " (" + std::to_string(missed[k].x()) + ", " + std::to_string(missed[k].y()) + ")";
   }
   EXPECT_GE(fraction, 0.95) << found << " of " << facing << "; missed e.g." << first_missed;
-  std::printf("%lld of %lld visible surface cells occupied\n", static_cast<long long>(found), static_cast<long long>(facing));
+  std::printf("%lld of %lld visible surface cells occupied\n", static_cast<long long>(found),
+              static_cast<long long>(facing));
   RecordProperty("facing_cells", static_cast<int>(facing));
   RecordProperty("found_cells", static_cast<int>(found));
 }
 
-TEST_F(PolesFlightTest, TheSpaceAlongTheLineIsFree) {
+// (Each test is its own process under ctest, so each flies the line once: keep them few.)
+TEST_F(PolesFlightTest, TheLineIsCollisionFreeAndMappedFree) {
+  const worlds::CollisionWorld collision(*world_);
+  for (const Eigen::Vector3d& p : *poses_) EXPECT_GT(collision.Clearance(p), 0.1) << p.transpose();
   for (double x = 0.5; x <= 29.5; x += 0.5) {
     EXPECT_EQ(map_->At(Eigen::Vector3d(x, kLineYM, kAltitudeM)), Occupancy::kFree) << x;
   }
