@@ -165,7 +165,7 @@ INSTANTIATE_TEST_SUITE_P(Layouts, RenderedWallTest,
 class PolesFlightTest : public ::testing::Test {
  protected:
   static constexpr double kAltitudeM = 2.0;
-  static constexpr double kLineYM = 0.0;  // the line y = 0 misses every pole of seed 1
+  static constexpr double kLineYM = 0.0;  // passes 0.17 m from the nearest pole of seed 1
   static constexpr double kRangeM = 6.0;
 
   static void SetUpTestSuite() {
@@ -276,6 +276,8 @@ TEST_F(PolesFlightTest, AlmostAllOfTheVisibleObstacleSurfaceIsOccupied) {
     first_missed +=
         " (" + std::to_string(missed[k].x()) + ", " + std::to_string(missed[k].y()) + ")";
   }
+  // Today 77 of 80: the misses are cells whose centre lies within 6 mm of a cylinder, mostly free
+  // space that later grazing rays clear.
   EXPECT_GE(fraction, 0.95) << found << " of " << facing << "; missed e.g." << first_missed;
   std::printf("%lld of %lld visible surface cells occupied\n", static_cast<long long>(found),
               static_cast<long long>(facing));
