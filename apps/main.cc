@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   warmstart::apps::AddWorldCommands(&app, &exit_code);
   warmstart::apps::AddRenderCommand(&app, &exit_code);
   warmstart::apps::AddReportCommand(&app, &exit_code);
+  warmstart::apps::AddMapCommand(&app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
