@@ -14,6 +14,8 @@ struct AppContext {
 // Each subcommand group adds itself to the app; the callback runs the command and sets the exit
 // code through CLI11's exceptions or the returned value in `exit_code`.
 void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code);
+// `fly`: one simulated flight with online replanning (sim/flight.h).
+void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code);
 // `list`: every registered initializer with its summary and config defaults.
 void AddListCommand(CLI::App* app, AppContext* context, int* exit_code);
 // `world generate | list | show | import-sdf`.

@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   warmstart::apps::AddSolveCommand(&app, &context, &exit_code);
+  warmstart::apps::AddFlyCommand(&app, &context, &exit_code);
   warmstart::apps::AddListCommand(&app, &context, &exit_code);
   warmstart::apps::AddWorldCommands(&app, &exit_code);
   warmstart::apps::AddRenderCommand(&app, &exit_code);

@@ -1,0 +1,12 @@
+add_library(warmstart_sim
+  controller.cc
+  flight.cc
+  flight_config.cc
+  flight_record.cc
+  local_target.cc
+  quadrotor.cc
+  reference_buffer.cc
+)
+target_include_directories(warmstart_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(warmstart_sim PUBLIC warmstart_initializers warmstart_optimizer
+                      warmstart_mapping warmstart_sensors warmstart_worlds warmstart_common)

@@ -1,0 +1,547 @@
+#include "sim/flight.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "common/error.h"
+#include "mapping/occupancy_map.h"
+#include "optimizer/config_json.h"
+#include "sensors/depth_camera.h"
+#include "sim/controller.h"
+#include "sim/quadrotor.h"
+#include "sim/reference_buffer.h"
+#include "worlds/collision_world.h"
+
+namespace warmstart::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+uint64_t SplitMix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Seeds of the independent random streams of one flight.
+uint64_t StreamSeed(uint64_t run_seed, uint64_t stream, uint64_t index = 0) {
+  return SplitMix(SplitMix(run_seed ^ SplitMix(stream)) ^ index);
+}
+enum Stream : uint64_t { kEstimateNoise = 1, kDepthNoise = 2, kInitializer = 3 };
+
+// Standard normal by Box-Muller from our own uniforms (no std::*_distribution, so the stream
+// is the same with every standard library).
+double Gaussian(std::mt19937_64& rng) {
+  auto unit = [&rng] { return (static_cast<double>(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
+  return std::sqrt(-2.0 * std::log(unit())) * std::cos(2.0 * kPi * unit());
+}
+
+class Stopwatch {
+ public:
+  Stopwatch() : start_(std::chrono::steady_clock::now()) {}
+  double ElapsedMs() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
+        .count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double Mean(const std::vector<double>& values) {
+  if (values.empty()) return 0;
+  double sum = 0;
+  for (double v : values) sum += v;
+  return sum / values.size();
+}
+
+std::vector<Eigen::Vector3d> Sample(const Trajectory& trajectory, double step_s) {
+  std::vector<Eigen::Vector3d> points;
+  if (trajectory.empty()) return points;
+  const int count = static_cast<int>(std::floor(trajectory.duration_s() / step_s + 1e-9));
+  for (int k = 0; k <= count; ++k) points.push_back(trajectory.Evaluate(k * step_s, 0));
+  if (count * step_s < trajectory.duration_s() - 1e-9) {
+    points.push_back(trajectory.Evaluate(trajectory.duration_s(), 0));
+  }
+  return points;
+}
+
+bool AllFinite(const Trajectory& trajectory) {
+  for (const auto& piece : trajectory.pieces()) {
+    if (!std::isfinite(piece.duration_s) || !piece.coefficients.allFinite()) return false;
+  }
+  return !trajectory.empty() && trajectory.duration_s() > 0;
+}
+
+double MinMapClearance(const Trajectory& trajectory, const MapView& map) {
+  double min_d = std::numeric_limits<double>::infinity();
+  for (const auto& p : Sample(trajectory, 0.05)) min_d = std::min(min_d, map.Distance(p, nullptr));
+  return min_d;
+}
+
+// The whole state of one flight while it runs.
+class FlightRunner {
+ public:
+  FlightRunner(const worlds::World& world, const Planner& planner, const FlightConfig& config,
+               uint64_t run_seed, FlightTrace* trace)
+      : world_(world),
+        planner_(planner),
+        config_(config),
+        run_seed_(run_seed),
+        trace_(trace),
+        vehicle_(config.vehicle),
+        controller_(config.controller, config.vehicle),
+        reference_(world.start),
+        noise_rng_(StreamSeed(run_seed, kEstimateNoise)) {}
+
+  FlightResult Run() {
+    Stopwatch total;
+    try {
+      Setup();
+      Loop();
+    } catch (const std::exception& e) {
+      End(FailureReason::kError, e.what());
+    } catch (...) {
+      End(FailureReason::kError, "unknown exception");
+    }
+    Finish();
+    result_.timing.total_ms = total.ElapsedMs();
+    return std::move(result_);
+  }
+
+ private:
+  void Setup() {
+    Stopwatch watch;
+    config_.Validate();
+    collision_ = std::make_unique<worlds::CollisionWorld>(world_);
+    sensors::CameraConfig camera_config = config_.camera;
+    camera_config.noise_seed = StreamSeed(run_seed_, kDepthNoise);
+    camera_ = std::make_unique<sensors::DepthCamera>(world_, camera_config);
+    mapping::MappingConfig map_config = config_.map;
+    if (config_.map_render == MapRender::kStrided && map_config.pixel_stride > 1) {
+      const int stride = map_config.pixel_stride;
+      sensors::CameraConfig strided = camera_config;
+      strided.width_px = (camera_config.width_px + stride - 1) / stride;
+      strided.height_px = (camera_config.height_px + stride - 1) / stride;
+      map_camera_ = std::make_unique<sensors::DepthCamera>(world_, strided);
+      map_config.pixel_stride = 1;
+    }
+    map_ = std::make_unique<mapping::OccupancyMap>(map_config);
+    const Eigen::Vector2d to_goal = (world_.goal - world_.start).head<2>();
+    yaw_setpoint_rad_ = to_goal.norm() > 1e-9 ? std::atan2(to_goal.y(), to_goal.x()) : 0.0;
+    vehicle_.ResetHover(world_.start, yaw_setpoint_rad_);
+    result_.timing.setup_ms = watch.ElapsedMs();
+  }
+
+  void End(FailureReason reason, std::string message) {
+    if (ended_) return;
+    ended_ = true;
+    result_.success = reason == FailureReason::kNone;
+    result_.failure = reason;
+    result_.message = std::move(message);
+  }
+
+  // Estimated position and velocity (true values plus the configured noise).
+  void Estimate(Eigen::Vector3d* position, Eigen::Vector3d* velocity) {
+    const QuadrotorState& s = vehicle_.state();
+    *position = s.position_m;
+    *velocity = s.velocity_mps;
+    if (config_.position_noise_stddev_m > 0) {
+      for (int i = 0; i < 3; ++i) (*position)(i) += config_.position_noise_stddev_m * Gaussian(noise_rng_);
+    }
+    if (config_.velocity_noise_stddev_mps > 0) {
+      for (int i = 0; i < 3; ++i) (*velocity)(i) += config_.velocity_noise_stddev_mps * Gaussian(noise_rng_);
+    }
+  }
+
+  void Loop() {
+    const double dt = config_.dynamics_step_s;
+    const double camera_period = 1.0 / config_.camera_rate_hz;
+    const double control_period = 1.0 / config_.control_rate_hz;
+    const double eps = 1e-9;
+    double next_camera = 0, next_control = 0, next_replan = 0, next_sample = 0;
+    int64_t step = 0;
+    Setpoint setpoint;
+    double setpoint_time = 0;
+    State setpoint_state;
+    while (!ended_) {
+      const double t = step * dt;
+      now_s_ = t;
+      const QuadrotorState& s = vehicle_.state();
+      {
+        Stopwatch watch;
+        CheckEnd(t);
+        if (!ended_ && t >= next_sample - eps) {
+          SampleMetrics(t);
+          next_sample += config_.sample_interval_s;
+        }
+        result_.timing.checks_ms += watch.ElapsedMs();
+      }
+      if (ended_) break;
+      if (t >= next_camera - eps) {
+        Stopwatch watch;
+        const sensors::DepthCamera& camera = map_camera_ ? *map_camera_ : *camera_;
+        DepthImage frame = camera.Render(s.Pose(), t);
+        result_.timing.rendering_ms += watch.ElapsedMs();
+        Stopwatch map_watch;
+        const mapping::IntegrationStats stats =
+            map_->Integrate(frame, s.Pose() * camera.config().T_body_camera);
+        result_.timing.mapping_ms += map_watch.ElapsedMs();
+        result_.timing.mapping_raycast_ms += stats.raycast_ms;
+        result_.timing.mapping_esdf_ms += stats.esdf_ms;
+        result_.timing.mapping_publish_ms += stats.publish_ms;
+        if (!map_camera_) {
+          latest_depth_ = std::move(frame);
+          have_depth_ = true;
+        }
+        next_camera += camera_period;
+      }
+      if (t >= next_replan - eps && t >= planner_busy_until_s_ - eps) {
+        if (map_camera_) {  // the Observation's full-resolution image, at t_x
+          Stopwatch watch;
+          latest_depth_ = camera_->Render(s.Pose(), t);
+          have_depth_ = true;
+          result_.timing.rendering_ms += watch.ElapsedMs();
+        }
+        Stopwatch watch;
+        Replan(t);
+        result_.timing.planning_ms += watch.ElapsedMs();
+        next_replan = t + config_.replan_interval_s;
+        if (ended_) break;
+      }
+      Stopwatch dynamics_watch;
+      if (t >= next_control - eps) {
+        setpoint_state = reference_.At(t);
+        setpoint_time = t;
+        const Eigen::Vector2d v_h = setpoint_state.velocity.head<2>();
+        if (v_h.norm() > config_.yaw_hold_speed_mps) {
+          yaw_setpoint_rad_ = std::atan2(v_h.y(), v_h.x());
+        }
+        next_control += control_period;
+        reference_.Prune(t);
+      }
+      // Between set-points the controller extrapolates the last one with its own derivatives.
+      const double age = t - setpoint_time;
+      setpoint.position_m = setpoint_state.position + age * setpoint_state.velocity +
+                            0.5 * age * age * setpoint_state.acceleration;
+      setpoint.velocity_mps = setpoint_state.velocity + age * setpoint_state.acceleration;
+      setpoint.acceleration_mps2 = setpoint_state.acceleration;
+      setpoint.yaw_rad = yaw_setpoint_rad_;
+      ControllerInput input;
+      Estimate(&input.position_m, &input.velocity_mps);
+      input.attitude = s.attitude.toRotationMatrix();
+      input.angular_velocity_radps = s.angular_velocity_radps;
+      const RotorThrusts command = controller_.Compute(setpoint, input);
+      const Eigen::Vector3d before = s.position_m;
+      vehicle_.Step(command, dt);
+      if (!vehicle_.state().position_m.allFinite()) {
+        throw std::runtime_error("vehicle state became non-finite at t = " + std::to_string(t));
+      }
+      (void)before;
+      result_.timing.dynamics_ms += dynamics_watch.ElapsedMs();
+      ++step;
+    }
+    result_.flight_time_s = now_s_;
+  }
+
+  void CheckEnd(double t) {
+    const Eigen::Vector3d& p = vehicle_.state().position_m;
+    const double radius = config_.vehicle_radius_m;
+    // Exact clearance as a prefilter; FCL decides when the sphere is near an obstacle.
+    const double clearance = collision_->Clearance(p);
+    if (p.z() < radius) {
+      End(FailureReason::kCollision, "hit the ground at t = " + std::to_string(t));
+      return;
+    }
+    if (clearance < radius + 0.05 && collision_->SphereCollides(p, radius)) {
+      std::ostringstream msg;
+      msg << "collision at t = " << t << " s, position (" << p.x() << ", " << p.y() << ", "
+          << p.z() << ")";
+      End(FailureReason::kCollision, msg.str());
+      return;
+    }
+    if ((p - world_.goal).head<2>().norm() <= config_.goal_tolerance_m) {
+      End(FailureReason::kNone, "");
+      return;
+    }
+    if (t >= config_.timeout_s) {
+      End(FailureReason::kTimeout, "no goal after " + std::to_string(config_.timeout_s) + " s");
+    }
+  }
+
+  void SampleMetrics(double t) {
+    const QuadrotorState& s = vehicle_.state();
+    const State desired = reference_.At(t);
+    const double v_max = planner_.optimizer().config().cost.max_speed_mps;
+    const double clearance = collision_->Clearance(s.position_m);
+    if (have_sample_) path_length_m_ += (s.position_m - last_sample_position_).norm();
+    last_sample_position_ = s.position_m;
+    have_sample_ = true;
+    const double speed_excess = std::max(0.0, s.velocity_mps.squaredNorm() - v_max * v_max);
+    speed_penalty_ += speed_excess * speed_excess * speed_excess;
+    const double gap = std::max(0.0, config_.quality_safe_distance_m - clearance);
+    clearance_penalty_ += config_.quality_obstacle_weight * gap * gap * gap;
+    min_clearance_m_ = std::min(min_clearance_m_, clearance);
+    position_sq_error_ += (desired.position - s.position_m).squaredNorm();
+    velocity_sq_error_ += (desired.velocity - s.velocity_mps).squaredNorm();
+    ++samples_;
+    if (trace_) {
+      FlightTrace::Sample sample;
+      sample.t_s = t;
+      sample.position_m = s.position_m;
+      sample.velocity_mps = s.velocity_mps;
+      sample.desired_position_m = desired.position;
+      sample.desired_velocity_mps = desired.velocity;
+      sample.yaw_rad = s.Yaw();
+      trace_->samples.push_back(sample);
+    }
+  }
+
+  double Latency(const PlanResult& plan) const {
+    if (config_.latency_model == LatencyModel::kFixed) return config_.fixed_latency_s;
+    const double ms =
+        config_.latency_clock == LatencyClock::kCpu ? plan.total_cpu_ms : plan.total_time_ms;
+    return ms * 1e-3 * config_.latency_scale + config_.injected_delay_s;
+  }
+
+  void Replan(double t_x) {
+    ReplanRecord record;
+    record.index = static_cast<int>(result_.replan_log.size());
+    record.sim_time_s = t_x;
+    record.initializer = planner_.name();
+    const double t_start = t_x + config_.foresight_s;
+    record.start = reference_.At(t_start);
+
+    const std::shared_ptr<const mapping::EsdfSnapshot> snapshot = map_->Snapshot();
+    Eigen::Vector3d position, velocity;
+    Estimate(&position, &velocity);
+    const Eigen::Matrix3d R = vehicle_.state().attitude.toRotationMatrix();
+    const double altitude =
+        config_.dimension == 2 ? record.start.position.z() : world_.goal.z();
+    const double v_max = planner_.optimizer().config().cost.max_speed_mps;
+    record.target = SelectLocalTarget(position, world_.goal, altitude, v_max, *snapshot,
+                                      config_.local_target);
+
+    Observation obs;
+    obs.depth = have_depth_ ? &latest_depth_ : nullptr;
+    obs.T_world_body.linear() = R;
+    obs.T_world_body.translation() = position;
+    obs.body_velocity = R.transpose() * velocity;
+    obs.start = record.start;
+    obs.target = record.target.state;
+    obs.map = snapshot.get();
+    obs.previous = previous_.get();
+    obs.previous_time_at_start_s = previous_ ? t_start - previous_origin_s_ : 0.0;
+    obs.piece_count = config_.piece_count;
+    obs.dimension = config_.dimension;
+    ApplyOptimizerSettings(planner_.optimizer().config(), &obs);
+    obs.seed = StreamSeed(run_seed_, kInitializer, static_cast<uint64_t>(record.index));
+    const Deadline deadline =
+        config_.init_budget_ms > 0 ? Deadline::InMs(config_.init_budget_ms) : Deadline::Never();
+
+    const PlanResult plan = planner_.Plan(obs, deadline);
+    record.init_status = ToString(plan.init.status);
+    record.init_message = plan.init.message;
+    record.candidates = static_cast<int>(plan.guesses.size());
+    record.fell_back = plan.used_fallback;
+    record.init_wall_ms = plan.init_time_ms;
+    record.init_cpu_ms = plan.init_cpu_ms;
+    record.opt_wall_ms = plan.opt_time_ms;
+    record.opt_cpu_ms = plan.opt_cpu_ms;
+    record.total_wall_ms = plan.total_time_ms;
+    record.total_cpu_ms = plan.total_cpu_ms;
+    for (const auto& candidate : plan.optimization.candidates) {
+      record.total_iterations += candidate.stats.iterations;
+      record.evaluations += candidate.stats.evaluations;
+    }
+    if (plan.optimization.ok()) {
+      const auto& best = plan.optimization.best();
+      record.iterations = best.stats.iterations;
+      record.cost = best.stats.final;
+      record.status = optimizer::ToString(best.stats.status);
+    } else {
+      record.status = plan.optimization.candidates.empty() && plan.ok
+                          ? "not_optimized"
+                          : (plan.optimization.candidates.empty()
+                                 ? "no_trajectory"
+                                 : optimizer::ToString(
+                                       plan.optimization.candidates.front().stats.status));
+    }
+    record.latency_s = Latency(plan);
+
+    auto trajectory = std::make_shared<const Trajectory>(plan.trajectory);
+    if (!plan.ok) {
+      record.reject_reason = "planner_failed";
+    } else if (!AllFinite(*trajectory)) {
+      record.reject_reason = "non_finite";
+    } else {
+      record.min_map_clearance_m = MinMapClearance(*trajectory, *snapshot);
+      if (record.min_map_clearance_m < config_.accept_min_clearance_m) {
+        record.reject_reason = "map_clearance";
+      }
+    }
+    record.accepted = record.reject_reason.empty();
+    // The planner is busy until its result is available; the next replan waits for it.
+    planner_busy_until_s_ = t_x + record.latency_s;
+
+    if (record.accepted) {
+      const double origin = t_start;
+      const double activation = std::max(origin, t_x + record.latency_s);
+      record.activation_s = activation;
+      if (record.latency_s > config_.foresight_s) {
+        record.late_splice = true;
+        const State old_reference = reference_.At(activation);
+        const State new_reference = trajectory->StateAt(activation - origin);
+        record.jump_position_m = (new_reference.position - old_reference.position).norm();
+        record.jump_velocity_mps = (new_reference.velocity - old_reference.velocity).norm();
+        LateSplice late;
+        late.replan_index = record.index;
+        late.sim_time_s = t_x;
+        late.latency_s = record.latency_s;
+        late.activation_s = activation;
+        late.jump_position_m = record.jump_position_m;
+        late.jump_velocity_mps = record.jump_velocity_mps;
+        result_.late_splices.push_back(late);
+      }
+      reference_.Splice(trajectory, origin, activation, record.index);
+      previous_ = trajectory;
+      previous_origin_s_ = origin;
+      consecutive_failures_ = 0;
+    } else {
+      ++consecutive_failures_;
+      ++result_.failed_replans;
+    }
+
+    if (trace_) {
+      FlightTrace::Plan traced;
+      traced.replan_index = record.index;
+      traced.sim_time_s = t_x;
+      traced.origin_s = t_start;
+      traced.accepted = record.accepted;
+      traced.trajectory = Sample(plan.trajectory, config_.sample_interval_s);
+      const optimizer::PlanningProblem problem = ProblemFromObservation(obs);
+      for (const auto& guess : plan.guesses) {
+        if (guess.waypoints.allFinite() && guess.durations_s.allFinite() &&
+            (guess.durations_s.array() > 0).all()) {
+          traced.guesses.push_back(
+              Sample(optimizer::MakeTrajectory(problem, guess), config_.sample_interval_s));
+        }
+      }
+      trace_->plans.push_back(std::move(traced));
+    }
+    result_.replan_log.push_back(std::move(record));
+    if (consecutive_failures_ >= config_.planner_failure_limit) {
+      End(FailureReason::kPlannerFailure,
+          std::to_string(consecutive_failures_) + " consecutive failed replans (last: " +
+              result_.replan_log.back().reject_reason + ")");
+    }
+  }
+
+  void Finish() {
+    result_.final_position_m = vehicle_.state().position_m;
+    result_.replans = static_cast<int>(result_.replan_log.size());
+    result_.path_length_m = path_length_m_;
+    result_.cost_speed_penalty = speed_penalty_;
+    result_.cost_clearance_penalty = clearance_penalty_;
+    result_.trajectory_cost = path_length_m_ + speed_penalty_ + clearance_penalty_;
+    result_.min_clearance_m = samples_ > 0 ? min_clearance_m_ : 0.0;
+    if (samples_ > 0) {
+      result_.tracking_rmse_position_m = std::sqrt(position_sq_error_ / samples_);
+      result_.tracking_rmse_velocity_mps = std::sqrt(velocity_sq_error_ / samples_);
+    }
+    std::vector<double> wall, cpu, iterations, total_iterations;
+    for (const auto& r : result_.replan_log) {
+      wall.push_back(r.total_wall_ms);
+      cpu.push_back(r.total_cpu_ms);
+      iterations.push_back(r.iterations);
+      total_iterations.push_back(r.total_iterations);
+    }
+    result_.mean_replan_time_ms = Mean(wall);
+    result_.median_replan_time_ms = Median(wall);
+    result_.mean_replan_cpu_ms = Mean(cpu);
+    result_.median_replan_cpu_ms = Median(cpu);
+    result_.mean_iterations = Mean(iterations);
+    result_.median_iterations = Median(iterations);
+    result_.mean_total_iterations = Mean(total_iterations);
+    if (!ended_) End(FailureReason::kError, "flight loop ended without an outcome");
+  }
+
+  const worlds::World& world_;
+  const Planner& planner_;
+  const FlightConfig& config_;
+  uint64_t run_seed_;
+  FlightTrace* trace_;
+
+  Quadrotor vehicle_;
+  TrackingController controller_;
+  ReferenceBuffer reference_;
+  std::mt19937_64 noise_rng_;
+  std::unique_ptr<worlds::CollisionWorld> collision_;
+  std::unique_ptr<sensors::DepthCamera> camera_;
+  std::unique_ptr<sensors::DepthCamera> map_camera_;  // MapRender::kStrided only
+  std::unique_ptr<mapping::OccupancyMap> map_;
+  DepthImage latest_depth_;
+  bool have_depth_ = false;
+  double yaw_setpoint_rad_ = 0;
+  double now_s_ = 0;
+  double planner_busy_until_s_ = 0;
+  std::shared_ptr<const Trajectory> previous_;
+  double previous_origin_s_ = 0;
+  int consecutive_failures_ = 0;
+  bool ended_ = false;
+
+  // Metric accumulators.
+  bool have_sample_ = false;
+  Eigen::Vector3d last_sample_position_ = Eigen::Vector3d::Zero();
+  double path_length_m_ = 0, speed_penalty_ = 0, clearance_penalty_ = 0;
+  double min_clearance_m_ = std::numeric_limits<double>::infinity();
+  double position_sq_error_ = 0, velocity_sq_error_ = 0;
+  int samples_ = 0;
+
+  FlightResult result_;
+};
+
+}  // namespace
+
+const char* ToString(FailureReason reason) {
+  switch (reason) {
+    case FailureReason::kNone: return "";
+    case FailureReason::kCollision: return "collision";
+    case FailureReason::kTimeout: return "timeout";
+    case FailureReason::kPlannerFailure: return "planner_failure";
+    case FailureReason::kError: return "error";
+  }
+  return "error";
+}
+
+FlightResult RunFlight(const worlds::World& world, const Planner& planner,
+                       const FlightConfig& config, uint64_t run_seed, FlightTrace* trace) {
+  return FlightRunner(world, planner, config, run_seed, trace).Run();
+}
+
+Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,
+                          const nlohmann::json& params, const FlightConfig& config) {
+  return Planner(initializer, registry.Make(initializer, params, "--params"),
+                 optimizer::MincoOptimizer(config.optimizer));
+}
+
+FlightResult Fly(const worlds::World& world, const InitializerRegistry& registry,
+                 const FlightInfo& info, const FlightConfig& config, FlightTrace* trace) {
+  const Planner planner = MakeFlightPlanner(registry, info.planner, info.planner_params, config);
+  return RunFlight(world, planner, config, info.run_seed, trace);
+}
+
+}  // namespace warmstart::sim

@@ -1,0 +1,223 @@
+// The warmstart.flight/1 record, the trace and the SVG top view of a flight.
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "common/json_reader.h"
+#include "optimizer/config_json.h"
+#include "sim/flight.h"
+#include "worlds/top_view_svg.h"
+#include "worlds/world_json.h"
+
+namespace warmstart::sim {
+namespace {
+
+nlohmann::json StateToJson(const State& s) {
+  return {{"position", warmstart::ToJson(s.position)},
+          {"velocity", warmstart::ToJson(s.velocity)},
+          {"acceleration", warmstart::ToJson(s.acceleration)}};
+}
+
+nlohmann::json PointsToJson(const std::vector<Eigen::Vector3d>& points) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& p : points) out.push_back(warmstart::ToJson(p));
+  return out;
+}
+
+// JSON has no infinity: non-finite numbers are written as null.
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+nlohmann::json ReplanToJson(const ReplanRecord& r) {
+  return {
+      {"index", r.index},
+      {"sim_time_s", r.sim_time_s},
+      {"start", StateToJson(r.start)},
+      {"target", StateToJson(r.target.state)},
+      {"target_clearance_m", Number(r.target.clearance_m)},
+      {"target_shift_m", r.target.shift_m},
+      {"target_clear", r.target.clear},
+      {"target_is_goal", r.target.is_goal},
+      {"initializer", r.initializer},
+      {"init_status", r.init_status},
+      {"init_message", r.init_message},
+      {"candidates", r.candidates},
+      {"iterations", r.iterations},
+      {"total_iterations", r.total_iterations},
+      {"evaluations", r.evaluations},
+      {"init_wall_ms", r.init_wall_ms},
+      {"init_cpu_ms", r.init_cpu_ms},
+      {"opt_wall_ms", r.opt_wall_ms},
+      {"opt_cpu_ms", r.opt_cpu_ms},
+      {"total_wall_ms", r.total_wall_ms},
+      {"total_cpu_ms", r.total_cpu_ms},
+      {"cost", optimizer::ToJson(r.cost)},
+      {"status", r.status},
+      {"fell_back", r.fell_back},
+      {"accepted", r.accepted},
+      {"reject_reason", r.reject_reason},
+      {"min_map_clearance_m", Number(r.min_map_clearance_m)},
+      {"latency_s", r.latency_s},
+      {"activation_s", r.activation_s},
+      {"late_splice", r.late_splice},
+      {"jump_position_m", r.jump_position_m},
+      {"jump_velocity_mps", r.jump_velocity_mps},
+  };
+}
+
+const char* const kWallClockKeys[] = {"mean_replan_time_ms", "median_replan_time_ms",
+                                      "mean_replan_cpu_ms", "median_replan_cpu_ms",
+                                      "timing_breakdown_ms"};
+const char* const kReplanWallClockKeys[] = {"init_wall_ms", "init_cpu_ms", "opt_wall_ms",
+                                            "opt_cpu_ms", "total_wall_ms", "total_cpu_ms"};
+
+}  // namespace
+
+nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
+                                  const FlightConfig& config) {
+  nlohmann::json late = nlohmann::json::array();
+  for (const auto& l : r.late_splices) {
+    late.push_back({{"replan_index", l.replan_index},
+                    {"sim_time_s", l.sim_time_s},
+                    {"latency_s", l.latency_s},
+                    {"activation_s", l.activation_s},
+                    {"jump_position_m", l.jump_position_m},
+                    {"jump_velocity_mps", l.jump_velocity_mps}});
+  }
+  nlohmann::json log = nlohmann::json::array();
+  for (const auto& replan : r.replan_log) log.push_back(ReplanToJson(replan));
+  nlohmann::json out;
+  out["schema"] = kFlightSchema;
+  out["success"] = r.success;
+  out["failure_reason"] = ToString(r.failure);
+  out["message"] = r.message;
+  out["flight_time_s"] = r.flight_time_s;
+  out["path_length_m"] = r.path_length_m;
+  out["trajectory_cost"] = r.trajectory_cost;
+  out["cost_speed_penalty"] = r.cost_speed_penalty;
+  out["cost_clearance_penalty"] = r.cost_clearance_penalty;
+  out["min_clearance_m"] = Number(r.min_clearance_m);
+  out["replans"] = r.replans;
+  out["failed_replans"] = r.failed_replans;
+  out["mean_replan_time_ms"] = r.mean_replan_time_ms;
+  out["median_replan_time_ms"] = r.median_replan_time_ms;
+  out["mean_replan_cpu_ms"] = r.mean_replan_cpu_ms;
+  out["median_replan_cpu_ms"] = r.median_replan_cpu_ms;
+  out["mean_iterations"] = r.mean_iterations;
+  out["median_iterations"] = r.median_iterations;
+  out["mean_total_iterations"] = r.mean_total_iterations;
+  out["tracking_rmse_position_m"] = r.tracking_rmse_position_m;
+  out["tracking_rmse_velocity_mps"] = r.tracking_rmse_velocity_mps;
+  out["late_splices"] = static_cast<int>(r.late_splices.size());
+  out["late_splice_log"] = late;
+  out["final_position"] = warmstart::ToJson(r.final_position_m);
+  out["scene"] = info.scene;
+  out["world_seed"] = info.world_seed;
+  out["run_seed"] = info.run_seed;
+  out["planner"] = info.planner;
+  out["planner_params"] = info.planner_params;
+  out["config"] = ToJson(config);
+  out["timing_breakdown_ms"] = {{"setup", r.timing.setup_ms},
+                                {"dynamics", r.timing.dynamics_ms},
+                                {"rendering", r.timing.rendering_ms},
+                                {"mapping", r.timing.mapping_ms},
+                                {"mapping_raycast", r.timing.mapping_raycast_ms},
+                                {"mapping_esdf", r.timing.mapping_esdf_ms},
+                                {"mapping_publish", r.timing.mapping_publish_ms},
+                                {"planning", r.timing.planning_ms},
+                                {"checks", r.timing.checks_ms},
+                                {"total", r.timing.total_ms}};
+  out["replan_log"] = log;
+  return out;
+}
+
+nlohmann::json WithoutWallClockFields(const nlohmann::json& record) {
+  nlohmann::json out = record;
+  for (const char* key : kWallClockKeys) out.erase(key);
+  const bool fixed = out.contains("config") && out["config"].contains("flight") &&
+                     out["config"]["flight"].value("latency_model", "") == "fixed";
+  if (out.contains("replan_log")) {
+    for (auto& replan : out["replan_log"]) {
+      for (const char* key : kReplanWallClockKeys) replan.erase(key);
+      if (!fixed) replan.erase("latency_s");
+    }
+  }
+  if (!fixed && out.contains("late_splice_log")) {
+    for (auto& late : out["late_splice_log"]) late.erase("latency_s");
+  }
+  return out;
+}
+
+std::string FlightSummary(const FlightResult& r, const FlightInfo& info) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(2);
+  s << "fly " << info.scene << " with " << info.planner << ": "
+    << (r.success ? "success" : std::string("FAILED (") + ToString(r.failure) + ")")
+    << ", time " << r.flight_time_s << " s, length " << r.path_length_m << " m, cost "
+    << r.trajectory_cost << ", replans " << r.replans << " (" << r.failed_replans
+    << " failed, " << r.late_splices.size() << " late), replan " << r.mean_replan_time_ms
+    << " ms mean, iterations " << r.mean_iterations << " mean, tracking rmse "
+    << std::setprecision(3) << r.tracking_rmse_position_m << " m, wall " << std::setprecision(0)
+    << r.timing.total_ms << " ms";
+  if (!r.success && !r.message.empty()) s << ": " << r.message;
+  return s.str();
+}
+
+nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world) {
+  nlohmann::json samples = nlohmann::json::array();
+  for (const auto& s : trace.samples) {
+    samples.push_back({{"t_s", s.t_s},
+                       {"position", warmstart::ToJson(s.position_m)},
+                       {"velocity", warmstart::ToJson(s.velocity_mps)},
+                       {"desired_position", warmstart::ToJson(s.desired_position_m)},
+                       {"desired_velocity", warmstart::ToJson(s.desired_velocity_mps)},
+                       {"yaw_rad", s.yaw_rad}});
+  }
+  nlohmann::json plans = nlohmann::json::array();
+  for (const auto& p : trace.plans) {
+    nlohmann::json guesses = nlohmann::json::array();
+    for (const auto& g : p.guesses) guesses.push_back(PointsToJson(g));
+    plans.push_back({{"replan_index", p.replan_index},
+                     {"sim_time_s", p.sim_time_s},
+                     {"origin_s", p.origin_s},
+                     {"accepted", p.accepted},
+                     {"trajectory", PointsToJson(p.trajectory)},
+                     {"guesses", guesses}});
+  }
+  return {{"schema", "warmstart.flight_trace/1"},
+          {"world", worlds::WorldToJson(world)},
+          {"samples", samples},
+          {"plans", plans}};
+}
+
+std::string FlightSvg(const worlds::World& world, const FlightTrace& trace) {
+  std::string svg = worlds::TopViewSvg(world);
+  std::ostringstream extra;
+  extra.precision(6);
+  auto polyline = [&extra](const std::vector<Eigen::Vector3d>& points, const char* cls,
+                           const char* style) {
+    if (points.size() < 2) return;
+    extra << "<polyline class=\"" << cls << "\" fill=\"none\" " << style << " points=\"";
+    for (const auto& p : points) extra << p.x() << "," << p.y() << " ";
+    extra << "\"/>\n";
+  };
+  for (const auto& plan : trace.plans) {
+    for (const auto& guess : plan.guesses) {
+      polyline(guess, "guess", "stroke=\"#999999\" stroke-width=\"0.03\" stroke-dasharray=\"0.15,0.1\"");
+    }
+  }
+  for (const auto& plan : trace.plans) {
+    polyline(plan.trajectory, plan.accepted ? "plan" : "rejected-plan",
+             plan.accepted ? "stroke=\"#1f77b4\" stroke-width=\"0.04\" stroke-opacity=\"0.7\""
+                           : "stroke=\"#d62728\" stroke-width=\"0.04\" stroke-opacity=\"0.7\"");
+  }
+  std::vector<Eigen::Vector3d> flown;
+  for (const auto& s : trace.samples) flown.push_back(s.position_m);
+  polyline(flown, "flown", "stroke=\"black\" stroke-width=\"0.08\"");
+  const std::string anchor = "</g>\n</svg>";
+  const size_t at = svg.rfind(anchor);
+  if (at == std::string::npos) return svg + extra.str();
+  svg.insert(at, extra.str());
+  return svg;
+}
+
+}  // namespace warmstart::sim
