@@ -399,24 +399,23 @@ class FlightRunner {
 
     if (record.accepted) {
       const double origin = t_start;
-      const double activation = std::max(origin, t_x + record.latency_s);
-      record.activation_s = activation;
-      if (record.latency_s > config_.foresight_s) {
-        record.late_splice = true;
-        const State old_reference = reference_.At(activation);
-        const State new_reference = trajectory->StateAt(activation - origin);
-        record.jump_position_m = (new_reference.position - old_reference.position).norm();
-        record.jump_velocity_mps = (new_reference.velocity - old_reference.velocity).norm();
+      const SpliceOutcome splice =
+          reference_.SpliceWhenAvailable(trajectory, origin, t_x + record.latency_s, record.index);
+      record.activation_s = splice.activation_s;
+      record.late_splice = splice.late;
+      record.jump_position_m = splice.jump_position_m.norm();
+      record.jump_velocity_mps = splice.jump_velocity_mps.norm();
+      record.jump_acceleration_mps2 = splice.jump_acceleration_mps2.norm();
+      if (splice.late) {
         LateSplice late;
         late.replan_index = record.index;
         late.sim_time_s = t_x;
         late.latency_s = record.latency_s;
-        late.activation_s = activation;
+        late.activation_s = splice.activation_s;
         late.jump_position_m = record.jump_position_m;
         late.jump_velocity_mps = record.jump_velocity_mps;
         result_.late_splices.push_back(late);
       }
-      reference_.Splice(trajectory, origin, activation, record.index);
       previous_ = trajectory;
       previous_origin_s_ = origin;
       consecutive_failures_ = 0;

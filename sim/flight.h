@@ -64,8 +64,9 @@ struct ReplanRecord {
   double latency_s = 0;            // when the plan became usable, after t_x
   double activation_s = 0;         // sim time it took over (accepted plans)
   bool late_splice = false;        // latency > dT_f
-  double jump_position_m = 0;      // reference jump at a late splice
+  double jump_position_m = 0;      // |reference jump| at the splice (0 for a C2 splice)
   double jump_velocity_mps = 0;
+  double jump_acceleration_mps2 = 0;
 };
 
 struct LateSplice {

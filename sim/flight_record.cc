@@ -61,6 +61,7 @@ nlohmann::json ReplanToJson(const ReplanRecord& r) {
       {"late_splice", r.late_splice},
       {"jump_position_m", r.jump_position_m},
       {"jump_velocity_mps", r.jump_velocity_mps},
+      {"jump_acceleration_mps2", r.jump_acceleration_mps2},
   };
 }
 

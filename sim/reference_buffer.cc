@@ -1,5 +1,6 @@
 #include "sim/reference_buffer.h"
 
+#include <algorithm>
 #include <cassert>
 
 namespace warmstart::sim {
@@ -52,6 +53,21 @@ void ReferenceBuffer::Splice(std::shared_ptr<const Trajectory> trajectory, doubl
   } else {
     segments_.push_back(segment);
   }
+}
+
+SpliceOutcome ReferenceBuffer::SpliceWhenAvailable(std::shared_ptr<const Trajectory> trajectory,
+                                                   double origin_s, double available_s,
+                                                   int replan_index) {
+  SpliceOutcome outcome;
+  outcome.late = available_s > origin_s;
+  outcome.activation_s = std::max(origin_s, available_s);
+  const State before = At(outcome.activation_s);
+  const State after = trajectory->StateAt(outcome.activation_s - origin_s);
+  outcome.jump_position_m = after.position - before.position;
+  outcome.jump_velocity_mps = after.velocity - before.velocity;
+  outcome.jump_acceleration_mps2 = after.acceleration - before.acceleration;
+  Splice(std::move(trajectory), origin_s, outcome.activation_s, replan_index);
+  return outcome;
 }
 
 void ReferenceBuffer::Prune(double t_s) {

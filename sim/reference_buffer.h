@@ -13,6 +13,17 @@
 
 namespace warmstart::sim {
 
+// What a splice did: when the new trajectory took over and how far the reference jumped there
+// (new trajectory minus old reference at the activation time; zero for an on-time splice of a
+// trajectory that starts at the old reference's state, i.e. a C2 splice).
+struct SpliceOutcome {
+  double activation_s = 0;
+  bool late = false;  // the trajectory arrived after its origin
+  Eigen::Vector3d jump_position_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d jump_velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d jump_acceleration_mps2 = Eigen::Vector3d::Zero();
+};
+
 class ReferenceBuffer {
  public:
   struct Segment {
@@ -34,6 +45,10 @@ class ReferenceBuffer {
   // superseding every segment that activates at or after activation_s.
   void Splice(std::shared_ptr<const Trajectory> trajectory, double origin_s, double activation_s,
               int replan_index);
+  // The online framework's splice: a trajectory whose t = 0 is sim time origin_s, usable from
+  // sim time available_s on, takes over at max(origin_s, available_s).
+  SpliceOutcome SpliceWhenAvailable(std::shared_ptr<const Trajectory> trajectory, double origin_s,
+                                    double available_s, int replan_index);
   // Drops segments that can no longer be the reference at or after sim time t.
   void Prune(double t_s);
 

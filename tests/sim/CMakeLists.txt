@@ -1,0 +1,8 @@
+set(sim_test_libs warmstart_sim GTest::gmock)
+warmstart_add_test(quadrotor_test quadrotor_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(controller_test controller_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(reference_buffer_test reference_buffer_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(local_target_test local_target_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(flight_config_test flight_config_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(flight_test flight_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(flight_record_test flight_record_test.cc LIBS ${sim_test_libs})

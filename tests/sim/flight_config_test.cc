@@ -1,0 +1,116 @@
+#include "sim/flight_config.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+
+namespace warmstart::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(FlightConfigTest, DefaultsAreThePapersParameters) {
+  const FlightConfig c;
+  EXPECT_DOUBLE_EQ(c.replan_interval_s, 1.0);
+  EXPECT_DOUBLE_EQ(c.foresight_s, 1.0);
+  EXPECT_DOUBLE_EQ(c.goal_tolerance_m, 0.2);
+  EXPECT_DOUBLE_EQ(c.local_target.distance_m, 5.0);
+  EXPECT_DOUBLE_EQ(c.local_target.min_clearance_m, 0.5);
+  EXPECT_DOUBLE_EQ(c.local_target.speed_fraction, 0.8);
+  EXPECT_EQ(c.camera.width_px, 640);
+  EXPECT_EQ(c.camera.height_px, 480);
+  EXPECT_DOUBLE_EQ(c.camera.horizontal_fov_deg, 87.0);
+  EXPECT_DOUBLE_EQ(c.camera.vertical_fov_deg, 58.0);
+  EXPECT_EQ(c.camera.num_threads, 1);
+  EXPECT_DOUBLE_EQ(c.map.max_range_m, 6.0);
+  EXPECT_DOUBLE_EQ(c.camera_rate_hz, 15.0);
+  EXPECT_DOUBLE_EQ(c.control_rate_hz, 60.0);
+  EXPECT_DOUBLE_EQ(c.dynamics_step_s, 0.002);
+  EXPECT_DOUBLE_EQ(c.vehicle.mass_kg, 1.5);
+  EXPECT_EQ(c.planner_failure_limit, 5);
+  EXPECT_DOUBLE_EQ(c.timeout_s, 60.0);
+  EXPECT_DOUBLE_EQ(c.vehicle_radius_m, 0.25);
+  EXPECT_NO_THROW(c.Validate());
+}
+
+TEST(FlightConfigTest, JsonRoundTripIsTheIdentity) {
+  FlightConfig c;
+  c.replan_interval_s = 0.5;
+  c.latency_model = LatencyModel::kFixed;
+  c.fixed_latency_s = 0.3;
+  c.vehicle.mass_kg = 2.0;
+  c.controller.max_tilt_deg = 25;
+  c.camera.width_px = 320;
+  c.map.unknown_policy = mapping::UnknownPolicy::kOccupied;
+  c.optimizer.solver.max_iterations = 42;
+  const nlohmann::json json = ToJson(c);
+  const FlightConfig back = FlightConfigFromJson(json, "test");
+  EXPECT_EQ(ToJson(back), json);
+  EXPECT_EQ(json["flight"]["latency_model"], "fixed");
+  EXPECT_EQ(json["map"]["unknown_policy"], "occupied");
+  EXPECT_EQ(json["optimizer"]["max_iterations"], 42);
+}
+
+TEST(FlightConfigTest, OverridesUseDottedKeysAndJsonValues) {
+  FlightConfig c;
+  ApplyOverrides({"flight.replan_interval_s=0.5", "optimizer.max_iterations=50",
+                  "map.unknown_policy=occupied", "flight.latency_model=\"fixed\"",
+                  "vehicle.inertia_kgm2=[0.03,0.03,0.06]", "controller.drag_feedforward=false"},
+                 &c);
+  EXPECT_DOUBLE_EQ(c.replan_interval_s, 0.5);
+  EXPECT_EQ(c.optimizer.solver.max_iterations, 50);
+  EXPECT_EQ(c.map.unknown_policy, mapping::UnknownPolicy::kOccupied);
+  EXPECT_EQ(c.latency_model, LatencyModel::kFixed);
+  EXPECT_DOUBLE_EQ(c.vehicle.inertia_kgm2.z(), 0.06);
+  EXPECT_FALSE(c.controller.drag_feedforward);
+  // Untouched fields keep their values.
+  EXPECT_DOUBLE_EQ(c.foresight_s, 1.0);
+  EXPECT_EQ(c.map.pixel_stride, 2);
+}
+
+TEST(FlightConfigTest, UnknownAndMalformedKeysNameTheKey) {
+  FlightConfig c;
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.replan_intervall_s=1"}, &c); }),
+              HasSubstr("replan_intervall_s"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.replan_intervall_s=1"}, &c); }),
+              HasSubstr("unknown key"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"wings.span_m=1"}, &c); }), HasSubstr("wings"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"map.colour=red"}, &c); }), HasSubstr("colour"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"optimizer.max_iteration=5"}, &c); }),
+              HasSubstr("max_iteration"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"replan_interval_s=1"}, &c); }),
+              HasSubstr("section.key"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.timeout_s"}, &c); }),
+              HasSubstr("section.key=value"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.timeout_s=-3"}, &c); }),
+              HasSubstr("flight.timeout_s: expected a number > 0, got -3"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.latency_model=fast"}, &c); }),
+              HasSubstr("latency_model"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.dimension=4"}, &c); }),
+              HasSubstr("flight.dimension: expected 2 or 3"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"vehicle.max_rotor_thrust_n=3"}, &c); }),
+              HasSubstr("enough thrust to hover"));
+  // A failed override leaves the config as it was.
+  EXPECT_DOUBLE_EQ(c.timeout_s, 60.0);
+}
+
+TEST(FlightConfigTest, FileLevelUnknownSectionIsAnError) {
+  const nlohmann::json json = {{"flight", {{"timeout_s", 10}}}, {"sensor", nlohmann::json::object()}};
+  EXPECT_THAT(ErrorOf([&] { FlightConfigFromJson(json, "f.json"); }),
+              HasSubstr("f.json: sensor: unknown key"));
+  const FlightConfig ok = FlightConfigFromJson({{"flight", {{"timeout_s", 10}}}}, "f.json");
+  EXPECT_DOUBLE_EQ(ok.timeout_s, 10.0);
+}
+
+}  // namespace
+}  // namespace warmstart::sim
