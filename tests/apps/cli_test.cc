@@ -141,3 +141,43 @@ TEST(CliPluginTest, PluginInitializersAppearAndRun) {
 }
 
 }  // namespace
+
+const char* kShortWorld = R"({"schema": "warmstart.world/1", "name": "short", "start": [0, 0, 2],
+  "goal": [8, 0, 2], "bounds": {"min": [-2, -5, 0], "max": [10, 5, 5]},
+  "obstacles": [{"type": "cylinder", "center": [4, 0.2, 2], "radius": 0.4, "height": 4}]})";
+
+TEST(CliFlyTest, FliesAndWritesRecordTraceAndSvg) {
+  const std::string world = WriteFile("short.world.json", kShortWorld);
+  const std::string trace = WriteFile("trace.json", "");
+  const std::string svg = WriteFile("flight.svg", "");
+  const RunResult r = RunCli("fly --world " + world + " --initializer uniform --run-seed 3 --json" +
+                             " --set map.pixel_stride=4 --trace " + trace + " --svg " + svg);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["schema"], "warmstart.flight/1");
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_EQ(j["run_seed"], 3);
+  EXPECT_EQ(j["config"]["map"]["pixel_stride"], 4);
+  std::ifstream trace_in(trace);
+  const auto t = nlohmann::json::parse(trace_in);
+  EXPECT_EQ(t["schema"], "warmstart.flight_trace/1");
+  std::ifstream svg_in(svg);
+  const std::string svg_text((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(svg_text, HasSubstr("class=\"flown\""));
+
+  const RunResult line = RunCli("fly --world " + world + " --set map.pixel_stride=4");
+  EXPECT_EQ(line.exit_code, 0) << line.output;
+  EXPECT_THAT(line.output, HasSubstr("success"));
+}
+
+TEST(CliFlyTest, BadOverridesAndMissingWorldAreInputErrors) {
+  RunResult r = RunCli("fly --scene poles --seed 1 --set flight.no_such_key=1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("flight.no_such_key: unknown key"));
+  r = RunCli("fly --initializer uniform");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--scene"));
+  r = RunCli("fly --scene poles --initializer nope");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("nope"));
+}
