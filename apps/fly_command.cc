@@ -22,7 +22,8 @@ void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
   auto opt = std::make_shared<Options>();
   auto* cmd = app->add_subcommand(
       "fly", "Fly once through a world with online replanning; prints the flight record");
-  auto* scene_opt = cmd->add_option("--scene", opt->scene, "generate this scene (see `world list`)");
+  auto* scene_opt =
+      cmd->add_option("--scene", opt->scene, "generate this scene (see `world list`)");
   auto* world_opt = cmd->add_option("--world", opt->world_file, "world file (warmstart.world/1)");
   world_opt->excludes(scene_opt);
   cmd->add_option("--seed", opt->seed, "seed for --scene");

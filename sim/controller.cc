@@ -8,9 +8,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-Eigen::Vector3d Vee(const Eigen::Matrix3d& m) {
-  return Eigen::Vector3d(m(2, 1), m(0, 2), m(1, 0));
-}
+Eigen::Vector3d Vee(const Eigen::Matrix3d& m) { return Eigen::Vector3d(m(2, 1), m(0, 2), m(1, 0)); }
 
 }  // namespace
 

@@ -18,9 +18,9 @@ struct ControllerGains {
   double attitude_frequency_radps = 14.0;  // roll and pitch
   double yaw_frequency_radps = 5.0;
   double attitude_damping = 0.9;
-  double max_tilt_deg = 35.0;              // limit on the thrust direction's tilt
-  bool drag_feedforward = true;            // compensate the vehicle's linear drag at the
-                                           // desired velocity
+  double max_tilt_deg = 35.0;    // limit on the thrust direction's tilt
+  bool drag_feedforward = true;  // compensate the vehicle's linear drag at the
+                                 // desired velocity
 };
 
 // What the trajectory tracker receives (at the set-point rate).
@@ -35,7 +35,7 @@ struct Setpoint {
 struct ControllerInput {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d attitude = Eigen::Matrix3d::Identity();  // body to world
+  Eigen::Matrix3d attitude = Eigen::Matrix3d::Identity();            // body to world
   Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();  // body
 };
 

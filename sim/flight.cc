@@ -38,7 +38,9 @@ enum Stream : uint64_t { kEstimateNoise = 1, kDepthNoise = 2, kInitializer = 3 }
 // Standard normal by Box-Muller from our own uniforms (no std::*_distribution, so the stream
 // is the same with every standard library).
 double Gaussian(std::mt19937_64& rng) {
-  auto unit = [&rng] { return (static_cast<double>(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0); };
+  auto unit = [&rng] {
+    return (static_cast<double>(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  };
   return std::sqrt(-2.0 * std::log(unit())) * std::cos(2.0 * kPi * unit());
 }
 
@@ -160,10 +162,12 @@ class FlightRunner {
     *position = s.position_m;
     *velocity = s.velocity_mps;
     if (config_.position_noise_stddev_m > 0) {
-      for (int i = 0; i < 3; ++i) (*position)(i) += config_.position_noise_stddev_m * Gaussian(noise_rng_);
+      for (int i = 0; i < 3; ++i)
+        (*position)(i) += config_.position_noise_stddev_m * Gaussian(noise_rng_);
     }
     if (config_.velocity_noise_stddev_mps > 0) {
-      for (int i = 0; i < 3; ++i) (*velocity)(i) += config_.velocity_noise_stddev_mps * Gaussian(noise_rng_);
+      for (int i = 0; i < 3; ++i)
+        (*velocity)(i) += config_.velocity_noise_stddev_mps * Gaussian(noise_rng_);
     }
   }
 
@@ -245,12 +249,10 @@ class FlightRunner {
       input.attitude = s.attitude.toRotationMatrix();
       input.angular_velocity_radps = s.angular_velocity_radps;
       const RotorThrusts command = controller_.Compute(setpoint, input);
-      const Eigen::Vector3d before = s.position_m;
       vehicle_.Step(command, dt);
       if (!vehicle_.state().position_m.allFinite()) {
         throw std::runtime_error("vehicle state became non-finite at t = " + std::to_string(t));
       }
-      (void)before;
       result_.timing.dynamics_ms += dynamics_watch.ElapsedMs();
       ++step;
     }
@@ -268,8 +270,8 @@ class FlightRunner {
     }
     if (clearance < radius + 0.05 && collision_->SphereCollides(p, radius)) {
       std::ostringstream msg;
-      msg << "collision at t = " << t << " s, position (" << p.x() << ", " << p.y() << ", "
-          << p.z() << ")";
+      msg << "collision at t = " << t << " s, position (" << p.x() << ", " << p.y() << ", " << p.z()
+          << ")";
       End(FailureReason::kCollision, msg.str());
       return;
     }
@@ -329,11 +331,10 @@ class FlightRunner {
     Eigen::Vector3d position, velocity;
     Estimate(&position, &velocity);
     const Eigen::Matrix3d R = vehicle_.state().attitude.toRotationMatrix();
-    const double altitude =
-        config_.dimension == 2 ? record.start.position.z() : world_.goal.z();
+    const double altitude = config_.dimension == 2 ? record.start.position.z() : world_.goal.z();
     const double v_max = planner_.optimizer().config().cost.max_speed_mps;
-    record.target = SelectLocalTarget(position, world_.goal, altitude, v_max, *snapshot,
-                                      config_.local_target);
+    record.target =
+        SelectLocalTarget(position, world_.goal, altitude, v_max, *snapshot, config_.local_target);
 
     Observation obs;
     obs.depth = have_depth_ ? &latest_depth_ : nullptr;
@@ -373,12 +374,12 @@ class FlightRunner {
       record.cost = best.stats.final;
       record.status = optimizer::ToString(best.stats.status);
     } else {
-      record.status = plan.optimization.candidates.empty() && plan.ok
-                          ? "not_optimized"
-                          : (plan.optimization.candidates.empty()
-                                 ? "no_trajectory"
-                                 : optimizer::ToString(
-                                       plan.optimization.candidates.front().stats.status));
+      record.status =
+          plan.optimization.candidates.empty() && plan.ok
+              ? "not_optimized"
+              : (plan.optimization.candidates.empty()
+                     ? "no_trajectory"
+                     : optimizer::ToString(plan.optimization.candidates.front().stats.status));
     }
     record.latency_s = Latency(plan);
 
@@ -443,9 +444,9 @@ class FlightRunner {
     }
     result_.replan_log.push_back(std::move(record));
     if (consecutive_failures_ >= config_.planner_failure_limit) {
-      End(FailureReason::kPlannerFailure,
-          std::to_string(consecutive_failures_) + " consecutive failed replans (last: " +
-              result_.replan_log.back().reject_reason + ")");
+      End(FailureReason::kPlannerFailure, std::to_string(consecutive_failures_) +
+                                              " consecutive failed replans (last: " +
+                                              result_.replan_log.back().reject_reason + ")");
     }
   }
 
@@ -517,11 +518,16 @@ class FlightRunner {
 
 const char* ToString(FailureReason reason) {
   switch (reason) {
-    case FailureReason::kNone: return "";
-    case FailureReason::kCollision: return "collision";
-    case FailureReason::kTimeout: return "timeout";
-    case FailureReason::kPlannerFailure: return "planner_failure";
-    case FailureReason::kError: return "error";
+    case FailureReason::kNone:
+      return "";
+    case FailureReason::kCollision:
+      return "collision";
+    case FailureReason::kTimeout:
+      return "timeout";
+    case FailureReason::kPlannerFailure:
+      return "planner_failure";
+    case FailureReason::kError:
+      return "error";
   }
   return "error";
 }

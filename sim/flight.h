@@ -18,13 +18,12 @@
 // ground plane), timeout, planner_failure (planner_failure_limit consecutive failed replans),
 // error (an exception inside the flight; its message is recorded).
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "initializers/planner.h"
 #include "initializers/registry.h"
@@ -42,16 +41,16 @@ const char* ToString(FailureReason reason);
 // What one replanning cycle did.
 struct ReplanRecord {
   int index = 0;
-  double sim_time_s = 0;           // t_x
-  State start;                     // S_init
-  LocalTarget target;              // S_target and how it was chosen
-  std::string initializer;         // the planner's name
-  std::string init_status;         // InitStatus
+  double sim_time_s = 0;    // t_x
+  State start;              // S_init
+  LocalTarget target;       // S_target and how it was chosen
+  std::string initializer;  // the planner's name
+  std::string init_status;  // InitStatus
   std::string init_message;
-  int candidates = 0;              // guesses optimized
-  int iterations = 0;              // L-BFGS iterations of the chosen candidate
-  int total_iterations = 0;        // over all candidates
-  int evaluations = 0;             // cost evaluations over all candidates
+  int candidates = 0;        // guesses optimized
+  int iterations = 0;        // L-BFGS iterations of the chosen candidate
+  int total_iterations = 0;  // over all candidates
+  int evaluations = 0;       // cost evaluations over all candidates
   double init_wall_ms = 0, init_cpu_ms = 0;
   double opt_wall_ms = 0, opt_cpu_ms = 0;
   double total_wall_ms = 0, total_cpu_ms = 0;
@@ -71,7 +70,7 @@ struct ReplanRecord {
 
 struct LateSplice {
   int replan_index = 0;
-  double sim_time_s = 0;       // t_x
+  double sim_time_s = 0;  // t_x
   double latency_s = 0;
   double activation_s = 0;     // t_x + latency
   double jump_position_m = 0;  // |new reference - old reference| at activation
@@ -93,19 +92,19 @@ struct TimingBreakdown {
 struct FlightResult {
   bool success = false;
   FailureReason failure = FailureReason::kNone;
-  std::string message;               // details of the failure (the exception for kError)
-  double flight_time_s = 0;          // sim time at the end
-  double path_length_m = 0;          // of the flown path sampled every sample_interval_s
-  double trajectory_cost = 0;        // the paper's flight-quality metric
-  double cost_speed_penalty = 0;     // its speed term
+  std::string message;                // details of the failure (the exception for kError)
+  double flight_time_s = 0;           // sim time at the end
+  double path_length_m = 0;           // of the flown path sampled every sample_interval_s
+  double trajectory_cost = 0;         // the paper's flight-quality metric
+  double cost_speed_penalty = 0;      // its speed term
   double cost_clearance_penalty = 0;  // its weighted clearance term
-  double min_clearance_m = 0;        // smallest true clearance of the vehicle centre
+  double min_clearance_m = 0;         // smallest true clearance of the vehicle centre
   int replans = 0;
   int failed_replans = 0;
   double mean_replan_time_ms = 0, median_replan_time_ms = 0;  // wall, total planner time
   double mean_replan_cpu_ms = 0, median_replan_cpu_ms = 0;
-  double mean_iterations = 0, median_iterations = 0;          // chosen candidate
-  double mean_total_iterations = 0;                            // all candidates
+  double mean_iterations = 0, median_iterations = 0;  // chosen candidate
+  double mean_total_iterations = 0;                   // all candidates
   double tracking_rmse_position_m = 0;
   double tracking_rmse_velocity_mps = 0;
   std::vector<LateSplice> late_splices;
@@ -116,10 +115,10 @@ struct FlightResult {
 
 // Identification of a flight, copied into its record.
 struct FlightInfo {
-  std::string scene;            // scene name or world file
+  std::string scene;  // scene name or world file
   uint64_t world_seed = 0;
-  uint64_t run_seed = 0;        // seeds initializers, estimate noise and depth noise
-  std::string planner;          // initializer name
+  uint64_t run_seed = 0;  // seeds initializers, estimate noise and depth noise
+  std::string planner;    // initializer name
   nlohmann::json planner_params = nlohmann::json::object();
 };
 
@@ -134,7 +133,7 @@ struct FlightTrace {
     int replan_index = 0;
     double sim_time_s = 0, origin_s = 0;
     bool accepted = false;
-    std::vector<Eigen::Vector3d> trajectory;           // sampled every sample_interval_s
+    std::vector<Eigen::Vector3d> trajectory;            // sampled every sample_interval_s
     std::vector<std::vector<Eigen::Vector3d>> guesses;  // each initial guess, sampled
   };
   std::vector<Sample> samples;
@@ -145,8 +144,7 @@ struct FlightTrace {
 // planner's optimizer (its config sets v_max and the time bounds) is the one used; pass a planner
 // built from config.optimizer (MakeFlightPlanner) for a record whose config is what ran.
 FlightResult RunFlight(const worlds::World& world, const Planner& planner,
-                       const FlightConfig& config, uint64_t run_seed,
-                       FlightTrace* trace = nullptr);
+                       const FlightConfig& config, uint64_t run_seed, FlightTrace* trace = nullptr);
 
 // The planner a flight uses: the named initializer with `params`, and config.optimizer.
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,
@@ -155,8 +153,7 @@ Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string
 // Builds the planner and flies; an error building the planner (bad params) is an InputError,
 // thrown before the flight.
 FlightResult Fly(const worlds::World& world, const InitializerRegistry& registry,
-                 const FlightInfo& info, const FlightConfig& config,
-                 FlightTrace* trace = nullptr);
+                 const FlightInfo& info, const FlightConfig& config, FlightTrace* trace = nullptr);
 
 inline constexpr char kFlightSchema[] = "warmstart.flight/1";
 

@@ -27,12 +27,11 @@ void ReadFlight(JsonObjectReader r, FlightConfig* c) {
   t.speed_fraction = r.NonNegativeNumber("target_speed_fraction", t.speed_fraction);
   c->piece_count = r.Integer("piece_count", c->piece_count);
   c->dimension = r.Integer("dimension", c->dimension);
-  c->latency_model = r.Choice("latency_model", {"measured", "fixed"}, ToString(c->latency_model)) ==
-                             "fixed"
-                         ? LatencyModel::kFixed
-                         : LatencyModel::kMeasured;
-  c->latency_clock = r.Choice("latency_clock", {"wall", "cpu"}, ToString(c->latency_clock)) ==
-                             "cpu"
+  c->latency_model =
+      r.Choice("latency_model", {"measured", "fixed"}, ToString(c->latency_model)) == "fixed"
+          ? LatencyModel::kFixed
+          : LatencyModel::kMeasured;
+  c->latency_clock = r.Choice("latency_clock", {"wall", "cpu"}, ToString(c->latency_clock)) == "cpu"
                          ? LatencyClock::kCpu
                          : LatencyClock::kWall;
   c->latency_scale = r.NonNegativeNumber("latency_scale", c->latency_scale);
@@ -125,8 +124,7 @@ void FlightConfig::Validate() const {
   }
   if (dynamics_step_s > 0.05) fail("flight.dynamics_step_s", "a step <= 0.05 s", dynamics_step_s);
   if (vehicle.min_rotor_thrust_n >= vehicle.max_rotor_thrust_n) {
-    fail("vehicle.min_rotor_thrust_n", "a number < max_rotor_thrust_n",
-         vehicle.min_rotor_thrust_n);
+    fail("vehicle.min_rotor_thrust_n", "a number < max_rotor_thrust_n", vehicle.min_rotor_thrust_n);
   }
   if (4 * vehicle.max_rotor_thrust_n <= vehicle.mass_kg * vehicle.gravity_mps2) {
     fail("vehicle.max_rotor_thrust_n", "enough thrust to hover (4 x max > m g)",
@@ -251,7 +249,8 @@ void ApplyOverrides(const std::vector<std::string>& overrides, FlightConfig* con
     const size_t dot = key.find('.');
     if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() ||
         key.find('.', dot + 1) != std::string::npos) {
-      throw InputError("--set: " + key + ": expected a key of the form section.key (sections: "
+      throw InputError("--set: " + key +
+                       ": expected a key of the form section.key (sections: "
                        "flight, vehicle, controller, camera, map, optimizer)");
     }
     nlohmann::json value;

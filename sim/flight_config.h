@@ -9,10 +9,9 @@
 //   flight.replan_interval_s=0.5  optimizer.max_iterations=50  map.unknown_policy=occupied
 // with the value parsed as JSON, or taken as a string when it is not valid JSON.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mapping/mapping_config.h"
 #include "optimizer/optimizer.h"
@@ -46,44 +45,44 @@ const char* ToString(LatencyClock clock);
 
 struct FlightConfig {
   // --- "flight" section ---
-  double replan_interval_s = 1.0;   // dT_r: time between replanning starts
-  double foresight_s = 1.0;         // dT_f: a plan started at t_x takes over at t_x + dT_f
-  double camera_rate_hz = 15.0;     // depth frames rendered (and integrated) per second
+  double replan_interval_s = 1.0;  // dT_r: time between replanning starts
+  double foresight_s = 1.0;        // dT_f: a plan started at t_x takes over at t_x + dT_f
+  double camera_rate_hz = 15.0;    // depth frames rendered (and integrated) per second
   MapRender map_render = MapRender::kStrided;  // which pixels are rendered for the map
-  double control_rate_hz = 60.0;    // set-points sent to the tracking controller per second
-  double dynamics_step_s = 0.002;   // fixed RK4 step of the vehicle dynamics
-  double timeout_s = 60.0;          // sim time after which a flight fails with "timeout"
-  double vehicle_radius_m = 0.25;   // collision sphere against the true world
-  double goal_tolerance_m = 0.2;    // success: horizontal distance to the goal at most this
-  LocalTargetConfig local_target;   // keys local_target_distance_m, local_target_clearance_m,
-                                    // local_target_shift_step_m, local_target_max_shift_m,
-                                    // target_speed_fraction
-  int piece_count = 3;              // M, pieces per planned trajectory
-  int dimension = 2;                // D, 2 (plane at the start altitude) or 3
+  double control_rate_hz = 60.0;   // set-points sent to the tracking controller per second
+  double dynamics_step_s = 0.002;  // fixed RK4 step of the vehicle dynamics
+  double timeout_s = 60.0;         // sim time after which a flight fails with "timeout"
+  double vehicle_radius_m = 0.25;  // collision sphere against the true world
+  double goal_tolerance_m = 0.2;   // success: horizontal distance to the goal at most this
+  LocalTargetConfig local_target;  // keys local_target_distance_m, local_target_clearance_m,
+                                   // local_target_shift_step_m, local_target_max_shift_m,
+                                   // target_speed_fraction
+  int piece_count = 3;             // M, pieces per planned trajectory
+  int dimension = 2;               // D, 2 (plane at the start altitude) or 3
   LatencyModel latency_model = LatencyModel::kMeasured;  // see LatencyModel
   LatencyClock latency_clock = LatencyClock::kWall;      // which measured time counts
-  double latency_scale = 1.0;       // measured time multiplier (a slower onboard computer)
-  double injected_delay_s = 0.0;    // added to the measured latency
-  double fixed_latency_s = 0.0;     // the latency of the fixed model
-  int planner_failure_limit = 5;    // consecutive failed replans that end a flight
-  double accept_min_clearance_m = 0.25;  // a plan whose map clearance (sampled every 0.05 s)
-                                         // drops below this is rejected as a failed replan
-                                         // (default: the vehicle radius)
-  double init_budget_ms = 0.0;      // initializer deadline in wall ms (0: none; > 0 makes
-                                    // flights depend on the machine's speed)
+  double latency_scale = 1.0;              // measured time multiplier (a slower onboard computer)
+  double injected_delay_s = 0.0;           // added to the measured latency
+  double fixed_latency_s = 0.0;            // the latency of the fixed model
+  int planner_failure_limit = 5;           // consecutive failed replans that end a flight
+  double accept_min_clearance_m = 0.25;    // a plan whose map clearance (sampled every 0.05 s)
+                                           // drops below this is rejected as a failed replan
+                                           // (default: the vehicle radius)
+  double init_budget_ms = 0.0;             // initializer deadline in wall ms (0: none; > 0 makes
+                                           // flights depend on the machine's speed)
   double position_noise_stddev_m = 0.0;    // Gaussian noise on the estimated position
   double velocity_noise_stddev_mps = 0.0;  // Gaussian noise on the estimated velocity
-  double yaw_hold_speed_mps = 0.1;  // below this reference speed the yaw set-point is held
-  double sample_interval_s = 0.1;   // metric and trace sampling period
-  double quality_safe_distance_m = 0.7;  // flight-quality metric: clearance penalty threshold
+  double yaw_hold_speed_mps = 0.1;         // below this reference speed the yaw set-point is held
+  double sample_interval_s = 0.1;          // metric and trace sampling period
+  double quality_safe_distance_m = 0.7;    // flight-quality metric: clearance penalty threshold
   double quality_obstacle_weight = 100.0;  // flight-quality metric: clearance penalty weight
 
   // --- other sections ---
-  VehicleParams vehicle;            // "vehicle"
-  ControllerGains controller;       // "controller"
+  VehicleParams vehicle;                                 // "vehicle"
+  ControllerGains controller;                            // "controller"
   sensors::CameraConfig camera = DefaultFlightCamera();  // "camera" (mount: body x, fixed)
-  mapping::MappingConfig map;       // "map"
-  optimizer::OptimizerConfig optimizer;  // "optimizer"
+  mapping::MappingConfig map;                            // "map"
+  optimizer::OptimizerConfig optimizer;                  // "optimizer"
 
   // The paper's camera with one render thread (sweeps run flights in parallel).
   static sensors::CameraConfig DefaultFlightCamera();

@@ -68,8 +68,8 @@ nlohmann::json ReplanToJson(const ReplanRecord& r) {
 const char* const kWallClockKeys[] = {"mean_replan_time_ms", "median_replan_time_ms",
                                       "mean_replan_cpu_ms", "median_replan_cpu_ms",
                                       "timing_breakdown_ms"};
-const char* const kReplanWallClockKeys[] = {"init_wall_ms", "init_cpu_ms", "opt_wall_ms",
-                                            "opt_cpu_ms", "total_wall_ms", "total_cpu_ms"};
+const char* const kReplanWallClockKeys[] = {"init_wall_ms", "init_cpu_ms",   "opt_wall_ms",
+                                            "opt_cpu_ms",   "total_wall_ms", "total_cpu_ms"};
 
 }  // namespace
 
@@ -152,13 +152,12 @@ std::string FlightSummary(const FlightResult& r, const FlightInfo& info) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(2);
   s << "fly " << info.scene << " with " << info.planner << ": "
-    << (r.success ? "success" : std::string("FAILED (") + ToString(r.failure) + ")")
-    << ", time " << r.flight_time_s << " s, length " << r.path_length_m << " m, cost "
-    << r.trajectory_cost << ", replans " << r.replans << " (" << r.failed_replans
-    << " failed, " << r.late_splices.size() << " late), replan " << r.mean_replan_time_ms
-    << " ms mean, iterations " << r.mean_iterations << " mean, tracking rmse "
-    << std::setprecision(3) << r.tracking_rmse_position_m << " m, wall " << std::setprecision(0)
-    << r.timing.total_ms << " ms";
+    << (r.success ? "success" : std::string("FAILED (") + ToString(r.failure) + ")") << ", time "
+    << r.flight_time_s << " s, length " << r.path_length_m << " m, cost " << r.trajectory_cost
+    << ", replans " << r.replans << " (" << r.failed_replans << " failed, " << r.late_splices.size()
+    << " late), replan " << r.mean_replan_time_ms << " ms mean, iterations " << r.mean_iterations
+    << " mean, tracking rmse " << std::setprecision(3) << r.tracking_rmse_position_m << " m, wall "
+    << std::setprecision(0) << r.timing.total_ms << " ms";
   if (!r.success && !r.message.empty()) s << ": " << r.message;
   return s.str();
 }
@@ -203,7 +202,8 @@ std::string FlightSvg(const worlds::World& world, const FlightTrace& trace) {
   };
   for (const auto& plan : trace.plans) {
     for (const auto& guess : plan.guesses) {
-      polyline(guess, "guess", "stroke=\"#999999\" stroke-width=\"0.03\" stroke-dasharray=\"0.15,0.1\"");
+      polyline(guess, "guess",
+               "stroke=\"#999999\" stroke-width=\"0.03\" stroke-dasharray=\"0.15,0.1\"");
     }
   }
   for (const auto& plan : trace.plans) {

@@ -21,10 +21,10 @@ LocalTarget SelectLocalTarget(const Eigen::Vector3d& drone_position_m,
   const Eigen::Vector2d forward = to_goal / goal_distance;
   const Eigen::Vector2d left(-forward.y(), forward.x());
   const Eigen::Vector2d ahead = drone_position_m.head<2>() + config.distance_m * forward;
-  const int steps = config.shift_step_m > 0
-                        ? static_cast<int>(std::floor(config.max_shift_m / config.shift_step_m +
-                                                      1e-9))
-                        : 0;
+  const int steps =
+      config.shift_step_m > 0
+          ? static_cast<int>(std::floor(config.max_shift_m / config.shift_step_m + 1e-9))
+          : 0;
   bool have_best = false;
   for (int k = 0; k <= 2 * steps; ++k) {
     // 0, +1, -1, +2, -2, ...
@@ -49,8 +49,8 @@ LocalTarget SelectLocalTarget(const Eigen::Vector3d& drone_position_m,
   }
   Eigen::Vector2d direction = goal_m.head<2>() - best.state.position.head<2>();
   direction = direction.norm() > 1e-9 ? direction.normalized() : forward;
-  best.state.velocity = Eigen::Vector3d(direction.x(), direction.y(), 0) *
-                        (config.speed_fraction * max_speed_mps);
+  best.state.velocity =
+      Eigen::Vector3d(direction.x(), direction.y(), 0) * (config.speed_fraction * max_speed_mps);
   return best;
 }
 

@@ -15,11 +15,11 @@
 namespace warmstart::sim {
 
 struct LocalTargetConfig {
-  double distance_m = 5.0;        // how far ahead of the drone the target lies
-  double min_clearance_m = 0.5;   // map clearance a target must have
-  double shift_step_m = 1.0;      // sideways step when the point is not clear
-  double max_shift_m = 5.0;       // largest sideways shift tried (each side)
-  double speed_fraction = 0.8;    // target speed as a fraction of v_max
+  double distance_m = 5.0;       // how far ahead of the drone the target lies
+  double min_clearance_m = 0.5;  // map clearance a target must have
+  double shift_step_m = 1.0;     // sideways step when the point is not clear
+  double max_shift_m = 5.0;      // largest sideways shift tried (each side)
+  double speed_fraction = 0.8;   // target speed as a fraction of v_max
 };
 
 struct LocalTarget {

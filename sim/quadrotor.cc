@@ -36,8 +36,8 @@ RotorThrusts Mixer::ToThrusts(const Wrench& wrench) const {
   const double collective = std::clamp(wrench.thrust_n, 4 * min_n_, 4 * max_n_);
   const Eigen::Vector4d base = inverse_ * Eigen::Vector4d(collective, 0, 0, 0);
   const Eigen::Vector4d delta =
-      inverse_ * Eigen::Vector4d(0, wrench.torque_nm.x(), wrench.torque_nm.y(),
-                                 wrench.torque_nm.z());
+      inverse_ *
+      Eigen::Vector4d(0, wrench.torque_nm.x(), wrench.torque_nm.y(), wrench.torque_nm.z());
   // Largest scale s in [0, 1] keeping base + s delta within the rotor limits.
   double scale = 1.0;
   for (int i = 0; i < 4; ++i) {
@@ -96,7 +96,7 @@ void Quadrotor::Unpack(const Vector17& x, QuadrotorState* s) {
 }
 
 Quadrotor::Vector17 Quadrotor::Derivative(const Vector17& x,
-                                           const RotorThrusts& commanded_n) const {
+                                          const RotorThrusts& commanded_n) const {
   const Eigen::Quaterniond q = Eigen::Quaterniond(x(6), x(7), x(8), x(9)).normalized();
   const Eigen::Matrix3d R = q.toRotationMatrix();
   const Eigen::Vector3d v = x.segment<3>(3);
@@ -105,8 +105,7 @@ Quadrotor::Vector17 Quadrotor::Derivative(const Vector17& x,
   for (int i = 0; i < 4; ++i) thrusts[i] = x(13 + i);
   const Wrench wrench = mixer_.ToWrench(thrusts);
 
-  const Eigen::Vector3d drag_body =
-      -params_.drag_coefficients_nspm.cwiseProduct(R.transpose() * v);
+  const Eigen::Vector3d drag_body = -params_.drag_coefficients_nspm.cwiseProduct(R.transpose() * v);
   const Eigen::Vector3d force = R * (Eigen::Vector3d(0, 0, wrench.thrust_n) + drag_body) +
                                 Eigen::Vector3d(0, 0, -params_.mass_kg * params_.gravity_mps2);
   const Eigen::Vector3d& J = params_.inertia_kgm2;
@@ -123,8 +122,8 @@ Quadrotor::Vector17 Quadrotor::Derivative(const Vector17& x,
   dx(9) = 0.5 * (qw * w.z() + qx * w.y() - qy * w.x());
   dx.segment<3>(10) = w_dot;
   for (int i = 0; i < 4; ++i) {
-    const double cmd = std::clamp(commanded_n[i], params_.min_rotor_thrust_n,
-                                  params_.max_rotor_thrust_n);
+    const double cmd =
+        std::clamp(commanded_n[i], params_.min_rotor_thrust_n, params_.max_rotor_thrust_n);
     dx(13 + i) = (cmd - x(13 + i)) / params_.motor_time_constant_s;
   }
   return dx;

@@ -5,24 +5,23 @@
 // proportional to thrust, and linear drag in the body frame. Integrated with classical RK4 at a
 // fixed step. World frame: z up, gravity -z. Body frame: x forward, y left, z up.
 
-#include <array>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 
 namespace warmstart::sim {
 
 // Physical parameters; the defaults describe a 1.5 kg Iris-class vehicle.
 struct VehicleParams {
-  double mass_kg = 1.5;                                           // total mass
-  Eigen::Vector3d inertia_kgm2{0.029125, 0.029125, 0.055225};     // principal moments, body axes
-  double arm_length_m = 0.25;                                     // centre to each rotor
-  double max_rotor_thrust_n = 7.0;                                // per rotor (T/W ~ 1.9)
-  double min_rotor_thrust_n = 0.0;                                // per rotor
-  double yaw_torque_per_thrust_m = 0.06;                          // reaction torque / thrust
-  double motor_time_constant_s = 0.02;                            // first-order rotor lag
-  Eigen::Vector3d drag_coefficients_nspm{0.25, 0.25, 0.35};       // body-frame linear drag, N/(m/s)
-  double gravity_mps2 = 9.81;                                     // magnitude, along -z
+  double mass_kg = 1.5;                                        // total mass
+  Eigen::Vector3d inertia_kgm2{0.029125, 0.029125, 0.055225};  // principal moments, body axes
+  double arm_length_m = 0.25;                                  // centre to each rotor
+  double max_rotor_thrust_n = 7.0;                             // per rotor (T/W ~ 1.9)
+  double min_rotor_thrust_n = 0.0;                             // per rotor
+  double yaw_torque_per_thrust_m = 0.06;                       // reaction torque / thrust
+  double motor_time_constant_s = 0.02;                         // first-order rotor lag
+  Eigen::Vector3d drag_coefficients_nspm{0.25, 0.25, 0.35};    // body-frame linear drag, N/(m/s)
+  double gravity_mps2 = 9.81;                                  // magnitude, along -z
 };
 
 // Rotor thrusts (N), in the order front-left, rear-left, rear-right, front-right.
@@ -52,12 +51,12 @@ class Mixer {
 };
 
 struct QuadrotorState {
-  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();        // world
-  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();      // world
-  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  // body to world
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();              // world
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();            // world
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();      // body to world
   Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();  // body
-  RotorThrusts rotor_thrusts_n{0, 0, 0, 0};                    // actual (lagged) thrusts
-  Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();  // world, at the last step
+  RotorThrusts rotor_thrusts_n{0, 0, 0, 0};                          // actual (lagged) thrusts
+  Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();       // world, at the last step
 
   Eigen::Isometry3d Pose() const;
   double Yaw() const;  // heading of body x about world z

@@ -1,9 +1,9 @@
 #include "sim/controller.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
-
-#include <gtest/gtest.h>
 
 namespace warmstart::sim {
 namespace {
@@ -38,9 +38,11 @@ TEST(TrackingControllerTest, HoverConvergesFromAnOffset) {
   Setpoint hover;
   hover.position_m = Eigen::Vector3d(0, 0, 2);
   double max_late_error = 0;
-  Fly(&quad, [&](double) { return hover; }, 8.0,
+  Fly(
+      &quad, [&](double) { return hover; }, 8.0,
       [&](double t, const QuadrotorState& s, const Setpoint& sp) {
-        if (t > 5.0) max_late_error = std::max(max_late_error, (s.position_m - sp.position_m).norm());
+        if (t > 5.0)
+          max_late_error = std::max(max_late_error, (s.position_m - sp.position_m).norm());
       });
   EXPECT_LT(max_late_error, 0.02);
   EXPECT_NEAR(quad.state().Yaw(), 0.0, 0.01);
@@ -70,16 +72,18 @@ TEST(TrackingControllerTest, StraightLineSteadyStateErrorBelowTwoCentimetres) {
 }
 
 TEST(TrackingControllerTest, StepIsTrackedWithoutOvershootBeyondTwentyPercent) {
-  for (const Eigen::Vector3d& step : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 2, 0),
-                                     Eigen::Vector3d(0, 0, 1)}) {
+  for (const Eigen::Vector3d& step :
+       {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 2, 0), Eigen::Vector3d(0, 0, 1)}) {
     Quadrotor quad;
     quad.ResetHover(Eigen::Vector3d(0, 0, 2), 0);
     Setpoint target;
     target.position_m = Eigen::Vector3d(0, 0, 2) + step;
     double max_progress = 0, final_error = 0;
-    Fly(&quad, [&](double) { return target; }, 8.0,
+    Fly(
+        &quad, [&](double) { return target; }, 8.0,
         [&](double, const QuadrotorState& s, const Setpoint&) {
-          const double progress = (s.position_m - Eigen::Vector3d(0, 0, 2)).dot(step) / step.squaredNorm();
+          const double progress =
+              (s.position_m - Eigen::Vector3d(0, 0, 2)).dot(step) / step.squaredNorm();
           max_progress = std::max(max_progress, progress);
           final_error = (s.position_m - target.position_m).norm();
         });
@@ -95,10 +99,12 @@ TEST(TrackingControllerTest, TiltIsLimited) {
   Setpoint far;
   far.position_m = Eigen::Vector3d(50, 0, 2);
   double max_tilt_deg = 0;
-  Fly(&quad, [&](double) { return far; }, 2.0, [&](double, const QuadrotorState& s, const Setpoint&) {
-    const Eigen::Vector3d z = s.attitude * Eigen::Vector3d::UnitZ();
-    max_tilt_deg = std::max(max_tilt_deg, std::acos(std::min(1.0, z.z())) * 180 / M_PI);
-  });
+  Fly(
+      &quad, [&](double) { return far; }, 2.0,
+      [&](double, const QuadrotorState& s, const Setpoint&) {
+        const Eigen::Vector3d z = s.attitude * Eigen::Vector3d::UnitZ();
+        max_tilt_deg = std::max(max_tilt_deg, std::acos(std::min(1.0, z.z())) * 180 / M_PI);
+      });
   EXPECT_LT(max_tilt_deg, ControllerGains().max_tilt_deg + 3.0);
   EXPECT_GT(max_tilt_deg, 20.0);
 }

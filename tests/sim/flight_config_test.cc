@@ -105,7 +105,8 @@ TEST(FlightConfigTest, UnknownAndMalformedKeysNameTheKey) {
 }
 
 TEST(FlightConfigTest, FileLevelUnknownSectionIsAnError) {
-  const nlohmann::json json = {{"flight", {{"timeout_s", 10}}}, {"sensor", nlohmann::json::object()}};
+  const nlohmann::json json = {{"flight", {{"timeout_s", 10}}},
+                               {"sensor", nlohmann::json::object()}};
   EXPECT_THAT(ErrorOf([&] { FlightConfigFromJson(json, "f.json"); }),
               HasSubstr("f.json: sensor: unknown key"));
   const FlightConfig ok = FlightConfigFromJson({{"flight", {{"timeout_s", 10}}}}, "f.json");

@@ -47,12 +47,27 @@ FlightResult* FlightRecordTest::result_ = nullptr;
 
 TEST_F(FlightRecordTest, RecordHasTheDocumentedKeys) {
   const nlohmann::json r = FlightRecordToJson(*result_, *info_, *config_);
-  for (const char* key :
-       {"schema", "success", "failure_reason", "flight_time_s", "path_length_m", "trajectory_cost",
-        "replans", "mean_replan_time_ms", "median_replan_time_ms", "mean_iterations",
-        "median_iterations", "tracking_rmse_position_m", "tracking_rmse_velocity_mps",
-        "late_splices", "scene", "world_seed", "run_seed", "planner", "config", "replan_log",
-        "timing_breakdown_ms"}) {
+  for (const char* key : {"schema",
+                          "success",
+                          "failure_reason",
+                          "flight_time_s",
+                          "path_length_m",
+                          "trajectory_cost",
+                          "replans",
+                          "mean_replan_time_ms",
+                          "median_replan_time_ms",
+                          "mean_iterations",
+                          "median_iterations",
+                          "tracking_rmse_position_m",
+                          "tracking_rmse_velocity_mps",
+                          "late_splices",
+                          "scene",
+                          "world_seed",
+                          "run_seed",
+                          "planner",
+                          "config",
+                          "replan_log",
+                          "timing_breakdown_ms"}) {
     EXPECT_TRUE(r.contains(key)) << key;
   }
   EXPECT_EQ(r["schema"], "warmstart.flight/1");
@@ -66,8 +81,8 @@ TEST_F(FlightRecordTest, RecordHasTheDocumentedKeys) {
   const nlohmann::json& replan = r["replan_log"][0];
   for (const char* key :
        {"sim_time_s", "initializer", "init_status", "candidates", "iterations", "evaluations",
-        "init_wall_ms", "init_cpu_ms", "opt_wall_ms", "opt_cpu_ms", "total_wall_ms",
-        "total_cpu_ms", "cost", "status", "fell_back", "late_splice", "latency_s"}) {
+        "init_wall_ms", "init_cpu_ms", "opt_wall_ms", "opt_cpu_ms", "total_wall_ms", "total_cpu_ms",
+        "cost", "status", "fell_back", "late_splice", "latency_s"}) {
     EXPECT_TRUE(replan.contains(key)) << key;
   }
   EXPECT_EQ(replan["candidates"], 3);
@@ -77,9 +92,9 @@ TEST_F(FlightRecordTest, RecordHasTheDocumentedKeys) {
 }
 
 TEST_F(FlightRecordTest, MetricsFollowTheirDefinitions) {
-  EXPECT_NEAR(result_->trajectory_cost,
-              result_->path_length_m + result_->cost_speed_penalty + result_->cost_clearance_penalty,
-              1e-9);
+  EXPECT_NEAR(
+      result_->trajectory_cost,
+      result_->path_length_m + result_->cost_speed_penalty + result_->cost_clearance_penalty, 1e-9);
   double mean = 0;
   for (const auto& r : result_->replan_log) mean += r.iterations;
   mean /= result_->replan_log.size();

@@ -145,8 +145,7 @@ TEST_F(FlightTest, ClosedBoxEndsAsPlannerFailureOrTimeout) {
   for (const char* planner : {"uniform", "astar"}) {
     const FlightResult r = Fly(box, registry_, Info(planner), config);
     EXPECT_FALSE(r.success) << planner;
-    EXPECT_TRUE(r.failure == FailureReason::kPlannerFailure ||
-                r.failure == FailureReason::kTimeout)
+    EXPECT_TRUE(r.failure == FailureReason::kPlannerFailure || r.failure == FailureReason::kTimeout)
         << planner << ": " << ToString(r.failure) << " " << r.message;
     EXPECT_LE(r.flight_time_s, config.timeout_s + 0.01);
   }

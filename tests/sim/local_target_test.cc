@@ -34,8 +34,8 @@ TEST(LocalTargetTest, ShiftsLeftFirstThenRight) {
   EXPECT_GT(t.state.velocity.y(), 0.0);
 
   const testing::DiscMap left_clear({{5.0, -0.2, 0.6}});
-  const LocalTarget l = SelectLocalTarget(Eigen::Vector3d(0, 0, 2), kGoal, 2.0, 1.0, left_clear,
-                                          LocalTargetConfig());
+  const LocalTarget l =
+      SelectLocalTarget(Eigen::Vector3d(0, 0, 2), kGoal, 2.0, 1.0, left_clear, LocalTargetConfig());
   EXPECT_DOUBLE_EQ(l.shift_m, 1.0);
 }
 
@@ -50,8 +50,8 @@ TEST(LocalTargetTest, FallsBackToTheClearestWhenNothingIsClear) {
 
 TEST(LocalTargetTest, GoalItselfAtRestWhenWithinDistance) {
   const testing::DiscMap map({{29.0, 0.0, 0.3}});
-  const LocalTarget t = SelectLocalTarget(Eigen::Vector3d(26, 0.5, 2.1), kGoal, 2.1, 1.0, map,
-                                          LocalTargetConfig());
+  const LocalTarget t =
+      SelectLocalTarget(Eigen::Vector3d(26, 0.5, 2.1), kGoal, 2.1, 1.0, map, LocalTargetConfig());
   EXPECT_TRUE(t.is_goal);
   EXPECT_LT((t.state.position - Eigen::Vector3d(30, 0, 2.1)).norm(), 1e-12);
   EXPECT_EQ(t.state.velocity, Eigen::Vector3d::Zero());
@@ -59,8 +59,8 @@ TEST(LocalTargetTest, GoalItselfAtRestWhenWithinDistance) {
 
 TEST(LocalTargetTest, DirectionFollowsTheGoalBearing) {
   const testing::DiscMap map({});
-  const LocalTarget t = SelectLocalTarget(Eigen::Vector3d(10, -10, 2), kGoal, 2.0, 1.0, map,
-                                          LocalTargetConfig());
+  const LocalTarget t =
+      SelectLocalTarget(Eigen::Vector3d(10, -10, 2), kGoal, 2.0, 1.0, map, LocalTargetConfig());
   const Eigen::Vector3d expected =
       Eigen::Vector3d(10, -10, 2) + 5.0 * Eigen::Vector3d(20, 10, 0).normalized();
   EXPECT_LT((t.state.position - expected).norm(), 1e-12);

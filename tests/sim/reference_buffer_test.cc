@@ -27,15 +27,15 @@ TEST(ReferenceBufferTest, StartsAsHoverAndHoldsPastTheEnd) {
   EXPECT_NEAR(buffer.At(2.0).velocity.x(), 1.0, 1e-12);
   EXPECT_NEAR(buffer.At(10.0).position.x(), 3.0, 1e-12);  // held at the end, at rest
   EXPECT_EQ(buffer.At(10.0).velocity, Eigen::Vector3d::Zero());
-  EXPECT_NEAR(buffer.At(0.5).position.x(), 1.0, 1e-12);   // still the hover before
+  EXPECT_NEAR(buffer.At(0.5).position.x(), 1.0, 1e-12);  // still the hover before
 }
 
 TEST(ReferenceBufferTest, LaterSpliceSupersedesFromItsActivation) {
   ReferenceBuffer buffer(Eigen::Vector3d(0, 0, 2));
   buffer.Splice(Line(0, 1.0, 10.0), 0.0, 0.0, 0);
   buffer.Splice(Line(5, 2.0, 10.0), 3.0, 4.0, 1);
-  EXPECT_NEAR(buffer.At(3.5).position.x(), 3.5, 1e-12);        // old one until 4
-  EXPECT_NEAR(buffer.At(4.0).position.x(), 5 + 2.0, 1e-12);    // new one at 4 - 3 = 1 s
+  EXPECT_NEAR(buffer.At(3.5).position.x(), 3.5, 1e-12);      // old one until 4
+  EXPECT_NEAR(buffer.At(4.0).position.x(), 5 + 2.0, 1e-12);  // new one at 4 - 3 = 1 s
   // A splice that activates earlier drops the later one.
   buffer.Splice(Line(0, 0.5, 10.0), 2.0, 2.0, 2);
   EXPECT_EQ(buffer.segments().back().replan_index, 2);
