@@ -56,7 +56,13 @@ TEST(ReferenceBufferTest, OnTimeSpliceOfAnOptimizedTrajectoryIsC2) {
   problem.target.position = Eigen::Vector3d(8, 0, 2);
   problem.target.velocity = Eigen::Vector3d(0.8, 0, 0);
   problem.map = &map;
-  const auto guess = optimizer::UniformGuess(problem, 1.0);
+  InitialGuess guess;  // waypoints on the segment, durations [1.5, 1, 1.5] x 1.3 s
+  guess.waypoints.resize(2, 2);
+  const Eigen::Vector2d p0 = problem.start.position.head<2>(),
+                        p1 = problem.target.position.head<2>();
+  guess.waypoints.col(0) = p0 + (p1 - p0) / 3.0;
+  guess.waypoints.col(1) = p0 + 2.0 * (p1 - p0) / 3.0;
+  guess.durations_s = Eigen::Vector3d(1.5, 1.0, 1.5) * 1.3;
   const auto solved = optimizer.Solve(problem, guess);
   ASSERT_TRUE(solved.stats.ok());
   const SpliceOutcome outcome = buffer.SpliceWhenAvailable(
