@@ -20,6 +20,8 @@ void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code);
 void AddListCommand(CLI::App* app, AppContext* context, int* exit_code);
 // `world generate | list | show | import-sdf`.
 void AddWorldCommands(CLI::App* app, int* exit_code);
+// `sweep CONFIG --out DIR`: every run of a sweep, resumable and shardable.
+void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code);
 // `report`: planning / tracking tables from sweep directories.
 void AddReportCommand(CLI::App* app, int* exit_code);
 // `render`: one depth image of a world from a pose.

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   warmstart::apps::AddRenderCommand(&app, &exit_code);
   warmstart::apps::AddReportCommand(&app, &exit_code);
   warmstart::apps::AddMapCommand(&app, &exit_code);
+  warmstart::apps::AddSweepCommand(&app, &context, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,47 @@
+#include <iostream>
+
+#include "apps/commands.h"
+#include "benchmarks/sweep/flight_runner.h"
+#include "benchmarks/sweep/sweep_runner.h"
+#include "common/error.h"
+
+namespace warmstart::apps {
+
+void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code) {
+  struct Options {
+    std::string config_file, out_dir, shard = "1/1";
+    int jobs = 1;
+    bool resume = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app->add_subcommand("sweep", "Run a sweep (warmstart.sweep/1): scenes x seeds x planners");
+  cmd->add_option("config", opt->config_file, "sweep config file")->required();
+  cmd->add_option("--out", opt->out_dir, "output directory (runs.jsonl, sweep.json)")->required();
+  cmd->add_option("--jobs", opt->jobs, "flights in parallel");
+  cmd->add_flag("--resume", opt->resume, "skip the runs already recorded in --out");
+  cmd->add_option("--shard", opt->shard, "run the K-th of N disjoint parts, as K/N");
+  cmd->callback([opt, context, exit_code] {
+    const sweep::SweepConfig config = sweep::LoadSweepConfig(opt->config_file);
+    sweep::SweepOptions options;
+    options.out_dir = opt->out_dir;
+    options.jobs = opt->jobs;
+    options.resume = opt->resume;
+    const auto slash = opt->shard.find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument("no slash");
+      options.shard_index = std::stoi(opt->shard.substr(0, slash));
+      options.shard_count = std::stoi(opt->shard.substr(slash + 1));
+    } catch (const std::exception&) {
+      throw InputError("--shard: expected K/N (e.g. 2/4), got \"" + opt->shard + "\"");
+    }
+    const sweep::RunFunction run = sweep::MakeFlightRunFunction(config, context->registry);
+    const sweep::SweepSummary summary = sweep::RunSweep(config, options, run, std::cerr);
+    std::cerr << "sweep " << config.name << ": " << summary.ran << " runs in " << summary.wall_s
+              << " s (" << summary.skipped << " already recorded), " << summary.failed
+              << " unsuccessful, " << summary.errors << " errors -> " << opt->out_dir
+              << "/runs.jsonl\n";
+    *exit_code = 0;
+  });
+}
+
+}  // namespace warmstart::apps

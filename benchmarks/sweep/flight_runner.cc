@@ -1,0 +1,80 @@
+#include "benchmarks/sweep/flight_runner.h"
+
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "sim/flight.h"
+#include "sim/flight_config.h"
+#include "worlds/world_json.h"
+
+namespace warmstart::sweep {
+namespace {
+
+// The sweep's config sections, then the planner's on top.
+sim::FlightConfig FlightConfigOfRun(const SweepConfig& config, const PlannerSpec& planner) {
+  const nlohmann::json sweep_sections = {
+      {"flight", config.flight}, {"optimizer", config.optimizer}, {"map", config.map}};
+  const sim::FlightConfig base = sim::FlightConfigFromJson(sweep_sections, config.source);
+  return sim::FlightConfigFromJson(planner.overrides,
+                                   config.source + " (planner \"" + planner.label + "\" overrides)",
+                                   base);
+}
+
+}  // namespace
+
+worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
+                                              const std::string& source,
+                                              const std::string& path) {
+  JsonObjectReader r(json, source, path);
+  worlds::SceneOverrides overrides;
+  if (r.Has("count")) overrides.count = r.Integer("count");
+  if (r.Has("width_range_m")) {
+    const Eigen::VectorXd w = r.Vector("width_range_m", 2);
+    overrides.width_range_m = std::make_pair(w(0), w(1));
+  }
+  if (r.Has("region")) {
+    const Eigen::VectorXd g = r.Vector("region", 4);
+    overrides.region = worlds::Region2d{g(0), g(1), g(2), g(3)};
+  }
+  if (r.Has("min_spacing_m")) overrides.min_spacing_m = r.Number("min_spacing_m");
+  r.ExpectNoUnknownKeys();
+  return overrides;
+}
+
+worlds::World WorldOfRun(const RunSpec& spec, const std::string& source) {
+  if (!spec.scene.world_file.empty()) return worlds::LoadWorld(spec.scene.world_file);
+  return worlds::GenerateScene(
+      spec.scene.generator, spec.world_seed,
+      SceneOverridesFromJson(spec.scene.overrides, source, "scenes." + spec.scene.label + ".overrides"));
+}
+
+RunFunction MakeFlightRunFunction(const SweepConfig& config, const InitializerRegistry& registry) {
+  if (config.experiment == "solves") {
+    throw InputError(config.source + ": experiment: \"solves\" sweeps are not implemented yet; "
+                     "use \"flights\" or \"latency\"");
+  }
+  // Validate everything once: worlds of the first seed, configs and planners of every entry.
+  for (const auto& scene : config.scenes) {
+    RunSpec probe;
+    probe.scene = scene;
+    probe.world_seed = config.world_seeds.front();
+    WorldOfRun(probe, config.source);
+  }
+  for (const auto& planner : config.planners) {
+    const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
+    sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight);
+  }
+  return [&config, &registry](const RunSpec& spec) {
+    const worlds::World world = WorldOfRun(spec, config.source);
+    const sim::FlightConfig flight = FlightConfigOfRun(config, spec.planner);
+    sim::FlightInfo info;
+    info.scene = spec.scene.label;
+    info.world_seed = spec.world_seed;
+    info.run_seed = spec.run_seed;
+    info.planner = spec.planner.initializer;
+    info.planner_params = spec.planner.params;
+    const sim::FlightResult result = sim::Fly(world, registry, info, flight);
+    return sim::FlightRecordToJson(result, info, flight);
+  };
+}
+
+}  // namespace warmstart::sweep

@@ -1,0 +1,24 @@
+#pragma once
+
+#include "benchmarks/sweep/sweep_config.h"
+#include "benchmarks/sweep/sweep_runner.h"
+#include "initializers/registry.h"
+#include "worlds/scene_generator.h"
+
+namespace warmstart::sweep {
+
+// Scene generator overrides from JSON: {"count": n, "width_range_m": [min, max],
+// "region": [x_min, x_max, y_min, y_max], "min_spacing_m": d}, every key optional, strict.
+worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
+                                              const std::string& source,
+                                              const std::string& path);
+
+// The world of one run: the generator with the run's world seed, or the world file.
+worlds::World WorldOfRun(const RunSpec& spec, const std::string& source);
+
+// Checks every scene, planner and config section of the sweep up front (so that a typo fails
+// before hours of flights, not in the middle), then returns the function that flies one run
+// with sim::Fly and returns its warmstart.flight/1 record. The registry must outlive it.
+RunFunction MakeFlightRunFunction(const SweepConfig& config, const InitializerRegistry& registry);
+
+}  // namespace warmstart::sweep
