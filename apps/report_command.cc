@@ -13,7 +13,7 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
     std::vector<std::string> directories;
     std::string format = "markdown";
     std::string table = "planning";
-    std::string reference = "uniform";
+    std::string reference;  // default: the planner whose initializer is uniform
     std::string output;
   };
   auto opt = std::make_shared<Options>();
@@ -23,17 +23,24 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
       ->check(CLI::IsMember({"markdown", "latex", "json"}));
   cmd->add_option("--table", opt->table, "planning | tracking | all")
       ->check(CLI::IsMember({"planning", "tracking", "all"}));
-  cmd->add_option("--reference", opt->reference, "planner label the others are compared with");
+  cmd->add_option("--reference", opt->reference,
+                  "planner label the others are compared with (default: the uniform one)");
   cmd->add_option("-o,--output", opt->output, "write here instead of stdout");
   cmd->callback([opt, exit_code] {
     const auto runs = reports::LoadRuns(opt->directories);
     if (runs.empty()) throw InputError(opt->directories.front() + "/runs.jsonl: no runs recorded");
+    std::string reference = opt->reference;
+    for (const auto& r : runs) {
+      if (!reference.empty()) break;
+      if (r.value("initializer", "") == "uniform") reference = r.value("planner", "");
+    }
+    if (reference.empty()) reference = runs.front().value("planner", "");
     std::string text;
     nlohmann::json json = nlohmann::json::object();
     const bool planning = opt->table == "planning" || opt->table == "all";
     const bool tracking = opt->table == "tracking" || opt->table == "all";
     if (planning) {
-      const auto table = reports::BuildPlanningTable(runs, opt->reference);
+      const auto table = reports::BuildPlanningTable(runs, reference);
       if (opt->format == "markdown") text += reports::PlanningMarkdown(table);
       if (opt->format == "latex") text += reports::PlanningLatex(table);
       json["planning"] = reports::PlanningJson(table);
