@@ -8,3 +8,9 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 bash scripts/check-plugin-example.sh build
+# Distributed sweeps: a 4-task Slurm array on a local single-node cluster equals one process.
+if [ "$(id -u)" -eq 0 ]; then
+  bash scripts/check-slurm-sweep.sh build/apps/warmstart
+else
+  echo "check-slurm-sweep: skipped (starting the Slurm daemons needs root)"
+fi

@@ -30,7 +30,8 @@ SceneSpec ReadScene(const nlohmann::json& entry, const std::string& source,
   } else {
     std::filesystem::path file = r.String("world_file");
     if (file.is_relative()) file = std::filesystem::path(base_directory) / file;
-    scene.world_file = file.lexically_normal().string();
+    // Absolute, so that the run keys do not depend on the directory the sweep was started from.
+    scene.world_file = std::filesystem::weakly_canonical(std::filesystem::absolute(file)).string();
     scene.label = r.String("label", file.stem().string());
   }
   r.ExpectNoUnknownKeys();
