@@ -39,10 +39,17 @@ add_subdirectory(apps)
 # headers under include/warmstart. See docs/adding-an-initializer.md.
 include(CMakePackageConfigHelpers)
 install(TARGETS warmstart RUNTIME DESTINATION bin)
-install(TARGETS warmstart_common warmstart_optimizer warmstart_initializers
+set(warmstart_exported_targets warmstart_common warmstart_optimizer warmstart_initializers)
+set(WARMSTART_WITH_TORCH OFF)
+if(TARGET warmstart_learning_torch)
+  # warmstart_initializers links the network library (neural, neural-raw).
+  list(APPEND warmstart_exported_targets warmstart_learning warmstart_learning_torch)
+  set(WARMSTART_WITH_TORCH ON)
+endif()
+install(TARGETS ${warmstart_exported_targets}
         EXPORT warmstartTargets ARCHIVE DESTINATION lib)
-install(DIRECTORY common optimizer initializers DESTINATION include/warmstart
-        FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY common optimizer initializers learning DESTINATION include/warmstart
+        FILES_MATCHING PATTERN "*.h" PATTERN "model_impl.h" EXCLUDE)
 install(EXPORT warmstartTargets NAMESPACE warmstart:: DESTINATION lib/cmake/warmstart)
 configure_package_config_file(cmake/warmstartConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/warmstartConfig.cmake

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 #include "initializers/registry.h"
@@ -9,6 +11,7 @@ namespace warmstart::apps {
 // What every command may use: the initializer registry (built-ins plus --plugin libraries).
 struct AppContext {
   InitializerRegistry registry;
+  std::string command_line;  // argv joined by spaces, for provenance records
 };
 
 // Each subcommand group adds itself to the app; the callback runs the command and sets the exit
@@ -18,6 +21,8 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code);
 void AddListCommand(CLI::App* app, AppContext* context, int* exit_code);
 // `world generate | list | show | import-sdf`.
 void AddWorldCommands(CLI::App* app, int* exit_code);
+// `train` (the NEO network on a warmstart.dataset/1 directory) and `dataset-info`.
+void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code);
 // `render`: one depth image of a world from a pose.
 void AddRenderCommand(CLI::App* app, int* exit_code);
 

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
                  "shared library defining warmstart_register_initializers (repeatable)");
   int exit_code = 0;
   warmstart::apps::AppContext context;
+  for (int i = 0; i < argc; ++i) context.command_line += (i ? " " : "") + std::string(argv[i]);
   try {
     warmstart::RegisterBuiltinInitializers(&context.registry);
     for (const auto& path : PluginPaths(argc, argv)) {
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   warmstart::apps::AddListCommand(&app, &context, &exit_code);
   warmstart::apps::AddWorldCommands(&app, &exit_code);
   warmstart::apps::AddRenderCommand(&app, &exit_code);
+  warmstart::apps::AddLearningCommands(&app, &context, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -99,6 +99,7 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
     std::string initializer_name = opt->initializer;
     std::unique_ptr<Initializer> initializer;
     nlohmann::json initializer_config = nlohmann::json::object();
+    bool optimize = true;  // false for NN-only planners (InitializerInfo::optimize_candidates)
     if (initializer_name.empty() && problem.initial_guess) {
       initializer_name = "initial_guess";
       initializer = std::make_unique<GivenGuessInitializer>(*problem.initial_guess);
@@ -111,10 +112,11 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
         throw InputError(std::string("--params: expected a JSON object: ") + e.what());
       }
       initializer = context->registry.Make(initializer_name, params, "--params");
+      optimize = context->registry.Info(initializer_name).optimize_candidates;
       initializer_config = params;
     }
     const Planner planner(initializer_name, std::move(initializer),
-                          optimizer::MincoOptimizer(config));
+                          optimizer::MincoOptimizer(config), optimize);
     const Deadline deadline =
         opt->init_budget_ms > 0 ? Deadline::InMs(opt->init_budget_ms) : Deadline::Never();
     const PlanResult result = planner.Plan(obs, deadline);
@@ -130,6 +132,7 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
     out["init_message"] = result.init.message;
     out["init_metrics"] = result.init.metrics;
     out["used_fallback"] = result.used_fallback;
+    out["optimized"] = optimize;
     out["ok"] = result.ok;
     out["init_time_ms"] = result.init_time_ms;
     out["opt_time_ms"] = result.opt_time_ms;
@@ -155,6 +158,12 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
       out["initial_cost"] = optimizer::ToJson(best.stats.initial);
       out["initial_guess"] = GuessToJson(result.guesses[result.optimization.best_index]);
       out["solution"] = GuessToJson(best.solution);
+    } else if (!optimize) {
+      out["status"] = result.ok ? "not_optimized" : "invalid_guess";
+      if (!result.guesses.empty()) {
+        out["initial_guess"] = GuessToJson(result.guesses.front());
+        out["solution"] = GuessToJson(result.guesses.front());
+      }
     } else {
       out["status"] = result.optimization.candidates.empty()
                           ? "no_candidates"

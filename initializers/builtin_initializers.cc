@@ -1,5 +1,6 @@
 #include "initializers/astar_initializer.h"
 #include "initializers/multistart_initializer.h"
+#include "initializers/neural_initializer.h"
 #include "initializers/ompl_initializer.h"
 #include "initializers/previous_initializer.h"
 #include "initializers/registry.h"
@@ -12,6 +13,8 @@ namespace warmstart {
 void RegisterBuiltinInitializers(InitializerRegistry* registry) {
   registry->Add(AstarInitializerInfo());
   registry->Add(MultistartInitializerInfo());
+  registry->Add(NeuralInitializerInfo());
+  registry->Add(NeuralRawInitializerInfo());
   registry->Add(OmplInitializerInfo());
   registry->Add(PreviousInitializerInfo());
   registry->Add(UniformInitializerInfo());

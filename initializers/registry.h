@@ -20,6 +20,9 @@ struct InitializerInfo {
   std::string summary;                  // one line
   nlohmann::json default_config;        // every config key with its default
   bool available = true;                // false when a dependency was not built
+  // false: the planner returns the first candidate as the trajectory without optimizing it
+  // (e.g. `neural-raw`, the NN-only planner). Every Planner construction site honours it.
+  bool optimize_candidates = true;
   std::string unavailable_reason;
   std::function<std::unique_ptr<Initializer>(const nlohmann::json& params,
                                              const std::string& source)>

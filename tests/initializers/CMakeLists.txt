@@ -1,6 +1,12 @@
 set(init_test_libs warmstart_initializers GTest::gmock)
 warmstart_add_test(registry_test registry_test.cc LIBS ${init_test_libs})
 warmstart_add_test(initializer_contract_test initializer_contract_test.cc LIBS ${init_test_libs})
+if(TARGET warmstart_learning_torch)
+  target_link_libraries(initializer_contract_test PRIVATE warmstart_learning_torch)
+  target_compile_definitions(initializer_contract_test PRIVATE WARMSTART_TEST_HAVE_TORCH=1)
+  warmstart_add_test(neural_initializer_test neural_initializer_test.cc
+                     LIBS ${init_test_libs} warmstart_learning_torch)
+endif()
 warmstart_add_test(astar_initializer_test astar_initializer_test.cc LIBS ${init_test_libs})
 warmstart_add_test(multistart_initializer_test multistart_initializer_test.cc LIBS ${init_test_libs})
 warmstart_add_test(previous_initializer_test previous_initializer_test.cc LIBS ${init_test_libs})

@@ -4,6 +4,9 @@
 #include "initializers/planner.h"
 #include "initializers/registry.h"
 #include "tests/support/disc_map.h"
+#ifdef WARMSTART_TEST_HAVE_TORCH
+#include "tests/support/tiny_model.h"
+#endif
 
 namespace warmstart {
 namespace {
@@ -68,14 +71,27 @@ bool SameResult(const InitResult& a, const InitResult& b) {
   return true;
 }
 
+// The params each initializer runs the contract with: its defaults, except that the learned
+// initializers get a tiny randomly initialised model (the default model file may not exist).
+nlohmann::json ContractParams(const std::string& name) {
+#ifdef WARMSTART_TEST_HAVE_TORCH
+  if (name == "neural" || name == "neural-raw") return {{"model_path", testing::TinyModelPath()}};
+#endif
+  (void)name;
+  return nlohmann::json::object();
+}
+
 class InitializerContractTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override { RegisterBuiltinInitializers(&registry_); }
+  std::unique_ptr<Initializer> MakeUnderTest() const {
+    return registry_.Make(GetParam(), ContractParams(GetParam()));
+  }
   InitializerRegistry registry_;
 };
 
 TEST_P(InitializerContractTest, FiniteCandidatesOfTheRightShapeOnEveryProblem) {
-  const auto initializer = registry_.Make(GetParam());
+  const auto initializer = MakeUnderTest();
   for (auto& c : Cases()) {
     for (int dim : {2, 3}) {
       for (int pieces : {1, 3, 5}) {
@@ -102,7 +118,7 @@ TEST_P(InitializerContractTest, FiniteCandidatesOfTheRightShapeOnEveryProblem) {
 }
 
 TEST_P(InitializerContractTest, HonoursAnExpiredDeadline) {
-  const auto initializer = registry_.Make(GetParam());
+  const auto initializer = MakeUnderTest();
   auto cases = Cases();
   const Observation obs = MakeObservation(&cases[2].map, nullptr);
   const auto start = std::chrono::steady_clock::now();
@@ -117,7 +133,7 @@ TEST_P(InitializerContractTest, HonoursAnExpiredDeadline) {
 }
 
 TEST_P(InitializerContractTest, SameSeedSameOutput) {
-  const auto initializer = registry_.Make(GetParam());
+  const auto initializer = MakeUnderTest();
   auto cases = Cases();
   const Observation obs = MakeObservation(&cases[2].map, nullptr);
   EXPECT_TRUE(SameResult(initializer->Initialize(obs, Deadline::Never()),
@@ -127,11 +143,22 @@ TEST_P(InitializerContractTest, SameSeedSameOutput) {
 TEST_P(InitializerContractTest, ItsCandidatesOptimize) {
   auto cases = Cases();
   const Observation obs = MakeObservation(&cases[2].map, nullptr);
-  Planner planner(GetParam(), registry_.Make(GetParam()),
-                  optimizer::MincoOptimizer(optimizer::OptimizerConfig{}));
+  const bool optimize = registry_.Info(GetParam()).optimize_candidates;
+  Planner planner(GetParam(), MakeUnderTest(),
+                  optimizer::MincoOptimizer(optimizer::OptimizerConfig{}), optimize);
   const PlanResult result = planner.Plan(obs, Deadline::Never());
   ASSERT_TRUE(result.ok);
-  EXPECT_EQ(result.optimization.candidates.size(), result.guesses.size());
+  if (GetParam().rfind("neural", 0) == 0) {
+    EXPECT_FALSE(result.used_fallback) << result.init.message;  // a model always answers
+  }
+  if (optimize) {
+    EXPECT_EQ(result.optimization.candidates.size(), result.guesses.size());
+  } else {
+    // An NN-only planner flies its first candidate as it is.
+    EXPECT_TRUE(result.optimization.candidates.empty());
+    EXPECT_FALSE(result.trajectory.empty());
+    EXPECT_EQ(result.trajectory.piece_count(), obs.piece_count);
+  }
 }
 
 std::vector<std::string> AllNames() {
@@ -143,6 +170,16 @@ std::vector<std::string> AllNames() {
   }
   return names;
 }
+
+#ifdef WARMSTART_TEST_HAVE_TORCH
+// The learned initializers are in the suite (not silently skipped as unavailable).
+TEST(InitializerContractCoverageTest, TheLearnedInitializersAreCovered) {
+  const auto names = AllNames();
+  for (const char* name : {"neural", "neural-raw"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+  }
+}
+#endif
 
 INSTANTIATE_TEST_SUITE_P(EveryRegisteredInitializer, InitializerContractTest,
                          ::testing::ValuesIn(AllNames()),

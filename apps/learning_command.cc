@@ -1,0 +1,145 @@
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "apps/commands.h"
+#include "common/error.h"
+#include "common/json_reader.h"
+#include "learning/dataset.h"
+#ifdef WARMSTART_HAVE_TORCH
+#include "learning/trainer.h"
+#endif
+
+namespace warmstart::apps {
+namespace {
+
+void PrintDatasetInfo(const learning::DatasetReader& data, bool json) {
+  const auto& m = data.meta();
+  nlohmann::json out = {{"dir", data.dir()},
+                        {"index_fnv1a64", data.index_hash()},
+                        {"sample_count", data.sample_count()},
+                        {"shards", data.shards().size()},
+                        {"depth", m.depth.ToJson()},
+                        {"piece_count", m.piece_count},
+                        {"dimension", m.dimension},
+                        {"scene", m.scene},
+                        {"seeds", m.seeds.size()},
+                        {"dropped", data.dropped()}};
+  if (json) {
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  std::cout << "dataset " << data.dir() << " (index " << data.index_hash() << "): "
+            << data.sample_count() << " samples in " << data.shards().size() << " shards, scene "
+            << (m.scene.empty() ? "?" : m.scene) << ", " << m.seeds.size() << " flights\n"
+            << "  depth " << m.depth.width_px << "x" << m.depth.height_px << " ("
+            << m.depth.reduction << ", max " << m.depth.max_range_m << " m), M=" << m.piece_count
+            << " D=" << m.dimension << "\n  dropped:";
+  for (const auto& [reason, n] : data.dropped()) std::cout << " " << reason << " " << n;
+  std::cout << "\n";
+}
+
+}  // namespace
+
+void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
+  {
+    struct Options {
+      std::string dir;
+      bool json = false;
+    };
+    auto opt = std::make_shared<Options>();
+    auto* cmd = app->add_subcommand("dataset-info", "Summarise a warmstart.dataset/1 directory");
+    cmd->add_option("dir", opt->dir, "dataset directory")->required();
+    cmd->add_flag("--json", opt->json, "print JSON");
+    cmd->callback([opt, exit_code] {
+      const learning::DatasetReader data(opt->dir);
+      PrintDatasetInfo(data, opt->json);
+      *exit_code = 0;
+    });
+  }
+
+  struct Options {
+    std::string data, out, model_json = "{}", lr_schedule = "none";
+    int epochs = 30, batch = 64, threads = 1, hypotheses = 1;
+    double lr = 1e-3, val_fraction = 0.1;
+    uint64_t seed = 1;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app->add_subcommand(
+      "train", "Train the NEO network on a dataset; writes NAME.pt and the model card NAME.json");
+  cmd->add_option("--data", opt->data, "dataset directory (warmstart.dataset/1)")->required();
+  cmd->add_option("--out", opt->out, "model file, e.g. models/neo-poles.pt")->required();
+  cmd->add_option("--epochs", opt->epochs, "epochs")->capture_default_str();
+  cmd->add_option("--batch", opt->batch, "batch size")->capture_default_str();
+  cmd->add_option("--lr", opt->lr, "Adam learning rate")->capture_default_str();
+  cmd->add_option("--lr-schedule", opt->lr_schedule, "none | step | cosine")
+      ->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "seed of the weights, split and shuffling")
+      ->capture_default_str();
+  cmd->add_option("--val-fraction", opt->val_fraction, "held-out validation fraction")
+      ->capture_default_str();
+  cmd->add_option("--threads", opt->threads, "libtorch threads (1: deterministic)")
+      ->capture_default_str();
+  cmd->add_option("--hypotheses", opt->hypotheses, "k predictions (winner-takes-all when > 1)")
+      ->capture_default_str();
+  cmd->add_option("--model", opt->model_json,
+                  "architecture overrides as a JSON object (learning::ModelConfig keys)");
+  cmd->callback([opt, context, exit_code] {
+#ifdef WARMSTART_HAVE_TORCH
+    learning::TrainConfig config;
+    config.epochs = opt->epochs;
+    config.batch_size = opt->batch;
+    config.learning_rate = opt->lr;
+    config.lr_schedule = opt->lr_schedule;
+    config.seed = opt->seed;
+    config.val_fraction = opt->val_fraction;
+    config.threads = opt->threads;
+    nlohmann::json model_json;
+    try {
+      model_json = nlohmann::json::parse(opt->model_json);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(std::string("--model: expected a JSON object: ") + e.what());
+    }
+    JsonObjectReader reader(model_json, "--model");
+    config.model.Read(&reader);
+    reader.ExpectNoUnknownKeys();
+    if (!model_json.contains("hypotheses")) config.model.hypotheses = opt->hypotheses;
+    if (opt->out.size() < 4 || opt->out.substr(opt->out.size() - 3) != ".pt") {
+      throw InputError("--out: expected a path ending in .pt, got \"" + opt->out + "\"");
+    }
+
+    const learning::DatasetReader data(opt->data);
+    PrintDatasetInfo(data, false);
+    const auto samples = data.ReadAll();
+    std::printf("training %s encoder, %d epochs, batch %d, lr %g (%s), seed %llu\n",
+                config.model.encoder.c_str(), config.epochs, config.batch_size,
+                config.learning_rate, config.lr_schedule.c_str(),
+                static_cast<unsigned long long>(config.seed));
+    const learning::TrainResult result = learning::Train(
+        samples, data.meta(), config, opt->out, [](const learning::EpochStats& e) {
+          std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch,
+                      e.train_loss, e.val_loss, e.learning_rate, e.time_s,
+                      e.best ? "  (saved)" : "");
+          std::fflush(stdout);
+        });
+    const std::string card_path =
+        std::filesystem::path(opt->out).replace_extension(".json").string();
+    WriteJsonFile(card_path, learning::ModelCard(config, result, context->command_line,
+                                                 opt->data, data.index_hash()));
+    std::printf("best epoch %d (val %.5f); %lld train / %lld val samples, %.0f samples/s; "
+                "wrote %s and %s\n",
+                result.best_epoch, result.best_val_loss,
+                static_cast<long long>(result.train_samples),
+                static_cast<long long>(result.val_samples), result.train_samples_per_s,
+                opt->out.c_str(), card_path.c_str());
+    *exit_code = 0;
+#else
+    (void)context;
+    throw InputError("train: this warmstart was built without libtorch");
+#endif
+  });
+}
+
+}  // namespace warmstart::apps

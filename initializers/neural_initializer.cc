@@ -1,0 +1,115 @@
+#include "initializers/neural_initializer.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+
+#include "common/error.h"
+#include "initializers/guess_shapes.h"
+#include "initializers/initializer_info.h"
+#include "learning/dataset.h"
+#include "learning/model.h"
+
+namespace warmstart {
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void NeuralConfig::Read(JsonObjectReader* r) {
+  model_path = r->String("model_path", model_path);
+  if (model_path.empty()) r->Fail("model_path", "a file path", model_path);
+  threads = r->Integer("threads", threads);
+  if (threads < 1) r->Fail("threads", "an integer >= 1", threads);
+  max_candidates = r->Integer("max_candidates", max_candidates);
+  if (max_candidates < 0) r->Fail("max_candidates", "an integer >= 0", max_candidates);
+}
+
+nlohmann::json NeuralConfig::ToJson() const {
+  return {{"model_path", model_path}, {"threads", threads}, {"max_candidates", max_candidates}};
+}
+
+std::string ResolveModelPath(const std::string& model_path) {
+  namespace fs = std::filesystem;
+  const fs::path path(model_path);
+  std::vector<fs::path> tried;
+  if (path.is_absolute()) {
+    tried.push_back(path);
+  } else {
+    tried.push_back(fs::current_path() / path);
+    if (const char* env = std::getenv("WARMSTART_SOURCE_DIR")) tried.push_back(fs::path(env) / path);
+#ifdef WARMSTART_SOURCE_DIR
+    tried.push_back(fs::path(WARMSTART_SOURCE_DIR) / path);
+#endif
+  }
+  for (const auto& p : tried) {
+    if (fs::is_regular_file(p)) return p.string();
+  }
+  std::string where;
+  for (const auto& p : tried) where += (where.empty() ? "" : ", ") + p.string();
+  throw InputError(model_path + ": model file not found (looked at " + where +
+                   "); train one with `warmstart train --data DIR --out " + model_path + "`");
+}
+
+NeuralInitializer::NeuralInitializer(NeuralConfig config) : config_(std::move(config)) {
+  learning::SetTorchThreads(config_.threads);
+  model_ = std::make_shared<const learning::NeoModel>(
+      learning::NeoModel::Load(ResolveModelPath(config_.model_path)));
+}
+
+NeuralInitializer::~NeuralInitializer() = default;
+
+InitResult NeuralInitializer::Initialize(const Observation& obs, const Deadline&) const {
+  // Constant time (well under a millisecond): the deadline cannot expire inside; always answer.
+  InitResult result;
+  const learning::ModelConfig& mc = model_->config();
+  if (obs.piece_count != mc.piece_count || obs.dimension != mc.dimension) {
+    result.status = InitStatus::kFailed;
+    result.message = "the model predicts M=" + std::to_string(mc.piece_count) +
+                     " D=" + std::to_string(mc.dimension) + ", the problem has M=" +
+                     std::to_string(obs.piece_count) + " D=" + std::to_string(obs.dimension);
+    return result;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<float> depth = learning::DownsampleDepth(obs.depth, mc.depth_input);
+  const learning::InertialVector24 inertial = learning::InertialVector(obs);
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<learning::BodyPrediction> predictions = model_->Predict(depth, inertial);
+  result.metrics["inference_ms"] = MsSince(t1);
+  result.metrics["preprocess_ms"] = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  result.metrics["depth_missing"] = obs.depth == nullptr ? 1.0 : 0.0;
+  const size_t count = config_.max_candidates > 0
+                           ? std::min<size_t>(config_.max_candidates, predictions.size())
+                           : predictions.size();
+  for (size_t k = 0; k < count; ++k) {
+    InitialGuess guess;
+    guess.waypoints = learning::WaypointsToWorld(obs, predictions[k].waypoints);
+    guess.durations_s = ClampDurations(obs, predictions[k].durations_s);
+    if (!guess.waypoints.allFinite() || !guess.durations_s.allFinite()) continue;
+    result.candidates.push_back(std::move(guess));
+  }
+  if (result.candidates.empty()) {
+    result.status = InitStatus::kFailed;
+    result.message = "the network produced no finite prediction";
+    return result;
+  }
+  result.status = InitStatus::kOk;
+  return result;
+}
+
+InitializerInfo NeuralInitializerInfo() {
+  return MakeInitializerInfo<NeuralConfig, NeuralInitializer>(
+      "neural", "Paper NEO: network-predicted (Q, T) from depth + inertial state, then optimized");
+}
+
+InitializerInfo NeuralRawInitializerInfo() {
+  InitializerInfo info = MakeInitializerInfo<NeuralConfig, NeuralInitializer>(
+      "neural-raw", "NN-only planner: the network's (Q, T) flown as predicted, not optimized");
+  info.optimize_candidates = false;
+  return info;
+}
+
+}  // namespace warmstart

@@ -1,0 +1,54 @@
+#pragma once
+
+// NEO: the learned initializer. A network trained on the expert (`multistart`) predicts the
+// waypoints (body frame of the planning start) and durations from the depth image and the
+// inertial vector; the prediction is moved to the world frame and returned as the candidate(s).
+// `neural` optimizes them (NEO-Planner); `neural-raw` flies them as they are (NN-only planner).
+// The network lives in learning/ (warmstart_learning_torch); no torch types here.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/json_reader.h"
+#include "initializers/initializer.h"
+#include "initializers/registry.h"
+
+namespace warmstart {
+
+namespace learning {
+class NeoModel;
+}
+
+struct NeuralConfig {
+  // The model file (NeoModel::Save, `warmstart train --out`). A relative path is looked up in
+  // order: the current directory, $WARMSTART_SOURCE_DIR, the source tree this binary was built
+  // from. A missing or corrupt file is an InputError when the initializer is made.
+  std::string model_path = "models/neo-poles.pt";
+  int threads = 1;         // libtorch intra-op threads (process-wide setting), 1 for timing
+  int max_candidates = 0;  // with k hypotheses: return at most this many (0: all k)
+  void Read(JsonObjectReader* reader);
+  nlohmann::json ToJson() const;
+};
+
+// The path `model_path` resolves to; throws InputError naming it (and where it looked).
+std::string ResolveModelPath(const std::string& model_path);
+
+class NeuralInitializer : public Initializer {
+ public:
+  explicit NeuralInitializer(NeuralConfig config);  // loads the model; throws InputError
+  ~NeuralInitializer() override;
+  // Fails (kFailed, with a message) when the observation's M or D differ from the model's.
+  // Metrics: inference_ms (network forward pass), preprocess_ms (downsampling), depth_missing.
+  InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+  const learning::NeoModel& model() const { return *model_; }
+
+ private:
+  NeuralConfig config_;
+  std::shared_ptr<const learning::NeoModel> model_;
+};
+
+InitializerInfo NeuralInitializerInfo();
+InitializerInfo NeuralRawInitializerInfo();  // optimize_candidates = false
+
+}  // namespace warmstart

@@ -1,0 +1,409 @@
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "common/error.h"
+#include "learning/model_impl.h"
+
+namespace warmstart::learning {
+namespace {
+
+constexpr char kModelFormat[] = "warmstart.neo-model/1";
+
+torch::nn::Conv2d Conv(int in, int out, int kernel, int stride) {
+  return torch::nn::Conv2d(
+      torch::nn::Conv2dOptions(in, out, kernel).stride(stride).padding(kernel / 2).bias(true));
+}
+
+torch::nn::LeakyReLU Act(double slope) {
+  return torch::nn::LeakyReLU(torch::nn::LeakyReLUOptions().negative_slope(slope));
+}
+
+std::vector<int> IntList(JsonObjectReader* r, const std::string& key,
+                         const std::vector<int>& default_value) {
+  if (!r->Has(key)) return default_value;
+  const auto& v = r->Raw(key);
+  if (!v.is_array() || v.empty()) r->Fail(key, "a non-empty array of integers >= 1", v);
+  std::vector<int> out;
+  for (const auto& x : v) {
+    if (!x.is_number_integer() || x.get<int>() < 1) {
+      r->Fail(key, "a non-empty array of integers >= 1", v);
+    }
+    out.push_back(x.get<int>());
+  }
+  return out;
+}
+
+}  // namespace
+
+// ---- config ------------------------------------------------------------------------------
+
+void ModelConfig::Read(JsonObjectReader* r) {
+  encoder = r->Choice("encoder", {"small_resnet", "resnet18"}, encoder);
+  encoder_channels = IntList(r, "encoder_channels", encoder_channels);
+  batch_norm = r->Bool("batch_norm", batch_norm);
+  depth_features = r->Integer("depth_features", depth_features);
+  if (depth_features < 1) r->Fail("depth_features", "an integer >= 1", depth_features);
+  inertial_layers = IntList(r, "inertial_layers", inertial_layers);
+  head_hidden = IntList(r, "head_hidden", head_hidden);
+  leaky_relu_slope = r->NonNegativeNumber("leaky_relu_slope", leaky_relu_slope);
+  hypotheses = r->Integer("hypotheses", hypotheses);
+  if (hypotheses < 1 || hypotheses > 64) r->Fail("hypotheses", "an integer in [1, 64]", hypotheses);
+  if (r->Has("depth_input")) {
+    JsonObjectReader depth = r->Object("depth_input");
+    depth_input.Read(&depth);
+    depth.ExpectNoUnknownKeys();
+  }
+  piece_count = r->Integer("piece_count", piece_count);
+  if (piece_count < 1) r->Fail("piece_count", "an integer >= 1", piece_count);
+  dimension = r->Integer("dimension", dimension);
+  if (dimension != 2 && dimension != 3) r->Fail("dimension", "2 or 3", dimension);
+  min_piece_duration_s = r->PositiveNumber("min_piece_duration_s", min_piece_duration_s);
+  max_piece_duration_s = r->PositiveNumber("max_piece_duration_s", max_piece_duration_s);
+  if (!(max_piece_duration_s > min_piece_duration_s)) {
+    r->Fail("max_piece_duration_s", "a number > min_piece_duration_s", max_piece_duration_s);
+  }
+}
+
+nlohmann::json ModelConfig::ToJson() const {
+  return {{"encoder", encoder},
+          {"encoder_channels", encoder_channels},
+          {"batch_norm", batch_norm},
+          {"depth_features", depth_features},
+          {"inertial_layers", inertial_layers},
+          {"head_hidden", head_hidden},
+          {"leaky_relu_slope", leaky_relu_slope},
+          {"hypotheses", hypotheses},
+          {"depth_input", depth_input.ToJson()},
+          {"piece_count", piece_count},
+          {"dimension", dimension},
+          {"min_piece_duration_s", min_piece_duration_s},
+          {"max_piece_duration_s", max_piece_duration_s}};
+}
+
+InputNormalization InputNormalization::Identity(double depth_scale_m) {
+  InputNormalization n;
+  n.inertial_mean.fill(0.0);
+  n.inertial_std.fill(1.0);
+  n.depth_scale_m = depth_scale_m;
+  return n;
+}
+
+InputNormalization InputNormalization::FromSamples(const std::vector<DatasetSample>& samples,
+                                                   const std::vector<size_t>& indices,
+                                                   double depth_scale_m) {
+  InputNormalization n = Identity(depth_scale_m);
+  if (indices.empty()) return n;
+  for (int f = 0; f < kInertialSize; ++f) {
+    double sum = 0, sum_sq = 0;
+    for (size_t i : indices) sum += samples[i].inertial[f];
+    const double mean = sum / indices.size();
+    for (size_t i : indices) sum_sq += std::pow(samples[i].inertial[f] - mean, 2);
+    const double std = std::sqrt(sum_sq / indices.size());
+    n.inertial_mean[f] = mean;
+    n.inertial_std[f] = std < 1e-6 ? 1.0 : std;
+  }
+  return n;
+}
+
+nlohmann::json InputNormalization::ToJson() const {
+  return {{"inertial_mean", inertial_mean},
+          {"inertial_std", inertial_std},
+          {"depth_scale_m", depth_scale_m}};
+}
+
+void InputNormalization::Read(JsonObjectReader* r) {
+  const Eigen::VectorXd mean = r->Vector("inertial_mean", kInertialSize);
+  const Eigen::VectorXd std = r->Vector("inertial_std", kInertialSize);
+  for (int i = 0; i < kInertialSize; ++i) {
+    inertial_mean[i] = mean(i);
+    if (!(std(i) > 0)) r->Fail("inertial_std", "numbers > 0", r->json().at("inertial_std"));
+    inertial_std[i] = std(i);
+  }
+  depth_scale_m = r->PositiveNumber("depth_scale_m");
+}
+
+// ---- modules -----------------------------------------------------------------------------
+
+ResidualBlockImpl::ResidualBlockImpl(int in, int out, int stride, bool batch_norm, double slope)
+    : slope_(slope) {
+  conv1_ = register_module("conv1", Conv(in, out, 3, stride));
+  conv2_ = register_module("conv2", Conv(out, out, 3, 1));
+  if (batch_norm) {
+    bn1_ = register_module("bn1", torch::nn::BatchNorm2d(out));
+    bn2_ = register_module("bn2", torch::nn::BatchNorm2d(out));
+  }
+  if (in != out || stride != 1) {
+    shortcut_ = register_module("shortcut", Conv(in, out, 1, stride));
+    if (batch_norm) shortcut_bn_ = register_module("shortcut_bn", torch::nn::BatchNorm2d(out));
+  }
+}
+
+torch::Tensor ResidualBlockImpl::forward(const torch::Tensor& x) {
+  torch::Tensor y = conv1_->forward(x);
+  if (bn1_) y = bn1_->forward(y);
+  y = torch::leaky_relu(y, slope_);
+  y = conv2_->forward(y);
+  if (bn2_) y = bn2_->forward(y);
+  torch::Tensor s = x;
+  if (shortcut_) {
+    s = shortcut_->forward(x);
+    if (shortcut_bn_) s = shortcut_bn_->forward(s);
+  }
+  return torch::leaky_relu(y + s, slope_);
+}
+
+NeoNetImpl::NeoNetImpl(const ModelConfig& config) : config_(config) {
+  const double slope = config.leaky_relu_slope;
+  torch::nn::Sequential encoder;
+  int encoder_out = 0;
+  if (config.encoder == "resnet18") {
+    encoder->push_back(torch::nn::Conv2d(
+        torch::nn::Conv2dOptions(1, 64, 7).stride(2).padding(3).bias(false)));
+    encoder->push_back(torch::nn::BatchNorm2d(64));
+    encoder->push_back(Act(slope));
+    encoder->push_back(torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions(3).stride(2).padding(1)));
+    int in = 64;
+    for (int stage = 0; stage < 4; ++stage) {
+      const int out = 64 << stage;
+      encoder->push_back(ResidualBlock(in, out, stage == 0 ? 1 : 2, true, slope));
+      encoder->push_back(ResidualBlock(out, out, 1, true, slope));
+      in = out;
+    }
+    encoder_out = in;
+  } else {
+    const auto& ch = config.encoder_channels;
+    encoder->push_back(Conv(1, ch[0], 3, 2));
+    if (config.batch_norm) encoder->push_back(torch::nn::BatchNorm2d(ch[0]));
+    encoder->push_back(Act(slope));
+    for (size_t i = 1; i < ch.size(); ++i) {
+      encoder->push_back(ResidualBlock(ch[i - 1], ch[i], 2, config.batch_norm, slope));
+    }
+    encoder_out = ch.back();
+  }
+  encoder->push_back(torch::nn::AdaptiveAvgPool2d(torch::nn::AdaptiveAvgPool2dOptions(1)));
+  encoder->push_back(torch::nn::Flatten());
+  encoder_ = register_module("encoder", encoder);
+  depth_fc_ = register_module("depth_fc", torch::nn::Linear(encoder_out, config.depth_features));
+
+  torch::nn::Sequential inertial;
+  int in = kInertialSize;
+  for (int width : config.inertial_layers) {
+    inertial->push_back(torch::nn::Linear(in, width));
+    inertial->push_back(Act(slope));
+    in = width;
+  }
+  inertial_mlp_ = register_module("inertial_mlp", inertial);
+
+  torch::nn::Sequential head;
+  in = config.depth_features + config.inertial_layers.back();
+  for (int width : config.head_hidden) {
+    head->push_back(torch::nn::Linear(in, width));
+    head->push_back(Act(slope));
+    in = width;
+  }
+  head->push_back(torch::nn::Linear(in, config.hypotheses * config.outputs_per_hypothesis()));
+  head_ = register_module("head", head);
+
+  inertial_mean_ = register_buffer("inertial_mean", torch::zeros({kInertialSize}));
+  inertial_std_ = register_buffer("inertial_std", torch::ones({kInertialSize}));
+  depth_scale_ = register_buffer("depth_scale", torch::full({1}, config.depth_input.max_range_m));
+}
+
+void NeoNetImpl::SetNormalization(const InputNormalization& n) {
+  torch::NoGradGuard no_grad;
+  for (int i = 0; i < kInertialSize; ++i) {
+    inertial_mean_[i] = n.inertial_mean[i];
+    inertial_std_[i] = n.inertial_std[i];
+  }
+  depth_scale_.fill_(n.depth_scale_m);
+}
+
+torch::Tensor NeoNetImpl::forward(const torch::Tensor& depth_m, const torch::Tensor& inertial) {
+  const torch::Tensor visual = depth_fc_->forward(encoder_->forward(depth_m / depth_scale_));
+  const torch::Tensor inert =
+      inertial_mlp_->forward((inertial - inertial_mean_) / inertial_std_);
+  const torch::Tensor features =
+      torch::leaky_relu(torch::cat({visual, inert}, 1), config_.leaky_relu_slope);
+  return head_->forward(features).view(
+      {-1, config_.hypotheses, config_.outputs_per_hypothesis()});
+}
+
+std::pair<torch::Tensor, torch::Tensor> NeoNetImpl::Decode(const torch::Tensor& raw) const {
+  const int wv = config_.waypoint_values();
+  const torch::Tensor waypoints = raw.narrow(2, 0, wv);
+  const torch::Tensor tau = raw.narrow(2, wv, config_.piece_count);
+  const double range = config_.max_piece_duration_s - config_.min_piece_duration_s;
+  return {waypoints, torch::sigmoid(tau) * range + config_.min_piece_duration_s};
+}
+
+SampleTensors StackSamples(const std::vector<DatasetSample>& samples,
+                           const std::vector<size_t>& indices, const ModelConfig& config) {
+  const int64_t n = static_cast<int64_t>(indices.size());
+  const int h = config.depth_input.height_px, w = config.depth_input.width_px;
+  const int wv = config.waypoint_values(), m = config.piece_count;
+  SampleTensors t;
+  t.depth = torch::empty({n, 1, h, w});
+  t.inertial = torch::empty({n, kInertialSize});
+  t.waypoints = torch::empty({n, wv});
+  t.durations = torch::empty({n, m});
+  float* depth = t.depth.data_ptr<float>();
+  float* inertial = t.inertial.data_ptr<float>();
+  float* waypoints = t.waypoints.data_ptr<float>();
+  float* durations = t.durations.data_ptr<float>();
+  for (int64_t k = 0; k < n; ++k) {
+    const DatasetSample& s = samples[indices[k]];
+    if (s.depth_m.size() != static_cast<size_t>(h) * w ||
+        s.waypoints_body_m.size() != static_cast<size_t>(wv) ||
+        s.durations_s.size() != static_cast<size_t>(m)) {
+      throw InputError("sample " + std::to_string(indices[k]) +
+                       ": shape does not match the model (depth " + std::to_string(w) + "x" +
+                       std::to_string(h) + ", " + std::to_string(wv) + " waypoint values, " +
+                       std::to_string(m) + " durations)");
+    }
+    std::copy(s.depth_m.begin(), s.depth_m.end(), depth + k * h * w);
+    std::copy(s.inertial.begin(), s.inertial.end(), inertial + k * kInertialSize);
+    std::copy(s.waypoints_body_m.begin(), s.waypoints_body_m.end(), waypoints + k * wv);
+    std::copy(s.durations_s.begin(), s.durations_s.end(), durations + k * m);
+  }
+  return t;
+}
+
+// ---- NeoModel ----------------------------------------------------------------------------
+
+NeoModel::NeoModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+NeoModel::NeoModel(const ModelConfig& config, uint64_t seed) : impl_(std::make_unique<Impl>()) {
+  torch::manual_seed(seed);
+  impl_->config = config;
+  impl_->normalization = InputNormalization::Identity(config.depth_input.max_range_m);
+  impl_->net = NeoNet(config);
+  impl_->net->SetNormalization(impl_->normalization);
+  impl_->net->eval();
+}
+
+NeoModel::~NeoModel() = default;
+NeoModel::NeoModel(NeoModel&&) noexcept = default;
+NeoModel& NeoModel::operator=(NeoModel&&) noexcept = default;
+
+void NeoModel::Save(const std::string& path) const {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+  nlohmann::json meta = {{"format", kModelFormat},
+                         {"config", impl_->config.ToJson()},
+                         {"normalization", impl_->normalization.ToJson()}};
+  torch::serialize::OutputArchive archive;
+  archive.write("neo_meta_json", c10::IValue(meta.dump()));
+  torch::serialize::OutputArchive weights;
+  impl_->net->save(weights);
+  archive.write("net", weights);
+  try {
+    archive.save_to(path);
+  } catch (const c10::Error& e) {
+    throw InputError(path + ": cannot write the model: " + e.what_without_backtrace());
+  }
+}
+
+NeoModel NeoModel::Load(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw InputError(path + ": model file not found");
+  }
+  auto impl = std::make_unique<Impl>();
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path);
+    c10::IValue meta_value;
+    if (!archive.try_read("neo_meta_json", meta_value) || !meta_value.isString()) {
+      throw InputError(path + ": not a warmstart NEO model (no neo_meta_json record)");
+    }
+    const nlohmann::json meta = nlohmann::json::parse(meta_value.toStringRef());
+    JsonObjectReader r(meta, path);
+    if (r.String("format") != kModelFormat) {
+      r.Fail("format", std::string("\"") + kModelFormat + "\"", meta.at("format"));
+    }
+    JsonObjectReader config = r.Object("config");
+    impl->config.Read(&config);
+    config.ExpectNoUnknownKeys();
+    JsonObjectReader norm = r.Object("normalization");
+    impl->normalization.Read(&norm);
+    norm.ExpectNoUnknownKeys();
+    r.ExpectNoUnknownKeys();
+    impl->net = NeoNet(impl->config);
+    torch::serialize::InputArchive weights;
+    archive.read("net", weights);
+    impl->net->load(weights);
+  } catch (const c10::Error& e) {
+    throw InputError(path + ": cannot load the model (corrupt or not a warmstart NEO model): " +
+                     e.what_without_backtrace());
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": cannot load the model: bad metadata: " + e.what());
+  }
+  impl->net->eval();
+  return NeoModel(std::move(impl));
+}
+
+std::vector<BodyPrediction> NeoModel::Predict(const std::vector<float>& depth_m,
+                                              const InertialVector24& inertial) const {
+  const ModelConfig& c = impl_->config;
+  const int h = c.depth_input.height_px, w = c.depth_input.width_px;
+  if (depth_m.size() != static_cast<size_t>(h) * w) {
+    throw std::invalid_argument("NeoModel::Predict: depth image of the wrong size");
+  }
+  torch::InferenceMode guard;
+  float inertial_f[kInertialSize];
+  for (int i = 0; i < kInertialSize; ++i) inertial_f[i] = static_cast<float>(inertial(i));
+  const torch::Tensor depth =
+      torch::from_blob(const_cast<float*>(depth_m.data()), {1, 1, h, w}, torch::kFloat32);
+  const torch::Tensor inert = torch::from_blob(inertial_f, {1, kInertialSize}, torch::kFloat32);
+  const torch::Tensor raw = impl_->net->forward(depth, inert);
+  auto [waypoints, durations] = impl_->net->Decode(raw);
+  waypoints = waypoints.contiguous();
+  durations = durations.contiguous();
+  const float* wp = waypoints.data_ptr<float>();
+  const float* du = durations.data_ptr<float>();
+  const int wv = c.waypoint_values(), m = c.piece_count;
+  std::vector<BodyPrediction> out(c.hypotheses);
+  for (int k = 0; k < c.hypotheses; ++k) {
+    out[k].waypoints.resize(c.dimension, c.piece_count - 1);
+    for (int i = 0; i < wv; ++i) out[k].waypoints.data()[i] = wp[k * wv + i];  // column-major
+    out[k].durations_s.resize(m);
+    for (int i = 0; i < m; ++i) out[k].durations_s(i) = du[k * m + i];
+  }
+  return out;
+}
+
+std::vector<float> NeoModel::RawOutputs(const std::vector<DatasetSample>& samples) const {
+  std::vector<size_t> indices(samples.size());
+  for (size_t i = 0; i < indices.size(); ++i) indices[i] = i;
+  const SampleTensors t = StackSamples(samples, indices, impl_->config);
+  torch::InferenceMode guard;
+  const torch::Tensor raw = impl_->net->forward(t.depth, t.inertial).contiguous();
+  return std::vector<float>(raw.data_ptr<float>(), raw.data_ptr<float>() + raw.numel());
+}
+
+const ModelConfig& NeoModel::config() const { return impl_->config; }
+const InputNormalization& NeoModel::normalization() const { return impl_->normalization; }
+
+void NeoModel::set_normalization(const InputNormalization& normalization) {
+  impl_->normalization = normalization;
+  impl_->net->SetNormalization(normalization);
+}
+
+int64_t NeoModel::parameter_count() const {
+  int64_t n = 0;
+  for (const auto& p : impl_->net->parameters()) n += p.numel();
+  return n;
+}
+
+nlohmann::json NeoModel::Describe() const {
+  return {{"architecture", impl_->config.ToJson()},
+          {"normalization", impl_->normalization.ToJson()},
+          {"parameter_count", parameter_count()}};
+}
+
+void SetTorchThreads(int threads) {
+  if (threads >= 1) torch::set_num_threads(threads);
+}
+
+}  // namespace warmstart::learning

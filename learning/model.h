@@ -1,0 +1,109 @@
+#pragma once
+
+// The NEO network (no torch types here; the libtorch module lives behind a pimpl in model.cc).
+//
+//   depth (1 x H x W, metres / depth_scale_m) -> encoder -> Linear -> 24 visual features
+//   inertial 24-vector, (x - mean) / std    -> MLP [48, 24, 24] -> 24 inertial features
+//   concat (48) -> MLP hidden [48, 96, 96] -> Linear -> k x (D (M-1) waypoints + M taus)
+//   waypoints: body frame of the planning start, metres
+//   durations: T = (max_s - min_s) / (1 + e^-tau) + min_s (the optimizer's time map), so every
+//              prediction is inside the bounds.
+// LeakyReLU after every hidden layer.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/initial_guess.h"
+#include "common/json_reader.h"
+#include "learning/dataset.h"
+
+namespace warmstart::learning {
+
+struct ModelConfig {
+  // "small_resnet": a stem conv (stride 2) and one residual block (stride 2) per entry of
+  // encoder_channels, global average pooling; sized for < 0.2 ms CPU inference at 64 x 48.
+  // "resnet18": the paper's ResNet-18 topology (4 stages of 2 basic blocks, 64..512 channels,
+  // batch norm), randomly initialised (no pretrained weights).
+  std::string encoder = "small_resnet";
+  std::vector<int> encoder_channels = {8, 16, 32};  // small_resnet only
+  bool batch_norm = false;                          // small_resnet only (resnet18 always has it)
+  int depth_features = 24;
+  std::vector<int> inertial_layers = {48, 24, 24};  // the last is the inertial feature size
+  std::vector<int> head_hidden = {48, 96, 96};
+  double leaky_relu_slope = 0.01;
+  int hypotheses = 1;  // k > 1: winner-takes-all training, k candidates at inference
+  // What the data looks like (copied from the dataset meta when training).
+  DepthInputConfig depth_input;
+  int piece_count = 3;
+  int dimension = 2;
+  double min_piece_duration_s = 0.5;
+  double max_piece_duration_s = 5.0;
+
+  void Read(JsonObjectReader* reader);
+  nlohmann::json ToJson() const;
+  int waypoint_values() const { return dimension * (piece_count - 1); }
+  int outputs_per_hypothesis() const { return waypoint_values() + piece_count; }
+};
+
+// Input normalisation, computed from the training set and stored with the weights.
+struct InputNormalization {
+  std::array<double, kInertialSize> inertial_mean{};
+  std::array<double, kInertialSize> inertial_std{};  // a feature with std < 1e-6 gets 1
+  double depth_scale_m = 6.0;                        // depth is divided by this (max range)
+
+  static InputNormalization Identity(double depth_scale_m);
+  static InputNormalization FromSamples(const std::vector<DatasetSample>& samples,
+                                        const std::vector<size_t>& indices, double depth_scale_m);
+  nlohmann::json ToJson() const;
+  void Read(JsonObjectReader* reader);
+};
+
+// One prediction in the planning body frame: waypoints D x (M-1), durations M.
+using BodyPrediction = InitialGuess;
+
+class NeoModel {
+ public:
+  // A randomly initialised model (torch::manual_seed(seed) first).
+  NeoModel(const ModelConfig& config, uint64_t seed);
+  ~NeoModel();
+  NeoModel(NeoModel&&) noexcept;
+  NeoModel& operator=(NeoModel&&) noexcept;
+
+  // Loads a file written by Save (weights, config and normalisation in one archive). A missing,
+  // truncated or foreign file is an InputError naming the file.
+  static NeoModel Load(const std::string& path);
+  void Save(const std::string& path) const;
+
+  // The k hypotheses for one input, in the planning body frame, durations inside the model's
+  // time bounds. `depth_m` is the downsampled image (DownsampleDepth). Runs under
+  // torch::InferenceMode; thread-safe (the module is in eval mode and read-only).
+  std::vector<BodyPrediction> Predict(const std::vector<float>& depth_m,
+                                      const InertialVector24& inertial) const;
+  // The raw network output (k * outputs_per_hypothesis values: waypoints then taus per
+  // hypothesis) for a batch, for tests that compare models bit for bit.
+  std::vector<float> RawOutputs(const std::vector<DatasetSample>& samples) const;
+
+  const ModelConfig& config() const;
+  const InputNormalization& normalization() const;
+  void set_normalization(const InputNormalization& normalization);
+  int64_t parameter_count() const;
+  // The architecture, normalisation and parameter count as JSON (for the model card).
+  nlohmann::json Describe() const;
+
+  struct Impl;
+  Impl* impl() const { return impl_.get(); }
+
+ private:
+  explicit NeoModel(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// Sets the number of intra-op threads libtorch uses (process-wide).
+void SetTorchThreads(int threads);
+
+}  // namespace warmstart::learning

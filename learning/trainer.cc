@@ -1,0 +1,230 @@
+#include "learning/trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "common/error.h"
+#include "learning/model_impl.h"
+
+namespace warmstart::learning {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Fisher-Yates with our own index draw, so the order does not depend on the standard library.
+void Shuffle(std::vector<size_t>* v, std::mt19937_64* rng) {
+  for (size_t i = v->size(); i > 1; --i) {
+    const size_t j = static_cast<size_t>((*rng)() % i);
+    std::swap((*v)[i - 1], (*v)[j]);
+  }
+}
+
+double LearningRate(const TrainConfig& c, int epoch /* 0-based */) {
+  if (c.lr_schedule == "step") {
+    return c.learning_rate * std::pow(c.lr_gamma, epoch / std::max(1, c.lr_step_epochs));
+  }
+  if (c.lr_schedule == "cosine" && c.epochs > 1) {
+    return c.learning_rate * 0.5 * (1.0 + std::cos(kPi * epoch / c.epochs));
+  }
+  return c.learning_rate;
+}
+
+// Per-sample loss (N), winner-takes-all over the hypotheses.
+torch::Tensor SampleLoss(NeoNetImpl& net, const torch::Tensor& depth, const torch::Tensor& inertial,
+                         const torch::Tensor& waypoints, const torch::Tensor& durations,
+                         const TrainConfig& c) {
+  auto [wp, du] = net.Decode(net.forward(depth, inertial));
+  const torch::Tensor wp_err = (wp - waypoints.unsqueeze(1)).pow(2).mean(2);
+  const torch::Tensor du_err = (du - durations.unsqueeze(1)).pow(2).mean(2);
+  const torch::Tensor per_hypothesis = wp_err + c.duration_loss_weight * du_err;  // N x k
+  if (per_hypothesis.size(1) == 1) return per_hypothesis.squeeze(1);
+  const torch::Tensor best = std::get<0>(per_hypothesis.min(1));
+  return (1.0 - c.wta_epsilon) * best + c.wta_epsilon * per_hypothesis.mean(1);
+}
+
+torch::Tensor Rows(const torch::Tensor& t, const torch::Tensor& index) {
+  return t.index_select(0, index);
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+nlohmann::json TrainConfig::ToJson() const {
+  return {{"epochs", epochs},
+          {"batch_size", batch_size},
+          {"learning_rate", learning_rate},
+          {"weight_decay", weight_decay},
+          {"lr_schedule", lr_schedule},
+          {"lr_step_epochs", lr_step_epochs},
+          {"lr_gamma", lr_gamma},
+          {"seed", seed},
+          {"val_fraction", val_fraction},
+          {"duration_loss_weight", duration_loss_weight},
+          {"wta_epsilon", wta_epsilon},
+          {"threads", threads},
+          {"model", model.ToJson()}};
+}
+
+std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count,
+                                                                 double val_fraction,
+                                                                 uint64_t seed) {
+  std::vector<size_t> all(count);
+  for (size_t i = 0; i < count; ++i) all[i] = i;
+  std::mt19937_64 rng(seed ^ 0x5eed5eed5eed5eedull);
+  Shuffle(&all, &rng);
+  size_t val = static_cast<size_t>(std::llround(val_fraction * static_cast<double>(count)));
+  if (val_fraction > 0 && count >= 2) val = std::max<size_t>(val, 1);
+  if (count > 0) val = std::min(val, count - 1);
+  std::vector<size_t> validation(all.begin(), all.begin() + val);
+  std::vector<size_t> train(all.begin() + val, all.end());
+  std::sort(validation.begin(), validation.end());
+  std::sort(train.begin(), train.end());
+  return {train, validation};
+}
+
+TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& meta,
+                  const TrainConfig& config, const std::string& out_path,
+                  const std::function<void(const EpochStats&)>& progress) {
+  if (samples.empty()) throw InputError("train: the dataset has no samples");
+  if (config.epochs < 1 || config.batch_size < 1 || !(config.learning_rate > 0) ||
+      !(config.val_fraction >= 0 && config.val_fraction < 1)) {
+    throw InputError("train: expected epochs >= 1, batch >= 1, lr > 0 and val fraction in "
+                     "[0, 1)");
+  }
+  if (config.lr_schedule != "none" && config.lr_schedule != "step" &&
+      config.lr_schedule != "cosine") {
+    throw InputError("train: lr schedule: expected none, step or cosine, got \"" +
+                     config.lr_schedule + "\"");
+  }
+  SetTorchThreads(config.threads);
+
+  ModelConfig model_config = config.model;
+  model_config.depth_input = meta.depth;
+  model_config.piece_count = meta.piece_count;
+  model_config.dimension = meta.dimension;
+  model_config.min_piece_duration_s = meta.min_piece_duration_s;
+  model_config.max_piece_duration_s = meta.max_piece_duration_s;
+
+  const auto [train_idx, val_idx] = SplitIndices(samples.size(), config.val_fraction, config.seed);
+  NeoModel model(model_config, config.seed);
+  model.set_normalization(
+      InputNormalization::FromSamples(samples, train_idx, meta.depth.max_range_m));
+  NeoNetImpl& net = *model.impl()->net;
+
+  const SampleTensors train = StackSamples(samples, train_idx, model_config);
+  const SampleTensors val = StackSamples(samples, val_idx, model_config);
+  torch::optim::Adam optimizer(
+      net.parameters(),
+      torch::optim::AdamOptions(config.learning_rate).weight_decay(config.weight_decay));
+
+  TrainResult result;
+  result.train_samples = static_cast<int64_t>(train_idx.size());
+  result.val_samples = static_cast<int64_t>(val_idx.size());
+  result.best_val_loss = std::numeric_limits<double>::infinity();
+  std::mt19937_64 rng(config.seed ^ 0x0123456789abcdefull);
+  std::vector<size_t> order(train_idx.size());
+  double train_time_s = 0;
+  int64_t trained = 0;
+
+  for (int epoch = 0; epoch < config.epochs; ++epoch) {
+    const auto epoch_start = std::chrono::steady_clock::now();
+    const double lr = LearningRate(config, epoch);
+    for (auto& group : optimizer.param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    }
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    Shuffle(&order, &rng);
+
+    net.train();
+    double loss_sum = 0;
+    for (size_t begin = 0; begin < order.size(); begin += config.batch_size) {
+      const size_t end = std::min(order.size(), begin + config.batch_size);
+      std::vector<int64_t> rows(order.begin() + begin, order.begin() + end);
+      const torch::Tensor index = torch::tensor(rows, torch::kLong);
+      optimizer.zero_grad();
+      const torch::Tensor loss =
+          SampleLoss(net, Rows(train.depth, index), Rows(train.inertial, index),
+                     Rows(train.waypoints, index), Rows(train.durations, index), config)
+              .mean();
+      loss.backward();
+      optimizer.step();
+      loss_sum += loss.item<double>() * static_cast<double>(end - begin);
+    }
+    const double epoch_train_s = Seconds(epoch_start);
+    train_time_s += epoch_train_s;
+    trained += static_cast<int64_t>(order.size());
+
+    EpochStats stats;
+    stats.epoch = epoch + 1;
+    stats.learning_rate = lr;
+    stats.train_loss = loss_sum / static_cast<double>(order.size());
+    stats.val_loss = std::numeric_limits<double>::quiet_NaN();
+    net.eval();
+    if (!val_idx.empty()) {
+      torch::NoGradGuard no_grad;
+      double sum = 0;
+      const int64_t n = val.depth.size(0);
+      for (int64_t begin = 0; begin < n; begin += 512) {
+        const int64_t len = std::min<int64_t>(512, n - begin);
+        sum += SampleLoss(net, val.depth.narrow(0, begin, len), val.inertial.narrow(0, begin, len),
+                          val.waypoints.narrow(0, begin, len),
+                          val.durations.narrow(0, begin, len), config)
+                   .sum()
+                   .item<double>();
+      }
+      stats.val_loss = sum / static_cast<double>(n);
+      stats.best = stats.val_loss < result.best_val_loss;
+    } else {
+      stats.best = true;  // no validation: keep the last
+    }
+    if (stats.best) {
+      result.best_epoch = stats.epoch;
+      if (!val_idx.empty()) result.best_val_loss = stats.val_loss;
+      model.Save(out_path);
+    }
+    stats.time_s = Seconds(epoch_start);
+    result.epochs.push_back(stats);
+    if (progress) progress(stats);
+  }
+  if (val_idx.empty()) result.best_val_loss = std::numeric_limits<double>::quiet_NaN();
+  result.train_samples_per_s = train_time_s > 0 ? trained / train_time_s : 0;
+  result.model = model.Describe();
+  return result;
+}
+
+nlohmann::json ModelCard(const TrainConfig& config, const TrainResult& result,
+                         const std::string& command_line, const std::string& data_dir,
+                         const std::string& data_index_hash) {
+  auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  nlohmann::json epochs = nlohmann::json::array();
+  for (const auto& e : result.epochs) {
+    epochs.push_back({{"epoch", e.epoch},
+                      {"train_loss", e.train_loss},
+                      {"val_loss", number(e.val_loss)},
+                      {"learning_rate", e.learning_rate},
+                      {"time_s", e.time_s},
+                      {"best", e.best}});
+  }
+  const EpochStats last = result.epochs.empty() ? EpochStats{} : result.epochs.back();
+  return {{"schema", "warmstart.model-card/1"},
+          {"command_line", command_line},
+          {"data", {{"dir", data_dir}, {"index_fnv1a64", data_index_hash}}},
+          {"train_config", config.ToJson()},
+          {"epochs_run", static_cast<int>(result.epochs.size())},
+          {"best_epoch", result.best_epoch},
+          {"best_val_loss", number(result.best_val_loss)},
+          {"final_train_loss", last.train_loss},
+          {"final_val_loss", number(last.val_loss)},
+          {"train_samples", result.train_samples},
+          {"val_samples", result.val_samples},
+          {"train_samples_per_s", result.train_samples_per_s},
+          {"model", result.model},
+          {"epochs", epochs}};
+}
+
+}  // namespace warmstart::learning

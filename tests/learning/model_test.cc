@@ -1,0 +1,171 @@
+#include "learning/model.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "common/error.h"
+#include "tests/support/tiny_model.h"
+
+namespace warmstart::learning {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+fs::path TempPath(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("warmstart-model-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+std::vector<float> RandomDepth(const ModelConfig& c, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.3f, 6.0f);
+  std::vector<float> d(static_cast<size_t>(c.depth_input.width_px) * c.depth_input.height_px);
+  for (float& x : d) x = u(rng);
+  return d;
+}
+
+InertialVector24 SomeInertial() {
+  InertialVector24 x;
+  for (int i = 0; i < kInertialSize; ++i) x(i) = 0.1 * i - 1.0;
+  return x;
+}
+
+DatasetSample SampleFor(const ModelConfig& c, uint32_t seed) {
+  DatasetSample s;
+  s.depth_m = RandomDepth(c, seed);
+  for (int i = 0; i < kInertialSize; ++i) s.inertial[i] = 0.05f * i * (seed % 3);
+  s.waypoints_body_m.assign(c.waypoint_values(), 0.0f);
+  s.durations_s.assign(c.piece_count, 1.0f);
+  return s;
+}
+
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no InputError";
+}
+
+TEST(NeoModelTest, DefaultModelPredictsOneValidGuessOfTheRightShape) {
+  const NeoModel model(ModelConfig{}, 1);
+  const auto out = model.Predict(RandomDepth(model.config(), 1), SomeInertial());
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].waypoints.rows(), 2);
+  EXPECT_EQ(out[0].waypoints.cols(), 2);
+  ASSERT_EQ(out[0].durations_s.size(), 3);
+  EXPECT_TRUE(out[0].waypoints.allFinite());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(out[0].durations_s(i), 0.5);
+    EXPECT_LT(out[0].durations_s(i), 5.0);
+  }
+  EXPECT_GT(model.parameter_count(), 1000);
+}
+
+TEST(NeoModelTest, KHypothesesGiveKPredictions) {
+  ModelConfig c = testing::TinyModelConfig();
+  c.hypotheses = 3;
+  c.piece_count = 4;
+  c.dimension = 3;
+  const NeoModel model(c, 2);
+  const auto out = model.Predict(RandomDepth(c, 2), SomeInertial());
+  ASSERT_EQ(out.size(), 3u);
+  for (const auto& p : out) {
+    EXPECT_EQ(p.waypoints.rows(), 3);
+    EXPECT_EQ(p.waypoints.cols(), 3);
+    EXPECT_EQ(p.durations_s.size(), 4);
+  }
+  EXPECT_FALSE(out[0].waypoints.isApprox(out[1].waypoints));
+}
+
+TEST(NeoModelTest, TheResNet18OptionBuildsAndPredicts) {
+  ModelConfig c;
+  c.encoder = "resnet18";
+  const NeoModel model(c, 3);
+  EXPECT_GT(model.parameter_count(), 11000000);
+  const auto out = model.Predict(RandomDepth(c, 3), SomeInertial());
+  EXPECT_TRUE(out.at(0).waypoints.allFinite());
+}
+
+TEST(NeoModelTest, SameSeedSameWeightsOtherSeedOtherWeights) {
+  const ModelConfig c = testing::TinyModelConfig();
+  const std::vector<DatasetSample> batch = {SampleFor(c, 1), SampleFor(c, 2)};
+  EXPECT_EQ(NeoModel(c, 5).RawOutputs(batch), NeoModel(c, 5).RawOutputs(batch));
+  EXPECT_NE(NeoModel(c, 5).RawOutputs(batch), NeoModel(c, 6).RawOutputs(batch));
+}
+
+TEST(NeoModelTest, ASavedModelReloadsToIdenticalOutputs) {
+  ModelConfig c = testing::TinyModelConfig();
+  c.batch_norm = true;
+  c.hypotheses = 2;
+  NeoModel model(c, 11);
+  InputNormalization n = InputNormalization::Identity(5.0);
+  for (int i = 0; i < kInertialSize; ++i) {
+    n.inertial_mean[i] = 0.1 * i;
+    n.inertial_std[i] = 1.0 + 0.05 * i;
+  }
+  model.set_normalization(n);
+  const std::string path = TempPath("roundtrip.pt").string();
+  model.Save(path);
+  const NeoModel loaded = NeoModel::Load(path);
+  EXPECT_EQ(loaded.config().ToJson(), c.ToJson());
+  EXPECT_EQ(loaded.normalization().ToJson(), n.ToJson());
+  const std::vector<DatasetSample> batch = {SampleFor(c, 1), SampleFor(c, 2), SampleFor(c, 3)};
+  EXPECT_EQ(loaded.RawOutputs(batch), model.RawOutputs(batch));
+  const auto a = model.Predict(batch[0].depth_m, SomeInertial());
+  const auto b = loaded.Predict(batch[0].depth_m, SomeInertial());
+  EXPECT_EQ(a[1].waypoints, b[1].waypoints);
+  EXPECT_EQ(a[1].durations_s, b[1].durations_s);
+}
+
+TEST(NeoModelTest, NormalisationChangesTheOutput) {
+  const ModelConfig c = testing::TinyModelConfig();
+  NeoModel model(c, 4);
+  const std::vector<DatasetSample> batch = {SampleFor(c, 2)};
+  const auto before = model.RawOutputs(batch);
+  InputNormalization n = InputNormalization::Identity(3.0);
+  n.inertial_mean[5] = 2.0;
+  model.set_normalization(n);
+  EXPECT_NE(model.RawOutputs(batch), before);
+}
+
+TEST(NeoModelErrorTest, MissingAndCorruptFilesAreInputErrorsNamingTheFile) {
+  const std::string missing = TempPath("missing.pt").string();
+  EXPECT_THAT(ErrorOf([&] { NeoModel::Load(missing); }),
+              HasSubstr(missing + ": model file not found"));
+  const std::string garbage = TempPath("garbage.pt").string();
+  std::ofstream(garbage) << "this is not a model";
+  EXPECT_THAT(ErrorOf([&] { NeoModel::Load(garbage); }),
+              HasSubstr(garbage + ": cannot load the model"));
+  // A truncated model file.
+  const std::string good = TempPath("good.pt").string();
+  NeoModel(testing::TinyModelConfig(), 1).Save(good);
+  const std::string truncated = TempPath("truncated.pt").string();
+  fs::copy_file(good, truncated, fs::copy_options::overwrite_existing);
+  fs::resize_file(truncated, fs::file_size(good) / 2);
+  EXPECT_THAT(ErrorOf([&] { NeoModel::Load(truncated); }), HasSubstr(truncated + ": "));
+}
+
+TEST(ModelConfigTest, StrictJson) {
+  ModelConfig c;
+  const nlohmann::json bad = {{"encoder", "vgg"}};
+  JsonObjectReader r(bad, "model.json");
+  EXPECT_THAT(ErrorOf([&] { c.Read(&r); }), HasSubstr("model.json: encoder"));
+  const nlohmann::json unknown = {{"layers", 3}};
+  JsonObjectReader r2(unknown, "model.json");
+  c.Read(&r2);
+  EXPECT_THAT(ErrorOf([&] { r2.ExpectNoUnknownKeys(); }), HasSubstr("layers"));
+}
+
+}  // namespace
+}  // namespace warmstart::learning
