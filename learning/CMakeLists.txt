@@ -1,6 +1,7 @@
 # warmstart_learning: the dataset format and the recorder interface (no libtorch).
 add_library(warmstart_learning
   dataset.cc
+  fast_net.cc
   recorder.cc
 )
 target_link_libraries(warmstart_learning PUBLIC warmstart_common)

@@ -41,6 +41,10 @@ std::vector<int> IntList(JsonObjectReader* r, const std::string& key,
 void ModelConfig::Read(JsonObjectReader* r) {
   encoder = r->Choice("encoder", {"small_resnet", "resnet18"}, encoder);
   encoder_channels = IntList(r, "encoder_channels", encoder_channels);
+  stem_kernel = r->Integer("stem_kernel", stem_kernel);
+  if (stem_kernel < 1 || stem_kernel > 9) r->Fail("stem_kernel", "an integer in [1, 9]", stem_kernel);
+  stem_stride = r->Integer("stem_stride", stem_stride);
+  if (stem_stride < 1 || stem_stride > 8) r->Fail("stem_stride", "an integer in [1, 8]", stem_stride);
   batch_norm = r->Bool("batch_norm", batch_norm);
   depth_features = r->Integer("depth_features", depth_features);
   if (depth_features < 1) r->Fail("depth_features", "an integer >= 1", depth_features);
@@ -68,6 +72,8 @@ void ModelConfig::Read(JsonObjectReader* r) {
 nlohmann::json ModelConfig::ToJson() const {
   return {{"encoder", encoder},
           {"encoder_channels", encoder_channels},
+          {"stem_kernel", stem_kernel},
+          {"stem_stride", stem_stride},
           {"batch_norm", batch_norm},
           {"depth_features", depth_features},
           {"inertial_layers", inertial_layers},
@@ -170,20 +176,24 @@ NeoNetImpl::NeoNetImpl(const ModelConfig& config) : config_(config) {
       encoder->push_back(ResidualBlock(out, out, 1, true, slope));
       in = out;
     }
+    encoder->push_back(torch::nn::AdaptiveAvgPool2d(torch::nn::AdaptiveAvgPool2dOptions(1)));
+    encoder->push_back(torch::nn::Flatten());
+    encoder_ = register_module("encoder", encoder);
     encoder_out = in;
   } else {
     const auto& ch = config.encoder_channels;
-    encoder->push_back(Conv(1, ch[0], 3, 2));
-    if (config.batch_norm) encoder->push_back(torch::nn::BatchNorm2d(ch[0]));
-    encoder->push_back(Act(slope));
+    const int k = config.stem_kernel;
+    stem_ = register_module(
+        "stem", torch::nn::Conv2d(torch::nn::Conv2dOptions(1, ch[0], k)
+                                      .stride(config.stem_stride)
+                                      .padding(k % 2 == 1 ? k / 2 : 0)));
+    if (config.batch_norm) stem_bn_ = register_module("stem_bn", torch::nn::BatchNorm2d(ch[0]));
     for (size_t i = 1; i < ch.size(); ++i) {
-      encoder->push_back(ResidualBlock(ch[i - 1], ch[i], 2, config.batch_norm, slope));
+      blocks_.push_back(register_module("block" + std::to_string(i),
+                                        ResidualBlock(ch[i - 1], ch[i], 2, config.batch_norm, slope)));
     }
     encoder_out = ch.back();
   }
-  encoder->push_back(torch::nn::AdaptiveAvgPool2d(torch::nn::AdaptiveAvgPool2dOptions(1)));
-  encoder->push_back(torch::nn::Flatten());
-  encoder_ = register_module("encoder", encoder);
   depth_fc_ = register_module("depth_fc", torch::nn::Linear(encoder_out, config.depth_features));
 
   torch::nn::Sequential inertial;
@@ -220,11 +230,21 @@ void NeoNetImpl::SetNormalization(const InputNormalization& n) {
 }
 
 torch::Tensor NeoNetImpl::forward(const torch::Tensor& depth_m, const torch::Tensor& inertial) {
-  const torch::Tensor visual = depth_fc_->forward(encoder_->forward(depth_m / depth_scale_));
+  const double slope = config_.leaky_relu_slope;
+  torch::Tensor encoded;
+  if (encoder_) {
+    encoded = encoder_->forward(depth_m / depth_scale_);
+  } else {
+    torch::Tensor x = stem_->forward(depth_m / depth_scale_);
+    if (stem_bn_) x = stem_bn_->forward(x);
+    x = torch::leaky_relu(x, slope);
+    for (auto& block : blocks_) x = block->forward(x);
+    encoded = x.mean({2, 3});
+  }
+  const torch::Tensor visual = torch::leaky_relu(depth_fc_->forward(encoded), slope);
   const torch::Tensor inert =
       inertial_mlp_->forward((inertial - inertial_mean_) / inertial_std_);
-  const torch::Tensor features =
-      torch::leaky_relu(torch::cat({visual, inert}, 1), config_.leaky_relu_slope);
+  const torch::Tensor features = torch::cat({visual, inert}, 1);
   return head_->forward(features).view(
       {-1, config_.hypotheses, config_.outputs_per_hypothesis()});
 }
@@ -235,6 +255,85 @@ std::pair<torch::Tensor, torch::Tensor> NeoNetImpl::Decode(const torch::Tensor& 
   const torch::Tensor tau = raw.narrow(2, wv, config_.piece_count);
   const double range = config_.max_piece_duration_s - config_.min_piece_duration_s;
   return {waypoints, torch::sigmoid(tau) * range + config_.min_piece_duration_s};
+}
+
+namespace {
+
+RowMatrixXf ToRowMatrix(const torch::Tensor& t, int64_t rows) {
+  const torch::Tensor c = t.detach().contiguous().to(torch::kFloat32).view({rows, -1});
+  return Eigen::Map<const RowMatrixXf>(c.data_ptr<float>(), rows, c.size(1));
+}
+
+Eigen::VectorXf ToVector(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().contiguous().to(torch::kFloat32).view({-1});
+  return Eigen::Map<const Eigen::VectorXf>(c.data_ptr<float>(), c.numel());
+}
+
+// A conv with its (optional, eval-mode) batch norm folded in, input scaled by 1 / input_scale.
+FastConv FoldConv(const torch::nn::Conv2d& conv, const torch::nn::BatchNorm2d& bn,
+                  double input_scale = 1.0) {
+  FastConv f;
+  const auto& w = conv->weight;
+  f.out_channels = static_cast<int>(w.size(0));
+  f.in_channels = static_cast<int>(w.size(1));
+  f.kernel = static_cast<int>(w.size(2));
+  f.stride = static_cast<int>((*conv->options.stride())[0]);
+  f.padding = f.kernel % 2 == 1 ? f.kernel / 2 : 0;
+  f.weight = ToRowMatrix(w, f.out_channels) / static_cast<float>(input_scale);
+  f.bias = conv->bias.defined() ? ToVector(conv->bias)
+                                : Eigen::VectorXf::Zero(f.out_channels).eval();
+  if (bn) {
+    const Eigen::VectorXf gamma = ToVector(bn->weight), beta = ToVector(bn->bias);
+    const Eigen::VectorXf mean = ToVector(bn->running_mean), var = ToVector(bn->running_var);
+    const float eps = static_cast<float>(bn->options.eps());
+    const Eigen::VectorXf scale = gamma.array() / (var.array() + eps).sqrt();
+    f.weight = scale.asDiagonal() * f.weight;
+    f.bias = (f.bias - mean).cwiseProduct(scale) + beta;
+  }
+  return f;
+}
+
+std::vector<FastLinear> Linears(const torch::nn::Sequential& seq) {
+  std::vector<FastLinear> out;
+  for (const auto& child : seq->children()) {
+    if (auto* linear = child->as<torch::nn::Linear>()) {
+      FastLinear f;
+      f.weight = ToRowMatrix(linear->weight, linear->weight.size(0));
+      f.bias = ToVector(linear->bias);
+      out.push_back(std::move(f));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<FastNet> NeoNetImpl::BuildFastNet() const {
+  if (encoder_) return nullptr;
+  torch::NoGradGuard no_grad;
+  auto fast = std::make_unique<FastNet>();
+  fast->height = config_.depth_input.height_px;
+  fast->width = config_.depth_input.width_px;
+  fast->slope = static_cast<float>(config_.leaky_relu_slope);
+  fast->stem = FoldConv(stem_, stem_bn_, depth_scale_.item<double>());
+  for (const auto& block : blocks_) {
+    FastResidualBlock b;
+    b.conv1 = FoldConv(block->conv1_, block->bn1_);
+    b.conv2 = FoldConv(block->conv2_, block->bn2_);
+    b.has_shortcut = static_cast<bool>(block->shortcut_);
+    if (b.has_shortcut) b.shortcut = FoldConv(block->shortcut_, block->shortcut_bn_);
+    fast->blocks.push_back(std::move(b));
+  }
+  fast->depth_fc.weight = ToRowMatrix(depth_fc_->weight, depth_fc_->weight.size(0));
+  fast->depth_fc.bias = ToVector(depth_fc_->bias);
+  fast->inertial = Linears(inertial_mlp_);
+  // Fold (x - mean) / std into the first inertial layer.
+  const Eigen::VectorXf mean = ToVector(inertial_mean_), inv_std = ToVector(inertial_std_).cwiseInverse();
+  FastLinear& first = fast->inertial.front();
+  first.bias -= first.weight * mean.cwiseProduct(inv_std);
+  first.weight = first.weight * inv_std.asDiagonal();
+  fast->head = Linears(head_);
+  return fast;
 }
 
 SampleTensors StackSamples(const std::vector<DatasetSample>& samples,
@@ -279,7 +378,7 @@ NeoModel::NeoModel(const ModelConfig& config, uint64_t seed) : impl_(std::make_u
   impl_->normalization = InputNormalization::Identity(config.depth_input.max_range_m);
   impl_->net = NeoNet(config);
   impl_->net->SetNormalization(impl_->normalization);
-  impl_->net->eval();
+  impl_->RebuildFast();
 }
 
 NeoModel::~NeoModel() = default;
@@ -339,7 +438,7 @@ NeoModel NeoModel::Load(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": cannot load the model: bad metadata: " + e.what());
   }
-  impl->net->eval();
+  impl->RebuildFast();
   return NeoModel(std::move(impl));
 }
 
@@ -350,25 +449,31 @@ std::vector<BodyPrediction> NeoModel::Predict(const std::vector<float>& depth_m,
   if (depth_m.size() != static_cast<size_t>(h) * w) {
     throw std::invalid_argument("NeoModel::Predict: depth image of the wrong size");
   }
-  torch::InferenceMode guard;
   float inertial_f[kInertialSize];
   for (int i = 0; i < kInertialSize; ++i) inertial_f[i] = static_cast<float>(inertial(i));
-  const torch::Tensor depth =
-      torch::from_blob(const_cast<float*>(depth_m.data()), {1, 1, h, w}, torch::kFloat32);
-  const torch::Tensor inert = torch::from_blob(inertial_f, {1, kInertialSize}, torch::kFloat32);
-  const torch::Tensor raw = impl_->net->forward(depth, inert);
-  auto [waypoints, durations] = impl_->net->Decode(raw);
-  waypoints = waypoints.contiguous();
-  durations = durations.contiguous();
-  const float* wp = waypoints.data_ptr<float>();
-  const float* du = durations.data_ptr<float>();
-  const int wv = c.waypoint_values(), m = c.piece_count;
+  Eigen::VectorXf raw;
+  if (impl_->fast) {
+    raw = impl_->fast->Forward(depth_m.data(), inertial_f);
+  } else {
+    torch::InferenceMode guard;
+    const torch::Tensor depth =
+        torch::from_blob(const_cast<float*>(depth_m.data()), {1, 1, h, w}, torch::kFloat32);
+    const torch::Tensor inert =
+        torch::from_blob(inertial_f, {1, kInertialSize}, torch::kFloat32);
+    const torch::Tensor out = impl_->net->forward(depth, inert).contiguous();
+    raw = Eigen::Map<const Eigen::VectorXf>(out.data_ptr<float>(), out.numel());
+  }
+  const int wv = c.waypoint_values(), m = c.piece_count, p = c.outputs_per_hypothesis();
+  const double range = c.max_piece_duration_s - c.min_piece_duration_s;
   std::vector<BodyPrediction> out(c.hypotheses);
   for (int k = 0; k < c.hypotheses; ++k) {
     out[k].waypoints.resize(c.dimension, c.piece_count - 1);
-    for (int i = 0; i < wv; ++i) out[k].waypoints.data()[i] = wp[k * wv + i];  // column-major
+    for (int i = 0; i < wv; ++i) out[k].waypoints.data()[i] = raw(k * p + i);  // column-major
     out[k].durations_s.resize(m);
-    for (int i = 0; i < m; ++i) out[k].durations_s(i) = du[k * m + i];
+    for (int i = 0; i < m; ++i) {
+      const double tau = raw(k * p + wv + i);
+      out[k].durations_s(i) = range / (1.0 + std::exp(-tau)) + c.min_piece_duration_s;
+    }
   }
   return out;
 }
@@ -388,6 +493,7 @@ const InputNormalization& NeoModel::normalization() const { return impl_->normal
 void NeoModel::set_normalization(const InputNormalization& normalization) {
   impl_->normalization = normalization;
   impl_->net->SetNormalization(normalization);
+  impl_->RebuildFast();
 }
 
 int64_t NeoModel::parameter_count() const {

@@ -25,12 +25,15 @@
 namespace warmstart::learning {
 
 struct ModelConfig {
-  // "small_resnet": a stem conv (stride 2) and one residual block (stride 2) per entry of
-  // encoder_channels, global average pooling; sized for < 0.2 ms CPU inference at 64 x 48.
+  // "small_resnet": a stem conv (stem_kernel, stem_stride; "patchify" 4 x 4 by default) to
+  // encoder_channels[0], then one residual block (stride 2) per further entry, global average
+  // pooling; sized for < 0.2 ms CPU inference at 64 x 48 (64x48 -> 16x12 -> 8x6 -> 4x3).
   // "resnet18": the paper's ResNet-18 topology (4 stages of 2 basic blocks, 64..512 channels,
   // batch norm), randomly initialised (no pretrained weights).
   std::string encoder = "small_resnet";
   std::vector<int> encoder_channels = {8, 16, 32};  // small_resnet only
+  int stem_kernel = 4;                              // small_resnet only; odd: padded "same"
+  int stem_stride = 4;
   bool batch_norm = false;                          // small_resnet only (resnet18 always has it)
   int depth_features = 24;
   std::vector<int> inertial_layers = {48, 24, 24};  // the last is the inertial feature size
@@ -80,8 +83,9 @@ class NeoModel {
   void Save(const std::string& path) const;
 
   // The k hypotheses for one input, in the planning body frame, durations inside the model's
-  // time bounds. `depth_m` is the downsampled image (DownsampleDepth). Runs under
-  // torch::InferenceMode; thread-safe (the module is in eval mode and read-only).
+  // time bounds. `depth_m` is the downsampled image (DownsampleDepth). small_resnet runs on
+  // the Eigen path (fast_net.h), resnet18 on libtorch under torch::InferenceMode; both are
+  // thread-safe (read-only).
   std::vector<BodyPrediction> Predict(const std::vector<float>& depth_m,
                                       const InertialVector24& inertial) const;
   // The raw network output (k * outputs_per_hypothesis values: waypoints then taus per

@@ -5,6 +5,7 @@
 
 #include <torch/torch.h>
 
+#include "learning/fast_net.h"
 #include "learning/model.h"
 
 namespace warmstart::learning {
@@ -15,7 +16,6 @@ class ResidualBlockImpl : public torch::nn::Module {
   ResidualBlockImpl(int in_channels, int out_channels, int stride, bool batch_norm, double slope);
   torch::Tensor forward(const torch::Tensor& x);
 
- private:
   torch::nn::Conv2d conv1_{nullptr}, conv2_{nullptr}, shortcut_{nullptr};
   torch::nn::BatchNorm2d bn1_{nullptr}, bn2_{nullptr}, shortcut_bn_{nullptr};
   double slope_;
@@ -31,10 +31,16 @@ class NeoNetImpl : public torch::nn::Module {
   // Splits raw outputs into waypoints (N x k x D(M-1)) and durations (N x k x M, seconds).
   std::pair<torch::Tensor, torch::Tensor> Decode(const torch::Tensor& raw) const;
   void SetNormalization(const InputNormalization& normalization);
+  // The Eigen inference path with the same outputs (small_resnet only; null for resnet18).
+  // Call after the weights or the normalisation change; the module must be in eval mode.
+  std::unique_ptr<FastNet> BuildFastNet() const;
 
  private:
   ModelConfig config_;
-  torch::nn::Sequential encoder_{nullptr};
+  torch::nn::Sequential encoder_{nullptr};  // resnet18
+  torch::nn::Conv2d stem_{nullptr};          // small_resnet
+  torch::nn::BatchNorm2d stem_bn_{nullptr};
+  std::vector<ResidualBlock> blocks_;
   torch::nn::Linear depth_fc_{nullptr};
   torch::nn::Sequential inertial_mlp_{nullptr};
   torch::nn::Sequential head_{nullptr};
@@ -46,6 +52,11 @@ struct NeoModel::Impl {
   ModelConfig config;
   InputNormalization normalization;
   NeoNet net{nullptr};
+  std::unique_ptr<FastNet> fast;  // rebuilt by RebuildFast(); null: Predict uses torch
+  void RebuildFast() {
+    net->eval();
+    fast = net->BuildFastNet();
+  }
 };
 
 // Stacks samples into tensors: depth N x 1 x H x W, inertial N x 24, waypoints N x D(M-1),

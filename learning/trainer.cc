@@ -193,6 +193,7 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
   }
   if (val_idx.empty()) result.best_val_loss = std::numeric_limits<double>::quiet_NaN();
   result.train_samples_per_s = train_time_s > 0 ? trained / train_time_s : 0;
+  model.impl()->RebuildFast();
   result.model = model.Describe();
   return result;
 }

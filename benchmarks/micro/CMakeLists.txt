@@ -23,3 +23,8 @@ endif()
 if(TARGET warmstart_mapping)
   warmstart_add_benchmark(mapping_benchmark mapping_benchmark.cc LIBS warmstart_mapping)
 endif()
+
+if(TARGET warmstart_learning_torch)
+  warmstart_add_benchmark(neural_benchmark neural_benchmark.cc
+                          LIBS warmstart_initializers warmstart_learning_torch)
+endif()

@@ -60,7 +60,7 @@ TEST(NeuralInitializerTest, AMissingModelFailsAtCreationNamingTheFile) {
     EXPECT_THAT(error, HasSubstr("warmstart train"));
   }
   EXPECT_THAT(ErrorOf([&] { registry.Make("neural", {{"modle_path", "x.pt"}}, "--params"); }),
-              HasSubstr("--params: unknown key"));
+              HasSubstr("--params: modle_path: unknown key"));
 }
 
 TEST(NeuralInitializerTest, ACorruptModelFailsAtCreationNamingTheFile) {

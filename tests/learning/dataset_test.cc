@@ -174,7 +174,7 @@ TEST(FrameTransformTest, BodyPredictionsLandOnTheExpectedWorldPointsUnderYaw) {
       0, -1;     // (1, 0) ahead, (2, -1) ahead and to the right
   const Eigen::MatrixXd world = WaypointsToWorld(obs, body);
   Eigen::MatrixXd expected(2, 2);
-  expected << 2, 1,  //
+  expected << 2, 3,  // facing +y, the drone's right is +x
       4, 5;
   EXPECT_TRUE(world.isApprox(expected, 1e-12)) << world;
 }

@@ -57,6 +57,50 @@ std::string ErrorOf(F&& f) {
   return "no InputError";
 }
 
+// Predict (the Eigen path for small_resnet) agrees with the libtorch forward pass.
+void ExpectPredictMatchesTorch(const NeoModel& model, const DatasetSample& sample) {
+  const ModelConfig& c = model.config();
+  const std::vector<float> raw = model.RawOutputs({sample});
+  InertialVector24 x;
+  for (int i = 0; i < kInertialSize; ++i) x(i) = sample.inertial[i];
+  const auto predicted = model.Predict(sample.depth_m, x);
+  ASSERT_EQ(static_cast<int>(predicted.size()), c.hypotheses);
+  const int p = c.outputs_per_hypothesis(), wv = c.waypoint_values();
+  for (int k = 0; k < c.hypotheses; ++k) {
+    for (int i = 0; i < wv; ++i) {
+      EXPECT_NEAR(predicted[k].waypoints.data()[i], raw[k * p + i], 2e-5) << k << " " << i;
+    }
+    for (int i = 0; i < c.piece_count; ++i) {
+      const double t = (c.max_piece_duration_s - c.min_piece_duration_s) /
+                           (1 + std::exp(-raw[k * p + wv + i])) +
+                       c.min_piece_duration_s;
+      EXPECT_NEAR(predicted[k].durations_s(i), t, 2e-5) << k << " " << i;
+    }
+  }
+}
+
+TEST(NeoModelTest, TheEigenInferencePathMatchesTheTorchForwardPass) {
+  ModelConfig odd_stem = testing::TinyModelConfig();
+  odd_stem.stem_kernel = 3;
+  odd_stem.stem_stride = 2;
+  odd_stem.encoder_channels = {4, 8, 8, 16};
+  odd_stem.hypotheses = 2;
+  odd_stem.dimension = 3;
+  ModelConfig with_bn = testing::TinyModelConfig();
+  with_bn.batch_norm = true;
+  for (const ModelConfig& c : {ModelConfig{}, odd_stem, with_bn}) {
+    NeoModel model(c, 9);
+    InputNormalization n = InputNormalization::Identity(4.0);
+    for (int i = 0; i < kInertialSize; ++i) {
+      n.inertial_mean[i] = 0.03 * i;
+      n.inertial_std[i] = 0.5 + 0.1 * i;
+    }
+    model.set_normalization(n);
+    ExpectPredictMatchesTorch(model, SampleFor(c, 1));
+    ExpectPredictMatchesTorch(model, SampleFor(c, 2));
+  }
+}
+
 TEST(NeoModelTest, DefaultModelPredictsOneValidGuessOfTheRightShape) {
   const NeoModel model(ModelConfig{}, 1);
   const auto out = model.Predict(RandomDepth(model.config(), 1), SomeInertial());

@@ -151,6 +151,21 @@ TEST(TrainTest, WinnerTakesAllWithSeveralHypothesesLearnsToo) {
   EXPECT_EQ(NeoModel::Load(TempPath("wta.pt").string()).config().hypotheses, 3);
 }
 
+TEST(TrainTest, ATrainedBatchNormModelPredictsLikeItsTorchForwardPass) {
+  const auto samples = SyntheticSamples(64, 6);
+  TrainConfig c = TinyTrainConfig();
+  c.model.batch_norm = true;
+  c.epochs = 3;
+  const std::string path = TempPath("bn.pt").string();
+  Train(samples, TinyMeta(), c, path);
+  const NeoModel model = NeoModel::Load(path);
+  const std::vector<float> raw = model.RawOutputs({samples[0]});
+  InertialVector24 x;
+  for (int k = 0; k < kInertialSize; ++k) x(k) = samples[0].inertial[k];
+  const auto p = model.Predict(samples[0].depth_m, x).at(0);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(p.waypoints.data()[i], raw[i], 2e-5);
+}
+
 TEST(TrainTest, BadSettingsAreInputErrors) {
   const auto samples = SyntheticSamples(8, 5);
   TrainConfig c = TinyTrainConfig();
