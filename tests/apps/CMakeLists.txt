@@ -4,3 +4,8 @@ target_compile_definitions(cli_test PRIVATE
   WARMSTART_BINARY="$<TARGET_FILE:warmstart>"
   GOOD_PLUGIN_PATH="$<TARGET_FILE:test_good_plugin>"
   EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+if(TARGET warmstart_learning_torch)
+  warmstart_add_test(learning_cli_test learning_cli_test.cc LIBS warmstart_learning GTest::gmock)
+  add_dependencies(learning_cli_test warmstart)
+  target_compile_definitions(learning_cli_test PRIVATE WARMSTART_BINARY="$<TARGET_FILE:warmstart>")
+endif()
