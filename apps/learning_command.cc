@@ -31,9 +31,10 @@ void PrintDatasetInfo(const learning::DatasetReader& data, bool json) {
     std::cout << out.dump(2) << "\n";
     return;
   }
-  std::cout << "dataset " << data.dir() << " (index " << data.index_hash() << "): "
-            << data.sample_count() << " samples in " << data.shards().size() << " shards, scene "
-            << (m.scene.empty() ? "?" : m.scene) << ", " << m.seeds.size() << " flights\n"
+  std::cout << "dataset " << data.dir() << " (index " << data.index_hash()
+            << "): " << data.sample_count() << " samples in " << data.shards().size()
+            << " shards, scene " << (m.scene.empty() ? "?" : m.scene) << ", " << m.seeds.size()
+            << " flights\n"
             << "  depth " << m.depth.width_px << "x" << m.depth.height_px << " ("
             << m.depth.reduction << ", max " << m.depth.max_range_m << " m), M=" << m.piece_count
             << " D=" << m.dimension << "\n  dropped:";
@@ -74,8 +75,7 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
   cmd->add_option("--epochs", opt->epochs, "epochs")->capture_default_str();
   cmd->add_option("--batch", opt->batch, "batch size")->capture_default_str();
   cmd->add_option("--lr", opt->lr, "Adam learning rate")->capture_default_str();
-  cmd->add_option("--lr-schedule", opt->lr_schedule, "none | step | cosine")
-      ->capture_default_str();
+  cmd->add_option("--lr-schedule", opt->lr_schedule, "none | step | cosine")->capture_default_str();
   cmd->add_option("--seed", opt->seed, "seed of the weights, split and shuffling")
       ->capture_default_str();
   cmd->add_option("--val-fraction", opt->val_fraction, "held-out validation fraction")
@@ -117,23 +117,22 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
                 config.model.encoder.c_str(), config.epochs, config.batch_size,
                 config.learning_rate, config.lr_schedule.c_str(),
                 static_cast<unsigned long long>(config.seed));
-    const learning::TrainResult result = learning::Train(
-        samples, data.meta(), config, opt->out, [](const learning::EpochStats& e) {
-          std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch,
-                      e.train_loss, e.val_loss, e.learning_rate, e.time_s,
-                      e.best ? "  (saved)" : "");
+    const learning::TrainResult result =
+        learning::Train(samples, data.meta(), config, opt->out, [](const learning::EpochStats& e) {
+          std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch, e.train_loss,
+                      e.val_loss, e.learning_rate, e.time_s, e.best ? "  (saved)" : "");
           std::fflush(stdout);
         });
     const std::string card_path =
         std::filesystem::path(opt->out).replace_extension(".json").string();
-    WriteJsonFile(card_path, learning::ModelCard(config, result, context->command_line,
-                                                 opt->data, data.index_hash()));
-    std::printf("best epoch %d (val %.5f); %lld train / %lld val samples, %.0f samples/s; "
-                "wrote %s and %s\n",
-                result.best_epoch, result.best_val_loss,
-                static_cast<long long>(result.train_samples),
-                static_cast<long long>(result.val_samples), result.train_samples_per_s,
-                opt->out.c_str(), card_path.c_str());
+    WriteJsonFile(card_path, learning::ModelCard(config, result, context->command_line, opt->data,
+                                                 data.index_hash()));
+    std::printf(
+        "best epoch %d (val %.5f); %lld train / %lld val samples, %.0f samples/s; "
+        "wrote %s and %s\n",
+        result.best_epoch, result.best_val_loss, static_cast<long long>(result.train_samples),
+        static_cast<long long>(result.val_samples), result.train_samples_per_s, opt->out.c_str(),
+        card_path.c_str());
     *exit_code = 0;
 #else
     (void)context;

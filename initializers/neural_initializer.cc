@@ -40,7 +40,8 @@ std::string ResolveModelPath(const std::string& model_path) {
     tried.push_back(path);
   } else {
     tried.push_back(fs::current_path() / path);
-    if (const char* env = std::getenv("WARMSTART_SOURCE_DIR")) tried.push_back(fs::path(env) / path);
+    if (const char* env = std::getenv("WARMSTART_SOURCE_DIR"))
+      tried.push_back(fs::path(env) / path);
 #ifdef WARMSTART_SOURCE_DIR
     tried.push_back(fs::path(WARMSTART_SOURCE_DIR) / path);
 #endif
@@ -69,8 +70,9 @@ InitResult NeuralInitializer::Initialize(const Observation& obs, const Deadline&
   if (obs.piece_count != mc.piece_count || obs.dimension != mc.dimension) {
     result.status = InitStatus::kFailed;
     result.message = "the model predicts M=" + std::to_string(mc.piece_count) +
-                     " D=" + std::to_string(mc.dimension) + ", the problem has M=" +
-                     std::to_string(obs.piece_count) + " D=" + std::to_string(obs.dimension);
+                     " D=" + std::to_string(mc.dimension) +
+                     ", the problem has M=" + std::to_string(obs.piece_count) +
+                     " D=" + std::to_string(obs.dimension);
     return result;
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -97,25 +97,39 @@ std::vector<float> DownsampleDepth(const DepthImage* image, const DepthInputConf
   if (image == nullptr || image->width() <= 0 || image->height() <= 0) return out;
   const int src_w = image->width(), src_h = image->height();
   const bool use_min = config.reduction == "min";
+  // Branch-free: NaN and +inf fail `d < max` and become max; negatives (and -inf) become 0.
   auto clean = [max_range](float d) {
-    if (!std::isfinite(d) || d > max_range) return max_range;
-    return d < 0 ? 0.0f : d;
+    d = d < max_range ? d : max_range;
+    return d > 0.0f ? d : 0.0f;
   };
+  auto block_start = [](int i, int src, int dst) {
+    return static_cast<int>(static_cast<int64_t>(i) * src / dst);
+  };
+  std::vector<int> u0(w), u1(w);
+  for (int u = 0; u < w; ++u) {
+    u0[u] = block_start(u, src_w, w);
+    u1[u] = std::max(u0[u] + 1, block_start(u + 1, src_w, w));
+  }
+  std::vector<float> acc(w);
   for (int v = 0; v < h; ++v) {
-    const int v0 = static_cast<int>(static_cast<int64_t>(v) * src_h / h);
-    const int v1 = std::max(v0 + 1, static_cast<int>(static_cast<int64_t>(v + 1) * src_h / h));
-    for (int u = 0; u < w; ++u) {
-      const int u0 = static_cast<int>(static_cast<int64_t>(u) * src_w / w);
-      const int u1 = std::max(u0 + 1, static_cast<int>(static_cast<int64_t>(u + 1) * src_w / w));
-      double acc = use_min ? max_range : 0.0;
-      for (int y = v0; y < v1; ++y) {
-        for (int x = u0; x < u1; ++x) {
-          const float d = clean(image->at(x, y));
-          acc = use_min ? std::min<double>(acc, d) : acc + d;
+    const int v0 = block_start(v, src_h, h);
+    const int v1 = std::max(v0 + 1, block_start(v + 1, src_h, h));
+    std::fill(acc.begin(), acc.end(), use_min ? max_range : 0.0f);
+    for (int y = v0; y < v1; ++y) {
+      const float* row = image->depth_m.data() + static_cast<size_t>(y) * src_w;
+      for (int u = 0; u < w; ++u) {
+        float a = acc[u];
+        if (use_min) {
+          for (int x = u0[u]; x < u1[u]; ++x) a = std::min(a, clean(row[x]));
+        } else {
+          for (int x = u0[u]; x < u1[u]; ++x) a += clean(row[x]);
         }
+        acc[u] = a;
       }
-      if (!use_min) acc /= static_cast<double>((v1 - v0) * (u1 - u0));
-      out[static_cast<size_t>(v) * w + u] = static_cast<float>(acc);
+    }
+    float* dst = out.data() + static_cast<size_t>(v) * w;
+    for (int u = 0; u < w; ++u) {
+      dst[u] = use_min ? acc[u] : acc[u] / static_cast<float>((v1 - v0) * (u1[u] - u0[u]));
     }
   }
   return out;
@@ -191,11 +205,16 @@ DatasetSample MakeSample(const Observation& obs, const InitialGuess& expert_solu
 
 const char* ToString(DropReason reason) {
   switch (reason) {
-    case DropReason::kExpertFailed: return "expert_failed";
-    case DropReason::kCollision: return "collision";
-    case DropReason::kFlightCrashed: return "flight_crashed";
-    case DropReason::kNonFinite: return "non_finite";
-    case DropReason::kBadShape: return "bad_shape";
+    case DropReason::kExpertFailed:
+      return "expert_failed";
+    case DropReason::kCollision:
+      return "collision";
+    case DropReason::kFlightCrashed:
+      return "flight_crashed";
+    case DropReason::kNonFinite:
+      return "non_finite";
+    case DropReason::kBadShape:
+      return "bad_shape";
   }
   return "unknown";
 }
@@ -222,7 +241,8 @@ DatasetWriter::DatasetWriter(std::string dir, DatasetMeta meta)
     : dir_(std::move(dir)), meta_(std::move(meta)) {
   if (meta_.piece_count < 1 || (meta_.dimension != 2 && meta_.dimension != 3) ||
       meta_.samples_per_shard < 1) {
-    throw InputError(dir_ + ": dataset meta: expected piece_count >= 1, dimension 2 or 3 and "
+    throw InputError(dir_ +
+                     ": dataset meta: expected piece_count >= 1, dimension 2 or 3 and "
                      "samples_per_shard >= 1");
   }
   std::error_code ec;
@@ -250,8 +270,8 @@ bool DatasetWriter::Add(const DatasetSample& s) {
     Drop(DropReason::kBadShape);
     return false;
   }
-  const bool inertial_finite = std::all_of(s.inertial.begin(), s.inertial.end(),
-                                           [](float x) { return std::isfinite(x); });
+  const bool inertial_finite =
+      std::all_of(s.inertial.begin(), s.inertial.end(), [](float x) { return std::isfinite(x); });
   if (!inertial_finite || !AllFinite(s.depth_m) || !AllFinite(s.waypoints_body_m) ||
       !AllFinite(s.durations_s)) {
     Drop(DropReason::kNonFinite);
@@ -330,7 +350,8 @@ void DatasetWriter::Finish() {
 DatasetReader::DatasetReader(std::string dir) : dir_(std::move(dir)) {
   const std::string index_path = (fs::path(dir_) / "index.json").string();
   if (!fs::exists(index_path)) {
-    throw InputError(index_path + ": no dataset index here (expected a directory written by "
+    throw InputError(index_path +
+                     ": no dataset index here (expected a directory written by "
                      "DatasetWriter)");
   }
   index_hash_ = Fnv1a64Hex(ReadBinaryFile(index_path));
@@ -403,7 +424,8 @@ DatasetReader::DatasetReader(std::string dir) : dir_(std::move(dir)) {
   }
   for (const auto& shard : shards_) {
     const fs::path path = fs::path(dir_) / shard.file;
-    if (!fs::exists(path)) throw InputError(path.string() + ": shard listed in index.json is missing");
+    if (!fs::exists(path))
+      throw InputError(path.string() + ": shard listed in index.json is missing");
   }
 }
 
@@ -411,7 +433,8 @@ std::vector<DatasetSample> DatasetReader::ReadShard(size_t index) const {
   const ShardInfo& info = shards_.at(index);
   const std::string path = (fs::path(dir_) / info.file).string();
   const std::string bytes = ReadBinaryFile(path);
-  const size_t expected_size = kHeaderBytes + static_cast<size_t>(info.samples) * RecordBytes(meta_);
+  const size_t expected_size =
+      kHeaderBytes + static_cast<size_t>(info.samples) * RecordBytes(meta_);
   if (bytes.size() != expected_size) {
     throw InputError(path + ": expected " + std::to_string(expected_size) + " bytes for " +
                      std::to_string(info.samples) + " samples, got " +
@@ -436,13 +459,12 @@ std::vector<DatasetSample> DatasetReader::ReadShard(size_t index) const {
                                 kInertialSize,
                                 static_cast<uint32_t>(meta_.waypoint_values()),
                                 static_cast<uint32_t>(meta_.piece_count)};
-  const char* names[7] = {"version", "sample count", "depth width", "depth height",
+  const char* names[7] = {"version",       "sample count",    "depth width",    "depth height",
                           "inertial size", "waypoint values", "duration values"};
   for (int i = 0; i < 7; ++i) {
     if (header[i] != expected[i]) {
-      throw InputError(path + ": header " + names[i] + ": expected " +
-                       std::to_string(expected[i]) + " (from index.json), got " +
-                       std::to_string(header[i]));
+      throw InputError(path + ": header " + names[i] + ": expected " + std::to_string(expected[i]) +
+                       " (from index.json), got " + std::to_string(header[i]));
     }
   }
   std::vector<DatasetSample> samples(static_cast<size_t>(info.samples));

@@ -8,15 +8,14 @@
 // (Observation::start.position, the reference at t + dT_f) and the orientation of the drone's
 // current attitude (Observation::T_world_body.linear()). x_B = R^T (x_W - p_start).
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <nlohmann/json.hpp>
 
 #include "common/depth_image.h"
 #include "common/initial_guess.h"
@@ -27,9 +26,9 @@ namespace warmstart::learning {
 
 // How a full depth image becomes the network's input.
 struct DepthInputConfig {
-  int width_px = 64;          // network input width (640 / 10)
-  int height_px = 48;         // network input height (480 / 10)
-  double max_range_m = 6.0;   // depth is clipped to [0, max_range_m]; no return -> max_range_m
+  int width_px = 64;              // network input width (640 / 10)
+  int height_px = 48;             // network input height (480 / 10)
+  double max_range_m = 6.0;       // depth is clipped to [0, max_range_m]; no return -> max_range_m
   std::string reduction = "min";  // "min" (block minimum, keeps thin poles) or "mean" (area mean)
 
   void Read(JsonObjectReader* reader);
@@ -38,9 +37,9 @@ struct DepthInputConfig {
 
 // Downsamples metric depth to width_px x height_px (row-major, metres). Each output pixel
 // reduces the source block [floor(u W / w), floor((u + 1) W / w)) (at least one pixel) by the
-// block minimum or mean. NaN, +-inf and values beyond max_range_m become max_range_m; negative
-// values become 0. No per-image normalisation: the values stay metric. A null image (no camera,
-// e.g. known-map solves) gives an image of max_range_m everywhere ("nothing seen").
+// block minimum or mean. NaN, +inf and values beyond max_range_m become max_range_m; negative
+// values (and -inf) become 0. No per-image normalisation: the values stay metric. A null image (no
+// camera, e.g. known-map solves) gives an image of max_range_m everywhere ("nothing seen").
 std::vector<float> DownsampleDepth(const DepthImage* image, const DepthInputConfig& config);
 
 // The planning body frame B as T_world_B (origin at the planning start, drone attitude).
@@ -69,12 +68,12 @@ Eigen::MatrixXd WaypointsToWorld(const Observation& obs, const Eigen::MatrixXd& 
 
 // One training example. Waypoints are column-major: q0.x, q0.y[, q0.z], q1.x, ...
 struct DatasetSample {
-  uint32_t flight_index = 0;  // which expert flight it came from
-  uint32_t replan_index = 0;  // which replan in that flight
-  std::vector<float> depth_m;                 // height_px * width_px, row-major, metres
+  uint32_t flight_index = 0;   // which expert flight it came from
+  uint32_t replan_index = 0;   // which replan in that flight
+  std::vector<float> depth_m;  // height_px * width_px, row-major, metres
   std::array<float, kInertialSize> inertial{};
-  std::vector<float> waypoints_body_m;        // D * (M-1), planning body frame
-  std::vector<float> durations_s;             // M
+  std::vector<float> waypoints_body_m;  // D * (M-1), planning body frame
+  std::vector<float> durations_s;       // M
 };
 
 // Builds a sample from the observation the expert planned on and its optimized solution
@@ -97,12 +96,12 @@ std::vector<DropReason> AllDropReasons();
 // Everything index.json says about the dataset besides its shards.
 struct DatasetMeta {
   DepthInputConfig depth;
-  int piece_count = 3;                 // M
-  int dimension = 2;                   // D
-  double min_piece_duration_s = 0.5;   // the expert's time map bounds
+  int piece_count = 3;                // M
+  int dimension = 2;                  // D
+  double min_piece_duration_s = 0.5;  // the expert's time map bounds
   double max_piece_duration_s = 5.0;
-  std::string scene;                   // e.g. "poles"
-  std::vector<uint64_t> seeds;         // seeds of the recorded flights
+  std::string scene;                                        // e.g. "poles"
+  std::vector<uint64_t> seeds;                              // seeds of the recorded flights
   nlohmann::json expert_config = nlohmann::json::object();  // the expert's resolved config
   nlohmann::json notes = nlohmann::json::object();          // free-form provenance
   int samples_per_shard = 4096;
@@ -112,7 +111,7 @@ struct DatasetMeta {
 };
 
 struct ShardInfo {
-  std::string file;     // relative to the dataset directory
+  std::string file;  // relative to the dataset directory
   int64_t samples = 0;
   std::string fnv1a64;  // hex FNV-1a 64 of the whole file
 };

@@ -6,9 +6,8 @@
 // module (batch norm, depth scale and inertial normalisation folded into the weights) and tests
 // check it against the torch forward pass.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace warmstart::learning {
 

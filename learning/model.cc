@@ -42,9 +42,11 @@ void ModelConfig::Read(JsonObjectReader* r) {
   encoder = r->Choice("encoder", {"small_resnet", "resnet18"}, encoder);
   encoder_channels = IntList(r, "encoder_channels", encoder_channels);
   stem_kernel = r->Integer("stem_kernel", stem_kernel);
-  if (stem_kernel < 1 || stem_kernel > 9) r->Fail("stem_kernel", "an integer in [1, 9]", stem_kernel);
+  if (stem_kernel < 1 || stem_kernel > 9)
+    r->Fail("stem_kernel", "an integer in [1, 9]", stem_kernel);
   stem_stride = r->Integer("stem_stride", stem_stride);
-  if (stem_stride < 1 || stem_stride > 8) r->Fail("stem_stride", "an integer in [1, 8]", stem_stride);
+  if (stem_stride < 1 || stem_stride > 8)
+    r->Fail("stem_stride", "an integer in [1, 8]", stem_stride);
   batch_norm = r->Bool("batch_norm", batch_norm);
   depth_features = r->Integer("depth_features", depth_features);
   if (depth_features < 1) r->Fail("depth_features", "an integer >= 1", depth_features);
@@ -164,8 +166,8 @@ NeoNetImpl::NeoNetImpl(const ModelConfig& config) : config_(config) {
   torch::nn::Sequential encoder;
   int encoder_out = 0;
   if (config.encoder == "resnet18") {
-    encoder->push_back(torch::nn::Conv2d(
-        torch::nn::Conv2dOptions(1, 64, 7).stride(2).padding(3).bias(false)));
+    encoder->push_back(
+        torch::nn::Conv2d(torch::nn::Conv2dOptions(1, 64, 7).stride(2).padding(3).bias(false)));
     encoder->push_back(torch::nn::BatchNorm2d(64));
     encoder->push_back(Act(slope));
     encoder->push_back(torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions(3).stride(2).padding(1)));
@@ -183,14 +185,14 @@ NeoNetImpl::NeoNetImpl(const ModelConfig& config) : config_(config) {
   } else {
     const auto& ch = config.encoder_channels;
     const int k = config.stem_kernel;
-    stem_ = register_module(
-        "stem", torch::nn::Conv2d(torch::nn::Conv2dOptions(1, ch[0], k)
-                                      .stride(config.stem_stride)
-                                      .padding(k % 2 == 1 ? k / 2 : 0)));
+    stem_ = register_module("stem", torch::nn::Conv2d(torch::nn::Conv2dOptions(1, ch[0], k)
+                                                          .stride(config.stem_stride)
+                                                          .padding(k % 2 == 1 ? k / 2 : 0)));
     if (config.batch_norm) stem_bn_ = register_module("stem_bn", torch::nn::BatchNorm2d(ch[0]));
     for (size_t i = 1; i < ch.size(); ++i) {
-      blocks_.push_back(register_module("block" + std::to_string(i),
-                                        ResidualBlock(ch[i - 1], ch[i], 2, config.batch_norm, slope)));
+      blocks_.push_back(
+          register_module("block" + std::to_string(i),
+                          ResidualBlock(ch[i - 1], ch[i], 2, config.batch_norm, slope)));
     }
     encoder_out = ch.back();
   }
@@ -242,11 +244,9 @@ torch::Tensor NeoNetImpl::forward(const torch::Tensor& depth_m, const torch::Ten
     encoded = x.mean({2, 3});
   }
   const torch::Tensor visual = torch::leaky_relu(depth_fc_->forward(encoded), slope);
-  const torch::Tensor inert =
-      inertial_mlp_->forward((inertial - inertial_mean_) / inertial_std_);
+  const torch::Tensor inert = inertial_mlp_->forward((inertial - inertial_mean_) / inertial_std_);
   const torch::Tensor features = torch::cat({visual, inert}, 1);
-  return head_->forward(features).view(
-      {-1, config_.hypotheses, config_.outputs_per_hypothesis()});
+  return head_->forward(features).view({-1, config_.hypotheses, config_.outputs_per_hypothesis()});
 }
 
 std::pair<torch::Tensor, torch::Tensor> NeoNetImpl::Decode(const torch::Tensor& raw) const {
@@ -280,8 +280,8 @@ FastConv FoldConv(const torch::nn::Conv2d& conv, const torch::nn::BatchNorm2d& b
   f.stride = static_cast<int>((*conv->options.stride())[0]);
   f.padding = f.kernel % 2 == 1 ? f.kernel / 2 : 0;
   f.weight = ToRowMatrix(w, f.out_channels) / static_cast<float>(input_scale);
-  f.bias = conv->bias.defined() ? ToVector(conv->bias)
-                                : Eigen::VectorXf::Zero(f.out_channels).eval();
+  f.bias =
+      conv->bias.defined() ? ToVector(conv->bias) : Eigen::VectorXf::Zero(f.out_channels).eval();
   if (bn) {
     const Eigen::VectorXf gamma = ToVector(bn->weight), beta = ToVector(bn->bias);
     const Eigen::VectorXf mean = ToVector(bn->running_mean), var = ToVector(bn->running_var);
@@ -328,7 +328,8 @@ std::unique_ptr<FastNet> NeoNetImpl::BuildFastNet() const {
   fast->depth_fc.bias = ToVector(depth_fc_->bias);
   fast->inertial = Linears(inertial_mlp_);
   // Fold (x - mean) / std into the first inertial layer.
-  const Eigen::VectorXf mean = ToVector(inertial_mean_), inv_std = ToVector(inertial_std_).cwiseInverse();
+  const Eigen::VectorXf mean = ToVector(inertial_mean_),
+                        inv_std = ToVector(inertial_std_).cwiseInverse();
   FastLinear& first = fast->inertial.front();
   first.bias -= first.weight * mean.cwiseProduct(inv_std);
   first.weight = first.weight * inv_std.asDiagonal();
@@ -458,8 +459,7 @@ std::vector<BodyPrediction> NeoModel::Predict(const std::vector<float>& depth_m,
     torch::InferenceMode guard;
     const torch::Tensor depth =
         torch::from_blob(const_cast<float*>(depth_m.data()), {1, 1, h, w}, torch::kFloat32);
-    const torch::Tensor inert =
-        torch::from_blob(inertial_f, {1, kInertialSize}, torch::kFloat32);
+    const torch::Tensor inert = torch::from_blob(inertial_f, {1, kInertialSize}, torch::kFloat32);
     const torch::Tensor out = impl_->net->forward(depth, inert).contiguous();
     raw = Eigen::Map<const Eigen::VectorXf>(out.data_ptr<float>(), out.numel());
   }

@@ -13,10 +13,9 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "common/initial_guess.h"
 #include "common/json_reader.h"
@@ -34,7 +33,7 @@ struct ModelConfig {
   std::vector<int> encoder_channels = {8, 16, 32};  // small_resnet only
   int stem_kernel = 4;                              // small_resnet only; odd: padded "same"
   int stem_stride = 4;
-  bool batch_norm = false;                          // small_resnet only (resnet18 always has it)
+  bool batch_norm = false;  // small_resnet only (resnet18 always has it)
   int depth_features = 24;
   std::vector<int> inertial_layers = {48, 24, 24};  // the last is the inertial feature size
   std::vector<int> head_hidden = {48, 96, 96};

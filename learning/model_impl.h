@@ -38,7 +38,7 @@ class NeoNetImpl : public torch::nn::Module {
  private:
   ModelConfig config_;
   torch::nn::Sequential encoder_{nullptr};  // resnet18
-  torch::nn::Conv2d stem_{nullptr};          // small_resnet
+  torch::nn::Conv2d stem_{nullptr};         // small_resnet
   torch::nn::BatchNorm2d stem_bn_{nullptr};
   std::vector<ResidualBlock> blocks_;
   torch::nn::Linear depth_fc_{nullptr};

@@ -23,9 +23,9 @@ namespace warmstart::learning {
 
 // What the expert did on one replan.
 struct ExpertOutcome {
-  bool solved = false;          // the expert's solve succeeded (optimizer status ok)
-  bool collided = false;        // its trajectory collides with the true geometry
-  InitialGuess solution;        // the optimized (Q, T), world frame; used when solved
+  bool solved = false;    // the expert's solve succeeded (optimizer status ok)
+  bool collided = false;  // its trajectory collides with the true geometry
+  InitialGuess solution;  // the optimized (Q, T), world frame; used when solved
 };
 
 // Called by the sim once per expert replan with the observation the expert planned on.

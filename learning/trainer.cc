@@ -70,8 +70,7 @@ nlohmann::json TrainConfig::ToJson() const {
           {"model", model.ToJson()}};
 }
 
-std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count,
-                                                                 double val_fraction,
+std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count, double val_fraction,
                                                                  uint64_t seed) {
   std::vector<size_t> all(count);
   for (size_t i = 0; i < count; ++i) all[i] = i;
@@ -93,8 +92,9 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
   if (samples.empty()) throw InputError("train: the dataset has no samples");
   if (config.epochs < 1 || config.batch_size < 1 || !(config.learning_rate > 0) ||
       !(config.val_fraction >= 0 && config.val_fraction < 1)) {
-    throw InputError("train: expected epochs >= 1, batch >= 1, lr > 0 and val fraction in "
-                     "[0, 1)");
+    throw InputError(
+        "train: expected epochs >= 1, batch >= 1, lr > 0 and val fraction in "
+        "[0, 1)");
   }
   if (config.lr_schedule != "none" && config.lr_schedule != "step" &&
       config.lr_schedule != "cosine") {
@@ -172,8 +172,8 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
       for (int64_t begin = 0; begin < n; begin += 512) {
         const int64_t len = std::min<int64_t>(512, n - begin);
         sum += SampleLoss(net, val.depth.narrow(0, begin, len), val.inertial.narrow(0, begin, len),
-                          val.waypoints.narrow(0, begin, len),
-                          val.durations.narrow(0, begin, len), config)
+                          val.waypoints.narrow(0, begin, len), val.durations.narrow(0, begin, len),
+                          config)
                    .sum()
                    .item<double>();
       }

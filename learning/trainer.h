@@ -4,10 +4,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "learning/dataset.h"
 #include "learning/model.h"
@@ -17,17 +16,17 @@ namespace warmstart::learning {
 struct TrainConfig {
   int epochs = 30;
   int batch_size = 64;
-  double learning_rate = 1e-3;         // Adam
-  double weight_decay = 0.0;           // Adam's L2 term
-  std::string lr_schedule = "none";    // "none", "step" (x lr_gamma every lr_step_epochs), "cosine"
+  double learning_rate = 1e-3;       // Adam
+  double weight_decay = 0.0;         // Adam's L2 term
+  std::string lr_schedule = "none";  // "none", "step" (x lr_gamma every lr_step_epochs), "cosine"
   int lr_step_epochs = 10;
   double lr_gamma = 0.5;
-  uint64_t seed = 1;                   // initial weights, split and shuffling
-  double val_fraction = 0.1;           // held out (seeded), >= 1 sample when the set has >= 2
-  double duration_loss_weight = 1.0;   // loss = MSE(waypoints, m) + w MSE(durations, s)
-  double wta_epsilon = 0.05;           // k > 1: (1 - eps) best hypothesis + eps mean of all
-  int threads = 1;                     // libtorch intra-op threads; 1 is deterministic
-  ModelConfig model;                   // its data fields are overwritten from the dataset meta
+  uint64_t seed = 1;                  // initial weights, split and shuffling
+  double val_fraction = 0.1;          // held out (seeded), >= 1 sample when the set has >= 2
+  double duration_loss_weight = 1.0;  // loss = MSE(waypoints, m) + w MSE(durations, s)
+  double wta_epsilon = 0.05;          // k > 1: (1 - eps) best hypothesis + eps mean of all
+  int threads = 1;                    // libtorch intra-op threads; 1 is deterministic
+  ModelConfig model;                  // its data fields are overwritten from the dataset meta
 
   nlohmann::json ToJson() const;
 };
@@ -51,8 +50,7 @@ struct TrainResult {
 };
 
 // The seeded split: (train indices, validation indices) of `count` samples.
-std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count,
-                                                                 double val_fraction,
+std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count, double val_fraction,
                                                                  uint64_t seed);
 
 // Trains on `samples` (meta gives the shapes and time bounds), writing the best-on-validation

@@ -1,17 +1,16 @@
 // End-to-end: a synthetic dataset -> `warmstart dataset-info`, `warmstart train` (weights and
 // model card) -> `warmstart solve --initializer neural / neural-raw` with the trained model.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "learning/dataset.h"
 
@@ -37,8 +36,8 @@ RunResult RunCli(const std::string& args) {
 }
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("warmstart-learning-cli-" + std::to_string(::getpid())) / name;
+  const fs::path dir =
+      fs::temp_directory_path() / ("warmstart-learning-cli-" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   return dir;
 }
@@ -86,10 +85,10 @@ TEST(LearningCliTest, DatasetInfoTrainAndSolveWithTheTrainedModel) {
   EXPECT_THAT(info.output, HasSubstr("collision 3"));
 
   const fs::path model = TempDir("models") / "tiny.pt";
-  const RunResult train = RunCli(
-      "train --data " + data.string() + " --out " + model.string() +
-      " --epochs 3 --batch 16 --seed 5 --val-fraction 0.25 "
-      "--model '{\"encoder_channels\": [4, 8], \"head_hidden\": [16, 16]}'");
+  const RunResult train =
+      RunCli("train --data " + data.string() + " --out " + model.string() +
+             " --epochs 3 --batch 16 --seed 5 --val-fraction 0.25 "
+             "--model '{\"encoder_channels\": [4, 8], \"head_hidden\": [16, 16]}'");
   ASSERT_EQ(train.exit_code, 0) << train.output;
   EXPECT_THAT(train.output, HasSubstr("epoch   3  train"));
   ASSERT_TRUE(fs::exists(model));

@@ -28,8 +28,7 @@ std::string ErrorOf(F&& f) {
 
 Observation YawedObservation(const DepthImage* depth) {
   Observation obs;
-  obs.T_world_body.linear() =
-      Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  obs.T_world_body.linear() = Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   obs.body_velocity = Eigen::Vector3d(0.6, 0, 0);
   obs.start.position = Eigen::Vector3d(1, 1, 2);
   obs.start.velocity = obs.T_world_body.linear() * obs.body_velocity;
@@ -54,12 +53,15 @@ TEST(NeuralInitializerTest, AMissingModelFailsAtCreationNamingTheFile) {
   InitializerRegistry registry;
   RegisterBuiltinInitializers(&registry);
   for (const char* name : {"neural", "neural-raw"}) {
-    const std::string error = ErrorOf(
-        [&] { registry.Make(name, {{"model_path", "no/such/model.pt"}}, "--params"); });
+    const std::string error = ErrorOf([&] {
+      registry.Make(name, {{"model_path", "no/such/model.pt"}}, "--params");
+    });
     EXPECT_THAT(error, HasSubstr("no/such/model.pt: model file not found"));
     EXPECT_THAT(error, HasSubstr("warmstart train"));
   }
-  EXPECT_THAT(ErrorOf([&] { registry.Make("neural", {{"modle_path", "x.pt"}}, "--params"); }),
+  EXPECT_THAT(ErrorOf([&] {
+                registry.Make("neural", {{"modle_path", "x.pt"}}, "--params");
+              }),
               HasSubstr("--params: modle_path: unknown key"));
 }
 
@@ -117,11 +119,13 @@ TEST(NeuralInitializerTest, MaxCandidatesLimitsTheHypotheses) {
   learning::NeoModel(c, 3).Save(path);
   NeuralConfig config;
   config.model_path = path;
-  EXPECT_EQ(NeuralInitializer(config).Initialize(YawedObservation(nullptr), Deadline::Never())
+  EXPECT_EQ(NeuralInitializer(config)
+                .Initialize(YawedObservation(nullptr), Deadline::Never())
                 .candidates.size(),
             4u);
   config.max_candidates = 2;
-  EXPECT_EQ(NeuralInitializer(config).Initialize(YawedObservation(nullptr), Deadline::Never())
+  EXPECT_EQ(NeuralInitializer(config)
+                .Initialize(YawedObservation(nullptr), Deadline::Never())
                 .candidates.size(),
             2u);
 }

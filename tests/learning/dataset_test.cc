@@ -6,9 +6,9 @@
 
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "common/error.h"
 
@@ -22,9 +22,8 @@ class TempDir {
  public:
   TempDir() {
     static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("warmstart-dataset-test-" + std::to_string(::getpid()) + "-" +
-             std::to_string(counter++));
+    path_ = fs::temp_directory_path() / ("warmstart-dataset-test-" + std::to_string(::getpid()) +
+                                         "-" + std::to_string(counter++));
     fs::remove_all(path_);
   }
   ~TempDir() { fs::remove_all(path_); }
@@ -102,8 +101,14 @@ TEST(DownsampleDepthTest, BlockMinimumAndMeanOfMetricDepthWithNoReturnsAtMaxRang
   DepthImage image;
   image.intrinsics.width_px = 4;
   image.intrinsics.height_px = 2;
-  image.depth_m = {1, 2, 3, DepthImage::kNoReturn,  //
-                   4, 9, std::nanf(""), -1};
+  image.depth_m = {1,
+                   2,
+                   3,
+                   DepthImage::kNoReturn,  //
+                   4,
+                   9,
+                   std::nanf(""),
+                   -1};
   DepthInputConfig config;
   config.width_px = 2;
   config.height_px = 1;
@@ -202,8 +207,7 @@ TEST(FrameTransformTest, SpatialWaypointsRoundTripAndMatchTheRigidTransform) {
       0.5, -1,   //
       0.2, 0;
   const Eigen::MatrixXd world = WaypointsToWorld(obs, body);
-  const Eigen::Vector3d expected =
-      obs.start.position + obs.T_world_body.linear() * body.col(0);
+  const Eigen::Vector3d expected = obs.start.position + obs.T_world_body.linear() * body.col(0);
   EXPECT_TRUE(world.col(0).isApprox(expected, 1e-12));
   EXPECT_TRUE(WaypointsToBody(obs, world).isApprox(body, 1e-12));
 }
@@ -356,8 +360,7 @@ TEST(DatasetErrorTest, CorruptShardsNameTheShard) {
     f.put('\x7f');
   }
   const DatasetReader reader(dir.str());
-  EXPECT_THAT(ErrorOf([&] { reader.ReadAll(); }),
-              HasSubstr(shard.string() + ": content hash"));
+  EXPECT_THAT(ErrorOf([&] { reader.ReadAll(); }), HasSubstr(shard.string() + ": content hash"));
   fs::resize_file(shard, 40);
   EXPECT_THAT(ErrorOf([&] { reader.ReadShard(0); }), HasSubstr(shard.string() + ": expected"));
   EXPECT_NO_THROW(reader.ReadShard(1));

@@ -71,9 +71,9 @@ void ExpectPredictMatchesTorch(const NeoModel& model, const DatasetSample& sampl
       EXPECT_NEAR(predicted[k].waypoints.data()[i], raw[k * p + i], 2e-5) << k << " " << i;
     }
     for (int i = 0; i < c.piece_count; ++i) {
-      const double t = (c.max_piece_duration_s - c.min_piece_duration_s) /
-                           (1 + std::exp(-raw[k * p + wv + i])) +
-                       c.min_piece_duration_s;
+      const double t =
+          (c.max_piece_duration_s - c.min_piece_duration_s) / (1 + std::exp(-raw[k * p + wv + i])) +
+          c.min_piece_duration_s;
       EXPECT_NEAR(predicted[k].durations_s(i), t, 2e-5) << k << " " << i;
     }
   }

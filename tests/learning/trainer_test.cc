@@ -109,14 +109,15 @@ TEST(TrainTest, TrainingOnASimpleFunctionReducesTheValidationLoss) {
     for (int k = 0; k < kInertialSize; ++k) x(k) = samples[i].inertial[k];
     const auto p = best.Predict(samples[i].depth_m, x).at(0);
     double wp = 0, du = 0;
-    for (int k = 0; k < 4; ++k) wp += std::pow(p.waypoints.data()[k] - samples[i].waypoints_body_m[k], 2);
+    for (int k = 0; k < 4; ++k)
+      wp += std::pow(p.waypoints.data()[k] - samples[i].waypoints_body_m[k], 2);
     for (int k = 0; k < 3; ++k) du += std::pow(p.durations_s(k) - samples[i].durations_s[k], 2);
     sum += wp / 4 + du / 3;
   }
   EXPECT_NEAR(sum / val_idx.size(), result.best_val_loss, 1e-4);
 
-  const nlohmann::json card = ModelCard(TinyTrainConfig(), result, "warmstart train ...", "data",
-                                        "0123456789abcdef");
+  const nlohmann::json card =
+      ModelCard(TinyTrainConfig(), result, "warmstart train ...", "data", "0123456789abcdef");
   EXPECT_EQ(card["schema"], "warmstart.model-card/1");
   EXPECT_EQ(card["epochs_run"], 30);
   EXPECT_EQ(card["data"]["index_fnv1a64"], "0123456789abcdef");
