@@ -5,6 +5,9 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "common/json_reader.h"
+#include "learning/expert_dataset.h"
+#include "sim/flight_config.h"
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "learning/dataset.h"
@@ -45,6 +48,45 @@ void PrintDatasetInfo(const learning::DatasetReader& data, bool json) {
 }  // namespace
 
 void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
+  {
+    struct Options {
+      std::string scene = "poles", out, config_file;
+      uint64_t seed = 1, first_run_seed = 1000;
+      int flights = 100, jobs = 1;
+      std::vector<std::string> overrides;
+    };
+    auto opt = std::make_shared<Options>();
+    auto* cmd = app->add_subcommand(
+        "dataset", "Record a training dataset by flying the multistart expert through a scene");
+    cmd->add_option("--scene", opt->scene, "scene generator")->capture_default_str();
+    cmd->add_option("--seed", opt->seed, "the scene's world seed")->capture_default_str();
+    cmd->add_option("--flights", opt->flights, "expert flights")->capture_default_str();
+    cmd->add_option("--first-run-seed", opt->first_run_seed, "run seed of flight 0 (then +1)")
+        ->capture_default_str();
+    cmd->add_option("--jobs", opt->jobs, "flights in parallel (the data does not depend on it)");
+    cmd->add_option("--config", opt->config_file, "flight config file (sections)");
+    cmd->add_option("--set", opt->overrides, "section.key=value flight config override");
+    cmd->add_option("--out", opt->out, "dataset directory (must not hold a dataset)")->required();
+    cmd->callback([opt, context, exit_code] {
+      learning::ExpertDatasetConfig config;
+      config.scene = opt->scene;
+      config.world_seed = opt->seed;
+      config.flights = opt->flights;
+      config.first_run_seed = opt->first_run_seed;
+      config.jobs = opt->jobs;
+      if (!opt->config_file.empty()) {
+        config.flight = sim::FlightConfigFromJson(ReadJsonFile(opt->config_file), opt->config_file);
+      }
+      sim::ApplyOverrides(opt->overrides, &config.flight);
+      const auto summary =
+          learning::RecordExpertDataset(config, context->registry, opt->out, std::cerr);
+      std::cout << "dataset " << opt->out << ": " << summary.samples << " samples from "
+                << summary.flights << " expert flights (" << summary.successful_flights
+                << " reached the goal), " << summary.dropped << " dropped, " << summary.wall_s
+                << " s\n";
+      *exit_code = 0;
+    });
+  }
   {
     struct Options {
       std::string dir;

@@ -23,7 +23,9 @@ class Deadline {
     return Deadline(Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double, std::milli>(ms)));
   }
-  static Deadline Expired() { return Deadline(Clock::time_point::min()); }
+  // The clock's epoch: always in the past, and far enough from time_point::min() that
+  // remaining_ms() cannot overflow.
+  static Deadline Expired() { return Deadline(Clock::time_point{}); }
   bool expired() const { return Clock::now() >= at_; }
   // Milliseconds left (negative when expired; a large number for Never()).
   double remaining_ms() const {

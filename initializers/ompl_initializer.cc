@@ -52,6 +52,16 @@ const std::map<std::string, PlannerFactory>& Planners() {
 const std::vector<std::string> kRefusedPlanners = {"KPIECE1", "BKPIECE1", "LBKPIECE1", "ProjEST",
                                                    "SBL",     "pSBL",     "PDST",      "STRIDE"};
 
+// A real vector space without the default random linear projection: no planner we allow uses
+// projections, and that projection's Eigen matrix is built by our inlined Eigen code but freed
+// inside libompl, which breaks as soon as the two Eigen builds allocate differently (as under
+// AddressSanitizer).
+class PlainRealVectorSpace : public ob::RealVectorStateSpace {
+ public:
+  using ob::RealVectorStateSpace::RealVectorStateSpace;
+  void registerProjections() override {}
+};
+
 // Uniform sampling in the space's bounds from a generator seeded per run.
 class SeededSampler : public ob::StateSampler {
  public:
@@ -139,7 +149,7 @@ InitResult OmplInitializer::Initialize(const Observation& obs, const Deadline& d
     return result;
   }
 
-  auto space = std::make_shared<ob::RealVectorStateSpace>(dim);
+  auto space = std::make_shared<PlainRealVectorSpace>(dim);
   ob::RealVectorBounds bounds(dim);
   const AlignedBox map_bounds = map.bounds();
   for (int a = 0; a < dim; ++a) {

@@ -17,3 +17,7 @@ if(Torch_FOUND)
   target_link_libraries(warmstart_learning_torch PUBLIC warmstart_learning
                         PRIVATE ${TORCH_LIBRARIES})
 endif()
+
+# warmstart_learning_record: records datasets by flying the expert through the simulator.
+add_library(warmstart_learning_record expert_dataset.cc)
+target_link_libraries(warmstart_learning_record PUBLIC warmstart_learning warmstart_sim)

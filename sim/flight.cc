@@ -98,12 +98,13 @@ double MinMapClearance(const Trajectory& trajectory, const MapView& map) {
 class FlightRunner {
  public:
   FlightRunner(const worlds::World& world, const Planner& planner, const FlightConfig& config,
-               uint64_t run_seed, FlightTrace* trace)
+               uint64_t run_seed, FlightTrace* trace, const ReplanCallback& on_replan)
       : world_(world),
         planner_(planner),
         config_(config),
         run_seed_(run_seed),
         trace_(trace),
+        on_replan_(on_replan),
         vehicle_(config.vehicle),
         controller_(config.controller, config.vehicle),
         reference_(world.start),
@@ -354,6 +355,7 @@ class FlightRunner {
         config_.init_budget_ms > 0 ? Deadline::InMs(config_.init_budget_ms) : Deadline::Never();
 
     const PlanResult plan = planner_.Plan(obs, deadline);
+    if (on_replan_) on_replan_(obs, plan);
     record.init_status = ToString(plan.init.status);
     record.init_message = plan.init.message;
     record.candidates = static_cast<int>(plan.guesses.size());
@@ -484,6 +486,7 @@ class FlightRunner {
   const FlightConfig& config_;
   uint64_t run_seed_;
   FlightTrace* trace_;
+  const ReplanCallback& on_replan_;
 
   Quadrotor vehicle_;
   TrackingController controller_;
@@ -533,20 +536,23 @@ const char* ToString(FailureReason reason) {
 }
 
 FlightResult RunFlight(const worlds::World& world, const Planner& planner,
-                       const FlightConfig& config, uint64_t run_seed, FlightTrace* trace) {
-  return FlightRunner(world, planner, config, run_seed, trace).Run();
+                       const FlightConfig& config, uint64_t run_seed, FlightTrace* trace,
+                       const ReplanCallback& on_replan) {
+  return FlightRunner(world, planner, config, run_seed, trace, on_replan).Run();
 }
 
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,
                           const nlohmann::json& params, const FlightConfig& config) {
   return Planner(initializer, registry.Make(initializer, params, "--params"),
-                 optimizer::MincoOptimizer(config.optimizer));
+                 optimizer::MincoOptimizer(config.optimizer),
+                 registry.Info(initializer).optimize_candidates);
 }
 
 FlightResult Fly(const worlds::World& world, const InitializerRegistry& registry,
-                 const FlightInfo& info, const FlightConfig& config, FlightTrace* trace) {
+                 const FlightInfo& info, const FlightConfig& config, FlightTrace* trace,
+                 const ReplanCallback& on_replan) {
   const Planner planner = MakeFlightPlanner(registry, info.planner, info.planner_params, config);
-  return RunFlight(world, planner, config, info.run_seed, trace);
+  return RunFlight(world, planner, config, info.run_seed, trace, on_replan);
 }
 
 }  // namespace warmstart::sim

@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -143,8 +144,13 @@ struct FlightTrace {
 // Flies `planner` through `world`. Never throws: an exception becomes failure kError. The
 // planner's optimizer (its config sets v_max and the time bounds) is the one used; pass a planner
 // built from config.optimizer (MakeFlightPlanner) for a record whose config is what ran.
+//
+// `on_replan`, when set, is called after every replan with the observation the planner saw and
+// its result (dataset recording of expert flights uses it).
+using ReplanCallback = std::function<void(const Observation& obs, const PlanResult& plan)>;
 FlightResult RunFlight(const worlds::World& world, const Planner& planner,
-                       const FlightConfig& config, uint64_t run_seed, FlightTrace* trace = nullptr);
+                       const FlightConfig& config, uint64_t run_seed, FlightTrace* trace = nullptr,
+                       const ReplanCallback& on_replan = {});
 
 // The planner a flight uses: the named initializer with `params`, and config.optimizer.
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,
@@ -153,7 +159,8 @@ Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string
 // Builds the planner and flies; an error building the planner (bad params) is an InputError,
 // thrown before the flight.
 FlightResult Fly(const worlds::World& world, const InitializerRegistry& registry,
-                 const FlightInfo& info, const FlightConfig& config, FlightTrace* trace = nullptr);
+                 const FlightInfo& info, const FlightConfig& config, FlightTrace* trace = nullptr,
+                 const ReplanCallback& on_replan = {});
 
 inline constexpr char kFlightSchema[] = "warmstart.flight/1";
 
