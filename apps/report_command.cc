@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 
@@ -27,7 +28,12 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
                   "planner label the others are compared with (default: the uniform one)");
   cmd->add_option("-o,--output", opt->output, "write here instead of stdout");
   cmd->callback([opt, exit_code] {
-    const auto runs = reports::LoadRuns(opt->directories);
+    auto runs = reports::LoadRuns(opt->directories);
+    // Parallel jobs record in completion order: restore the sweep's order (scenes and planners
+    // as configured) before building tables.
+    std::stable_sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
+      return a.value("sweep_index", 0) < b.value("sweep_index", 0);
+    });
     if (runs.empty()) throw InputError(opt->directories.front() + "/runs.jsonl: no runs recorded");
     std::string reference = opt->reference;
     for (const auto& r : runs) {

@@ -222,6 +222,7 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
       record["world_seed"] = spec.world_seed;
       record["run_seed"] = spec.run_seed;
       record["run_index"] = spec.run_index;
+      record["sweep_index"] = spec.index;  // position in the expanded sweep, for ordering
       record["planner"] = spec.planner.label;
       record["initializer"] = spec.planner.initializer;
       const bool success = record.value("success", false);
