@@ -7,8 +7,10 @@ function(warmstart_add_test name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT
-                       "WARMSTART_SOURCE_DIR=${PROJECT_SOURCE_DIR};LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
+                       PROPERTIES ENVIRONMENT "WARMSTART_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(WARMSTART_SANITIZE)
+    target_sources(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/lsan_suppressions.cc)
+  endif()
 endfunction()
 
 foreach(module common mapping optimizer worlds sensors initializers sim learning reports sweep apps)
