@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/world_source.h"
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "mapping/esdf.h"
@@ -89,17 +90,9 @@ void AddMapCommand(CLI::App* app, int* exit_code) {
       throw InputError("--output: expected a file name ending in .json or .png, got \"" +
                        opt->output + "\"");
     }
-    worlds::World world;
     std::string source;
-    if (!opt->world_file.empty()) {
-      world = worlds::LoadWorld(opt->world_file);
-      source = opt->world_file;
-    } else if (!opt->scene.empty()) {
-      world = worlds::GenerateScene(opt->scene, opt->seed);
-      source = opt->scene + " seed " + std::to_string(opt->seed);
-    } else {
-      throw InputError("map: give --world FILE or --scene NAME [--seed N]");
-    }
+    const worlds::World world =
+        LoadWorldOption(opt->world_file, opt->scene, opt->seed, "map", &source);
     const std::vector<Eigen::Isometry3d> poses = sensors::LoadPoses(opt->poses_file);
     if (poses.empty()) throw InputError(opt->poses_file + ": expected at least one pose, got []");
     const mapping::MappingConfig config = ResolveMappingConfig(opt->mapping_file, opt->sets);

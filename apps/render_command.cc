@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/world_source.h"
 #include "common/error.h"
 #include "sensors/depth_camera.h"
 #include "sensors/depth_png.h"
@@ -39,17 +40,9 @@ void AddRenderCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--width", opt->width, "image width (px)");
   cmd->add_option("--height", opt->height, "image height (px)");
   cmd->callback([opt, exit_code] {
-    worlds::World world;
     std::string source;
-    if (!opt->world_file.empty()) {
-      world = worlds::LoadWorld(opt->world_file);
-      source = opt->world_file;
-    } else if (!opt->scene.empty()) {
-      world = worlds::GenerateScene(opt->scene, opt->seed);
-      source = opt->scene + " seed " + std::to_string(opt->seed);
-    } else {
-      throw InputError("render: give --world FILE or --scene NAME [--seed N]");
-    }
+    const worlds::World world =
+        LoadWorldOption(opt->world_file, opt->scene, opt->seed, "render", &source);
     sensors::CameraConfig config;
     config.num_threads = opt->threads;
     config.width_px = opt->width;

@@ -1,19 +1,12 @@
 #include "initializers/planner.h"
 
-#include <time.h>
-
 #include <chrono>
 
+#include "common/cpu_time.h"
 #include "initializers/uniform_initializer.h"
 
 namespace warmstart {
 namespace {
-
-double ThreadCpuMs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 double WallMs() {
   return std::chrono::duration<double, std::milli>(

@@ -1,12 +1,12 @@
 #include "optimizer/optimizer.h"
 
-#include <time.h>
-
 #include <chrono>
 #include <cmath>
 #include <limits>
 
 #include <LBFGS.h>
+
+#include "common/cpu_time.h"
 
 namespace warmstart::optimizer {
 
@@ -32,12 +32,6 @@ const char* ToString(LineSearchKind kind) {
 }
 
 namespace {
-
-double ThreadCpuMs() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
 
 Eigen::MatrixXd BoundaryMatrix(const State& state, int dimension) {
   Eigen::MatrixXd m(dimension, 3);
