@@ -20,6 +20,13 @@ double MsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+// std::floor for values well inside the int range, without the libm call or its emulation
+// (the build targets baseline x86-64, which has no rounding instruction).
+int FloorToInt(double x) {
+  const int i = static_cast<int>(x);
+  return x < i ? i - 1 : i;
+}
+
 MappingConfig Validated(MappingConfig config) {
   config.Validate();
   return config;
@@ -128,7 +135,30 @@ void OccupancyMap::PrepareFrame(const DepthImage& depth, const Eigen::Isometry3d
   view_box_ = ViewBox();
 }
 
+void OccupancyMap::PrepareRayTable(const CameraIntrinsics& in) {
+  const int stride = config_.pixel_stride;
+  if (ray_table_valid_ && ray_table_intrinsics_.width_px == in.width_px &&
+      ray_table_intrinsics_.height_px == in.height_px && ray_table_intrinsics_.fx_px == in.fx_px &&
+      ray_table_intrinsics_.fy_px == in.fy_px && ray_table_intrinsics_.cx_px == in.cx_px &&
+      ray_table_intrinsics_.cy_px == in.cy_px) {
+    return;
+  }
+  ray_x_.clear();
+  ray_y_.clear();
+  ray_norm_.clear();
+  ray_norm_.reserve((in.width_px / stride + 1) * static_cast<size_t>(in.height_px / stride + 1));
+  for (int pu = 0; pu < in.width_px; pu += stride) ray_x_.push_back((pu + 0.5 - in.cx_px) / in.fx_px);
+  for (int pv = 0; pv < in.height_px; pv += stride) ray_y_.push_back((pv + 0.5 - in.cy_px) / in.fy_px);
+  for (const double y : ray_y_) {
+    for (const double x : ray_x_) ray_norm_.push_back(std::sqrt(x * x + y * y + 1.0));
+  }
+  ray_table_intrinsics_ = in;
+  ray_table_valid_ = true;
+}
+
 void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
+  const CameraIntrinsics& in = depth.intrinsics;
+  PrepareRayTable(in);
   const Eigen::Matrix3d R = T_camera_world_.rotation().transpose();
   const Eigen::Vector3d o = camera_origin_m_;
   const bool is_2d = geometry_.is_2d();
@@ -140,50 +170,79 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
   }
   const double inv_res = 1.0 / geometry_.resolution_m;
   const Eigen::Vector3i last = geometry_.size_cells - Eigen::Vector3i::Ones();
+  const Eigen::Vector3d origin_m = geometry_.origin_m;
+  const int64_t nx = geometry_.size_cells.x(), nxy = nx * geometry_.size_cells.y();
   const float* depth_m = depth.depth_m.data();
-  const CameraIntrinsics& in = depth.intrinsics;
   const int stride = config_.pixel_stride;
-  const double inv_fx = 1.0 / in.fx_px, inv_fy = 1.0 / in.fy_px;
-  for (int pv = 0; pv < in.height_px; pv += stride) {
-    const double ray_y = (pv + 0.5 - in.cy_px) * inv_fy;
-    for (int pu = 0; pu < in.width_px; pu += stride) {
-      const float z = depth_m[static_cast<int64_t>(pv) * in.width_px + pu];
+  const double min_range_m = config_.min_range_m, max_range_m = config_.max_range_m;
+  // With the camera inside the box every ray starts in it (s0 = 0), and clipping only shortens
+  // a ray whose end point lies outside: checked per axis, which is what makes the common case
+  // (no clipping) cheap. Shortening along one axis keeps the earlier axes inside (the box is
+  // convex and contains the start).
+  const bool camera_inside = (o.array() >= lo.array()).all() && (o.array() <= hi.array()).all();
+  uint8_t* flags = flags_.data();
+  const int columns = static_cast<int>(ray_x_.size());
+  for (int row = 0; row < static_cast<int>(ray_y_.size()); ++row) {
+    const int pv = row * stride;
+    const Eigen::Vector3d row_dir = R.col(1) * ray_y_[row] + R.col(2);
+    const float* depth_row = depth_m + static_cast<int64_t>(pv) * in.width_px;
+    const double* norm_row = ray_norm_.data() + static_cast<int64_t>(row) * columns;
+    for (int column = 0; column < columns; ++column) {
+      const float z = depth_row[column * stride];
       if (!(z > 0)) continue;  // NaN or non-positive: invalid pixel
-      const double ray_x = (pu + 0.5 - in.cx_px) * inv_fx;
       // Direction (ray_x, ray_y, 1) in the camera frame; its length per metre of z-depth.
-      const double norm = std::sqrt(ray_x * ray_x + ray_y * ray_y + 1.0);
+      const double norm = norm_row[column];
       const double length_m = static_cast<double>(z) * norm;
-      if (length_m < config_.min_range_m) continue;
+      if (length_m < min_range_m) continue;
       ++stats->rays;
-      bool hit = length_m <= config_.max_range_m;
-      const double s_end = hit ? static_cast<double>(z) : config_.max_range_m / norm;
-      const Eigen::Vector3d dir = R * Eigen::Vector3d(ray_x, ray_y, 1.0);
-      // Clip o + s * dir, s in [0, s_end], to the box (slab method).
+      bool hit = length_m <= max_range_m;
+      const double s_end = hit ? static_cast<double>(z) : max_range_m / norm;
+      const Eigen::Vector3d dir = row_dir + R.col(0) * ray_x_[column];
       double s0 = 0.0, s1 = s_end;
-      bool empty = false;
-      for (int a = 0; a < 3 && !empty; ++a) {
-        if (std::abs(dir[a]) < 1e-12) {
-          empty = o[a] < lo[a] || o[a] > hi[a];
-          continue;
+      if (camera_inside) {
+        for (int a = 0; a < 3; ++a) {
+          const double e = o[a] + s1 * dir[a];
+          if (e > hi[a]) {
+            s1 = (hi[a] - o[a]) / dir[a];
+          } else if (e < lo[a]) {
+            s1 = (lo[a] - o[a]) / dir[a];
+          }
         }
-        const double ta = (lo[a] - o[a]) / dir[a], tb = (hi[a] - o[a]) / dir[a];
-        s0 = std::max(s0, std::min(ta, tb));
-        s1 = std::min(s1, std::max(ta, tb));
-        empty = s0 > s1;
+      } else {
+        // Clip o + s * dir, s in [0, s_end], to the box (slab method).
+        bool empty = false;
+        for (int a = 0; a < 3 && !empty; ++a) {
+          if (std::abs(dir[a]) < 1e-12) {
+            empty = o[a] < lo[a] || o[a] > hi[a];
+            continue;
+          }
+          const double ta = (lo[a] - o[a]) / dir[a], tb = (hi[a] - o[a]) / dir[a];
+          s0 = std::max(s0, std::min(ta, tb));
+          s1 = std::min(s1, std::max(ta, tb));
+          empty = s0 > s1;
+        }
+        if (empty) continue;
       }
-      if (empty) continue;
       if (s1 < s_end) hit = false;  // the return lies outside the map (or the band)
-      const Eigen::Vector3d end_m = o + s1 * dir;
-      Eigen::Vector3i end =
-          geometry_.CellOf(end_m).cwiseMax(Eigen::Vector3i::Zero()).cwiseMin(last);
-      Eigen::Vector3d start_cells = (o + s0 * dir - geometry_.origin_m) * inv_res;
+      const Eigen::Vector3d end_cells = (o + s1 * dir - origin_m) * inv_res;
+      const Eigen::Vector3i end(std::clamp(FloorToInt(end_cells.x()), 0, last.x()),
+                                std::clamp(FloorToInt(end_cells.y()), 0, last.y()),
+                                is_2d ? 0 : std::clamp(FloorToInt(end_cells.z()), 0, last.z()));
+      const int64_t end_index = end.x() + nx * end.y() + nxy * end.z();
+      if (s0 == 0.0 && (flags[end_index] & kTraced)) {
+        // A ray from the camera centre to this end cell was traced: the same cells again.
+        flags[end_index] |= hit ? kHit : kMiss;
+        continue;
+      }
+      Eigen::Vector3d start_cells = (o + s0 * dir - origin_m) * inv_res;
       if (is_2d) start_cells.z() = 0.5;
-      stats->rays_traced += Trace(start_cells, end, hit, s0 == 0.0) ? 1 : 0;
+      Trace(start_cells, end, hit, s0 == 0.0);
+      ++stats->rays_traced;
     }
   }
 }
 
-bool OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector3i& end, bool hit,
+void OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector3i& end, bool hit,
                          bool from_camera) {
   uint8_t* flags = flags_.data();
   auto mark = [&](int64_t index, uint8_t bit) {
@@ -191,14 +250,7 @@ bool OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector
     flags[index] |= bit;
   };
   const int64_t end_index = geometry_.Index(end);
-  if (from_camera) {
-    // Every ray from the camera centre to this end cell traces the same cells.
-    if (flags[end_index] & kTraced) {
-      mark(end_index, hit ? kHit : kMiss);
-      return false;
-    }
-    mark(end_index, kTraced);
-  }
+  if (from_camera) mark(end_index, kTraced);
   const Eigen::Vector3i last = geometry_.size_cells - Eigen::Vector3i::Ones();
   Eigen::Vector3i cell;
   for (int a = 0; a < 3; ++a) {
@@ -221,6 +273,25 @@ bool OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector
                                 : std::numeric_limits<double>::infinity();
   }
   int64_t index = geometry_.Index(cell);
+  if (remaining[2] == 0) {
+    // The same walk restricted to x and y (every ray of the 2D layout), in scalars.
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    double tx = t_max[0], ty = t_max[1];
+    int rx = remaining[0], ry = remaining[1];
+    const int64_t step_x = step[0], step_y = step[1] * strides[1];
+    for (int total = rx + ry; total > 0; --total) {
+      mark(index, kMiss);
+      if (ty < tx) {
+        index += step_y;
+        ty = --ry > 0 ? ty + t_delta[1] : kInf;
+      } else {
+        index += step_x;
+        tx = --rx > 0 ? tx + t_delta[0] : kInf;
+      }
+    }
+    mark(end_index, hit ? kHit : kMiss);
+    return;
+  }
   int total = remaining[0] + remaining[1] + remaining[2];
   for (; total > 0; --total) {
     mark(index, kMiss);
@@ -232,7 +303,6 @@ bool OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector
     t_max[a] = remaining[a] > 0 ? t_max[a] + t_delta[a] : std::numeric_limits<double>::infinity();
   }
   mark(end_index, hit ? kHit : kMiss);
-  return true;
 }
 
 void OccupancyMap::ApplyUpdates(IntegrationStats* stats) {

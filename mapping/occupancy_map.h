@@ -104,9 +104,11 @@ class OccupancyMap : public MapView {
   bool InView(const Eigen::Vector3i& cell) const;
   bool ObstacleFor(Occupancy state, const Eigen::Vector3i& cell) const;
   void PrepareFrame(const DepthImage& depth, const Eigen::Isometry3d& T_world_camera);
+  // Camera-frame ray directions of the integrated pixels, cached while the intrinsics hold.
+  void PrepareRayTable(const CameraIntrinsics& intrinsics);
   void CastRays(const DepthImage& depth, IntegrationStats* stats);
-  // Returns whether it traced (false: a ray to the same end cell was traced this frame).
-  bool Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector3i& end, bool hit,
+  // Marks the cells from start_cells to `end` (from_camera: and `end` as traced this frame).
+  void Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector3i& end, bool hit,
              bool from_camera);
   void Publish(double stamp_s, IntegrationStats* stats);
   void ApplyUpdates(IntegrationStats* stats);
@@ -126,6 +128,10 @@ class OccupancyMap : public MapView {
   Eigen::Vector3d camera_origin_m_ = Eigen::Vector3d::Zero();
   CameraIntrinsics intrinsics_;
   bool have_view_ = false;
+  bool ray_table_valid_ = false;
+  CameraIntrinsics ray_table_intrinsics_;
+  std::vector<double> ray_x_, ray_y_;  // per integrated column / row: x / z, y / z
+  std::vector<double> ray_norm_;       // per integrated pixel, row-major: |(x, y, 1)|
   CellBox view_box_ = CellBox::Empty();  // cells that may be in view for the current frame
   CellBox previous_view_box_ = CellBox::Empty();
 
