@@ -52,7 +52,7 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
     struct Options {
       std::string scene = "poles", out, config_file;
       uint64_t seed = 1, first_run_seed = 1000;
-      int flights = 100, jobs = 1;
+      int flights = 100, jobs = 1, world_seeds = 1;
       std::vector<std::string> overrides;
     };
     auto opt = std::make_shared<Options>();
@@ -60,6 +60,9 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
         "dataset", "Record a training dataset by flying the multistart expert through a scene");
     cmd->add_option("--scene", opt->scene, "scene generator")->capture_default_str();
     cmd->add_option("--seed", opt->seed, "the scene's world seed")->capture_default_str();
+    cmd->add_option("--world-seeds", opt->world_seeds,
+                    "fly worlds --seed .. --seed + N - 1 in turn (flight k: --seed + k % N)")
+        ->capture_default_str();
     cmd->add_option("--flights", opt->flights, "expert flights")->capture_default_str();
     cmd->add_option("--first-run-seed", opt->first_run_seed, "run seed of flight 0 (then +1)")
         ->capture_default_str();
@@ -71,6 +74,7 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
       learning::ExpertDatasetConfig config;
       config.scene = opt->scene;
       config.world_seed = opt->seed;
+      config.world_seed_count = opt->world_seeds;
       config.flights = opt->flights;
       config.first_run_seed = opt->first_run_seed;
       config.jobs = opt->jobs;

@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "reports/planning_table.h"
 #include "reports/run_records.h"
+#include "reports/solves_table.h"
 
 namespace warmstart::apps {
 
@@ -15,6 +16,9 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
     std::string format = "markdown";
     std::string table = "planning";
     std::string reference;  // default: the planner whose initializer is uniform
+    std::string cost_reference;  // default: the multistart expert
+    std::vector<std::string> starts;  // default: multistart planners with one offset
+    int cases = 3;
     std::string output;
   };
   auto opt = std::make_shared<Options>();
@@ -22,10 +26,18 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("directories", opt->directories, "sweep output directories")->required();
   cmd->add_option("--format", opt->format, "markdown | latex | json")
       ->check(CLI::IsMember({"markdown", "latex", "json"}));
-  cmd->add_option("--table", opt->table, "planning | tracking | all")
-      ->check(CLI::IsMember({"planning", "tracking", "all"}));
+  cmd->add_option("--table", opt->table,
+                  "planning | tracking (flight sweeps), solves | cases (solves sweeps), all")
+      ->check(CLI::IsMember({"planning", "tracking", "solves", "cases", "all"}));
   cmd->add_option("--reference", opt->reference,
                   "planner label the others are compared with (default: the uniform one)");
+  cmd->add_option("--cost-reference", opt->cost_reference,
+                  "solves: planner label whose final cost the others are compared with "
+                  "(default: the multistart expert)");
+  cmd->add_option("--starts", opt->starts,
+                  "cases: the start planners (default: multistart planners with one offset)")
+      ->delimiter(',');
+  cmd->add_option("--cases", opt->cases, "cases: how many cases to show")->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "write here instead of stdout");
   cmd->callback([opt, exit_code] {
     auto runs = reports::LoadRuns(opt->directories);
@@ -43,20 +55,63 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
     if (reference.empty()) reference = runs.front().value("planner", "");
     std::string text;
     nlohmann::json json = nlohmann::json::object();
-    const bool planning = opt->table == "planning" || opt->table == "all";
-    const bool tracking = opt->table == "tracking" || opt->table == "all";
-    if (planning) {
-      const auto table = reports::BuildPlanningTable(runs, reference);
-      if (opt->format == "markdown") text += reports::PlanningMarkdown(table);
-      if (opt->format == "latex") text += reports::PlanningLatex(table);
-      json["planning"] = reports::PlanningJson(table);
-    }
-    if (tracking) {
-      if (opt->format == "markdown") text += (text.empty() ? "" : "\n") + reports::TrackingMarkdown(runs);
-      if (opt->format == "latex") {
-        throw InputError("--format latex: only the planning table has a LaTeX layout");
+    const bool solves_sweep = runs.front().value("schema", "") == "warmstart.solves/1";
+    if (solves_sweep) {
+      const std::string& t = opt->table;
+      if (t == "planning" || t == "tracking") {
+        throw InputError(opt->directories.front() + ": --table " + t +
+                         ": these are solves records; use --table solves or cases");
       }
-      json["tracking"] = reports::TrackingJson(runs);
+      if (opt->format == "latex") throw InputError("--format latex: only the planning table has a LaTeX layout");
+      const auto problems = reports::FlattenSolves(runs);
+      std::string cost_reference = opt->cost_reference;
+      std::vector<std::string> starts = opt->starts;
+      for (const auto& r : runs) {
+        if (r.value("initializer", "") != "multistart") continue;
+        const nlohmann::json params = r.value("planner_params", nlohmann::json::object());
+        const std::string label = r.value("planner", "");
+        const bool one_start = params.contains("offsets_m") && params["offsets_m"].size() == 1;
+        if (cost_reference.empty() && !one_start) cost_reference = label;
+        if (opt->starts.empty() && one_start &&
+            std::find(starts.begin(), starts.end(), label) == starts.end()) {
+          starts.push_back(label);
+        }
+      }
+      if (t == "solves" || t == "all") {
+        reports::SolvesOptions options{reference, cost_reference};
+        if (opt->format == "markdown") text += reports::SolvesMarkdown(problems, options);
+        json["solves"] = reports::SolvesJson(problems, options);
+      }
+      if (t == "cases" || (t == "all" && starts.size() >= 2)) {
+        reports::CasesOptions options;
+        options.starts = starts;
+        options.cases = opt->cases;
+        if (opt->format == "markdown") {
+          text += (text.empty() ? "" : "\n") + reports::CasesMarkdown(problems, options);
+        }
+        json["cases"] = reports::CasesJson(problems, options);
+      }
+    } else {
+      if (opt->table == "solves" || opt->table == "cases") {
+        throw InputError(opt->directories.front() + ": --table " + opt->table +
+                         ": these are flight records; the table needs a sweep with experiment "
+                         "\"solves\"");
+      }
+      const bool planning = opt->table == "planning" || opt->table == "all";
+      const bool tracking = opt->table == "tracking" || opt->table == "all";
+      if (planning) {
+        const auto table = reports::BuildPlanningTable(runs, reference);
+        if (opt->format == "markdown") text += reports::PlanningMarkdown(table);
+        if (opt->format == "latex") text += reports::PlanningLatex(table);
+        json["planning"] = reports::PlanningJson(table);
+      }
+      if (tracking) {
+        if (opt->format == "markdown") text += (text.empty() ? "" : "\n") + reports::TrackingMarkdown(runs);
+        if (opt->format == "latex") {
+          throw InputError("--format latex: only the planning table has a LaTeX layout");
+        }
+        json["tracking"] = reports::TrackingJson(runs);
+      }
     }
     if (opt->format == "json") text = json.dump(2) + "\n";
     if (opt->output.empty()) {

@@ -2,6 +2,7 @@
 
 #include "apps/commands.h"
 #include "benchmarks/sweep/flight_runner.h"
+#include "benchmarks/sweep/solves_runner.h"
 #include "benchmarks/sweep/sweep_runner.h"
 #include "common/error.h"
 
@@ -34,7 +35,9 @@ void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code) {
     } catch (const std::exception&) {
       throw InputError("--shard: expected K/N (e.g. 2/4), got \"" + opt->shard + "\"");
     }
-    const sweep::RunFunction run = sweep::MakeFlightRunFunction(config, context->registry);
+    const sweep::RunFunction run = config.experiment == "solves"
+                                       ? sweep::MakeSolvesRunFunction(config, context->registry)
+                                       : sweep::MakeFlightRunFunction(config, context->registry);
     const sweep::SweepSummary summary = sweep::RunSweep(config, options, run, std::cerr);
     std::cerr << "sweep " << config.name << ": " << summary.ran << " runs in " << summary.wall_s
               << " s (" << summary.skipped << " already recorded), " << summary.failed

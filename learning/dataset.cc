@@ -110,22 +110,27 @@ std::vector<float> DownsampleDepth(const DepthImage* image, const DepthInputConf
     u0[u] = block_start(u, src_w, w);
     u1[u] = std::max(u0[u] + 1, block_start(u + 1, src_w, w));
   }
+  // Per output row: first reduce the block's source rows element-wise into one source-width
+  // row (a loop the compiler vectorises), then each block of columns of that row.
+  std::vector<float> rows(src_w);
   std::vector<float> acc(w);
   for (int v = 0; v < h; ++v) {
     const int v0 = block_start(v, src_h, h);
     const int v1 = std::max(v0 + 1, block_start(v + 1, src_h, h));
-    std::fill(acc.begin(), acc.end(), use_min ? max_range : 0.0f);
-    for (int y = v0; y < v1; ++y) {
+    const float* first = image->depth_m.data() + static_cast<size_t>(v0) * src_w;
+    for (int x = 0; x < src_w; ++x) rows[x] = clean(first[x]);
+    for (int y = v0 + 1; y < v1; ++y) {
       const float* row = image->depth_m.data() + static_cast<size_t>(y) * src_w;
-      for (int u = 0; u < w; ++u) {
-        float a = acc[u];
-        if (use_min) {
-          for (int x = u0[u]; x < u1[u]; ++x) a = std::min(a, clean(row[x]));
-        } else {
-          for (int x = u0[u]; x < u1[u]; ++x) a += clean(row[x]);
-        }
-        acc[u] = a;
+      if (use_min) {
+        for (int x = 0; x < src_w; ++x) rows[x] = std::min(rows[x], clean(row[x]));
+      } else {
+        for (int x = 0; x < src_w; ++x) rows[x] += clean(row[x]);
       }
+    }
+    for (int u = 0; u < w; ++u) {
+      float a = rows[u0[u]];
+      for (int x = u0[u] + 1; x < u1[u]; ++x) a = use_min ? std::min(a, rows[x]) : a + rows[x];
+      acc[u] = a;
     }
     float* dst = out.data() + static_cast<size_t>(v) * w;
     for (int u = 0; u < w; ++u) {

@@ -1,7 +1,10 @@
 #include "learning/expert_dataset.h"
 
+#include <memory>
+
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <mutex>
 #include <random>
 #include <thread>
@@ -52,8 +55,13 @@ ExpertDatasetSummary RecordExpertDataset(const ExpertDatasetConfig& config,
                                          const std::string& out_dir, std::ostream& progress) {
   if (config.flights < 1) throw InputError("--flights: expected an integer >= 1");
   const auto start = std::chrono::steady_clock::now();
-  const worlds::World base_world = worlds::GenerateScene(config.scene, config.world_seed);
-  const worlds::CollisionWorld truth(base_world);
+  if (config.world_seed_count < 1) throw InputError("--world-seeds: expected an integer >= 1");
+  std::vector<worlds::World> base_worlds;
+  std::vector<std::unique_ptr<const worlds::CollisionWorld>> truths;
+  for (int i = 0; i < config.world_seed_count; ++i) {
+    base_worlds.push_back(worlds::GenerateScene(config.scene, config.world_seed + i));
+    truths.push_back(std::make_unique<const worlds::CollisionWorld>(base_worlds.back()));
+  }
   // Validate the expert once, before any flight.
   sim::MakeFlightPlanner(registry, config.expert, nlohmann::json::object(), config.flight);
 
@@ -67,6 +75,8 @@ ExpertDatasetSummary RecordExpertDataset(const ExpertDatasetConfig& config,
   for (int k = 0; k < config.flights; ++k) meta.seeds.push_back(config.first_run_seed + k);
   meta.expert_config = {{"initializer", config.expert}, {"flight", sim::ToJson(config.flight)}};
   meta.notes = {{"world_seed", config.world_seed},
+                {"world_seed_count", config.world_seed_count},
+                {"world_seed_of_flight", "world_seed + k % world_seed_count"},
                 {"courses", "flight 0: (0,0)->(30,0); then alternating x=-1 <-> x=26, y in [-2.4,1.6]"}};
   DatasetWriter writer(out_dir, meta);
 
@@ -78,7 +88,9 @@ ExpertDatasetSummary RecordExpertDataset(const ExpertDatasetConfig& config,
       const int k = next.fetch_add(1);
       if (k >= config.flights) return;
       const uint64_t run_seed = config.first_run_seed + k;
-      worlds::World world = base_world;
+      const int world_index = k % config.world_seed_count;
+      const worlds::CollisionWorld& truth = *truths[world_index];
+      worlds::World world = base_worlds[world_index];
       std::tie(world.start, world.goal) = Course(k, run_seed, truth);
       FlightSamples& out = results[k];
       uint32_t replan = 0;
@@ -97,7 +109,7 @@ ExpertDatasetSummary RecordExpertDataset(const ExpertDatasetConfig& config,
       };
       sim::FlightInfo info;
       info.scene = config.scene;
-      info.world_seed = config.world_seed;
+      info.world_seed = config.world_seed + static_cast<uint64_t>(world_index);
       info.run_seed = run_seed;
       info.planner = config.expert;
       const sim::FlightResult flight = sim::Fly(world, registry, info, config.flight, nullptr, hook);

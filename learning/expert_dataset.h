@@ -19,6 +19,7 @@ namespace warmstart::learning {
 struct ExpertDatasetConfig {
   std::string scene = "poles";      // scene generator name
   uint64_t world_seed = 1;          // the scene's seed (the paper trains on scene 1 only)
+  int world_seed_count = 1;         // flight k flies world seed world_seed + k % world_seed_count
   int flights = 100;
   uint64_t first_run_seed = 1000;   // flight k uses run seed first_run_seed + k
   std::string expert = "multistart";

@@ -1,5 +1,6 @@
 add_library(warmstart_reports
   planning_table.cc
+  solves_table.cc
   run_records.cc
   statistics.cc
 )

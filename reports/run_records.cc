@@ -46,9 +46,9 @@ std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories
         throw InputError(where + ": expected a run record with a \"schema\"");
       }
       const std::string record_schema = record["schema"];
-      if (record_schema != "warmstart.flight/1" && record_schema != "warmstart.solve/1") {
+      if (record_schema != "warmstart.flight/1" && record_schema != "warmstart.solves/1") {
         throw InputError(where + ": schema: expected \"warmstart.flight/1\" or "
-                         "\"warmstart.solve/1\", got \"" + record_schema + "\"");
+                         "\"warmstart.solves/1\", got \"" + record_schema + "\"");
       }
       if (schema.empty()) schema = record_schema;
       if (record_schema != schema) {

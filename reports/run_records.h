@@ -9,7 +9,7 @@ namespace warmstart::reports {
 
 // Reads DIR/runs.jsonl of every directory (shards of one sweep, or several sweeps) into one
 // list. Every line must be a JSON object of one schema (warmstart.flight/1 or
-// warmstart.solve/1) with a "key"; a malformed line, a mixed schema or a key seen twice is an
+// warmstart.solves/1) with a "key"; a malformed line, a mixed schema or a key seen twice is an
 // InputError naming file and line. A torn last line (an interrupted writer) is skipped.
 std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories);
 

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Figures from warmstart sweep directories (Debian's python3-matplotlib).
 
-  scripts/plot_report.py DIR [DIR ...] -o FIG_DIR [--traces TRACE.json ...]
+  scripts/plot_report.py DIR [DIR ...] -o FIG_DIR [--traces TRACE.json ...] [--formats png,pdf]
 
-Writes, as PNG and PDF:
+Writes, as PNG and PDF (or the --formats given):
   iterations.*      box plots of mean L-BFGS iterations per flight, per scene and planner
   replan_time.*     box plots of mean replanning time (ms) per flight, per scene and planner
   success.*         success rate per scene and planner, with Wilson 95% intervals
@@ -58,8 +58,11 @@ def wilson(successes, n, z=1.96):
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
+FORMATS = ("png", "pdf")
+
+
 def save(fig, out_dir, name):
-    for ext in ("png", "pdf"):
+    for ext in FORMATS:
         fig.savefig(os.path.join(out_dir, f"{name}.{ext}"), dpi=150, bbox_inches="tight")
     plt.close(fig)
 
@@ -144,7 +147,7 @@ def flight_figure(trace_path, out_dir):
     for o in trace.get("world", {}).get("obstacles", []):
         draw_obstacle(ax, o)
     for plan in trace.get("plans", []):
-        for guess in plan.get("initial_guesses", []):
+        for guess in plan.get("guesses", []):
             xs = [p[0] for p in guess]
             ys = [p[1] for p in guess]
             ax.plot(xs, ys, "--", color="tab:blue", linewidth=0.8, alpha=0.7)
@@ -152,7 +155,7 @@ def flight_figure(trace_path, out_dir):
         if samples:
             ax.plot([p[0] for p in samples], [p[1] for p in samples], "-", color="tab:green",
                     linewidth=1.0, alpha=0.8)
-    flown = trace.get("states", [])
+    flown = trace.get("samples", [])
     if flown:
         ax.plot([s["position"][0] for s in flown], [s["position"][1] for s in flown], "-",
                 color="black", linewidth=1.5, label="flown")
@@ -170,7 +173,13 @@ def main():
     parser.add_argument("directories", nargs="*")
     parser.add_argument("-o", "--out", required=True)
     parser.add_argument("--traces", nargs="*", default=[])
+    parser.add_argument("--formats", default="png,pdf",
+                        help="comma-separated file types to write (default png,pdf)")
     args = parser.parse_args()
+    global FORMATS
+    FORMATS = tuple(f.strip().lstrip(".") for f in args.formats.split(",") if f.strip())
+    if not FORMATS:
+        parser.error("--formats: give at least one file type, e.g. png")
     os.makedirs(args.out, exist_ok=True)
     if args.directories:
         runs = [r for r in load_runs(args.directories) if r.get("schema") == "warmstart.flight/1"]

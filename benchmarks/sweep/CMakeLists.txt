@@ -5,7 +5,7 @@ add_library(warmstart_sweep
 target_link_libraries(warmstart_sweep PUBLIC warmstart_common Threads::Threads)
 
 # Flying the runs of a sweep (needs the simulator).
-add_library(warmstart_sweep_flights flight_runner.cc)
+add_library(warmstart_sweep_flights flight_runner.cc solves_runner.cc)
 target_link_libraries(warmstart_sweep_flights PUBLIC warmstart_sweep warmstart_sim)
 target_compile_definitions(warmstart_sweep PRIVATE
   WARMSTART_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -7,9 +7,7 @@
 #include "worlds/world_json.h"
 
 namespace warmstart::sweep {
-namespace {
 
-// The sweep's config sections, then the planner's on top.
 sim::FlightConfig FlightConfigOfRun(const SweepConfig& config, const PlannerSpec& planner) {
   const nlohmann::json sweep_sections = {
       {"flight", config.flight}, {"optimizer", config.optimizer}, {"map", config.map}};
@@ -18,8 +16,6 @@ sim::FlightConfig FlightConfigOfRun(const SweepConfig& config, const PlannerSpec
                                    config.source + " (planner \"" + planner.label + "\" overrides)",
                                    base);
 }
-
-}  // namespace
 
 worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
                                               const std::string& source,
@@ -49,8 +45,7 @@ worlds::World WorldOfRun(const RunSpec& spec, const std::string& source) {
 
 RunFunction MakeFlightRunFunction(const SweepConfig& config, const InitializerRegistry& registry) {
   if (config.experiment == "solves") {
-    throw InputError(config.source + ": experiment: \"solves\" sweeps are not implemented yet; "
-                     "use \"flights\" or \"latency\"");
+    throw InputError(config.source + ": experiment: \"solves\" runs with MakeSolvesRunFunction");
   }
   // Validate everything once: worlds of the first seed, configs and planners of every entry.
   for (const auto& scene : config.scenes) {

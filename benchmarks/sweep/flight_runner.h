@@ -3,6 +3,7 @@
 #include "benchmarks/sweep/sweep_config.h"
 #include "benchmarks/sweep/sweep_runner.h"
 #include "initializers/registry.h"
+#include "sim/flight_config.h"
 #include "worlds/scene_generator.h"
 
 namespace warmstart::sweep {
@@ -15,6 +16,9 @@ worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
 
 // The world of one run: the generator with the run's world seed, or the world file.
 worlds::World WorldOfRun(const RunSpec& spec, const std::string& source);
+
+// The flight config of a run: the sweep's config sections, then the planner's overrides.
+sim::FlightConfig FlightConfigOfRun(const SweepConfig& config, const PlannerSpec& planner);
 
 // Checks every scene, planner and config section of the sweep up front (so that a typo fails
 // before hours of flights, not in the middle), then returns the function that flies one run

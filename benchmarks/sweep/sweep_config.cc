@@ -113,6 +113,23 @@ SweepConfig SweepConfigFromJson(const nlohmann::json& json, const std::string& s
   if (r.Has("flight")) config.flight = r.Object("flight").json();
   if (r.Has("optimizer")) config.optimizer = r.Object("optimizer").json();
   if (r.Has("map")) config.map = r.Object("map").json();
+  if (r.Has("solves")) {
+    if (config.experiment != "solves") {
+      r.Fail("solves", "no \"solves\" section unless experiment is \"solves\"", r.Raw("solves"));
+    }
+    JsonObjectReader solves = r.Object("solves");
+    if (solves.Has("source_planner")) {
+      config.solves.source_planner =
+          ReadPlanner(solves.Raw("source_planner"), source, "solves.source_planner");
+    }
+    config.solves.max_problems_per_flight =
+        solves.Integer("max_problems_per_flight", config.solves.max_problems_per_flight);
+    if (config.solves.max_problems_per_flight < 0) {
+      solves.Fail("max_problems_per_flight", "an integer >= 0 (0: all)",
+                  config.solves.max_problems_per_flight);
+    }
+    solves.ExpectNoUnknownKeys();
+  }
   r.ExpectNoUnknownKeys();
   return config;
 }
@@ -133,15 +150,22 @@ nlohmann::json ToJson(const SweepConfig& c) {
     }
     scenes.push_back(entry);
   }
+  auto planner_json = [](const PlannerSpec& p) {
+    return nlohmann::json{{"label", p.label}, {"initializer", p.initializer}, {"params", p.params},
+                          {"overrides", p.overrides}};
+  };
   nlohmann::json planners = nlohmann::json::array();
-  for (const auto& p : c.planners) {
-    planners.push_back({{"label", p.label}, {"initializer", p.initializer}, {"params", p.params},
-                        {"overrides", p.overrides}});
-  }
-  return {{"schema", kSweepSchema}, {"name", c.name},       {"experiment", c.experiment},
+  for (const auto& p : c.planners) planners.push_back(planner_json(p));
+  nlohmann::json out = {{"schema", kSweepSchema}, {"name", c.name},       {"experiment", c.experiment},
           {"scenes", scenes},       {"world_seeds", c.world_seeds},
           {"runs_per_cell", c.runs_per_cell},               {"planners", planners},
           {"flight", c.flight},     {"optimizer", c.optimizer}, {"map", c.map}};
+  // Only for solves sweeps, so that the hashes (and run keys) of the others stay as they were.
+  if (c.experiment == "solves") {
+    out["solves"] = {{"source_planner", planner_json(c.solves.source_planner)},
+                     {"max_problems_per_flight", c.solves.max_problems_per_flight}};
+  }
+  return out;
 }
 
 std::string ConfigHash(const SweepConfig& config) {

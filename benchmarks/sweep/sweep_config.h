@@ -27,6 +27,14 @@ struct PlannerSpec {
   nlohmann::json overrides = nlohmann::json::object();
 };
 
+// The "solves" section (experiment "solves" only): which planner flies the source flights whose
+// replanning problems every planner then solves, and how many of each flight's problems.
+struct SolvesSpec {
+  PlannerSpec source_planner{"multistart", "multistart", nlohmann::json::object(),
+                             nlohmann::json::object()};
+  int max_problems_per_flight = 0;  // 0: all; else the first this many
+};
+
 // `warmstart.sweep/1`. Every planner sees the same worlds, goals and noise for the same run
 // seed (a paired design): run seeds depend on the world seed and the run index only.
 struct SweepConfig {
@@ -40,6 +48,7 @@ struct SweepConfig {
   nlohmann::json flight = nlohmann::json::object();     // flight config overrides
   nlohmann::json optimizer = nlohmann::json::object();  // optimizer overrides
   nlohmann::json map = nlohmann::json::object();        // mapping overrides
+  SolvesSpec solves;                                     // experiment "solves"
   nlohmann::json raw;  // the file as read, for the record
 };
 

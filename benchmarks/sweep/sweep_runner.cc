@@ -209,7 +209,8 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
       try {
         record = run(spec);
       } catch (const std::exception& e) {
-        record = {{"schema", "warmstart.flight/1"},
+        record = {{"schema", config.experiment == "solves" ? "warmstart.solves/1"
+                                                           : "warmstart.flight/1"},
                   {"success", false},
                   {"failure_reason", "error"},
                   {"error", e.what()}};

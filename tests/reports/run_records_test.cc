@@ -45,7 +45,7 @@ TEST(RunRecordsTest, MalformedMixedAndDuplicateLinesNameTheLine) {
                                   "not json\n");
   EXPECT_THAT(ErrorOf([&] { LoadRuns({bad}); }), HasSubstr("runs.jsonl:2: not a JSON object"));
   const auto mixed = MakeDir("mixed", R"({"schema":"warmstart.flight/1","key":"k1"})" "\n"
-                                      R"({"schema":"warmstart.solve/1","key":"k2"})" "\n");
+                                      R"({"schema":"warmstart.solves/1","key":"k2"})" "\n");
   EXPECT_THAT(ErrorOf([&] { LoadRuns({mixed}); }),
               HasSubstr("runs.jsonl:2: schema: expected \"warmstart.flight/1\""));
   const auto dup = MakeDir("dup", R"({"schema":"warmstart.flight/1","key":"k1"})" "\n"

@@ -1,5 +1,5 @@
 warmstart_add_test(sweep_config_test sweep_config_test.cc LIBS warmstart_sweep GTest::gmock)
 warmstart_add_test(sweep_runner_test sweep_runner_test.cc LIBS warmstart_sweep GTest::gmock)
-warmstart_add_test(sweep_cli_test sweep_cli_test.cc LIBS warmstart_sim)
+warmstart_add_test(sweep_cli_test sweep_cli_test.cc LIBS warmstart_sweep_flights)
 add_dependencies(sweep_cli_test warmstart)
 target_compile_definitions(sweep_cli_test PRIVATE WARMSTART_BINARY="$<TARGET_FILE:warmstart>")

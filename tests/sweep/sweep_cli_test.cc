@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "benchmarks/sweep/solves_runner.h"
 #include "sim/flight.h"
 
 namespace {
@@ -32,6 +34,13 @@ void WriteInputs() {
     "schema": "warmstart.sweep/1", "name": "short", "scenes": [{"world_file": "short.world.json"}],
     "world_seeds": [1, 2, 3], "runs_per_cell": 1, "planners": ["uniform", "astar"],
     "flight": {"latency_model": "fixed", "position_noise_stddev_m": 0.02}})";
+  std::ofstream(kDir + "/solves.json") << R"({
+    "schema": "warmstart.sweep/1", "name": "short-solves", "experiment": "solves",
+    "scenes": [{"world_file": "short.world.json"}], "world_seeds": [1, 2],
+    "solves": {"source_planner": "uniform", "max_problems_per_flight": 4},
+    "planners": ["uniform", "astar",
+                 {"initializer": "multistart", "label": "left", "params": {"offsets_m": [0.6]}},
+                 {"initializer": "multistart", "label": "right", "params": {"offsets_m": [-0.6]}}]})";
 }
 
 int RunCli(const std::string& args) {
@@ -105,6 +114,49 @@ TEST_F(SweepCliTest, KilledSweepResumesWithoutLosingOrRepeatingARun) {
   EXPECT_NE(RunCli("sweep " + kDir + "/sweep.json --out " + out), 0);  // refuses without --resume
   ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
   EXPECT_EQ(Records(out), Records(kDir + "/whole"));
+}
+
+// A solves sweep: every planner solves the same recorded problems (same fingerprints), --jobs 2
+// gives the same records apart from timings, and the solves and cases tables read them.
+TEST(SolvesSweepCliTest, PlannersSolveTheSameProblemsAndJobsDoNotMatter) {
+  WriteInputs();
+  auto load = [](const std::string& dir) {
+    std::map<std::string, nlohmann::json> out;
+    std::ifstream in(dir + "/runs.jsonl");
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto record = nlohmann::json::parse(line);
+      out.emplace(record["key"], warmstart::sweep::SolvesWithoutTimings(record));
+    }
+    return out;
+  };
+  for (const char* dir : {"/solves1", "/solves2"}) std::filesystem::remove_all(kDir + dir);
+  ASSERT_EQ(RunCli("sweep " + kDir + "/solves.json --out " + kDir + "/solves1"), 0);
+  ASSERT_EQ(RunCli("sweep " + kDir + "/solves.json --out " + kDir + "/solves2 --jobs 2"), 0);
+  const auto one = load(kDir + "/solves1");
+  ASSERT_EQ(one.size(), 8u);  // 2 worlds x 4 planners
+  EXPECT_EQ(load(kDir + "/solves2"), one);
+  std::map<std::string, std::set<std::string>> fingerprints;  // world seed|index -> prints
+  for (const auto& [key, r] : one) {
+    EXPECT_EQ(r["schema"], "warmstart.solves/1");
+    EXPECT_EQ(r["problem_count"], 4);
+    ASSERT_EQ(r["problems"].size(), 4u);
+    for (const auto& p : r["problems"]) {
+      fingerprints[std::to_string(r["world_seed"].get<int>()) + "|" +
+                   std::to_string(p["index"].get<int>())]
+          .insert(p["fingerprint"].get<std::string>());
+      EXPECT_TRUE(p.contains("iterations"));
+      EXPECT_FALSE(p.contains("total_ms"));  // stripped: a timing
+    }
+  }
+  ASSERT_EQ(fingerprints.size(), 8u);
+  for (const auto& [problem, prints] : fingerprints) EXPECT_EQ(prints.size(), 1u) << problem;
+  EXPECT_EQ(RunCli("report " + kDir + "/solves1 --table solves -o " + kDir + "/solves.md"), 0);
+  EXPECT_EQ(RunCli("report " + kDir + "/solves1 --table cases -o " + kDir + "/cases.md"), 0);
+  EXPECT_NE(RunCli("report " + kDir + "/solves1 --table planning"), 0);
+  std::ifstream md(kDir + "/solves.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("| short.world | astar | 8 |"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -67,5 +67,39 @@ TEST(SweepConfigTest, BadConfigsNameFileAndKey) {
               HasSubstr("planners: required key is missing"));
 }
 
+TEST(SweepConfigTest, SolvesSectionOnlyForSolvesSweeps) {
+  nlohmann::json j = Config();
+  j["experiment"] = "solves";
+  const std::string flights_hash = ConfigHash(SweepConfigFromJson(Config(), "s.json"));
+  EXPECT_EQ(SweepConfigFromJson(j, "s.json").solves.source_planner.initializer, "multistart");
+  j["solves"] = {{"source_planner", {{"initializer", "uniform"}, {"label", "U"}}},
+                 {"max_problems_per_flight", 4}};
+  const SweepConfig c = SweepConfigFromJson(j, "s.json");
+  EXPECT_EQ(c.solves.source_planner.label, "U");
+  EXPECT_EQ(c.solves.max_problems_per_flight, 4);
+  EXPECT_EQ(ToJson(c)["solves"]["max_problems_per_flight"], 4);
+  EXPECT_NE(ConfigHash(c), flights_hash);
+  // The flights sweep's resolved form (and so its run keys) has no solves section.
+  EXPECT_FALSE(ToJson(SweepConfigFromJson(Config(), "s.json")).contains("solves"));
+
+  auto error_of = [](nlohmann::json config) {
+    try {
+      SweepConfigFromJson(config, "s.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  nlohmann::json bad = j;
+  bad["solves"]["max_problems_per_flight"] = -1;
+  EXPECT_THAT(error_of(bad), HasSubstr("solves.max_problems_per_flight"));
+  bad = j;
+  bad["solves"]["colour"] = 1;
+  EXPECT_THAT(error_of(bad), HasSubstr("solves.colour: unknown key"));
+  bad = Config();
+  bad["solves"] = {{"max_problems_per_flight", 2}};
+  EXPECT_THAT(error_of(bad), HasSubstr("s.json: solves: expected no \"solves\" section"));
+}
+
 }  // namespace
 }  // namespace warmstart::sweep

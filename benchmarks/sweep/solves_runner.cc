@@ -1,0 +1,266 @@
+#include "benchmarks/sweep/solves_runner.h"
+
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "benchmarks/sweep/flight_runner.h"
+#include "common/error.h"
+#include "mapping/occupancy_map.h"
+#include "sim/flight.h"
+
+namespace warmstart::sweep {
+namespace {
+
+// One replanning problem of the source flight, with everything its Observation points to.
+struct RecordedProblem {
+  Observation obs;  // pointers below are set when it is solved
+  double sim_time_s = 0;
+  std::shared_ptr<const DepthImage> depth;
+  std::shared_ptr<const MapView> map;
+  std::shared_ptr<const Trajectory> previous;
+};
+
+std::string Fingerprint(const Observation& obs) {
+  uint64_t hash = 1469598103934665603ull;
+  auto mix = [&hash](double value) {
+    unsigned char bytes[sizeof(double)];
+    std::memcpy(bytes, &value, sizeof(double));
+    for (unsigned char b : bytes) {
+      hash ^= b;
+      hash *= 1099511628211ull;
+    }
+  };
+  for (const State* s : {&obs.start, &obs.target}) {
+    for (int i = 0; i < 3; ++i) {
+      mix(s->position(i));
+      mix(s->velocity(i));
+      mix(s->acceleration(i));
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+// Signed horizontal distance of p from the line start -> target (positive: left of travel).
+double LateralOffset(const Eigen::Vector3d& start, const Eigen::Vector3d& target,
+                     const Eigen::Vector3d& p) {
+  Eigen::Vector2d axis = (target - start).head<2>();
+  const double length = axis.norm();
+  if (length < 1e-9) return 0.0;
+  axis /= length;
+  const Eigen::Vector2d d = (p - start).head<2>();
+  return axis.x() * d.y() - axis.y() * d.x();
+}
+
+double MeanLateralOffset(const Observation& obs, const std::vector<Eigen::Vector3d>& points) {
+  if (points.empty()) return 0.0;
+  double sum = 0;
+  for (const auto& p : points) sum += LateralOffset(obs.start.position, obs.target.position, p);
+  return sum / static_cast<double>(points.size());
+}
+
+std::vector<RecordedProblem> RecordSourceFlight(const SweepConfig& config,
+                                                const InitializerRegistry& registry,
+                                                const RunSpec& spec, const worlds::World& world,
+                                                nlohmann::json* source_summary) {
+  const PlannerSpec& source = config.solves.source_planner;
+  const sim::FlightConfig flight = FlightConfigOfRun(config, source);
+  sim::FlightInfo info;
+  info.scene = spec.scene.label;
+  info.world_seed = spec.world_seed;
+  info.run_seed = spec.run_seed;
+  info.planner = source.initializer;
+  info.planner_params = source.params;
+  const int limit = config.solves.max_problems_per_flight;
+  std::vector<RecordedProblem> problems;
+  auto keep = [&](const Observation& obs, const PlanResult&) {
+    if (limit > 0 && static_cast<int>(problems.size()) >= limit) return;
+    RecordedProblem p;
+    p.obs = obs;
+    p.sim_time_s = 0;
+    if (obs.depth != nullptr) p.depth = std::make_shared<const DepthImage>(*obs.depth);
+    if (const auto* snapshot = dynamic_cast<const mapping::EsdfSnapshot*>(obs.map)) {
+      p.map = std::make_shared<const mapping::EsdfSnapshot>(*snapshot);
+    } else {
+      throw std::logic_error("solves: the flight's map is not an EsdfSnapshot");
+    }
+    if (obs.previous != nullptr) p.previous = std::make_shared<const Trajectory>(*obs.previous);
+    problems.push_back(std::move(p));
+  };
+  const sim::FlightResult result = sim::Fly(world, registry, info, flight, nullptr, keep);
+  for (size_t i = 0; i < problems.size() && i < result.replan_log.size(); ++i) {
+    problems[i].sim_time_s = result.replan_log[i].sim_time_s;
+  }
+  *source_summary = {{"planner", source.label},
+                     {"initializer", source.initializer},
+                     {"success", result.success},
+                     {"failure_reason", sim::ToString(result.failure)},
+                     {"message", result.message},
+                     {"flight_time_s", result.flight_time_s},
+                     {"replans", result.replans}};
+  return problems;
+}
+
+nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
+                        RecordedProblem& problem, int index) {
+  Observation obs = problem.obs;
+  obs.depth = problem.depth.get();
+  obs.map = problem.map.get();
+  obs.previous = problem.previous.get();
+  ApplyOptimizerSettings(planner.optimizer().config(), &obs);
+  const PlanResult plan = planner.Plan(obs, Deadline::Never());
+  int total_iterations = 0, evaluations = 0;
+  for (const auto& c : plan.optimization.candidates) {
+    total_iterations += c.stats.iterations;
+    evaluations += c.stats.evaluations;
+  }
+  nlohmann::json out = {{"index", index},
+                        {"sim_time_s", problem.sim_time_s},
+                        {"fingerprint", Fingerprint(obs)},
+                        {"ok", plan.ok},
+                        {"fell_back", plan.used_fallback},
+                        {"init_status", ToString(plan.init.status)},
+                        {"candidates", static_cast<int>(plan.guesses.size())},
+                        {"total_iterations", total_iterations},
+                        {"evaluations", evaluations},
+                        {"init_ms", plan.init_time_ms},
+                        {"init_cpu_ms", plan.init_cpu_ms},
+                        {"opt_ms", plan.opt_time_ms},
+                        {"opt_cpu_ms", plan.opt_cpu_ms},
+                        {"total_ms", plan.total_time_ms},
+                        {"total_cpu_ms", plan.total_cpu_ms}};
+  if (plan.optimization.ok()) {
+    const auto& best = plan.optimization.best();
+    out["status"] = optimizer::ToString(best.stats.status);
+    out["iterations"] = best.stats.iterations;
+    out["cost"] = {{"total", best.stats.final.total},
+                   {"effort", best.stats.final.effort},
+                   {"time_s", best.stats.final.time_s},
+                   {"obstacle", best.stats.final.obstacle},
+                   {"dynamics", best.stats.final.dynamics}};
+  } else {
+    out["status"] = plan.ok ? "not_optimized" : "no_trajectory";
+    out["iterations"] = 0;
+    if (plan.ok && !plan.guesses.empty()) {
+      // A planner that does not optimize (NN-only): the cost of what it flies.
+      const optimizer::CostTerms c =
+          planner.optimizer().Evaluate(ProblemFromObservation(obs), plan.guesses.front());
+      out["cost"] = {{"total", c.total},       {"effort", c.effort},
+                     {"time_s", c.time_s},     {"obstacle", c.obstacle},
+                     {"dynamics", c.dynamics}};
+    }
+  }
+  if (!plan.guesses.empty()) {
+    const Eigen::MatrixXd& w = plan.guesses.front().waypoints;
+    std::vector<Eigen::Vector3d> points;
+    for (int j = 0; j < w.cols(); ++j) {
+      points.emplace_back(w(0, j), w(1, j), w.rows() > 2 ? w(2, j) : obs.start.position.z());
+    }
+    out["guess_lateral_offset_m"] = MeanLateralOffset(obs, points);
+  }
+  const bool usable = plan.ok && !plan.trajectory.empty();
+  double clearance = 0;
+  if (usable) {
+    std::vector<Eigen::Vector3d> samples;
+    nlohmann::json path = nlohmann::json::array();
+    constexpr int kSamples = 11;
+    for (int i = 0; i < kSamples; ++i) {
+      const Eigen::Vector3d p =
+          plan.trajectory.Evaluate(plan.trajectory.duration_s() * i / (kSamples - 1), 0);
+      samples.push_back(p);
+      path.push_back({p.x(), p.y(), p.z()});
+    }
+    clearance = std::numeric_limits<double>::infinity();
+    const double duration = plan.trajectory.duration_s();
+    for (double t = 0; t <= duration; t += 0.05) {
+      clearance = std::min(clearance, obs.map->Distance(plan.trajectory.Evaluate(t, 0), nullptr));
+    }
+    out["duration_s"] = duration;
+    out["lateral_offset_m"] = MeanLateralOffset(obs, samples);
+    out["path"] = path;
+    out["min_map_clearance_m"] = clearance;
+  }
+  // What the flight would have done with it: accept a finite plan that keeps its clearance.
+  out["accepted"] = usable && clearance >= flight.accept_min_clearance_m;
+  return out;
+}
+
+}  // namespace
+
+RunFunction MakeSolvesRunFunction(const SweepConfig& config, const InitializerRegistry& registry) {
+  if (config.experiment != "solves") {
+    throw InputError(config.source + ": experiment: expected \"solves\" for a solves sweep, got \"" +
+                     config.experiment + "\"");
+  }
+  for (const auto& scene : config.scenes) {
+    RunSpec probe;
+    probe.scene = scene;
+    probe.world_seed = config.world_seeds.front();
+    WorldOfRun(probe, config.source);
+  }
+  std::vector<PlannerSpec> all = config.planners;
+  all.push_back(config.solves.source_planner);
+  for (const auto& planner : all) {
+    const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
+    sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight);
+  }
+  return [&config, &registry](const RunSpec& spec) {
+    const worlds::World world = WorldOfRun(spec, config.source);
+    nlohmann::json source;
+    std::vector<RecordedProblem> problems =
+        RecordSourceFlight(config, registry, spec, world, &source);
+    const sim::FlightConfig flight = FlightConfigOfRun(config, spec.planner);
+    const Planner planner =
+        sim::MakeFlightPlanner(registry, spec.planner.initializer, spec.planner.params, flight);
+    nlohmann::json solved = nlohmann::json::array();
+    int accepted = 0;
+    double iterations = 0, total_ms = 0, total_cpu_ms = 0;
+    for (size_t i = 0; i < problems.size(); ++i) {
+      nlohmann::json one = SolveOne(planner, flight, problems[i], static_cast<int>(i));
+      accepted += one["accepted"].get<bool>() ? 1 : 0;
+      iterations += one["iterations"].get<double>();
+      total_ms += one["total_ms"].get<double>();
+      total_cpu_ms += one["total_cpu_ms"].get<double>();
+      solved.push_back(std::move(one));
+    }
+    const double n = std::max<double>(1.0, static_cast<double>(problems.size()));
+    nlohmann::json record = {{"schema", kSolvesSchema},
+                             {"success", !problems.empty() && accepted == static_cast<int>(problems.size())},
+                             {"failure_reason", problems.empty() ? "no_problems" : ""},
+                             {"source_flight", source},
+                             {"problem_count", static_cast<int>(problems.size())},
+                             {"accepted_count", accepted},
+                             {"mean_iterations", iterations / n},
+                             {"mean_total_ms", total_ms / n},
+                             {"mean_total_cpu_ms", total_cpu_ms / n},
+                             {"planner_params", spec.planner.params},
+                             {"problems", solved}};
+    return record;
+  };
+}
+
+nlohmann::json SolvesWithoutTimings(const nlohmann::json& record) {
+  nlohmann::json out = record;
+  auto strip = [](nlohmann::json& object) {
+    for (auto it = object.begin(); it != object.end();) {
+      const std::string& key = it.key();
+      if (key.size() >= 3 && key.compare(key.size() - 3, 3, "_ms") == 0) {
+        it = object.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  };
+  strip(out);
+  if (out.contains("problems")) {
+    for (auto& p : out["problems"]) strip(p);
+  }
+  return out;
+}
+
+}  // namespace warmstart::sweep

@@ -1,0 +1,493 @@
+#include "reports/solves_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "common/error.h"
+#include "reports/statistics.h"
+
+namespace warmstart::reports {
+namespace {
+
+constexpr char kAllScenes[] = "all";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double NumberAt(const nlohmann::json& object, const char* key) {
+  auto it = object.find(key);
+  return it != object.end() && it->is_number() ? it->get<double>() : kNaN;
+}
+
+void AddOnce(std::vector<std::string>* list, const std::string& value) {
+  if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
+}
+
+std::string Fixed(double value, int digits) {
+  if (!std::isfinite(value)) return "–";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << value;
+  return s.str();
+}
+
+std::string Percent(double relative) {
+  if (!std::isfinite(relative)) return "–";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  s << (relative >= 0 ? "+" : "") << 100.0 * relative << "%";
+  return s.str();
+}
+
+std::string PValue(double p) {
+  if (!std::isfinite(p)) return "";
+  if (p < 0.001) return " (p<0.001)";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(3);
+  s << " (p=" << p << ")";
+  return s.str();
+}
+
+struct Paired {
+  int pairs = 0;
+  double relative_change = kNaN;
+  double wilcoxon_p = kNaN;
+};
+
+// Pairs `mine` with `theirs` by pair key over the values `get` returns finite for both.
+template <typename Get>
+Paired Compare(const std::vector<const SolvedProblem*>& mine,
+               const std::vector<const SolvedProblem*>& theirs, Get get) {
+  std::map<std::string, double> reference;
+  for (const auto* p : theirs) {
+    const double v = get(*p);
+    if (std::isfinite(v)) reference[p->pair_key] = v;
+  }
+  std::vector<double> a, b, d;
+  for (const auto* p : mine) {
+    const double v = get(*p);
+    auto it = reference.find(p->pair_key);
+    if (!std::isfinite(v) || it == reference.end()) continue;
+    a.push_back(v);
+    b.push_back(it->second);
+    d.push_back(v - it->second);
+  }
+  Paired out;
+  out.pairs = static_cast<int>(a.size());
+  if (a.empty()) return out;
+  out.relative_change = Mean(b) != 0 ? Mean(a) / Mean(b) - 1.0 : kNaN;
+  out.wilcoxon_p = WilcoxonSignedRankP(d);
+  return out;
+}
+
+struct SolvesCell {
+  std::string scene, planner;
+  int problems = 0, accepted = 0;
+  double iterations_mean = kNaN, iterations_median = kNaN;
+  double total_ms_mean = kNaN, total_cpu_ms_mean = kNaN, init_ms_mean = kNaN, cost_mean = kNaN;
+  Paired iterations_vs_reference, time_vs_reference, cost_vs_cost_reference;
+  bool is_reference = false, is_cost_reference = false;
+};
+
+std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
+                                   const SolvesOptions& options) {
+  std::vector<std::string> scenes, planners;
+  for (const auto& p : problems) {
+    AddOnce(&scenes, p.scene);
+    AddOnce(&planners, p.planner);
+  }
+  if (scenes.size() > 1) scenes.push_back(kAllScenes);
+  std::vector<SolvesCell> cells;
+  for (const auto& scene : scenes) {
+    auto of = [&](const std::string& planner) {
+      std::vector<const SolvedProblem*> out;
+      for (const auto& p : problems) {
+        if (p.planner == planner && (scene == kAllScenes || p.scene == scene)) out.push_back(&p);
+      }
+      return out;
+    };
+    const auto reference = of(options.reference);
+    const auto cost_reference = of(options.cost_reference);
+    for (const auto& planner : planners) {
+      const auto mine = of(planner);
+      if (mine.empty()) continue;
+      SolvesCell c;
+      c.scene = scene;
+      c.planner = planner;
+      std::vector<double> iterations, total, cpu, init, cost;
+      for (const auto* p : mine) {
+        ++c.problems;
+        c.accepted += p->accepted ? 1 : 0;
+        iterations.push_back(p->iterations);
+        total.push_back(p->total_ms);
+        cpu.push_back(p->total_cpu_ms);
+        init.push_back(p->init_ms);
+        if (std::isfinite(p->cost)) cost.push_back(p->cost);
+      }
+      c.iterations_mean = Mean(iterations);
+      c.iterations_median = Median(iterations);
+      c.total_ms_mean = Mean(total);
+      c.total_cpu_ms_mean = Mean(cpu);
+      c.init_ms_mean = Mean(init);
+      c.cost_mean = Mean(cost);
+      c.is_reference = planner == options.reference;
+      c.is_cost_reference = planner == options.cost_reference;
+      if (!c.is_reference && !reference.empty()) {
+        c.iterations_vs_reference =
+            Compare(mine, reference, [](const SolvedProblem& p) { return p.iterations; });
+        c.time_vs_reference =
+            Compare(mine, reference, [](const SolvedProblem& p) { return p.total_ms; });
+      }
+      if (!c.is_cost_reference && !cost_reference.empty()) {
+        c.cost_vs_cost_reference =
+            Compare(mine, cost_reference, [](const SolvedProblem& p) { return p.cost; });
+      }
+      cells.push_back(c);
+    }
+  }
+  return cells;
+}
+
+nlohmann::json PairedJson(const Paired& p) {
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"pairs", p.pairs}, {"relative_change", number(p.relative_change)},
+          {"wilcoxon_p", number(p.wilcoxon_p)}};
+}
+
+// Largest distance between corresponding samples of two paths (inf when they do not match).
+double MaxDistance(const SolvedProblem& a, const SolvedProblem& b) {
+  if (a.path.empty() || a.path.size() != b.path.size()) return std::numeric_limits<double>::infinity();
+  double d = 0;
+  for (size_t i = 0; i < a.path.size(); ++i) {
+    double s = 0;
+    for (size_t k = 0; k < a.path[i].size() && k < b.path[i].size(); ++k) {
+      s += (a.path[i][k] - b.path[i][k]) * (a.path[i][k] - b.path[i][k]);
+    }
+    d = std::max(d, std::sqrt(s));
+  }
+  return d;
+}
+
+double MeanDistance(const SolvedProblem& a, const SolvedProblem& b) {
+  if (a.path.empty() || a.path.size() != b.path.size()) return std::numeric_limits<double>::infinity();
+  double total = 0;
+  for (size_t i = 0; i < a.path.size(); ++i) {
+    double s = 0;
+    for (size_t k = 0; k < a.path[i].size() && k < b.path[i].size(); ++k) {
+      s += (a.path[i][k] - b.path[i][k]) * (a.path[i][k] - b.path[i][k]);
+    }
+    total += std::sqrt(s);
+  }
+  return total / static_cast<double>(a.path.size());
+}
+
+struct Case {
+  std::string pair_key, scene;
+  double spread = 0;
+  std::vector<const SolvedProblem*> starts;                  // in options.starts order
+  std::vector<std::pair<std::string, const SolvedProblem*>> others;  // other planners
+};
+
+struct CasesAnalysis {
+  std::vector<std::string> others;   // planners that are not starts
+  std::vector<Case> eligible;        // every start accepted, in first-seen order
+  std::vector<const Case*> ranked;   // distinct optima, by spread
+  std::map<std::string, int> cheapest_start;   // start label -> problems where it is cheapest
+  std::map<std::string, int> reaches_best;     // other planner -> cost within 1% of the best
+  std::map<std::string, int> others_solved;    // other planner -> eligible problems it solved
+  int distinct = 0;
+};
+
+// The starts whose optimum `p` lands in (path within distinct_m on average, nearest first,
+// joined by " = "), or "none"; and the distance to the nearest.
+std::pair<std::string, double> LandsIn(const Case& c, const SolvedProblem& p,
+                                       const std::vector<std::string>& labels, double distinct_m) {
+  std::vector<std::pair<double, std::string>> near;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < c.starts.size(); ++i) {
+    const double d = MeanDistance(*c.starts[i], p);
+    nearest = std::min(nearest, d);
+    if (d <= distinct_m) near.emplace_back(d, labels[i]);
+  }
+  std::stable_sort(near.begin(), near.end(),
+                   [](const auto& x, const auto& y) { return x.first < y.first; });
+  std::string text;
+  for (const auto& [d, label] : near) text += (text.empty() ? "" : " = ") + label;
+  return {text.empty() ? "none" : text, nearest};
+}
+
+CasesAnalysis Analyse(const std::vector<SolvedProblem>& problems, const CasesOptions& options) {
+  if (options.starts.size() < 2) {
+    throw InputError("cases table: expected at least two start planners (e.g. the multistart "
+                     "expert's straight, left and right starts as separate planners)");
+  }
+  CasesAnalysis a;
+  std::map<std::string, std::map<std::string, const SolvedProblem*>> by_key;
+  std::vector<std::string> keys;
+  for (const auto& p : problems) {
+    if (std::find(options.starts.begin(), options.starts.end(), p.planner) == options.starts.end()) {
+      AddOnce(&a.others, p.planner);
+    }
+    if (!by_key.count(p.pair_key)) keys.push_back(p.pair_key);
+    by_key[p.pair_key][p.planner] = &p;
+  }
+  for (const auto& label : options.starts) {
+    bool found = false;
+    for (const auto& p : problems) found = found || p.planner == label;
+    if (!found) throw InputError("cases table: no problems solved by start planner \"" + label + "\"");
+  }
+  for (const auto& key : keys) {
+    const auto& solved = by_key[key];
+    Case c;
+    c.pair_key = key;
+    bool complete = true;
+    for (const auto& label : options.starts) {
+      auto it = solved.find(label);
+      if (it == solved.end() || !std::isfinite(it->second->cost) || it->second->path.empty()) {
+        complete = false;
+        break;
+      }
+      c.starts.push_back(it->second);
+    }
+    if (!complete) continue;
+    c.scene = c.starts.front()->scene;
+    for (const auto& other : a.others) {
+      auto it = solved.find(other);
+      c.others.emplace_back(other, it == solved.end() ? nullptr : it->second);
+    }
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto* s : c.starts) {
+      lo = std::min(lo, s->cost);
+      hi = std::max(hi, s->cost);
+    }
+    c.spread = lo > 0 ? (hi - lo) / lo : 0;
+    a.eligible.push_back(std::move(c));
+  }
+  for (const auto& c : a.eligible) {
+    size_t cheapest = 0;
+    for (size_t i = 1; i < c.starts.size(); ++i) {
+      if (c.starts[i]->cost < c.starts[cheapest]->cost) cheapest = i;
+    }
+    ++a.cheapest_start[options.starts[cheapest]];
+    for (const auto& [label, p] : c.others) {
+      if (p == nullptr || !p->accepted || !std::isfinite(p->cost)) continue;
+      ++a.others_solved[label];
+      if (p->cost <= 1.01 * c.starts[cheapest]->cost) ++a.reaches_best[label];
+    }
+    double separation = 0;
+    for (size_t i = 0; i < c.starts.size(); ++i) {
+      for (size_t j = i + 1; j < c.starts.size(); ++j) {
+        separation = std::max(separation, MaxDistance(*c.starts[i], *c.starts[j]));
+      }
+    }
+    if (separation > options.distinct_m) {
+      ++a.distinct;
+      a.ranked.push_back(&c);
+    }
+  }
+  // Cases where every start is flyable first (distinct feasible optima, as in the paper), then
+  // those where a start ends in a rejected (colliding) optimum; each by cost spread.
+  auto all_accepted = [](const Case* c) {
+    return std::all_of(c->starts.begin(), c->starts.end(),
+                       [](const SolvedProblem* p) { return p->accepted; });
+  };
+  std::stable_sort(a.ranked.begin(), a.ranked.end(), [&](const Case* x, const Case* y) {
+    if (all_accepted(x) != all_accepted(y)) return all_accepted(x);
+    return x->spread > y->spread;
+  });
+  if (static_cast<int>(a.ranked.size()) > options.cases) a.ranked.resize(options.cases);
+  return a;
+}
+
+}  // namespace
+
+std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs) {
+  std::vector<SolvedProblem> out;
+  std::map<std::string, std::string> fingerprints;
+  for (const auto& r : runs) {
+    if (r.value("schema", "") != "warmstart.solves/1") {
+      throw InputError("solves tables: expected warmstart.solves/1 records (a sweep with "
+                       "experiment \"solves\"), got \"" + r.value("schema", "") + "\"");
+    }
+    const std::string scene = r.value("scene", "");
+    const std::string run = scene + "|" + std::to_string(r.value("world_seed", 0ull)) + "|" +
+                            std::to_string(r.value("run_seed", 0ull));
+    if (!r.contains("problems") || !r["problems"].is_array()) continue;  // an errored run
+    for (const auto& p : r["problems"]) {
+      SolvedProblem s;
+      s.scene = scene;
+      s.planner = r.value("planner", "");
+      s.initializer = r.value("initializer", "");
+      s.pair_key = run + "|" + std::to_string(p.value("index", 0));
+      s.label = scene + " seed " + std::to_string(r.value("world_seed", 0ull)) + ", replan " +
+                std::to_string(p.value("index", 0)) + " at t = " + Fixed(NumberAt(p, "sim_time_s"), 1) +
+                " s";
+      s.fingerprint = p.value("fingerprint", "");
+      s.accepted = p.value("accepted", false);
+      s.iterations = NumberAt(p, "iterations");
+      s.total_ms = NumberAt(p, "total_ms");
+      s.total_cpu_ms = NumberAt(p, "total_cpu_ms");
+      s.init_ms = NumberAt(p, "init_ms");
+      s.cost = p.contains("cost") ? NumberAt(p["cost"], "total") : kNaN;
+      s.lateral_offset_m = NumberAt(p, "lateral_offset_m");
+      s.guess_lateral_offset_m = NumberAt(p, "guess_lateral_offset_m");
+      if (p.contains("path")) s.path = p["path"].get<std::vector<std::vector<double>>>();
+      auto [it, inserted] = fingerprints.emplace(s.pair_key, s.fingerprint);
+      if (!inserted && it->second != s.fingerprint) {
+        throw InputError("solves tables: problem " + s.pair_key + " differs between planners "
+                         "(fingerprint " + it->second + " vs " + s.fingerprint +
+                         "): the source flights were not the same");
+      }
+      out.push_back(std::move(s));
+    }
+  }
+  if (out.empty()) throw InputError("solves tables: no solved problems in the records");
+  return out;
+}
+
+std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const SolvesOptions& options) {
+  const auto cells = BuildCells(problems, options);
+  std::ostringstream s;
+  s << "| Scene | Planner | Problems | Accepted | Iterations mean (median) | vs " << options.reference
+    << " | Total time (ms) | vs " << options.reference << " | Initializer (ms) | Cost | vs "
+    << options.cost_reference << " |\n";
+  s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& c : cells) {
+    s << "| " << c.scene << " | " << c.planner << " | " << c.problems << " | "
+      << Fixed(static_cast<double>(c.accepted) / std::max(1, c.problems), 3) << " | "
+      << Fixed(c.iterations_mean, 2) << " (" << Fixed(c.iterations_median, 1) << ") | "
+      << (c.is_reference ? "ref" : Percent(c.iterations_vs_reference.relative_change) +
+                                       PValue(c.iterations_vs_reference.wilcoxon_p))
+      << " | " << Fixed(c.total_ms_mean, 3) << " | "
+      << (c.is_reference ? "ref" : Percent(c.time_vs_reference.relative_change) +
+                                       PValue(c.time_vs_reference.wilcoxon_p))
+      << " | " << Fixed(c.init_ms_mean, 3) << " | " << Fixed(c.cost_mean, 2) << " | "
+      << (c.is_cost_reference ? "ref" : Percent(c.cost_vs_cost_reference.relative_change)) << " |\n";
+  }
+  s << "\nTimes are wall-clock per replanning problem (initializer + optimizer); costs are the "
+       "optimizer's final cost (for a planner that does not optimize, its guess's cost). "
+       "Changes are paired over the same problems: mean(planner) / mean(reference) - 1, "
+       "Wilcoxon signed-rank p.\n";
+  return s.str();
+}
+
+nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const SolvesOptions& options) {
+  nlohmann::json cells = nlohmann::json::array();
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  for (const auto& c : BuildCells(problems, options)) {
+    cells.push_back({{"scene", c.scene},
+                     {"planner", c.planner},
+                     {"problems", c.problems},
+                     {"accepted", c.accepted},
+                     {"iterations_mean", number(c.iterations_mean)},
+                     {"iterations_median", number(c.iterations_median)},
+                     {"total_ms_mean", number(c.total_ms_mean)},
+                     {"total_cpu_ms_mean", number(c.total_cpu_ms_mean)},
+                     {"init_ms_mean", number(c.init_ms_mean)},
+                     {"cost_mean", number(c.cost_mean)},
+                     {"iterations_vs_reference", PairedJson(c.iterations_vs_reference)},
+                     {"time_vs_reference", PairedJson(c.time_vs_reference)},
+                     {"cost_vs_cost_reference", PairedJson(c.cost_vs_cost_reference)}});
+  }
+  return {{"reference", options.reference}, {"cost_reference", options.cost_reference},
+          {"cells", cells}};
+}
+
+std::string CasesMarkdown(const std::vector<SolvedProblem>& problems, const CasesOptions& options) {
+  const CasesAnalysis a = Analyse(problems, options);
+  std::ostringstream s;
+  s << "| Case | Metric |";
+  for (const auto& label : options.starts) s << " " << label << " start |";
+  for (const auto& label : a.others) s << " " << label << " |";
+  s << "\n|---|---|";
+  for (size_t i = 0; i < options.starts.size() + a.others.size(); ++i) s << "---:|";
+  s << "\n";
+  int number = 0;
+  for (const Case* c : a.ranked) {
+    ++number;
+    double best_cost = std::numeric_limits<double>::infinity();
+    double best_time = best_cost;
+    for (const auto* p : c->starts) {
+      best_cost = std::min(best_cost, p->cost);
+      best_time = std::min(best_time, p->total_ms);
+    }
+    auto bold = [](const std::string& text, bool on) { return on ? "**" + text + "**" : text; };
+    s << "| Case " << number << " (" << c->starts.front()->label << ") | Trajectory cost |";
+    // Bold: the best of the starts (as the paper's table), not the other planners.
+    auto cost = [&](const SolvedProblem* p, bool is_start) {
+      if (p == nullptr) return std::string("–");
+      return bold(Fixed(p->cost, 2), is_start && p->cost == best_cost) +
+             (p->accepted ? "" : " (rejected)");
+    };
+    for (const auto* p : c->starts) s << " " << cost(p, true) << " |";
+    for (const auto& [label, p] : c->others) s << " " << cost(p, false) << " |";
+    s << "\n| | Computation time (ms) |";
+    for (const auto* p : c->starts) s << " " << bold(Fixed(p->total_ms, 3), p->total_ms == best_time) << " |";
+    for (const auto& [label, p] : c->others) s << " " << (p ? Fixed(p->total_ms, 3) : "–") << " |";
+    s << "\n| | Lands in |";
+    for (size_t i = 0; i < c->starts.size(); ++i) s << " |";
+    for (const auto& [label, p] : c->others) {
+      if (p == nullptr || p->path.empty()) {
+        s << " – |";
+        continue;
+      }
+      const auto [starts, distance] = LandsIn(*c, *p, options.starts, options.distinct_m);
+      s << " " << starts << " (" << Fixed(distance, 2) << " m) |";
+    }
+    s << "\n";
+  }
+  s << "\n(rejected): the flight would not fly it (map clearance below the vehicle radius).\n\n"
+    << a.eligible.size() << " problems solved by every start; " << a.distinct
+    << " of them with results in different local optima (two start paths more than "
+    << Fixed(options.distinct_m, 2) << " m apart). Cases: the " << a.ranked.size()
+    << " of those with the largest cost spread. Cheapest start:";
+  for (const auto& label : options.starts) {
+    s << " " << label << " " << (a.cheapest_start.count(label) ? a.cheapest_start.at(label) : 0);
+  }
+  s << ".";
+  for (const auto& label : a.others) {
+    const int solved = a.others_solved.count(label) ? a.others_solved.at(label) : 0;
+    const int best = a.reaches_best.count(label) ? a.reaches_best.at(label) : 0;
+    s << " " << label << " reaches the best start's cost (within 1%) in " << best << " of "
+      << solved << ".";
+  }
+  s << "\n";
+  return s.str();
+}
+
+nlohmann::json CasesJson(const std::vector<SolvedProblem>& problems, const CasesOptions& options) {
+  const CasesAnalysis a = Analyse(problems, options);
+  nlohmann::json cases = nlohmann::json::array();
+  for (const Case* c : a.ranked) {
+    nlohmann::json entry = {{"problem", c->pair_key},
+                            {"label", c->starts.front()->label},
+                            {"cost_spread", c->spread}};
+    for (size_t i = 0; i < c->starts.size(); ++i) {
+      entry["starts"][options.starts[i]] = {{"cost", c->starts[i]->cost},
+                                            {"total_ms", c->starts[i]->total_ms},
+                                            {"lateral_offset_m", c->starts[i]->lateral_offset_m}};
+    }
+    for (const auto& [label, p] : c->others) {
+      if (p == nullptr) continue;
+      const auto [start, distance] = LandsIn(*c, *p, options.starts, options.distinct_m);
+      entry["others"][label] = {{"cost", std::isfinite(p->cost) ? nlohmann::json(p->cost) : nlohmann::json()},
+                                {"total_ms", p->total_ms},
+                                {"lands_in", start},
+                                {"distance_m", std::isfinite(distance) ? nlohmann::json(distance) : nlohmann::json()}};
+    }
+    cases.push_back(entry);
+  }
+  return {{"starts", options.starts},
+          {"eligible_problems", a.eligible.size()},
+          {"distinct_optima_problems", a.distinct},
+          {"cheapest_start", a.cheapest_start},
+          {"reaches_best_start", a.reaches_best},
+          {"others_solved", a.others_solved},
+          {"cases", cases}};
+}
+
+}  // namespace warmstart::reports

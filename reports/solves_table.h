@@ -1,0 +1,55 @@
+#pragma once
+
+// Tables of "solves" sweeps (warmstart.solves/1 records: the replanning problems of recorded
+// flights, each solved by every planner; see benchmarks/sweep/solves_runner.h).
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace warmstart::reports {
+
+// One problem as solved by one planner, flattened out of the records.
+struct SolvedProblem {
+  std::string scene, planner, initializer, pair_key, fingerprint;
+  std::string label;  // "poles seed 3, replan 7 at t = 7.0 s"
+  bool accepted = false;
+  double iterations = 0, total_ms = 0, total_cpu_ms = 0, init_ms = 0, cost = 0;  // cost: NaN if none
+  double lateral_offset_m = 0, guess_lateral_offset_m = 0;
+  std::vector<std::vector<double>> path;  // the result sampled at evenly spaced times
+};
+
+// Every problem of every record. A problem solved by two planners under the same pair key
+// (scene, seeds, index) must have the same fingerprint: else an InputError (not the same
+// problem: the source flights differed).
+std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs);
+
+// Per scene (and "all") and planner: problems, accepted share, mean and median iterations,
+// mean total time (wall and CPU, initializer included) and initializer time, mean final cost,
+// the cost gap to `cost_reference` over the problems both solved (mean of theirs / mean of ours
+// - 1), and the paired change of iterations and total time against `reference` with a Wilcoxon
+// signed-rank p-value. Empty reference names skip those columns.
+struct SolvesOptions {
+  std::string reference;       // e.g. the uniform planner's label
+  std::string cost_reference;  // e.g. the multistart expert's label
+};
+std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const SolvesOptions& options);
+nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const SolvesOptions& options);
+
+// The multimodality study (the paper's Table cost_of_cases): among the problems every `starts`
+// planner returned a trajectory for (accepted or not: a start may end in a colliding optimum), those whose results lie in different local optima (two paths more than
+// distinct_m apart at some sample), ranked by the spread of their costs ((max - min) / min);
+// the first `cases` with the cost and time of each start, and for each other planner its cost,
+// time and the start whose optimum it lands in (nearest path, mean distance; "none" when that
+// is more than distinct_m). Ends with counts over all problems: how often each start is the
+// cheapest, and how often each other planner reaches (within 1%) the cheapest of the starts.
+struct CasesOptions {
+  std::vector<std::string> starts;  // planner labels, e.g. straight, left, right
+  int cases = 3;
+  double distinct_m = 0.3;
+};
+std::string CasesMarkdown(const std::vector<SolvedProblem>& problems, const CasesOptions& options);
+nlohmann::json CasesJson(const std::vector<SolvedProblem>& problems, const CasesOptions& options);
+
+}  // namespace warmstart::reports

@@ -1,0 +1,288 @@
+#!/usr/bin/env bash
+# Regenerates the paper's results into reports/paper/ (see reports/paper/README.md).
+#
+#   scripts/reproduce-paper.sh [--quick] [--skip STEP[,STEP...]] [--jobs N]
+#
+# Steps (each timed; seconds per step and the total go to reports/paper/timing.md):
+#   planning  sweep benchmarks/configs/paper-planning.json -> out/paper/planning; Markdown, LaTeX
+#             and JSON tables
+#   tracking  sweep benchmarks/configs/paper-tracking.json -> out/paper/tracking; tables
+#   cases     sweep benchmarks/configs/paper-cases.json -> out/paper/cases; tables
+#   solves    sweep benchmarks/configs/neural-solves.json -> out/paper/neural-solves; tables
+#   figures   scripts/plot_report.py on the planning sweep, plus one traced NEO flight per scene
+#   summary   scripts/paper_summary.py: claim | paper | measured here | holds?
+#
+# Sweeps run with --resume: an interrupted run picks up where it stopped (and the step time then
+# counts only the flights flown this time; timing.md says how many were already recorded).
+#
+# --quick  smoke test: the same steps on configs cut to 2 scenes x 2 world seeds (solves: at most
+#          3 problems a flight), into out/paper-quick (wiped first) with the reports in a fresh
+#          temporary directory (printed at the end), never into reports/paper/.
+# --skip   leave steps out, e.g. --skip cases,solves
+# --jobs   flights in parallel (default: $JOBS, else 2)
+#
+# Builds ./build (Release, target warmstart) when ./build/apps/warmstart is missing.
+#
+# Environment: JOBS (default 2); WARMSTART_BIN, a warmstart binary to use instead of
+# ./build/apps/warmstart (then nothing is built); PYTHON, the interpreter for the Python scripts
+# (default: python3, or /usr/bin/python3 when python3 on PATH lacks matplotlib).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PYTHON_SET_BY_USER="${PYTHON:+1}"
+
+QUICK=0
+SKIP=","
+JOBS="${JOBS:-2}"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) QUICK=1 ;;
+    --skip) SKIP="${SKIP}${2:?--skip needs a list of steps},"; shift ;;
+    --skip=*) SKIP="${SKIP}${1#--skip=}," ;;
+    --jobs) JOBS="${2:?--jobs needs a number}"; shift ;;
+    --jobs=*) JOBS="${1#--jobs=}" ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
+    *) echo "reproduce-paper: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+  shift
+done
+for step in $(echo "$SKIP" | tr ',' ' '); do
+  case "$step" in
+    planning|tracking|cases|solves|figures|summary) ;;
+    *) echo "reproduce-paper: --skip: unknown step '$step' (planning, tracking, cases, solves," \
+            "figures, summary)" >&2; exit 2 ;;
+  esac
+done
+if ! [[ "$JOBS" =~ ^[1-9][0-9]*$ ]]; then
+  echo "reproduce-paper: --jobs / JOBS must be a positive integer, got '$JOBS'" >&2
+  exit 2
+fi
+skipped() { [[ "$SKIP" == *",$1,"* ]]; }
+
+BIN="${WARMSTART_BIN:-./build/apps/warmstart}"
+if [ -n "${WARMSTART_BIN:-}" ] && [ ! -x "$BIN" ]; then
+  echo "reproduce-paper: WARMSTART_BIN=$BIN is not an executable" >&2
+  exit 2
+fi
+PYTHON="${PYTHON:-python3}"
+if [ -z "${PYTHON_SET_BY_USER:-}" ] && ! "$PYTHON" -c 'import matplotlib' 2>/dev/null &&
+   [ -x /usr/bin/python3 ] && /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  PYTHON=/usr/bin/python3  # e.g. a pyenv python3 first on PATH without Debian's matplotlib
+fi
+PLANNING_CONFIG=benchmarks/configs/paper-planning.json
+# The extra columns of the planning table (previous-solution warm start, NN-only), flown on the
+# same scenes and seeds as a second sweep and merged into the one table.
+PLANNING_EXTRA_CONFIG=benchmarks/configs/paper-planning-extra.json
+TRACKING_CONFIG=benchmarks/configs/paper-tracking.json
+CASES_CONFIG=benchmarks/configs/paper-cases.json
+SOLVES_CONFIG=benchmarks/configs/neural-solves.json
+if [ "$QUICK" = 1 ]; then
+  OUT=out/paper-quick
+  REPORTS="$(mktemp -d "${TMPDIR:-/tmp}/warmstart-paper-quick.XXXXXX")"
+  rm -rf "$OUT"
+else
+  OUT=out/paper
+  REPORTS=reports/paper
+fi
+FIGURES="$REPORTS/figures"
+LOGS="$OUT/logs"
+TIMING="$REPORTS/timing.md"
+mkdir -p "$REPORTS" "$LOGS" "$OUT/configs"
+
+# ---- bookkeeping: step times, written to timing.md after every step --------------------------
+STEP_NAMES=()
+STEP_SECONDS=()
+STEP_NOTES=()
+START_ALL=$(date +%s.%N)
+STARTED_AT="$(date -u +%Y-%m-%dT%H:%M:%SZ)"
+COMMIT="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+if [ -n "$(git status --porcelain --untracked-files=no 2>/dev/null)" ]; then
+  COMMIT="$COMMIT (with uncommitted changes)"
+fi
+CPU_MODEL="$(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n1)"
+CPU_MODEL="${CPU_MODEL:-unknown}"
+
+seconds_since() { "$PYTHON" -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" \
+  "$1" "$(date +%s.%N)"; }
+
+write_timing() {
+  local total
+  total=$(seconds_since "$START_ALL")
+  {
+    echo "# Timing of scripts/reproduce-paper.sh"
+    echo
+    echo "- date: $STARTED_AT (UTC, start)"
+    echo "- commit: $COMMIT"
+    echo "- nproc: $(nproc)"
+    echo "- CPU: $CPU_MODEL"
+    echo "- jobs: $JOBS (flights in parallel)"
+    if [ "$QUICK" = 1 ]; then echo "- mode: --quick (cut-down configs, not the paper's numbers)"; fi
+    echo
+    echo "| step | seconds | notes |"
+    echo "|---|---:|---|"
+    local i
+    for i in "${!STEP_NAMES[@]}"; do
+      echo "| ${STEP_NAMES[$i]} | ${STEP_SECONDS[$i]} | ${STEP_NOTES[$i]} |"
+    done
+    echo "| **total** | **$total** | wall clock of the whole script so far |"
+    echo
+    echo "Sweeps run with \`--resume\`: a step's seconds cover only the flights flown in this" \
+         "invocation (see the notes). Logs of every step: \`$LOGS/\`."
+  } > "$TIMING"
+}
+
+# run_step NAME NOTE-FUNCTION COMMAND...: runs COMMAND with its output also in $LOGS/NAME.log,
+# records the seconds.
+CURRENT_NOTE=""
+run_step() {
+  local name="$1"; shift
+  local t0 log="$LOGS/$name.log"
+  echo "==> [$name] $*"
+  t0=$(date +%s.%N)
+  "$@" 2>&1 | tee "$log"
+  STEP_NAMES+=("$name")
+  STEP_SECONDS+=("$(seconds_since "$t0")")
+  STEP_NOTES+=("$CURRENT_NOTE")
+  CURRENT_NOTE=""
+  write_timing
+}
+
+# The sweep's own last line, e.g. "sweep paper-planning: 720 runs in 812 s (0 already recorded),
+# 41 unsuccessful, 0 errors -> out/paper/planning/runs.jsonl".
+sweep_note() { grep -E '^sweep .*runs in' "$LOGS/$1.log" | tail -n1 | sed 's/|/\\|/g' || true; }
+
+# quick_config SRC DST: SRC cut to 2 scenes and 2 world seeds (solves: at most 3 problems a flight).
+quick_config() {
+  "$PYTHON" - "$1" "$2" <<'EOF'
+import json, sys
+src, dst = sys.argv[1], sys.argv[2]
+with open(src) as f:
+    c = json.load(f)
+c["name"] = c.get("name", "sweep") + "-quick"
+for key in ("scenes", "world_seeds"):
+    if isinstance(c.get(key), list):
+        c[key] = c[key][:2]
+if "runs_per_cell" in c:
+    c["runs_per_cell"] = 1
+if c.get("experiment") == "solves":
+    solves = c.setdefault("solves", {})
+    if solves.get("max_problems_per_flight", 0) in (0, None) or solves["max_problems_per_flight"] > 3:
+        solves["max_problems_per_flight"] = 3
+with open(dst, "w") as f:
+    json.dump(c, f, indent=2)
+EOF
+}
+
+# config_for NAME SRC: the config a sweep step runs (SRC, or its quick cut).
+config_for() {
+  if [ ! -f "$2" ]; then
+    echo "reproduce-paper: $2 not found (skip the step with --skip $1)" >&2
+    exit 1
+  fi
+  if [ "$QUICK" = 1 ]; then
+    quick_config "$2" "$OUT/configs/$(basename "$2")"
+    echo "$OUT/configs/$(basename "$2")"
+  else
+    echo "$2"
+  fi
+}
+
+# ---- build -----------------------------------------------------------------------------------
+if [ -z "${WARMSTART_BIN:-}" ] && [ ! -x "$BIN" ]; then
+  run_step build bash -c "cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2 --target warmstart"
+fi
+
+# report_tables DIR TABLE BASENAME [latex]: Markdown (+ LaTeX) + JSON tables into $REPORTS.
+# DIR may be several directories separated by spaces (merged into one table).
+report_tables() {
+  local dirs=($1) table="$2" base="$3" latex="${4:-}"
+  "$BIN" report "${dirs[@]}" --table "$table" -o "$REPORTS/$base.md"
+  if [ -n "$latex" ]; then
+    "$BIN" report "${dirs[@]}" --table "$table" --format latex -o "$REPORTS/$base.tex"
+  fi
+  "$BIN" report "${dirs[@]}" --table "$table" --format json -o "$REPORTS/$base.json"
+  echo "wrote $REPORTS/$base.md${latex:+, $base.tex}, $base.json"
+}
+
+# sweep_and_report STEP CONFIG OUTDIR TABLE BASENAME [latex]
+sweep_and_report() {
+  local step="$1" config="$2" dir="$3" table="$4" base="$5" latex="${6:-}"
+  run_step "$step-sweep" "$BIN" sweep "$config" --out "$dir" --jobs "$JOBS" --resume
+  STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note "$step-sweep")"
+  write_timing
+  run_step "$step-report" report_tables "$dir" "$table" "$base" "$latex"
+}
+
+# fly_traces DIR SCENE...: one traced NEO flight per scene (world seed 1, fly's default run seed).
+fly_traces() {
+  local dir="$1" scene; shift
+  mkdir -p "$dir"
+  for scene in "$@"; do
+    "$BIN" fly --scene "$scene" --seed 1 --initializer neural --trace "$dir/$scene.json"
+  done
+}
+
+# ---- a. b. planning ----------------------------------------------------------------------------
+if ! skipped planning; then
+  PLANNING_RUN=$(config_for planning "$PLANNING_CONFIG")
+  PLANNING_EXTRA_RUN=$(config_for planning "$PLANNING_EXTRA_CONFIG")
+  run_step planning-sweep "$BIN" sweep "$PLANNING_RUN" --out "$OUT/planning" --jobs "$JOBS" --resume
+  STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note planning-sweep)"
+  run_step planning-extra-sweep "$BIN" sweep "$PLANNING_EXTRA_RUN" --out "$OUT/planning-extra" \
+    --jobs "$JOBS" --resume
+  STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note planning-extra-sweep)"
+  write_timing
+  run_step planning-report report_tables "$OUT/planning $OUT/planning-extra" planning planning latex
+fi
+
+# ---- c. tracking -------------------------------------------------------------------------------
+if ! skipped tracking; then
+  TRACKING_RUN=$(config_for tracking "$TRACKING_CONFIG")
+  sweep_and_report tracking "$TRACKING_RUN" "$OUT/tracking" tracking tracking
+fi
+
+# ---- d. cases ----------------------------------------------------------------------------------
+if ! skipped cases; then
+  CASES_RUN=$(config_for cases "$CASES_CONFIG")
+  sweep_and_report cases "$CASES_RUN" "$OUT/cases" cases cases
+fi
+
+# ---- e. solves ---------------------------------------------------------------------------------
+if ! skipped solves; then
+  SOLVES_RUN=$(config_for solves "$SOLVES_CONFIG")
+  sweep_and_report solves "$SOLVES_RUN" "$OUT/neural-solves" solves neural-solves
+fi
+
+# ---- f. figures --------------------------------------------------------------------------------
+if ! skipped figures; then
+  if [ ! -f "$OUT/planning/runs.jsonl" ]; then
+    echo "reproduce-paper: figures need $OUT/planning/runs.jsonl (run the planning step)" >&2
+    exit 1
+  fi
+  # One traced NEO flight per scene of the planning config.
+  FIGURES_CONFIG=$(config_for figures "$PLANNING_CONFIG")
+  SCENE_LIST=$("$PYTHON" -c 'import json, sys; print("\n".join(json.load(open(sys.argv[1]))["scenes"]))' \
+    "$FIGURES_CONFIG")
+  mapfile -t SCENES <<< "$SCENE_LIST"
+  TRACES=()
+  for scene in "${SCENES[@]}"; do TRACES+=("$OUT/traces/$scene.json"); done
+  run_step figures-traces fly_traces "$OUT/traces" "${SCENES[@]}"
+  rm -rf "$FIGURES"
+  run_step figures-plots "$PYTHON" scripts/plot_report.py "$OUT/planning" "$OUT/planning-extra" -o "$FIGURES" \
+    --formats png --traces "${TRACES[@]}"
+fi
+
+# ---- g. summary --------------------------------------------------------------------------------
+write_timing
+if ! skipped summary; then
+  SUMMARY_ARGS=(--planning "$REPORTS/planning.json" --timing "$TIMING" -o "$REPORTS/summary.md")
+  if [ -f "$REPORTS/tracking.json" ]; then SUMMARY_ARGS+=(--tracking "$REPORTS/tracking.json"); fi
+  if [ -f "$REPORTS/neural-solves.json" ]; then
+    SUMMARY_ARGS+=(--solves "$REPORTS/neural-solves.json")
+  fi
+  run_step summary "$PYTHON" scripts/paper_summary.py "${SUMMARY_ARGS[@]}"
+fi
+write_timing
+
+echo
+echo "reproduce-paper: done in $(seconds_since "$START_ALL") s; reports in $REPORTS/"
+ls -1 "$REPORTS"
