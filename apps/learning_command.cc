@@ -110,8 +110,9 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
   struct Options {
     std::string data, out, model_json = "{}", lr_schedule = "none";
     int epochs = 30, batch = 64, threads = 1, hypotheses = 1;
-    double lr = 1e-3, val_fraction = 0.1;
+    double lr = 1e-3, val_fraction = 0.1, weight_decay = 0.0;
     uint64_t seed = 1;
+    bool mirror = false;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app->add_subcommand(
@@ -126,6 +127,10 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--val-fraction", opt->val_fraction, "held-out validation fraction")
       ->capture_default_str();
+  cmd->add_option("--weight-decay", opt->weight_decay, "Adam's L2 weight decay")
+      ->capture_default_str();
+  cmd->add_flag("--mirror", opt->mirror,
+                "also train on every training sample's mirror image (left and right swapped)");
   cmd->add_option("--threads", opt->threads, "libtorch threads (1: deterministic)")
       ->capture_default_str();
   cmd->add_option("--hypotheses", opt->hypotheses, "k predictions (winner-takes-all when > 1)")
@@ -141,6 +146,8 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
     config.lr_schedule = opt->lr_schedule;
     config.seed = opt->seed;
     config.val_fraction = opt->val_fraction;
+    config.weight_decay = opt->weight_decay;
+    config.mirror = opt->mirror;
     config.threads = opt->threads;
     nlohmann::json model_json;
     try {

@@ -208,6 +208,25 @@ DatasetSample MakeSample(const Observation& obs, const InitialGuess& expert_solu
   return s;
 }
 
+DatasetSample MirrorSample(const DatasetSample& sample, int width_px, int height_px,
+                           int dimension) {
+  DatasetSample out = sample;
+  for (int v = 0; v < height_px; ++v) {
+    const float* row = sample.depth_m.data() + static_cast<size_t>(v) * width_px;
+    float* dst = out.depth_m.data() + static_cast<size_t>(v) * width_px;
+    for (int u = 0; u < width_px; ++u) dst[u] = row[width_px - 1 - u];
+  }
+  const double d[3] = {1, -1, 1};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out.inertial[3 + 3 * r + c] = sample.inertial[3 + 3 * r + c] * d[r] * d[c];
+  }
+  for (int offset : {0, 12, 15, 18, 21}) out.inertial[offset + 1] = -sample.inertial[offset + 1];
+  for (size_t i = 1; i < out.waypoints_body_m.size(); i += dimension) {
+    out.waypoints_body_m[i] = -sample.waypoints_body_m[i];
+  }
+  return out;
+}
+
 const char* ToString(DropReason reason) {
   switch (reason) {
     case DropReason::kExpertFailed:

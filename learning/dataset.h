@@ -56,6 +56,9 @@ Eigen::Isometry3d BodyFrameOfPlanningStart(const Observation& obs);
 //   [18, 21) target position R^T (p_target - p0)
 //   [21, 24) target velocity R^T v_target
 constexpr int kInertialSize = 24;
+// Where InertialVector puts the body-frame start and target positions (3 values each).
+constexpr int kInertialStartPosition = 12;
+constexpr int kInertialTargetPosition = 18;
 using InertialVector24 = Eigen::Matrix<double, kInertialSize, 1>;
 InertialVector24 InertialVector(const Observation& obs);
 
@@ -75,6 +78,13 @@ struct DatasetSample {
   std::vector<float> waypoints_body_m;  // D * (M-1), planning body frame
   std::vector<float> durations_s;       // M
 };
+
+// The same situation reflected in the body x-z plane (left and right swapped): the depth image
+// flipped horizontally (exact for a centred principal point), every body-frame y component
+// negated (velocity, start and target states, waypoints), the attitude as D R D with
+// D = diag(1, -1, 1) (still a rotation, gravity reflected with the rest); durations unchanged.
+// For training-set augmentation; Mirror(Mirror(s)) == s.
+DatasetSample MirrorSample(const DatasetSample& sample, int width_px, int height_px, int dimension);
 
 // Builds a sample from the observation the expert planned on and its optimized solution
 // (waypoints in the world frame).

@@ -1,5 +1,7 @@
 #include "learning/fast_net.h"
 
+#include "learning/dataset.h"
+
 namespace warmstart::learning {
 namespace {
 
@@ -77,6 +79,20 @@ Eigen::VectorXf FastNet::Forward(const float* depth, const float* inertial_in) c
   for (size_t i = 0; i < head.size(); ++i) {
     features = head[i].weight * features + head[i].bias;
     if (i + 1 < head.size()) LeakyRelu(slope, &features);
+  }
+  if (residual_pieces > 0) {
+    const int d = residual_dimension, m = residual_pieces;
+    const int per_hypothesis = static_cast<int>(features.size()) / hypotheses;
+    for (int k = 0; k < hypotheses; ++k) {
+      for (int j = 1; j < m; ++j) {
+        for (int a = 0; a < d; ++a) {
+          const float start = inertial_in[kInertialStartPosition + a];
+          const float target = inertial_in[kInertialTargetPosition + a];
+          features(k * per_hypothesis + (j - 1) * d + a) +=
+              start + (target - start) * (static_cast<float>(j) / static_cast<float>(m));
+        }
+      }
+    }
   }
   return features;
 }

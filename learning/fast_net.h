@@ -40,6 +40,8 @@ struct FastNet {
   FastLinear depth_fc;
   std::vector<FastLinear> inertial;  // each followed by LeakyReLU
   std::vector<FastLinear> head;      // each but the last followed by LeakyReLU
+  // Residual waypoints (ModelConfig::waypoint_residual): D and M, 0 when off.
+  int residual_dimension = 0, residual_pieces = 0, hypotheses = 1;
 
   // depth: height x width metres (row-major), inertial: 24 raw values. Returns the raw outputs
   // (k x (waypoints, taus)), as the torch module's forward. Thread-safe (no shared scratch).

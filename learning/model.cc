@@ -55,6 +55,7 @@ void ModelConfig::Read(JsonObjectReader* r) {
   leaky_relu_slope = r->NonNegativeNumber("leaky_relu_slope", leaky_relu_slope);
   hypotheses = r->Integer("hypotheses", hypotheses);
   if (hypotheses < 1 || hypotheses > 64) r->Fail("hypotheses", "an integer in [1, 64]", hypotheses);
+  waypoint_residual = r->Bool("waypoint_residual", waypoint_residual);
   if (r->Has("depth_input")) {
     JsonObjectReader depth = r->Object("depth_input");
     depth_input.Read(&depth);
@@ -82,6 +83,7 @@ nlohmann::json ModelConfig::ToJson() const {
           {"head_hidden", head_hidden},
           {"leaky_relu_slope", leaky_relu_slope},
           {"hypotheses", hypotheses},
+          {"waypoint_residual", waypoint_residual},
           {"depth_input", depth_input.ToJson()},
           {"piece_count", piece_count},
           {"dimension", dimension},
@@ -246,7 +248,20 @@ torch::Tensor NeoNetImpl::forward(const torch::Tensor& depth_m, const torch::Ten
   const torch::Tensor visual = torch::leaky_relu(depth_fc_->forward(encoded), slope);
   const torch::Tensor inert = inertial_mlp_->forward((inertial - inertial_mean_) / inertial_std_);
   const torch::Tensor features = torch::cat({visual, inert}, 1);
-  return head_->forward(features).view({-1, config_.hypotheses, config_.outputs_per_hypothesis()});
+  torch::Tensor out =
+      head_->forward(features).view({-1, config_.hypotheses, config_.outputs_per_hypothesis()});
+  if (config_.waypoint_residual) {
+    // The straight-line waypoints (FastNet::Forward adds the same), waypoint-major like the
+    // outputs; zeros on the taus.
+    const int d = config_.dimension, m = config_.piece_count;
+    const torch::Tensor start = inertial.narrow(1, kInertialStartPosition, d);
+    const torch::Tensor target = inertial.narrow(1, kInertialTargetPosition, d);
+    std::vector<torch::Tensor> parts;
+    for (int j = 1; j < m; ++j) parts.push_back(start + (target - start) * (double(j) / m));
+    parts.push_back(torch::zeros({inertial.size(0), m}, inertial.options()));
+    out = out + torch::cat(parts, 1).unsqueeze(1);
+  }
+  return out;
 }
 
 std::pair<torch::Tensor, torch::Tensor> NeoNetImpl::Decode(const torch::Tensor& raw) const {
@@ -315,6 +330,11 @@ std::unique_ptr<FastNet> NeoNetImpl::BuildFastNet() const {
   fast->height = config_.depth_input.height_px;
   fast->width = config_.depth_input.width_px;
   fast->slope = static_cast<float>(config_.leaky_relu_slope);
+  if (config_.waypoint_residual) {
+    fast->residual_dimension = config_.dimension;
+    fast->residual_pieces = config_.piece_count;
+    fast->hypotheses = config_.hypotheses;
+  }
   fast->stem = FoldConv(stem_, stem_bn_, depth_scale_.item<double>());
   for (const auto& block : blocks_) {
     FastResidualBlock b;

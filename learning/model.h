@@ -5,7 +5,9 @@
 //   depth (1 x H x W, metres / depth_scale_m) -> encoder -> Linear -> 24 visual features
 //   inertial 24-vector, (x - mean) / std    -> MLP [48, 24, 24] -> 24 inertial features
 //   concat (48) -> MLP hidden [48, 96, 96] -> Linear -> k x (D (M-1) waypoints + M taus)
-//   waypoints: body frame of the planning start, metres
+//   waypoints: body frame of the planning start, metres; with waypoint_residual the network's
+//              outputs are offsets added to the straight-line waypoints start + j/M (target -
+//              start), j = 1..M-1 (the uniform guess), taken from the inertial input
 //   durations: T = (max_s - min_s) / (1 + e^-tau) + min_s (the optimizer's time map), so every
 //              prediction is inside the bounds.
 // LeakyReLU after every hidden layer.
@@ -39,6 +41,10 @@ struct ModelConfig {
   std::vector<int> head_hidden = {48, 96, 96};
   double leaky_relu_slope = 0.01;
   int hypotheses = 1;  // k > 1: winner-takes-all training, k candidates at inference
+  // Predict waypoints as offsets from the straight line start -> target (see the top). Off by
+  // default: on the held-out problems of neural-solves.json it saved fewer iterations (15.4%)
+  // than absolute waypoints (17.0%) with the same data and training.
+  bool waypoint_residual = false;
   // What the data looks like (copied from the dataset meta when training).
   DepthInputConfig depth_input;
   int piece_count = 3;

@@ -59,6 +59,7 @@ nlohmann::json TrainConfig::ToJson() const {
           {"batch_size", batch_size},
           {"learning_rate", learning_rate},
           {"weight_decay", weight_decay},
+          {"mirror", mirror},
           {"lr_schedule", lr_schedule},
           {"lr_step_epochs", lr_step_epochs},
           {"lr_gamma", lr_gamma},
@@ -110,13 +111,30 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
   model_config.min_piece_duration_s = meta.min_piece_duration_s;
   model_config.max_piece_duration_s = meta.max_piece_duration_s;
 
-  const auto [train_idx, val_idx] = SplitIndices(samples.size(), config.val_fraction, config.seed);
+  const auto [split_train_idx, val_idx] =
+      SplitIndices(samples.size(), config.val_fraction, config.seed);
+  // The training set: the split's samples, and with `mirror` their mirror images after them
+  // (validation stays unmirrored).
+  std::vector<DatasetSample> mirrored;
+  std::vector<size_t> train_idx = split_train_idx;
+  const std::vector<DatasetSample>* train_samples = &samples;
+  if (config.mirror) {
+    mirrored.reserve(2 * split_train_idx.size());
+    for (size_t i : split_train_idx) mirrored.push_back(samples[i]);
+    for (size_t i : split_train_idx) {
+      mirrored.push_back(
+          MirrorSample(samples[i], meta.depth.width_px, meta.depth.height_px, meta.dimension));
+    }
+    train_idx.resize(mirrored.size());
+    for (size_t i = 0; i < train_idx.size(); ++i) train_idx[i] = i;
+    train_samples = &mirrored;
+  }
   NeoModel model(model_config, config.seed);
   model.set_normalization(
-      InputNormalization::FromSamples(samples, train_idx, meta.depth.max_range_m));
+      InputNormalization::FromSamples(*train_samples, train_idx, meta.depth.max_range_m));
   NeoNetImpl& net = *model.impl()->net;
 
-  const SampleTensors train = StackSamples(samples, train_idx, model_config);
+  const SampleTensors train = StackSamples(*train_samples, train_idx, model_config);
   const SampleTensors val = StackSamples(samples, val_idx, model_config);
   torch::optim::Adam optimizer(
       net.parameters(),

@@ -18,6 +18,7 @@ struct TrainConfig {
   int batch_size = 64;
   double learning_rate = 1e-3;       // Adam
   double weight_decay = 0.0;         // Adam's L2 term
+  bool mirror = false;               // add every training sample's mirror image (MirrorSample)
   std::string lr_schedule = "none";  // "none", "step" (x lr_gamma every lr_step_epochs), "cosine"
   int lr_step_epochs = 10;
   double lr_gamma = 0.5;

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "reports/number_format.h"
 #include "reports/run_records.h"
 
 namespace warmstart::reports {
@@ -62,24 +63,6 @@ PairedComparison Compare(const std::vector<const nlohmann::json*>& flights,
   if (c.pairs > 0 && Mean(theirs) != 0) c.relative_change = Mean(mine) / Mean(theirs) - 1;
   c.wilcoxon_p = WilcoxonSignedRankP(differences);
   return c;
-}
-
-std::string Fixed(double value, int digits) {
-  if (!std::isfinite(value)) return "-";
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(digits);
-  out << value;
-  return out.str();
-}
-
-std::string Percent(double fraction) {
-  if (!std::isfinite(fraction)) return "-";
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(1);
-  out << (fraction >= 0 ? "+" : "") << 100 * fraction << "%";
-  return out.str();
 }
 
 // One row of the paper's table: label, value per planner, whether larger is better.

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "reports/number_format.h"
 #include "reports/statistics.h"
 
 namespace warmstart::reports {
@@ -22,24 +23,6 @@ double NumberAt(const nlohmann::json& object, const char* key) {
 
 void AddOnce(std::vector<std::string>* list, const std::string& value) {
   if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
-}
-
-std::string Fixed(double value, int digits) {
-  if (!std::isfinite(value)) return "–";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << value;
-  return s.str();
-}
-
-std::string Percent(double relative) {
-  if (!std::isfinite(relative)) return "–";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(1);
-  s << (relative >= 0 ? "+" : "") << 100.0 * relative << "%";
-  return s.str();
 }
 
 std::string PValue(double p) {
@@ -158,31 +141,29 @@ nlohmann::json PairedJson(const Paired& p) {
           {"wilcoxon_p", number(p.wilcoxon_p)}};
 }
 
-// Largest distance between corresponding samples of two paths (inf when they do not match).
-double MaxDistance(const SolvedProblem& a, const SolvedProblem& b) {
-  if (a.path.empty() || a.path.size() != b.path.size()) return std::numeric_limits<double>::infinity();
-  double d = 0;
+// Distances between corresponding samples of two paths; empty when they do not match.
+std::vector<double> SampleDistances(const SolvedProblem& a, const SolvedProblem& b) {
+  std::vector<double> out;
+  if (a.path.empty() || a.path.size() != b.path.size()) return out;
   for (size_t i = 0; i < a.path.size(); ++i) {
     double s = 0;
     for (size_t k = 0; k < a.path[i].size() && k < b.path[i].size(); ++k) {
       s += (a.path[i][k] - b.path[i][k]) * (a.path[i][k] - b.path[i][k]);
     }
-    d = std::max(d, std::sqrt(s));
+    out.push_back(std::sqrt(s));
   }
-  return d;
+  return out;
+}
+
+// Largest / mean distance between corresponding samples (inf when the paths do not match).
+double MaxDistance(const SolvedProblem& a, const SolvedProblem& b) {
+  const std::vector<double> d = SampleDistances(a, b);
+  return d.empty() ? std::numeric_limits<double>::infinity() : *std::max_element(d.begin(), d.end());
 }
 
 double MeanDistance(const SolvedProblem& a, const SolvedProblem& b) {
-  if (a.path.empty() || a.path.size() != b.path.size()) return std::numeric_limits<double>::infinity();
-  double total = 0;
-  for (size_t i = 0; i < a.path.size(); ++i) {
-    double s = 0;
-    for (size_t k = 0; k < a.path[i].size() && k < b.path[i].size(); ++k) {
-      s += (a.path[i][k] - b.path[i][k]) * (a.path[i][k] - b.path[i][k]);
-    }
-    total += std::sqrt(s);
-  }
-  return total / static_cast<double>(a.path.size());
+  const std::vector<double> d = SampleDistances(a, b);
+  return d.empty() ? std::numeric_limits<double>::infinity() : Mean(d);
 }
 
 struct Case {
@@ -419,7 +400,7 @@ std::string CasesMarkdown(const std::vector<SolvedProblem>& problems, const Case
     s << "| Case " << number << " (" << c->starts.front()->label << ") | Trajectory cost |";
     // Bold: the best of the starts (as the paper's table), not the other planners.
     auto cost = [&](const SolvedProblem* p, bool is_start) {
-      if (p == nullptr) return std::string("–");
+      if (p == nullptr) return std::string("-");
       return bold(Fixed(p->cost, 2), is_start && p->cost == best_cost) +
              (p->accepted ? "" : " (rejected)");
     };
@@ -427,12 +408,12 @@ std::string CasesMarkdown(const std::vector<SolvedProblem>& problems, const Case
     for (const auto& [label, p] : c->others) s << " " << cost(p, false) << " |";
     s << "\n| | Computation time (ms) |";
     for (const auto* p : c->starts) s << " " << bold(Fixed(p->total_ms, 3), p->total_ms == best_time) << " |";
-    for (const auto& [label, p] : c->others) s << " " << (p ? Fixed(p->total_ms, 3) : "–") << " |";
+    for (const auto& [label, p] : c->others) s << " " << (p ? Fixed(p->total_ms, 3) : "-") << " |";
     s << "\n| | Lands in |";
     for (size_t i = 0; i < c->starts.size(); ++i) s << " |";
     for (const auto& [label, p] : c->others) {
       if (p == nullptr || p->path.empty()) {
-        s << " – |";
+        s << " - |";
         continue;
       }
       const auto [starts, distance] = LandsIn(*c, *p, options.starts, options.distinct_m);

@@ -233,6 +233,59 @@ TEST(MakeSampleTest, ExpertSolutionInTheBodyFrameColumnMajor) {
   EXPECT_EQ(s.depth_m.size(), 64u * 48u);
 }
 
+// A reflected world (y -> -y) seen by the reflected drone gives the mirrored sample.
+TEST(MirrorSampleTest, EqualsTheSampleOfTheMirroredObservation) {
+  const Eigen::Matrix3d d = Eigen::Vector3d(1, -1, 1).asDiagonal();
+  DepthInputConfig depth;
+  depth.width_px = 8;
+  depth.height_px = 6;
+  DepthImage image;
+  image.intrinsics.width_px = 8;
+  image.intrinsics.height_px = 6;
+  image.intrinsics.fx_px = image.intrinsics.fy_px = 4;
+  image.intrinsics.cx_px = 4;
+  image.intrinsics.cy_px = 3;
+  DepthImage flipped = image;
+  for (int v = 0; v < 6; ++v) {
+    for (int u = 0; u < 8; ++u) {
+      image.depth_m.push_back(1.0f + 0.3f * u + 0.05f * v);
+      flipped.depth_m.push_back(1.0f + 0.3f * (7 - u) + 0.05f * v);
+    }
+  }
+  Observation obs = RotatedObservation(0.7, 0.1, -0.05);
+  obs.depth = &image;
+  Observation mirrored = obs;
+  mirrored.depth = &flipped;
+  mirrored.T_world_body.linear() = d * obs.T_world_body.linear() * d;
+  mirrored.T_world_body.translation() = d * obs.T_world_body.translation();
+  mirrored.body_velocity = d * obs.body_velocity;
+  for (State* s : {&mirrored.start, &mirrored.target}) {
+    s->position = d * s->position;
+    s->velocity = d * s->velocity;
+  }
+  InitialGuess expert;
+  expert.waypoints.resize(2, 2);
+  expert.waypoints << 3.0, 4.5,  //
+      2.9, 2.4;
+  expert.durations_s = Eigen::Vector3d(1.0, 1.5, 2.0);
+  InitialGuess expert_mirrored = expert;
+  expert_mirrored.waypoints.row(1) *= -1;
+
+  const DatasetSample expected = MakeSample(mirrored, expert_mirrored, depth);
+  const DatasetSample original = MakeSample(obs, expert, depth);
+  const DatasetSample got = MirrorSample(original, 8, 6, 2);
+  for (int i = 0; i < kInertialSize; ++i) EXPECT_NEAR(got.inertial[i], expected.inertial[i], 1e-5) << i;
+  ASSERT_EQ(got.waypoints_body_m.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(got.waypoints_body_m[i], expected.waypoints_body_m[i], 1e-5) << i;
+  EXPECT_EQ(got.depth_m, expected.depth_m);
+  EXPECT_EQ(got.durations_s, original.durations_s);
+  // Twice is the identity.
+  const DatasetSample back = MirrorSample(got, 8, 6, 2);
+  EXPECT_EQ(back.depth_m, original.depth_m);
+  EXPECT_EQ(back.waypoints_body_m, original.waypoints_body_m);
+  for (int i = 0; i < kInertialSize; ++i) EXPECT_EQ(back.inertial[i], original.inertial[i]);
+}
+
 // ---- writer and reader -------------------------------------------------------------------
 
 TEST(DatasetTest, RoundTripAcrossShards) {

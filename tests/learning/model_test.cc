@@ -88,7 +88,9 @@ TEST(NeoModelTest, TheEigenInferencePathMatchesTheTorchForwardPass) {
   odd_stem.dimension = 3;
   ModelConfig with_bn = testing::TinyModelConfig();
   with_bn.batch_norm = true;
-  for (const ModelConfig& c : {ModelConfig{}, odd_stem, with_bn}) {
+  ModelConfig residual = odd_stem;
+  residual.waypoint_residual = true;
+  for (const ModelConfig& c : {ModelConfig{}, odd_stem, with_bn, residual}) {
     NeoModel model(c, 9);
     InputNormalization n = InputNormalization::Identity(4.0);
     for (int i = 0; i < kInertialSize; ++i) {
@@ -98,6 +100,35 @@ TEST(NeoModelTest, TheEigenInferencePathMatchesTheTorchForwardPass) {
     model.set_normalization(n);
     ExpectPredictMatchesTorch(model, SampleFor(c, 1));
     ExpectPredictMatchesTorch(model, SampleFor(c, 2));
+  }
+}
+
+// With waypoint_residual the same weights give the same outputs plus the straight-line
+// waypoints start + j/M (target - start) of the inertial input.
+TEST(NeoModelTest, ResidualWaypointsAddTheStraightLine) {
+  ModelConfig plain = testing::TinyModelConfig();
+  plain.dimension = 3;
+  plain.hypotheses = 2;
+  ModelConfig residual = plain;
+  residual.waypoint_residual = true;
+  const NeoModel a(plain, 5), b(residual, 5);
+  DatasetSample sample = SampleFor(plain, 3);
+  for (int i = 0; i < 3; ++i) {
+    sample.inertial[kInertialStartPosition + i] = 0.1f * i;
+    sample.inertial[kInertialTargetPosition + i] = 2.0f + i;
+  }
+  const std::vector<float> ra = a.RawOutputs({sample}), rb = b.RawOutputs({sample});
+  const int m = plain.piece_count, p = plain.outputs_per_hypothesis();
+  for (int k = 0; k < 2; ++k) {
+    for (int j = 1; j < m; ++j) {
+      for (int d = 0; d < 3; ++d) {
+        const double start = sample.inertial[kInertialStartPosition + d];
+        const double target = sample.inertial[kInertialTargetPosition + d];
+        const int i = k * p + (j - 1) * 3 + d;
+        EXPECT_NEAR(rb[i] - ra[i], start + (target - start) * j / m, 1e-5) << k << j << d;
+      }
+    }
+    for (int i = plain.waypoint_values(); i < p; ++i) EXPECT_EQ(rb[k * p + i], ra[k * p + i]);
   }
 }
 
