@@ -71,6 +71,7 @@ struct MetricRow {
   std::function<double(const PlanningCell&)> value;
   int digits;
   bool larger_is_better;
+  bool zero_competes = true;  // false: a 0 is not "best" (a planner that never optimizes)
 };
 
 std::vector<MetricRow> PaperRows() {
@@ -81,20 +82,23 @@ std::vector<MetricRow> PaperRows() {
       {"Avg. Replanning Time (ms)",
        [](const PlanningCell& c) { return c.replan_time_ms.mean_successful; }, 3, false},
       {"Avg. Opt. Iterations", [](const PlanningCell& c) { return c.iterations.mean_successful; },
-       2, false},
+       2, false, false},
   };
 }
 
 // Index of the best finite value (ties: all of them), for bolding.
-std::vector<bool> Best(const std::vector<double>& values, bool larger_is_better, int digits) {
+std::vector<bool> Best(const std::vector<double>& values, const MetricRow& row) {
+  const bool larger_is_better = row.larger_is_better;
+  const int digits = row.digits;
+  auto competes = [&](double v) { return std::isfinite(v) && (row.zero_competes || v != 0); };
   std::vector<bool> best(values.size(), false);
   double target = larger_is_better ? -INFINITY : INFINITY;
   for (double v : values) {
-    if (!std::isfinite(v)) continue;
+    if (!competes(v)) continue;
     target = larger_is_better ? std::max(target, v) : std::min(target, v);
   }
   for (size_t i = 0; i < values.size(); ++i) {
-    best[i] = std::isfinite(values[i]) && Fixed(values[i], digits) == Fixed(target, digits);
+    best[i] = competes(values[i]) && Fixed(values[i], digits) == Fixed(target, digits);
   }
   return best;
 }
@@ -172,7 +176,7 @@ std::string PlanningMarkdown(const PlanningTable& table) {
         const PlanningCell* c = table.Find(scene, p);
         values.push_back(c ? row.value(*c) : NAN);
       }
-      const auto best = Best(values, row.larger_is_better, row.digits);
+      const auto best = Best(values, row);
       out << "| " << scene << " | " << row.label << " |";
       for (size_t i = 0; i < values.size(); ++i) {
         const std::string text = Fixed(values[i], row.digits);
@@ -226,7 +230,7 @@ std::string PlanningLatex(const PlanningTable& table) {
         const PlanningCell* c = table.Find(scene, p);
         values.push_back(c ? row.value(*c) : NAN);
       }
-      const auto best = Best(values, row.larger_is_better, row.digits);
+      const auto best = Best(values, row);
       out << (r == 0 ? "\\multirow{4}{*}{" + LatexEscape(scene) + "}" : std::string()) << " & "
           << row.label;
       for (size_t i = 0; i < values.size(); ++i) {

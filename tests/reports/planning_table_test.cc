@@ -57,6 +57,17 @@ TEST(PlanningTableTest, StatisticsMatchHandComputedValues) {
               std::erfc((18 - 0.5) / std::sqrt(50.5) / std::sqrt(2.0)), 1e-12);
 }
 
+// A planner that never optimizes (0 iterations, e.g. neural-raw) is not bolded as the best.
+TEST(PlanningTableTest, ZeroIterationsAreNotTheBest) {
+  std::vector<nlohmann::json> runs = FixedRuns();
+  for (int run = 0; run < 4; ++run) {
+    runs.push_back(Flight("poles", "neural-raw", run, true, 50, 0.1, 0.0));
+  }
+  const std::string md = PlanningMarkdown(BuildPlanningTable(runs, "uniform"));
+  // uniform 11.00 over its 3 successes, neural 0.75 * 11.5 = 8.62, neural-raw 0.00.
+  EXPECT_THAT(md, HasSubstr("| poles | Avg. Opt. Iterations | 11.00 | **8.62** | 0.00 |"));
+}
+
 TEST(PlanningTableTest, LatexIsBalancedBooktabsAndBoldsTheBest) {
   const std::string tex = PlanningLatex(BuildPlanningTable(FixedRuns(), "uniform"));
   int depth = 0;
