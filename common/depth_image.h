@@ -11,6 +11,11 @@ struct CameraIntrinsics {
   int width_px = 640;
   int height_px = 480;
   double fx_px = 0, fy_px = 0, cx_px = 0, cy_px = 0;
+
+  bool operator==(const CameraIntrinsics& o) const {
+    return width_px == o.width_px && height_px == o.height_px && fx_px == o.fx_px &&
+           fy_px == o.fy_px && cx_px == o.cx_px && cy_px == o.cy_px;
+  }
 };
 
 // Depth along the optical axis (z-depth, metres), row-major; pixels with no return hold +inf.

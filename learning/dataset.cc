@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/fnv1a.h"
 
 namespace warmstart::learning {
 namespace {
@@ -113,7 +114,6 @@ std::vector<float> DownsampleDepth(const DepthImage* image, const DepthInputConf
   // Per output row: first reduce the block's source rows element-wise into one source-width
   // row (a loop the compiler vectorises), then each block of columns of that row.
   std::vector<float> rows(src_w);
-  std::vector<float> acc(w);
   for (int v = 0; v < h; ++v) {
     const int v0 = block_start(v, src_h, h);
     const int v1 = std::max(v0 + 1, block_start(v + 1, src_h, h));
@@ -127,14 +127,11 @@ std::vector<float> DownsampleDepth(const DepthImage* image, const DepthInputConf
         for (int x = 0; x < src_w; ++x) rows[x] += clean(row[x]);
       }
     }
+    float* dst = out.data() + static_cast<size_t>(v) * w;
     for (int u = 0; u < w; ++u) {
       float a = rows[u0[u]];
       for (int x = u0[u] + 1; x < u1[u]; ++x) a = use_min ? std::min(a, rows[x]) : a + rows[x];
-      acc[u] = a;
-    }
-    float* dst = out.data() + static_cast<size_t>(v) * w;
-    for (int u = 0; u < w; ++u) {
-      dst[u] = use_min ? acc[u] : acc[u] / static_cast<float>((v1 - v0) * (u1[u] - u0[u]));
+      dst[u] = use_min ? a : a / static_cast<float>((v1 - v0) * (u1[u] - u0[u]));
     }
   }
   return out;
@@ -248,16 +245,7 @@ std::vector<DropReason> AllDropReasons() {
           DropReason::kNonFinite, DropReason::kBadShape};
 }
 
-std::string Fnv1a64Hex(const std::string& bytes) {
-  uint64_t hash = 14695981039346656037ull;
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  std::ostringstream out;
-  out << std::hex << std::setw(16) << std::setfill('0') << hash;
-  return out.str();
-}
+std::string Fnv1a64Hex(const std::string& bytes) { return Hex16(Fnv1a64(bytes)); }
 
 // ---- writer ------------------------------------------------------------------------------
 

@@ -137,12 +137,8 @@ void OccupancyMap::PrepareFrame(const DepthImage& depth, const Eigen::Isometry3d
 
 void OccupancyMap::PrepareRayTable(const CameraIntrinsics& in) {
   const int stride = config_.pixel_stride;
-  if (ray_table_valid_ && ray_table_intrinsics_.width_px == in.width_px &&
-      ray_table_intrinsics_.height_px == in.height_px && ray_table_intrinsics_.fx_px == in.fx_px &&
-      ray_table_intrinsics_.fy_px == in.fy_px && ray_table_intrinsics_.cx_px == in.cx_px &&
-      ray_table_intrinsics_.cy_px == in.cy_px) {
-    return;
-  }
+  // Integrate() only accepts fx, fy > 0, so the default (fx = 0) never matches a real image.
+  if (ray_table_intrinsics_ == in) return;
   ray_x_.clear();
   ray_y_.clear();
   ray_norm_.clear();
@@ -153,7 +149,6 @@ void OccupancyMap::PrepareRayTable(const CameraIntrinsics& in) {
     for (const double x : ray_x_) ray_norm_.push_back(std::sqrt(x * x + y * y + 1.0));
   }
   ray_table_intrinsics_ = in;
-  ray_table_valid_ = true;
 }
 
 void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {

@@ -128,8 +128,7 @@ class OccupancyMap : public MapView {
   Eigen::Vector3d camera_origin_m_ = Eigen::Vector3d::Zero();
   CameraIntrinsics intrinsics_;
   bool have_view_ = false;
-  bool ray_table_valid_ = false;
-  CameraIntrinsics ray_table_intrinsics_;
+  CameraIntrinsics ray_table_intrinsics_;  // of the cached table (fx = 0: none yet)
   std::vector<double> ray_x_, ray_y_;  // per integrated column / row: x / z, y / z
   std::vector<double> ray_norm_;       // per integrated pixel, row-major: |(x, y, 1)|
   CellBox view_box_ = CellBox::Empty();  // cells that may be in view for the current frame

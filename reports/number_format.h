@@ -1,10 +1,12 @@
 #pragma once
 
-// Number formatting shared by the report tables.
+// Number formatting shared by the report tables (text and JSON).
 
 #include <cmath>
 #include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace warmstart::reports {
 
@@ -26,6 +28,11 @@ inline std::string Percent(double fraction) {
   out.precision(1);
   out << (fraction >= 0 ? "+" : "") << 100 * fraction << "%";
   return out.str();
+}
+
+// A JSON number, or null when not finite (JSON has no NaN or infinity).
+inline nlohmann::json JsonNumber(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
 }
 
 }  // namespace warmstart::reports

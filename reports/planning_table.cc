@@ -248,11 +248,11 @@ std::string PlanningLatex(const PlanningTable& table) {
 
 nlohmann::json PlanningJson(const PlanningTable& table) {
   auto metric = [](const MetricSummary& m) {
-    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-    return nlohmann::json{{"mean_successful", num(m.mean_successful)},
-                          {"mean_all", num(m.mean_all)},
-                          {"median_all", num(m.median_all)},
-                          {"bootstrap95_all", {num(m.bootstrap_all.low), num(m.bootstrap_all.high)}},
+    return nlohmann::json{{"mean_successful", JsonNumber(m.mean_successful)},
+                          {"mean_all", JsonNumber(m.mean_all)},
+                          {"median_all", JsonNumber(m.median_all)},
+                          {"bootstrap95_all",
+                           {JsonNumber(m.bootstrap_all.low), JsonNumber(m.bootstrap_all.high)}},
                           {"count_all", m.count_all}};
   };
   auto paired = [](const PairedComparison& c) {

@@ -136,9 +136,8 @@ std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
 }
 
 nlohmann::json PairedJson(const Paired& p) {
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-  return {{"pairs", p.pairs}, {"relative_change", number(p.relative_change)},
-          {"wilcoxon_p", number(p.wilcoxon_p)}};
+  return {{"pairs", p.pairs}, {"relative_change", JsonNumber(p.relative_change)},
+          {"wilcoxon_p", JsonNumber(p.wilcoxon_p)}};
 }
 
 // Distances between corresponding samples of two paths; empty when they do not match.
@@ -358,18 +357,17 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
 
 nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const SolvesOptions& options) {
   nlohmann::json cells = nlohmann::json::array();
-  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   for (const auto& c : BuildCells(problems, options)) {
     cells.push_back({{"scene", c.scene},
                      {"planner", c.planner},
                      {"problems", c.problems},
                      {"accepted", c.accepted},
-                     {"iterations_mean", number(c.iterations_mean)},
-                     {"iterations_median", number(c.iterations_median)},
-                     {"total_ms_mean", number(c.total_ms_mean)},
-                     {"total_cpu_ms_mean", number(c.total_cpu_ms_mean)},
-                     {"init_ms_mean", number(c.init_ms_mean)},
-                     {"cost_mean", number(c.cost_mean)},
+                     {"iterations_mean", JsonNumber(c.iterations_mean)},
+                     {"iterations_median", JsonNumber(c.iterations_median)},
+                     {"total_ms_mean", JsonNumber(c.total_ms_mean)},
+                     {"total_cpu_ms_mean", JsonNumber(c.total_cpu_ms_mean)},
+                     {"init_ms_mean", JsonNumber(c.init_ms_mean)},
+                     {"cost_mean", JsonNumber(c.cost_mean)},
                      {"iterations_vs_reference", PairedJson(c.iterations_vs_reference)},
                      {"time_vs_reference", PairedJson(c.time_vs_reference)},
                      {"cost_vs_cost_reference", PairedJson(c.cost_vs_cost_reference)}});
@@ -455,10 +453,10 @@ nlohmann::json CasesJson(const std::vector<SolvedProblem>& problems, const Cases
     for (const auto& [label, p] : c->others) {
       if (p == nullptr) continue;
       const auto [start, distance] = LandsIn(*c, *p, options.starts, options.distinct_m);
-      entry["others"][label] = {{"cost", std::isfinite(p->cost) ? nlohmann::json(p->cost) : nlohmann::json()},
+      entry["others"][label] = {{"cost", JsonNumber(p->cost)},
                                 {"total_ms", p->total_ms},
                                 {"lands_in", start},
-                                {"distance_m", std::isfinite(distance) ? nlohmann::json(distance) : nlohmann::json()}};
+                                {"distance_m", JsonNumber(distance)}};
     }
     cases.push_back(entry);
   }

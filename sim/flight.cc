@@ -386,17 +386,10 @@ class FlightRunner {
     record.latency_s = Latency(plan);
 
     auto trajectory = std::make_shared<const Trajectory>(plan.trajectory);
-    if (!plan.ok) {
-      record.reject_reason = "planner_failed";
-    } else if (!AllFinite(*trajectory)) {
-      record.reject_reason = "non_finite";
-    } else {
-      record.min_map_clearance_m = MinMapClearance(*trajectory, *snapshot);
-      if (record.min_map_clearance_m < config_.accept_min_clearance_m) {
-        record.reject_reason = "map_clearance";
-      }
-    }
-    record.accepted = record.reject_reason.empty();
+    const PlanVerdict verdict = JudgePlan(plan, *snapshot, config_);
+    record.reject_reason = verdict.reject_reason;
+    record.min_map_clearance_m = verdict.min_map_clearance_m;
+    record.accepted = verdict.accepted();
     // The planner is busy until its result is available; the next replan waits for it.
     planner_busy_until_s_ = t_x + record.latency_s;
 
@@ -539,6 +532,21 @@ FlightResult RunFlight(const worlds::World& world, const Planner& planner,
                        const FlightConfig& config, uint64_t run_seed, FlightTrace* trace,
                        const ReplanCallback& on_replan) {
   return FlightRunner(world, planner, config, run_seed, trace, on_replan).Run();
+}
+
+PlanVerdict JudgePlan(const PlanResult& plan, const MapView& map, const FlightConfig& config) {
+  PlanVerdict verdict;
+  if (!plan.ok) {
+    verdict.reject_reason = "planner_failed";
+  } else if (!AllFinite(plan.trajectory)) {
+    verdict.reject_reason = "non_finite";
+  } else {
+    verdict.min_map_clearance_m = MinMapClearance(plan.trajectory, map);
+    if (verdict.min_map_clearance_m < config.accept_min_clearance_m) {
+      verdict.reject_reason = "map_clearance";
+    }
+  }
+  return verdict;
 }
 
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,

@@ -152,6 +152,17 @@ FlightResult RunFlight(const worlds::World& world, const Planner& planner,
                        const FlightConfig& config, uint64_t run_seed, FlightTrace* trace = nullptr,
                        const ReplanCallback& on_replan = {});
 
+// How a flight judges a plan before splicing it: rejected as "planner_failed" (no trajectory),
+// "non_finite", or "map_clearance" when its clearance in `map` (sampled every 0.05 s, end point
+// included) is below config.accept_min_clearance_m; accepted otherwise. min_map_clearance_m is
+// that clearance (0 when the plan did not get that far).
+struct PlanVerdict {
+  std::string reject_reason;  // "" when accepted
+  double min_map_clearance_m = 0;
+  bool accepted() const { return reject_reason.empty(); }
+};
+PlanVerdict JudgePlan(const PlanResult& plan, const MapView& map, const FlightConfig& config);
+
 // The planner a flight uses: the named initializer with `params`, and config.optimizer.
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,
                           const nlohmann::json& params, const FlightConfig& config);

@@ -1,14 +1,12 @@
 #include "benchmarks/sweep/solves_runner.h"
 
-#include <cstdio>
-#include <cstring>
-#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "benchmarks/sweep/flight_runner.h"
 #include "common/error.h"
+#include "common/fnv1a.h"
 #include "mapping/occupancy_map.h"
 #include "sim/flight.h"
 
@@ -25,25 +23,15 @@ struct RecordedProblem {
 };
 
 std::string Fingerprint(const Observation& obs) {
-  uint64_t hash = 1469598103934665603ull;
-  auto mix = [&hash](double value) {
-    unsigned char bytes[sizeof(double)];
-    std::memcpy(bytes, &value, sizeof(double));
-    for (unsigned char b : bytes) {
-      hash ^= b;
-      hash *= 1099511628211ull;
-    }
-  };
+  std::string bytes;
   for (const State* s : {&obs.start, &obs.target}) {
     for (int i = 0; i < 3; ++i) {
-      mix(s->position(i));
-      mix(s->velocity(i));
-      mix(s->acceleration(i));
+      for (double value : {s->position(i), s->velocity(i), s->acceleration(i)}) {
+        bytes.append(reinterpret_cast<const char*>(&value), sizeof(double));
+      }
     }
   }
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
-  return hex;
+  return Hex16(Fnv1a64(bytes, kSweepHashOffsetBasis));
 }
 
 // Signed horizontal distance of p from the line start -> target (positive: left of travel).
@@ -82,7 +70,6 @@ std::vector<RecordedProblem> RecordSourceFlight(const SweepConfig& config,
     if (limit > 0 && static_cast<int>(problems.size()) >= limit) return;
     RecordedProblem p;
     p.obs = obs;
-    p.sim_time_s = 0;
     if (obs.depth != nullptr) p.depth = std::make_shared<const DepthImage>(*obs.depth);
     if (const auto* snapshot = dynamic_cast<const mapping::EsdfSnapshot*>(obs.map)) {
       p.map = std::make_shared<const mapping::EsdfSnapshot>(*snapshot);
@@ -163,9 +150,9 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
     }
     out["guess_lateral_offset_m"] = MeanLateralOffset(obs, points);
   }
-  const bool usable = plan.ok && !plan.trajectory.empty();
-  double clearance = 0;
-  if (usable) {
+  // What the flight would have done with it (the flight's own check).
+  const sim::PlanVerdict verdict = sim::JudgePlan(plan, *obs.map, flight);
+  if (plan.ok && !plan.trajectory.empty()) {
     std::vector<Eigen::Vector3d> samples;
     nlohmann::json path = nlohmann::json::array();
     constexpr int kSamples = 11;
@@ -175,18 +162,12 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
       samples.push_back(p);
       path.push_back({p.x(), p.y(), p.z()});
     }
-    clearance = std::numeric_limits<double>::infinity();
-    const double duration = plan.trajectory.duration_s();
-    for (double t = 0; t <= duration; t += 0.05) {
-      clearance = std::min(clearance, obs.map->Distance(plan.trajectory.Evaluate(t, 0), nullptr));
-    }
-    out["duration_s"] = duration;
+    out["duration_s"] = plan.trajectory.duration_s();
     out["lateral_offset_m"] = MeanLateralOffset(obs, samples);
     out["path"] = path;
-    out["min_map_clearance_m"] = clearance;
+    out["min_map_clearance_m"] = verdict.min_map_clearance_m;
   }
-  // What the flight would have done with it: accept a finite plan that keeps its clearance.
-  out["accepted"] = usable && clearance >= flight.accept_min_clearance_m;
+  out["accepted"] = verdict.accepted();
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "common/error.h"
+#include "common/fnv1a.h"
 #include "common/json_reader.h"
 
 namespace warmstart::sweep {
@@ -55,15 +56,6 @@ PlannerSpec ReadPlanner(const nlohmann::json& entry, const std::string& source,
   return planner;
 }
 
-// FNV-1a, 64 bit: stable across platforms and runs.
-uint64_t Fnv1a(const std::string& text) {
-  uint64_t hash = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
 
 }  // namespace
 
@@ -169,10 +161,7 @@ nlohmann::json ToJson(const SweepConfig& c) {
 }
 
 std::string ConfigHash(const SweepConfig& config) {
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx",
-                static_cast<unsigned long long>(Fnv1a(ToJson(config).dump())));
-  return hex;
+  return Hex16(Fnv1a64(ToJson(config).dump(), kSweepHashOffsetBasis));
 }
 
 uint64_t RunSeed(uint64_t world_seed, int run_index) {

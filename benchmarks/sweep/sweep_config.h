@@ -58,6 +58,10 @@ SweepConfig LoadSweepConfig(const std::string& path);
 nlohmann::json ToJson(const SweepConfig& config);  // resolved, every key present
 // A stable hash of the resolved config (hex), part of every run key.
 std::string ConfigHash(const SweepConfig& config);
+// The FNV-1a offset basis of the sweep's hashes (config hashes, problem fingerprints). It lacks
+// the last digit of the standard basis (kFnv1a64OffsetBasis); kept, because recorded run keys
+// and fingerprints were made with it and --resume and report pairing compare them.
+inline constexpr uint64_t kSweepHashOffsetBasis = 1469598103934665603ull;
 
 // One run of the sweep: everything needed to fly (or solve) it alone.
 struct RunSpec {
