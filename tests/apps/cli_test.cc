@@ -8,26 +8,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include "tests/support/run_cli.h"
 
 namespace {
 
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult RunCli(const std::string& args) {
-  const std::string command = std::string(WARMSTART_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using warmstart::testing::RunCli;
+using warmstart::testing::RunResult;
+using warmstart::testing::kOnePoleProblem;
 
 std::string WriteFile(const std::string& name, const std::string& text) {
   // Tests run in parallel processes: keep their files apart.
@@ -38,17 +27,8 @@ std::string WriteFile(const std::string& name, const std::string& text) {
   return path;
 }
 
-const char* kGoodProblem = R"({
-  "schema": "warmstart.problem/1",
-  "world": {"schema": "warmstart.world/1", "name": "one pole", "start": [0, 0, 2], "goal": [5, 0, 2],
-            "bounds": {"min": [-2, -4, 0], "max": [8, 4, 5]},
-            "obstacles": [{"type": "cylinder", "center": [2.5, 0.1, 2], "radius": 0.4, "height": 4}]},
-  "start": {"position": [0, 0, 2], "velocity": [0.5, 0, 0]},
-  "target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]}
-})";
-
 TEST(CliSolveTest, SolvesAndPrintsTheSolveRecord) {
-  const std::string problem = WriteFile("good.json", kGoodProblem);
+  const std::string problem = WriteFile("good.json", kOnePoleProblem);
   const RunResult r = RunCli("solve --problem " + problem + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.output);
@@ -96,7 +76,7 @@ TEST(CliSolveTest, BadProblemFilesNameFileKeyAndExpectation) {
        "optimizer.weight_time: expected a number >= 0"},
   };
   for (const auto& c : cases) {
-    std::string text = kGoodProblem;
+    std::string text = kOnePoleProblem;
     const auto at = text.find(c.edit_from);
     ASSERT_NE(at, std::string::npos) << c.edit_from;
     text.replace(at, c.edit_from.size(), c.edit_to);
@@ -112,14 +92,14 @@ TEST(CliSolveTest, BadProblemFilesNameFileKeyAndExpectation) {
 }
 
 TEST(CliSolveTest, UnknownInitializerListsTheKnownOnes) {
-  const std::string problem = WriteFile("good.json", kGoodProblem);
+  const std::string problem = WriteFile("good.json", kOnePoleProblem);
   const RunResult r = RunCli("solve --problem " + problem + " --initializer nope");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("unknown initializer \"nope\" (known: astar"));
 }
 
 TEST(CliSolveTest, DepthMapSolveUsesOneRenderedViewAndRecordsThePolicy) {
-  std::string text = kGoodProblem;
+  std::string text = kOnePoleProblem;
   const std::string from = R"("start": {"position": [0, 0, 2])";
   text.replace(text.find(from), from.size(),
                R"("map_source": "depth", "pose": {"position": [0, 0, 2], "yaw_rad": 0},
@@ -139,7 +119,7 @@ TEST(CliSolveTest, DepthMapSolveUsesOneRenderedViewAndRecordsThePolicy) {
   EXPECT_EQ(j["depth_map"]["mapping"]["band_min_z_m"], 1.5);
   // The known map records its own policy name.
   const RunResult known =
-      RunCli("solve --problem " + WriteFile("good.json", kGoodProblem) + " --json");
+      RunCli("solve --problem " + WriteFile("good.json", kOnePoleProblem) + " --json");
   ASSERT_EQ(known.exit_code, 0) << known.output;
   EXPECT_EQ(nlohmann::json::parse(known.output)["map_policy"], "known");
   EXPECT_FALSE(nlohmann::json::parse(known.output).contains("depth_map"));
@@ -237,7 +217,7 @@ TEST(CliPluginTest, PluginInitializersAppearAndRun) {
   const RunResult listed = RunCli(std::string("--plugin ") + GOOD_PLUGIN_PATH + " list");
   ASSERT_EQ(listed.exit_code, 0) << listed.output;
   EXPECT_THAT(listed.output, HasSubstr("plugin-uniform"));
-  const std::string problem = WriteFile("good.json", kGoodProblem);
+  const std::string problem = WriteFile("good.json", kOnePoleProblem);
   const RunResult solved = RunCli(std::string("--plugin ") + GOOD_PLUGIN_PATH + " solve --problem " +
                                problem + " --initializer plugin-uniform");
   EXPECT_EQ(solved.exit_code, 0) << solved.output;

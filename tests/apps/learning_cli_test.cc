@@ -13,27 +13,16 @@
 #include <string>
 
 #include "learning/dataset.h"
+#include "tests/support/run_cli.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int exit_code;
-  std::string output;
-};
-
-RunResult RunCli(const std::string& args) {
-  const std::string command = std::string(WARMSTART_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using warmstart::testing::RunCli;
+using warmstart::testing::RunResult;
+using warmstart::testing::kOnePoleProblem;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir =
@@ -67,15 +56,6 @@ void WriteSyntheticDataset(const fs::path& dir, int count) {
   writer.Finish();
 }
 
-const char* kProblem = R"({
-  "schema": "warmstart.problem/1",
-  "world": {"schema": "warmstart.world/1", "name": "one pole", "start": [0, 0, 2], "goal": [5, 0, 2],
-            "bounds": {"min": [-2, -4, 0], "max": [8, 4, 5]},
-            "obstacles": [{"type": "cylinder", "center": [2.5, 0.1, 2], "radius": 0.4, "height": 4}]},
-  "start": {"position": [0, 0, 2], "velocity": [0.5, 0, 0]},
-  "target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]}
-})";
-
 TEST(LearningCliTest, DatasetInfoTrainAndSolveWithTheTrainedModel) {
   const fs::path data = TempDir("data");
   WriteSyntheticDataset(data, 80);
@@ -104,7 +84,7 @@ TEST(LearningCliTest, DatasetInfoTrainAndSolveWithTheTrainedModel) {
   EXPECT_EQ(card["data"]["index_fnv1a64"].get<std::string>().size(), 16u);
 
   const fs::path problem = TempDir("problem.json");
-  std::ofstream(problem.string()) << kProblem;
+  std::ofstream(problem.string()) << kOnePoleProblem;
   const std::string params = " --params '{\"model_path\": \"" + model.string() + "\"}' --json";
   const RunResult neural =
       RunCli("solve --problem " + problem.string() + " --initializer neural" + params);
@@ -127,7 +107,7 @@ TEST(LearningCliTest, DatasetInfoTrainAndSolveWithTheTrainedModel) {
 TEST(LearningCliTest, MissingModelAndBadDataAreClearErrors) {
   const fs::path problem = TempDir("problem2.json");
   fs::create_directories(problem.parent_path());
-  std::ofstream(problem.string()) << kProblem;
+  std::ofstream(problem.string()) << kOnePoleProblem;
   const RunResult missing = RunCli("solve --problem " + problem.string() +
                                    " --initializer neural --params "
                                    "'{\"model_path\": \"/nonexistent/neo.pt\"}'");

@@ -5,20 +5,14 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include "tests/support/error_of.h"
 
 namespace warmstart {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(JsonObjectReaderTest, ReadsTypedValuesAndDefaults) {
   auto j = nlohmann::json::parse(R"({"a": 1.5, "n": 3, "s": "x", "v": [1, 2, 3]})");

@@ -10,21 +10,14 @@
 #include "learning/dataset.h"
 #include "learning/model.h"
 #include "tests/support/tiny_model.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart {
 namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
+using testing::ErrorOf;
 
 Observation YawedObservation(const DepthImage* depth) {
   Observation obs;

@@ -5,20 +5,14 @@
 
 #include "common/error.h"
 #include "initializers/uniform_initializer.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart {
 namespace {
 
-using ::testing::HasSubstr;
+using testing::ErrorOf;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using ::testing::HasSubstr;
 
 TEST(RegistryTest, BuiltinsAreSortedAndMakeable) {
   InitializerRegistry registry;
@@ -37,25 +31,25 @@ TEST(RegistryTest, BuiltinsAreSortedAndMakeable) {
 TEST(RegistryTest, DuplicateNameIsRejected) {
   InitializerRegistry registry;
   registry.Add(UniformInitializerInfo());
-  EXPECT_THAT(ErrorOf([&] { registry.Add(UniformInitializerInfo()); }),
+  EXPECT_THAT(ErrorOf<std::exception>([&] { registry.Add(UniformInitializerInfo()); }),
               HasSubstr("\"uniform\" is already registered"));
 }
 
 TEST(RegistryTest, UnknownNameListsTheKnownOnes) {
   InitializerRegistry registry;
   RegisterBuiltinInitializers(&registry);
-  EXPECT_THAT(ErrorOf([&] { registry.Make("nope"); }),
+  EXPECT_THAT(ErrorOf<std::exception>([&] { registry.Make("nope"); }),
               HasSubstr("unknown initializer \"nope\" (known: astar, multistart"));
 }
 
 TEST(RegistryTest, MalformedConfigNamesSourceAndKey) {
   InitializerRegistry registry;
   RegisterBuiltinInitializers(&registry);
-  EXPECT_THAT(ErrorOf([&] { registry.Make("astar", {{"clearance_m", -1}}, "sweep.json"); }),
+  EXPECT_THAT(ErrorOf<std::exception>([&] { registry.Make("astar", {{"clearance_m", -1}}, "sweep.json"); }),
               HasSubstr("sweep.json: clearance_m: expected a number >= 0"));
-  EXPECT_THAT(ErrorOf([&] { registry.Make("uniform", {{"speed", 2}}, "sweep.json"); }),
+  EXPECT_THAT(ErrorOf<std::exception>([&] { registry.Make("uniform", {{"speed", 2}}, "sweep.json"); }),
               HasSubstr("sweep.json: speed: unknown key"));
-  EXPECT_THAT(ErrorOf([&] { registry.Make("multistart", {{"offsets_m", "wide"}}, "x"); }),
+  EXPECT_THAT(ErrorOf<std::exception>([&] { registry.Make("multistart", {{"offsets_m", "wide"}}, "x"); }),
               HasSubstr("x: offsets_m: expected an array"));
 }
 
@@ -66,7 +60,7 @@ TEST(RegistryTest, UnavailableInitializerSaysWhy) {
   info.available = false;
   info.unavailable_reason = "built without CUDA";
   registry.Add(info);
-  EXPECT_THAT(ErrorOf([&] { registry.Make("needs-gpu"); }),
+  EXPECT_THAT(ErrorOf<std::exception>([&] { registry.Make("needs-gpu"); }),
               HasSubstr("\"needs-gpu\" is not available: built without CUDA"));
 }
 
@@ -79,9 +73,9 @@ TEST(PluginTest, LoadsAndRegisters) {
 
 TEST(PluginTest, LibraryWithoutEntryPointIsAClearError) {
   InitializerRegistry registry;
-  EXPECT_THAT(ErrorOf([&] { LoadInitializerPlugin(BAD_PLUGIN_PATH, &registry); }),
+  EXPECT_THAT(ErrorOf<std::exception>([&] { LoadInitializerPlugin(BAD_PLUGIN_PATH, &registry); }),
               HasSubstr("not a warmstart plugin"));
-  EXPECT_THAT(ErrorOf([&] { LoadInitializerPlugin("/nonexistent/libx.so", &registry); }),
+  EXPECT_THAT(ErrorOf<std::exception>([&] { LoadInitializerPlugin("/nonexistent/libx.so", &registry); }),
               HasSubstr("/nonexistent/libx.so: cannot load plugin"));
 }
 

@@ -11,6 +11,7 @@
 #include <functional>
 
 #include "common/error.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart::learning {
 namespace {
@@ -34,15 +35,7 @@ class TempDir {
   fs::path path_;
 };
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
+using testing::ErrorOf;
 
 Eigen::Matrix3d Rotation(double yaw, double pitch, double roll) {
   return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "tests/support/tiny_model.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart::learning {
 namespace {
@@ -47,15 +48,7 @@ DatasetSample SampleFor(const ModelConfig& c, uint32_t seed) {
   return s;
 }
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no InputError";
-}
+using testing::ErrorOf;
 
 // Predict (the Eigen path for small_resnet) agrees with the libtorch forward pass.
 void ExpectPredictMatchesTorch(const NeoModel& model, const DatasetSample& sample) {

@@ -6,20 +6,14 @@
 #include <functional>
 
 #include "common/error.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart::mapping {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(MappingConfigTest, DefaultsGiveThePaperGrid) {
   const MappingConfig c;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart::reports {
 namespace {
@@ -22,14 +23,7 @@ std::string MakeDir(const std::string& name, const std::string& runs) {
   return dir;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(RunRecordsTest, MergesShardsAndSkipsATornLastLine) {
   const auto a = MakeDir("a", R"({"schema":"warmstart.flight/1","key":"k1","success":true})" "\n"

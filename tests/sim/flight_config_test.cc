@@ -4,20 +4,14 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart::sim {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing::ErrorOf;
 
 TEST(FlightConfigTest, DefaultsAreThePapersParameters) {
   const FlightConfig c;

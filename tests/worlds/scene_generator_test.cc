@@ -7,20 +7,14 @@
 
 #include "common/error.h"
 #include "worlds/world_json.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart::worlds {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 // Footprint width of one obstacle as the generators define it.
 double WidthOf(const std::string& scene, const Obstacle& o) {

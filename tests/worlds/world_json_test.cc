@@ -10,20 +10,14 @@
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "worlds/scene_generator.h"
+#include "tests/support/error_of.h"
 
 namespace warmstart::worlds {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 World AllTypes() {
   World w;
