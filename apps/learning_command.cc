@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <set>
 
 #include "apps/commands.h"
 #include "common/json_reader.h"
@@ -43,6 +44,37 @@ void PrintDatasetInfo(const learning::DatasetReader& data, bool json) {
             << " D=" << m.dimension << "\n  dropped:";
   for (const auto& [reason, n] : data.dropped()) std::cout << " " << reason << " " << n;
   std::cout << "\n";
+}
+
+// The world seeds a dataset's flights flew, from its recorder's notes (empty when not recorded).
+std::set<uint64_t> WorldSeedsOf(const learning::DatasetMeta& m) {
+  std::set<uint64_t> seeds;
+  if (m.notes.contains("world_seed") && m.notes["world_seed"].is_number_unsigned()) {
+    const uint64_t first = m.notes["world_seed"].get<uint64_t>();
+    const int count = m.notes.value("world_seed_count", 1);
+    for (int i = 0; i < count; ++i) seeds.insert(first + static_cast<uint64_t>(i));
+  }
+  return seeds;
+}
+
+// A validation set must hold the same kind of samples, from other worlds.
+void CheckValidationData(const learning::DatasetMeta& train, const learning::DatasetMeta& val,
+                         const std::string& train_dir, const std::string& val_dir) {
+  if (train.depth.ToJson() != val.depth.ToJson() || train.piece_count != val.piece_count ||
+      train.dimension != val.dimension ||
+      train.min_piece_duration_s != val.min_piece_duration_s ||
+      train.max_piece_duration_s != val.max_piece_duration_s) {
+    throw InputError("--val-data " + val_dir + ": expected the depth input, M, D and time bounds "
+                     "of --data " + train_dir);
+  }
+  const std::set<uint64_t> a = WorldSeedsOf(train), b = WorldSeedsOf(val);
+  for (uint64_t seed : b) {
+    if (a.count(seed) && train.scene == val.scene) {
+      throw InputError("--val-data " + val_dir + ": world seed " + std::to_string(seed) +
+                       " of scene " + val.scene + " is also in --data " + train_dir +
+                       "; a per-world split needs disjoint worlds");
+    }
+  }
 }
 
 }  // namespace
@@ -108,7 +140,7 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
   }
 
   struct Options {
-    std::string data, out, model_json = "{}", lr_schedule = "none";
+    std::string data, val_data, out, model_json = "{}", lr_schedule = "none";
     int epochs = 30, batch = 64, threads = 1, hypotheses = 1;
     double lr = 1e-3, val_fraction = 0.1, weight_decay = 0.0;
     uint64_t seed = 1;
@@ -118,6 +150,9 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
   auto* cmd = app->add_subcommand(
       "train", "Train the NEO network on a dataset; writes NAME.pt and the model card NAME.json");
   cmd->add_option("--data", opt->data, "dataset directory (warmstart.dataset/1)")->required();
+  cmd->add_option("--val-data", opt->val_data,
+                  "validation dataset of other worlds (a per-world split: early stopping and "
+                  "model selection on it; --val-fraction is then unused)");
   cmd->add_option("--out", opt->out, "model file, e.g. models/neo-poles.pt")->required();
   cmd->add_option("--epochs", opt->epochs, "epochs")->capture_default_str();
   cmd->add_option("--batch", opt->batch, "batch size")->capture_default_str();
@@ -166,20 +201,34 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
     const learning::DatasetReader data(opt->data);
     PrintDatasetInfo(data, false);
     const auto samples = data.ReadAll();
+    std::unique_ptr<learning::DatasetReader> val_data;
+    std::vector<learning::DatasetSample> val_samples;
+    if (!opt->val_data.empty()) {
+      val_data = std::make_unique<learning::DatasetReader>(opt->val_data);
+      PrintDatasetInfo(*val_data, false);
+      CheckValidationData(data.meta(), val_data->meta(), opt->data, opt->val_data);
+      val_samples = val_data->ReadAll();
+    }
     std::printf("training %s encoder, %d epochs, batch %d, lr %g (%s), seed %llu\n",
                 config.model.encoder.c_str(), config.epochs, config.batch_size,
                 config.learning_rate, config.lr_schedule.c_str(),
                 static_cast<unsigned long long>(config.seed));
     const learning::TrainResult result =
-        learning::Train(samples, data.meta(), config, opt->out, [](const learning::EpochStats& e) {
-          std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch, e.train_loss,
-                      e.val_loss, e.learning_rate, e.time_s, e.best ? "  (saved)" : "");
-          std::fflush(stdout);
-        });
+        learning::Train(
+            samples, data.meta(), config, opt->out,
+            [](const learning::EpochStats& e) {
+              std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch,
+                          e.train_loss, e.val_loss, e.learning_rate, e.time_s,
+                          e.best ? "  (saved)" : "");
+              std::fflush(stdout);
+            },
+            val_data ? &val_samples : nullptr);
     const std::string card_path =
         std::filesystem::path(opt->out).replace_extension(".json").string();
-    WriteJsonFile(card_path, learning::ModelCard(config, result, context->command_line, opt->data,
-                                                 data.index_hash()));
+    WriteJsonFile(card_path,
+                  learning::ModelCard(config, result, context->command_line, opt->data,
+                                      data.index_hash(), opt->val_data,
+                                      val_data ? val_data->index_hash() : std::string()));
     std::printf(
         "best epoch %d (val %.5f); %lld train / %lld val samples, %.0f samples/s; "
         "wrote %s and %s\n",

@@ -1,12 +1,31 @@
 #include "initializers/planner.h"
 
 #include <chrono>
+#include <limits>
+#include <random>
 
 #include "common/cpu_time.h"
+#include "common/error.h"
+#include "common/random.h"
 #include "initializers/uniform_initializer.h"
 
 namespace warmstart {
 namespace {
+
+AttemptStats Summarize(const optimizer::OptimizeResult& result, double weight_obstacle) {
+  AttemptStats a;
+  for (const auto& candidate : result.candidates) {
+    a.total_iterations += candidate.stats.iterations;
+    a.evaluations += candidate.stats.evaluations;
+  }
+  if (result.ok()) {
+    a.iterations = result.best().stats.iterations;
+    a.collision_cost = weight_obstacle * result.best().stats.final.obstacle;
+  } else {
+    a.collision_cost = std::numeric_limits<double>::infinity();
+  }
+  return a;
+}
 
 double WallMs() {
   return std::chrono::duration<double, std::milli>(
@@ -32,12 +51,48 @@ void ApplyOptimizerSettings(const optimizer::OptimizerConfig& config, Observatio
   obs->max_piece_duration_s = config.time_map.max_s;
 }
 
+int PlanResult::Iterations() const {
+  int n = 0;
+  for (const auto& a : attempts) n += a.iterations;
+  return n;
+}
+
+int PlanResult::TotalIterations() const {
+  int n = 0;
+  for (const auto& a : attempts) n += a.total_iterations;
+  return n;
+}
+
+int PlanResult::Evaluations() const {
+  int n = 0;
+  for (const auto& a : attempts) n += a.evaluations;
+  return n;
+}
+
+InitialGuess PerturbedUniformGuess(const Observation& obs, double sigma_m, int attempt) {
+  InitialGuess guess = UniformInitializer().Guess(obs);
+  std::mt19937_64 rng(SplitMix64(SplitMix64(obs.seed ^ 0x7265747279ull) ^
+                                 static_cast<uint64_t>(attempt)));
+  for (Eigen::Index j = 0; j < guess.waypoints.cols(); ++j) {
+    for (Eigen::Index i = 0; i < guess.waypoints.rows(); ++i) {
+      guess.waypoints(i, j) += sigma_m * StandardNormal(rng);
+    }
+  }
+  return guess;
+}
+
 Planner::Planner(std::string name, std::unique_ptr<Initializer> initializer,
-                 optimizer::MincoOptimizer optimizer, bool optimize)
+                 optimizer::MincoOptimizer optimizer, bool optimize, RetryPolicy retry)
     : name_(std::move(name)),
       initializer_(std::move(initializer)),
       optimizer_(std::move(optimizer)),
-      optimize_(optimize) {}
+      optimize_(optimize),
+      retry_(retry) {
+  if (retry_.enabled && (retry_.attempts < 1 || !(retry_.sigma_m >= 0) ||
+                         !(retry_.collision_cost_tol >= 0))) {
+    throw InputError("retry: expected attempts >= 1, sigma_m >= 0 and collision_cost_tol >= 0");
+  }
+}
 
 PlanResult Planner::Plan(const Observation& obs, const Deadline& init_deadline) const {
   PlanResult result;
@@ -59,7 +114,21 @@ PlanResult Planner::Plan(const Observation& obs, const Deadline& init_deadline) 
 
   const optimizer::PlanningProblem problem = ProblemFromObservation(obs);
   if (optimize_) {
+    const double w_o = optimizer_.config().cost.weight_obstacle;
     result.optimization = optimizer_.Optimize(problem, result.guesses);
+    result.attempts.push_back(Summarize(result.optimization, w_o));
+    const int attempts = retry_.enabled ? retry_.attempts : 1;
+    for (int attempt = 1; attempt < attempts; ++attempt) {
+      if (result.attempts[result.kept_attempt].collision_cost <= retry_.collision_cost_tol) break;
+      optimizer::OptimizeResult again =
+          optimizer_.Optimize(problem, {PerturbedUniformGuess(obs, retry_.sigma_m, attempt)});
+      result.attempts.push_back(Summarize(again, w_o));
+      if (result.attempts.back().collision_cost <
+          result.attempts[result.kept_attempt].collision_cost) {
+        result.kept_attempt = attempt;
+        result.optimization = std::move(again);
+      }
+    }
     result.ok = result.optimization.ok();
     if (result.ok) result.trajectory = result.optimization.best().trajectory;
   } else {

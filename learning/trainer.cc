@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <tuple>
 
 #include "common/error.h"
 #include "learning/model_impl.h"
@@ -89,7 +90,8 @@ std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count, d
 
 TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& meta,
                   const TrainConfig& config, const std::string& out_path,
-                  const std::function<void(const EpochStats&)>& progress) {
+                  const std::function<void(const EpochStats&)>& progress,
+                  const std::vector<DatasetSample>* validation) {
   if (samples.empty()) throw InputError("train: the dataset has no samples");
   if (config.epochs < 1 || config.batch_size < 1 || !(config.learning_rate > 0) ||
       !(config.val_fraction >= 0 && config.val_fraction < 1)) {
@@ -111,8 +113,18 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
   model_config.min_piece_duration_s = meta.min_piece_duration_s;
   model_config.max_piece_duration_s = meta.max_piece_duration_s;
 
-  const auto [split_train_idx, val_idx] =
-      SplitIndices(samples.size(), config.val_fraction, config.seed);
+  std::vector<size_t> split_train_idx, val_idx;
+  if (validation != nullptr) {
+    if (validation->empty()) throw InputError("train: the validation dataset has no samples");
+    split_train_idx.resize(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i) split_train_idx[i] = i;
+    val_idx.resize(validation->size());
+    for (size_t i = 0; i < validation->size(); ++i) val_idx[i] = i;
+  } else {
+    std::tie(split_train_idx, val_idx) =
+        SplitIndices(samples.size(), config.val_fraction, config.seed);
+  }
+  const std::vector<DatasetSample>& val_samples = validation != nullptr ? *validation : samples;
   // The training set: the split's samples, and with `mirror` their mirror images after them
   // (validation stays unmirrored).
   std::vector<DatasetSample> mirrored;
@@ -135,7 +147,7 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
   NeoNetImpl& net = *model.impl()->net;
 
   const SampleTensors train = StackSamples(*train_samples, train_idx, model_config);
-  const SampleTensors val = StackSamples(samples, val_idx, model_config);
+  const SampleTensors val = StackSamples(val_samples, val_idx, model_config);
   torch::optim::Adam optimizer(
       net.parameters(),
       torch::optim::AdamOptions(config.learning_rate).weight_decay(config.weight_decay));
@@ -218,7 +230,8 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
 
 nlohmann::json ModelCard(const TrainConfig& config, const TrainResult& result,
                          const std::string& command_line, const std::string& data_dir,
-                         const std::string& data_index_hash) {
+                         const std::string& data_index_hash, const std::string& validation_dir,
+                         const std::string& validation_index_hash) {
   auto number = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   nlohmann::json epochs = nlohmann::json::array();
   for (const auto& e : result.epochs) {
@@ -233,6 +246,12 @@ nlohmann::json ModelCard(const TrainConfig& config, const TrainResult& result,
   return {{"schema", "warmstart.model-card/1"},
           {"command_line", command_line},
           {"data", {{"dir", data_dir}, {"index_fnv1a64", data_index_hash}}},
+          {"validation",
+           validation_dir.empty()
+               ? nlohmann::json{{"split", "per_sample"}, {"val_fraction", config.val_fraction}}
+               : nlohmann::json{{"split", "per_world"},
+                                {"dir", validation_dir},
+                                {"index_fnv1a64", validation_index_hash}}},
           {"train_config", config.ToJson()},
           {"epochs_run", static_cast<int>(result.epochs.size())},
           {"best_epoch", result.best_epoch},

@@ -57,13 +57,20 @@ std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count, d
 // Trains on `samples` (meta gives the shapes and time bounds), writing the best-on-validation
 // model (the last one without a validation set) to `out_path` with NeoModel::Save. `progress`
 // is called after every epoch. Deterministic for a seed with threads = 1.
+// With `validation` (samples of other worlds: a per-world split), every sample of `samples`
+// trains and `validation` alone decides the best epoch; `val_fraction` is then unused.
+// Without it, a seeded per-sample split of `val_fraction` of `samples` validates.
 TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& meta,
                   const TrainConfig& config, const std::string& out_path,
-                  const std::function<void(const EpochStats&)>& progress = {});
+                  const std::function<void(const EpochStats&)>& progress = {},
+                  const std::vector<DatasetSample>* validation = nullptr);
 
 // The model card written beside the weights (models/NAME.json).
+// `validation_dir` / `validation_index_hash` are empty for a per-sample split.
 nlohmann::json ModelCard(const TrainConfig& config, const TrainResult& result,
                          const std::string& command_line, const std::string& data_dir,
-                         const std::string& data_index_hash);
+                         const std::string& data_index_hash,
+                         const std::string& validation_dir = "",
+                         const std::string& validation_index_hash = "");
 
 }  // namespace warmstart::learning

@@ -1,10 +1,13 @@
 #include "sim/flight.h"
 
+#include "common/random.h"
+
 #include <time.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -20,29 +23,11 @@
 namespace warmstart::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-uint64_t SplitMix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
 // Seeds of the independent random streams of one flight.
 uint64_t StreamSeed(uint64_t run_seed, uint64_t stream, uint64_t index = 0) {
-  return SplitMix(SplitMix(run_seed ^ SplitMix(stream)) ^ index);
+  return SplitMix64(SplitMix64(run_seed ^ SplitMix64(stream)) ^ index);
 }
 enum Stream : uint64_t { kEstimateNoise = 1, kDepthNoise = 2, kInitializer = 3 };
-
-// Standard normal by Box-Muller from our own uniforms (no std::*_distribution, so the stream
-// is the same with every standard library).
-double Gaussian(std::mt19937_64& rng) {
-  auto unit = [&rng] {
-    return (static_cast<double>(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-  };
-  return std::sqrt(-2.0 * std::log(unit())) * std::cos(2.0 * kPi * unit());
-}
 
 class Stopwatch {
  public:
@@ -164,11 +149,11 @@ class FlightRunner {
     *velocity = s.velocity_mps;
     if (config_.position_noise_stddev_m > 0) {
       for (int i = 0; i < 3; ++i)
-        (*position)(i) += config_.position_noise_stddev_m * Gaussian(noise_rng_);
+        (*position)(i) += config_.position_noise_stddev_m * StandardNormal(noise_rng_);
     }
     if (config_.velocity_noise_stddev_mps > 0) {
       for (int i = 0; i < 3; ++i)
-        (*velocity)(i) += config_.velocity_noise_stddev_mps * Gaussian(noise_rng_);
+        (*velocity)(i) += config_.velocity_noise_stddev_mps * StandardNormal(noise_rng_);
     }
   }
 
@@ -366,13 +351,12 @@ class FlightRunner {
     record.opt_cpu_ms = plan.opt_cpu_ms;
     record.total_wall_ms = plan.total_time_ms;
     record.total_cpu_ms = plan.total_cpu_ms;
-    for (const auto& candidate : plan.optimization.candidates) {
-      record.total_iterations += candidate.stats.iterations;
-      record.evaluations += candidate.stats.evaluations;
-    }
+    record.attempts = static_cast<int>(plan.attempts.size());
+    record.iterations = plan.Iterations();
+    record.total_iterations = plan.TotalIterations();
+    record.evaluations = plan.Evaluations();
     if (plan.optimization.ok()) {
       const auto& best = plan.optimization.best();
-      record.iterations = best.stats.iterations;
       record.cost = best.stats.final;
       record.status = optimizer::ToString(best.stats.status);
     } else {
@@ -457,13 +441,30 @@ class FlightRunner {
       result_.tracking_rmse_position_m = std::sqrt(position_sq_error_ / samples_);
       result_.tracking_rmse_velocity_mps = std::sqrt(velocity_sq_error_ / samples_);
     }
-    std::vector<double> wall, cpu, iterations, total_iterations;
+    std::vector<double> wall, cpu, iterations, total_iterations, evaluations, attempts, init_ms,
+        opt_ms;
+    double opt_ms_sum = 0, total_iterations_sum = 0, evaluations_sum = 0;
     for (const auto& r : result_.replan_log) {
       wall.push_back(r.total_wall_ms);
       cpu.push_back(r.total_cpu_ms);
       iterations.push_back(r.iterations);
       total_iterations.push_back(r.total_iterations);
+      evaluations.push_back(r.evaluations);
+      attempts.push_back(r.attempts);
+      init_ms.push_back(r.init_wall_ms);
+      opt_ms.push_back(r.opt_wall_ms);
+      if (r.attempts > 1) ++result_.retried_replans;
+      opt_ms_sum += r.opt_wall_ms;
+      total_iterations_sum += r.total_iterations;
+      evaluations_sum += r.evaluations;
     }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    result_.mean_evaluations = Mean(evaluations);
+    result_.mean_attempts = Mean(attempts);
+    result_.mean_init_time_ms = Mean(init_ms);
+    result_.mean_opt_time_ms = Mean(opt_ms);
+    result_.opt_ms_per_iteration = total_iterations_sum > 0 ? opt_ms_sum / total_iterations_sum : nan;
+    result_.opt_ms_per_evaluation = evaluations_sum > 0 ? opt_ms_sum / evaluations_sum : nan;
     result_.mean_replan_time_ms = Mean(wall);
     result_.median_replan_time_ms = Median(wall);
     result_.mean_replan_cpu_ms = Mean(cpu);
@@ -553,7 +554,7 @@ Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string
                           const nlohmann::json& params, const FlightConfig& config) {
   return Planner(initializer, registry.Make(initializer, params, "--params"),
                  optimizer::MincoOptimizer(config.optimizer),
-                 registry.Info(initializer).optimize_candidates);
+                 registry.Info(initializer).optimize_candidates, config.retry);
 }
 
 FlightResult Fly(const worlds::World& world, const InitializerRegistry& registry,

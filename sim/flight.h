@@ -49,9 +49,10 @@ struct ReplanRecord {
   std::string init_status;  // InitStatus
   std::string init_message;
   int candidates = 0;        // guesses optimized
-  int iterations = 0;        // L-BFGS iterations of the chosen candidate
-  int total_iterations = 0;  // over all candidates
-  int evaluations = 0;       // cost evaluations over all candidates
+  int attempts = 0;          // solves made (retry protocol); 0 when the planner does not optimize
+  int iterations = 0;        // L-BFGS iterations of the chosen candidate, summed over attempts
+  int total_iterations = 0;  // over all candidates and attempts
+  int evaluations = 0;       // cost evaluations over all candidates and attempts
   double init_wall_ms = 0, init_cpu_ms = 0;
   double opt_wall_ms = 0, opt_cpu_ms = 0;
   double total_wall_ms = 0, total_cpu_ms = 0;
@@ -104,8 +105,14 @@ struct FlightResult {
   int failed_replans = 0;
   double mean_replan_time_ms = 0, median_replan_time_ms = 0;  // wall, total planner time
   double mean_replan_cpu_ms = 0, median_replan_cpu_ms = 0;
-  double mean_iterations = 0, median_iterations = 0;  // chosen candidate
-  double mean_total_iterations = 0;                   // all candidates
+  double mean_iterations = 0, median_iterations = 0;  // chosen candidate, summed over attempts
+  double mean_total_iterations = 0;                   // all candidates and attempts
+  double mean_evaluations = 0;                        // all candidates and attempts
+  double mean_attempts = 0;                           // solves per replan (retry protocol)
+  int retried_replans = 0;                            // replans that needed more than one solve
+  double mean_init_time_ms = 0, mean_opt_time_ms = 0;  // wall, per replan
+  // Optimizer wall time over all replans divided by all iterations / evaluations (NaN: none).
+  double opt_ms_per_iteration = 0, opt_ms_per_evaluation = 0;
   double tracking_rmse_position_m = 0;
   double tracking_rmse_velocity_mps = 0;
   std::vector<LateSplice> late_splices;

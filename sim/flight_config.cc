@@ -7,7 +7,32 @@
 namespace warmstart::sim {
 namespace {
 
+void ReadRetry(JsonObjectReader* flight, RetryPolicy* retry) {
+  const nlohmann::json& value = flight->Raw("retry");
+  if (value.is_string()) {
+    const std::string mode = value.get<std::string>();
+    if (mode == "paper") {
+      *retry = RetryPolicy{};
+      retry->enabled = true;
+    } else if (mode == "off") {
+      retry->enabled = false;
+    } else {
+      flight->Fail("retry", "\"paper\", \"off\" or an object", value);
+    }
+    return;
+  }
+  if (!value.is_object()) flight->Fail("retry", "\"paper\", \"off\" or an object", value);
+  JsonObjectReader r = flight->Object("retry");
+  retry->enabled = r.Bool("enabled", true);
+  retry->attempts = r.Integer("attempts", retry->attempts);
+  if (retry->attempts < 1) r.Fail("attempts", "an integer >= 1", retry->attempts);
+  retry->sigma_m = r.NonNegativeNumber("sigma_m", retry->sigma_m);
+  retry->collision_cost_tol = r.NonNegativeNumber("collision_cost_tol", retry->collision_cost_tol);
+  r.ExpectNoUnknownKeys();
+}
+
 void ReadFlight(JsonObjectReader r, FlightConfig* c) {
+  if (r.Has("retry")) ReadRetry(&r, &c->retry);
   c->replan_interval_s = r.PositiveNumber("replan_interval_s", c->replan_interval_s);
   c->foresight_s = r.NonNegativeNumber("foresight_s", c->foresight_s);
   c->camera_rate_hz = r.PositiveNumber("camera_rate_hz", c->camera_rate_hz);
@@ -196,6 +221,11 @@ nlohmann::json ToJson(const FlightConfig& c) {
       {"sample_interval_s", c.sample_interval_s},
       {"quality_safe_distance_m", c.quality_safe_distance_m},
       {"quality_obstacle_weight", c.quality_obstacle_weight},
+      {"retry",
+       {{"enabled", c.retry.enabled},
+        {"attempts", c.retry.attempts},
+        {"sigma_m", c.retry.sigma_m},
+        {"collision_cost_tol", c.retry.collision_cost_tol}}},
   };
   const VehicleParams& v = c.vehicle;
   nlohmann::json vehicle = {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "initializers/planner.h"
 #include "mapping/mapping_config.h"
 #include "optimizer/optimizer.h"
 #include "sensors/depth_camera.h"
@@ -76,6 +77,10 @@ struct FlightConfig {
   double sample_interval_s = 0.1;          // metric and trace sampling period
   double quality_safe_distance_m = 0.7;    // flight-quality metric: clearance penalty threshold
   double quality_obstacle_weight = 100.0;  // flight-quality metric: clearance penalty weight
+  // Key "retry": the reference planner's retry protocol (RetryPolicy), for every planner.
+  // "paper" turns it on with the paper's values (5 attempts, sigma 0.5 m, tolerance 10), "off"
+  // turns it off, an object sets {"enabled", "attempts", "sigma_m", "collision_cost_tol"}.
+  RetryPolicy retry;
 
   // --- other sections ---
   VehicleParams vehicle;                                 // "vehicle"

@@ -41,6 +41,7 @@ nlohmann::json ReplanToJson(const ReplanRecord& r) {
       {"init_status", r.init_status},
       {"init_message", r.init_message},
       {"candidates", r.candidates},
+      {"attempts", r.attempts},
       {"iterations", r.iterations},
       {"total_iterations", r.total_iterations},
       {"evaluations", r.evaluations},
@@ -106,6 +107,13 @@ nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
   out["mean_iterations"] = r.mean_iterations;
   out["median_iterations"] = r.median_iterations;
   out["mean_total_iterations"] = r.mean_total_iterations;
+  out["mean_evaluations"] = r.mean_evaluations;
+  out["mean_attempts"] = r.mean_attempts;
+  out["retried_replans"] = r.retried_replans;
+  out["mean_init_time_ms"] = r.mean_init_time_ms;
+  out["mean_opt_time_ms"] = r.mean_opt_time_ms;
+  out["opt_ms_per_iteration"] = Number(r.opt_ms_per_iteration);
+  out["opt_ms_per_evaluation"] = Number(r.opt_ms_per_evaluation);
   out["tracking_rmse_position_m"] = r.tracking_rmse_position_m;
   out["tracking_rmse_velocity_mps"] = r.tracking_rmse_velocity_mps;
   out["late_splices"] = static_cast<int>(r.late_splices.size());

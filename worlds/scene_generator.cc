@@ -1,5 +1,7 @@
 #include "worlds/scene_generator.h"
 
+#include "common/fnv1a.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -176,6 +178,15 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
   return p;
 }
 
+uint64_t SceneStreamSeed(const std::string& scene_name, uint64_t world_seed) {
+  // FNV-1a of "name\0seed" (decimal), then a splitmix64 finaliser so that neighbouring seeds
+  // give unrelated generator states.
+  uint64_t z = Fnv1a64(scene_name + std::string(1, '\0') + std::to_string(world_seed));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 World GenerateScene(const std::string& scene_name, uint64_t seed, const SceneOverrides& overrides) {
   const SceneParameters params = ResolveSceneParameters(scene_name, overrides);
   const Family family = FamilyOf(scene_name);
@@ -184,7 +195,7 @@ World GenerateScene(const std::string& scene_name, uint64_t seed, const SceneOve
   world.start = Eigen::Vector3d(0, 0, 2);
   world.goal = Eigen::Vector3d(30, 0, 2);
 
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng(SceneStreamSeed(scene_name, seed));
   const Region2d& r = params.region;
   auto impossible = [&](int most_placed, const std::string& why) {
     return InputError("scene \"" + scene_name + "\": cannot place " + std::to_string(params.count) +

@@ -63,6 +63,13 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
 // Every scene: start (0, 0, 2), goal (30, 0, 2), no footprint within 1.5 m of either (horizontal).
 // Obstacles are placed one by one by rejection sampling; a request that cannot be met after a
 // bounded number of tries is an InputError.
+// The generator state of a scene: each scene draws from its own stream, seeded by a hash of
+// (scene name, world seed), so two scenes with the same world seed are independent worlds.
+// (Before world generator 2 the stream was seeded by the world seed alone, and scenes of one
+// family shared obstacles.)
+uint64_t SceneStreamSeed(const std::string& scene_name, uint64_t world_seed);
+inline constexpr int kWorldGeneratorVersion = 2;  // part of every sweep's config hash
+
 World GenerateScene(const std::string& scene_name, uint64_t seed,
                     const SceneOverrides& overrides = {});
 

@@ -101,11 +101,6 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
   obs.previous = problem.previous.get();
   ApplyOptimizerSettings(planner.optimizer().config(), &obs);
   const PlanResult plan = planner.Plan(obs, Deadline::Never());
-  int total_iterations = 0, evaluations = 0;
-  for (const auto& c : plan.optimization.candidates) {
-    total_iterations += c.stats.iterations;
-    evaluations += c.stats.evaluations;
-  }
   nlohmann::json out = {{"index", index},
                         {"sim_time_s", problem.sim_time_s},
                         {"fingerprint", Fingerprint(obs)},
@@ -113,8 +108,9 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
                         {"fell_back", plan.used_fallback},
                         {"init_status", ToString(plan.init.status)},
                         {"candidates", static_cast<int>(plan.guesses.size())},
-                        {"total_iterations", total_iterations},
-                        {"evaluations", evaluations},
+                        {"attempts", static_cast<int>(plan.attempts.size())},
+                        {"total_iterations", plan.TotalIterations()},
+                        {"evaluations", plan.Evaluations()},
                         {"init_ms", plan.init_time_ms},
                         {"init_cpu_ms", plan.init_cpu_ms},
                         {"opt_ms", plan.opt_time_ms},
@@ -124,7 +120,7 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
   if (plan.optimization.ok()) {
     const auto& best = plan.optimization.best();
     out["status"] = optimizer::ToString(best.stats.status);
-    out["iterations"] = best.stats.iterations;
+    out["iterations"] = plan.Iterations();
     out["cost"] = {{"total", best.stats.final.total},
                    {"effort", best.stats.final.effort},
                    {"time_s", best.stats.final.time_s},

@@ -96,7 +96,8 @@ nlohmann::json RunEnvironment() {
           {"hardware_threads", std::thread::hardware_concurrency()}};
 }
 
-std::vector<std::string> RecordedKeys(const std::string& runs_path) {
+std::vector<std::string> RecordedKeys(const std::string& runs_path,
+                                      const std::string* expected_config_hash) {
   std::vector<std::string> keys;
   std::ifstream in(runs_path);
   if (!in) return keys;
@@ -123,6 +124,19 @@ std::vector<std::string> RecordedKeys(const std::string& runs_path) {
                          ": expected a run record with a \"key\"");
       }
       keys.push_back(record["key"].get<std::string>());
+      if (expected_config_hash != nullptr) {
+        const std::string hash =
+            record.contains("config_hash") && record["config_hash"].is_string()
+                ? record["config_hash"].get<std::string>()
+                : std::string("(none)");
+        if (hash != *expected_config_hash) {
+          throw InputError(
+              runs_path + ":" + std::to_string(line_number) + ": recorded with config hash " +
+              hash + ", but this sweep hashes to " + *expected_config_hash +
+              " (another config, or runs of an older world generator, whose worlds differ: see "
+              "docs/formats.md); --resume would mix them. Choose another --out");
+        }
+      }
     }
     begin = end + 1;
     good_end = begin;
@@ -149,7 +163,8 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
     throw InputError(runs_path + ": already holds runs; pass --resume to continue that sweep, or "
                      "choose another --out");
   }
-  const std::vector<std::string> recorded = RecordedKeys(runs_path);
+  const std::string config_hash = ConfigHash(config);
+  const std::vector<std::string> recorded = RecordedKeys(runs_path, &config_hash);
   const std::set<std::string> done(recorded.begin(), recorded.end());
 
   std::vector<RunSpec> todo;

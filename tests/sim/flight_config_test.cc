@@ -98,6 +98,29 @@ TEST(FlightConfigTest, UnknownAndMalformedKeysNameTheKey) {
   EXPECT_DOUBLE_EQ(c.timeout_s, 60.0);
 }
 
+TEST(FlightConfigTest, RetryProtocolIsPaperOffOrAnObject) {
+  EXPECT_FALSE(FlightConfig{}.retry.enabled);  // one solve per replan unless a config says so
+  FlightConfig c;
+  ApplyOverrides({"flight.retry=paper"}, &c);
+  EXPECT_TRUE(c.retry.enabled);
+  EXPECT_EQ(c.retry.attempts, 5);
+  EXPECT_DOUBLE_EQ(c.retry.sigma_m, 0.5);
+  EXPECT_DOUBLE_EQ(c.retry.collision_cost_tol, 10.0);
+  ApplyOverrides({"flight.retry=off"}, &c);
+  EXPECT_FALSE(c.retry.enabled);
+  ApplyOverrides({R"(flight.retry={"attempts": 3, "sigma_m": 0.2})"}, &c);
+  EXPECT_TRUE(c.retry.enabled);
+  EXPECT_EQ(c.retry.attempts, 3);
+  EXPECT_DOUBLE_EQ(c.retry.sigma_m, 0.2);
+  EXPECT_EQ(FlightConfigFromJson(ToJson(c), "t").retry.attempts, 3);
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.retry=sometimes"}, &c); }),
+              HasSubstr("flight.retry: expected \"paper\", \"off\" or an object"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({R"(flight.retry={"attempts": 0})"}, &c); }),
+              HasSubstr("flight.retry.attempts: expected an integer >= 1"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({R"(flight.retry={"sigma": 1})"}, &c); }),
+              HasSubstr("sigma"));
+}
+
 TEST(FlightConfigTest, FileLevelUnknownSectionIsAnError) {
   const nlohmann::json json = {{"flight", {{"timeout_s", 10}}},
                                {"sensor", nlohmann::json::object()}};

@@ -137,6 +137,31 @@ TEST(SweepRunnerTest, ResumeAfterATornWriteNeitherLosesNorRepeats) {
   EXPECT_EQ(Records({options.out_dir}), Records({reference.out_dir}));
 }
 
+// Runs recorded under another config hash (another config, or an older world generator, whose
+// worlds differ) are an error on --resume, naming the file, the line and both hashes.
+TEST(SweepRunnerTest, ResumeOnRunsOfAnotherConfigIsAnError) {
+  std::ostringstream progress;
+  SweepOptions options;
+  options.out_dir = OutDir("");
+  RunSweep(Config(), options, FakeFlight, progress);
+  std::ifstream in(options.out_dir + "/runs.jsonl");
+  std::string first;
+  std::getline(in, first);
+  in.close();
+  nlohmann::json old = nlohmann::json::parse(first);
+  old["config_hash"] = "0123456789abcdef";  // as written by an older generator's sweep
+  std::ofstream(options.out_dir + "/runs.jsonl", std::ios::app) << old.dump() << "\n";
+  options.resume = true;
+  try {
+    RunSweep(Config(), options, FakeFlight, progress);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("runs.jsonl:25: recorded with config hash "
+                                               "0123456789abcdef"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(ConfigHash(Config())));
+  }
+}
+
 TEST(SweepRunnerTest, BadShardIsAnError) {
   std::ostringstream progress;
   SweepOptions options;

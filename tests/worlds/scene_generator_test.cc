@@ -183,5 +183,38 @@ TEST(SceneGeneratorTest, UniformRealIsPortable) {
   }
 }
 
+// Each scene draws from its own stream, seeded by (scene name, world seed): two scenes with the
+// same world seed must not share an obstacle (before, scenes of one family shared many).
+TEST(SceneGeneratorTest, ScenesWithTheSameSeedShareNoObstacleCentre) {
+  const std::vector<SceneInfo> scenes = SceneNames();
+  ASSERT_EQ(scenes.size(), 9u);
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    std::vector<std::vector<Eigen::Vector2d>> centres;
+    for (const auto& info : scenes) {
+      centres.emplace_back();
+      for (const auto& o : GenerateScene(info.name, seed).obstacles) {
+        const AlignedBox box = BoundingBox(o);
+        centres.back().push_back(0.5 * (box.min + box.max).head<2>());
+      }
+    }
+    for (size_t a = 0; a < scenes.size(); ++a) {
+      for (size_t b = a + 1; b < scenes.size(); ++b) {
+        for (const auto& ca : centres[a]) {
+          for (const auto& cb : centres[b]) {
+            EXPECT_GT((ca - cb).norm(), 1e-6) << scenes[a].name << " and " << scenes[b].name
+                                              << " share an obstacle at seed " << seed;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(SceneGeneratorTest, StreamSeedDependsOnSceneAndSeed) {
+  EXPECT_NE(SceneStreamSeed("random-8", 4), SceneStreamSeed("random-9", 4));
+  EXPECT_NE(SceneStreamSeed("poles", 1), SceneStreamSeed("poles", 2));
+  EXPECT_EQ(SceneStreamSeed("poles", 1), SceneStreamSeed("poles", 1));
+}
+
 }  // namespace
 }  // namespace warmstart::worlds

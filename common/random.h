@@ -1,0 +1,29 @@
+#pragma once
+
+// Deterministic random numbers that are the same with every standard library: splitmix64 for
+// deriving seeds, and a standard normal by Box-Muller from our own uniforms (no
+// std::*_distribution, whose output differs between implementations).
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+namespace warmstart {
+
+inline uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+inline double StandardNormal(std::mt19937_64& rng) {
+  auto unit = [&rng] {  // (0, 1)
+    return (static_cast<double>(rng() >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  };
+  const double u = unit();
+  const double v = unit();
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * 3.14159265358979323846 * v);
+}
+
+}  // namespace warmstart
