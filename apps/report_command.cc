@@ -17,6 +17,7 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
     std::string table = "planning";
     std::string reference;  // default: the planner whose initializer is uniform
     std::string cost_reference;  // default: the multistart expert
+    std::string metric = "reference";  // trajectory-cost metric of the planning table
     std::vector<std::string> starts;  // default: multistart planners with one offset
     int cases = 3;
     std::string output;
@@ -31,6 +32,12 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
       ->check(CLI::IsMember({"planning", "tracking", "solves", "cases", "all"}));
   cmd->add_option("--reference", opt->reference,
                   "planner label the others are compared with (default: the uniform one)");
+  cmd->add_option("--metric", opt->metric,
+                  "planning: the trajectory-cost metric, reference (the reference code's "
+                  "analysis: every 0.1 s, clearance x100) | paper-text (every 0.5 s, equal "
+                  "weights)")
+      ->check(CLI::IsMember({"reference", "paper-text"}))
+      ->capture_default_str();
   cmd->add_option("--cost-reference", opt->cost_reference,
                   "solves: planner label whose final cost the others are compared with "
                   "(default: the multistart expert)");
@@ -100,7 +107,7 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
       const bool planning = opt->table == "planning" || opt->table == "all";
       const bool tracking = opt->table == "tracking" || opt->table == "all";
       if (planning) {
-        const auto table = reports::BuildPlanningTable(runs, reference);
+        const auto table = reports::BuildPlanningTable(runs, reference, opt->metric);
         if (opt->format == "markdown") text += reports::PlanningMarkdown(table);
         if (opt->format == "latex") text += reports::PlanningLatex(table);
         json["planning"] = reports::PlanningJson(table);

@@ -30,6 +30,17 @@ inline std::string Percent(double fraction) {
   return out.str();
 }
 
+// A p-value: three significant digits down to 0.001, then "<0.001"; "-" when not finite.
+inline std::string PValue(double p) {
+  if (!std::isfinite(p)) return "-";
+  if (p < 0.001) return "<0.001";
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(3);
+  out << p;
+  return out.str();
+}
+
 // A JSON number, or null when not finite (JSON has no NaN or infinity).
 inline nlohmann::json JsonNumber(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();

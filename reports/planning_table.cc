@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 
+#include "common/error.h"
 #include "reports/number_format.h"
 #include "reports/run_records.h"
 
@@ -25,16 +27,20 @@ std::string PairKey(const nlohmann::json& r) {
          std::to_string(r.value("run_seed", 0ull));
 }
 
-MetricSummary Summarise(const std::vector<const nlohmann::json*>& flights, const char* key) {
+MetricSummary Summarise(const std::vector<const nlohmann::json*>& flights, const char* key,
+                        double scale = 1.0) {
   std::vector<double> all, successful;
   for (const auto* r : flights) {
-    const double v = NumberOrNaN(*r, key);
+    const double v = scale * NumberOrNaN(*r, key);
     if (!std::isfinite(v)) continue;
     all.push_back(v);
     if (Succeeded(*r)) successful.push_back(v);
   }
   MetricSummary s;
   s.mean_successful = Mean(successful);
+  s.median_successful = Median(successful);
+  s.bootstrap_successful = BootstrapMeanInterval(successful);
+  s.count_successful = static_cast<int>(successful.size());
   s.mean_all = Mean(all);
   s.median_all = Median(all);
   s.bootstrap_all = BootstrapMeanInterval(all);
@@ -42,27 +48,92 @@ MetricSummary Summarise(const std::vector<const nlohmann::json*>& flights, const
   return s;
 }
 
-PairedComparison Compare(const std::vector<const nlohmann::json*>& flights,
-                         const std::vector<const nlohmann::json*>& reference, const char* key) {
-  std::map<std::string, double> ref_values;
-  for (const auto* r : reference) {
-    const double v = NumberOrNaN(*r, key);
-    if (std::isfinite(v)) ref_values[PairKey(*r)] = v;
-  }
-  std::vector<double> mine, theirs, differences;
-  for (const auto* r : flights) {
-    const double v = NumberOrNaN(*r, key);
-    auto it = ref_values.find(PairKey(*r));
-    if (!std::isfinite(v) || it == ref_values.end()) continue;
-    mine.push_back(v);
-    theirs.push_back(it->second);
-    differences.push_back(v - it->second);
-  }
+// The reference's flights by pair key.
+std::map<std::string, const nlohmann::json*> ByPair(const std::vector<const nlohmann::json*>& runs) {
+  std::map<std::string, const nlohmann::json*> out;
+  for (const auto* r : runs) out[PairKey(*r)] = r;
+  return out;
+}
+
+PairedComparison ComparePairs(const std::vector<double>& mine, const std::vector<double>& theirs) {
   PairedComparison c;
   c.pairs = static_cast<int>(mine.size());
+  c.relative_change = std::numeric_limits<double>::quiet_NaN();
   if (c.pairs > 0 && Mean(theirs) != 0) c.relative_change = Mean(mine) / Mean(theirs) - 1;
+  c.bootstrap = PairedBootstrapRelativeChange(mine, theirs);
+  std::vector<double> differences;
+  for (size_t i = 0; i < mine.size(); ++i) differences.push_back(mine[i] - theirs[i]);
   c.wilcoxon_p = WilcoxonSignedRankP(differences);
+  c.wilcoxon_p_holm = std::numeric_limits<double>::quiet_NaN();
   return c;
+}
+
+MetricComparison Compare(const std::vector<const nlohmann::json*>& flights,
+                         const std::map<std::string, const nlohmann::json*>& reference,
+                         const char* key) {
+  std::vector<double> mine_all, theirs_all, mine_done, theirs_done;
+  for (const auto* r : flights) {
+    auto it = reference.find(PairKey(*r));
+    if (it == reference.end()) continue;
+    const double v = NumberOrNaN(*r, key), w = NumberOrNaN(*it->second, key);
+    if (!std::isfinite(v) || !std::isfinite(w)) continue;
+    mine_all.push_back(v);
+    theirs_all.push_back(w);
+    if (Succeeded(*r) && Succeeded(*it->second)) {
+      mine_done.push_back(v);
+      theirs_done.push_back(w);
+    }
+  }
+  return {ComparePairs(mine_done, theirs_done), ComparePairs(mine_all, theirs_all)};
+}
+
+SuccessComparison CompareSuccess(const std::vector<const nlohmann::json*>& flights,
+                                 const std::map<std::string, const nlohmann::json*>& reference) {
+  SuccessComparison c;
+  for (const auto* r : flights) {
+    auto it = reference.find(PairKey(*r));
+    if (it == reference.end()) continue;
+    ++c.pairs;
+    const bool mine = Succeeded(*r), theirs = Succeeded(*it->second);
+    c.only_planner += mine && !theirs;
+    c.only_reference += theirs && !mine;
+  }
+  c.mcnemar_p = McNemarExactP(c.only_planner, c.only_reference);
+  c.mcnemar_p_holm = std::numeric_limits<double>::quiet_NaN();
+  return c;
+}
+
+// Holm over the scene-level cells of each planner, for each test.
+void AdjustAcrossScenes(PlanningTable* table) {
+  using Getter = std::function<double*(PlanningCell&)>;
+  const std::vector<std::pair<Getter, Getter>> tests = {
+      {[](PlanningCell& c) { return &c.success_vs_reference.mcnemar_p; },
+       [](PlanningCell& c) { return &c.success_vs_reference.mcnemar_p_holm; }},
+      {[](PlanningCell& c) { return &c.iterations_vs_reference.completed.wilcoxon_p; },
+       [](PlanningCell& c) { return &c.iterations_vs_reference.completed.wilcoxon_p_holm; }},
+      {[](PlanningCell& c) { return &c.replan_time_vs_reference.completed.wilcoxon_p; },
+       [](PlanningCell& c) { return &c.replan_time_vs_reference.completed.wilcoxon_p_holm; }},
+      {[](PlanningCell& c) { return &c.cost_vs_reference.completed.wilcoxon_p; },
+       [](PlanningCell& c) { return &c.cost_vs_reference.completed.wilcoxon_p_holm; }},
+      {[](PlanningCell& c) { return &c.iterations_vs_reference.all.wilcoxon_p; },
+       [](PlanningCell& c) { return &c.iterations_vs_reference.all.wilcoxon_p_holm; }},
+      {[](PlanningCell& c) { return &c.replan_time_vs_reference.all.wilcoxon_p; },
+       [](PlanningCell& c) { return &c.replan_time_vs_reference.all.wilcoxon_p_holm; }},
+      {[](PlanningCell& c) { return &c.cost_vs_reference.all.wilcoxon_p; },
+       [](PlanningCell& c) { return &c.cost_vs_reference.all.wilcoxon_p_holm; }},
+  };
+  for (const auto& planner : table->planners) {
+    std::vector<PlanningCell*> family;
+    for (auto& c : table->cells) {
+      if (c.planner == planner && c.scene != kAllScenes && c.has_comparison) family.push_back(&c);
+    }
+    for (const auto& [raw, adjusted] : tests) {
+      std::vector<double> p;
+      for (auto* c : family) p.push_back(*raw(*c));
+      const std::vector<double> holm = HolmAdjust(p);
+      for (size_t i = 0; i < family.size(); ++i) *adjusted(*family[i]) = holm[i];
+    }
+  }
 }
 
 // One row of the paper's table: label, value per planner, whether larger is better.
@@ -112,7 +183,38 @@ std::string LatexEscape(const std::string& text) {
   return out;
 }
 
+// "mean [low, high] (med m)" over successful flights.
+std::string MeanCiMedian(const MetricSummary& m, int digits) {
+  if (m.count_successful == 0) return "-";
+  return Fixed(m.mean_successful, digits) + " [" + Fixed(m.bootstrap_successful.low, digits) +
+         ", " + Fixed(m.bootstrap_successful.high, digits) + "] (med " +
+         Fixed(m.median_successful, digits) + ")";
+}
+
+std::string ChangeText(const PairedComparison& c, bool scene_level) {
+  if (c.pairs == 0) return "- (n=0)";
+  std::string text = Percent(c.relative_change) + " [" + Percent(c.bootstrap.low) + ", " +
+                     Percent(c.bootstrap.high) + "] p=" + PValue(c.wilcoxon_p);
+  if (scene_level) text += ", Holm p=" + PValue(c.wilcoxon_p_holm);
+  return text + " (n=" + std::to_string(c.pairs) + ")";
+}
+
 }  // namespace
+
+const char* CostKeyOfMetric(const std::string& metric) {
+  if (metric == "reference") return "trajectory_cost";
+  if (metric == "paper-text") return "trajectory_cost_paper_text";
+  throw InputError("--metric: expected \"reference\" or \"paper-text\", got \"" + metric + "\"");
+}
+
+std::string DescribeMetric(const std::string& metric) {
+  CostKeyOfMetric(metric);
+  return metric == "reference"
+             ? "trajectory cost: metric \"reference\" (the reference code's analysis: the flown "
+               "state every 0.1 s, path length + speed penalty + 100 x clearance penalty)"
+             : "trajectory cost: metric \"paper-text\" (the paper's text: the flown state every "
+               "0.5 s, path length + speed penalty + clearance penalty, equal weights)";
+}
 
 const PlanningCell* PlanningTable::Find(const std::string& scene,
                                         const std::string& planner) const {
@@ -123,9 +225,11 @@ const PlanningCell* PlanningTable::Find(const std::string& scene,
 }
 
 PlanningTable BuildPlanningTable(const std::vector<nlohmann::json>& runs,
-                                 const std::string& reference_planner) {
+                                 const std::string& reference_planner, const std::string& metric) {
   PlanningTable table;
   table.reference = reference_planner;
+  table.metric = metric;
+  const char* cost_key = CostKeyOfMetric(metric);
   std::map<std::pair<std::string, std::string>, std::vector<const nlohmann::json*>> groups;
   for (const auto& r : runs) {
     const std::string scene = r.value("scene", "?"), planner = r.value("planner", "?");
@@ -147,18 +251,27 @@ PlanningTable BuildPlanningTable(const std::vector<nlohmann::json>& runs,
       for (const auto* r : flights) cell.successes += Succeeded(*r) ? 1 : 0;
       cell.success_rate = static_cast<double>(cell.successes) / cell.flights;
       cell.success_wilson = WilsonInterval(cell.successes, cell.flights);
-      cell.cost = Summarise(flights, "trajectory_cost");
+      cell.cost = Summarise(flights, cost_key);
       cell.replan_time_ms = Summarise(flights, "mean_replan_time_ms");
       cell.iterations = Summarise(flights, "mean_iterations");
+      cell.total_iterations = Summarise(flights, "mean_total_iterations");
+      cell.evaluations = Summarise(flights, "mean_evaluations");
+      cell.attempts = Summarise(flights, "mean_attempts");
+      cell.opt_us_per_iteration = Summarise(flights, "opt_ms_per_iteration", 1000.0);
+      cell.opt_us_per_evaluation = Summarise(flights, "opt_ms_per_evaluation", 1000.0);
       const auto ref = groups.find({scene, reference_planner});
       if (planner != reference_planner && ref != groups.end()) {
         cell.has_comparison = true;
-        cell.iterations_vs_reference = Compare(flights, ref->second, "mean_iterations");
-        cell.replan_time_vs_reference = Compare(flights, ref->second, "mean_replan_time_ms");
+        const auto by_pair = ByPair(ref->second);
+        cell.success_vs_reference = CompareSuccess(flights, by_pair);
+        cell.iterations_vs_reference = Compare(flights, by_pair, "mean_iterations");
+        cell.replan_time_vs_reference = Compare(flights, by_pair, "mean_replan_time_ms");
+        cell.cost_vs_reference = Compare(flights, by_pair, cost_key);
       }
       table.cells.push_back(cell);
     }
   }
+  AdjustAcrossScenes(&table);
   return table;
 }
 
@@ -169,50 +282,122 @@ std::string PlanningMarkdown(const PlanningTable& table) {
   out << "\n|---|---|";
   for (size_t i = 0; i < table.planners.size(); ++i) out << "---:|";
   out << "\n";
+  auto row = [&](const std::string& scene, const std::string& label,
+                 const std::function<std::string(const PlanningCell&)>& text) {
+    out << "| " << scene << " | " << label << " |";
+    for (const auto& p : table.planners) {
+      const PlanningCell* c = table.Find(scene, p);
+      const std::string cell = c ? text(*c) : std::string();
+      out << (cell.empty() ? "" : " " + cell) << " |";
+    }
+    out << "\n";
+  };
+  const std::string& ref = table.reference;
   for (const auto& scene : table.scenes) {
-    for (const auto& row : PaperRows()) {
+    const bool scene_level = scene != kAllScenes;
+    for (const auto& paper_row : PaperRows()) {
       std::vector<double> values;
       for (const auto& p : table.planners) {
         const PlanningCell* c = table.Find(scene, p);
-        values.push_back(c ? row.value(*c) : NAN);
+        values.push_back(c ? paper_row.value(*c) : NAN);
       }
-      const auto best = Best(values, row);
-      out << "| " << scene << " | " << row.label << " |";
+      const auto best = Best(values, paper_row);
+      out << "| " << scene << " | " << paper_row.label << " |";
       for (size_t i = 0; i < values.size(); ++i) {
-        const std::string text = Fixed(values[i], row.digits);
+        const std::string text = Fixed(values[i], paper_row.digits);
         out << " " << (best[i] ? "**" + text + "**" : text) << " |";
       }
       out << "\n";
     }
-    // Paired changes against the reference, with Wilcoxon p-values.
-    for (const auto& [label, which] :
-         std::vector<std::pair<std::string, int>>{{"Iterations vs " + table.reference, 0},
-                                                  {"Replan time vs " + table.reference, 1}}) {
-      out << "| " << scene << " | " << label << " |";
-      for (const auto& p : table.planners) {
-        const PlanningCell* c = table.Find(scene, p);
-        if (!c || !c->has_comparison) {
-          out << " |";
-          continue;
-        }
-        const auto& cmp = which == 0 ? c->iterations_vs_reference : c->replan_time_vs_reference;
-        out << " " << Percent(cmp.relative_change) << " (p=" << Fixed(cmp.wilcoxon_p, 3) << ") |";
-      }
-      out << "\n";
+    row(scene, "Success [Wilson 95%]", [](const PlanningCell& c) {
+      return std::to_string(c.successes) + "/" + std::to_string(c.flights) + " [" +
+             Fixed(c.success_wilson.low, 2) + ", " + Fixed(c.success_wilson.high, 2) + "]";
+    });
+    row(scene, "Success vs " + ref + " (McNemar exact)", [&](const PlanningCell& c) {
+      if (!c.has_comparison) return std::string();
+      const auto& s = c.success_vs_reference;
+      std::string text = "+" + std::to_string(s.only_planner) + "/-" +
+                         std::to_string(s.only_reference) + " p=" + PValue(s.mcnemar_p);
+      if (scene_level) text += ", Holm p=" + PValue(s.mcnemar_p_holm);
+      return text;
+    });
+    const std::vector<std::pair<std::string, std::function<const MetricSummary&(
+                                                 const PlanningCell&)>>>
+        summaries = {
+            {"Cost", [](const PlanningCell& c) -> const MetricSummary& { return c.cost; }},
+            {"Replanning time (ms)",
+             [](const PlanningCell& c) -> const MetricSummary& { return c.replan_time_ms; }},
+            {"Iterations (chosen start, summed over attempts)",
+             [](const PlanningCell& c) -> const MetricSummary& { return c.iterations; }},
+            {"Iterations (all starts and attempts)",
+             [](const PlanningCell& c) -> const MetricSummary& { return c.total_iterations; }},
+            {"Cost evaluations per replan",
+             [](const PlanningCell& c) -> const MetricSummary& { return c.evaluations; }},
+            {"Solves per replan (retry attempts)",
+             [](const PlanningCell& c) -> const MetricSummary& { return c.attempts; }},
+            {"Optimizer us per iteration",
+             [](const PlanningCell& c) -> const MetricSummary& {
+               return c.opt_us_per_iteration;
+             }},
+            {"Optimizer us per evaluation",
+             [](const PlanningCell& c) -> const MetricSummary& {
+               return c.opt_us_per_evaluation;
+             }},
+        };
+    for (const auto& [label, get] : summaries) {
+      const int digits = label == "Replanning time (ms)" ? 3 : label == "Cost" ? 1 : 2;
+      row(scene, label + " [95% CI] (median)",
+          [&](const PlanningCell& c) { return MeanCiMedian(get(c), digits); });
+    }
+    const std::vector<std::pair<std::string, std::function<const MetricComparison&(
+                                                 const PlanningCell&)>>>
+        changes = {
+            {"Iterations", [](const PlanningCell& c) -> const MetricComparison& {
+               return c.iterations_vs_reference;
+             }},
+            {"Replanning time", [](const PlanningCell& c) -> const MetricComparison& {
+               return c.replan_time_vs_reference;
+             }},
+            {"Cost", [](const PlanningCell& c) -> const MetricComparison& {
+               return c.cost_vs_reference;
+             }},
+        };
+    for (const auto& [label, get] : changes) {
+      row(scene, label + " vs " + ref + ", both completed (primary)", [&](const PlanningCell& c) {
+        return c.has_comparison ? ChangeText(get(c).completed, scene_level) : std::string();
+      });
+    }
+    for (const auto& [label, get] : changes) {
+      row(scene, label + " vs " + ref + ", all flights (secondary)", [&](const PlanningCell& c) {
+        return c.has_comparison ? ChangeText(get(c).all, scene_level) : std::string();
+      });
     }
   }
-  out << "\nSuccess rate over all flights; cost, replanning time and iterations are means over "
-         "successful flights (as the paper). Changes are paired against "
-      << table.reference
-      << " over all flights both planners flew (same scene, world seed, run seed); p from the "
-         "Wilcoxon signed-rank test.\n";
+  out << "\nSuccess rate over all flights; cost (" << DescribeMetric(table.metric)
+      << "), replanning time (the planner's wall time per replan, inference included) and "
+         "iterations are means over successful flights (as the paper), with bootstrap 95% "
+         "intervals and medians. Iterations are the chosen start's L-BFGS iterations summed over "
+         "the retry attempts of a replan; \"all starts and attempts\" adds every start of a "
+         "multi-start planner. Changes are against "
+      << ref
+      << " over paired flights (same scene, world seed, run seed): relative change of the mean, "
+         "paired bootstrap 95% interval, Wilcoxon signed-rank p. The primary rows pair only "
+         "flights both planners completed; the secondary rows pair all flights, failures "
+         "included. Success is compared by McNemar's exact test on the paired outcomes (+k/-l: "
+         "pairs only this planner / only "
+      << ref
+      << " completed). Holm p adjusts each planner's scene-level tests of one quantity across "
+         "the scenes; the pooled row \"all\" is a single test.\n";
   return out.str();
 }
 
 std::string PlanningLatex(const PlanningTable& table) {
   std::ostringstream out;
   const size_t k = table.planners.size();
-  out << "\\begin{table}[t]\n\\centering\n\\caption{Planning results}\n"
+  out << "\\begin{table}[t]\n\\centering\n\\caption{Planning results. Success rate over all "
+         "flights; cost, replanning time and iterations are means over successful flights. "
+      << LatexEscape(DescribeMetric(table.metric))
+      << ".}\n"
          "\\label{planning_results}\n\\begin{tabular}{cc"
       << std::string(k, 'c') << "}\n\\toprule\n"
       << "\\multirow{2}{*}{\\textbf{Scene ID}} & \\multirow{2}{*}{\\textbf{Metric}} & "
@@ -247,17 +432,28 @@ std::string PlanningLatex(const PlanningTable& table) {
 }
 
 nlohmann::json PlanningJson(const PlanningTable& table) {
-  auto metric = [](const MetricSummary& m) {
+  auto interval = [](const Interval& i) {
+    return nlohmann::json::array({JsonNumber(i.low), JsonNumber(i.high)});
+  };
+  auto metric = [&](const MetricSummary& m) {
     return nlohmann::json{{"mean_successful", JsonNumber(m.mean_successful)},
+                          {"median_successful", JsonNumber(m.median_successful)},
+                          {"bootstrap95_successful", interval(m.bootstrap_successful)},
+                          {"count_successful", m.count_successful},
                           {"mean_all", JsonNumber(m.mean_all)},
                           {"median_all", JsonNumber(m.median_all)},
-                          {"bootstrap95_all",
-                           {JsonNumber(m.bootstrap_all.low), JsonNumber(m.bootstrap_all.high)}},
+                          {"bootstrap95_all", interval(m.bootstrap_all)},
                           {"count_all", m.count_all}};
   };
-  auto paired = [](const PairedComparison& c) {
-    return nlohmann::json{
-        {"pairs", c.pairs}, {"relative_change", c.relative_change}, {"wilcoxon_p", c.wilcoxon_p}};
+  auto paired = [&](const PairedComparison& c) {
+    return nlohmann::json{{"pairs", c.pairs},
+                          {"relative_change", JsonNumber(c.relative_change)},
+                          {"bootstrap95", interval(c.bootstrap)},
+                          {"wilcoxon_p", JsonNumber(c.wilcoxon_p)},
+                          {"wilcoxon_p_holm", JsonNumber(c.wilcoxon_p_holm)}};
+  };
+  auto compared = [&](const MetricComparison& c) {
+    return nlohmann::json{{"completed", paired(c.completed)}, {"all", paired(c.all)}};
   };
   nlohmann::json cells = nlohmann::json::array();
   for (const auto& c : table.cells) {
@@ -269,16 +465,30 @@ nlohmann::json PlanningJson(const PlanningTable& table) {
                             {"success_wilson95", {c.success_wilson.low, c.success_wilson.high}},
                             {"trajectory_cost", metric(c.cost)},
                             {"replan_time_ms", metric(c.replan_time_ms)},
-                            {"iterations", metric(c.iterations)}};
+                            {"iterations", metric(c.iterations)},
+                            {"total_iterations", metric(c.total_iterations)},
+                            {"evaluations", metric(c.evaluations)},
+                            {"attempts", metric(c.attempts)},
+                            {"opt_us_per_iteration", metric(c.opt_us_per_iteration)},
+                            {"opt_us_per_evaluation", metric(c.opt_us_per_evaluation)}};
     if (c.has_comparison) {
-      entry["iterations_vs_reference"] = paired(c.iterations_vs_reference);
-      entry["replan_time_vs_reference"] = paired(c.replan_time_vs_reference);
+      const auto& s = c.success_vs_reference;
+      entry["success_vs_reference"] = {{"pairs", s.pairs},
+                                       {"only_planner", s.only_planner},
+                                       {"only_reference", s.only_reference},
+                                       {"mcnemar_p", JsonNumber(s.mcnemar_p)},
+                                       {"mcnemar_p_holm", JsonNumber(s.mcnemar_p_holm)}};
+      entry["iterations_vs_reference"] = compared(c.iterations_vs_reference);
+      entry["replan_time_vs_reference"] = compared(c.replan_time_vs_reference);
+      entry["cost_vs_reference"] = compared(c.cost_vs_reference);
     }
     cells.push_back(entry);
   }
   return {{"schema", "warmstart.report/1"},
           {"table", "planning"},
           {"reference", table.reference},
+          {"metric", table.metric},
+          {"metric_description", DescribeMetric(table.metric)},
           {"scenes", table.scenes},
           {"planners", table.planners},
           {"cells", cells}};

@@ -9,20 +9,49 @@
 
 namespace warmstart::reports {
 
-// A metric summarised over a cell's flights: over the successful ones (as the paper) and over
-// all of them.
+// The flight-quality metric a table reports as "trajectory cost".
+//   "reference":  the reference code's analysis (state every 0.1 s; length + speed penalty +
+//                 100 x clearance penalty): the record's `trajectory_cost`.
+//   "paper-text": the paper's text (state every 0.5 s; length + speed + clearance penalties
+//                 with equal weights): `trajectory_cost_paper_text`.
+// Throws InputError for another name.
+const char* CostKeyOfMetric(const std::string& metric);
+std::string DescribeMetric(const std::string& metric);  // one sentence, for captions
+
+// A per-flight metric summarised over a cell's flights: over the successful ones (as the paper)
+// and over all of them; means with a bootstrap 95% interval, and medians.
 struct MetricSummary {
-  double mean_successful = 0, mean_all = 0, median_all = 0;
-  Interval bootstrap_all;  // 95% interval of mean_all
-  int count_all = 0;       // flights with a finite value
+  double mean_successful = 0, median_successful = 0;
+  Interval bootstrap_successful;  // 95% interval of mean_successful
+  int count_successful = 0;       // successful flights with a finite value
+  double mean_all = 0, median_all = 0;
+  Interval bootstrap_all;
+  int count_all = 0;
 };
 
-// Paired comparison of a planner against the reference planner over the flights both flew
-// (same scene, world seed and run seed).
+// Paired comparison of a planner against the reference planner over pairs of flights (same
+// scene, world seed and run seed): relative change of the mean, mean(planner) / mean(reference)
+// - 1, its paired bootstrap 95% interval, and the Wilcoxon signed-rank p of the differences.
 struct PairedComparison {
   int pairs = 0;
-  double relative_change = 0;  // mean(planner) / mean(reference) - 1 over the pairs
+  double relative_change = 0;
+  Interval bootstrap;
   double wilcoxon_p = 1;
+  double wilcoxon_p_holm = 0;  // Holm-adjusted across the scenes (NaN for the pooled row)
+};
+
+// Primary: over the flights both planners completed (both successful). Secondary: over every
+// pair of flights with a value, failures included.
+struct MetricComparison {
+  PairedComparison completed, all;
+};
+
+// Success against the reference over paired flights: the McNemar exact test.
+struct SuccessComparison {
+  int pairs = 0;
+  int only_planner = 0, only_reference = 0;  // the discordant pairs
+  double mcnemar_p = 1;
+  double mcnemar_p_holm = 0;  // Holm-adjusted across the scenes (NaN for the pooled row)
 };
 
 struct PlanningCell {
@@ -30,22 +59,28 @@ struct PlanningCell {
   int flights = 0, successes = 0;
   double success_rate = 0;
   Interval success_wilson;
-  MetricSummary cost, replan_time_ms, iterations;
+  MetricSummary cost, replan_time_ms, iterations, total_iterations, evaluations, attempts,
+      opt_us_per_iteration, opt_us_per_evaluation;
   bool has_comparison = false;  // false for the reference itself
-  PairedComparison iterations_vs_reference, replan_time_vs_reference;
+  SuccessComparison success_vs_reference;
+  MetricComparison iterations_vs_reference, replan_time_vs_reference, cost_vs_reference;
 };
 
 struct PlanningTable {
   std::string reference;
+  std::string metric = "reference";   // the trajectory-cost metric (CostKeyOfMetric)
   std::vector<std::string> scenes;    // in first-seen order, plus "all" at the end
   std::vector<std::string> planners;  // in first-seen order
   std::vector<PlanningCell> cells;    // scene-major
   const PlanningCell* Find(const std::string& scene, const std::string& planner) const;
 };
 
-// Per scene and planner (and over all scenes), from warmstart.flight/1 records.
+// Per scene and planner (and pooled over all scenes), from warmstart.flight/1 records. Holm's
+// adjustment runs over the scene-level tests of one planner and one quantity (the 9 scenes of
+// the paper: a family of 9 tests); the pooled "all" row is one test and is not adjusted.
 PlanningTable BuildPlanningTable(const std::vector<nlohmann::json>& runs,
-                                 const std::string& reference_planner);
+                                 const std::string& reference_planner,
+                                 const std::string& metric = "reference");
 
 std::string PlanningMarkdown(const PlanningTable& table);
 // booktabs, the layout of the paper's Table planning_results, best value per metric in bold.

@@ -4,10 +4,85 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include "common/error.h"
 
 namespace warmstart::reports {
+namespace {
+
+// Keys every report reads; a record without one of them (an older or renamed field) is an
+// error, never a silent 0.
+const std::vector<const char*> kIdentityKeys = {"scene", "planner", "failure_reason"};
+const std::vector<const char*> kFlightMetricKeys = {
+    "trajectory_cost",       "trajectory_cost_paper_text", "replans",
+    "mean_replan_time_ms",   "median_replan_time_ms",      "mean_iterations",
+    "median_iterations",     "mean_total_iterations",      "mean_evaluations",
+    "mean_attempts",         "retried_replans",            "mean_init_time_ms",
+    "mean_opt_time_ms",      "opt_ms_per_iteration",       "opt_ms_per_evaluation",
+    "tracking_rmse_position_m", "tracking_rmse_velocity_mps", "late_splices"};
+const std::vector<const char*> kProblemNumberKeys = {
+    "index",   "iterations", "total_iterations", "evaluations", "attempts",
+    "init_ms", "opt_ms",     "total_ms",         "total_cpu_ms"};
+
+[[noreturn]] void Missing(const std::string& where, const std::string& key,
+                          const std::string& expected, const nlohmann::json* got) {
+  throw InputError(where + ": " + key + ": " +
+                   (got == nullptr ? "required key is missing (expected " + expected + ")"
+                                   : "expected " + expected + ", got " + got->dump()));
+}
+
+void RequireNumber(const nlohmann::json& object, const std::string& where, const std::string& path,
+                   const char* key, bool null_allowed) {
+  auto it = object.find(key);
+  const std::string expected = null_allowed ? "a number or null" : "a number";
+  if (it == object.end()) Missing(where, path + key, expected, nullptr);
+  if (!(it->is_number() || (null_allowed && it->is_null()))) {
+    Missing(where, path + key, expected, &*it);
+  }
+}
+
+void RequireOfType(const nlohmann::json& object, const std::string& where, const std::string& path,
+                   const char* key, nlohmann::json::value_t type, const char* expected) {
+  auto it = object.find(key);
+  if (it == object.end()) Missing(where, path + key, expected, nullptr);
+  const bool ok = type == nlohmann::json::value_t::number_unsigned
+                      ? it->is_number_unsigned() || (it->is_number_integer() && *it >= 0)
+                      : it->type() == type;
+  if (!ok) Missing(where, path + key, expected, &*it);
+}
+
+void ValidateRecord(const nlohmann::json& r, const std::string& schema, const std::string& where) {
+  using T = nlohmann::json::value_t;
+  RequireOfType(r, where, "", "success", T::boolean, "true or false");
+  for (const char* key : kIdentityKeys) RequireOfType(r, where, "", key, T::string, "a string");
+  RequireOfType(r, where, "", "world_seed", T::number_unsigned, "an integer >= 0");
+  RequireOfType(r, where, "", "run_seed", T::number_unsigned, "an integer >= 0");
+  if (r["failure_reason"] == "error") {  // the run threw: only its identity and message
+    RequireOfType(r, where, "", "error", T::string, "the error message");
+    return;
+  }
+  if (schema == "warmstart.flight/1") {
+    for (const char* key : kFlightMetricKeys) RequireNumber(r, where, "", key, true);
+    return;
+  }
+  RequireOfType(r, where, "", "problems", T::array, "an array of solved problems");
+  for (size_t i = 0; i < r["problems"].size(); ++i) {
+    const nlohmann::json& p = r["problems"][i];
+    const std::string path = "problems[" + std::to_string(i) + "].";
+    if (!p.is_object()) Missing(where, path.substr(0, path.size() - 1), "an object", &p);
+    for (const char* key : kProblemNumberKeys) RequireNumber(p, where, path, key, false);
+    RequireOfType(p, where, path, "fingerprint", T::string, "a string");
+    RequireOfType(p, where, path, "ok", T::boolean, "true or false");
+    RequireOfType(p, where, path, "accepted", T::boolean, "true or false");
+    if (p["ok"].get<bool>()) {
+      RequireOfType(p, where, path, "cost", T::object, "the cost terms");
+      RequireNumber(p["cost"], where, path + "cost.", "total", true);
+    }
+  }
+}
+
+}  // namespace
 
 double NumberOrNaN(const nlohmann::json& record, const char* key) {
   auto it = record.find(key);
@@ -64,6 +139,7 @@ std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories
       if (!inserted) {
         throw InputError(where + ": key: run \"" + key + "\" already recorded at " + it->second);
       }
+      ValidateRecord(record, record_schema, where);
       runs.push_back(std::move(record));
     }
   }

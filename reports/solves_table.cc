@@ -25,44 +25,45 @@ void AddOnce(std::vector<std::string>* list, const std::string& value) {
   if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
 }
 
-std::string PValue(double p) {
+// " (p=0.012)" / " (p<0.001)"; empty when not finite.
+std::string PSuffix(double p) {
   if (!std::isfinite(p)) return "";
-  if (p < 0.001) return " (p<0.001)";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(3);
-  s << " (p=" << p << ")";
-  return s.str();
+  return p < 0.001 ? " (p<0.001)" : " (p=" + PValue(p) + ")";
 }
 
 struct Paired {
   int pairs = 0;
   double relative_change = kNaN;
+  Interval bootstrap{kNaN, kNaN};
   double wilcoxon_p = kNaN;
 };
 
-// Pairs `mine` with `theirs` by pair key over the values `get` returns finite for both.
+// Pairs `mine` with `theirs` by pair key over the values `get` returns finite for both; with
+// `accepted_only`, only problems both solved acceptably.
 template <typename Get>
 Paired Compare(const std::vector<const SolvedProblem*>& mine,
-               const std::vector<const SolvedProblem*>& theirs, Get get) {
-  std::map<std::string, double> reference;
+               const std::vector<const SolvedProblem*>& theirs, Get get,
+               bool accepted_only = false) {
+  std::map<std::string, const SolvedProblem*> reference;
   for (const auto* p : theirs) {
-    const double v = get(*p);
-    if (std::isfinite(v)) reference[p->pair_key] = v;
+    if (std::isfinite(get(*p))) reference[p->pair_key] = p;
   }
   std::vector<double> a, b, d;
   for (const auto* p : mine) {
     const double v = get(*p);
-    auto it = reference.find(p->pair_key);
-    if (!std::isfinite(v) || it == reference.end()) continue;
+    auto found = reference.find(p->pair_key);
+    if (!std::isfinite(v) || found == reference.end()) continue;
+    if (accepted_only && !(p->accepted && found->second->accepted)) continue;
+    const double w = get(*found->second);
     a.push_back(v);
-    b.push_back(it->second);
-    d.push_back(v - it->second);
+    b.push_back(w);
+    d.push_back(v - w);
   }
   Paired out;
   out.pairs = static_cast<int>(a.size());
   if (a.empty()) return out;
   out.relative_change = Mean(b) != 0 ? Mean(a) / Mean(b) - 1.0 : kNaN;
+  out.bootstrap = PairedBootstrapRelativeChange(a, b);
   out.wilcoxon_p = WilcoxonSignedRankP(d);
   return out;
 }
@@ -72,7 +73,12 @@ struct SolvesCell {
   int problems = 0, accepted = 0;
   double iterations_mean = kNaN, iterations_median = kNaN;
   double total_ms_mean = kNaN, total_cpu_ms_mean = kNaN, init_ms_mean = kNaN, cost_mean = kNaN;
-  Paired iterations_vs_reference, time_vs_reference, cost_vs_cost_reference;
+  double total_iterations_mean = kNaN, evaluations_mean = kNaN, attempts_mean = kNaN;
+  double opt_ms_mean = kNaN, opt_us_per_iteration = kNaN, opt_us_per_evaluation = kNaN;
+  // Primary (problems both solved acceptably) and secondary (all problems) paired changes.
+  Paired iterations_vs_reference, time_vs_reference, opt_time_vs_reference;
+  Paired iterations_vs_reference_all, time_vs_reference_all, opt_time_vs_reference_all;
+  Paired cost_vs_cost_reference;
   bool is_reference = false, is_cost_reference = false;
 };
 
@@ -101,11 +107,16 @@ std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
       SolvesCell c;
       c.scene = scene;
       c.planner = planner;
-      std::vector<double> iterations, total, cpu, init, cost;
+      std::vector<double> iterations, total, cpu, init, cost, total_iterations, evaluations,
+          attempts, opt;
       for (const auto* p : mine) {
         ++c.problems;
         c.accepted += p->accepted ? 1 : 0;
         iterations.push_back(p->iterations);
+        total_iterations.push_back(p->total_iterations);
+        evaluations.push_back(p->evaluations);
+        attempts.push_back(p->attempts);
+        opt.push_back(p->opt_ms);
         total.push_back(p->total_ms);
         cpu.push_back(p->total_cpu_ms);
         init.push_back(p->init_ms);
@@ -117,13 +128,25 @@ std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
       c.total_cpu_ms_mean = Mean(cpu);
       c.init_ms_mean = Mean(init);
       c.cost_mean = Mean(cost);
+      c.total_iterations_mean = Mean(total_iterations);
+      c.evaluations_mean = Mean(evaluations);
+      c.attempts_mean = Mean(attempts);
+      c.opt_ms_mean = Mean(opt);
+      // Pooled ratios: optimizer time over all problems / all iterations (evaluations).
+      if (c.total_iterations_mean > 0) c.opt_us_per_iteration = 1000 * c.opt_ms_mean / c.total_iterations_mean;
+      if (c.evaluations_mean > 0) c.opt_us_per_evaluation = 1000 * c.opt_ms_mean / c.evaluations_mean;
       c.is_reference = planner == options.reference;
       c.is_cost_reference = planner == options.cost_reference;
       if (!c.is_reference && !reference.empty()) {
-        c.iterations_vs_reference =
-            Compare(mine, reference, [](const SolvedProblem& p) { return p.iterations; });
-        c.time_vs_reference =
-            Compare(mine, reference, [](const SolvedProblem& p) { return p.total_ms; });
+        auto iterations_of = [](const SolvedProblem& p) { return p.iterations; };
+        auto total_of = [](const SolvedProblem& p) { return p.total_ms; };
+        auto opt_of = [](const SolvedProblem& p) { return p.opt_ms; };
+        c.iterations_vs_reference = Compare(mine, reference, iterations_of, true);
+        c.time_vs_reference = Compare(mine, reference, total_of, true);
+        c.opt_time_vs_reference = Compare(mine, reference, opt_of, true);
+        c.iterations_vs_reference_all = Compare(mine, reference, iterations_of);
+        c.time_vs_reference_all = Compare(mine, reference, total_of);
+        c.opt_time_vs_reference_all = Compare(mine, reference, opt_of);
       }
       if (!c.is_cost_reference && !cost_reference.empty()) {
         c.cost_vs_cost_reference =
@@ -136,8 +159,17 @@ std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
 }
 
 nlohmann::json PairedJson(const Paired& p) {
-  return {{"pairs", p.pairs}, {"relative_change", JsonNumber(p.relative_change)},
+  return {{"pairs", p.pairs},
+          {"relative_change", JsonNumber(p.relative_change)},
+          {"bootstrap95", {JsonNumber(p.bootstrap.low), JsonNumber(p.bootstrap.high)}},
           {"wilcoxon_p", JsonNumber(p.wilcoxon_p)}};
+}
+
+// "-23.6% [-27.0%, -20.1%] (p<0.001)"
+std::string ChangeText(const Paired& p) {
+  if (p.pairs == 0) return "-";
+  return Percent(p.relative_change) + " [" + Percent(p.bootstrap.low) + ", " +
+         Percent(p.bootstrap.high) + "]" + PSuffix(p.wilcoxon_p);
 }
 
 // Distances between corresponding samples of two paths; empty when they do not match.
@@ -312,6 +344,10 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
       s.total_ms = NumberAt(p, "total_ms");
       s.total_cpu_ms = NumberAt(p, "total_cpu_ms");
       s.init_ms = NumberAt(p, "init_ms");
+      s.opt_ms = NumberAt(p, "opt_ms");
+      s.total_iterations = NumberAt(p, "total_iterations");
+      s.evaluations = NumberAt(p, "evaluations");
+      s.attempts = NumberAt(p, "attempts");
       s.cost = p.contains("cost") ? NumberAt(p["cost"], "total") : kNaN;
       s.lateral_offset_m = NumberAt(p, "lateral_offset_m");
       s.guess_lateral_offset_m = NumberAt(p, "guess_lateral_offset_m");
@@ -331,27 +367,45 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
 
 std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const SolvesOptions& options) {
   const auto cells = BuildCells(problems, options);
+  const std::string& ref = options.reference;
   std::ostringstream s;
-  s << "| Scene | Planner | Problems | Accepted | Iterations mean (median) | vs " << options.reference
-    << " | Total time (ms) | vs " << options.reference << " | Initializer (ms) | Cost | vs "
+  s << "| Scene | Planner | Problems | Accepted | Iterations mean (median) | Evaluations | "
+       "Solves | Total time (ms) | Initializer (ms) | Optimizer (ms) | us / iteration | "
+       "us / evaluation | Cost | vs "
     << options.cost_reference << " |\n";
-  s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : cells) {
     s << "| " << c.scene << " | " << c.planner << " | " << c.problems << " | "
       << Fixed(static_cast<double>(c.accepted) / std::max(1, c.problems), 3) << " | "
       << Fixed(c.iterations_mean, 2) << " (" << Fixed(c.iterations_median, 1) << ") | "
-      << (c.is_reference ? "ref" : Percent(c.iterations_vs_reference.relative_change) +
-                                       PValue(c.iterations_vs_reference.wilcoxon_p))
-      << " | " << Fixed(c.total_ms_mean, 3) << " | "
-      << (c.is_reference ? "ref" : Percent(c.time_vs_reference.relative_change) +
-                                       PValue(c.time_vs_reference.wilcoxon_p))
-      << " | " << Fixed(c.init_ms_mean, 3) << " | " << Fixed(c.cost_mean, 2) << " | "
-      << (c.is_cost_reference ? "ref" : Percent(c.cost_vs_cost_reference.relative_change)) << " |\n";
+      << Fixed(c.evaluations_mean, 2) << " | " << Fixed(c.attempts_mean, 2) << " | "
+      << Fixed(c.total_ms_mean, 3) << " | " << Fixed(c.init_ms_mean, 3) << " | "
+      << Fixed(c.opt_ms_mean, 3) << " | " << Fixed(c.opt_us_per_iteration, 2) << " | "
+      << Fixed(c.opt_us_per_evaluation, 2) << " | " << Fixed(c.cost_mean, 2) << " | "
+      << (c.is_cost_reference ? "ref" : Percent(c.cost_vs_cost_reference.relative_change))
+      << " |\n";
   }
-  s << "\nTimes are wall-clock per replanning problem (initializer + optimizer); costs are the "
-       "optimizer's final cost (for a planner that does not optimize, its guess's cost). "
-       "Changes are paired over the same problems: mean(planner) / mean(reference) - 1, "
-       "Wilcoxon signed-rank p.\n";
+  s << "\n| Scene | Planner | Iterations vs " << ref << " | Total time vs " << ref
+    << " | Optimizer time vs " << ref << " | Pairs |\n|---|---|---:|---:|---:|---:|\n";
+  for (const auto& c : cells) {
+    if (c.is_reference) continue;
+    s << "| " << c.scene << " | " << c.planner << " (both accepted, primary) | "
+      << ChangeText(c.iterations_vs_reference) << " | " << ChangeText(c.time_vs_reference)
+      << " | " << ChangeText(c.opt_time_vs_reference) << " | " << c.iterations_vs_reference.pairs
+      << " |\n";
+    s << "| " << c.scene << " | " << c.planner << " (all problems, secondary) | "
+      << ChangeText(c.iterations_vs_reference_all) << " | " << ChangeText(c.time_vs_reference_all)
+      << " | " << ChangeText(c.opt_time_vs_reference_all) << " | "
+      << c.iterations_vs_reference_all.pairs << " |\n";
+  }
+  s << "\nTimes are wall-clock per replanning problem (total = initializer + optimizer, every "
+       "retry attempt included); us / iteration and us / evaluation are the optimizer time over "
+       "all problems divided by all L-BFGS iterations (every start and attempt) and all cost "
+       "evaluations. Iterations are the chosen start's, summed over retry attempts. Costs are "
+       "the optimizer's final cost (for a planner that does not optimize, its guess's cost). "
+       "Changes are paired over the same problems: mean(planner) / mean(reference) - 1, paired "
+       "bootstrap 95% interval, Wilcoxon signed-rank p; the primary rows pair the problems "
+       "both planners solved acceptably, the secondary rows all problems.\n";
   return s.str();
 }
 
@@ -368,8 +422,18 @@ nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const Solv
                      {"total_cpu_ms_mean", JsonNumber(c.total_cpu_ms_mean)},
                      {"init_ms_mean", JsonNumber(c.init_ms_mean)},
                      {"cost_mean", JsonNumber(c.cost_mean)},
+                     {"total_iterations_mean", JsonNumber(c.total_iterations_mean)},
+                     {"evaluations_mean", JsonNumber(c.evaluations_mean)},
+                     {"attempts_mean", JsonNumber(c.attempts_mean)},
+                     {"opt_ms_mean", JsonNumber(c.opt_ms_mean)},
+                     {"opt_us_per_iteration", JsonNumber(c.opt_us_per_iteration)},
+                     {"opt_us_per_evaluation", JsonNumber(c.opt_us_per_evaluation)},
                      {"iterations_vs_reference", PairedJson(c.iterations_vs_reference)},
                      {"time_vs_reference", PairedJson(c.time_vs_reference)},
+                     {"opt_time_vs_reference", PairedJson(c.opt_time_vs_reference)},
+                     {"iterations_vs_reference_all", PairedJson(c.iterations_vs_reference_all)},
+                     {"time_vs_reference_all", PairedJson(c.time_vs_reference_all)},
+                     {"opt_time_vs_reference_all", PairedJson(c.opt_time_vs_reference_all)},
                      {"cost_vs_cost_reference", PairedJson(c.cost_vs_cost_reference)}});
   }
   return {{"reference", options.reference}, {"cost_reference", options.cost_reference},

@@ -16,6 +16,7 @@ struct SolvedProblem {
   std::string label;  // "poles seed 3, replan 7 at t = 7.0 s"
   bool accepted = false;
   double iterations = 0, total_ms = 0, total_cpu_ms = 0, init_ms = 0, cost = 0;  // cost: NaN if none
+  double total_iterations = 0, evaluations = 0, attempts = 0, opt_ms = 0;
   double lateral_offset_m = 0, guess_lateral_offset_m = 0;
   std::vector<std::vector<double>> path;  // the result sampled at evenly spaced times
 };
@@ -26,10 +27,13 @@ struct SolvedProblem {
 std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs);
 
 // Per scene (and "all") and planner: problems, accepted share, mean and median iterations,
-// mean total time (wall and CPU, initializer included) and initializer time, mean final cost,
-// the cost gap to `cost_reference` over the problems both solved (mean of theirs / mean of ours
-// - 1), and the paired change of iterations and total time against `reference` with a Wilcoxon
-// signed-rank p-value. Empty reference names skip those columns.
+// cost evaluations, retry attempts, mean total time (wall and CPU, initializer included),
+// initializer and optimizer time, optimizer time per iteration and per evaluation, mean final
+// cost, the cost gap to `cost_reference` over the problems both solved (mean of ours / mean of
+// theirs - 1), and the paired change of iterations, total time and optimizer time against
+// `reference`: primary over the problems both planners solved acceptably, secondary over all,
+// each with a paired bootstrap 95% interval and a Wilcoxon signed-rank p-value. Empty reference
+// names skip those columns.
 struct SolvesOptions {
   std::string reference;       // e.g. the uniform planner's label
   std::string cost_reference;  // e.g. the multistart expert's label

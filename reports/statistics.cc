@@ -102,4 +102,62 @@ double WilcoxonSignedRankP(const std::vector<double>& differences) {
   return std::min(1.0, std::erfc(std::max(0.0, z) / std::sqrt(2.0)));
 }
 
+Interval PairedBootstrapRelativeChange(const std::vector<double>& a, const std::vector<double>& b,
+                                       int resamples, uint64_t seed) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (a.empty() || a.size() != b.size()) return {nan, nan};
+  std::mt19937_64 rng(seed);
+  std::vector<double> changes;
+  changes.reserve(resamples);
+  for (int r = 0; r < resamples; ++r) {
+    double sum_a = 0, sum_b = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const size_t k = rng() % a.size();
+      sum_a += a[k];
+      sum_b += b[k];
+    }
+    if (sum_b != 0) changes.push_back(sum_a / sum_b - 1);
+  }
+  if (changes.empty()) return {nan, nan};
+  std::sort(changes.begin(), changes.end());
+  auto at = [&](double q) {
+    const double position = q * (changes.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(position));
+    const size_t hi = std::min(lo + 1, changes.size() - 1);
+    return changes[lo] + (position - lo) * (changes[hi] - changes[lo]);
+  };
+  return {at(0.025), at(0.975)};
+}
+
+double McNemarExactP(int only_first, int only_second) {
+  const int n = only_first + only_second;
+  if (n == 0) return 1.0;
+  const int k = std::min(only_first, only_second);
+  // P(X <= k) for X ~ Binomial(n, 1/2), in logs to stay finite for large n.
+  double tail = 0;
+  for (int i = 0; i <= k; ++i) {
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) -
+                     n * std::log(2.0));
+  }
+  return std::min(1.0, 2 * tail);
+}
+
+std::vector<double> HolmAdjust(const std::vector<double>& p_values) {
+  std::vector<size_t> order;
+  for (size_t i = 0; i < p_values.size(); ++i) {
+    if (std::isfinite(p_values[i])) order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(),
+            [&](size_t x, size_t y) { return p_values[x] < p_values[y]; });
+  std::vector<double> adjusted(p_values.size(), std::numeric_limits<double>::quiet_NaN());
+  const size_t m = order.size();
+  double running = 0;
+  for (size_t rank = 0; rank < m; ++rank) {
+    const size_t i = order[rank];
+    running = std::max(running, std::min(1.0, (m - rank) * p_values[i]));
+    adjusted[i] = running;
+  }
+  return adjusted;
+}
+
 }  // namespace warmstart::reports

@@ -26,4 +26,19 @@ Interval BootstrapMeanInterval(const std::vector<double>& values, int resamples 
 // continuity correction. Returns 1 when no non-zero difference remains.
 double WilcoxonSignedRankP(const std::vector<double>& differences);
 
+// Percentile bootstrap interval (95%) of the relative change of paired means,
+// mean(a) / mean(b) - 1, resampling the pairs (a[i], b[i]) together; deterministic for a seed.
+// NaN bounds when there are no pairs.
+Interval PairedBootstrapRelativeChange(const std::vector<double>& a, const std::vector<double>& b,
+                                       int resamples = 2000, uint64_t seed = 1);
+
+// Two-sided exact McNemar test of paired binary outcomes: `only_first` pairs where only the
+// first succeeded, `only_second` where only the second did (the discordant pairs). The p-value
+// of the binomial(b + c, 1/2) test, capped at 1; 1 when there is no discordant pair.
+double McNemarExactP(int only_first, int only_second);
+
+// Holm-Bonferroni adjusted p-values of one family of tests, in the input order (monotone,
+// capped at 1). NaN entries are not tests: they stay NaN and do not count in the family size.
+std::vector<double> HolmAdjust(const std::vector<double>& p_values);
+
 }  // namespace warmstart::reports

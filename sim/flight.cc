@@ -283,6 +283,17 @@ class FlightRunner {
     const double gap = std::max(0.0, config_.quality_safe_distance_m - clearance);
     clearance_penalty_ += config_.quality_obstacle_weight * gap * gap * gap;
     min_clearance_m_ = std::min(min_clearance_m_, clearance);
+    // The paper text's metric: the state every 0.5 s, length + speed + clearance penalties with
+    // equal weights (the reference code's analysis weighs clearance by 100, every 0.1 s).
+    if (t >= next_paper_sample_s_ - 1e-9) {
+      if (have_paper_sample_) {
+        paper_text_cost_ += (s.position_m - last_paper_sample_position_).norm();
+      }
+      last_paper_sample_position_ = s.position_m;
+      have_paper_sample_ = true;
+      paper_text_cost_ += speed_excess * speed_excess * speed_excess + gap * gap * gap;
+      next_paper_sample_s_ += kPaperTextSampleIntervalS;
+    }
     position_sq_error_ += (desired.position - s.position_m).squaredNorm();
     velocity_sq_error_ += (desired.velocity - s.velocity_mps).squaredNorm();
     ++samples_;
@@ -436,6 +447,7 @@ class FlightRunner {
     result_.cost_speed_penalty = speed_penalty_;
     result_.cost_clearance_penalty = clearance_penalty_;
     result_.trajectory_cost = path_length_m_ + speed_penalty_ + clearance_penalty_;
+    result_.trajectory_cost_paper_text = paper_text_cost_;
     result_.min_clearance_m = samples_ > 0 ? min_clearance_m_ : 0.0;
     if (samples_ > 0) {
       result_.tracking_rmse_position_m = std::sqrt(position_sq_error_ / samples_);
@@ -504,6 +516,10 @@ class FlightRunner {
   bool have_sample_ = false;
   Eigen::Vector3d last_sample_position_ = Eigen::Vector3d::Zero();
   double path_length_m_ = 0, speed_penalty_ = 0, clearance_penalty_ = 0;
+  static constexpr double kPaperTextSampleIntervalS = 0.5;
+  double next_paper_sample_s_ = 0, paper_text_cost_ = 0;
+  bool have_paper_sample_ = false;
+  Eigen::Vector3d last_paper_sample_position_ = Eigen::Vector3d::Zero();
   double min_clearance_m_ = std::numeric_limits<double>::infinity();
   double position_sq_error_ = 0, velocity_sq_error_ = 0;
   int samples_ = 0;

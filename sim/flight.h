@@ -97,7 +97,9 @@ struct FlightResult {
   std::string message;                // details of the failure (the exception for kError)
   double flight_time_s = 0;           // sim time at the end
   double path_length_m = 0;           // of the flown path sampled every sample_interval_s
-  double trajectory_cost = 0;         // the paper's flight-quality metric
+  double trajectory_cost = 0;         // flight-quality metric "reference" (the reference code's
+                                      // analysis: every 0.1 s, clearance penalty weighted 100)
+  double trajectory_cost_paper_text = 0;  // metric "paper-text": every 0.5 s, equal weights
   double cost_speed_penalty = 0;      // its speed term
   double cost_clearance_penalty = 0;  // its weighted clearance term
   double min_clearance_m = 0;         // smallest true clearance of the vehicle centre

@@ -68,6 +68,8 @@ nlohmann::json ReplanToJson(const ReplanRecord& r) {
 
 const char* const kWallClockKeys[] = {"mean_replan_time_ms", "median_replan_time_ms",
                                       "mean_replan_cpu_ms", "median_replan_cpu_ms",
+                                      "mean_init_time_ms",  "mean_opt_time_ms",
+                                      "opt_ms_per_iteration", "opt_ms_per_evaluation",
                                       "timing_breakdown_ms"};
 const char* const kReplanWallClockKeys[] = {"init_wall_ms", "init_cpu_ms",   "opt_wall_ms",
                                             "opt_cpu_ms",   "total_wall_ms", "total_cpu_ms"};
@@ -95,6 +97,7 @@ nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
   out["flight_time_s"] = r.flight_time_s;
   out["path_length_m"] = r.path_length_m;
   out["trajectory_cost"] = r.trajectory_cost;
+  out["trajectory_cost_paper_text"] = r.trajectory_cost_paper_text;
   out["cost_speed_penalty"] = r.cost_speed_penalty;
   out["cost_clearance_penalty"] = r.cost_clearance_penalty;
   out["min_clearance_m"] = Number(r.min_clearance_m);

@@ -159,17 +159,17 @@ INSTANTIATE_TEST_SUITE_P(Layouts, RenderedWallTest,
                          ::testing::Values(MapLayout::k2d, MapLayout::k3d),
                          [](const auto& info) { return std::string(MapLayoutName(info.param)); });
 
-// Flying the poles scene (seed 1) along a straight line at 2 m, facing +x, a view every 0.1 s at
+// Flying the poles scene (seed 8) along a straight line at 2 m, facing +x, a view every 0.1 s at
 // 1 m/s: the map's obstacles are where the true ones are, and it finds almost all of the
 // obstacle surface the camera could see.
 class PolesFlightTest : public ::testing::Test {
  protected:
   static constexpr double kAltitudeM = 2.0;
-  static constexpr double kLineYM = 0.0;  // passes 0.17 m from the nearest pole of seed 1
+  static constexpr double kLineYM = 1.0;  // clear of every pole of seed 8 (world generator 2)
   static constexpr double kRangeM = 6.0;
 
   static void SetUpTestSuite() {
-    world_ = new worlds::World(worlds::GenerateScene("poles", 1));
+    world_ = new worlds::World(worlds::GenerateScene("poles", 8));
     const sensors::DepthCamera camera(*world_);
     MappingConfig config;  // 2d, band [1.5, 2.5] around the 2 m altitude, 0.1 m cells
     map_ = new OccupancyMap(config);

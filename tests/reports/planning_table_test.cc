@@ -15,7 +15,8 @@ nlohmann::json Flight(const std::string& scene, const std::string& planner, int 
   return {{"schema", "warmstart.flight/1"}, {"key", scene + planner + std::to_string(run)},
           {"scene", scene}, {"planner", planner}, {"world_seed", 1}, {"run_seed", run},
           {"success", success}, {"trajectory_cost", cost}, {"mean_replan_time_ms", time_ms},
-          {"mean_iterations", iterations}};
+          {"mean_iterations", iterations}, {"trajectory_cost_paper_text", cost / 2},
+          {"mean_evaluations", 2 * iterations}, {"opt_ms_per_iteration", 0.01}};
 }
 
 // Two scenes, two planners, four paired runs each; "neural" needs 25% fewer iterations.
@@ -44,17 +45,37 @@ TEST(PlanningTableTest, StatisticsMatchHandComputedValues) {
   EXPECT_DOUBLE_EQ(uniform->iterations.mean_successful, 11);  // (10 + 11 + 12) / 3
   EXPECT_DOUBLE_EQ(uniform->iterations.median_all, 11.5);
   EXPECT_FALSE(uniform->has_comparison);
+  EXPECT_DOUBLE_EQ(uniform->iterations.median_successful, 11);
+  EXPECT_DOUBLE_EQ(uniform->evaluations.mean_successful, 22);
+  EXPECT_DOUBLE_EQ(uniform->opt_us_per_iteration.mean_successful, 10);  // 0.01 ms
+  EXPECT_FALSE(uniform->has_comparison);
   const PlanningCell* neural = table.Find("poles", "neural");
   ASSERT_TRUE(neural->has_comparison);
-  EXPECT_EQ(neural->iterations_vs_reference.pairs, 4);
-  EXPECT_NEAR(neural->iterations_vs_reference.relative_change, -0.25, 1e-12);
-  EXPECT_NEAR(neural->iterations_vs_reference.wilcoxon_p, 2.0 / 16, 1e-12);  // n = 4, all lower
+  // Secondary: all 4 pairs. Primary: the 3 pairs both completed (uniform fails run 3).
+  EXPECT_EQ(neural->iterations_vs_reference.all.pairs, 4);
+  EXPECT_NEAR(neural->iterations_vs_reference.all.relative_change, -0.25, 1e-12);
+  EXPECT_NEAR(neural->iterations_vs_reference.all.wilcoxon_p, 2.0 / 16, 1e-12);  // all lower
+  EXPECT_EQ(neural->iterations_vs_reference.completed.pairs, 3);
+  EXPECT_NEAR(neural->iterations_vs_reference.completed.relative_change, -0.25, 1e-12);
+  EXPECT_NEAR(neural->iterations_vs_reference.completed.wilcoxon_p, 2.0 / 8, 1e-12);
+  EXPECT_NEAR(neural->iterations_vs_reference.completed.bootstrap.low, -0.25, 1e-12);
+  EXPECT_NEAR(neural->iterations_vs_reference.completed.bootstrap.high, -0.25, 1e-12);
+  // Cost: neural 37+run vs uniform 38+run over runs 0..2: (37+38+39) / (38+39+40) - 1.
+  EXPECT_NEAR(neural->cost_vs_reference.completed.relative_change, 114.0 / 117.0 - 1, 1e-12);
+  // Holm over the two scenes: both p = 0.25, so both adjust to min(1, 2 x 0.25).
+  EXPECT_NEAR(neural->iterations_vs_reference.completed.wilcoxon_p_holm, 0.5, 1e-12);
+  // Success: only neural completed run 3 -> 1 discordant pair, McNemar p = 1.
+  EXPECT_EQ(neural->success_vs_reference.only_planner, 1);
+  EXPECT_EQ(neural->success_vs_reference.only_reference, 0);
+  EXPECT_DOUBLE_EQ(neural->success_vs_reference.mcnemar_p, 1.0);
   const PlanningCell* all = table.Find("all", "neural");
   EXPECT_EQ(all->flights, 8);
   // 8 pairs whose differences come in 4 tied pairs: the normal approximation, variance
   // 8*9*17/24 - 4*6/48 = 50.5, W+ = 0 against a mean of 18.
-  EXPECT_NEAR(all->iterations_vs_reference.wilcoxon_p,
+  EXPECT_NEAR(all->iterations_vs_reference.all.wilcoxon_p,
               std::erfc((18 - 0.5) / std::sqrt(50.5) / std::sqrt(2.0)), 1e-12);
+  EXPECT_TRUE(std::isnan(all->iterations_vs_reference.all.wilcoxon_p_holm));  // pooled: one test
+  EXPECT_EQ(all->success_vs_reference.only_planner, 2);
 }
 
 // A planner that never optimizes (0 iterations, e.g. neural-raw) is not bolded as the best.
@@ -96,10 +117,26 @@ TEST(PlanningTableTest, MarkdownHasPairedChangesAndJsonHasEveryCell) {
   const PlanningTable table = BuildPlanningTable(FixedRuns(), "uniform");
   const std::string md = PlanningMarkdown(table);
   EXPECT_THAT(md, HasSubstr("| poles | Success Rate | 0.75 | **1.00** |"));
-  EXPECT_THAT(md, HasSubstr("-25.0% (p=0.125)"));
+  EXPECT_THAT(md, HasSubstr("| poles | Iterations vs uniform, all flights (secondary) | | "
+                            "-25.0% [-25.0%, -25.0%] p=0.125, Holm p=0.250 (n=4) |"));
+  EXPECT_THAT(md, HasSubstr("| poles | Iterations vs uniform, both completed (primary) | | "
+                            "-25.0% [-25.0%, -25.0%] p=0.250, Holm p=0.500 (n=3) |"));
+  EXPECT_THAT(md, HasSubstr("| poles | Success vs uniform (McNemar exact) | | +1/-0 p=1.000, "
+                            "Holm p=1.000 |"));
+  EXPECT_THAT(md, HasSubstr("| poles | Success [Wilson 95%] | 3/4 ["));
+  EXPECT_THAT(md, HasSubstr("metric \"reference\""));
   const auto j = PlanningJson(table);
   EXPECT_EQ(j["schema"], "warmstart.report/1");
   EXPECT_EQ(j["cells"].size(), 6u);
+}
+
+TEST(PlanningTableTest, MetricChoosesTheCostKeyAndIsNamed) {
+  const PlanningTable table = BuildPlanningTable(FixedRuns(), "uniform", "paper-text");
+  EXPECT_DOUBLE_EQ(table.Find("poles", "uniform")->cost.mean_successful, 19.5);  // 39 / 2
+  EXPECT_THAT(PlanningMarkdown(table), HasSubstr("metric \"paper-text\""));
+  EXPECT_THAT(PlanningLatex(table), HasSubstr("paper-text"));
+  EXPECT_EQ(PlanningJson(table)["metric"], "paper-text");
+  EXPECT_THROW(BuildPlanningTable(FixedRuns(), "uniform", "fancy"), std::exception);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@ nlohmann::json Problem(int index, int iterations, double ms, double cost, bool a
   return {{"index", index},       {"sim_time_s", index * 1.0},
           {"fingerprint", print.empty() ? "p" + std::to_string(index) : print},
           {"iterations", iterations}, {"total_ms", ms}, {"total_cpu_ms", ms}, {"init_ms", 0.0},
+          {"opt_ms", ms}, {"total_iterations", iterations}, {"evaluations", 2 * iterations},
+          {"attempts", 1},
           {"cost", {{"total", cost}}}, {"accepted", accepted}, {"path", path}};
 }
 
@@ -45,13 +47,22 @@ TEST(SolvesTableTest, MeansAndPairedChangesByHand) {
   EXPECT_DOUBLE_EQ(n["iterations_mean"], 12.5);
   EXPECT_DOUBLE_EQ(n["total_ms_mean"], 0.15000000000000002);
   // 12.5 / 25 - 1 = -0.5; 0.15 / 0.3 - 1 = -0.5; costs 11 vs 10 -> +10%.
+  // Secondary, all problems: 12.5 / 25 - 1; primary, only problem 0 (N's problem 1 was not
+  // accepted): 10 / 20 - 1.
+  EXPECT_NEAR(n["iterations_vs_reference_all"]["relative_change"], -0.5, 1e-12);
+  EXPECT_EQ(n["iterations_vs_reference_all"]["pairs"], 2);
   EXPECT_NEAR(n["iterations_vs_reference"]["relative_change"], -0.5, 1e-12);
+  EXPECT_EQ(n["iterations_vs_reference"]["pairs"], 1);
   EXPECT_NEAR(n["time_vs_reference"]["relative_change"], -0.5, 1e-12);
   EXPECT_NEAR(n["cost_vs_cost_reference"]["relative_change"], 0.1, 1e-12);
-  EXPECT_EQ(n["iterations_vs_reference"]["pairs"], 2);
+  // Optimizer time over iterations: 0.15 ms / 12.5 = 12 us; over evaluations 6 us.
+  EXPECT_NEAR(n["opt_us_per_iteration"], 12.0, 1e-9);
+  EXPECT_NEAR(n["opt_us_per_evaluation"], 6.0, 1e-9);
+  EXPECT_DOUBLE_EQ(n["evaluations_mean"], 25.0);
   const std::string md = SolvesMarkdown(problems, {"U", "E"});
-  EXPECT_THAT(md, HasSubstr("| poles | N | 2 | 0.500 | 12.50 (12.5) | -50.0%"));
-  EXPECT_THAT(md, HasSubstr("| poles | U | 2 | 1.000 | 25.00 (25.0) | ref |"));
+  EXPECT_THAT(md, HasSubstr("| poles | N | 2 | 0.500 | 12.50 (12.5) | 25.00 | 1.00 | 0.150 |"));
+  EXPECT_THAT(md, HasSubstr("| poles | N (both accepted, primary) | -50.0% [-50.0%, -50.0%]"));
+  EXPECT_THAT(md, HasSubstr("| poles | N (all problems, secondary) | -50.0%"));
 }
 
 TEST(SolvesTableTest, ProblemsThatDifferBetweenPlannersAreAnError) {

@@ -54,5 +54,47 @@ TEST(StatisticsTest, BootstrapIntervalIsDeterministicAndCoversTheMean) {
   EXPECT_LT(a.high, 5.9);
 }
 
+TEST(StatisticsTest, McNemarExactMatchesTheBinomialTest) {
+  // 1 vs 9 discordant pairs: 2 * P(X <= 1), X ~ Bin(10, 1/2) = 2 * 11 / 1024.
+  EXPECT_NEAR(McNemarExactP(1, 9), 22.0 / 1024.0, 1e-12);
+  EXPECT_NEAR(McNemarExactP(9, 1), 22.0 / 1024.0, 1e-12);
+  EXPECT_DOUBLE_EQ(McNemarExactP(0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(McNemarExactP(5, 5), 1.0);  // capped
+  EXPECT_NEAR(McNemarExactP(0, 3), 0.25, 1e-12);
+  // Large n stays finite: 2 * P(X <= 100), X ~ Bin(300, 1/2), is tiny but positive.
+  const double p = McNemarExactP(100, 200);
+  EXPECT_GT(p, 0);
+  EXPECT_LT(p, 1e-7);
+}
+
+TEST(StatisticsTest, HolmAdjustsInInputOrderAndSkipsNaN) {
+  const std::vector<double> adjusted = HolmAdjust({0.01, 0.04, 0.03, NAN});
+  ASSERT_EQ(adjusted.size(), 4u);
+  EXPECT_NEAR(adjusted[0], 0.03, 1e-12);  // 3 x 0.01
+  EXPECT_NEAR(adjusted[1], 0.06, 1e-12);  // max(2 x 0.03, 1 x 0.04): monotone
+  EXPECT_NEAR(adjusted[2], 0.06, 1e-12);
+  EXPECT_TRUE(std::isnan(adjusted[3]));
+  EXPECT_DOUBLE_EQ(HolmAdjust({0.6, 0.7})[0], 1.0);  // capped
+}
+
+TEST(StatisticsTest, PairedBootstrapOfRelativeChange) {
+  std::vector<double> a, b;
+  for (int i = 1; i <= 40; ++i) {
+    b.push_back(i);
+    a.push_back(0.8 * i);
+  }
+  const Interval exact = PairedBootstrapRelativeChange(a, b);
+  EXPECT_NEAR(exact.low, -0.2, 1e-12);  // every resample has the same ratio
+  EXPECT_NEAR(exact.high, -0.2, 1e-12);
+  a[3] += 5;
+  a[17] -= 3;
+  const Interval noisy = PairedBootstrapRelativeChange(a, b, 2000, 3);
+  const double point = Mean(a) / Mean(b) - 1;
+  EXPECT_LT(noisy.low, point);
+  EXPECT_GT(noisy.high, point);
+  EXPECT_EQ(noisy.low, PairedBootstrapRelativeChange(a, b, 2000, 3).low);
+  EXPECT_TRUE(std::isnan(PairedBootstrapRelativeChange({}, {}).low));
+}
+
 }  // namespace
 }  // namespace warmstart::reports
