@@ -516,9 +516,20 @@ nlohmann::json TrackingJson(const std::vector<nlohmann::json>& runs) {
                        {"planner", p},
                        {"flights", it->second.size()},
                        {"successes", successes},
-                       {"tracking_rmse_position_m", position.mean_all},
-                       {"tracking_rmse_velocity_mps", velocity.mean_all},
-                       {"late_splices", late.mean_all}});
+                       {"tracking_rmse_position_m", JsonNumber(position.mean_all)},
+                       {"tracking_rmse_velocity_mps", JsonNumber(velocity.mean_all)},
+                       {"late_splices", JsonNumber(late.mean_all)},
+                       {"tracking_rmse_position_m_median", JsonNumber(position.median_all)},
+                       {"tracking_rmse_velocity_mps_median", JsonNumber(velocity.median_all)},
+                       {"late_splices_median", JsonNumber(late.median_all)},
+                       {"tracking_rmse_position_m_bootstrap95",
+                        {JsonNumber(position.bootstrap_all.low),
+                         JsonNumber(position.bootstrap_all.high)}},
+                       {"tracking_rmse_velocity_mps_bootstrap95",
+                        {JsonNumber(velocity.bootstrap_all.low),
+                         JsonNumber(velocity.bootstrap_all.high)}},
+                       {"late_splices_bootstrap95",
+                        {JsonNumber(late.bootstrap_all.low), JsonNumber(late.bootstrap_all.high)}}});
     }
   }
   return {{"schema", "warmstart.report/1"}, {"table", "tracking"}, {"cells", cells}};
@@ -532,13 +543,20 @@ std::string TrackingMarkdown(const std::vector<nlohmann::json>& runs) {
   auto num = [](const nlohmann::json& v, int digits) {
     return v.is_number() ? Fixed(v.get<double>(), digits) : std::string("-");
   };
+  auto cell = [&](const nlohmann::json& c, const std::string& key, int digits) {
+    return num(c[key], digits) + " [" + num(c[key + "_bootstrap95"][0], digits) + ", " +
+           num(c[key + "_bootstrap95"][1], digits) + "] (med " + num(c[key + "_median"], digits) +
+           ")";
+  };
   for (const auto& c : j["cells"]) {
     out << "| " << c["scene"].get<std::string>() << " | " << c["planner"].get<std::string>()
         << " | " << c["flights"] << " | " << c["successes"] << " | "
-        << num(c["tracking_rmse_position_m"], 3) << " | " << num(c["tracking_rmse_velocity_mps"], 3)
-        << " | " << num(c["late_splices"], 1) << " |\n";
+        << cell(c, "tracking_rmse_position_m", 3) << " | "
+        << cell(c, "tracking_rmse_velocity_mps", 3) << " | " << cell(c, "late_splices", 1)
+        << " |\n";
   }
-  out << "\nMeans over all flights of each flight's RMSE (desired vs actual, every 0.1 s).\n";
+  out << "\nMeans over all flights of each flight's RMSE (desired vs actual, every 0.1 s), with "
+         "bootstrap 95% intervals and medians.\n";
   return out.str();
 }
 

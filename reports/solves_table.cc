@@ -75,6 +75,10 @@ struct SolvesCell {
   double total_ms_mean = kNaN, total_cpu_ms_mean = kNaN, init_ms_mean = kNaN, cost_mean = kNaN;
   double total_iterations_mean = kNaN, evaluations_mean = kNaN, attempts_mean = kNaN;
   double opt_ms_mean = kNaN, opt_us_per_iteration = kNaN, opt_us_per_evaluation = kNaN;
+  double total_ms_median = kNaN, cost_median = kNaN;
+  // Bootstrap 95% intervals of the means.
+  Interval iterations_ci{kNaN, kNaN}, evaluations_ci{kNaN, kNaN}, total_ms_ci{kNaN, kNaN},
+      init_ms_ci{kNaN, kNaN}, opt_ms_ci{kNaN, kNaN}, cost_ci{kNaN, kNaN};
   // Primary (problems both solved acceptably) and secondary (all problems) paired changes.
   Paired iterations_vs_reference, time_vs_reference, opt_time_vs_reference;
   Paired iterations_vs_reference_all, time_vs_reference_all, opt_time_vs_reference_all;
@@ -132,6 +136,14 @@ std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
       c.evaluations_mean = Mean(evaluations);
       c.attempts_mean = Mean(attempts);
       c.opt_ms_mean = Mean(opt);
+      c.total_ms_median = Median(total);
+      c.cost_median = Median(cost);
+      c.iterations_ci = BootstrapMeanInterval(iterations);
+      c.evaluations_ci = BootstrapMeanInterval(evaluations);
+      c.total_ms_ci = BootstrapMeanInterval(total);
+      c.init_ms_ci = BootstrapMeanInterval(init);
+      c.opt_ms_ci = BootstrapMeanInterval(opt);
+      c.cost_ci = BootstrapMeanInterval(cost);
       // Pooled ratios: optimizer time over all problems / all iterations (evaluations).
       if (c.total_iterations_mean > 0) c.opt_us_per_iteration = 1000 * c.opt_ms_mean / c.total_iterations_mean;
       if (c.evaluations_mean > 0) c.opt_us_per_evaluation = 1000 * c.opt_ms_mean / c.evaluations_mean;
@@ -156,6 +168,10 @@ std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
     }
   }
   return cells;
+}
+
+nlohmann::json IntervalJson(const Interval& i) {
+  return nlohmann::json::array({JsonNumber(i.low), JsonNumber(i.high)});
 }
 
 nlohmann::json PairedJson(const Paired& p) {
@@ -369,19 +385,24 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
   const auto cells = BuildCells(problems, options);
   const std::string& ref = options.reference;
   std::ostringstream s;
-  s << "| Scene | Planner | Problems | Accepted | Iterations mean (median) | Evaluations | "
-       "Solves | Total time (ms) | Initializer (ms) | Optimizer (ms) | us / iteration | "
-       "us / evaluation | Cost | vs "
+  auto ci = [](double mean, const Interval& i, int digits) {
+    return Fixed(mean, digits) + " [" + Fixed(i.low, digits) + ", " + Fixed(i.high, digits) + "]";
+  };
+  s << "| Scene | Planner | Problems | Accepted | Iterations [95% CI] (median) | Evaluations | "
+       "Solves | Total time (ms) [95% CI] (median) | Initializer (ms) | Optimizer (ms) | "
+       "us / iteration | us / evaluation | Cost [95% CI] (median) | vs "
     << options.cost_reference << " |\n";
   s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : cells) {
     s << "| " << c.scene << " | " << c.planner << " | " << c.problems << " | "
       << Fixed(static_cast<double>(c.accepted) / std::max(1, c.problems), 3) << " | "
-      << Fixed(c.iterations_mean, 2) << " (" << Fixed(c.iterations_median, 1) << ") | "
-      << Fixed(c.evaluations_mean, 2) << " | " << Fixed(c.attempts_mean, 2) << " | "
-      << Fixed(c.total_ms_mean, 3) << " | " << Fixed(c.init_ms_mean, 3) << " | "
-      << Fixed(c.opt_ms_mean, 3) << " | " << Fixed(c.opt_us_per_iteration, 2) << " | "
-      << Fixed(c.opt_us_per_evaluation, 2) << " | " << Fixed(c.cost_mean, 2) << " | "
+      << ci(c.iterations_mean, c.iterations_ci, 2) << " (" << Fixed(c.iterations_median, 1)
+      << ") | " << ci(c.evaluations_mean, c.evaluations_ci, 2) << " | "
+      << Fixed(c.attempts_mean, 2) << " | " << ci(c.total_ms_mean, c.total_ms_ci, 3) << " ("
+      << Fixed(c.total_ms_median, 3) << ") | " << ci(c.init_ms_mean, c.init_ms_ci, 3) << " | "
+      << ci(c.opt_ms_mean, c.opt_ms_ci, 3) << " | " << Fixed(c.opt_us_per_iteration, 2) << " | "
+      << Fixed(c.opt_us_per_evaluation, 2) << " | " << ci(c.cost_mean, c.cost_ci, 2) << " ("
+      << Fixed(c.cost_median, 2) << ") | "
       << (c.is_cost_reference ? "ref" : Percent(c.cost_vs_cost_reference.relative_change))
       << " |\n";
   }
@@ -422,6 +443,14 @@ nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const Solv
                      {"total_cpu_ms_mean", JsonNumber(c.total_cpu_ms_mean)},
                      {"init_ms_mean", JsonNumber(c.init_ms_mean)},
                      {"cost_mean", JsonNumber(c.cost_mean)},
+                     {"cost_median", JsonNumber(c.cost_median)},
+                     {"total_ms_median", JsonNumber(c.total_ms_median)},
+                     {"iterations_bootstrap95", IntervalJson(c.iterations_ci)},
+                     {"evaluations_bootstrap95", IntervalJson(c.evaluations_ci)},
+                     {"total_ms_bootstrap95", IntervalJson(c.total_ms_ci)},
+                     {"init_ms_bootstrap95", IntervalJson(c.init_ms_ci)},
+                     {"opt_ms_bootstrap95", IntervalJson(c.opt_ms_ci)},
+                     {"cost_bootstrap95", IntervalJson(c.cost_ci)},
                      {"total_iterations_mean", JsonNumber(c.total_iterations_mean)},
                      {"evaluations_mean", JsonNumber(c.evaluations_mean)},
                      {"attempts_mean", JsonNumber(c.attempts_mean)},

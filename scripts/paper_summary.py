@@ -2,8 +2,9 @@
 """Checks the paper's claims, and this project's own bars, against `warmstart report` JSON.
 
   scripts/paper_summary.py --planning reports/paper/planning.json
-      [--tracking reports/paper/tracking.json] [--solves reports/paper/neural-solves.json]
-      [--timing reports/paper/timing.md] [--reference Baseline] [--candidate NEO]
+      [--noretry reports/paper/planning-noretry.json] [--tracking reports/paper/tracking.json]
+      [--solves reports/paper/neural-solves.json] [--timing reports/paper/timing.md]
+      [--reference Baseline] [--candidate NEO] [--alpha 0.05] [--protocol TEXT]
       [-o reports/paper/summary.md]
 
 Inputs are the files `warmstart report DIR --format json --table T` writes (`warmstart.report/1`,
@@ -14,18 +15,34 @@ either bare or wrapped as {"T": {...}}). Writes Markdown (stdout without -o):
     success rate, trajectory cost +1%. Project bars: >= 35% fewer iterations; lower total
     replanning time (inference included: a flight's replanning time is the planner's whole wall
     time, initializer plus optimizer); success not lower than Baseline on any scene by more than
-    one flight in twenty.
-  * iteration and time changes are the report's paired comparisons of the "all" row
-    (`iterations_vs_reference`, `replan_time_vs_reference`: ratio of the means over the flights
-    both planners flew, minus one, with a Wilcoxon signed-rank p); a change that meets its bar
-    with p >= --alpha is reported as "not shown", not as holding;
-  * per-scene success, the paper's own per-scene figures beside them;
+    one flight in twenty (and whether any drop is significant, McNemar exact with Holm).
+  * iteration, replanning-time and cost claims use the report's PRIMARY paired comparisons of
+    the "all" row (`<quantity>_vs_reference.completed`: flights both planners completed; ratio
+    of the paired means minus one, paired bootstrap 95% interval, Wilcoxon signed-rank p); the
+    SECONDARY comparison (`.all`: all paired flights, failures included) is shown beside it. A
+    change that meets its bar with p >= --alpha is reported as "not shown", not as holding;
+  * success claims use McNemar's exact test on the paired outcomes (`success_vs_reference`),
+    per scene with the report's Holm adjustment across the scenes;
+  * per scene: success of both (Wilson 95%), McNemar p and Holm p, the primary changes of
+    iterations, replanning time and cost with their intervals and Holm p; the paper's success;
+  * all planners: success, cost, replanning time, iterations (chosen start / all starts),
+    evaluations and solves per replan, optimizer us per iteration and per evaluation, means with
+    medians beside them;
+  * with --noretry (a planning report of the same scenes flown with flight.retry = off): success,
+    iterations and the candidate's primary iteration change under each protocol;
   * with --tracking: position and velocity RMSE with and without the foreseeing horizon;
-  * with --solves: per-planner means of whatever iteration, time and cost-gap fields the
-    solves table carries (read defensively; missing keys are listed, not fatal);
+  * with --solves: per planner, the solves report's iterations, evaluations, times per iteration
+    and per evaluation, cost gap, and the primary / secondary paired changes;
   * with --timing: the machine and the step times recorded by scripts/reproduce-paper.sh.
+
+Every table is followed by a paragraph that says which flights are paired, which are means and
+which medians, the flight protocol (--protocol) and the trajectory-cost metric (the report's
+`metric_description`). A planning report that lacks a key the claims need is an error naming the
+file and the key (regenerate it with this version of `warmstart report`); values that are null
+(NaN) in the report print as "n/a" or "-".
 """
 import argparse
+import collections
 import json
 import math
 import os
@@ -63,18 +80,28 @@ PAPER_TRACKING = {
     "bricks": {"without": (0.21, 0.19), "with": (0.10, 0.07)},
 }
 
+DEFAULT_PROTOCOL = ("retry protocol of the paper's reference planner (flight.retry = paper): "
+                    "after a solve whose weighted collision cost exceeds 10, re-solve from the "
+                    "uniform guess with waypoints perturbed by N(0, 0.5 m), up to 5 attempts; "
+                    "iterations summed over attempts")
+NAN = float("nan")
+
 
 def mean(values):
     values = list(values)
-    return sum(values) / len(values) if values else float("nan")
+    return sum(values) / len(values) if values else NAN
 
 
-def paper_change(metric):
-    return mean(PAPER["NEO"][metric]) / mean(PAPER["Baseline"][metric]) - 1
+def paper_change(metric_name):
+    return mean(PAPER["NEO"][metric_name]) / mean(PAPER["Baseline"][metric_name]) - 1
 
 
 def is_number(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def num(v):
+    return float(v) if is_number(v) else NAN
 
 
 def pct(x, digits=1):
@@ -91,6 +118,10 @@ def fmt(x, digits=3):
 
 def fmt_p(p):
     return "n/a" if not is_number(p) else (f"{p:.3f}" if p >= 0.001 else f"{p:.1e}")
+
+
+def md_cell(text):
+    return str(text).replace("|", "\\|")
 
 
 def load_table(path, name, strict=True):
@@ -123,26 +154,148 @@ def load_table(path, name, strict=True):
 
 
 # ---------------------------------------------------------------------------------------------
+# Paired comparisons
+
+# One paired comparison: relative change of the paired means, bootstrap 95% interval, Wilcoxon p,
+# its Holm adjustment across scenes (NaN where there is none) and the number of pairs.
+Paired = collections.namedtuple("Paired", "rc lo hi p p_holm pairs")
+NO_PAIRS = Paired(NAN, NAN, NAN, NAN, NAN, 0)
+
+
+def paired_of(v):
+    """Paired from one {"pairs", "relative_change", "bootstrap95", "wilcoxon_p"[, ..._holm]}."""
+    if not isinstance(v, dict):
+        return NO_PAIRS
+    ci = v.get("bootstrap95")
+    lo, hi = (ci[0], ci[1]) if isinstance(ci, list) and len(ci) == 2 else (NAN, NAN)
+    pairs = v.get("pairs")
+    return Paired(num(v.get("relative_change")), num(lo), num(hi), num(v.get("wilcoxon_p")),
+                  num(v.get("wilcoxon_p_holm")), int(pairs) if is_number(pairs) else 0)
+
+
+def paired(cell, key, which="completed"):
+    """The comparison `key` of a cell: for the planning report's {"completed": P, "all": P},
+    `which` picks PRIMARY ("completed": flights both planners completed) or SECONDARY ("all":
+    all paired flights); a flat P (the solves report's) is returned as it is."""
+    v = (cell or {}).get(key)
+    if isinstance(v, dict) and ("completed" in v or "all" in v):
+        v = v.get(which)
+    return paired_of(v)
+
+
+def ci_text(c):
+    return f"[{pct(c.lo)}, {pct(c.hi)}]"
+
+
+def change_text(c, holm=False):
+    """'-27.4% [-33.4%, -21.0%] p=5.0e-28, Holm p=... (n=171)' for a table cell."""
+    if c.pairs == 0:
+        return "- (n=0)"
+    text = f"{pct(c.rc)} {ci_text(c)} p={fmt_p(c.p)}"
+    if holm:
+        text += f", Holm p={fmt_p(c.p_holm)}"
+    return text + f" (n={c.pairs})"
+
+
+def success_pairs(cell):
+    """(pairs, only_planner, only_reference, mcnemar_p, mcnemar_p_holm) or None."""
+    v = (cell or {}).get("success_vs_reference")
+    if not isinstance(v, dict):
+        return None
+    def count(key):
+        x = v.get(key)
+        return int(x) if is_number(x) else 0
+    return (count("pairs"), count("only_planner"), count("only_reference"),
+            num(v.get("mcnemar_p")), num(v.get("mcnemar_p_holm")))
+
+
+def mcnemar_text(cell, holm=False):
+    s = success_pairs(cell)
+    if s is None:
+        return "-"
+    pairs, plus, minus, p, p_holm = s
+    text = f"+{plus}/-{minus} p={fmt_p(p)}"
+    if holm:
+        text += f", Holm p={fmt_p(p_holm)}"
+    return text + f" (n={pairs})"
+
+
+# ---------------------------------------------------------------------------------------------
 # Planning
+
+METRICS_REQUIRED = ["trajectory_cost", "replan_time_ms", "iterations"]
+COMPARISONS_REQUIRED = ["iterations_vs_reference", "replan_time_vs_reference", "cost_vs_reference"]
 
 
 class Planning:
     def __init__(self, table, path):
         self.path = path
-        self.cells = [c for c in table.get("cells", []) if isinstance(c, dict)]
-        if not self.cells:
-            sys.exit(f"{path}: no planning cells (is it `report --table planning --format json`?)")
+        cells = table.get("cells")
+        if not isinstance(cells, list) or not cells:
+            sys.exit(f"{path}: no planning cells (key \"cells\"; is it "
+                     "`warmstart report DIR --table planning --format json`?)")
+        self.cells = [c for c in cells if isinstance(c, dict)]
         self.reference = table.get("reference")
-        self.scenes = table.get("scenes") or []
-        if not self.scenes:
-            for c in self.cells:
-                if c.get("scene") not in self.scenes:
-                    self.scenes.append(c.get("scene"))
-        self.planners = table.get("planners") or []
-        if not self.planners:
-            for c in self.cells:
-                if c.get("planner") not in self.planners:
-                    self.planners.append(c.get("planner"))
+        if not isinstance(self.reference, str) or not self.reference:
+            self.missing("the top level", "reference")
+        self.metric = table.get("metric")
+        self.metric_description = table.get("metric_description")
+        if not isinstance(self.metric_description, str) or not self.metric_description:
+            print(f"warning: {path}: no \"metric_description\"; the trajectory-cost metric is "
+                  "named by \"metric\" only", file=sys.stderr)
+            self.metric_description = (f"trajectory cost: metric {self.metric!r}"
+                                       if self.metric else "trajectory cost: metric not stated "
+                                       "in the report")
+        self.scenes = list(table.get("scenes") or [])
+        self.planners = list(table.get("planners") or [])
+        for c in self.cells:
+            for key in ("scene", "planner"):
+                if not isinstance(c.get(key), str):
+                    self.missing("a cell", key)
+            if c["scene"] not in self.scenes:
+                self.scenes.append(c["scene"])
+            if c["planner"] not in self.planners:
+                self.planners.append(c["planner"])
+        self.validate()
+
+    def missing(self, where, key):
+        sys.exit(f"{self.path}: {where} has no key \"{key}\" (written by `warmstart report DIR "
+                 "--table planning --format json` of this version; an older report? regenerate "
+                 "it)")
+
+    def validate(self):
+        """Exit naming the file and the key when a key the summary needs is missing."""
+        for c in self.cells:
+            where = f"cell (scene {c['scene']!r}, planner {c['planner']!r})"
+            for key in ("flights", "successes"):
+                if not is_number(c.get(key)):
+                    self.missing(where, key)
+            for key in METRICS_REQUIRED:
+                if not isinstance(c.get(key), dict):
+                    self.missing(where, key)
+                for field in ("mean_successful", "median_successful"):
+                    if field not in c[key]:
+                        self.missing(where, f"{key}.{field}")
+            if c["planner"] == self.reference or self.cell(c["scene"], self.reference) is None:
+                continue
+            s = c.get("success_vs_reference")
+            if not isinstance(s, dict):
+                self.missing(where, "success_vs_reference")
+            for field in ("pairs", "only_planner", "only_reference", "mcnemar_p",
+                          "mcnemar_p_holm"):
+                if field not in s:
+                    self.missing(where, f"success_vs_reference.{field}")
+            for key in COMPARISONS_REQUIRED:
+                v = c.get(key)
+                if not isinstance(v, dict):
+                    self.missing(where, key)
+                for which in ("completed", "all"):
+                    if not isinstance(v.get(which), dict):
+                        self.missing(where, f"{key}.{which}")
+                    for field in ("pairs", "relative_change", "bootstrap95", "wilcoxon_p",
+                                  "wilcoxon_p_holm"):
+                        if field not in v[which]:
+                            self.missing(where, f"{key}.{which}.{field}")
 
     def cell(self, scene, planner):
         for c in self.cells:
@@ -156,180 +309,88 @@ class Planning:
 
 def metric(cell, key, field="mean_successful"):
     if not cell:
-        return float("nan")
+        return NAN
     v = cell.get(key)
     if isinstance(v, dict):
         v = v.get(field)
-    return v if is_number(v) else float("nan")
+    return v if is_number(v) else NAN
 
 
-def paired(cell, key):
-    """(relative_change, wilcoxon_p, pairs) of a *_vs_reference comparison, NaN when missing."""
-    v = (cell or {}).get(key)
-    if not isinstance(v, dict):
-        return float("nan"), float("nan"), 0
-    rc, p = v.get("relative_change"), v.get("wilcoxon_p")
-    return (rc if is_number(rc) else float("nan"), p if is_number(p) else float("nan"),
-            v.get("pairs", 0))
+def mean_median(cell, key, digits=2, scope="successful"):
+    """'20.95 (med 20.47)': mean and median over successful (or all) flights; '-' if absent."""
+    m = metric(cell, key, f"mean_{scope}")
+    if not is_number(m):
+        return "-"
+    med = metric(cell, key, f"median_{scope}")
+    return fmt(m, digits) + (f" (med {fmt(med, digits)})" if is_number(med) else "")
 
 
 def success_of(cell):
     """(successes, flights, rate) of a planning cell."""
     if not cell:
-        return 0, 0, float("nan")
-    n = cell.get("flights", 0) or 0
-    k = cell.get("successes")
+        return 0, 0, NAN
+    n = int(num(cell.get("flights")) if is_number(cell.get("flights")) else 0)
+    k = int(num(cell.get("successes")) if is_number(cell.get("successes")) else 0)
     rate = cell.get("success_rate")
-    if not is_number(k) and is_number(rate):
-        k = round(rate * n)
     if not is_number(rate):
-        rate = k / n if n else float("nan")
-    return int(k or 0), int(n), rate
+        rate = k / n if n else NAN
+    return k, n, rate
 
 
-def change_verdict(rc, p, bar, alpha, bar_text):
-    """Verdict for a change that must be <= bar (bar < 0: a reduction of at least -bar)."""
-    if not is_number(rc):
+def success_text(cell, digits=2):
+    """'0.90 (18/20) [0.70, 0.97]': rate, count, Wilson 95% interval."""
+    if not cell:
+        return "-"
+    k, n, rate = success_of(cell)
+    w = cell.get("success_wilson95")
+    lo, hi = (num(w[0]), num(w[1])) if isinstance(w, list) and len(w) == 2 else (NAN, NAN)
+    return f"{fmt(rate, digits)} ({k}/{n}) [{fmt(lo, 2)}, {fmt(hi, 2)}]"
+
+
+def change_verdict(c, bar, alpha, bar_text):
+    """Verdict for a primary change that must be <= bar (bar < 0: a reduction of at least -bar)."""
+    if not is_number(c.rc):
         return "not measured (no paired comparison in the report)"
-    if rc > bar:
-        return f"**does not hold**: {pct(rc)} (needs {bar_text})"
-    if not is_number(p):
-        return f"not shown: {pct(rc)} but no p value"
-    if p >= alpha:
-        return f"not shown: {pct(rc)} meets {bar_text} but p = {fmt_p(p)} >= {alpha}"
+    if c.rc > bar:
+        return f"**does not hold**: {pct(c.rc)} (needs {bar_text})"
+    if not is_number(c.p):
+        return f"not shown: {pct(c.rc)} but no p value"
+    if c.p >= alpha:
+        return f"not shown: {pct(c.rc)} meets {bar_text} but p = {fmt_p(c.p)} >= {alpha}"
+    if is_number(c.hi) and c.hi > bar:
+        return (f"holds (point estimate, p < {alpha}; the 95% interval reaches {pct(c.hi)}, "
+                f"short of {bar_text})")
     return "holds"
 
 
-def planning_section(pl, ref, cand, alpha, tolerance, cost_bar):
-    out = []
-    ref_all, cand_all = pl.cell("all", ref), pl.cell("all", cand)
-    if ref_all is None or cand_all is None:
-        missing = [name for name, c in ((ref, ref_all), (cand, cand_all)) if c is None]
-        sys.exit(f"{pl.path}: no \"all\" row for {', '.join(missing)} "
-                 f"(planners in the report: {', '.join(map(str, pl.planners))})")
-    if pl.reference and pl.reference != ref:
-        print(f"warning: {pl.path}: the report's paired comparisons are against "
-              f"{pl.reference!r}, not {ref!r}; rerun `warmstart report --reference {ref}`",
-              file=sys.stderr)
-
-    it_rc, it_p, it_pairs = paired(cand_all, "iterations_vs_reference")
-    t_rc, t_p, t_pairs = paired(cand_all, "replan_time_vs_reference")
-    it_ref, it_cand = metric(ref_all, "iterations"), metric(cand_all, "iterations")
-    t_ref, t_cand = metric(ref_all, "replan_time_ms"), metric(cand_all, "replan_time_ms")
-    c_ref, c_cand = metric(ref_all, "trajectory_cost"), metric(cand_all, "trajectory_cost")
-    cost_rc = c_cand / c_ref - 1 if is_number(c_ref) and c_ref != 0 else float("nan")
-    rk, rn, rrate = success_of(ref_all)
-    ck, cn, crate = success_of(cand_all)
-
-    def simple_change(a, b):
-        return pct(b / a - 1) if is_number(a) and is_number(b) and a != 0 else "n/a"
-
-    it_measured = (f"{pct(it_rc)} (paired over {it_pairs} flights, Wilcoxon p = {fmt_p(it_p)}); "
-                   f"means over successful flights {fmt(it_ref, 2)} -> {fmt(it_cand, 2)} "
-                   f"({simple_change(it_ref, it_cand)})")
-    t_measured = (f"{pct(t_rc)} (paired over {t_pairs} flights, Wilcoxon p = {fmt_p(t_p)}); "
-                  f"means over successful flights {fmt(t_ref)} -> {fmt(t_cand)} ms "
-                  f"({simple_change(t_ref, t_cand)})")
-
-    # Same success rate: not lower by more than the tolerance (one flight in twenty by default).
-    diff = crate - rrate if is_number(crate) and is_number(rrate) else float("nan")
-    if not is_number(diff):
-        success_verdict = "not measured"
-    elif diff < -tolerance - 1e-9:
-        success_verdict = (f"**does not hold**: {cand} {100 * diff:+.1f} points below {ref} "
-                           f"(tolerance {100 * tolerance:.0f})")
-    elif diff > tolerance + 1e-9:
-        success_verdict = f"holds ({cand} higher by {100 * diff:.1f} points)"
-    else:
-        success_verdict = f"holds (difference {100 * diff:+.1f} points)"
-    s_ref_lo, s_ref_hi = (ref_all.get("success_wilson95") or [float("nan")] * 2)[:2]
-    s_c_lo, s_c_hi = (cand_all.get("success_wilson95") or [float("nan")] * 2)[:2]
-    success_measured = (f"{cand} {fmt(crate, 3)} ({ck}/{cn}, Wilson 95% {fmt(s_c_lo, 2)}-"
-                        f"{fmt(s_c_hi, 2)}) vs {ref} {fmt(rrate, 3)} ({rk}/{rn}, "
-                        f"{fmt(s_ref_lo, 2)}-{fmt(s_ref_hi, 2)})")
-
-    if not is_number(cost_rc):
-        cost_verdict = "not measured"
-    elif cost_rc <= cost_bar + 1e-12:
-        cost_verdict = "holds" + (" (lower cost)" if cost_rc < 0 else "")
-    else:
-        cost_verdict = f"**does not hold**: {pct(cost_rc)} (paper: at most {pct(cost_bar, 0)})"
-    cost_measured = (f"{pct(cost_rc)} (means over successful flights, not paired: "
-                     f"{fmt(c_ref, 2)} -> {fmt(c_cand, 2)})")
-
-    # Project bar: per-scene success.
-    per_scene_fail, per_scene_missing = [], []
+def scene_success(pl, ref, cand, alpha):
+    """Per-scene success comparison: lists of scenes higher / lower / equal, and those of them
+    significantly so (McNemar exact, Holm-adjusted p < alpha)."""
+    out = {"higher": [], "lower": [], "equal": [], "sig_higher": [], "sig_lower": [],
+           "missing": [], "no_holm": []}
     for s in pl.real_scenes():
         r, c = pl.cell(s, ref), pl.cell(s, cand)
         if r is None or c is None:
-            per_scene_missing.append(s)
+            out["missing"].append(s)
             continue
-        _, _, a = success_of(r)
-        _, _, b = success_of(c)
-        if is_number(a) and is_number(b) and b < a - tolerance - 1e-9:
-            per_scene_fail.append(f"{s} ({fmt(b, 2)} vs {fmt(a, 2)})")
-    paper_fail = []
-    for i, s in enumerate(PAPER_SCENES):
-        a, b = PAPER["Baseline"]["success"][i], PAPER["NEO"]["success"][i]
-        if b < a - tolerance - 1e-9:
-            paper_fail.append(f"{s} ({b:g} vs {a:g})")
-    if per_scene_fail:
-        scene_verdict = f"**does not hold** on {len(per_scene_fail)} scene(s): " + \
-            ", ".join(per_scene_fail)
-    elif not pl.real_scenes() or len(per_scene_missing) == len(pl.real_scenes()):
-        scene_verdict = "not measured"
-    else:
-        scene_verdict = "holds"
-    if per_scene_missing:
-        scene_verdict += " (no cell for " + ", ".join(per_scene_missing) + ")"
-    cells_n = sorted({success_of(pl.cell(s, cand))[1] for s in pl.real_scenes()
-                      if pl.cell(s, cand)})
-    scene_measured = (f"{len(pl.real_scenes()) - len(per_scene_missing)} scenes, "
-                      f"{'/'.join(map(str, cells_n)) or '?'} flights per cell; worst "
-                      + worst_scene(pl, ref, cand))
-
-    if is_number(t_rc) and t_rc < 0 and is_number(t_p) and t_p < alpha:
-        time_bar = "holds"
-    elif is_number(t_rc) and t_rc >= 0:
-        time_bar = f"**does not hold**: {pct(t_rc)} ({cand} is slower)"
-    else:
-        time_bar = change_verdict(t_rc, t_p, -1e-12, alpha, "any reduction")
-
-    tol_flights = f"one flight in {round(1 / tolerance)}" if tolerance > 0 else "zero flights"
-    rows = [
-        ("Paper: fewer L-BFGS iterations than Baseline", f"{pct(paper_change('iterations'), 0)}",
-         it_measured, change_verdict(it_rc, it_p, -0.20, alpha, "<= -20%")),
-        ("Paper: less replanning time than Baseline", f"{pct(paper_change('replan_time_s'), 0)}",
-         t_measured, change_verdict(t_rc, t_p, -0.26, alpha, "<= -26%")),
-        ("Paper: same success rate as Baseline",
-         f"same ({mean(PAPER['NEO']['success']):.2f} vs {mean(PAPER['Baseline']['success']):.2f})",
-         success_measured, success_verdict),
-        ("Paper: trajectory cost only slightly higher", f"{pct(paper_change('cost'), 0)}",
-         cost_measured, cost_verdict),
-        ("Project: >= 35% fewer iterations", f"{pct(paper_change('iterations'), 0)} (misses it)",
-         it_measured.split(";")[0], change_verdict(it_rc, it_p, -0.35, alpha, "<= -35%")),
-        ("Project: lower total replanning time, inference included",
-         f"{pct(paper_change('replan_time_s'), 0)}", t_measured.split(";")[0], time_bar),
-        (f"Project: success not below Baseline by more than {tol_flights} on any scene",
-         "misses it on " + (", ".join(paper_fail) if paper_fail else "none"),
-         scene_measured, scene_verdict),
-    ]
-    out.append(f"## Claims: {cand} vs {ref}\n")
-    out.append("| claim | paper | measured here | holds? |")
-    out.append("|---|---|---|---|")
-    for r in rows:
-        out.append("| " + " | ".join(x.replace("|", "\\|") for x in r) + " |")
-    out.append("")
-    out.append(f"Source: `{pl.path}`. \"not shown\": the point estimate meets the bar but the "
-               f"paired Wilcoxon signed-rank test gives p >= {alpha}. Iterations and replanning "
-               "time are paired (same scene, world seed and run seed), over all flights both "
-               "planners flew; cost is a mean over successful flights (the paper's definition). "
-               "A flight's replanning time is the planner's whole wall time per replan "
-               "(initializer, network inference included, plus optimizer), measured on the "
-               "machine of the run (see Timing); the paper's times are seconds on its own "
-               "ROS/Python stack, so only the relative changes compare.")
-    out.append("")
-    return "\n".join(out)
+        a, b = success_of(r)[2], success_of(c)[2]
+        sp = success_pairs(c)
+        p_holm = sp[4] if sp else NAN
+        if not is_number(p_holm):
+            out["no_holm"].append(s)
+        if not (is_number(a) and is_number(b)):
+            out["missing"].append(s)
+        elif b > a + 1e-12:
+            out["higher"].append(s)
+            if is_number(p_holm) and p_holm < alpha:
+                out["sig_higher"].append(s)
+        elif b < a - 1e-12:
+            out["lower"].append(s)
+            if is_number(p_holm) and p_holm < alpha:
+                out["sig_lower"].append(s)
+        else:
+            out["equal"].append(s)
+    return out
 
 
 def worst_scene(pl, ref, cand):
@@ -346,16 +407,191 @@ def worst_scene(pl, ref, cand):
     return f"{worst} ({100 * worst_diff:+.0f} points)"
 
 
-def per_scene_section(pl, ref, cand):
+def definitions(pl, protocol, extra=""):
+    """The paragraph of definitions under a planning table."""
+    return (f"Protocol: {protocol}. Trajectory cost: {pl.metric_description}. Replanning time: "
+            "the planner's whole wall time per replan (initializer, network inference included, "
+            "plus optimizer), on the machine of the run (see Timing). Paired flights share "
+            "scene, world seed and run seed; primary changes pair the flights both planners "
+            "completed (both successful), secondary changes all paired flights, failures "
+            "included; a change is the ratio of the paired means minus one, with a paired "
+            "bootstrap 95% interval and a Wilcoxon signed-rank p (testing no change). Success is "
+            "compared by McNemar's exact test on the paired outcomes (+k/-l: pairs only the "
+            "planner / only the reference completed); Holm p adjusts one planner's tests of one "
+            "quantity across the scenes (the pooled row \"all\" is a single test, without "
+            "Holm)." + (" " + extra if extra else ""))
+
+
+def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
+    out = []
+    ref_all, cand_all = pl.cell("all", ref), pl.cell("all", cand)
+    if ref_all is None or cand_all is None:
+        missing = [name for name, c in ((ref, ref_all), (cand, cand_all)) if c is None]
+        sys.exit(f"{pl.path}: no \"all\" row for {', '.join(missing)} "
+                 f"(planners in the report: {', '.join(map(str, pl.planners))})")
+    if pl.reference != ref:
+        sys.exit(f"{pl.path}: the report's paired comparisons are against {pl.reference!r}, "
+                 f"not {ref!r}; rerun `warmstart report DIR --table planning --format json "
+                 f"--reference {ref}` (or pass --reference {pl.reference})")
+
+    def measured(key, unit, digits):
+        """Primary change with interval and p; the secondary beside it; means (medians)."""
+        p, s = paired(cand_all, key, "completed"), paired(cand_all, key, "all")
+        primary = (f"primary (both completed, {p.pairs} paired flights): {pct(p.rc)} "
+                   f"{ci_text(p)}, Wilcoxon p = {fmt_p(p.p)}")
+        secondary = (f"secondary (all {s.pairs} paired flights, failures included): "
+                     f"{pct(s.rc)} {ci_text(s)}, p = {fmt_p(s.p)}")
+        metric_key = {"iterations_vs_reference": "iterations",
+                      "replan_time_vs_reference": "replan_time_ms",
+                      "cost_vs_reference": "trajectory_cost"}[key]
+        means = (f"mean (median) over successful flights {ref} "
+                 f"{mean_median(ref_all, metric_key, digits)} -> {cand} "
+                 f"{mean_median(cand_all, metric_key, digits)}{unit}")
+        return p, primary, f"{primary}; {secondary}; {means}"
+
+    it, it_primary, it_measured = measured("iterations_vs_reference", "", 2)
+    t, t_primary, t_measured = measured("replan_time_vs_reference", " ms", 3)
+    cost, _, cost_measured = measured("cost_vs_reference", "", 2)
+
+    # Same success rate: McNemar on the pooled paired outcomes, and the tolerance on the rates.
+    rk, rn, rrate = success_of(ref_all)
+    ck, cn, crate = success_of(cand_all)
+    sp = success_pairs(cand_all)
+    pairs, plus, minus, mc_p, _ = sp if sp else (0, 0, 0, NAN, NAN)
+    per_scene = scene_success(pl, ref, cand, alpha)
+    n_scenes = len(pl.real_scenes()) - len(per_scene["missing"])
+    scene_counts = (f"per scene: higher on {len(per_scene['higher'])}, lower on "
+                    f"{len(per_scene['lower'])}, equal on {len(per_scene['equal'])} of "
+                    f"{n_scenes}; significantly higher on {len(per_scene['sig_higher'])} and "
+                    f"significantly lower on {len(per_scene['sig_lower'])} of {n_scenes} scenes "
+                    f"(McNemar exact, Holm-adjusted p < {alpha})")
+    success_measured = (f"{cand} {success_text(cand_all, 3)} vs {ref} {success_text(ref_all, 3)} "
+                        f"(rate, flights, Wilson 95%); paired over {pairs} flights: +{plus}/-{minus} "
+                        f"discordant pairs, McNemar exact p = {fmt_p(mc_p)}; {scene_counts}")
+    diff = crate - rrate if is_number(crate) and is_number(rrate) else NAN
+    significant = is_number(mc_p) and mc_p < alpha
+    if not is_number(diff):
+        success_verdict = "not measured"
+    elif significant and diff < 0:
+        success_verdict = (f"**does not hold**: {cand} significantly lower, {100 * diff:+.1f} "
+                           f"points (McNemar p = {fmt_p(mc_p)})")
+    elif diff < -tolerance - 1e-9:
+        success_verdict = (f"**does not hold** (point estimate): {cand} {100 * diff:+.1f} points "
+                           f"below {ref} (tolerance {100 * tolerance:.0f}); not significant "
+                           f"(McNemar p = {fmt_p(mc_p)})")
+    elif significant and diff > 0:
+        success_verdict = (f"holds, and better: {cand} significantly higher, "
+                           f"{100 * diff:+.1f} points (McNemar p = {fmt_p(mc_p)})")
+    else:
+        success_verdict = (f"holds (difference {100 * diff:+.1f} points, McNemar p = "
+                           f"{fmt_p(mc_p)})")
+
+    if not is_number(cost.rc):
+        cost_verdict = "not measured (no paired comparison in the report)"
+    elif cost.rc <= cost_bar + 1e-12:
+        cost_verdict = "holds" + (
+            f" (lower cost, p = {fmt_p(cost.p)})" if cost.rc < 0 else "")
+    else:
+        cost_verdict = (f"**does not hold**: {pct(cost.rc)} (paper: at most {pct(cost_bar, 0)}; "
+                        + ("significant" if is_number(cost.p) and cost.p < alpha
+                           else "not significant") + f", p = {fmt_p(cost.p)})")
+
+    # Project bar: per-scene success within the tolerance; and whether a drop is significant.
+    per_scene_fail = []
+    for s in pl.real_scenes():
+        r, c = pl.cell(s, ref), pl.cell(s, cand)
+        if r is None or c is None:
+            continue
+        a, b = success_of(r)[2], success_of(c)[2]
+        if is_number(a) and is_number(b) and b < a - tolerance - 1e-9:
+            s_pairs = success_pairs(c)
+            holm = s_pairs[4] if s_pairs else NAN
+            per_scene_fail.append(f"{s} ({fmt(b, 2)} vs {fmt(a, 2)}, Holm p = {fmt_p(holm)})")
+    paper_fail = []
+    for i, s in enumerate(PAPER_SCENES):
+        a, b = PAPER["Baseline"]["success"][i], PAPER["NEO"]["success"][i]
+        if b < a - tolerance - 1e-9:
+            paper_fail.append(f"{s} ({b:g} vs {a:g})")
+    sig_lower = per_scene["sig_lower"]
+    sig_text = (f"significantly lower after Holm on {len(sig_lower)} scene(s): "
+                + ", ".join(sig_lower) if sig_lower
+                else f"no drop significant after Holm (McNemar exact, p < {alpha})")
+    if per_scene_fail:
+        scene_verdict = (f"**does not hold** on {len(per_scene_fail)} scene(s): "
+                         + ", ".join(per_scene_fail) + f"; {sig_text}")
+    elif n_scenes == 0:
+        scene_verdict = "not measured"
+    else:
+        scene_verdict = f"holds; {sig_text}"
+    if per_scene["missing"]:
+        scene_verdict += " (no cell for " + ", ".join(per_scene["missing"]) + ")"
+    if per_scene["no_holm"]:
+        scene_verdict += " (no Holm p for " + ", ".join(per_scene["no_holm"]) + ")"
+    cells_n = sorted({success_of(pl.cell(s, cand))[1] for s in pl.real_scenes()
+                      if pl.cell(s, cand)})
+    scene_measured = (f"{n_scenes} scenes, {'/'.join(map(str, cells_n)) or '?'} flights per "
+                      f"cell; worst {worst_scene(pl, ref, cand)}; {scene_counts}")
+
+    if is_number(t.rc) and t.rc < 0 and is_number(t.p) and t.p < alpha:
+        time_bar = "holds"
+    elif is_number(t.rc) and t.rc >= 0:
+        time_bar = f"**does not hold**: {pct(t.rc)} ({cand} is slower)"
+    else:
+        time_bar = change_verdict(t, -1e-12, alpha, "any reduction")
+
+    tol_flights = f"one flight in {round(1 / tolerance)}" if tolerance > 0 else "zero flights"
+    rows = [
+        ("Paper: fewer L-BFGS iterations than Baseline", f"{pct(paper_change('iterations'), 0)}",
+         it_measured, change_verdict(it, -0.20, alpha, "<= -20%")),
+        ("Paper: less replanning time than Baseline", f"{pct(paper_change('replan_time_s'), 0)}",
+         t_measured, change_verdict(t, -0.26, alpha, "<= -26%")),
+        ("Paper: same success rate as Baseline",
+         f"same ({mean(PAPER['NEO']['success']):.2f} vs {mean(PAPER['Baseline']['success']):.2f})",
+         success_measured, success_verdict),
+        ("Paper: trajectory cost only slightly higher", f"{pct(paper_change('cost'), 0)}",
+         cost_measured, cost_verdict),
+        ("Project: >= 35% fewer iterations", f"{pct(paper_change('iterations'), 0)} (misses it)",
+         it_primary, change_verdict(it, -0.35, alpha, "<= -35%")),
+        ("Project: lower total replanning time, inference included",
+         f"{pct(paper_change('replan_time_s'), 0)}", t_primary, time_bar),
+        (f"Project: success not below Baseline by more than {tol_flights} on any scene",
+         "misses it on " + (", ".join(paper_fail) if paper_fail else "none"),
+         scene_measured, scene_verdict),
+    ]
+    out.append(f"## Claims: {cand} vs {ref}\n")
+    out.append("| claim | paper | measured here | holds? |")
+    out.append("|---|---|---|---|")
+    for r in rows:
+        out.append("| " + " | ".join(md_cell(x) for x in r) + " |")
+    out.append("")
+    out.append(
+        f"Source: `{pl.path}`, row \"all\" (every scene pooled). Iteration, replanning-time and "
+        "cost claims are judged on the primary change (flights both planners completed); the "
+        "secondary change (all paired flights, failures included: a failed flight's means cover "
+        "only the replans before it failed) is shown beside it and judged on nothing. \"not "
+        f"shown\": the point estimate meets the bar but the Wilcoxon p >= {alpha}. Means and "
+        "medians are over the successful flights of each planner (the paper's definition), of "
+        "each flight's mean per replan; iterations are the chosen start's L-BFGS iterations, "
+        "summed over the retry attempts of a replan. Success: rate over all flights with its "
+        "Wilson 95% interval; the same-rate claim fails on a significant drop (McNemar exact) "
+        f"or on a drop of more than {100 * tolerance:.0f} points; a scene counts as "
+        f"significantly higher or lower only with a Holm-adjusted McNemar p < {alpha}. The "
+        "paper's times are seconds on its own ROS/Python stack, so only the relative changes "
+        "compare. " + definitions(pl, protocol))
+    out.append("")
+    return "\n".join(out)
+
+
+def per_scene_section(pl, ref, cand, protocol):
     out = [f"## Per scene: {cand} vs {ref}\n",
-           "| scene | success " + ref + " | success " + cand + " | paper success " + ref + " / "
-           + cand + " | iterations change (p) | replan time change (p) | cost " + ref + " / "
-           + cand + " |",
-           "|---|---:|---:|---:|---:|---:|---:|"]
+           f"| scene | success {ref} [Wilson 95%] | success {cand} [Wilson 95%] | paper success "
+           f"{ref} / {cand} | success +k/-l, McNemar p (Holm p) | iterations change, primary "
+           "[95% CI] p (Holm p) | replanning time change, primary | cost change, primary |",
+           "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for s in pl.scenes:
         r, c = pl.cell(s, ref), pl.cell(s, cand)
-        rk, rn, rr = success_of(r)
-        ck, cn, cr = success_of(c)
+        if r is None and c is None:
+            continue
         if s in PAPER_SCENES and ref in PAPER and cand in PAPER:
             i = PAPER_SCENES.index(s)
             paper = f"{PAPER[ref]['success'][i]:g} / {PAPER[cand]['success'][i]:g}"
@@ -363,34 +599,132 @@ def per_scene_section(pl, ref, cand):
             paper = f"{mean(PAPER[ref]['success']):.2f} / {mean(PAPER[cand]['success']):.2f}"
         else:
             paper = "-"
-        it_rc, it_p, _ = paired(c, "iterations_vs_reference")
-        t_rc, t_p, _ = paired(c, "replan_time_vs_reference")
-        out.append(f"| {s} | {fmt(rr, 2)} ({rk}/{rn}) | {fmt(cr, 2)} ({ck}/{cn}) | {paper} | "
-                   f"{pct(it_rc)} ({fmt_p(it_p)}) | {pct(t_rc)} ({fmt_p(t_p)}) | "
-                   f"{fmt(metric(r, 'trajectory_cost'), 1)} / {fmt(metric(c, 'trajectory_cost'), 1)} |")
+        holm = s != "all"
+        changes = [change_text(paired(c, key, "completed"), holm)
+                   for key in COMPARISONS_REQUIRED]
+        row = [s, success_text(r), success_text(c), paper, mcnemar_text(c, holm)] + changes
+        out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
+    out.append("")
+    out.append(
+        f"Source: `{pl.path}`. Success: rate (successes/flights) [Wilson 95% interval] over all "
+        "flights of the scene. Changes: primary only (flights both planners completed, n pairs), "
+        f"{cand} against {ref}; the secondary changes (all flights) are in the report's own "
+        "table. Holm p adjusts each quantity's tests across the scenes (not on \"all\"). "
+        + definitions(pl, protocol))
     out.append("")
     return "\n".join(out)
 
 
-def planners_section(pl):
-    ref = pl.reference or "the reference"
+def planners_section(pl, protocol):
+    ref = pl.reference
     out = ["## All planners, all scenes\n",
-           f"| planner | flights | success | cost | replan time (ms) | iterations | "
-           f"iterations vs {ref} (p) | replan time vs {ref} (p) |",
-           "|---|---:|---:|---:|---:|---:|---:|---:|"]
+           f"| planner | flights | success [Wilson 95%] | success vs {ref}, McNemar | cost, mean "
+           f"(median) | replanning time (ms), mean (median) | iterations vs {ref}, primary | "
+           f"replanning time vs {ref}, primary | cost vs {ref}, primary |",
+           "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for p in pl.planners:
         c = pl.cell("all", p)
         if c is None:
             continue
-        k, n, rate = success_of(c)
-        it_rc, it_p, _ = paired(c, "iterations_vs_reference")
-        t_rc, t_p, _ = paired(c, "replan_time_vs_reference")
-        vs_it = "reference" if p == pl.reference else f"{pct(it_rc)} ({fmt_p(it_p)})"
-        vs_t = "reference" if p == pl.reference else f"{pct(t_rc)} ({fmt_p(t_p)})"
-        out.append(f"| {p} | {n} | {fmt(rate, 2)} | {fmt(metric(c, 'trajectory_cost'), 1)} | "
-                   f"{fmt(metric(c, 'replan_time_ms'))} | {fmt(metric(c, 'iterations'), 2)} | "
-                   f"{vs_it} | {vs_t} |")
-    out.append("\nCost, replanning time and iterations: means over successful flights.\n")
+        n = success_of(c)[1]
+        if p == ref:
+            vs = ["reference"] * 4
+        else:
+            vs = [mcnemar_text(c)] + [change_text(paired(c, key, "completed"))
+                                      for key in COMPARISONS_REQUIRED]
+        row = [p, str(n), success_text(c), vs[0], mean_median(c, "trajectory_cost", 1),
+               mean_median(c, "replan_time_ms", 3)] + vs[1:]
+        out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
+    out.append("")
+    out.append(
+        f"Source: `{pl.path}`, row \"all\". Cost and replanning time: mean (median) over "
+        "successful flights of each flight's mean per replan. Changes against "
+        f"{ref}: primary (flights both completed), [95% CI] and Wilcoxon p, n pairs. "
+        + definitions(pl, protocol))
+    out.append("")
+    out.append("### Optimizer work per replan\n")
+    out.append("| planner | iterations, chosen start | iterations, all starts | cost evaluations | "
+               "solves (retry attempts) | optimizer us / iteration | optimizer us / evaluation |")
+    out.append("|---|---:|---:|---:|---:|---:|---:|")
+    for p in pl.planners:
+        c = pl.cell("all", p)
+        if c is None:
+            continue
+        row = [p] + [mean_median(c, key, 2) for key in (
+            "iterations", "total_iterations", "evaluations", "attempts", "opt_us_per_iteration",
+            "opt_us_per_evaluation")]
+        out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
+    out.append("")
+    out.append(
+        "Per replan, mean (median) over successful flights of each flight's mean: \"chosen "
+        "start\" counts the L-BFGS iterations of the start a planner keeps, \"all starts\" every "
+        "start of a multi-start planner (the Expert; the two are equal for single-start "
+        "planners), both summed over the retry attempts; cost evaluations likewise over every "
+        "start and attempt; solves = optimizations per replan (1 + the retry protocol's "
+        "re-solves; a multi-start planner's first solve, over all its starts, counts as one; 0 "
+        "for a planner that does not optimize). Optimizer us per iteration / "
+        "per evaluation: a flight's optimizer time over its iterations (all starts) / "
+        "evaluations. \"-\": not in the report. Nothing in this table is paired. "
+        + definitions(pl, protocol))
+    out.append("")
+    return "\n".join(out)
+
+
+def protocol_section(pl, nr, ref, cand, protocol):
+    """Retry on (pl) vs retry off (nr): success, iterations and the primary iteration change."""
+    out = ["## Protocol: retry on vs off\n"]
+    planners = [p for p in pl.planners if p in nr.planners]
+    notes = []
+    if nr.reference != pl.reference:
+        notes.append(f"the retry-off report compares against {nr.reference!r}, the retry-on "
+                     f"report against {pl.reference!r}")
+    if sorted(nr.real_scenes()) != sorted(pl.real_scenes()):
+        notes.append("the scenes differ: retry on " + ", ".join(pl.real_scenes())
+                     + "; retry off " + ", ".join(nr.real_scenes()))
+    if nr.metric_description != pl.metric_description:
+        notes.append(f"the cost metrics differ (retry off: {nr.metric_description})")
+    if not planners:
+        out.append(f"`{nr.path}` shares no planner with `{pl.path}` (planners: "
+                   f"{', '.join(map(str, nr.planners))}).\n")
+        return "\n".join(out)
+    vs_ref = pl.reference
+    out.append(f"| planner | success, retry on | success, retry off | iterations, retry on | "
+               f"iterations, retry off | solves per replan, on / off | iterations vs {vs_ref}, "
+               f"primary, retry on | iterations vs {vs_ref}, primary, retry off | success vs "
+               f"{vs_ref}, McNemar, on / off |")
+    out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for p in planners:
+        on, off = pl.cell("all", p), nr.cell("all", p)
+        if p == pl.reference:
+            changes = ["reference", "reference", "reference"]
+        else:
+            changes = [change_text(paired(on, "iterations_vs_reference", "completed")),
+                       change_text(paired(off, "iterations_vs_reference", "completed")),
+                       f"{mcnemar_text(on)} / {mcnemar_text(off)}"]
+        row = [p, success_text(on), success_text(off), mean_median(on, "iterations"),
+               mean_median(off, "iterations"),
+               f"{fmt(metric(on, 'attempts'), 2)} / {fmt(metric(off, 'attempts'), 2)}"] + changes
+        out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
+    out.append("")
+    summary = ""
+    if cand in planners and ref in planners:
+        a = paired(pl.cell("all", cand), "iterations_vs_reference", "completed")
+        b = paired(nr.cell("all", cand), "iterations_vs_reference", "completed")
+        summary = (f"{cand}'s primary iteration change against {ref}: {pct(a.rc)} {ci_text(a)} "
+                   f"(p = {fmt_p(a.p)}) with retries, {pct(b.rc)} {ci_text(b)} "
+                   f"(p = {fmt_p(b.p)}) without. ")
+    out.append(
+        f"Sources: retry on `{pl.path}` ({protocol}); retry off `{nr.path}` (flight.retry = off: "
+        "one solve per replan from the planner's own initial guess(es), no re-solve), the same "
+        "scenes and seeds. Row \"all\" (every scene pooled). " + summary
+        + "Success: rate (successes/flights) [Wilson 95%]. Iterations: the chosen start's "
+        "L-BFGS iterations per replan (summed over attempts under retry), mean (median) over "
+        "successful flights; solves per replan: mean over successful flights. Within each "
+        f"protocol the change against {vs_ref} is primary (flights both planners completed, "
+        "[95% CI], Wilcoxon p, n pairs) and McNemar compares paired outcomes (+k/-l); across "
+        "the protocols nothing is paired or tested. Trajectory cost: "
+        f"{pl.metric_description}." + (" Note: " + "; ".join(notes) + "." if notes else ""))
+    out.append("")
     return "\n".join(out)
 
 
@@ -398,7 +732,7 @@ def planners_section(pl):
 # Tracking
 
 
-def tracking_section(table, path, without, with_):
+def tracking_section(table, path, without, with_, protocol):
     cells = [c for c in table.get("cells", []) if isinstance(c, dict)]
     out = [f"## Tracking: foreseeing horizon ({with_} vs {without})\n"]
     if not cells:
@@ -449,166 +783,106 @@ def tracking_section(table, path, without, with_):
     out.append("")
     out.append(f"Paper claim: with an injected 0.8 s planning delay, the foreseeing horizon "
                f"(dTf = 1 s) lowers both position and velocity tracking RMSE in every scene. "
-               f"Measured: lower in {held} of {total} scenes. Means over all flights "
-               f"(source `{path}`); no significance test is applied.\n")
+               f"Measured: lower in {held} of {total} scenes. RMSE: each flight's root mean "
+               f"square of desired minus actual position / velocity (every 0.1 s); the table "
+               f"gives means over all flights of a scene and label (the tracking report has no "
+               f"medians), failed flights included; flights are not paired and no significance "
+               f"test is applied; late splices: replans spliced in late, count per flight, "
+               f"mean. Protocol: {protocol}. Source `{path}`.\n")
     return "\n".join(out)
 
 
 # ---------------------------------------------------------------------------------------------
-# Solves (structure not fixed yet: read defensively)
+# Solves (`warmstart report DIR --table solves --format json`, reports/solves_table.cc)
 
 
-def flatten(obj, prefix=""):
-    """{dotted.key: number} for the numeric leaves of obj (lists of numbers skipped)."""
-    flat = {}
-    if isinstance(obj, dict):
-        for k, v in obj.items():
-            flat.update(flatten(v, f"{prefix}{k}."))
-    elif is_number(obj):
-        flat[prefix[:-1]] = float(obj)
-    return flat
-
-
-def find_rows(obj):
-    """Dicts in obj that name a planner (keys planner / label / initializer)."""
-    rows = []
-    if isinstance(obj, dict):
-        if any(isinstance(obj.get(k), str) for k in ("planner", "label")):
-            rows.append(obj)
-        else:
-            for v in obj.values():
-                rows.extend(find_rows(v))
-    elif isinstance(obj, list):
-        for v in obj:
-            rows.extend(find_rows(v))
-    return rows
-
-
-# Columns of the solves section: (heading, exact keys tried first, fuzzy patterns after). Exact
-# keys are those of `warmstart report --table solves --format json` (reports/solves_table.cc);
-# dotted keys reach into nested objects (a paired comparison is {relative_change, wilcoxon_p}).
-SOLVES_COLUMNS = [
-    ("problems", ["problems"], [r"^problems", r"count"]),
-    ("accepted", ["accepted"], [r"accept"]),
-    ("iterations", ["iterations_mean", "iterations.mean_all", "mean_iterations", "iterations"],
-     [r"iterations.*mean", r"mean.*iterations", r"^iterations"]),
-    ("total time (ms)", ["total_ms_mean", "total_time_ms.mean_all", "total_time_ms",
-                         "mean_total_ms", "total_ms"],
-     [r"^total_(wall_)?(time_)?ms", r"total.*(wall|time).*ms", r"total.*ms"]),
-    ("initializer time (ms)", ["init_ms_mean", "init_time_ms.mean_all", "init_ms"],
-     [r"init.*ms", r"inference.*ms"]),
-    ("cost", ["cost_mean", "cost.mean_all", "mean_cost"], [r"^cost(?!_gap).*mean", r"^cost$"]),
-    ("cost gap", ["cost_vs_cost_reference.relative_change", "cost_gap.mean_all", "cost_gap"],
-     [r"cost_gap", r"gap"]),
-    ("iterations vs reference", ["iterations_vs_reference.relative_change"], []),
-    ("time vs reference", ["time_vs_reference.relative_change",
-                           "total_time_vs_reference.relative_change",
-                           "replan_time_vs_reference.relative_change"], [r"time_vs_.*relative"]),
-]
-SOLVES_EXCLUDE = r"(bootstrap|count_|median|p\d\d|_n$|wilson|pairs|wilcoxon|vs_|relative)"
-PERCENT_COLUMNS = {"accepted_share", "cost gap", "iterations vs reference", "time vs reference"}
-
-
-def pick(keys, exact, patterns, taken):
-    for k in exact:
-        if k in keys and k not in taken:
-            return k
-    for pattern in patterns:
-        for k in keys:
-            if k not in taken and re.search(pattern, k) and not re.search(SOLVES_EXCLUDE, k):
-                return k
-    return None
-
-
-def solves_section(path, table):
+def solves_section(path, table, protocol):
     out = ["## Solves: the same replanning problems solved by each planner\n"]
-    rows = find_rows(table.get("cells", table))
-    if not rows:
-        keys = ", ".join(sorted(table.keys())) if isinstance(table, dict) else type(table).__name__
-        out.append(f"`{path}`: no rows naming a planner found (top-level keys: {keys}).\n")
+    cells = [c for c in (table.get("cells") or []) if isinstance(c, dict)]
+    cells = [c for c in cells if isinstance(c.get("planner"), str)]
+    if not cells:
+        keys = ", ".join(sorted(table.keys()))
+        out.append(f"`{path}`: no cells naming a planner (top-level keys: {keys}).\n")
         return "\n".join(out)
-    by_planner = {}
-    for r in rows:
-        name = r.get("planner") or r.get("label")
-        by_planner.setdefault(name, []).append(r)
-    # Prefer the pooled row per planner ("all" scene / case) when there is one.
-    pooled_key = None
-    for key in ("scene", "case", "problem"):
-        if any(r.get(key) == "all" for r in rows):
-            pooled_key = key
-            break
-    all_keys = set()
-    per_planner = {}
-    for name, rs in by_planner.items():
-        pooled = [r for r in rs if pooled_key and r.get(pooled_key) == "all"]
-        use = pooled or rs
-        flats = [flatten(r) for r in use]
-        keys = set().union(*flats) if flats else set()
-        all_keys |= keys
-        per_planner[name] = {
-            "rows": len(use), "pooled": bool(pooled),
-            "values": {k: mean(f[k] for f in flats if k in f) for k in keys},
-        }
-    chosen, taken = [], set()
-    for label, exact, patterns in SOLVES_COLUMNS:
-        key = pick(sorted(all_keys), exact, patterns, taken)
-        taken.add(key)
-        chosen.append((label, key))
-    chosen_present = [(label, key) for label, key in chosen if key]
-    reference = table.get("reference") if isinstance(table, dict) else None
-    cost_reference = table.get("cost_reference") if isinstance(table, dict) else None
+    reference = table.get("reference") or "the reference"
+    cost_reference = table.get("cost_reference") or "the cost reference"
+    scenes = []
+    for c in cells:
+        if c.get("scene") not in scenes:
+            scenes.append(c.get("scene"))
+    # The pooled "all" row where the report has one (it writes one for more than one scene).
+    if "all" in scenes:
+        rows, show_scene = [c for c in cells if c.get("scene") == "all"], False
+    else:
+        rows, show_scene = cells, len(scenes) > 1
 
-    def heading(label, key):
-        if label == "cost gap" and cost_reference:
-            label = f"cost gap to {cost_reference}"
-        elif label.endswith("vs reference") and reference:
-            label = label.replace("reference", reference)
-        return label
+    def get(c, key):
+        return num(c.get(key))
 
-    out.append("| planner | rows | " + " | ".join(heading(l, k) for l, k in chosen_present) + " |")
-    out.append("|---|---:|" + "---:|" * len(chosen_present))
-    for name, info in per_planner.items():
-        cells = []
-        for label, key in chosen_present:
-            v = info["values"].get(key)
-            if label in PERCENT_COLUMNS:
-                text = pct(v)
-                p_key = key.rsplit(".", 1)[0] + ".wilcoxon_p" if "." in key else None
-                if p_key and is_number(info["values"].get(p_key)):
-                    text += f" (p = {fmt_p(info['values'][p_key])})"
-                cells.append(text)
-            elif label == "accepted" and is_number(v):
-                problems = info["values"].get(dict(chosen_present).get("problems"))
-                if v == int(v) and is_number(problems) and v <= problems:
-                    cells.append(f"{v:.0f}/{problems:.0f}")  # a count
-                elif 0 <= v <= 1:
-                    cells.append(f"{100 * v:.0f}%")  # a share
-                else:
-                    cells.append(fmt(v, 3))
-            elif label == "problems" and is_number(v):
-                cells.append(f"{v:.0f}" if v == int(v) else f"{v:.1f}")
-            else:
-                cells.append(fmt(v, 3))
-        rows_note = "\"all\"" if info["pooled"] else f"{info['rows']} (mean)"
-        out.append(f"| {name} | {rows_note} | " + " | ".join(cells) + " |")
+    def count(c, key):
+        v = c.get(key)
+        return f"{v:.0f}" if is_number(v) else "-"
+
+    lead = "| scene " if show_scene else ""
+    lead_rule = "|---" if show_scene else ""
+    out.append(lead + "| planner | problems | accepted | iterations, mean (median) | "
+               "iterations, all starts | evaluations | evaluations / iteration | solves | "
+               "total (ms) | initializer (ms) | optimizer (ms) | optimizer us / iteration | "
+               f"optimizer us / evaluation | cost | cost vs {cost_reference} |")
+    out.append(lead_rule + "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+               "---:|---:|")
+    for c in rows:
+        it_mean, it_med = get(c, "iterations_mean"), get(c, "iterations_median")
+        evals, total_it = get(c, "evaluations_mean"), get(c, "total_iterations_mean")
+        per_it = evals / total_it if is_number(evals) and is_number(total_it) and total_it else NAN
+        problems, accepted = c.get("problems"), c.get("accepted")
+        accepted_text = (f"{accepted:.0f}/{problems:.0f}" if is_number(accepted)
+                         and is_number(problems) else count(c, "accepted"))
+        iterations = fmt(it_mean, 2) + (f" ({fmt(it_med, 1)})" if is_number(it_med) else "")
+        cost_vs = ("reference" if c.get("planner") == table.get("cost_reference")
+                   else change_text(paired(c, "cost_vs_cost_reference")))
+        row = ([c.get("scene")] if show_scene else []) + [
+            c["planner"], count(c, "problems"), accepted_text, iterations, fmt(total_it, 2),
+            fmt(evals, 2), fmt(per_it, 2), fmt(get(c, "attempts_mean"), 2),
+            fmt(get(c, "total_ms_mean")), fmt(get(c, "init_ms_mean")), fmt(get(c, "opt_ms_mean")),
+            fmt(get(c, "opt_us_per_iteration"), 2), fmt(get(c, "opt_us_per_evaluation"), 2),
+            fmt(get(c, "cost_mean"), 2), cost_vs]
+        out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
     out.append("")
-    out.append("Columns from the keys " + ", ".join(f"{label}: `{key}`"
-                                                for label, key in chosen_present) + ".")
-    missing = [label for label, key in chosen if key is None]
-    if missing:
-        out.append("Not in the solves report: " + ", ".join(missing) + ".")
-    used = {k for _, k in chosen_present}
-    used |= {k.rsplit(".", 1)[0] + ".wilcoxon_p" for k in used if "." in k}
-    others = sorted(k for k in all_keys if k not in used)
-    if others:
-        shown = others[:40]
-        out.append("Other numeric fields available: " + ", ".join(f"`{k}`" for k in shown)
-                   + (f", ... ({len(others) - len(shown)} more)" if len(others) > len(shown)
-                      else "") + ".")
-    out.append(f"\nSource: `{path}`. Rows: the pooled \"all\" row of each planner where the "
-               "report has one, else the unweighted mean of its rows. Changes against "
-               f"{reference or 'the reference'} are paired over the problems both solved "
-               "(Wilcoxon signed-rank p).\n")
+    out.append(
+        f"Source: `{path}`" + (", the pooled row \"all\" of each planner" if "all" in scenes
+                              else "") + ". Per replanning problem, means over all problems "
+        "(iterations also the median): iterations are the chosen start's L-BFGS iterations "
+        "summed over retry attempts, \"all starts\" every start and attempt; evaluations: cost "
+        "evaluations over every start and attempt; evaluations / iteration = mean evaluations "
+        "/ mean iterations (all starts); solves: optimizations per problem (retry attempts). "
+        "Times are wall-clock (total = initializer + optimizer); optimizer us per iteration / "
+        "per evaluation: all optimizer time over all iterations (all starts) / evaluations. "
+        "Cost: the optimizer's final cost (a planner that does not optimize: its guess's cost), "
+        f"compared with {cost_reference} paired over the same problems ([95% CI], Wilcoxon p, "
+        f"n pairs). Protocol: {protocol} (as the summary's --protocol; the solves report does "
+        "not record it). \"-\": not in the report, or no pairs.")
+    out.append("")
+    out.append(lead + f"| planner | iterations vs {reference}, primary | secondary | total time "
+               f"vs {reference}, primary | secondary | optimizer time vs {reference}, primary | "
+               "secondary |")
+    out.append(lead_rule + "|---|---:|---:|---:|---:|---:|---:|")
+    for c in rows:
+        if c.get("planner") == table.get("reference"):
+            changes = ["reference"] * 6
+        else:
+            changes = []
+            for key in ("iterations_vs_reference", "time_vs_reference", "opt_time_vs_reference"):
+                changes += [change_text(paired(c, key)), change_text(paired(c, key + "_all"))]
+        row = ([c.get("scene")] if show_scene else []) + [c["planner"]] + changes
+        out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
+    out.append("")
+    out.append(
+        f"Changes against {reference} are paired over the same replanning problems (solved "
+        "from the same observation): the ratio of the paired means minus one, paired bootstrap "
+        "95% interval, Wilcoxon signed-rank p, n pairs. Primary: the problems both planners "
+        "solved acceptably; secondary: all problems. No multiple-test adjustment. Protocol: "
+        f"{protocol}.\n")
     return "\n".join(out)
 
 
@@ -641,6 +915,10 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--planning", required=True, help="report --table planning --format json")
+    parser.add_argument("--noretry",
+                        help="report --table planning --format json of the same scenes flown "
+                             "with flight.retry = off (optional): adds 'Protocol: retry on vs "
+                             "off'")
     parser.add_argument("--tracking", help="report --table tracking --format json (optional)")
     parser.add_argument("--solves", help="report --table solves --format json (optional)")
     parser.add_argument("--timing", help="timing.md written by scripts/reproduce-paper.sh")
@@ -651,13 +929,18 @@ def main():
     parser.add_argument("--tracking-with", default="NEO dTf=1",
                         help="tracking label with the foreseeing horizon")
     parser.add_argument("--alpha", type=float, default=0.05,
-                        help="significance level of the paired Wilcoxon tests (default 0.05)")
+                        help="significance level of the paired Wilcoxon and McNemar tests "
+                             "(per scene: Holm-adjusted p; default 0.05)")
     parser.add_argument("--success-tolerance", type=float, default=0.05,
                         help="largest success-rate drop counted as 'not lower' (default 0.05: "
                              "one flight in twenty)")
     parser.add_argument("--cost-bar", type=float, default=0.01,
                         help="largest relative cost increase counted as the paper's claim "
                              "(default 0.01)")
+    parser.add_argument("--protocol", default=DEFAULT_PROTOCOL,
+                        help="the flight protocol of the planning (and tracking, solves) runs, "
+                             "in words, for the tables' definitions (default: the paper's "
+                             "reference retry protocol, flight.retry = paper)")
     parser.add_argument("-o", "--output", help="write here instead of stdout")
     args = parser.parse_args()
 
@@ -666,23 +949,32 @@ def main():
         if label not in pl.planners:
             sys.exit(f"{args.planning}: no planner {label!r} (planners: "
                      f"{', '.join(map(str, pl.planners))}); set --reference / --candidate")
+    protocol = args.protocol.strip().rstrip(".")
 
     parts = ["# Paper claims, measured\n",
              "Generated by `scripts/paper_summary.py` from the `warmstart report` JSON files of "
              "`scripts/reproduce-paper.sh`; do not edit by hand.\n"]
     parts.append(planning_section(pl, args.reference, args.candidate, args.alpha,
-                                  args.success_tolerance, args.cost_bar))
-    parts.append(per_scene_section(pl, args.reference, args.candidate))
-    parts.append(planners_section(pl))
+                                  args.success_tolerance, args.cost_bar, protocol))
+    parts.append(per_scene_section(pl, args.reference, args.candidate, protocol))
+    parts.append(planners_section(pl, protocol))
+    if args.noretry:
+        if os.path.exists(args.noretry):
+            nr = Planning(load_table(args.noretry, "planning"), args.noretry)
+            parts.append(protocol_section(pl, nr, args.reference, args.candidate, protocol))
+        else:
+            parts.append(f"## Protocol: retry on vs off\n\n`{args.noretry}` not found: not "
+                         "measured.\n")
     if args.tracking:
         if os.path.exists(args.tracking):
             parts.append(tracking_section(load_table(args.tracking, "tracking"), args.tracking,
-                                          args.tracking_without, args.tracking_with))
+                                          args.tracking_without, args.tracking_with, protocol))
         else:
             parts.append(f"## Tracking\n\n`{args.tracking}` not found: not measured.\n")
     if args.solves:
         if os.path.exists(args.solves):
-            parts.append(solves_section(args.solves, load_table(args.solves, "solves", strict=False)))
+            parts.append(solves_section(args.solves, load_table(args.solves, "solves", strict=False),
+                                        protocol))
         else:
             parts.append(f"## Solves\n\n`{args.solves}` not found: not measured.\n")
     if args.timing:

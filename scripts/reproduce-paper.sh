@@ -5,7 +5,12 @@
 #
 # Steps (each timed; seconds per step and the total go to reports/paper/timing.md):
 #   planning  sweep benchmarks/configs/paper-planning.json -> out/paper/planning; Markdown, LaTeX
-#             and JSON tables
+#             and JSON tables (trajectory-cost metric "reference"; planning-paper-text.md: the
+#             same flights with metric "paper-text")
+#   noretry   sweep benchmarks/configs/paper-planning-noretry.json (Baseline and NEO with the
+#             retry protocol off) -> out/paper/planning-noretry; tables planning-noretry.*
+#   seeds     sweep benchmarks/configs/neural-seeds-test.json (the three training seeds' models
+#             on the held-out test problems) -> out/paper/neural-seeds; tables neural-seeds.*
 #   tracking  sweep benchmarks/configs/paper-tracking.json -> out/paper/tracking; tables
 #   cases     sweep benchmarks/configs/paper-cases.json -> out/paper/cases; tables
 #   solves    sweep benchmarks/configs/neural-solves.json -> out/paper/neural-solves; tables
@@ -47,9 +52,9 @@ while [ $# -gt 0 ]; do
 done
 for step in $(echo "$SKIP" | tr ',' ' '); do
   case "$step" in
-    planning|tracking|cases|solves|figures|summary) ;;
-    *) echo "reproduce-paper: --skip: unknown step '$step' (planning, tracking, cases, solves," \
-            "figures, summary)" >&2; exit 2 ;;
+    planning|noretry|tracking|cases|solves|seeds|figures|summary) ;;
+    *) echo "reproduce-paper: --skip: unknown step '$step' (planning, noretry, tracking, cases," \
+            "solves, seeds, figures, summary)" >&2; exit 2 ;;
   esac
 done
 if ! [[ "$JOBS" =~ ^[1-9][0-9]*$ ]]; then
@@ -72,6 +77,8 @@ PLANNING_CONFIG=benchmarks/configs/paper-planning.json
 # The extra columns of the planning table (previous-solution warm start, NN-only), flown on the
 # same scenes and seeds as a second sweep and merged into the one table.
 PLANNING_EXTRA_CONFIG=benchmarks/configs/paper-planning-extra.json
+NORETRY_CONFIG=benchmarks/configs/paper-planning-noretry.json
+SEEDS_CONFIG=benchmarks/configs/neural-seeds-test.json
 TRACKING_CONFIG=benchmarks/configs/paper-tracking.json
 CASES_CONFIG=benchmarks/configs/paper-cases.json
 SOLVES_CONFIG=benchmarks/configs/neural-solves.json
@@ -212,12 +219,14 @@ sweep_and_report() {
   run_step "$step-report" report_tables "$dir" "$table" "$base" "$latex"
 }
 
-# fly_traces DIR SCENE...: one traced NEO flight per scene (world seed 1, fly's default run seed).
+# fly_traces DIR SCENE...: one traced NEO flight per scene (world seed 1, fly's default run seed,
+# the paper presets' retry protocol).
 fly_traces() {
   local dir="$1" scene; shift
   mkdir -p "$dir"
   for scene in "$@"; do
-    "$BIN" fly --scene "$scene" --seed 1 --initializer neural --trace "$dir/$scene.json"
+    "$BIN" fly --scene "$scene" --seed 1 --initializer neural --set flight.retry=paper \
+      --trace "$dir/$scene.json"
   done
 }
 
@@ -232,6 +241,14 @@ if ! skipped planning; then
   STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note planning-extra-sweep)"
   write_timing
   run_step planning-report report_tables "$OUT/planning $OUT/planning-extra" planning planning latex
+  run_step planning-paper-text-report "$BIN" report "$OUT/planning" "$OUT/planning-extra" \
+    --table planning --metric paper-text -o "$REPORTS/planning-paper-text.md"
+fi
+
+# ---- a'. the same planning study without the retry protocol (Baseline, NEO) ---------------------
+if ! skipped noretry; then
+  NORETRY_RUN=$(config_for noretry "$NORETRY_CONFIG")
+  sweep_and_report noretry "$NORETRY_RUN" "$OUT/planning-noretry" planning planning-noretry
 fi
 
 # ---- c. tracking -------------------------------------------------------------------------------
@@ -250,6 +267,12 @@ fi
 if ! skipped solves; then
   SOLVES_RUN=$(config_for solves "$SOLVES_CONFIG")
   sweep_and_report solves "$SOLVES_RUN" "$OUT/neural-solves" solves neural-solves
+fi
+
+# ---- e'. the held-out spread over the three training seeds' models ---------------------------
+if ! skipped seeds; then
+  SEEDS_RUN=$(config_for seeds "$SEEDS_CONFIG")
+  sweep_and_report seeds "$SEEDS_RUN" "$OUT/neural-seeds" solves neural-seeds
 fi
 
 # ---- f. figures --------------------------------------------------------------------------------
@@ -278,6 +301,12 @@ if ! skipped summary; then
   if [ -f "$REPORTS/tracking.json" ]; then SUMMARY_ARGS+=(--tracking "$REPORTS/tracking.json"); fi
   if [ -f "$REPORTS/neural-solves.json" ]; then
     SUMMARY_ARGS+=(--solves "$REPORTS/neural-solves.json")
+  fi
+  if [ -f "$REPORTS/planning-noretry.json" ]; then
+    SUMMARY_ARGS+=(--noretry "$REPORTS/planning-noretry.json")
+  fi
+  if [ -f "$REPORTS/neural-seeds.json" ]; then
+    SUMMARY_ARGS+=(--seeds "$REPORTS/neural-seeds.json")
   fi
   run_step summary "$PYTHON" scripts/paper_summary.py "${SUMMARY_ARGS[@]}"
 fi
