@@ -90,6 +90,7 @@ class Objective {
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
     ++evaluations_;
     const CostTerms terms = EvaluateAt(x, &grad);
+    CountFirstLineSearch(x, grad);
     if (!std::isfinite(terms.total) || !grad.allFinite()) {
       ++non_finite_evaluations_;
       grad.setZero(x.size());
@@ -126,6 +127,25 @@ class Objective {
     return terms;
   }
 
+  // L-BFGS evaluates x0 first, then its first line search tries points x0 - step g0: they are
+  // counted until a point leaves that ray (the second iteration's direction).
+  void CountFirstLineSearch(const Eigen::VectorXd& x, const Eigen::VectorXd& grad) {
+    if (evaluations_ == 1) {
+      x0_ = x;
+      g0_ = grad;
+      initial_gradient_norm_ = grad.norm();
+      return;
+    }
+    if (!on_first_ray_) return;
+    const Eigen::VectorXd step = x - x0_;
+    const double along = -step.dot(g0_);
+    on_first_ray_ = g0_.norm() > 0 && along > 0 &&
+                    std::abs(along - step.norm() * g0_.norm()) <= 1e-9 * along;
+    if (on_first_ray_) ++first_line_search_evaluations_;
+  }
+
+  double initial_gradient_norm() const { return initial_gradient_norm_; }
+  int first_line_search_evaluations() const { return first_line_search_evaluations_; }
   int evaluations() const { return evaluations_; }
   int non_finite_evaluations() const { return non_finite_evaluations_; }
   int improvements() const { return improvements_; }
@@ -139,6 +159,10 @@ class Objective {
   Minco minco_;
   int evaluations_ = 0;
   int non_finite_evaluations_ = 0;
+  Eigen::VectorXd x0_, g0_;
+  double initial_gradient_norm_ = 0;
+  bool on_first_ray_ = true;
+  int first_line_search_evaluations_ = 0;
   int improvements_ = 0;
   double best_cost_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x_;
@@ -258,6 +282,8 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem,
   }
   stats.evaluations = objective.evaluations();
   stats.non_finite_evaluations = objective.non_finite_evaluations();
+  stats.initial_gradient_norm = objective.initial_gradient_norm();
+  stats.first_line_search_evaluations = objective.first_line_search_evaluations();
   if (objective.best_x().size() != x.size()) {  // no finite evaluation at all
     stats.status = SolveStatus::kNonFiniteCost;
     stats.message = "every evaluation of the cost or its gradient was non-finite";

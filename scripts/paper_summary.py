@@ -238,14 +238,6 @@ class Planning:
         self.reference = table.get("reference")
         if not isinstance(self.reference, str) or not self.reference:
             self.missing("the top level", "reference")
-        self.metric = table.get("metric")
-        self.metric_description = table.get("metric_description")
-        if not isinstance(self.metric_description, str) or not self.metric_description:
-            print(f"warning: {path}: no \"metric_description\"; the trajectory-cost metric is "
-                  "named by \"metric\" only", file=sys.stderr)
-            self.metric_description = (f"trajectory cost: metric {self.metric!r}"
-                                       if self.metric else "trajectory cost: metric not stated "
-                                       "in the report")
         self.scenes = list(table.get("scenes") or [])
         self.planners = list(table.get("planners") or [])
         for c in self.cells:
@@ -257,6 +249,14 @@ class Planning:
             if c["planner"] not in self.planners:
                 self.planners.append(c["planner"])
         self.validate()
+        self.metric = table.get("metric")
+        self.metric_description = table.get("metric_description")
+        if not isinstance(self.metric_description, str) or not self.metric_description:
+            print(f"warning: {path}: no \"metric_description\"; the trajectory-cost metric is "
+                  "named by \"metric\" only", file=sys.stderr)
+            self.metric_description = (f"trajectory cost: metric {self.metric!r}"
+                                       if self.metric else "trajectory cost: metric not stated "
+                                       "in the report")
 
     def missing(self, where, key):
         sys.exit(f"{self.path}: {where} has no key \"{key}\" (written by `warmstart report DIR "
@@ -273,9 +273,8 @@ class Planning:
             for key in METRICS_REQUIRED:
                 if not isinstance(c.get(key), dict):
                     self.missing(where, key)
-                for field in ("mean_successful", "median_successful"):
-                    if field not in c[key]:
-                        self.missing(where, f"{key}.{field}")
+                if "mean_successful" not in c[key]:
+                    self.missing(where, f"{key}.mean_successful")
             if c["planner"] == self.reference or self.cell(c["scene"], self.reference) is None:
                 continue
             s = c.get("success_vs_reference")
@@ -407,19 +406,28 @@ def worst_scene(pl, ref, cand):
     return f"{worst} ({100 * worst_diff:+.0f} points)"
 
 
-def definitions(pl, protocol, extra=""):
-    """The paragraph of definitions under a planning table."""
-    return (f"Protocol: {protocol}. Trajectory cost: {pl.metric_description}. Replanning time: "
-            "the planner's whole wall time per replan (initializer, network inference included, "
-            "plus optimizer), on the machine of the run (see Timing). Paired flights share "
-            "scene, world seed and run seed; primary changes pair the flights both planners "
-            "completed (both successful), secondary changes all paired flights, failures "
-            "included; a change is the ratio of the paired means minus one, with a paired "
-            "bootstrap 95% interval and a Wilcoxon signed-rank p (testing no change). Success is "
-            "compared by McNemar's exact test on the paired outcomes (+k/-l: pairs only the "
-            "planner / only the reference completed); Holm p adjusts one planner's tests of one "
-            "quantity across the scenes (the pooled row \"all\" is a single test, without "
-            "Holm)." + (" " + extra if extra else ""))
+def sentence(text):
+    """'trajectory cost: metric ...' -> 'Trajectory cost: metric ....'"""
+    text = text.strip().rstrip(".")
+    return text[:1].upper() + text[1:] + "." if text else ""
+
+
+def definitions(pl, protocol, full=False, pairing=True):
+    """The definitions under a planning table: pairing, protocol, cost metric; with full, the
+    statistics too (once, under the claims)."""
+    text = ("Paired flights share scene, world seed and run seed; primary changes pair the "
+            "flights both planners completed (both successful), secondary changes all paired "
+            "flights, failures included. " if pairing else "")
+    if full:
+        text += ("A change is the ratio of the paired means minus one, with a paired bootstrap "
+                 "95% interval and a Wilcoxon signed-rank p (testing no change). Success is "
+                 "compared by McNemar's exact test on the paired outcomes (+k/-l: pairs only "
+                 "the planner / only the reference completed); Holm p adjusts one planner's "
+                 "tests of one quantity across the scenes (the pooled row \"all\" is a single "
+                 "test, without Holm). Replanning time: the planner's whole wall time per "
+                 "replan (initializer, network inference included, plus optimizer), on the "
+                 "machine of the run (see Timing). ")
+    return text + f"Protocol: {protocol}. " + sentence(pl.metric_description)
 
 
 def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
@@ -465,9 +473,10 @@ def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
                     f"{n_scenes}; significantly higher on {len(per_scene['sig_higher'])} and "
                     f"significantly lower on {len(per_scene['sig_lower'])} of {n_scenes} scenes "
                     f"(McNemar exact, Holm-adjusted p < {alpha})")
-    success_measured = (f"{cand} {success_text(cand_all, 3)} vs {ref} {success_text(ref_all, 3)} "
-                        f"(rate, flights, Wilson 95%); paired over {pairs} flights: +{plus}/-{minus} "
-                        f"discordant pairs, McNemar exact p = {fmt_p(mc_p)}; {scene_counts}")
+    success_measured = (f"{cand} {success_text(cand_all, 3)} vs {ref} "
+                        f"{success_text(ref_all, 3)} (rate, flights, Wilson 95%); paired over "
+                        f"{pairs} flights: +{plus}/-{minus} discordant pairs, McNemar exact p = "
+                        f"{fmt_p(mc_p)}; {scene_counts}")
     diff = crate - rrate if is_number(crate) and is_number(rrate) else NAN
     significant = is_number(mc_p) and mc_p < alpha
     if not is_number(diff):
@@ -490,7 +499,7 @@ def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
         cost_verdict = "not measured (no paired comparison in the report)"
     elif cost.rc <= cost_bar + 1e-12:
         cost_verdict = "holds" + (
-            f" (lower cost, p = {fmt_p(cost.p)})" if cost.rc < 0 else "")
+            f" (lower: {pct(cost.rc)}, p = {fmt_p(cost.p)})" if cost.rc < 0 else "")
     else:
         cost_verdict = (f"**does not hold**: {pct(cost.rc)} (paper: at most {pct(cost_bar, 0)}; "
                         + ("significant" if is_number(cost.p) and cost.p < alpha
@@ -577,7 +586,7 @@ def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
         f"or on a drop of more than {100 * tolerance:.0f} points; a scene counts as "
         f"significantly higher or lower only with a Holm-adjusted McNemar p < {alpha}. The "
         "paper's times are seconds on its own ROS/Python stack, so only the relative changes "
-        "compare. " + definitions(pl, protocol))
+        "compare. " + definitions(pl, protocol, full=True))
     out.append("")
     return "\n".join(out)
 
@@ -607,9 +616,12 @@ def per_scene_section(pl, ref, cand, protocol):
     out.append("")
     out.append(
         f"Source: `{pl.path}`. Success: rate (successes/flights) [Wilson 95% interval] over all "
-        "flights of the scene. Changes: primary only (flights both planners completed, n pairs), "
-        f"{cand} against {ref}; the secondary changes (all flights) are in the report's own "
-        "table. Holm p adjusts each quantity's tests across the scenes (not on \"all\"). "
+        f"flights of the scene; +k/-l: paired flights only {cand} / only {ref} completed, "
+        "McNemar exact p. Changes: primary only (flights both planners completed, n pairs), "
+        f"{cand} against {ref}: ratio of the paired means minus one [paired bootstrap 95% "
+        "interval], Wilcoxon signed-rank p; the secondary changes (all paired flights) are in "
+        "the report's own table. Holm p adjusts each quantity's tests across the scenes (the "
+        "pooled row \"all\" is a single test, without Holm). "
         + definitions(pl, protocol))
     out.append("")
     return "\n".join(out)
@@ -665,7 +677,7 @@ def planners_section(pl, protocol):
         "for a planner that does not optimize). Optimizer us per iteration / "
         "per evaluation: a flight's optimizer time over its iterations (all starts) / "
         "evaluations. \"-\": not in the report. Nothing in this table is paired. "
-        + definitions(pl, protocol))
+        + definitions(pl, protocol, pairing=False))
     out.append("")
     return "\n".join(out)
 
@@ -722,8 +734,8 @@ def protocol_section(pl, nr, ref, cand, protocol):
         "successful flights; solves per replan: mean over successful flights. Within each "
         f"protocol the change against {vs_ref} is primary (flights both planners completed, "
         "[95% CI], Wilcoxon p, n pairs) and McNemar compares paired outcomes (+k/-l); across "
-        "the protocols nothing is paired or tested. Trajectory cost: "
-        f"{pl.metric_description}." + (" Note: " + "; ".join(notes) + "." if notes else ""))
+        "the protocols nothing is paired or tested. " + sentence(pl.metric_description)
+        + (" Note: " + "; ".join(notes) + "." if notes else ""))
     out.append("")
     return "\n".join(out)
 
@@ -859,9 +871,9 @@ def solves_section(path, table, protocol):
         "Times are wall-clock (total = initializer + optimizer); optimizer us per iteration / "
         "per evaluation: all optimizer time over all iterations (all starts) / evaluations. "
         "Cost: the optimizer's final cost (a planner that does not optimize: its guess's cost), "
-        f"compared with {cost_reference} paired over the same problems ([95% CI], Wilcoxon p, "
-        f"n pairs). Protocol: {protocol} (as the summary's --protocol; the solves report does "
-        "not record it). \"-\": not in the report, or no pairs.")
+        f"compared with {cost_reference} paired over all problems both solved (accepted or "
+        f"not; [95% CI], Wilcoxon p, n pairs). Protocol: {protocol} (the summary's --protocol; "
+        "the solves report does not record it). \"-\": not in the report, or no pairs.")
     out.append("")
     out.append(lead + f"| planner | iterations vs {reference}, primary | secondary | total time "
                f"vs {reference}, primary | secondary | optimizer time vs {reference}, primary | "
@@ -888,6 +900,58 @@ def solves_section(path, table, protocol):
 
 # ---------------------------------------------------------------------------------------------
 # Timing
+
+
+def seeds_section(path, table, card_path):
+    """The held-out spread over the training seeds' models (benchmarks/configs/
+    neural-seeds-test.json): each NEO-seedK planner's primary iteration change against the
+    reference on the test problems, their mean and range, and which one is shipped."""
+    cells = [c for c in table.get("cells", []) if isinstance(c, dict)]
+    rows = {}
+    for c in cells:
+        label = str(c.get("planner", ""))
+        if label.startswith("NEO-seed") and c.get("scene") in ("all", "poles"):
+            rows.setdefault(label, c)
+    out = ["## Held-out spread over training seeds\n"]
+    if not rows:
+        out.append(f"`{path}` has no NEO-seedK planners: not measured.\n")
+        return "\n".join(out)
+    shipped = None
+    try:
+        with open(card_path) as f:
+            shipped = json.load(f).get("train_config", {}).get("seed")
+    except (OSError, ValueError):
+        pass
+    out.append("| model | training seed | iterations vs reference (primary) | total time vs "
+               "reference (primary) | iterations (mean) | accepted | shipped |")
+    out.append("|---|---:|---:|---:|---:|---:|---|")
+    changes = []
+    for label in sorted(rows):
+        c = rows[label]
+        seed = label[len("NEO-seed"):]
+        it = paired(c, "iterations_vs_reference")
+        tm = paired(c, "time_vs_reference")
+        changes.append(it.rc)
+        problems = c.get("problems") or 0
+        accepted = c.get("accepted")
+        share = f"{accepted}/{problems}" if is_number(accepted) else "-"
+        mark = "yes" if shipped is not None and str(shipped) == seed else ""
+        out.append(f"| {label} | {seed} | {change_text(it)} | {change_text(tm)} | "
+                   f"{fmt(num(c.get('iterations_mean')), 2)} | {share} | {mark} |")
+    finite = [x for x in changes if is_number(x)]
+    if finite:
+        out.append("")
+        out.append(f"Iteration change over the {len(finite)} seeds: mean {pct(mean(finite))}, "
+                   f"range {pct(min(finite))} to {pct(max(finite))}.")
+    out.append("")
+    out.append(f"Source: `{path}`. The same held-out test problems (poles world seeds 2-9, the "
+               "first 25 replanning problems of each expert flight) solved by the model of each "
+               "training seed; changes are paired against the reference over the problems both "
+               "solved acceptably (primary), with paired bootstrap 95% intervals and Wilcoxon p. "
+               "The shipped model is the one with the median iteration change on the validation "
+               "worlds (181-188, `models/seeds/validation.md`), chosen before these test "
+               "problems were solved, so its rank among the three here was not chosen.\n")
+    return "\n".join(out)
 
 
 def timing_section(path):
@@ -921,6 +985,11 @@ def main():
                              "off'")
     parser.add_argument("--tracking", help="report --table tracking --format json (optional)")
     parser.add_argument("--solves", help="report --table solves --format json (optional)")
+    parser.add_argument("--seeds",
+                        help="report --table solves --format json of neural-seeds-test.json "
+                             "(optional): the held-out spread over training seeds")
+    parser.add_argument("--shipped-card", default="models/neo-poles.json",
+                        help="the shipped model's card (its training seed is marked)")
     parser.add_argument("--timing", help="timing.md written by scripts/reproduce-paper.sh")
     parser.add_argument("--reference", default="Baseline", help="reference planner label")
     parser.add_argument("--candidate", default="NEO", help="candidate planner label")
@@ -973,10 +1042,17 @@ def main():
             parts.append(f"## Tracking\n\n`{args.tracking}` not found: not measured.\n")
     if args.solves:
         if os.path.exists(args.solves):
-            parts.append(solves_section(args.solves, load_table(args.solves, "solves", strict=False),
-                                        protocol))
+            solves = load_table(args.solves, "solves", strict=False)
+            parts.append(solves_section(args.solves, solves, protocol))
         else:
             parts.append(f"## Solves\n\n`{args.solves}` not found: not measured.\n")
+    if args.seeds:
+        if os.path.exists(args.seeds):
+            seeds = load_table(args.seeds, "solves", strict=False)
+            parts.append(seeds_section(args.seeds, seeds, args.shipped_card))
+        else:
+            parts.append(f"## Held-out spread over training seeds\n\n`{args.seeds}` not found: "
+                         "not measured.\n")
     if args.timing:
         parts.append(timing_section(args.timing))
     text = "\n".join(parts).rstrip() + "\n"

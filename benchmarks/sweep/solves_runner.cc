@@ -121,6 +121,8 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
     const auto& best = plan.optimization.best();
     out["status"] = optimizer::ToString(best.stats.status);
     out["iterations"] = plan.Iterations();
+    out["initial_gradient_norm"] = best.stats.initial_gradient_norm;
+    out["first_line_search_evaluations"] = best.stats.first_line_search_evaluations;
     out["cost"] = {{"total", best.stats.final.total},
                    {"effort", best.stats.final.effort},
                    {"time_s", best.stats.final.time_s},

@@ -122,6 +122,23 @@ class NanMap : public testing::DiscMap {
   }
 };
 
+// The first line search's trials are counted (points on the ray x0 - step grad) and the
+// gradient norm at the guess is recorded: a guess closer to its optimum has a smaller gradient,
+// while L-BFGS's first trial step always has length 1.
+TEST(OptimizerTest, RecordsTheFirstLineSearchAndTheInitialGradient) {
+  testing::DiscMap map({{2.5, 0.3, 0.4}});
+  const PlanningProblem problem = StraightProblem(&map);
+  const MincoOptimizer optimizer(OptimizerConfig{});
+  const CandidateResult far = optimizer.Solve(problem, UniformGuess(problem, 1.0));
+  ASSERT_TRUE(far.stats.ok());
+  EXPECT_GT(far.stats.initial_gradient_norm, 0);
+  EXPECT_GE(far.stats.first_line_search_evaluations, 1);
+  EXPECT_LT(far.stats.first_line_search_evaluations, far.stats.evaluations);
+  // Started at its own optimum, the gradient is (nearly) zero.
+  const CandidateResult again = optimizer.Solve(problem, far.solution);
+  EXPECT_LT(again.stats.initial_gradient_norm, 0.05 * far.stats.initial_gradient_norm);
+}
+
 TEST(OptimizerTest, NonFiniteCostIsAStatusNotATrajectory) {
   NanMap map;
   const PlanningProblem problem = StraightProblem(&map);
