@@ -41,6 +41,12 @@ inline std::string PValue(double p) {
   return out.str();
 }
 
+// "p=0.012", or "p<0.001"; `name` replaces "p" (e.g. "Holm p").
+inline std::string PEquals(double p, const std::string& name = "p") {
+  const std::string value = PValue(p);
+  return name + (value[0] == '<' ? "" : "=") + value;
+}
+
 // A JSON number, or null when not finite (JSON has no NaN or infinity).
 inline nlohmann::json JsonNumber(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();

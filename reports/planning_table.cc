@@ -194,8 +194,8 @@ std::string MeanCiMedian(const MetricSummary& m, int digits) {
 std::string ChangeText(const PairedComparison& c, bool scene_level) {
   if (c.pairs == 0) return "- (n=0)";
   std::string text = Percent(c.relative_change) + " [" + Percent(c.bootstrap.low) + ", " +
-                     Percent(c.bootstrap.high) + "] p=" + PValue(c.wilcoxon_p);
-  if (scene_level) text += ", Holm p=" + PValue(c.wilcoxon_p_holm);
+                     Percent(c.bootstrap.high) + "] " + PEquals(c.wilcoxon_p);
+  if (scene_level) text += ", " + PEquals(c.wilcoxon_p_holm, "Holm p");
   return text + " (n=" + std::to_string(c.pairs) + ")";
 }
 
@@ -317,8 +317,8 @@ std::string PlanningMarkdown(const PlanningTable& table) {
       if (!c.has_comparison) return std::string();
       const auto& s = c.success_vs_reference;
       std::string text = "+" + std::to_string(s.only_planner) + "/-" +
-                         std::to_string(s.only_reference) + " p=" + PValue(s.mcnemar_p);
-      if (scene_level) text += ", Holm p=" + PValue(s.mcnemar_p_holm);
+                         std::to_string(s.only_reference) + " " + PEquals(s.mcnemar_p);
+      if (scene_level) text += ", " + PEquals(s.mcnemar_p_holm, "Holm p");
       return text;
     });
     const std::vector<std::pair<std::string, std::function<const MetricSummary&(

@@ -225,8 +225,10 @@ fly_traces() {
   local dir="$1" scene; shift
   mkdir -p "$dir"
   for scene in "$@"; do
+    # A failed flight exits non-zero but still writes its trace, which the figure shows.
     "$BIN" fly --scene "$scene" --seed 1 --initializer neural --set flight.retry=paper \
-      --trace "$dir/$scene.json"
+      --trace "$dir/$scene.json" || echo "fly_traces: the $scene flight failed; its trace is kept"
+    [ -s "$dir/$scene.json" ] || { echo "fly_traces: no trace for $scene" >&2; return 1; }
   done
 }
 
