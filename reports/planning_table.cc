@@ -257,8 +257,8 @@ PlanningTable BuildPlanningTable(const std::vector<nlohmann::json>& runs,
       cell.total_iterations = Summarise(flights, "mean_total_iterations");
       cell.evaluations = Summarise(flights, "mean_evaluations");
       cell.attempts = Summarise(flights, "mean_attempts");
-      cell.opt_us_per_iteration = Summarise(flights, "opt_ms_per_iteration", 1000.0);
-      cell.opt_us_per_evaluation = Summarise(flights, "opt_ms_per_evaluation", 1000.0);
+      cell.opt_us_per_iteration = Summarise(flights, "opt_time_per_iteration_ms", 1000.0);
+      cell.opt_us_per_evaluation = Summarise(flights, "opt_time_per_evaluation_ms", 1000.0);
       const auto ref = groups.find({scene, reference_planner});
       if (planner != reference_planner && ref != groups.end()) {
         cell.has_comparison = true;

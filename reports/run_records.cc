@@ -19,7 +19,7 @@ const std::vector<const char*> kFlightMetricKeys = {
     "mean_replan_time_ms",   "median_replan_time_ms",      "mean_iterations",
     "median_iterations",     "mean_total_iterations",      "mean_evaluations",
     "mean_attempts",         "retried_replans",            "mean_init_time_ms",
-    "mean_opt_time_ms",      "opt_ms_per_iteration",       "opt_ms_per_evaluation",
+    "mean_opt_time_ms",      "opt_time_per_iteration_ms",       "opt_time_per_evaluation_ms",
     "tracking_rmse_position_m", "tracking_rmse_velocity_mps", "late_splices"};
 const std::vector<const char*> kProblemNumberKeys = {
     "index",   "iterations", "total_iterations", "evaluations", "attempts",

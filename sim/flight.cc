@@ -475,8 +475,8 @@ class FlightRunner {
     result_.mean_attempts = Mean(attempts);
     result_.mean_init_time_ms = Mean(init_ms);
     result_.mean_opt_time_ms = Mean(opt_ms);
-    result_.opt_ms_per_iteration = total_iterations_sum > 0 ? opt_ms_sum / total_iterations_sum : nan;
-    result_.opt_ms_per_evaluation = evaluations_sum > 0 ? opt_ms_sum / evaluations_sum : nan;
+    result_.opt_time_per_iteration_ms = total_iterations_sum > 0 ? opt_ms_sum / total_iterations_sum : nan;
+    result_.opt_time_per_evaluation_ms = evaluations_sum > 0 ? opt_ms_sum / evaluations_sum : nan;
     result_.mean_replan_time_ms = Mean(wall);
     result_.median_replan_time_ms = Median(wall);
     result_.mean_replan_cpu_ms = Mean(cpu);

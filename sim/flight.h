@@ -114,7 +114,7 @@ struct FlightResult {
   int retried_replans = 0;                            // replans that needed more than one solve
   double mean_init_time_ms = 0, mean_opt_time_ms = 0;  // wall, per replan
   // Optimizer wall time over all replans divided by all iterations / evaluations (NaN: none).
-  double opt_ms_per_iteration = 0, opt_ms_per_evaluation = 0;
+  double opt_time_per_iteration_ms = 0, opt_time_per_evaluation_ms = 0;
   double tracking_rmse_position_m = 0;
   double tracking_rmse_velocity_mps = 0;
   std::vector<LateSplice> late_splices;

@@ -69,7 +69,7 @@ nlohmann::json ReplanToJson(const ReplanRecord& r) {
 const char* const kWallClockKeys[] = {"mean_replan_time_ms", "median_replan_time_ms",
                                       "mean_replan_cpu_ms", "median_replan_cpu_ms",
                                       "mean_init_time_ms",  "mean_opt_time_ms",
-                                      "opt_ms_per_iteration", "opt_ms_per_evaluation",
+                                      "opt_time_per_iteration_ms", "opt_time_per_evaluation_ms",
                                       "timing_breakdown_ms"};
 const char* const kReplanWallClockKeys[] = {"init_wall_ms", "init_cpu_ms",   "opt_wall_ms",
                                             "opt_cpu_ms",   "total_wall_ms", "total_cpu_ms"};
@@ -115,8 +115,8 @@ nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
   out["retried_replans"] = r.retried_replans;
   out["mean_init_time_ms"] = r.mean_init_time_ms;
   out["mean_opt_time_ms"] = r.mean_opt_time_ms;
-  out["opt_ms_per_iteration"] = Number(r.opt_ms_per_iteration);
-  out["opt_ms_per_evaluation"] = Number(r.opt_ms_per_evaluation);
+  out["opt_time_per_iteration_ms"] = Number(r.opt_time_per_iteration_ms);
+  out["opt_time_per_evaluation_ms"] = Number(r.opt_time_per_evaluation_ms);
   out["tracking_rmse_position_m"] = r.tracking_rmse_position_m;
   out["tracking_rmse_velocity_mps"] = r.tracking_rmse_velocity_mps;
   out["late_splices"] = static_cast<int>(r.late_splices.size());

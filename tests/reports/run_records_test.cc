@@ -34,7 +34,7 @@ std::string FlightLine(const std::string& key, const nlohmann::json& patch = {})
        {"trajectory_cost", "trajectory_cost_paper_text", "replans", "mean_replan_time_ms",
         "median_replan_time_ms", "mean_iterations", "median_iterations", "mean_total_iterations",
         "mean_evaluations", "mean_attempts", "retried_replans", "mean_init_time_ms",
-        "mean_opt_time_ms", "opt_ms_per_iteration", "opt_ms_per_evaluation",
+        "mean_opt_time_ms", "opt_time_per_iteration_ms", "opt_time_per_evaluation_ms",
         "tracking_rmse_position_m", "tracking_rmse_velocity_mps", "late_splices"}) {
     r[k] = 1.0;
   }
@@ -82,7 +82,7 @@ TEST(RunRecordsTest, MissingRenamedOrMistypedKeysNameFileLineAndKey) {
   const auto no_scene = MakeDir("noscene", FlightLine("k1", {{"scene", "<erase>"}}));
   EXPECT_THAT(ErrorOf([&] { LoadRuns({no_scene}); }), HasSubstr("runs.jsonl:1: scene:"));
   // null stands for a value that was not finite; a run that threw needs only its identity.
-  const auto ok = MakeDir("ok", FlightLine("k1", {{"opt_ms_per_iteration", nullptr}}) +
+  const auto ok = MakeDir("ok", FlightLine("k1", {{"opt_time_per_iteration_ms", nullptr}}) +
                                     FlightLine("k2", {{"failure_reason", "error"},
                                                       {"error", "boom"},
                                                       {"trajectory_cost", "<erase>"}}));
