@@ -9,7 +9,9 @@ add_library(warmstart_worlds
   sdf_import.cc
   top_view_svg.cc
   world.cc
+  world_file.cc
   world_json.cc
+  world_stats.cc
 )
 target_include_directories(warmstart_worlds PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(warmstart_worlds PUBLIC warmstart_common warmstart_mapping PRIVATE fcl sdformat12::sdformat12)
