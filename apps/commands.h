@@ -21,7 +21,7 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code);
 void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code);
 // `list`: every registered initializer with its summary and config defaults.
 void AddListCommand(CLI::App* app, AppContext* context, int* exit_code);
-// `world generate | list | show | import-sdf`.
+// `world generate | list | show | import-sdf | stats | diff`.
 void AddWorldCommands(CLI::App* app, int* exit_code);
 // `sweep CONFIG --out DIR`: every run of a sweep, resumable and shardable.
 void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code);

@@ -2,8 +2,11 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,11 +21,14 @@ using warmstart::testing::RunCli;
 using warmstart::testing::RunResult;
 using warmstart::testing::kOnePoleProblem;
 
+// Tests run in parallel processes: keep their files apart.
+std::string TestPath(const std::string& name) {
+  return ::testing::TempDir() + "/" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" + name;
+}
+
 std::string WriteFile(const std::string& name, const std::string& text) {
-  // Tests run in parallel processes: keep their files apart.
-  const std::string path = ::testing::TempDir() + "/" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
-                           name;
+  const std::string path = TestPath(name);
   std::ofstream(path) << text;
   return path;
 }
@@ -267,3 +273,160 @@ TEST(CliFlyTest, BadOverridesAndMissingWorldAreInputErrors) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("nope"));
 }
+
+namespace {
+
+// ---- world import-sdf, stats, diff ------------------------------------------------------------
+
+// TEMP/<test>-models/my_box/{model.config, model.sdf}; returns TEMP/<test>-models.
+std::string WriteModelDirectory() {
+  const std::string models = TestPath("models");
+  std::filesystem::create_directories(models + "/my_box");
+  std::ofstream(models + "/my_box/model.config")
+      << R"(<?xml version="1.0"?><model><name>my_box</name><sdf version="1.6">model.sdf</sdf></model>)";
+  std::ofstream(models + "/my_box/model.sdf") << R"(<?xml version="1.0"?>
+<sdf version="1.6"><model name="my_box"><static>true</static><link name="link">
+  <collision name="collision"><pose>0 0 1 0 0 0</pose>
+    <geometry><box><size>1 1 2</size></box></geometry></collision>
+</link></model></sdf>)";
+  return models;
+}
+
+// As Gazebo's GUI saves it: three clones of one box whose definitions all sit at x = 3, moved by
+// the user to x = 3, 6, 9 (the saved <state>), and an included my_box.
+constexpr char kSavedClonesWorld[] = R"(<?xml version='1.0'?>
+<sdf version='1.6'>
+  <world name='default'>
+    <model name='box'><pose frame=''>3 0 0.5 0 -0 0</pose><link name='link'>
+      <collision name='collision'><geometry><box><size>1 1 1</size></box></geometry></collision>
+    </link></model>
+    <model name='box_clone'><pose frame=''>3 0 0.5 0 -0 0</pose><link name='link'>
+      <collision name='collision'><geometry><box><size>1 1 1</size></box></geometry></collision>
+    </link></model>
+    <model name='box_clone_0'><pose frame=''>3 0 0.5 0 -0 0</pose><link name='link'>
+      <collision name='collision'><geometry><box><size>1 1 1</size></box></geometry></collision>
+    </link></model>
+    <include><uri>model://my_box</uri><name>post</name><pose>12 2 0 0 0 0</pose></include>
+    <state world_name='default'>
+      <sim_time>5 0</sim_time>
+      <model name='box'><pose frame=''>3 0 0.5 0 -0 0</pose><scale>1 1 1</scale>
+        <link name='link'><pose frame=''>3 0 0.5 0 -0 0</pose></link></model>
+      <model name='box_clone'><pose frame=''>6 0 0.5 0 -0 0</pose><scale>1 1 1</scale>
+        <link name='link'><pose frame=''>6 0 0.5 0 -0 0</pose></link></model>
+      <model name='box_clone_0'><pose frame=''>9 0 0.5 0 -0 0</pose><scale>1 1 1</scale>
+        <link name='link'><pose frame=''>9 0 0.5 0 -0 0</pose></link></model>
+    </state>
+  </world>
+</sdf>
+)";
+
+std::vector<double> CentreXs(const std::string& world_json_file) {
+  std::ifstream in(world_json_file);
+  const auto j = nlohmann::json::parse(in);
+  std::vector<double> xs;
+  for (const auto& o : j["obstacles"]) xs.push_back(o["center"][0].get<double>());
+  return xs;
+}
+
+TEST(CliWorldTest, ImportSdfAppliesTheSavedStateAndFindsIncludes) {
+  unsetenv("GAZEBO_MODEL_PATH");
+  unsetenv("SDF_PATH");
+  const std::string models = WriteModelDirectory();
+  const std::string world = WriteFile("clones.world", kSavedClonesWorld);
+  const std::string out = WriteFile("clones.json", "");
+  RunResult r = RunCli("world import-sdf " + world + " --model-path " + models + " -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(CentreXs(out), (std::vector<double>{3, 6, 9, 12}));
+
+  r = RunCli("world import-sdf " + world + " -o " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("clones.world: <include> model://my_box: model not found; "
+                                  "searched no model directory"));
+
+  setenv("GAZEBO_MODEL_PATH", ("/nonexistent:" + models).c_str(), 1);
+  r = RunCli("world import-sdf " + world + " -o " + out);
+  unsetenv("GAZEBO_MODEL_PATH");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(CentreXs(out), (std::vector<double>{3, 6, 9, 12}));
+}
+
+// 10 x 10 m; at z = 2 only the 2 x 2 m box cuts the plane: 400 of 10000 samples.
+constexpr char kSmallWorld[] = R"({"schema": "warmstart.world/1", "name": "small",
+  "start": [1, 1, 2], "goal": [9, 9, 2], "bounds": {"min": [0, 0, 0], "max": [10, 10, 5]},
+  "obstacles": [{"type": "box", "center": [5, 5, 2], "size": [2, 2, 4], "yaw": 0},
+                {"type": "cylinder", "center": [8, 2, 0.5], "radius": 0.5, "height": 1}]})";
+
+TEST(CliWorldTest, StatsCountsObstaclesAndTheFreeFractionOfTheFlightPlane) {
+  const std::string world = WriteFile("small.json", kSmallWorld);
+  RunResult r = RunCli("world stats " + world);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("obstacles: 2 (box 1, cylinder 1)"));
+  EXPECT_THAT(r.output, HasSubstr("bounds: x [0, 10] y [0, 10] z [0, 5] m"));
+  EXPECT_THAT(r.output, HasSubstr("flight plane z = 2 m: free fraction 0.96 (9600 of 10000 "
+                                  "samples, 100 x 100 cells of at most 0.1 m)"));
+  r = RunCli("world stats " + world + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["schema"], "warmstart.world-stats/1");
+  EXPECT_EQ(j["obstacles_by_type"]["box"], 1);
+  EXPECT_EQ(j["flight_plane"]["free_fraction"], 0.96);
+  EXPECT_EQ(j["flight_plane"]["samples"], 10000);
+
+  const std::string models = WriteModelDirectory();
+  const std::string saved = WriteFile("clones.world", kSavedClonesWorld);
+  r = RunCli("world stats " + saved + " --model-path " + models + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["obstacle_count"], 4);
+  EXPECT_EQ(RunCli("world stats /nonexistent/w.json").exit_code, 2);
+}
+
+TEST(CliWorldTest, DiffReportsTheLargestDisplacementSizeChangesAndUnmatched) {
+  const std::string a = WriteFile("a.json", kSmallWorld);
+  std::string moved_text = kSmallWorld;
+  moved_text.replace(moved_text.find("[5, 5, 2]"), 9, "[7, 5, 2]");
+  const std::string moved = WriteFile("moved.json", moved_text);
+  RunResult r = RunCli("world diff " + a + " " + moved);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("matched 2 obstacles by order"));
+  EXPECT_THAT(r.output, HasSubstr("largest displacement: 2 m, A[0] (box) (5, 5, 2) -> B[0] (7, 5, 2)"));
+  EXPECT_THAT(r.output, HasSubstr("size changes: none"));
+  EXPECT_THAT(r.output, HasSubstr("unmatched in A: none"));
+  r = RunCli("world diff " + a + " " + moved + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["schema"], "warmstart.world-diff/1");
+  EXPECT_EQ(j["matching"], "order");
+  EXPECT_EQ(j["max_displacement_m"], 2.0);
+  EXPECT_EQ(j["max_displacement"]["index_a"], 0);
+
+  // B: the cylinder dropped, the box grown, a sphere added.
+  std::string other_text = kSmallWorld;
+  other_text.replace(other_text.find("[2, 2, 4]"), 9, "[3, 2, 4]");
+  other_text.replace(other_text.find(R"({"type": "cylinder")"), std::string::npos,
+                     R"({"type": "sphere", "center": [1, 9, 1], "radius": 0.5}]})");
+  const std::string other = WriteFile("other.json", other_text);
+  r = RunCli("world diff " + a + " " + other + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["matching"], "nearest");
+  EXPECT_EQ(j["size_changes"].size(), 1u);
+  EXPECT_EQ(j["size_changes"][0]["size_to"], nlohmann::json::parse("[3, 2, 4]"));
+  EXPECT_EQ(j["unmatched_a"][0]["type"], "cylinder");
+  EXPECT_EQ(j["unmatched_b"][0]["type"], "sphere");
+  r = RunCli("world diff " + a + " " + other);
+  EXPECT_THAT(r.output, HasSubstr("A[0] (box) -> B[0]: [2, 2, 4] -> [3, 2, 4] m"));
+  EXPECT_THAT(r.output, HasSubstr("unmatched in A: A[1] (cylinder) at (8, 2, 0.5)"));
+  EXPECT_THAT(r.output, HasSubstr("unmatched in B: B[1] (sphere) at (1, 9, 1)"));
+
+  // A saved Gazebo world against its own import: nothing moved.
+  const std::string models = WriteModelDirectory();
+  const std::string saved = WriteFile("clones.world", kSavedClonesWorld);
+  const std::string imported = WriteFile("clones.json", "");
+  ASSERT_EQ(RunCli("world import-sdf " + saved + " --model-path " + models + " -o " + imported)
+                .exit_code, 0);
+  r = RunCli("world diff " + saved + " " + imported + " --model-path " + models);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("largest displacement: 0 m"));
+}
+
+}  // namespace
