@@ -1,10 +1,12 @@
 #include "benchmarks/sweep/flight_runner.h"
 
+#include <iostream>
+
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "sim/flight.h"
 #include "sim/flight_config.h"
-#include "worlds/world_json.h"
+#include "worlds/world_file.h"
 
 namespace warmstart::sweep {
 
@@ -36,11 +38,41 @@ worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
   return overrides;
 }
 
-worlds::World WorldOfRun(const RunSpec& spec, const std::string& source) {
-  if (!spec.scene.world_file.empty()) return worlds::LoadWorld(spec.scene.world_file);
+worlds::World WorldOfRun(const RunSpec& spec, const std::string& source,
+                         std::vector<std::string>* warnings) {
+  if (!spec.scene.world_file.empty()) {
+    worlds::SdfImportOptions options;
+    options.model_paths = spec.scene.model_path;
+    return worlds::LoadWorldFile(spec.scene.world_file, options, warnings);
+  }
   return worlds::GenerateScene(
       spec.scene.generator, spec.world_seed,
       SceneOverridesFromJson(spec.scene.overrides, source, "scenes." + spec.scene.label + ".overrides"));
+}
+
+std::shared_ptr<const SceneWorlds> CheckSceneWorlds(const SweepConfig& config) {
+  auto loaded = std::make_shared<SceneWorlds>();
+  for (const auto& scene : config.scenes) {
+    RunSpec probe;
+    probe.scene = scene;
+    probe.world_seed = config.world_seeds.front();
+    std::vector<std::string> warnings;
+    worlds::World world = WorldOfRun(probe, config.source, &warnings);
+    for (const auto& w : warnings) {
+      std::cerr << "warning: " << scene.world_file << ": " << w << "\n";
+    }
+    if (!scene.world_file.empty()) loaded->emplace(scene.label, std::move(world));
+  }
+  return loaded;
+}
+
+worlds::World WorldOfRun(const RunSpec& spec, const std::string& source,
+                         const SceneWorlds& loaded) {
+  if (!spec.scene.world_file.empty()) {
+    auto it = loaded.find(spec.scene.label);
+    if (it != loaded.end()) return it->second;
+  }
+  return WorldOfRun(spec, source);
 }
 
 RunFunction MakeFlightRunFunction(const SweepConfig& config, const InitializerRegistry& registry) {
@@ -48,18 +80,13 @@ RunFunction MakeFlightRunFunction(const SweepConfig& config, const InitializerRe
     throw InputError(config.source + ": experiment: \"solves\" runs with MakeSolvesRunFunction");
   }
   // Validate everything once: worlds of the first seed, configs and planners of every entry.
-  for (const auto& scene : config.scenes) {
-    RunSpec probe;
-    probe.scene = scene;
-    probe.world_seed = config.world_seeds.front();
-    WorldOfRun(probe, config.source);
-  }
+  const std::shared_ptr<const SceneWorlds> loaded = CheckSceneWorlds(config);
   for (const auto& planner : config.planners) {
     const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
     sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight);
   }
-  return [&config, &registry](const RunSpec& spec) {
-    const worlds::World world = WorldOfRun(spec, config.source);
+  return [&config, &registry, loaded](const RunSpec& spec) {
+    const worlds::World world = WorldOfRun(spec, config.source, *loaded);
     const sim::FlightConfig flight = FlightConfigOfRun(config, spec.planner);
     sim::FlightInfo info;
     info.scene = spec.scene.label;

@@ -1,5 +1,10 @@
 #pragma once
 
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "benchmarks/sweep/sweep_config.h"
 #include "benchmarks/sweep/sweep_runner.h"
 #include "initializers/registry.h"
@@ -14,8 +19,23 @@ worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
                                               const std::string& source,
                                               const std::string& path);
 
-// The world of one run: the generator with the run's world seed, or the world file.
-worlds::World WorldOfRun(const RunSpec& spec, const std::string& source);
+// The world of one run: the generator with the run's world seed, or the world file
+// (warmstart.world/1 JSON, or a .world / .sdf file imported with the scene's model_path; its
+// import warnings are appended to `warnings` when that is not null).
+worlds::World WorldOfRun(const RunSpec& spec, const std::string& source,
+                         std::vector<std::string>* warnings = nullptr);
+
+// The worlds of a sweep's world-file scenes, by scene label, loaded once.
+using SceneWorlds = std::map<std::string, worlds::World>;
+
+// Loads the world of every scene (generators for the first world seed), so that a bad scene
+// fails before any run, and returns those of the world-file scenes: the runs take them from
+// there, so a file is read (and an SDFormat world imported) once, never by two runs at a time.
+// The import warnings of each world file go to stderr once, naming the file.
+std::shared_ptr<const SceneWorlds> CheckSceneWorlds(const SweepConfig& config);
+
+// The world of a run: a world-file scene's from `loaded`, else WorldOfRun.
+worlds::World WorldOfRun(const RunSpec& spec, const std::string& source, const SceneWorlds& loaded);
 
 // The flight config of a run: the sweep's config sections, then the planner's overrides.
 sim::FlightConfig FlightConfigOfRun(const SweepConfig& config, const PlannerSpec& planner);

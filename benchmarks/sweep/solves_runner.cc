@@ -176,20 +176,15 @@ RunFunction MakeSolvesRunFunction(const SweepConfig& config, const InitializerRe
     throw InputError(config.source + ": experiment: expected \"solves\" for a solves sweep, got \"" +
                      config.experiment + "\"");
   }
-  for (const auto& scene : config.scenes) {
-    RunSpec probe;
-    probe.scene = scene;
-    probe.world_seed = config.world_seeds.front();
-    WorldOfRun(probe, config.source);
-  }
+  const std::shared_ptr<const SceneWorlds> loaded = CheckSceneWorlds(config);
   std::vector<PlannerSpec> all = config.planners;
   all.push_back(config.solves.source_planner);
   for (const auto& planner : all) {
     const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
     sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight);
   }
-  return [&config, &registry](const RunSpec& spec) {
-    const worlds::World world = WorldOfRun(spec, config.source);
+  return [&config, &registry, loaded](const RunSpec& spec) {
+    const worlds::World world = WorldOfRun(spec, config.source, *loaded);
     nlohmann::json source;
     std::vector<RecordedProblem> problems =
         RecordSourceFlight(config, registry, spec, world, &source);

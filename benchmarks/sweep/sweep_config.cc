@@ -36,6 +36,18 @@ SceneSpec ReadScene(const nlohmann::json& entry, const std::string& source,
     // Absolute, so that the run keys do not depend on the directory the sweep was started from.
     scene.world_file = std::filesystem::weakly_canonical(std::filesystem::absolute(file)).string();
     scene.label = r.String("label", file.stem().string());
+    if (r.Has("model_path")) {
+      const auto& dirs = r.Raw("model_path");
+      const std::string expected = "an array of directory names (strings)";
+      if (!dirs.is_array()) r.Fail("model_path", expected, dirs);
+      for (const auto& d : dirs) {
+        if (!d.is_string() || d.get<std::string>().empty()) r.Fail("model_path", expected, dirs);
+        std::filesystem::path dir = d.get<std::string>();
+        if (dir.is_relative()) dir = std::filesystem::path(base_directory) / dir;
+        scene.model_path.push_back(
+            std::filesystem::weakly_canonical(std::filesystem::absolute(dir)).string());
+      }
+    }
   }
   r.ExpectNoUnknownKeys();
   return scene;
@@ -141,6 +153,8 @@ nlohmann::json ToJson(const SweepConfig& c) {
       entry["overrides"] = s.overrides;
     } else {
       entry["world_file"] = s.world_file;
+      // Only when given, so that the hashes (and run keys) of the other sweeps stay as they were.
+      if (!s.model_path.empty()) entry["model_path"] = s.model_path;
     }
     scenes.push_back(entry);
   }

@@ -16,6 +16,9 @@ struct SceneSpec {
   std::string generator;             // e.g. "poles"; empty for world files
   nlohmann::json overrides = nlohmann::json::object();  // generator overrides
   std::string world_file;            // absolute or relative to the sweep file
+  // World files only: directories for the `<include> model://NAME` of a .world / .sdf file
+  // (worlds::SdfImportOptions::model_paths), made absolute relative to the sweep file.
+  std::vector<std::string> model_path;
 };
 
 // One planner entry: a registry name with params and a label.

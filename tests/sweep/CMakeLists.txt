@@ -3,3 +3,4 @@ warmstart_add_test(sweep_runner_test sweep_runner_test.cc LIBS warmstart_sweep G
 warmstart_add_test(sweep_cli_test sweep_cli_test.cc LIBS warmstart_sweep_flights)
 add_dependencies(sweep_cli_test warmstart)
 target_compile_definitions(sweep_cli_test PRIVATE WARMSTART_BINARY="$<TARGET_FILE:warmstart>")
+warmstart_add_test(flight_runner_test flight_runner_test.cc LIBS warmstart_sweep_flights GTest::gmock)

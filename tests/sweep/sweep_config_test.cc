@@ -101,5 +101,43 @@ TEST(SweepConfigTest, SolvesSectionOnlyForSolvesSweeps) {
   EXPECT_THAT(error_of(bad), HasSubstr("s.json: solves: expected no \"solves\" section"));
 }
 
+TEST(SweepConfigTest, WorldFileScenesTakeAModelPath) {
+  nlohmann::json j = Config();
+  j["scenes"] = nlohmann::json::parse(R"([
+    {"world_file": "gz/saved.world", "model_path": ["models", "/opt/models"]},
+    {"world_file": "plain.json"}])");
+  const SweepConfig c = SweepConfigFromJson(j, "/tmp/sweeps/s.json");
+  ASSERT_EQ(c.scenes.size(), 2u);
+  EXPECT_EQ(c.scenes[0].world_file, "/tmp/sweeps/gz/saved.world");
+  EXPECT_EQ(c.scenes[0].label, "saved");
+  EXPECT_EQ(c.scenes[0].model_path,
+            (std::vector<std::string>{"/tmp/sweeps/models", "/opt/models"}));
+  EXPECT_TRUE(c.scenes[1].model_path.empty());
+  const auto runs = ExpandRuns(c);
+  ASSERT_EQ(runs.size(), 2u * 2 * 3 * 2);
+  EXPECT_EQ(runs[0].scene.model_path, c.scenes[0].model_path);
+  const nlohmann::json resolved = ToJson(c);
+  EXPECT_EQ(resolved["scenes"][0]["model_path"][0], "/tmp/sweeps/models");
+  // Absent unless given: the hashes and run keys of the other sweeps stay as they were.
+  EXPECT_FALSE(resolved["scenes"][1].contains("model_path"));
+
+  auto error_of = [&](const nlohmann::json& scenes) {
+    nlohmann::json bad = Config();
+    bad["scenes"] = scenes;
+    try {
+      SweepConfigFromJson(bad, "s.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_THAT(error_of(nlohmann::json::parse(R"([{"world_file": "a.world", "model_path": "m"}])")),
+              HasSubstr("s.json: scenes[0].model_path: expected an array of directory names"));
+  EXPECT_THAT(error_of(nlohmann::json::parse(R"([{"world_file": "a.world", "model_path": [1]}])")),
+              HasSubstr("scenes[0].model_path: expected an array of directory names"));
+  EXPECT_THAT(error_of(nlohmann::json::parse(R"([{"scene": "poles", "model_path": ["m"]}])")),
+              HasSubstr("scenes[0].model_path: unknown key"));
+}
+
 }  // namespace
 }  // namespace warmstart::sweep

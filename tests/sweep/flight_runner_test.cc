@@ -1,0 +1,123 @@
+// World files in sweeps: warmstart.world/1 JSON and Gazebo .world files (with includes found
+// through the scene's model_path) load through WorldOfRun and CheckSceneWorlds.
+#include "benchmarks/sweep/flight_runner.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+#include "tests/support/error_of.h"
+
+namespace warmstart::sweep {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string TestDir() {
+  const std::string dir = ::testing::TempDir() + "/flight_runner_test-" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + "-" +
+                          std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+void Write(const std::string& path, const std::string& text) {
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  std::ofstream(path) << text;
+}
+
+// DIR/models/my_box, and DIR/gz/saved.world: two copies of my_box, the second placed by the
+// saved state, and a mesh the importer skips with a warning.
+void WriteGazeboScene(const std::string& dir) {
+  Write(dir + "/models/my_box/model.config", R"(<?xml version="1.0"?>
+<model><name>my_box</name><sdf version="1.6">model.sdf</sdf></model>
+)");
+  Write(dir + "/models/my_box/model.sdf", R"(<?xml version="1.0"?>
+<sdf version="1.6">
+  <model name="my_box">
+    <static>true</static>
+    <link name="link">
+      <collision name="collision">
+        <pose>0 0 1 0 0 0</pose>
+        <geometry><box><size>1 1 2</size></box></geometry>
+      </collision>
+    </link>
+  </model>
+</sdf>
+)");
+  Write(dir + "/gz/saved.world", R"(<?xml version="1.0"?>
+<sdf version="1.6">
+  <world name="saved">
+    <include><uri>model://my_box</uri><name>box_a</name><pose>4 1 0 0 0 0</pose></include>
+    <include><uri>model://my_box</uri><name>box_b</name><pose>4 1 0 0 0 0</pose></include>
+    <model name="statue">
+      <static>true</static>
+      <link name="link">
+        <collision name="c"><geometry><mesh><uri>file:///nowhere/statue.dae</uri></mesh></geometry></collision>
+      </link>
+    </model>
+    <state world_name="saved">
+      <model name="box_b"><pose>9 -2 0 0 0 0</pose></model>
+    </state>
+  </world>
+</sdf>
+)");
+}
+
+TEST(SweepWorldFileTest, ASweepOverASavedGazeboWorldLoadsAndExpands) {
+  const std::string dir = TestDir();
+  WriteGazeboScene(dir);
+  Write(dir + "/sweep.json", R"({
+    "schema": "warmstart.sweep/1", "name": "gz",
+    "scenes": [{"world_file": "gz/saved.world", "model_path": ["models"]}],
+    "world_seeds": [1, 2], "planners": ["uniform", "astar"]})");
+  const SweepConfig config = LoadSweepConfig(dir + "/sweep.json");
+  const std::vector<RunSpec> runs = ExpandRuns(config);
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[0].scene.label, "saved");
+
+  std::vector<std::string> warnings;
+  const worlds::World world = WorldOfRun(runs[3], config.source, &warnings);
+  ASSERT_EQ(world.obstacles.size(), 2u);
+  EXPECT_NEAR(
+      (std::get<worlds::BoxObstacle>(world.obstacles[0]).center - Eigen::Vector3d(4, 1, 1)).norm(),
+      0, 1e-9);
+  EXPECT_NEAR(
+      (std::get<worlds::BoxObstacle>(world.obstacles[1]).center - Eigen::Vector3d(9, -2, 1)).norm(),
+      0, 1e-9);
+  ASSERT_EQ(warnings.size(), 1u);
+
+  // The check before the runs prints each world's warnings once, naming the file.
+  ::testing::internal::CaptureStderr();
+  const std::shared_ptr<const SceneWorlds> loaded = CheckSceneWorlds(config);
+  const std::string printed = ::testing::internal::GetCapturedStderr();
+  EXPECT_THAT(printed, HasSubstr("warning: " + runs[0].scene.world_file +
+                                 ": model statue::link::c: mesh geometry skipped\n"));
+  EXPECT_EQ(printed.find("warning:"), printed.rfind("warning:"));
+  // The runs take the loaded world.
+  ASSERT_EQ(loaded->count("saved"), 1u);
+  EXPECT_EQ(WorldOfRun(runs[1], config.source, *loaded).obstacles.size(), 2u);
+}
+
+TEST(SweepWorldFileTest, AModelPathThatLacksTheModelFailsBeforeAnyRun) {
+  const std::string dir = TestDir();
+  WriteGazeboScene(dir);
+  Write(dir + "/sweep.json", R"({
+    "schema": "warmstart.sweep/1", "name": "gz",
+    "scenes": [{"world_file": "gz/saved.world", "model_path": ["gz"]}],
+    "planners": ["uniform"]})");
+  const SweepConfig config = LoadSweepConfig(dir + "/sweep.json");
+  EXPECT_THAT(testing::ErrorOf([&] { CheckSceneWorlds(config); }),
+              HasSubstr("saved.world: <include> model://my_box: model not found; searched " +
+                        config.scenes[0].model_path[0] + " [model path]"));
+}
+
+}  // namespace
+}  // namespace warmstart::sweep
