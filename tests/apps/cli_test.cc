@@ -388,7 +388,8 @@ TEST(CliWorldTest, DiffReportsTheLargestDisplacementSizeChangesAndUnmatched) {
   RunResult r = RunCli("world diff " + a + " " + moved);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("matched 2 obstacles by order"));
-  EXPECT_THAT(r.output, HasSubstr("largest displacement: 2 m, A[0] (box) (5, 5, 2) -> B[0] (7, 5, 2)"));
+  EXPECT_THAT(r.output,
+              HasSubstr("largest displacement: 2 m, A[0] (box) (5, 5, 2) -> B[0] (7, 5, 2)"));
   EXPECT_THAT(r.output, HasSubstr("size changes: none"));
   EXPECT_THAT(r.output, HasSubstr("unmatched in A: none"));
   r = RunCli("world diff " + a + " " + moved + " --json");
@@ -422,8 +423,9 @@ TEST(CliWorldTest, DiffReportsTheLargestDisplacementSizeChangesAndUnmatched) {
   const std::string models = WriteModelDirectory();
   const std::string saved = WriteFile("clones.world", kSavedClonesWorld);
   const std::string imported = WriteFile("clones.json", "");
-  ASSERT_EQ(RunCli("world import-sdf " + saved + " --model-path " + models + " -o " + imported)
-                .exit_code, 0);
+  ASSERT_EQ(
+      RunCli("world import-sdf " + saved + " --model-path " + models + " -o " + imported).exit_code,
+      0);
   r = RunCli("world diff " + saved + " " + imported + " --model-path " + models);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("largest displacement: 0 m"));

@@ -161,7 +161,6 @@ TEST(SdfImportTest, UnreadableFilesAreInputErrors) {
   EXPECT_THAT(error_of(model_only), HasSubstr("model.sdf: no SDFormat world"));
 }
 
-
 // ---- Saved worlds: the <state> block ----------------------------------------------------------
 
 // A model as Gazebo's GUI writes it (SDF 1.6, `frame=''` on every pose): one link with one
@@ -170,7 +169,9 @@ std::string SavedModel(const std::string& name, const std::string& pose,
                        const std::string& geometry) {
   return "    <model name='" + name + "'>\n      <pose frame=''>" + pose +
          "</pose>\n      <link name='link'>\n        <collision name='collision'>\n"
-         "          <geometry>" + geometry + "</geometry>\n          <max_contacts>10</max_contacts>\n"
+         "          <geometry>" +
+         geometry +
+         "</geometry>\n          <max_contacts>10</max_contacts>\n"
          "        </collision>\n        <self_collide>0</self_collide>\n      </link>\n"
          "      <static>1</static>\n    </model>\n";
 }
@@ -201,22 +202,25 @@ std::string CloneName(int k) {
 // Nine copies of one box, every definition at x = 3 (where the first was inserted), which the
 // saved state puts at x = 3, 6, ..., 27; the last clone's state has no link entry.
 std::string ClonesWorld() {
-  std::string text = "<?xml version='1.0'?>\n<sdf version='1.6'>\n  <world name='default'>\n"
-                     "    <light name='sun' type='directional'>\n"
-                     "      <pose frame=''>0 0 10 0 -0 0</pose>\n    </light>\n" +
-                     SavedModel("ground_plane", "0 0 0 0 -0 0",
-                                "<plane><normal>0 0 1</normal><size>100 100</size></plane>");
+  std::string text =
+      "<?xml version='1.0'?>\n<sdf version='1.6'>\n  <world name='default'>\n"
+      "    <light name='sun' type='directional'>\n"
+      "      <pose frame=''>0 0 10 0 -0 0</pose>\n    </light>\n" +
+      SavedModel("ground_plane", "0 0 0 0 -0 0",
+                 "<plane><normal>0 0 1</normal><size>100 100</size></plane>");
   for (int k = 0; k < 9; ++k) text += SavedModel(CloneName(k), "3 0 0.5 0 -0 0", kUnitBox);
-  text += "    <state world_name='default'>\n      <sim_time>71 962000000</sim_time>\n"
-          "      <real_time>72 243574581</real_time>\n"
-          "      <wall_time>1765700000 123456789</wall_time>\n      <iterations>71962</iterations>\n";
+  text +=
+      "    <state world_name='default'>\n      <sim_time>71 962000000</sim_time>\n"
+      "      <real_time>72 243574581</real_time>\n"
+      "      <wall_time>1765700000 123456789</wall_time>\n      <iterations>71962</iterations>\n";
   text += SavedState("ground_plane", "0 0 0 0 -0 0", "1 1 1", "0 0 0 0 -0 0");
   for (int k = 0; k < 9; ++k) {
     const std::string pose = std::to_string(3 * (k + 1)) + " 0 0.5 0 -0 0";
     text += SavedState(CloneName(k), pose, "1 1 1", k < 8 ? pose : "");
   }
-  text += "      <light name='sun'>\n        <pose frame=''>0 0 10 0 -0 0</pose>\n      </light>\n"
-          "    </state>\n  </world>\n</sdf>\n";
+  text +=
+      "      <light name='sun'>\n        <pose frame=''>0 0 10 0 -0 0</pose>\n      </light>\n"
+      "    </state>\n  </world>\n</sdf>\n";
   return text;
 }
 
@@ -400,8 +404,9 @@ TEST(SdfImportTest, BadScalesAndExtraStatesAreReported) {
   std::string world = kSavedWorld;
   const std::string from = "<scale>2 1 0.5</scale>";
   world.replace(world.find(from), from.size(), "<scale>2 0 0.5</scale>");
-  EXPECT_THAT(testing::ErrorOf([&] { ImportSdfWorld(WriteFile("flat.world", world)); }),
-              HasSubstr("flat.world: <state> model crate: <scale>: expected 3 numbers > 0, got 2 0 0.5"));
+  EXPECT_THAT(
+      testing::ErrorOf([&] { ImportSdfWorld(WriteFile("flat.world", world)); }),
+      HasSubstr("flat.world: <state> model crate: <scale>: expected 3 numbers > 0, got 2 0 0.5"));
 
   world = kSavedWorld;
   const std::string end = "    </state>\n";
