@@ -31,13 +31,18 @@ fs::path TempDir(const std::string& name) {
   return dir;
 }
 
-void WriteSyntheticDataset(const fs::path& dir, int count) {
+// `first_world_seed` > 0 records that the flights flew world seeds first, first + 1 (as the
+// expert recorder's notes say).
+void WriteSyntheticDataset(const fs::path& dir, int count, uint64_t first_world_seed = 0) {
   using namespace warmstart::learning;
   DatasetMeta meta;
   meta.depth.width_px = 16;
   meta.depth.height_px = 12;
   meta.scene = "synthetic";
   meta.seeds = {1, 2};
+  if (first_world_seed > 0) {
+    meta.notes = {{"world_seed", first_world_seed}, {"world_seed_count", 2}};
+  }
   DatasetWriter writer(dir.string(), meta);
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-1, 1);
@@ -117,6 +122,32 @@ TEST(LearningCliTest, MissingModelAndBadDataAreClearErrors) {
   EXPECT_EQ(no_data.exit_code, 2);
   EXPECT_THAT(no_data.output, HasSubstr("/nonexistent/data/index.json: no dataset index"));
   fs::remove_all(problem.parent_path());
+}
+
+// A per-world validation split: --val-data of other worlds decides the best epoch; a validation
+// set that shares a world with the training set is refused.
+TEST(LearningCliTest, ValidationDataMustComeFromOtherWorlds) {
+  const fs::path train_data = TempDir("train-worlds"), val_data = TempDir("val-worlds"),
+                 overlap = TempDir("overlap-worlds");
+  WriteSyntheticDataset(train_data, 40, 101);  // worlds 101, 102
+  WriteSyntheticDataset(val_data, 20, 181);    // worlds 181, 182
+  WriteSyntheticDataset(overlap, 20, 102);     // worlds 102, 103
+  const fs::path model = TempDir("val-models") / "tiny.pt";
+  const std::string common = " --out " + model.string() +
+                             " --epochs 2 --batch 16 --seed 5 "
+                             "--model '{\"encoder_channels\": [4, 8], \"head_hidden\": [16, 16]}'";
+  const RunResult ok =
+      RunCli("train --data " + train_data.string() + " --val-data " + val_data.string() + common);
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  nlohmann::json card;
+  std::ifstream(fs::path(model).replace_extension(".json")) >> card;
+  EXPECT_EQ(card["validation"]["split"], "per_world");
+  EXPECT_EQ(card["val_samples"], 20);
+  EXPECT_EQ(card["train_samples"], 40);  // every training sample trains
+  const RunResult refused =
+      RunCli("train --data " + train_data.string() + " --val-data " + overlap.string() + common);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr("world seed 102 of scene synthetic is also in --data"));
 }
 
 }  // namespace
