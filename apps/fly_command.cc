@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "apps/world_source.h"
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "sim/flight.h"
@@ -44,7 +45,7 @@ void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
     worlds::World world;
     sim::FlightInfo info;
     if (!opt->world_file.empty()) {
-      world = worlds::LoadWorld(opt->world_file);
+      world = LoadWorldFileWithWarnings(opt->world_file);
       info.scene = opt->world_file;
     } else if (!opt->scene.empty()) {
       world = worlds::GenerateScene(opt->scene, opt->seed);

@@ -1,13 +1,24 @@
 #pragma once
 
 #include <cstdint>
+#include <iostream>
 #include <string>
+#include <vector>
 
 #include "common/error.h"
 #include "worlds/scene_generator.h"
-#include "worlds/world_json.h"
+#include "worlds/world_file.h"
 
 namespace warmstart::apps {
+
+// A world file of either kind (warmstart.world/1 JSON, or a Gazebo .world/.sdf whose includes
+// are found through GAZEBO_MODEL_PATH and SDF_PATH); import warnings go to stderr.
+inline worlds::World LoadWorldFileWithWarnings(const std::string& world_file) {
+  std::vector<std::string> warnings;
+  worlds::World world = worlds::LoadWorldFile(world_file, {}, &warnings);
+  for (const auto& w : warnings) std::cerr << "warning: " << world_file << ": " << w << "\n";
+  return world;
+}
 
 // The world named by a command's `--world FILE` or `--scene NAME --seed N` options, and a label
 // for it ("FILE" or "NAME seed N"). `command` names the command in the error for neither.
@@ -16,7 +27,7 @@ inline worlds::World LoadWorldOption(const std::string& world_file, const std::s
                                      std::string* label) {
   if (!world_file.empty()) {
     *label = world_file;
-    return worlds::LoadWorld(world_file);
+    return LoadWorldFileWithWarnings(world_file);
   }
   if (!scene.empty()) {
     *label = scene + " seed " + std::to_string(seed);

@@ -350,6 +350,23 @@ TEST(CliWorldTest, ImportSdfAppliesTheSavedStateAndFindsIncludes) {
   EXPECT_EQ(CentreXs(out), (std::vector<double>{3, 6, 9, 12}));
 }
 
+// render, map and fly take a Gazebo world file directly, placed as Gazebo places it.
+TEST(CliWorldTest, RenderReadsASavedGazeboWorld) {
+  unsetenv("GAZEBO_MODEL_PATH");
+  unsetenv("SDF_PATH");
+  const std::string models = WriteModelDirectory();
+  const std::string world = WriteFile("render-clones.world", kSavedClonesWorld);
+  const std::string png = TestPath("render-clones.png");
+  RunResult r = RunCli("render --world " + world + " --pose 0,0,1,0 -o " + png + " --json");
+  EXPECT_EQ(r.exit_code, 2) << r.output;  // the include is not found without a model path
+  EXPECT_THAT(r.output, HasSubstr("model://my_box"));
+  setenv("GAZEBO_MODEL_PATH", models.c_str(), 1);
+  r = RunCli("render --world " + world + " --pose 0,0,1,0 -o " + png + " --json");
+  unsetenv("GAZEBO_MODEL_PATH");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(png));
+}
+
 // 10 x 10 m; at z = 2 only the 2 x 2 m box cuts the plane: 400 of 10000 samples.
 constexpr char kSmallWorld[] = R"({"schema": "warmstart.world/1", "name": "small",
   "start": [1, 1, 2], "goal": [9, 9, 2], "bounds": {"min": [0, 0, 0], "max": [10, 10, 5]},
