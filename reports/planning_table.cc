@@ -57,14 +57,7 @@ std::map<std::string, const nlohmann::json*> ByPair(const std::vector<const nloh
 
 PairedComparison ComparePairs(const std::vector<double>& mine, const std::vector<double>& theirs) {
   PairedComparison c;
-  c.pairs = static_cast<int>(mine.size());
-  c.relative_change = std::numeric_limits<double>::quiet_NaN();
-  if (c.pairs > 0 && Mean(theirs) != 0) c.relative_change = Mean(mine) / Mean(theirs) - 1;
-  c.bootstrap = PairedBootstrapRelativeChange(mine, theirs);
-  std::vector<double> differences;
-  for (size_t i = 0; i < mine.size(); ++i) differences.push_back(mine[i] - theirs[i]);
-  c.wilcoxon_p = WilcoxonSignedRankP(differences);
-  c.wilcoxon_p_holm = std::numeric_limits<double>::quiet_NaN();
+  static_cast<PairedChange&>(c) = ComparePaired(mine, theirs);
   return c;
 }
 
@@ -103,35 +96,30 @@ SuccessComparison CompareSuccess(const std::vector<const nlohmann::json*>& fligh
   return c;
 }
 
-// Holm over the scene-level cells of each planner, for each test.
+// Holm over the scene-level cells of each planner, for each test: success (McNemar) and the
+// primary and secondary Wilcoxon tests of every compared metric.
 void AdjustAcrossScenes(PlanningTable* table) {
-  using Getter = std::function<double*(PlanningCell&)>;
-  const std::vector<std::pair<Getter, Getter>> tests = {
-      {[](PlanningCell& c) { return &c.success_vs_reference.mcnemar_p; },
-       [](PlanningCell& c) { return &c.success_vs_reference.mcnemar_p_holm; }},
-      {[](PlanningCell& c) { return &c.iterations_vs_reference.completed.wilcoxon_p; },
-       [](PlanningCell& c) { return &c.iterations_vs_reference.completed.wilcoxon_p_holm; }},
-      {[](PlanningCell& c) { return &c.replan_time_vs_reference.completed.wilcoxon_p; },
-       [](PlanningCell& c) { return &c.replan_time_vs_reference.completed.wilcoxon_p_holm; }},
-      {[](PlanningCell& c) { return &c.cost_vs_reference.completed.wilcoxon_p; },
-       [](PlanningCell& c) { return &c.cost_vs_reference.completed.wilcoxon_p_holm; }},
-      {[](PlanningCell& c) { return &c.iterations_vs_reference.all.wilcoxon_p; },
-       [](PlanningCell& c) { return &c.iterations_vs_reference.all.wilcoxon_p_holm; }},
-      {[](PlanningCell& c) { return &c.replan_time_vs_reference.all.wilcoxon_p; },
-       [](PlanningCell& c) { return &c.replan_time_vs_reference.all.wilcoxon_p_holm; }},
-      {[](PlanningCell& c) { return &c.cost_vs_reference.all.wilcoxon_p; },
-       [](PlanningCell& c) { return &c.cost_vs_reference.all.wilcoxon_p_holm; }},
-  };
   for (const auto& planner : table->planners) {
     std::vector<PlanningCell*> family;
     for (auto& c : table->cells) {
       if (c.planner == planner && c.scene != kAllScenes && c.has_comparison) family.push_back(&c);
     }
-    for (const auto& [raw, adjusted] : tests) {
+    auto adjust = [&](const std::function<double*(PlanningCell&)>& raw,
+                      const std::function<double*(PlanningCell&)>& adjusted) {
       std::vector<double> p;
       for (auto* c : family) p.push_back(*raw(*c));
       const std::vector<double> holm = HolmAdjust(p);
       for (size_t i = 0; i < family.size(); ++i) *adjusted(*family[i]) = holm[i];
+    };
+    adjust([](PlanningCell& c) { return &c.success_vs_reference.mcnemar_p; },
+           [](PlanningCell& c) { return &c.success_vs_reference.mcnemar_p_holm; });
+    for (auto which : {&MetricComparison::completed, &MetricComparison::all}) {
+      for (auto metric : {&PlanningCell::iterations_vs_reference,
+                          &PlanningCell::replan_time_vs_reference,
+                          &PlanningCell::cost_vs_reference}) {
+        adjust([&](PlanningCell& c) { return &(c.*metric.*which).wilcoxon_p; },
+               [&](PlanningCell& c) { return &(c.*metric.*which).wilcoxon_p_holm; });
+      }
     }
   }
 }
@@ -321,55 +309,35 @@ std::string PlanningMarkdown(const PlanningTable& table) {
       if (scene_level) text += ", " + PEquals(s.mcnemar_p_holm, "Holm p");
       return text;
     });
-    const std::vector<std::pair<std::string, std::function<const MetricSummary&(
-                                                 const PlanningCell&)>>>
-        summaries = {
-            {"Cost", [](const PlanningCell& c) -> const MetricSummary& { return c.cost; }},
-            {"Replanning time (ms)",
-             [](const PlanningCell& c) -> const MetricSummary& { return c.replan_time_ms; }},
-            {"Iterations (chosen start, summed over attempts)",
-             [](const PlanningCell& c) -> const MetricSummary& { return c.iterations; }},
-            {"Iterations (all starts and attempts)",
-             [](const PlanningCell& c) -> const MetricSummary& { return c.total_iterations; }},
-            {"Cost evaluations per replan",
-             [](const PlanningCell& c) -> const MetricSummary& { return c.evaluations; }},
-            {"Solves per replan (retry attempts)",
-             [](const PlanningCell& c) -> const MetricSummary& { return c.attempts; }},
-            {"Optimizer us per iteration",
-             [](const PlanningCell& c) -> const MetricSummary& {
-               return c.opt_us_per_iteration;
-             }},
-            {"Optimizer us per evaluation",
-             [](const PlanningCell& c) -> const MetricSummary& {
-               return c.opt_us_per_evaluation;
-             }},
-        };
-    for (const auto& [label, get] : summaries) {
-      const int digits = label == "Replanning time (ms)" ? 3 : label == "Cost" ? 1 : 2;
-      row(scene, label + " [95% CI] (median)",
-          [&](const PlanningCell& c) { return MeanCiMedian(get(c), digits); });
+    struct SummaryRow {
+      const char* label;
+      MetricSummary PlanningCell::*metric;
+      int digits;
+    };
+    for (const SummaryRow& r : std::vector<SummaryRow>{
+             {"Cost", &PlanningCell::cost, 1},
+             {"Replanning time (ms)", &PlanningCell::replan_time_ms, 3},
+             {"Iterations (chosen start, summed over attempts)", &PlanningCell::iterations, 2},
+             {"Iterations (all starts and attempts)", &PlanningCell::total_iterations, 2},
+             {"Cost evaluations per replan", &PlanningCell::evaluations, 2},
+             {"Solves per replan (retry attempts)", &PlanningCell::attempts, 2},
+             {"Optimizer us per iteration", &PlanningCell::opt_us_per_iteration, 2},
+             {"Optimizer us per evaluation", &PlanningCell::opt_us_per_evaluation, 2}}) {
+      row(scene, std::string(r.label) + " [95% CI] (median)",
+          [&](const PlanningCell& c) { return MeanCiMedian(c.*r.metric, r.digits); });
     }
-    const std::vector<std::pair<std::string, std::function<const MetricComparison&(
-                                                 const PlanningCell&)>>>
-        changes = {
-            {"Iterations", [](const PlanningCell& c) -> const MetricComparison& {
-               return c.iterations_vs_reference;
-             }},
-            {"Replanning time", [](const PlanningCell& c) -> const MetricComparison& {
-               return c.replan_time_vs_reference;
-             }},
-            {"Cost", [](const PlanningCell& c) -> const MetricComparison& {
-               return c.cost_vs_reference;
-             }},
-        };
+    const std::vector<std::pair<std::string, MetricComparison PlanningCell::*>> changes = {
+        {"Iterations", &PlanningCell::iterations_vs_reference},
+        {"Replanning time", &PlanningCell::replan_time_vs_reference},
+        {"Cost", &PlanningCell::cost_vs_reference}};
     for (const auto& [label, get] : changes) {
       row(scene, label + " vs " + ref + ", both completed (primary)", [&](const PlanningCell& c) {
-        return c.has_comparison ? ChangeText(get(c).completed, scene_level) : std::string();
+        return c.has_comparison ? ChangeText((c.*get).completed, scene_level) : std::string();
       });
     }
     for (const auto& [label, get] : changes) {
       row(scene, label + " vs " + ref + ", all flights (secondary)", [&](const PlanningCell& c) {
-        return c.has_comparison ? ChangeText(get(c).all, scene_level) : std::string();
+        return c.has_comparison ? ChangeText((c.*get).all, scene_level) : std::string();
       });
     }
   }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -31,13 +32,11 @@ struct MetricSummary {
 
 // Paired comparison of a planner against the reference planner over pairs of flights (same
 // scene, world seed and run seed): relative change of the mean, mean(planner) / mean(reference)
-// - 1, its paired bootstrap 95% interval, and the Wilcoxon signed-rank p of the differences.
-struct PairedComparison {
-  int pairs = 0;
-  double relative_change = 0;
-  Interval bootstrap;
-  double wilcoxon_p = 1;
-  double wilcoxon_p_holm = 0;  // Holm-adjusted across the scenes (NaN for the pooled row)
+// - 1, its paired bootstrap 95% interval, and the Wilcoxon signed-rank p of the differences
+// (ComparePaired).
+struct PairedComparison : PairedChange {
+  // Holm-adjusted across the scenes (NaN for the pooled row).
+  double wilcoxon_p_holm = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Primary: over the flights both planners completed (both successful). Secondary: over every

@@ -31,12 +31,7 @@ std::string PSuffix(double p) {
   return p < 0.001 ? " (p<0.001)" : " (p=" + PValue(p) + ")";
 }
 
-struct Paired {
-  int pairs = 0;
-  double relative_change = kNaN;
-  Interval bootstrap{kNaN, kNaN};
-  double wilcoxon_p = kNaN;
-};
+using Paired = PairedChange;  // NaN everywhere without pairs
 
 // Pairs `mine` with `theirs` by pair key over the values `get` returns finite for both; with
 // `accepted_only`, only problems both solved acceptably.
@@ -48,24 +43,16 @@ Paired Compare(const std::vector<const SolvedProblem*>& mine,
   for (const auto* p : theirs) {
     if (std::isfinite(get(*p))) reference[p->pair_key] = p;
   }
-  std::vector<double> a, b, d;
+  std::vector<double> a, b;
   for (const auto* p : mine) {
     const double v = get(*p);
     auto found = reference.find(p->pair_key);
     if (!std::isfinite(v) || found == reference.end()) continue;
     if (accepted_only && !(p->accepted && found->second->accepted)) continue;
-    const double w = get(*found->second);
     a.push_back(v);
-    b.push_back(w);
-    d.push_back(v - w);
+    b.push_back(get(*found->second));
   }
-  Paired out;
-  out.pairs = static_cast<int>(a.size());
-  if (a.empty()) return out;
-  out.relative_change = Mean(b) != 0 ? Mean(a) / Mean(b) - 1.0 : kNaN;
-  out.bootstrap = PairedBootstrapRelativeChange(a, b);
-  out.wilcoxon_p = WilcoxonSignedRankP(d);
-  return out;
+  return a.empty() ? Paired{} : ComparePaired(a, b);
 }
 
 struct SolvesCell {

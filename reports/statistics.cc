@@ -7,6 +7,23 @@
 #include <random>
 
 namespace warmstart::reports {
+namespace {
+
+// The 2.5% and 97.5% percentiles (linear interpolation) of non-empty bootstrap statistics,
+// sorted in place.
+Interval CentralInterval95(std::vector<double>* statistics) {
+  std::vector<double>& v = *statistics;
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    const double position = q * (v.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(position));
+    const size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (position - lo) * (v[hi] - v[lo]);
+  };
+  return {at(0.025), at(0.975)};
+}
+
+}  // namespace
 
 double Mean(const std::vector<double>& values) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
@@ -41,14 +58,7 @@ Interval BootstrapMeanInterval(const std::vector<double>& values, int resamples,
     for (size_t i = 0; i < values.size(); ++i) sum += values[rng() % values.size()];
     means[r] = sum / values.size();
   }
-  std::sort(means.begin(), means.end());
-  auto at = [&](double q) {
-    const double position = q * (resamples - 1);
-    const size_t lo = static_cast<size_t>(std::floor(position));
-    const size_t hi = std::min(lo + 1, means.size() - 1);
-    return means[lo] + (position - lo) * (means[hi] - means[lo]);
-  };
-  return {at(0.025), at(0.975)};
+  return CentralInterval95(&means);
 }
 
 double WilcoxonSignedRankP(const std::vector<double>& differences) {
@@ -119,14 +129,7 @@ Interval PairedBootstrapRelativeChange(const std::vector<double>& a, const std::
     if (sum_b != 0) changes.push_back(sum_a / sum_b - 1);
   }
   if (changes.empty()) return {nan, nan};
-  std::sort(changes.begin(), changes.end());
-  auto at = [&](double q) {
-    const double position = q * (changes.size() - 1);
-    const size_t lo = static_cast<size_t>(std::floor(position));
-    const size_t hi = std::min(lo + 1, changes.size() - 1);
-    return changes[lo] + (position - lo) * (changes[hi] - changes[lo]);
-  };
-  return {at(0.025), at(0.975)};
+  return CentralInterval95(&changes);
 }
 
 double McNemarExactP(int only_first, int only_second) {
@@ -158,6 +161,17 @@ std::vector<double> HolmAdjust(const std::vector<double>& p_values) {
     adjusted[i] = running;
   }
   return adjusted;
+}
+
+PairedChange ComparePaired(const std::vector<double>& a, const std::vector<double>& b) {
+  PairedChange c;
+  c.pairs = static_cast<int>(a.size());
+  if (c.pairs > 0 && Mean(b) != 0) c.relative_change = Mean(a) / Mean(b) - 1;
+  c.bootstrap = PairedBootstrapRelativeChange(a, b);
+  std::vector<double> differences;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) differences.push_back(a[i] - b[i]);
+  c.wilcoxon_p = WilcoxonSignedRankP(differences);
+  return c;
 }
 
 }  // namespace warmstart::reports

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -31,6 +32,18 @@ double WilcoxonSignedRankP(const std::vector<double>& differences);
 // NaN bounds when there are no pairs.
 Interval PairedBootstrapRelativeChange(const std::vector<double>& a, const std::vector<double>& b,
                                        int resamples = 2000, uint64_t seed = 1);
+
+// A paired comparison of a[i] with b[i]: the relative change of the means, mean(a) / mean(b) - 1
+// (NaN without pairs or when mean(b) is 0), its paired bootstrap 95% interval, and the Wilcoxon
+// signed-rank p of the differences a[i] - b[i] (1 without pairs).
+struct PairedChange {
+  int pairs = 0;
+  double relative_change = std::numeric_limits<double>::quiet_NaN();
+  Interval bootstrap{std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::quiet_NaN()};
+  double wilcoxon_p = std::numeric_limits<double>::quiet_NaN();
+};
+PairedChange ComparePaired(const std::vector<double>& a, const std::vector<double>& b);
 
 // Two-sided exact McNemar test of paired binary outcomes: `only_first` pairs where only the
 // first succeeded, `only_second` where only the second did (the discordant pairs). The p-value
