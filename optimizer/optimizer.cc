@@ -139,8 +139,8 @@ class Objective {
     if (!on_first_ray_) return;
     const Eigen::VectorXd step = x - x0_;
     const double along = -step.dot(g0_);
-    on_first_ray_ = g0_.norm() > 0 && along > 0 &&
-                    std::abs(along - step.norm() * g0_.norm()) <= 1e-9 * along;
+    on_first_ray_ = initial_gradient_norm_ > 0 && along > 0 &&
+                    std::abs(along - step.norm() * initial_gradient_norm_) <= 1e-9 * along;
     if (on_first_ray_) ++first_line_search_evaluations_;
   }
 
