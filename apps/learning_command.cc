@@ -6,12 +6,11 @@
 #include <set>
 
 #include "apps/commands.h"
-#include "common/json_reader.h"
-#include "learning/expert_dataset.h"
-#include "sim/flight_config.h"
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "learning/dataset.h"
+#include "learning/expert_dataset.h"
+#include "sim/flight_config.h"
 #ifdef WARMSTART_HAVE_TORCH
 #include "learning/trainer.h"
 #endif
@@ -61,11 +60,12 @@ std::set<uint64_t> WorldSeedsOf(const learning::DatasetMeta& m) {
 void CheckValidationData(const learning::DatasetMeta& train, const learning::DatasetMeta& val,
                          const std::string& train_dir, const std::string& val_dir) {
   if (train.depth.ToJson() != val.depth.ToJson() || train.piece_count != val.piece_count ||
-      train.dimension != val.dimension ||
-      train.min_piece_duration_s != val.min_piece_duration_s ||
+      train.dimension != val.dimension || train.min_piece_duration_s != val.min_piece_duration_s ||
       train.max_piece_duration_s != val.max_piece_duration_s) {
-    throw InputError("--val-data " + val_dir + ": expected the depth input, M, D and time bounds "
-                     "of --data " + train_dir);
+    throw InputError("--val-data " + val_dir +
+                     ": expected the depth input, M, D and time bounds "
+                     "of --data " +
+                     train_dir);
   }
   const std::set<uint64_t> a = WorldSeedsOf(train), b = WorldSeedsOf(val);
   for (uint64_t seed : b) {
@@ -213,22 +213,20 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
                 config.model.encoder.c_str(), config.epochs, config.batch_size,
                 config.learning_rate, config.lr_schedule.c_str(),
                 static_cast<unsigned long long>(config.seed));
-    const learning::TrainResult result =
-        learning::Train(
-            samples, data.meta(), config, opt->out,
-            [](const learning::EpochStats& e) {
-              std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch,
-                          e.train_loss, e.val_loss, e.learning_rate, e.time_s,
-                          e.best ? "  (saved)" : "");
-              std::fflush(stdout);
-            },
-            val_data ? &val_samples : nullptr);
+    const learning::TrainResult result = learning::Train(
+        samples, data.meta(), config, opt->out,
+        [](const learning::EpochStats& e) {
+          std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch, e.train_loss,
+                      e.val_loss, e.learning_rate, e.time_s, e.best ? "  (saved)" : "");
+          std::fflush(stdout);
+        },
+        val_data ? &val_samples : nullptr);
     const std::string card_path =
         std::filesystem::path(opt->out).replace_extension(".json").string();
-    WriteJsonFile(card_path,
-                  learning::ModelCard(config, result, context->command_line, opt->data,
-                                      data.index_hash(), opt->val_data,
-                                      val_data ? val_data->index_hash() : std::string()));
+    WriteJsonFile(
+        card_path,
+        learning::ModelCard(config, result, context->command_line, opt->data, data.index_hash(),
+                            opt->val_data, val_data ? val_data->index_hash() : std::string()));
     std::printf(
         "best epoch %d (val %.5f); %lld train / %lld val samples, %.0f samples/s; "
         "wrote %s and %s\n",

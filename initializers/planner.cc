@@ -71,8 +71,8 @@ int PlanResult::Evaluations() const {
 
 InitialGuess PerturbedUniformGuess(const Observation& obs, double sigma_m, int attempt) {
   InitialGuess guess = UniformInitializer().Guess(obs);
-  std::mt19937_64 rng(SplitMix64(SplitMix64(obs.seed ^ 0x7265747279ull) ^
-                                 static_cast<uint64_t>(attempt)));
+  std::mt19937_64 rng(
+      SplitMix64(SplitMix64(obs.seed ^ 0x7265747279ull) ^ static_cast<uint64_t>(attempt)));
   for (Eigen::Index j = 0; j < guess.waypoints.cols(); ++j) {
     for (Eigen::Index i = 0; i < guess.waypoints.rows(); ++i) {
       guess.waypoints(i, j) += sigma_m * StandardNormal(rng);
@@ -88,8 +88,8 @@ Planner::Planner(std::string name, std::unique_ptr<Initializer> initializer,
       optimizer_(std::move(optimizer)),
       optimize_(optimize),
       retry_(retry) {
-  if (retry_.enabled && (retry_.attempts < 1 || !(retry_.sigma_m >= 0) ||
-                         !(retry_.collision_cost_tol >= 0))) {
+  if (retry_.enabled &&
+      (retry_.attempts < 1 || !(retry_.sigma_m >= 0) || !(retry_.collision_cost_tol >= 0))) {
     throw InputError("retry: expected attempts >= 1, sigma_m >= 0 and collision_cost_tol >= 0");
   }
 }

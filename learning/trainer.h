@@ -69,8 +69,7 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
 // `validation_dir` / `validation_index_hash` are empty for a per-sample split.
 nlohmann::json ModelCard(const TrainConfig& config, const TrainResult& result,
                          const std::string& command_line, const std::string& data_dir,
-                         const std::string& data_index_hash,
-                         const std::string& validation_dir = "",
+                         const std::string& data_index_hash, const std::string& validation_dir = "",
                          const std::string& validation_index_hash = "");
 
 }  // namespace warmstart::learning

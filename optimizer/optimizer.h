@@ -69,8 +69,8 @@ struct SolveStats {
   double cpu_time_ms = 0;  // thread CPU time
   int clamped_durations = 0;  // guess durations moved inside the open time bounds
   int non_finite_evaluations = 0;  // trial points whose cost read as +inf
-  double initial_gradient_norm = 0;    // |grad K| at the guess (L-BFGS's first trial step is
-                                       // along -grad, of length 1 / |grad K| times |grad K| = 1)
+  double initial_gradient_norm = 0;       // |grad K| at the guess (L-BFGS's first trial step is
+                                          // along -grad, of length 1 / |grad K| times |grad K| = 1)
   int first_line_search_evaluations = 0;  // trial points of the first line search
   CostTerms initial;
   CostTerms final;

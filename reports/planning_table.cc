@@ -49,7 +49,8 @@ MetricSummary Summarise(const std::vector<const nlohmann::json*>& flights, const
 }
 
 // The reference's flights by pair key.
-std::map<std::string, const nlohmann::json*> ByPair(const std::vector<const nlohmann::json*>& runs) {
+std::map<std::string, const nlohmann::json*> ByPair(
+    const std::vector<const nlohmann::json*>& runs) {
   std::map<std::string, const nlohmann::json*> out;
   for (const auto* r : runs) out[PairKey(*r)] = r;
   return out;
@@ -114,9 +115,9 @@ void AdjustAcrossScenes(PlanningTable* table) {
     adjust([](PlanningCell& c) { return &c.success_vs_reference.mcnemar_p; },
            [](PlanningCell& c) { return &c.success_vs_reference.mcnemar_p_holm; });
     for (auto which : {&MetricComparison::completed, &MetricComparison::all}) {
-      for (auto metric : {&PlanningCell::iterations_vs_reference,
-                          &PlanningCell::replan_time_vs_reference,
-                          &PlanningCell::cost_vs_reference}) {
+      for (auto metric :
+           {&PlanningCell::iterations_vs_reference, &PlanningCell::replan_time_vs_reference,
+            &PlanningCell::cost_vs_reference}) {
         adjust([&](PlanningCell& c) { return &(c.*metric.*which).wilcoxon_p; },
                [&](PlanningCell& c) { return &(c.*metric.*which).wilcoxon_p_holm; });
       }
@@ -369,8 +370,8 @@ std::string PlanningLatex(const PlanningTable& table) {
          "\\label{planning_results}\n\\begin{tabular}{cc"
       << std::string(k, 'c') << "}\n\\toprule\n"
       << "\\multirow{2}{*}{\\textbf{Scene ID}} & \\multirow{2}{*}{\\textbf{Metric}} & "
-         "\\multicolumn{" << k << "}{c}{\\textbf{Planning Algorithms}} \\\\ \\cmidrule{3-"
-      << 2 + k << "}\n & ";
+         "\\multicolumn{"
+      << k << "}{c}{\\textbf{Planning Algorithms}} \\\\ \\cmidrule{3-" << 2 + k << "}\n & ";
   for (const auto& p : table.planners) out << " & " << LatexEscape(p);
   out << " \\\\ \\midrule\n";
   for (size_t s = 0; s < table.scenes.size(); ++s) {
@@ -480,24 +481,23 @@ nlohmann::json TrackingJson(const std::vector<nlohmann::json>& runs) {
       const auto late = Summarise(it->second, "late_splices");
       int successes = 0;
       for (const auto* r : it->second) successes += Succeeded(*r) ? 1 : 0;
-      cells.push_back({{"scene", s},
-                       {"planner", p},
-                       {"flights", it->second.size()},
-                       {"successes", successes},
-                       {"tracking_rmse_position_m", JsonNumber(position.mean_all)},
-                       {"tracking_rmse_velocity_mps", JsonNumber(velocity.mean_all)},
-                       {"late_splices", JsonNumber(late.mean_all)},
-                       {"tracking_rmse_position_m_median", JsonNumber(position.median_all)},
-                       {"tracking_rmse_velocity_mps_median", JsonNumber(velocity.median_all)},
-                       {"late_splices_median", JsonNumber(late.median_all)},
-                       {"tracking_rmse_position_m_bootstrap95",
-                        {JsonNumber(position.bootstrap_all.low),
-                         JsonNumber(position.bootstrap_all.high)}},
-                       {"tracking_rmse_velocity_mps_bootstrap95",
-                        {JsonNumber(velocity.bootstrap_all.low),
-                         JsonNumber(velocity.bootstrap_all.high)}},
-                       {"late_splices_bootstrap95",
-                        {JsonNumber(late.bootstrap_all.low), JsonNumber(late.bootstrap_all.high)}}});
+      cells.push_back(
+          {{"scene", s},
+           {"planner", p},
+           {"flights", it->second.size()},
+           {"successes", successes},
+           {"tracking_rmse_position_m", JsonNumber(position.mean_all)},
+           {"tracking_rmse_velocity_mps", JsonNumber(velocity.mean_all)},
+           {"late_splices", JsonNumber(late.mean_all)},
+           {"tracking_rmse_position_m_median", JsonNumber(position.median_all)},
+           {"tracking_rmse_velocity_mps_median", JsonNumber(velocity.median_all)},
+           {"late_splices_median", JsonNumber(late.median_all)},
+           {"tracking_rmse_position_m_bootstrap95",
+            {JsonNumber(position.bootstrap_all.low), JsonNumber(position.bootstrap_all.high)}},
+           {"tracking_rmse_velocity_mps_bootstrap95",
+            {JsonNumber(velocity.bootstrap_all.low), JsonNumber(velocity.bootstrap_all.high)}},
+           {"late_splices_bootstrap95",
+            {JsonNumber(late.bootstrap_all.low), JsonNumber(late.bootstrap_all.high)}}});
     }
   }
   return {{"schema", "warmstart.report/1"}, {"table", "tracking"}, {"cells", cells}};

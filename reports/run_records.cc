@@ -14,13 +14,24 @@ namespace {
 // Keys every report reads; a record without one of them (an older or renamed field) is an
 // error, never a silent 0.
 const std::vector<const char*> kIdentityKeys = {"scene", "planner", "failure_reason"};
-const std::vector<const char*> kFlightMetricKeys = {
-    "trajectory_cost",       "trajectory_cost_paper_text", "replans",
-    "mean_replan_time_ms",   "median_replan_time_ms",      "mean_iterations",
-    "median_iterations",     "mean_total_iterations",      "mean_evaluations",
-    "mean_attempts",         "retried_replans",            "mean_init_time_ms",
-    "mean_opt_time_ms",      "opt_time_per_iteration_ms",       "opt_time_per_evaluation_ms",
-    "tracking_rmse_position_m", "tracking_rmse_velocity_mps", "late_splices"};
+const std::vector<const char*> kFlightMetricKeys = {"trajectory_cost",
+                                                    "trajectory_cost_paper_text",
+                                                    "replans",
+                                                    "mean_replan_time_ms",
+                                                    "median_replan_time_ms",
+                                                    "mean_iterations",
+                                                    "median_iterations",
+                                                    "mean_total_iterations",
+                                                    "mean_evaluations",
+                                                    "mean_attempts",
+                                                    "retried_replans",
+                                                    "mean_init_time_ms",
+                                                    "mean_opt_time_ms",
+                                                    "opt_time_per_iteration_ms",
+                                                    "opt_time_per_evaluation_ms",
+                                                    "tracking_rmse_position_m",
+                                                    "tracking_rmse_velocity_mps",
+                                                    "late_splices"};
 const std::vector<const char*> kProblemNumberKeys = {
     "index",   "iterations", "total_iterations", "evaluations", "attempts",
     "init_ms", "opt_ms",     "total_ms",         "total_cpu_ms"};

@@ -132,8 +132,10 @@ std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
       c.opt_ms_ci = BootstrapMeanInterval(opt);
       c.cost_ci = BootstrapMeanInterval(cost);
       // Pooled ratios: optimizer time over all problems / all iterations (evaluations).
-      if (c.total_iterations_mean > 0) c.opt_us_per_iteration = 1000 * c.opt_ms_mean / c.total_iterations_mean;
-      if (c.evaluations_mean > 0) c.opt_us_per_evaluation = 1000 * c.opt_ms_mean / c.evaluations_mean;
+      if (c.total_iterations_mean > 0)
+        c.opt_us_per_iteration = 1000 * c.opt_ms_mean / c.total_iterations_mean;
+      if (c.evaluations_mean > 0)
+        c.opt_us_per_evaluation = 1000 * c.opt_ms_mean / c.evaluations_mean;
       c.is_reference = planner == options.reference;
       c.is_cost_reference = planner == options.cost_reference;
       if (!c.is_reference && !reference.empty()) {
@@ -384,12 +386,11 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
     s << "| " << c.scene << " | " << c.planner << " | " << c.problems << " | "
       << Fixed(static_cast<double>(c.accepted) / std::max(1, c.problems), 3) << " | "
       << ci(c.iterations_mean, c.iterations_ci, 2) << " (" << Fixed(c.iterations_median, 1)
-      << ") | " << ci(c.evaluations_mean, c.evaluations_ci, 2) << " | "
-      << Fixed(c.attempts_mean, 2) << " | " << ci(c.total_ms_mean, c.total_ms_ci, 3) << " ("
-      << Fixed(c.total_ms_median, 3) << ") | " << ci(c.init_ms_mean, c.init_ms_ci, 3) << " | "
-      << ci(c.opt_ms_mean, c.opt_ms_ci, 3) << " | " << Fixed(c.opt_us_per_iteration, 2) << " | "
-      << Fixed(c.opt_us_per_evaluation, 2) << " | " << ci(c.cost_mean, c.cost_ci, 2) << " ("
-      << Fixed(c.cost_median, 2) << ") | "
+      << ") | " << ci(c.evaluations_mean, c.evaluations_ci, 2) << " | " << Fixed(c.attempts_mean, 2)
+      << " | " << ci(c.total_ms_mean, c.total_ms_ci, 3) << " (" << Fixed(c.total_ms_median, 3)
+      << ") | " << ci(c.init_ms_mean, c.init_ms_ci, 3) << " | " << ci(c.opt_ms_mean, c.opt_ms_ci, 3)
+      << " | " << Fixed(c.opt_us_per_iteration, 2) << " | " << Fixed(c.opt_us_per_evaluation, 2)
+      << " | " << ci(c.cost_mean, c.cost_ci, 2) << " (" << Fixed(c.cost_median, 2) << ") | "
       << (c.is_cost_reference ? "ref" : Percent(c.cost_vs_cost_reference.relative_change))
       << " |\n";
   }
@@ -398,9 +399,8 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
   for (const auto& c : cells) {
     if (c.is_reference) continue;
     s << "| " << c.scene << " | " << c.planner << " (both accepted, primary) | "
-      << ChangeText(c.iterations_vs_reference) << " | " << ChangeText(c.time_vs_reference)
-      << " | " << ChangeText(c.opt_time_vs_reference) << " | " << c.iterations_vs_reference.pairs
-      << " |\n";
+      << ChangeText(c.iterations_vs_reference) << " | " << ChangeText(c.time_vs_reference) << " | "
+      << ChangeText(c.opt_time_vs_reference) << " | " << c.iterations_vs_reference.pairs << " |\n";
     s << "| " << c.scene << " | " << c.planner << " (all problems, secondary) | "
       << ChangeText(c.iterations_vs_reference_all) << " | " << ChangeText(c.time_vs_reference_all)
       << " | " << ChangeText(c.opt_time_vs_reference_all) << " | "

@@ -1,7 +1,5 @@
 #include "sim/flight.h"
 
-#include "common/random.h"
-
 #include <time.h>
 
 #include <algorithm>
@@ -12,6 +10,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/random.h"
 #include "mapping/occupancy_map.h"
 #include "optimizer/config_json.h"
 #include "sensors/depth_camera.h"
@@ -475,7 +474,8 @@ class FlightRunner {
     result_.mean_attempts = Mean(attempts);
     result_.mean_init_time_ms = Mean(init_ms);
     result_.mean_opt_time_ms = Mean(opt_ms);
-    result_.opt_time_per_iteration_ms = total_iterations_sum > 0 ? opt_ms_sum / total_iterations_sum : nan;
+    result_.opt_time_per_iteration_ms =
+        total_iterations_sum > 0 ? opt_ms_sum / total_iterations_sum : nan;
     result_.opt_time_per_evaluation_ms = evaluations_sum > 0 ? opt_ms_sum / evaluations_sum : nan;
     result_.mean_replan_time_ms = Mean(wall);
     result_.median_replan_time_ms = Median(wall);

@@ -107,11 +107,11 @@ struct FlightResult {
   int failed_replans = 0;
   double mean_replan_time_ms = 0, median_replan_time_ms = 0;  // wall, total planner time
   double mean_replan_cpu_ms = 0, median_replan_cpu_ms = 0;
-  double mean_iterations = 0, median_iterations = 0;  // chosen candidate, summed over attempts
-  double mean_total_iterations = 0;                   // all candidates and attempts
-  double mean_evaluations = 0;                        // all candidates and attempts
-  double mean_attempts = 0;                           // solves per replan (retry protocol)
-  int retried_replans = 0;                            // replans that needed more than one solve
+  double mean_iterations = 0, median_iterations = 0;   // chosen candidate, summed over attempts
+  double mean_total_iterations = 0;                    // all candidates and attempts
+  double mean_evaluations = 0;                         // all candidates and attempts
+  double mean_attempts = 0;                            // solves per replan (retry protocol)
+  int retried_replans = 0;                             // replans that needed more than one solve
   double mean_init_time_ms = 0, mean_opt_time_ms = 0;  // wall, per replan
   // Optimizer wall time over all replans divided by all iterations / evaluations (NaN: none).
   double opt_time_per_iteration_ms = 0, opt_time_per_evaluation_ms = 0;

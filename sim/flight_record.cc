@@ -66,11 +66,10 @@ nlohmann::json ReplanToJson(const ReplanRecord& r) {
   };
 }
 
-const char* const kWallClockKeys[] = {"mean_replan_time_ms", "median_replan_time_ms",
-                                      "mean_replan_cpu_ms", "median_replan_cpu_ms",
-                                      "mean_init_time_ms",  "mean_opt_time_ms",
-                                      "opt_time_per_iteration_ms", "opt_time_per_evaluation_ms",
-                                      "timing_breakdown_ms"};
+const char* const kWallClockKeys[] = {
+    "mean_replan_time_ms",       "median_replan_time_ms",      "mean_replan_cpu_ms",
+    "median_replan_cpu_ms",      "mean_init_time_ms",          "mean_opt_time_ms",
+    "opt_time_per_iteration_ms", "opt_time_per_evaluation_ms", "timing_breakdown_ms"};
 const char* const kReplanWallClockKeys[] = {"init_wall_ms", "init_cpu_ms",   "opt_wall_ms",
                                             "opt_cpu_ms",   "total_wall_ms", "total_cpu_ms"};
 

@@ -1,11 +1,10 @@
 #include "worlds/scene_generator.h"
 
-#include "common/fnv1a.h"
-
 #include <cmath>
 #include <sstream>
 
 #include "common/error.h"
+#include "common/fnv1a.h"
 
 namespace warmstart::worlds {
 namespace {

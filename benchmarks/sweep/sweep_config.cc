@@ -1,13 +1,12 @@
 #include "benchmarks/sweep/sweep_config.h"
 
-#include "worlds/scene_generator.h"
-
 #include <filesystem>
 #include <set>
 
 #include "common/error.h"
 #include "common/fnv1a.h"
 #include "common/json_reader.h"
+#include "worlds/scene_generator.h"
 
 namespace warmstart::sweep {
 namespace {
@@ -164,13 +163,19 @@ nlohmann::json ToJson(const SweepConfig& c) {
   };
   nlohmann::json planners = nlohmann::json::array();
   for (const auto& p : c.planners) planners.push_back(planner_json(p));
-  nlohmann::json out = {{"schema", kSweepSchema}, {"name", c.name},       {"experiment", c.experiment},
-          {"scenes", scenes},       {"world_seeds", c.world_seeds},
-          {"runs_per_cell", c.runs_per_cell},               {"planners", planners},
-          {"flight", c.flight},     {"optimizer", c.optimizer}, {"map", c.map},
-          // Worlds of another generator version are other worlds: the version is part of the
-          // hash, so every run key changes with it (docs/formats.md).
-          {"world_generator", worlds::kWorldGeneratorVersion}};
+  nlohmann::json out = {{"schema", kSweepSchema},
+                        {"name", c.name},
+                        {"experiment", c.experiment},
+                        {"scenes", scenes},
+                        {"world_seeds", c.world_seeds},
+                        {"runs_per_cell", c.runs_per_cell},
+                        {"planners", planners},
+                        {"flight", c.flight},
+                        {"optimizer", c.optimizer},
+                        {"map", c.map},
+                        // Worlds of another generator version are other worlds: the version is part
+                        // of the hash, so every run key changes with it (docs/formats.md).
+                        {"world_generator", worlds::kWorldGeneratorVersion}};
   // Only for solves sweeps, so that the hashes (and run keys) of the others stay as they were.
   if (c.experiment == "solves") {
     out["solves"] = {{"source_planner", planner_json(c.solves.source_planner)},

@@ -125,10 +125,9 @@ std::vector<std::string> RecordedKeys(const std::string& runs_path,
       }
       keys.push_back(record["key"].get<std::string>());
       if (expected_config_hash != nullptr) {
-        const std::string hash =
-            record.contains("config_hash") && record["config_hash"].is_string()
-                ? record["config_hash"].get<std::string>()
-                : std::string("(none)");
+        const std::string hash = record.contains("config_hash") && record["config_hash"].is_string()
+                                     ? record["config_hash"].get<std::string>()
+                                     : std::string("(none)");
         if (hash != *expected_config_hash) {
           throw InputError(
               runs_path + ":" + std::to_string(line_number) + ": recorded with config hash " +

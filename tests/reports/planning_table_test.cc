@@ -12,11 +12,19 @@ using ::testing::HasSubstr;
 
 nlohmann::json Flight(const std::string& scene, const std::string& planner, int run, bool success,
                       double cost, double time_ms, double iterations) {
-  return {{"schema", "warmstart.flight/1"}, {"key", scene + planner + std::to_string(run)},
-          {"scene", scene}, {"planner", planner}, {"world_seed", 1}, {"run_seed", run},
-          {"success", success}, {"trajectory_cost", cost}, {"mean_replan_time_ms", time_ms},
-          {"mean_iterations", iterations}, {"trajectory_cost_paper_text", cost / 2},
-          {"mean_evaluations", 2 * iterations}, {"opt_time_per_iteration_ms", 0.01}};
+  return {{"schema", "warmstart.flight/1"},
+          {"key", scene + planner + std::to_string(run)},
+          {"scene", scene},
+          {"planner", planner},
+          {"world_seed", 1},
+          {"run_seed", run},
+          {"success", success},
+          {"trajectory_cost", cost},
+          {"mean_replan_time_ms", time_ms},
+          {"mean_iterations", iterations},
+          {"trajectory_cost_paper_text", cost / 2},
+          {"mean_evaluations", 2 * iterations},
+          {"opt_time_per_iteration_ms", 0.01}};
 }
 
 // Two scenes, two planners, four paired runs each; "neural" needs 25% fewer iterations.

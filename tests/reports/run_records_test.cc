@@ -27,9 +27,14 @@ using testing::ErrorOf;
 
 // A complete flight record line with `key`, every metric 1, and `patch` applied.
 std::string FlightLine(const std::string& key, const nlohmann::json& patch = {}) {
-  nlohmann::json r = {{"schema", "warmstart.flight/1"}, {"key", key},       {"success", true},
-                      {"failure_reason", ""},           {"scene", "poles"}, {"planner", "p"},
-                      {"world_seed", 1},                {"run_seed", 2}};
+  nlohmann::json r = {{"schema", "warmstart.flight/1"},
+                      {"key", key},
+                      {"success", true},
+                      {"failure_reason", ""},
+                      {"scene", "poles"},
+                      {"planner", "p"},
+                      {"world_seed", 1},
+                      {"run_seed", 2}};
   for (const char* k :
        {"trajectory_cost", "trajectory_cost_paper_text", "replans", "mean_replan_time_ms",
         "median_replan_time_ms", "mean_iterations", "median_iterations", "mean_total_iterations",
@@ -49,7 +54,8 @@ std::string FlightLine(const std::string& key, const nlohmann::json& patch = {})
 }
 
 TEST(RunRecordsTest, MergesShardsAndSkipsATornLastLine) {
-  const auto a = MakeDir("a", FlightLine("k1") + R"({"schema":"warmstart.flight/1","key":"k2","suc)");
+  const auto a =
+      MakeDir("a", FlightLine("k1") + R"({"schema":"warmstart.flight/1","key":"k2","suc)");
   const auto b = MakeDir("b", FlightLine("k3", {{"success", false}}));
   const auto runs = LoadRuns({a, b});
   ASSERT_EQ(runs.size(), 2u);
@@ -59,8 +65,8 @@ TEST(RunRecordsTest, MergesShardsAndSkipsATornLastLine) {
 TEST(RunRecordsTest, MalformedMixedAndDuplicateLinesNameTheLine) {
   const auto bad = MakeDir("bad", FlightLine("k1") + "not json\n");
   EXPECT_THAT(ErrorOf([&] { LoadRuns({bad}); }), HasSubstr("runs.jsonl:2: not a JSON object"));
-  const auto mixed = MakeDir("mixed", FlightLine("k1") + FlightLine("k2", {{"schema",
-                                                                           "warmstart.solves/1"}}));
+  const auto mixed =
+      MakeDir("mixed", FlightLine("k1") + FlightLine("k2", {{"schema", "warmstart.solves/1"}}));
   EXPECT_THAT(ErrorOf([&] { LoadRuns({mixed}); }),
               HasSubstr("runs.jsonl:2: schema: expected \"warmstart.flight/1\""));
   const auto dup = MakeDir("dup", FlightLine("k1") + FlightLine("k1"));
@@ -71,9 +77,9 @@ TEST(RunRecordsTest, MalformedMixedAndDuplicateLinesNameTheLine) {
 }
 
 TEST(RunRecordsTest, MissingRenamedOrMistypedKeysNameFileLineAndKey) {
-  const auto renamed = MakeDir("renamed", FlightLine("k1") + FlightLine("k2", {{"mean_iterations",
-                                                                                "<erase>"},
-                                                                               {"mean_iters", 3}}));
+  const auto renamed =
+      MakeDir("renamed", FlightLine("k1") +
+                             FlightLine("k2", {{"mean_iterations", "<erase>"}, {"mean_iters", 3}}));
   EXPECT_THAT(ErrorOf([&] { LoadRuns({renamed}); }),
               HasSubstr("runs.jsonl:2: mean_iterations: required key is missing"));
   const auto typed = MakeDir("typed", FlightLine("k1", {{"trajectory_cost", "cheap"}}));

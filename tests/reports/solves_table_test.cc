@@ -17,12 +17,20 @@ nlohmann::json Problem(int index, int iterations, double ms, double cost, bool a
                        const std::string& print = "") {
   nlohmann::json path = nlohmann::json::array();
   for (int i = 0; i < 11; ++i) path.push_back({i * 0.5, y, 2.0});
-  return {{"index", index},       {"sim_time_s", index * 1.0},
+  return {{"index", index},
+          {"sim_time_s", index * 1.0},
           {"fingerprint", print.empty() ? "p" + std::to_string(index) : print},
-          {"iterations", iterations}, {"total_ms", ms}, {"total_cpu_ms", ms}, {"init_ms", 0.0},
-          {"opt_ms", ms}, {"total_iterations", iterations}, {"evaluations", 2 * iterations},
+          {"iterations", iterations},
+          {"total_ms", ms},
+          {"total_cpu_ms", ms},
+          {"init_ms", 0.0},
+          {"opt_ms", ms},
+          {"total_iterations", iterations},
+          {"evaluations", 2 * iterations},
           {"attempts", 1},
-          {"cost", {{"total", cost}}}, {"accepted", accepted}, {"path", path}};
+          {"cost", {{"total", cost}}},
+          {"accepted", accepted},
+          {"path", path}};
 }
 
 nlohmann::json Record(const std::string& planner, const std::string& initializer,
