@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/my_box_model.h"
 #include "tests/support/run_cli.h"
 
 namespace {
@@ -279,18 +280,7 @@ namespace {
 // ---- world import-sdf, stats, diff ------------------------------------------------------------
 
 // TEMP/<test>-models/my_box/{model.config, model.sdf}; returns TEMP/<test>-models.
-std::string WriteModelDirectory() {
-  const std::string models = TestPath("models");
-  std::filesystem::create_directories(models + "/my_box");
-  std::ofstream(models + "/my_box/model.config")
-      << R"(<?xml version="1.0"?><model><name>my_box</name><sdf version="1.6">model.sdf</sdf></model>)";
-  std::ofstream(models + "/my_box/model.sdf") << R"(<?xml version="1.0"?>
-<sdf version="1.6"><model name="my_box"><static>true</static><link name="link">
-  <collision name="collision"><pose>0 0 1 0 0 0</pose>
-    <geometry><box><size>1 1 2</size></box></geometry></collision>
-</link></model></sdf>)";
-  return models;
-}
+std::string WriteModelDirectory() { return warmstart::testing::WriteMyBoxModel(TestPath("models")); }
 
 // As Gazebo's GUI saves it: three clones of one box whose definitions all sit at x = 3, moved by
 // the user to x = 3, 6, 9 (the saved <state>), and an included my_box.

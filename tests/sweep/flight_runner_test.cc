@@ -14,6 +14,7 @@
 
 #include "common/error.h"
 #include "tests/support/error_of.h"
+#include "tests/support/my_box_model.h"
 
 namespace warmstart::sweep {
 namespace {
@@ -36,22 +37,7 @@ void Write(const std::string& path, const std::string& text) {
 // DIR/models/my_box, and DIR/gz/saved.world: two copies of my_box, the second placed by the
 // saved state, and a mesh the importer skips with a warning.
 void WriteGazeboScene(const std::string& dir) {
-  Write(dir + "/models/my_box/model.config", R"(<?xml version="1.0"?>
-<model><name>my_box</name><sdf version="1.6">model.sdf</sdf></model>
-)");
-  Write(dir + "/models/my_box/model.sdf", R"(<?xml version="1.0"?>
-<sdf version="1.6">
-  <model name="my_box">
-    <static>true</static>
-    <link name="link">
-      <collision name="collision">
-        <pose>0 0 1 0 0 0</pose>
-        <geometry><box><size>1 1 2</size></box></geometry>
-      </collision>
-    </link>
-  </model>
-</sdf>
-)");
+  testing::WriteMyBoxModel(dir + "/models");
   Write(dir + "/gz/saved.world", R"(<?xml version="1.0"?>
 <sdf version="1.6">
   <world name="saved">

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "tests/support/my_box_model.h"
 #include "tests/support/error_of.h"
 #include "worlds/world_json.h"
 
@@ -497,30 +498,7 @@ TEST(SdfImportTest, ResolvesRelativeToFramesSiblingModelsAndNestedModels) {
 // ---- Includes ------------------------------------------------------------------------------
 
 // A model directory as Gazebo keeps them: DIR/my_box/{model.config, model.sdf}.
-std::string WriteModelDirectory() {
-  const std::string models = TestDir() + "/models";
-  WriteFile("models/my_box/model.config", R"(<?xml version="1.0"?>
-<model>
-  <name>my_box</name>
-  <version>1.0</version>
-  <sdf version="1.6">model.sdf</sdf>
-</model>
-)");
-  WriteFile("models/my_box/model.sdf", R"(<?xml version="1.0"?>
-<sdf version="1.6">
-  <model name="my_box">
-    <static>true</static>
-    <link name="link">
-      <collision name="collision">
-        <pose>0 0 1 0 0 0</pose>
-        <geometry><box><size>1 1 2</size></box></geometry>
-      </collision>
-    </link>
-  </model>
-</sdf>
-)");
-  return models;
-}
+std::string WriteModelDirectory() { return testing::WriteMyBoxModel(TestDir() + "/models"); }
 
 constexpr char kIncludeWorld[] = R"(<?xml version="1.0"?>
 <sdf version="1.6">
