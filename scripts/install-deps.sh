@@ -13,6 +13,7 @@ packages=(
   libbenchmark-dev libgtest-dev libgmock-dev
   libsdformat-dev
   libpng-dev
+  libassimp-dev
   python3 python3-matplotlib
   slurm-wlm munge
 )
