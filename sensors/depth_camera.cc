@@ -20,9 +20,14 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// One convex solid, in a form cheap to intersect.
+// One convex solid, in a form cheap to intersect. A tilted box or cylinder is described in its
+// own frame (centre at the origin, axes aligned) and rays are rotated into that frame first;
+// rotation preserves the ray parameter, so the hit distance needs no conversion.
 struct Primitive {
   enum Kind { kBox, kCylinder, kCone, kSphere } kind = kBox;
+  bool tilted = false;
+  Eigen::Vector3d frame_origin = Eigen::Vector3d::Zero();        // tilted: centre in the world
+  Eigen::Matrix3d world_to_local = Eigen::Matrix3d::Identity();  // tilted: R^T
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // box/sphere centre; cylinder/cone axis xy
   double cos_yaw = 1, sin_yaw = 0;                   // box
   Eigen::Vector3d half = Eigen::Vector3d::Zero();    // box half extents
@@ -40,6 +45,14 @@ std::vector<Primitive> Primitives(const worlds::World& world) {
       p.center = b->center;
       p.cos_yaw = std::cos(b->yaw_rad);
       p.sin_yaw = std::sin(b->yaw_rad);
+      if (!b->upright()) {
+        p.tilted = true;
+        p.frame_origin = b->center;
+        p.world_to_local = b->rotation().transpose();
+        p.center.setZero();
+        p.cos_yaw = 1;
+        p.sin_yaw = 0;
+      }
       p.half = 0.5 * b->size;
       p.bounds = worlds::BoundingBox(obstacle);
       out.push_back(p);
@@ -50,6 +63,14 @@ std::vector<Primitive> Primitives(const worlds::World& world) {
       p.radius = c->radius;
       p.z_lo = c->center.z() - 0.5 * c->height;
       p.z_hi = c->center.z() + 0.5 * c->height;
+      if (!c->upright()) {
+        p.tilted = true;
+        p.frame_origin = c->center;
+        p.world_to_local = c->rotation().transpose();
+        p.center.setZero();
+        p.z_lo = -0.5 * c->height;
+        p.z_hi = 0.5 * c->height;
+      }
       p.bounds = worlds::BoundingBox(obstacle);
       out.push_back(p);
     } else if (const auto* t = std::get_if<worlds::TreeObstacle>(&obstacle)) {
@@ -103,7 +124,12 @@ void ClipSlab(double o, double d, double lo, double hi, Span* span) {
 }
 
 // Interval of t where the ray is inside the primitive (all primitives are convex).
-Span Inside(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+Span Inside(const Primitive& p, const Eigen::Vector3d& world_o, const Eigen::Vector3d& world_d) {
+  Eigen::Vector3d o = world_o, d = world_d;
+  if (p.tilted) {
+    o = p.world_to_local * (world_o - p.frame_origin);
+    d = p.world_to_local * world_d;
+  }
   Span span;
   switch (p.kind) {
     case Primitive::kBox: {

@@ -23,10 +23,10 @@ struct Part {
 };
 
 Part MakePart(std::shared_ptr<fcl::CollisionGeometryd> geometry, const Eigen::Vector3d& center,
-              double yaw_rad) {
+              const Eigen::Matrix3d& rotation) {
   fcl::Transform3d T = fcl::Transform3d::Identity();
   T.translation() = center;
-  T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.linear() = rotation;
   Part part;
   part.object = std::make_shared<fcl::CollisionObjectd>(std::move(geometry), T);
   part.object->computeAABB();
@@ -51,20 +51,24 @@ CollisionWorld::CollisionWorld(const World& world) : world_(world), impl_(new Im
   for (const auto& obstacle : world_.obstacles) {
     impl_->obstacle_boxes.push_back(BoundingBox(obstacle));
     if (const auto* b = std::get_if<BoxObstacle>(&obstacle)) {
-      impl_->parts.push_back(MakePart(std::make_shared<fcl::Boxd>(b->size), b->center, b->yaw_rad));
-    } else if (const auto* c = std::get_if<CylinderObstacle>(&obstacle)) {
       impl_->parts.push_back(
-          MakePart(std::make_shared<fcl::Cylinderd>(c->radius, c->height), c->center, 0));
+          MakePart(std::make_shared<fcl::Boxd>(b->size), b->center, b->rotation()));
+    } else if (const auto* c = std::get_if<CylinderObstacle>(&obstacle)) {
+      impl_->parts.push_back(MakePart(std::make_shared<fcl::Cylinderd>(c->radius, c->height),
+                                      c->center, c->rotation()));
     } else if (const auto* t = std::get_if<TreeObstacle>(&obstacle)) {
       impl_->parts.push_back(MakePart(std::make_shared<fcl::Cylinderd>(t->trunk_radius, t->height),
-                                      t->base + Eigen::Vector3d(0, 0, 0.5 * t->height), 0));
+                                      t->base + Eigen::Vector3d(0, 0, 0.5 * t->height),
+                                      Eigen::Matrix3d::Identity()));
       // FCL's cone is centred on its axis midpoint, base at -lz/2, apex at +lz/2.
       double crown_height = (1.0 - kTreeCrownBaseFraction) * t->height;
       double z_mid = t->base.z() + kTreeCrownBaseFraction * t->height + 0.5 * crown_height;
       impl_->parts.push_back(MakePart(std::make_shared<fcl::Coned>(t->crown_radius, crown_height),
-                                      Eigen::Vector3d(t->base.x(), t->base.y(), z_mid), 0));
+                                      Eigen::Vector3d(t->base.x(), t->base.y(), z_mid),
+                                      Eigen::Matrix3d::Identity()));
     } else if (const auto* s = std::get_if<SphereObstacle>(&obstacle)) {
-      impl_->parts.push_back(MakePart(std::make_shared<fcl::Sphered>(s->radius), s->center, 0));
+      impl_->parts.push_back(MakePart(std::make_shared<fcl::Sphered>(s->radius), s->center,
+                                      Eigen::Matrix3d::Identity()));
     }
   }
 }

@@ -293,14 +293,17 @@ class Importer {
         result_->world.obstacles.push_back(b);
         return;
       }
-      Warn(where, "box tilted out of the vertical");
+      BoxObstacle b;  // tilted: no local axis is vertical
+      b.center = center;
+      b.size = size;
+      const Eigen::Vector3d rpy = RollPitchYawFromRotation(R);
+      b.roll_rad = rpy.x();
+      b.pitch_rad = rpy.y();
+      b.yaw_rad = rpy.z();
+      result_->world.obstacles.push_back(b);
       return;
     }
     if (type == sdf::GeometryType::CYLINDER && geometry->CylinderShape()) {
-      if (std::abs(std::abs(R(2, 2)) - 1.0) > kAxisTolerance) {
-        Warn(where, "non-vertical cylinder");
-        return;
-      }
       if (!uniform_xy) {
         Note(where, "cylinder scaled by (" + FormatVector(scale) +
                         "), x != y: radius scaled by the larger");
@@ -309,6 +312,12 @@ class Importer {
       c.center = center;
       c.radius = geometry->CylinderShape()->Radius() * std::max(scale.x(), scale.y());
       c.height = geometry->CylinderShape()->Length() * scale.z();
+      if (std::abs(std::abs(R(2, 2)) - 1.0) > kAxisTolerance) {  // tilted out of the vertical
+        const Eigen::Vector3d rpy = RollPitchYawFromRotation(R);
+        c.roll_rad = rpy.x();
+        c.pitch_rad = rpy.y();
+        c.yaw_rad = rpy.z();
+      }
       result_->world.obstacles.push_back(c);
       return;
     }

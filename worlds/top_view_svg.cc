@@ -22,7 +22,17 @@ std::string TopViewSvg(const World& world, double pixels_per_m) {
   svg << "<rect x=\"" << b.min.x() << "\" y=\"" << b.min.y() << "\" width=\"" << width_m
       << "\" height=\"" << height_m << "\" fill=\"white\" stroke=\"grey\"/>\n";
   for (const auto& obstacle : world.obstacles) {
-    if (const auto* box = std::get_if<BoxObstacle>(&obstacle)) {
+    const std::vector<Eigen::Vector2d> outline = TopOutline(obstacle);
+    const auto* upright_box = std::get_if<BoxObstacle>(&obstacle);
+    if (upright_box && !upright_box->upright()) upright_box = nullptr;
+    if (!upright_box && !outline.empty()) {  // tilted boxes and cylinders: their projection
+      svg << "<polygon class=\"" << TypeName(obstacle) << "\" points=\"";
+      for (size_t i = 0; i < outline.size(); ++i) {
+        svg << (i ? " " : "") << outline[i].x() << "," << outline[i].y();
+      }
+      svg << "\" fill=\"" << (std::holds_alternative<BoxObstacle>(obstacle) ? "#8c6d46" : "#7f7f9f")
+          << "\" stroke=\"black\"/>\n";
+    } else if (const auto* box = upright_box) {
       svg << "<rect class=\"box\" x=\"" << -0.5 * box->size.x() << "\" y=\"" << -0.5 * box->size.y()
           << "\" width=\"" << box->size.x() << "\" height=\"" << box->size.y()
           << "\" transform=\"translate(" << box->center.x() << "," << box->center.y() << ") rotate("

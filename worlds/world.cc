@@ -1,5 +1,6 @@
 #include "worlds/world.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -32,6 +33,7 @@ Eigen::Vector2d ToLocal(const Eigen::Vector2d& offset, double yaw_rad) {
 
 double BoxDistance(const BoxObstacle& b, const Eigen::Vector3d& p) {
   Eigen::Vector3d d = p - b.center;
+  if (!b.upright()) return BoxSdf<3>(Eigen::Vector3d(b.rotation().transpose() * d), 0.5 * b.size);
   Eigen::Vector2d xy = ToLocal(d.head<2>(), b.yaw_rad);
   return BoxSdf<3>(Eigen::Vector3d(xy.x(), xy.y(), d.z()), 0.5 * b.size);
 }
@@ -66,6 +68,130 @@ double ConeDistance(const Eigen::Vector2d& axis_xy, double radius, double z_base
 
 double CrownBase(const TreeObstacle& t) { return t.base.z() + kTreeCrownBaseFraction * t.height; }
 
+double TiltedCylinderDistance(const CylinderObstacle& c, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d local = c.rotation().transpose() * (p - c.center);
+  return CylinderDistance(Eigen::Vector2d::Zero(), c.radius, -0.5 * c.height, 0.5 * c.height,
+                          local);
+}
+
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// Convex hull, counter-clockwise, without collinear points (Andrew's monotone chain).
+std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  size_t k = 0;
+  for (size_t i = 0; i < points.size(); ++i) {  // lower chain
+    while (k >= 2 && Cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && Cross(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+// Signed distance to a convex polygon given counter-clockwise; a segment or a point when it has
+// fewer than three vertices (then never inside); +inf when empty.
+double ConvexPolygonDistance(const std::vector<Eigen::Vector2d>& polygon,
+                             const Eigen::Vector2d& q) {
+  if (polygon.empty()) return kInf;
+  if (polygon.size() == 1) return (q - polygon[0]).norm();
+  double d = kInf;
+  bool inside = polygon.size() >= 3;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % polygon.size()];
+    d = std::min(d, SegmentDistance(q, a, b));
+    if (Cross(b - a, q - a) < 0) inside = false;
+  }
+  return inside ? -d : d;
+}
+
+std::array<Eigen::Vector3d, 8> BoxCorners(const BoxObstacle& b) {
+  const Eigen::Matrix3d R = b.rotation();
+  std::array<Eigen::Vector3d, 8> corners;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d sign((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1);
+    corners[k] = b.center + R * (0.5 * b.size.cwiseProduct(sign));
+  }
+  return corners;
+}
+
+// The section of a box by the plane at altitude z: where its 12 edges cross the plane.
+std::vector<Eigen::Vector2d> BoxSection(const BoxObstacle& b, double z) {
+  const auto corners = BoxCorners(b);
+  std::vector<Eigen::Vector2d> points;
+  for (int k = 0; k < 8; ++k) {
+    for (int bit : {1, 2, 4}) {
+      if (k & bit) continue;  // each edge once, from its corner with the bit clear
+      const Eigen::Vector3d& a = corners[k];
+      const Eigen::Vector3d& e = corners[k | bit];
+      if ((a.z() - z) * (e.z() - z) > 0) continue;
+      if (a.z() == e.z()) {
+        points.push_back(a.head<2>());
+        points.push_back(e.head<2>());
+      } else {
+        points.push_back((a + (z - a.z()) / (e.z() - a.z()) * (e - a)).head<2>());
+      }
+    }
+  }
+  return ConvexHull(std::move(points));
+}
+
+// Half extents of a cylinder's axis-aligned bounds about its centre.
+Eigen::Vector3d CylinderHalfExtent(const CylinderObstacle& c) {
+  const Eigen::Vector3d axis = c.rotation().col(2);
+  Eigen::Vector3d half;
+  for (int i = 0; i < 3; ++i) {
+    half(i) = std::abs(axis(i)) * 0.5 * c.height +
+              c.radius * std::sqrt(std::max(0.0, 1.0 - axis(i) * axis(i)));
+  }
+  return half;
+}
+
+// The section of a tilted cylinder by the plane at altitude z: the ends of both caps' chords
+// and 256 points on the lateral surface, as a convex polygon (inscribed in the true section).
+std::vector<Eigen::Vector2d> TiltedCylinderSection(const CylinderObstacle& c, double z) {
+  constexpr int kLateralPoints = 256;
+  constexpr double kPi = 3.14159265358979323846;
+  const Eigen::Matrix3d R = c.rotation();
+  const double half_height = 0.5 * c.height;
+  // A surface point at angle phi and axial offset s has altitude
+  // center.z + a cos(phi) + b sin(phi) + R(2, 2) s.
+  const double a = c.radius * R(2, 0), b = c.radius * R(2, 1);
+  std::vector<Eigen::Vector2d> points;
+  auto add = [&](double phi, double s) {
+    const Eigen::Vector3d local(c.radius * std::cos(phi), c.radius * std::sin(phi), s);
+    points.push_back((c.center + R * local).head<2>());
+  };
+  const double amplitude = std::hypot(a, b);
+  for (double s : {-half_height, half_height}) {
+    const double k = z - c.center.z() - R(2, 2) * s;
+    if (amplitude > 0 && std::abs(k) <= amplitude) {
+      const double phase = std::atan2(b, a), offset = std::acos(k / amplitude);
+      add(phase + offset, s);
+      add(phase - offset, s);
+    }
+  }
+  if (std::abs(R(2, 2)) > 1e-12) {
+    for (int i = 0; i < kLateralPoints; ++i) {
+      const double phi = 2 * kPi * i / kLateralPoints;
+      const double s = (z - c.center.z() - a * std::cos(phi) - b * std::sin(phi)) / R(2, 2);
+      if (std::abs(s) <= half_height) add(phi, s);
+    }
+  }
+  return ConvexHull(std::move(points));
+}
+
 }  // namespace
 
 std::string TypeName(const Obstacle& obstacle) {
@@ -80,6 +206,7 @@ double SignedDistance(const Obstacle& obstacle, const Eigen::Vector3d& p) {
   return std::visit(
       Overloaded{[&](const BoxObstacle& b) { return BoxDistance(b, p); },
                  [&](const CylinderObstacle& c) {
+                   if (!c.upright()) return TiltedCylinderDistance(c, p);
                    return CylinderDistance(c.center.head<2>(), c.radius,
                                            c.center.z() - 0.5 * c.height,
                                            c.center.z() + 0.5 * c.height, p);
@@ -103,10 +230,15 @@ double SignedDistanceAtAltitude(const Obstacle& obstacle, const Eigen::Vector2d&
   return std::visit(
       Overloaded{
           [&](const BoxObstacle& b) {
+            if (!b.upright()) return ConvexPolygonDistance(BoxSection(b, z), xy);
             if (std::abs(z - b.center.z()) > 0.5 * b.size.z()) return kInf;
             return BoxSdf<2>(ToLocal(xy - b.center.head<2>(), b.yaw_rad), 0.5 * b.size.head<2>());
           },
           [&](const CylinderObstacle& c) {
+            if (!c.upright()) {
+              if (std::abs(z - c.center.z()) > CylinderHalfExtent(c).z()) return kInf;
+              return ConvexPolygonDistance(TiltedCylinderSection(c, z), xy);
+            }
             if (std::abs(z - c.center.z()) > 0.5 * c.height) return kInf;
             return (xy - c.center.head<2>()).norm() - c.radius;
           },
@@ -132,12 +264,20 @@ double SignedDistanceAtAltitude(const Obstacle& obstacle, const Eigen::Vector2d&
 AlignedBox BoundingBox(const Obstacle& obstacle) {
   return std::visit(
       Overloaded{[](const BoxObstacle& b) {
+                   if (!b.upright()) {
+                     const Eigen::Vector3d half = b.rotation().cwiseAbs() * (0.5 * b.size);
+                     return AlignedBox{b.center - half, b.center + half};
+                   }
                    double c = std::abs(std::cos(b.yaw_rad)), s = std::abs(std::sin(b.yaw_rad));
                    Eigen::Vector3d half(0.5 * (c * b.size.x() + s * b.size.y()),
                                         0.5 * (s * b.size.x() + c * b.size.y()), 0.5 * b.size.z());
                    return AlignedBox{b.center - half, b.center + half};
                  },
                  [](const CylinderObstacle& c) {
+                   if (!c.upright()) {
+                     const Eigen::Vector3d half = CylinderHalfExtent(c);
+                     return AlignedBox{c.center - half, c.center + half};
+                   }
                    Eigen::Vector3d half(c.radius, c.radius, 0.5 * c.height);
                    return AlignedBox{c.center - half, c.center + half};
                  },
@@ -154,6 +294,17 @@ AlignedBox BoundingBox(const Obstacle& obstacle) {
 
 Footprint FootprintOf(const Obstacle& obstacle) {
   Footprint f;
+  const bool tilted = std::visit(Overloaded{[](const BoxObstacle& b) { return !b.upright(); },
+                                            [](const CylinderObstacle& c) { return !c.upright(); },
+                                            [](const auto&) { return false; }},
+                                 obstacle);
+  if (tilted) {
+    const AlignedBox box = BoundingBox(obstacle);
+    f.is_disc = false;
+    f.center = 0.5 * (box.min + box.max).head<2>();
+    f.half_size = 0.5 * (box.max - box.min).head<2>();
+    return f;
+  }
   std::visit(Overloaded{[&](const BoxObstacle& b) {
                           f.is_disc = false;
                           f.center = b.center.head<2>();
@@ -174,6 +325,45 @@ Footprint FootprintOf(const Obstacle& obstacle) {
                         }},
              obstacle);
   return f;
+}
+
+std::vector<Eigen::Vector2d> TopOutline(const Obstacle& obstacle) {
+  std::vector<Eigen::Vector2d> points;
+  if (const auto* b = std::get_if<BoxObstacle>(&obstacle)) {
+    for (const auto& corner : BoxCorners(*b)) points.push_back(corner.head<2>());
+  } else if (const auto* c = std::get_if<CylinderObstacle>(&obstacle); c && !c->upright()) {
+    constexpr int kPointsPerCap = 64;
+    constexpr double kPi = 3.14159265358979323846;
+    const Eigen::Matrix3d R = c->rotation();
+    for (double s : {-0.5 * c->height, 0.5 * c->height}) {
+      for (int i = 0; i < kPointsPerCap; ++i) {
+        const double phi = 2 * kPi * i / kPointsPerCap;
+        const Eigen::Vector3d local(c->radius * std::cos(phi), c->radius * std::sin(phi), s);
+        points.push_back((c->center + R * local).head<2>());
+      }
+    }
+  }
+  return ConvexHull(std::move(points));
+}
+
+Eigen::Matrix3d RotationFromRollPitchYaw(double roll_rad, double pitch_rad, double yaw_rad) {
+  // Yaw alone: the very expression the upright paths have always used (bit-identical results).
+  if (roll_rad == 0 && pitch_rad == 0) {
+    return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  return (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+Eigen::Vector3d RollPitchYawFromRotation(const Eigen::Matrix3d& R) {
+  // R = Rz(yaw) Ry(pitch) Rx(roll): R(2, 0) = -sin(pitch).
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  if (std::abs(R(2, 0)) < 1.0 - 1e-12) {
+    return {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+  }
+  return {0.0, pitch, std::atan2(-R(0, 1), R(1, 1))};  // gimbal lock: roll folded into yaw
 }
 
 double SignedDistance(const Footprint& footprint, const Eigen::Vector2d& xy) {

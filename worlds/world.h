@@ -13,18 +13,39 @@
 
 namespace warmstart::worlds {
 
-// A box, yawed about the vertical axis through its centre.
+// Orientation of boxes and cylinders: roll, pitch, yaw as in SDFormat and Gazebo, i.e. the body
+// rotation R = Rz(yaw) Ry(pitch) Rx(roll) (fixed-axis x, then y, then z). "Upright" means
+// roll == pitch == 0: the body's z axis is world z. Upright obstacles take the exact fast paths
+// the scene generators have always used; tilted ones the general 6-DoF paths.
+Eigen::Matrix3d RotationFromRollPitchYaw(double roll_rad, double pitch_rad, double yaw_rad);
+// The inverse, with pitch in [-pi/2, pi/2] (at pitch = +-pi/2, roll is taken as 0).
+Eigen::Vector3d RollPitchYawFromRotation(const Eigen::Matrix3d& R);
+
+// A box with any orientation about its centre (commonly yaw only).
 struct BoxObstacle {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // geometric centre, m
   Eigen::Vector3d size = Eigen::Vector3d::Ones();    // full edge lengths along its own x, y, z, m
   double yaw_rad = 0;                                // rotation about world z
+  double roll_rad = 0;                               // see RotationFromRollPitchYaw
+  double pitch_rad = 0;
+  bool upright() const { return roll_rad == 0 && pitch_rad == 0; }
+  Eigen::Matrix3d rotation() const {
+    return RotationFromRollPitchYaw(roll_rad, pitch_rad, yaw_rad);
+  }
 };
 
-// A vertical cylinder (axis along world z).
+// A cylinder about its own z axis: vertical (world z) when upright, else any orientation.
 struct CylinderObstacle {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // geometric centre, m
   double radius = 0.5;                               // m
-  double height = 1.0;                               // full length along z, m
+  double height = 1.0;                               // full length along its own z, m
+  double roll_rad = 0;                               // see RotationFromRollPitchYaw
+  double pitch_rad = 0;
+  double yaw_rad = 0;  // changes nothing for an upright cylinder
+  bool upright() const { return roll_rad == 0 && pitch_rad == 0; }
+  Eigen::Matrix3d rotation() const {
+    return RotationFromRollPitchYaw(roll_rad, pitch_rad, yaw_rad);
+  }
 };
 
 // A pine-like tree: the union of
@@ -67,14 +88,17 @@ bool ContainsPoint(const Obstacle& obstacle, const Eigen::Vector3d& p);
 
 // Horizontal cross-section at altitude z: signed 2D distance from (x, y) to the obstacle's
 // intersection with the plane at height z (negative inside), or +inf when the obstacle does not
-// reach that altitude. Exact except inside trees (see SignedDistance).
+// reach that altitude. Exact except inside trees (see SignedDistance) and for tilted cylinders,
+// whose section (an ellipse cut by the caps) is the inscribed polygon through 256 boundary
+// points and every cap-chord end: too far by at most 1e-4 x radius / |cos tilt| outside.
 double SignedDistanceAtAltitude(const Obstacle& obstacle, const Eigen::Vector2d& xy, double z);
 
 // Axis-aligned bounding box of the obstacle.
 AlignedBox BoundingBox(const Obstacle& obstacle);
 
 // The footprint: the vertical projection of the obstacle onto the ground plane. Either a disc
-// (cylinders, trees, spheres) or a yawed rectangle (boxes).
+// (upright cylinders, trees, spheres) or a yawed rectangle (upright boxes). For tilted boxes and
+// cylinders it is the axis-aligned rectangle around the projection (a superset of it).
 struct Footprint {
   bool is_disc = true;
   Eigen::Vector2d center = Eigen::Vector2d::Zero();
@@ -87,6 +111,11 @@ Footprint FootprintOf(const Obstacle& obstacle);
 double SignedDistance(const Footprint& footprint, const Eigen::Vector2d& xy);
 // Distance between two footprints' boundaries (0 when they touch or overlap).
 double Gap(const Footprint& a, const Footprint& b);
+
+// The exact outline of the vertical projection for boxes (upright or tilted), as a convex polygon
+// counter-clockwise; tilted cylinders: the hull of 64 points on each cap circle. Empty for the
+// round obstacles whose projection is a disc (use FootprintOf).
+std::vector<Eigen::Vector2d> TopOutline(const Obstacle& obstacle);
 
 // Whole-world queries (minimum over obstacles; +inf for an empty world). These loop over the
 // obstacles with a bounding-box prefilter; for many queries on large worlds use CollisionWorld.

@@ -20,12 +20,17 @@ Obstacle ObstacleFromJson(JsonObjectReader& r) {
     b.center = r.Vector3("center");
     b.size = PositiveVector3(r, "size");
     b.yaw_rad = r.Number("yaw", 0.0);
+    b.roll_rad = r.Number("roll", 0.0);
+    b.pitch_rad = r.Number("pitch", 0.0);
     out = b;
   } else if (type == "cylinder") {
     CylinderObstacle c;
     c.center = r.Vector3("center");
     c.radius = r.PositiveNumber("radius");
     c.height = r.PositiveNumber("height");
+    c.roll_rad = r.Number("roll", 0.0);
+    c.pitch_rad = r.Number("pitch", 0.0);
+    c.yaw_rad = r.Number("yaw", 0.0);
     out = c;
   } else if (type == "tree") {
     TreeObstacle t;
@@ -74,10 +79,19 @@ nlohmann::json ObstacleToJson(const Obstacle& obstacle) {
     j["center"] = ToJson(b->center);
     j["size"] = ToJson(b->size);
     j["yaw"] = b->yaw_rad;
+    if (!b->upright()) {
+      j["roll"] = b->roll_rad;
+      j["pitch"] = b->pitch_rad;
+    }
   } else if (const auto* c = std::get_if<CylinderObstacle>(&obstacle)) {
     j["center"] = ToJson(c->center);
     j["radius"] = c->radius;
     j["height"] = c->height;
+    if (!c->upright()) {
+      j["roll"] = c->roll_rad;
+      j["pitch"] = c->pitch_rad;
+      j["yaw"] = c->yaw_rad;
+    }
   } else if (const auto* t = std::get_if<TreeObstacle>(&obstacle)) {
     j["base"] = ToJson(t->base);
     j["trunk_radius"] = t->trunk_radius;

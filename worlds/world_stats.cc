@@ -86,7 +86,7 @@ WorldStats ComputeWorldStats(const World& world, double grid_step_m) {
         if (xy.x() < b.min.x() || xy.x() > b.max.x() || xy.y() < b.min.y() || xy.y() > b.max.y()) {
           continue;
         }
-        free = SignedDistanceAtAltitude(*cutting[k], xy, s.altitude_m) > 0;
+        free = !ContainsPoint(*cutting[k], Eigen::Vector3d(xy.x(), xy.y(), s.altitude_m));
       }
       ++s.samples;
       if (free) ++s.free_samples;

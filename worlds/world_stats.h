@@ -19,8 +19,8 @@ struct WorldStats {
   AlignedBox bounds;                             // the world's bounds
   std::optional<AlignedBox> obstacle_extent;     // union of the obstacles' bounding boxes
   // The flight plane z = start.z, sampled at the centres of a grid of equal cells, at most
-  // grid_step_m wide, over the x-y rectangle of the bounds; a sample is free when the world's
-  // SignedDistanceAtAltitude there is > 0.
+  // grid_step_m wide, over the x-y rectangle of the bounds; a sample is free when no obstacle
+  // contains it (ContainsPoint).
   double altitude_m = 0;
   double grid_step_m = 0.1;
   int grid_cells_x = 0, grid_cells_y = 0;

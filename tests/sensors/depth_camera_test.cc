@@ -211,6 +211,53 @@ TEST(DepthCameraTest, TreesAndSpheresMatchSphereTracing) {
   ExpectMatchesSphereTracing(w, pitched, 4);
 }
 
+TEST(DepthCameraTest, TiltedBoxesAndCylindersMatchSphereTracing) {
+  worlds::World w;
+  worlds::BoxObstacle b;
+  b.center = Eigen::Vector3d(4, 1, 1.8);
+  b.size = Eigen::Vector3d(2, 0.6, 1.2);
+  b.roll_rad = 0.4;
+  b.pitch_rad = -0.6;
+  b.yaw_rad = 0.9;
+  w.obstacles.push_back(b);
+  worlds::CylinderObstacle c;
+  c.center = Eigen::Vector3d(5, -1.5, 2.2);
+  c.radius = 0.35;
+  c.height = 3;
+  c.roll_rad = 1.1;
+  c.pitch_rad = 0.3;
+  w.obstacles.push_back(c);
+  ExpectMatchesSphereTracing(w, PoseFromYaw({0, 0, 2}, 0), 4);
+  Eigen::Isometry3d pitched = PoseFromYaw({1, 0, 5}, 0);
+  pitched.linear() = pitched.linear() * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY());
+  ExpectMatchesSphereTracing(w, pitched, 4);
+}
+
+TEST(DepthCameraTest, QuarterTurnRollRendersAsTheUprightBoxWithSwappedEdges) {
+  worlds::BoxObstacle rolled;
+  rolled.center = Eigen::Vector3d(4, 0.5, 2);
+  rolled.size = Eigen::Vector3d(1.5, 2.5, 0.8);
+  rolled.roll_rad = kPi / 2;  // local y becomes world z, local z becomes world -y
+  worlds::BoxObstacle upright = rolled;
+  upright.roll_rad = 0;
+  upright.size = Eigen::Vector3d(1.5, 0.8, 2.5);
+  worlds::World a, b;
+  a.obstacles.push_back(rolled);
+  b.obstacles.push_back(upright);
+  const Eigen::Isometry3d T = PoseFromYaw({0, 0, 2}, 0.1);
+  const DepthImage ia = DepthCamera(a).Render(T, 0), ib = DepthCamera(b).Render(T, 0);
+  int hits = 0;
+  for (size_t i = 0; i < ia.depth_m.size(); ++i) {
+    if (std::isinf(ib.depth_m[i])) {
+      ASSERT_TRUE(std::isinf(ia.depth_m[i])) << i;
+    } else {
+      ASSERT_NEAR(ia.depth_m[i], ib.depth_m[i], 1e-5) << i;
+      ++hits;
+    }
+  }
+  EXPECT_GT(hits, 1000);
+}
+
 TEST(DepthCameraTest, GeneratedScenesMatchSphereTracing) {
   for (const char* scene : {"forest", "bricks", "random-9"}) {
     SCOPED_TRACE(scene);

@@ -112,7 +112,7 @@ std::string AllWarnings(const SdfImportResult& r) {
 TEST(SdfImportTest, ConvertsBoxesCylindersSpheresAndReportsTheRest) {
   SdfImportResult r = ImportSdfWorld(WriteFile("test.world", kWorld));
   EXPECT_EQ(r.world.name, "test_world");
-  ASSERT_EQ(r.world.obstacles.size(), 4u);
+  ASSERT_EQ(r.world.obstacles.size(), 5u);
 
   // wall: model yaw 90 deg at (10,0,0); link offset (0,1,0) in the model frame -> (9,0,0);
   // collision offset 1.5 up.
@@ -137,9 +137,17 @@ TEST(SdfImportTest, ConvertsBoxesCylindersSpheresAndReportsTheRest) {
   const auto& ball = std::get<SphereObstacle>(r.world.obstacles[3]);
   EXPECT_NEAR((ball.center - Eigen::Vector3d(6, -2, 4.5)).norm(), 0, 1e-9);
 
-  // The ground plane is skipped silently; the tilted cylinder and the mesh are reported.
+  // fallen log: pitched 90 deg, so its axis lies along world x; 5 m long, radius 0.3.
+  const auto& log = std::get<CylinderObstacle>(r.world.obstacles[4]);
+  EXPECT_FALSE(log.upright());
+  EXPECT_NEAR((log.rotation().col(2).cwiseAbs() - Eigen::Vector3d::UnitX()).norm(), 0, 1e-9);
+  const AlignedBox log_box = BoundingBox(r.world.obstacles[4]);
+  EXPECT_NEAR((log_box.min - Eigen::Vector3d(9.5, 2.7, 0)).norm(), 0, 1e-9);
+  EXPECT_NEAR((log_box.max - Eigen::Vector3d(14.5, 3.3, 0.6)).norm(), 0, 1e-9);
+
+  // The ground plane is skipped silently; the mesh is reported.
   const std::string all = AllWarnings(r);
-  EXPECT_THAT(all, HasSubstr("model fallen_log::link::c: non-vertical cylinder skipped"));
+  EXPECT_THAT(all, ::testing::Not(HasSubstr("fallen_log")));
   EXPECT_THAT(all, HasSubstr("model statue::link::c: mesh geometry skipped"));
   EXPECT_THAT(all, ::testing::Not(HasSubstr("ground_plane")));
   EXPECT_TRUE(r.world.bounds.Contains(r.world.start));
