@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "worlds/triangle_mesh.h"
 
 namespace warmstart::sensors {
 namespace {
@@ -256,6 +257,28 @@ void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
   }
 }
 
+// A mesh as Embree's own triangle geometry (world-frame vertices, stored in float by Embree).
+void AttachTriangles(RTCDevice device, RTCScene scene, const worlds::TriangleMesh& mesh) {
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+      mesh.vertices.size()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+      mesh.triangles.size()));
+  if (vertices && indices) {
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+      for (int a = 0; a < 3; ++a) vertices[3 * i + a] = static_cast<float>(mesh.vertices[i](a));
+    }
+    for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+      for (int a = 0; a < 3; ++a) indices[3 * i + a] = static_cast<unsigned>(mesh.triangles[i](a));
+    }
+  }
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene, geometry);
+  rtcReleaseGeometry(geometry);
+}
+
 void ErrorCallback(void* user, RTCError code, const char* message) {
   auto* text = static_cast<std::string*>(user);
   *text =
@@ -354,6 +377,11 @@ DepthCamera::DepthCamera(const worlds::World& world, CameraConfig config)
     rtcCommitGeometry(geometry);
     rtcAttachGeometry(impl_->scene, geometry);
     rtcReleaseGeometry(geometry);
+  }
+  for (const auto& obstacle : world.obstacles) {
+    if (const auto* mesh = std::get_if<worlds::MeshObstacle>(&obstacle)) {
+      AttachTriangles(impl_->device, impl_->scene, mesh->solid->mesh());
+    }
   }
   rtcCommitScene(impl_->scene);
   if (!impl_->error.empty()) throw std::runtime_error(impl_->error);

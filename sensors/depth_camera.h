@@ -2,8 +2,9 @@
 
 // A pinhole depth camera that ray-casts the exact geometry of a World with Embree 3. Obstacles
 // are Embree user geometries with analytic ray-box, ray-cylinder, ray-cone and ray-sphere
-// intersection, so the depth is exact up to float ray storage (~1e-6 m at 10 m). Embree types
-// stay inside depth_camera.cc.
+// intersection, so the depth is exact up to float ray storage (~1e-6 m at 10 m); meshes are
+// Embree's native triangle geometry (vertices stored in float). Embree types stay inside
+// depth_camera.cc.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

@@ -4,6 +4,7 @@ find_package(sdformat12 REQUIRED)
 add_library(warmstart_worlds
   collision_world.cc
   known_map.cc
+  mesh_obstacle.cc
   problem_file.cc
   scene_generator.cc
   sdf_import.cc

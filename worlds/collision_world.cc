@@ -1,5 +1,6 @@
 #include "worlds/collision_world.h"
 
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/cone.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -12,6 +13,8 @@
 #include <cmath>
 #include <limits>
 
+#include "worlds/triangle_mesh.h"
+
 namespace warmstart::worlds {
 namespace {
 
@@ -19,8 +22,22 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Part {
   std::shared_ptr<fcl::CollisionObjectd> object;
-  AlignedBox box;  // axis-aligned bounds of the part
+  AlignedBox box;                     // axis-aligned bounds of the part
+  const MeshSolid* mesh = nullptr;    // set for a mesh: FCL sees its surface, not its inside
 };
+
+// The mesh's world-frame triangles as an FCL bounding-volume hierarchy.
+std::shared_ptr<fcl::CollisionGeometryd> MeshGeometry(const MeshSolid& solid) {
+  const TriangleMesh& mesh = solid.mesh();
+  std::vector<fcl::Triangle> triangles;
+  triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) triangles.emplace_back(t.x(), t.y(), t.z());
+  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(mesh.vertices.size()));
+  model->addSubModel(mesh.vertices, triangles);
+  model->endModel();
+  return model;
+}
 
 Part MakePart(std::shared_ptr<fcl::CollisionGeometryd> geometry, const Eigen::Vector3d& center,
               const Eigen::Matrix3d& rotation) {
@@ -69,6 +86,11 @@ CollisionWorld::CollisionWorld(const World& world) : world_(world), impl_(new Im
     } else if (const auto* s = std::get_if<SphereObstacle>(&obstacle)) {
       impl_->parts.push_back(MakePart(std::make_shared<fcl::Sphered>(s->radius), s->center,
                                       Eigen::Matrix3d::Identity()));
+    } else if (const auto* m = std::get_if<MeshObstacle>(&obstacle)) {
+      Part part = MakePart(MeshGeometry(*m->solid), Eigen::Vector3d::Zero(),
+                           Eigen::Matrix3d::Identity());
+      part.mesh = m->solid.get();
+      impl_->parts.push_back(std::move(part));
     }
   }
 }
@@ -91,6 +113,7 @@ bool CollisionWorld::SphereCollides(const Eigen::Vector3d& p, double radius_m) c
       T.translation() = p;
       query = std::make_unique<fcl::CollisionObjectd>(sphere, T);
     }
+    if (part.mesh && part.mesh->Contains(p)) return true;  // wholly inside the solid
     fcl::CollisionResultd result;
     if (fcl::collide(part.object.get(), query.get(), request, result) > 0) return true;
   }
@@ -139,11 +162,15 @@ double CollisionWorld::FclDistance(const Eigen::Vector3d& p) const {
   request.enable_signed_distance = true;
   request.gjk_solver_type = fcl::GST_LIBCCD;
   request.distance_tolerance = 1e-9;
+  fcl::DistanceRequestd mesh_request = request;  // FCL's mesh distance is unsigned
+  mesh_request.enable_signed_distance = false;
   double best = kInf;
   for (const auto& part : impl_->parts) {
     fcl::DistanceResultd result;
-    fcl::distance(part.object.get(), &query, request, result);
-    best = std::min(best, result.min_distance + kProbeRadiusM);
+    fcl::distance(part.object.get(), &query, part.mesh ? mesh_request : request, result);
+    double distance = result.min_distance + kProbeRadiusM;
+    if (part.mesh && part.mesh->Contains(p)) distance = -distance;
+    best = std::min(best, distance);
   }
   return best;
 }

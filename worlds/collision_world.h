@@ -1,7 +1,8 @@
 #pragma once
 
 // Ground-truth collision checking against a World's true geometry. Collision queries go through
-// FCL (boxes with yaw, cylinders, cones for tree crowns, spheres); clearance uses the exact
+// FCL (boxes and cylinders in any orientation, cones for tree crowns, spheres, meshes as OBBRSS
+// bounding-volume hierarchies plus their inside test); clearance uses the exact
 // analytic distances of world.h behind a bounding-box prefilter, and FclDistance offers FCL's
 // own distance for cross-checking. All queries are const and thread-safe.
 

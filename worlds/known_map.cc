@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "worlds/collision_world.h"
+#include "worlds/triangle_mesh.h"
 
 namespace warmstart::worlds {
 
@@ -17,14 +18,29 @@ std::unique_ptr<mapping::EsdfMap> MakeKnownMap(const World& world, const KnownMa
   if (config.dimension == 2) geometry.size_cells.z() = 1;
   geometry.Validate();
 
-  const CollisionWorld collision(world);
+  // Meshes are voxelised row by row; every other obstacle is tested at each cell centre.
+  World primitives = world;
+  primitives.obstacles.clear();
+  std::vector<const MeshSolid*> meshes;
+  for (const auto& o : world.obstacles) {
+    if (const auto* m = std::get_if<MeshObstacle>(&o)) {
+      meshes.push_back(m->solid.get());
+    } else {
+      primitives.obstacles.push_back(o);
+    }
+  }
+  const CollisionWorld collision(primitives);
   std::vector<uint8_t> occupied(geometry.num_cells(), 0);
+  for (const MeshSolid* mesh : meshes) {
+    const std::vector<uint8_t> inside = mesh->Voxelise(geometry, config.altitude_m);
+    for (size_t i = 0; i < inside.size(); ++i) occupied[i] |= inside[i];
+  }
   for (int k = 0; k < geometry.size_cells.z(); ++k) {
     for (int j = 0; j < geometry.size_cells.y(); ++j) {
       for (int i = 0; i < geometry.size_cells.x(); ++i) {
         Eigen::Vector3d centre = geometry.CellCenter(i, j, k);
         if (config.dimension == 2) centre.z() = config.altitude_m;
-        occupied[geometry.Index(i, j, k)] = collision.Occupied(centre) ? 1 : 0;
+        if (collision.Occupied(centre)) occupied[geometry.Index(i, j, k)] = 1;
       }
     }
   }

@@ -13,6 +13,7 @@
 #include <sdf/Element.hh>
 #include <sdf/Geometry.hh>
 #include <sdf/Link.hh>
+#include <sdf/Mesh.hh>
 #include <sdf/Model.hh>
 #include <sdf/ParserConfig.hh>
 #include <sdf/Plane.hh>
@@ -24,6 +25,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "worlds/triangle_mesh.h"
 
 namespace warmstart::worlds {
 namespace {
@@ -183,9 +185,42 @@ Eigen::Isometry3d ScaleTranslation(Eigen::Isometry3d T, const Eigen::Vector3d& s
   return T;
 }
 
+// Where a mesh <uri> points: model://NAME/... in the model search path, file://PATH, or a plain
+// path (relative ones against the SDF file that declared the mesh). InputError naming the URI and
+// what was searched when no such file exists.
+std::string ResolveMeshUri(const std::string& world_path, const std::string& uri,
+                           const std::string& declared_in,
+                           const std::vector<ModelSearchDirectory>& search) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> candidates;
+  if (uri.rfind(kModelScheme, 0) == 0) {
+    const std::string rest = uri.substr(std::string(kModelScheme).size());
+    for (const auto& d : search) candidates.push_back((fs::path(d.directory) / rest).string());
+  } else if (uri.find("://") != std::string::npos && uri.rfind("file://", 0) != 0) {
+    throw InputError(world_path + ": mesh <uri> " + uri +
+                     ": expected model://, file:// or a file path (nothing is downloaded)");
+  } else {
+    fs::path file(uri.rfind("file://", 0) == 0 ? uri.substr(7) : uri);
+    if (file.is_relative()) {
+      const fs::path base = fs::path(declared_in.empty() ? world_path : declared_in).parent_path();
+      file = base / file;
+    }
+    candidates.push_back(file.string());
+  }
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c)) return fs::path(c).lexically_normal().string();
+  }
+  std::string text = world_path + ": mesh <uri> " + uri + ": file not found; looked for ";
+  if (candidates.empty()) text += "nothing (no model directory: none given, GAZEBO_MODEL_PATH and SDF_PATH unset)";
+  for (size_t i = 0; i < candidates.size(); ++i) text += (i ? ", " : "") + candidates[i];
+  throw InputError(text);
+}
+
 class Importer {
  public:
-  explicit Importer(SdfImportResult* result) : result_(result) {}
+  Importer(SdfImportResult* result, std::string world_path,
+           std::vector<ModelSearchDirectory> search)
+      : result_(result), world_path_(std::move(world_path)), search_(std::move(search)) {}
 
   // `T_world_parent`: the pose of the world (identity) or of the parent model; `state`: what the
   // saved state says about this model, or null.
@@ -339,10 +374,37 @@ class Importer {
       Warn(where, "non-horizontal plane");
       return;
     }
+    if (type == sdf::GeometryType::MESH && geometry->MeshShape()) {
+      AddMesh(*geometry->MeshShape(), T, scale, where);
+      return;
+    }
     Warn(where, GeometryName(type) + " geometry");
   }
 
+  void AddMesh(const sdf::Mesh& mesh, const Eigen::Isometry3d& T, const Eigen::Vector3d& scale,
+               const std::string& where) {
+    const std::string path = ResolveMeshUri(world_path_, mesh.Uri(), mesh.FilePath(), search_);
+    if (!mesh.Submesh().empty()) {
+      Note(where, "<submesh> " + mesh.Submesh() + " ignored: the whole mesh is used");
+    }
+    const auto s = mesh.Scale();
+    const Eigen::Vector3d mesh_scale = scale.cwiseProduct(Eigen::Vector3d(s.X(), s.Y(), s.Z()));
+    MeshObstacle m;
+    try {
+      m = MakeMeshObstacle(path, "", mesh_scale, T.translation(),
+                           RollPitchYawFromRotation(T.rotation()));
+    } catch (const InputError& e) {
+      throw InputError(world_path_ + ": model " + where + ": mesh <uri> " + mesh.Uri() + ": " +
+                       e.what());
+    }
+    const std::string warning = MeshTopologyWarning(m);
+    if (!warning.empty()) Note(where, warning);
+    result_->world.obstacles.push_back(std::move(m));
+  }
+
   SdfImportResult* result_;
+  std::string world_path_;
+  std::vector<ModelSearchDirectory> search_;
 };
 
 std::string MissingModelMessage(const std::string& path, const std::string& uri,
@@ -424,7 +486,7 @@ SdfImportResult ImportSdfWorld(const std::string& path, const SdfImportOptions& 
   const WorldState state =
       StateReader(path, &result.warnings).Read(sdf_world->Element(), sdf_world->Name());
 
-  Importer importer(&result);
+  Importer importer(&result, path, search);
   for (uint64_t i = 0; i < sdf_world->ModelCount(); ++i) {
     const sdf::Model& model = *sdf_world->ModelByIndex(i);
     if (state.deleted.count(model.Name())) {

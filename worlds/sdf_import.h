@@ -18,9 +18,9 @@ struct SdfImportOptions {
 
 struct SdfImportResult {
   World world;
-  // One line per collision geometry that could not be converted exactly (meshes, non-ground
-  // planes, capsules, ellipsoids, heightmaps, tilted boxes and cylinders), per approximation
-  // (a non-uniform scale of a cylinder or sphere), per part of a saved <state> that names
+  // One line per collision geometry that could not be converted exactly (non-ground planes,
+  // capsules, ellipsoids, heightmaps), per approximation (a non-uniform scale of a cylinder or
+  // sphere, a mesh that is not closed, an ignored <submesh>), per part of a saved <state> that names
   // nothing in the world or is ignored (extra <state> blocks, insertions), and per SDFormat
   // parser error that did not stop the import. Each names the model (and collision) concerned.
   std::vector<std::string> warnings;
@@ -40,9 +40,12 @@ std::vector<ModelSearchDirectory> ModelSearchPath(const SdfImportOptions& option
 
 // Reads the first <world> of an SDFormat file. Each collision of each link of each model
 // (nested models included) becomes an obstacle:
-//   box       -> box (when one of its axes is vertical; yaw from the horizontal axes)
-//   cylinder  -> cylinder (when its axis is vertical)
+//   box       -> box (upright when one of its axes is vertical, yaw from the horizontal axes;
+//                else tilted, roll/pitch/yaw from the resolved rotation)
+//   cylinder  -> cylinder (upright when its axis is vertical, else tilted)
 //   sphere    -> sphere
+//   mesh      -> mesh (<uri> model://NAME/..., file://PATH or a path relative to the SDF file
+//                that declares it; <scale> times the model's state scale)
 // Poses are resolved with libsdformat's frame semantics (`relative_to`, frames, nested models):
 // model in the world (a nested model in its parent model), link in its model, collision in its
 // link. The world's saved <state> (the first one) then places the models as Gazebo classic does
@@ -56,8 +59,8 @@ std::vector<ModelSearchDirectory> ModelSearchPath(const SdfImportOptions& option
 // anything else that cannot be represented is skipped with a warning. start/goal are the scene
 // defaults (0,0,2), (30,0,2); bounds enclose them and all obstacles with a 2 m margin, from z = 0.
 // InputErrors: a file that cannot be read or holds no world; an <include> whose model cannot be
-// found (the message names the URI and every directory searched); a <scale> that is not three
-// numbers > 0.
+// found (the message names the URI and every directory searched); a mesh file that cannot be
+// found (the URI and the paths tried) or read; a <scale> that is not three numbers > 0.
 SdfImportResult ImportSdfWorld(const std::string& path, const SdfImportOptions& options = {});
 
 }  // namespace warmstart::worlds

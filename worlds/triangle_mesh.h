@@ -15,6 +15,7 @@
 
 #include "common/state.h"
 #include "mapping/esdf.h"
+#include "worlds/world.h"
 
 namespace warmstart::worlds {
 
@@ -74,5 +75,16 @@ class MeshSolid {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// Reads `file` (relative paths against `base_directory`; absolute ones as they are), scales and
+// poses it as MeshObstacle describes, and builds its solid. InputError naming the file as
+// written when it cannot be read (see LoadTriangleMesh).
+MeshObstacle MakeMeshObstacle(const std::string& file, const std::string& base_directory,
+                              const Eigen::Vector3d& scale, const Eigen::Vector3d& position,
+                              const Eigen::Vector3d& roll_pitch_yaw_rad);
+
+// A warning for a mesh that is not closed (boundary or non-manifold edges, degenerate
+// triangles), saying how inside/outside is decided for it; empty for a closed mesh.
+std::string MeshTopologyWarning(const MeshObstacle& mesh);
 
 }  // namespace warmstart::worlds

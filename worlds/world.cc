@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "worlds/triangle_mesh.h"
+
 namespace warmstart::worlds {
 namespace {
 
@@ -198,7 +200,8 @@ std::string TypeName(const Obstacle& obstacle) {
   return std::visit(Overloaded{[](const BoxObstacle&) { return std::string("box"); },
                                [](const CylinderObstacle&) { return std::string("cylinder"); },
                                [](const TreeObstacle&) { return std::string("tree"); },
-                               [](const SphereObstacle&) { return std::string("sphere"); }},
+                               [](const SphereObstacle&) { return std::string("sphere"); },
+                               [](const MeshObstacle&) { return std::string("mesh"); }},
                     obstacle);
 }
 
@@ -218,11 +221,13 @@ double SignedDistance(const Obstacle& obstacle, const Eigen::Vector3d& p) {
                                                t.base.z() + t.height, p);
                    return std::min(trunk, crown);
                  },
-                 [&](const SphereObstacle& s) { return (p - s.center).norm() - s.radius; }},
+                 [&](const SphereObstacle& s) { return (p - s.center).norm() - s.radius; },
+                 [&](const MeshObstacle& m) { return m.solid->SignedDistance(p); }},
       obstacle);
 }
 
 bool ContainsPoint(const Obstacle& obstacle, const Eigen::Vector3d& p) {
+  if (const auto* m = std::get_if<MeshObstacle>(&obstacle)) return m->solid->Contains(p);
   return SignedDistance(obstacle, p) <= 0;
 }
 
@@ -257,7 +262,8 @@ double SignedDistanceAtAltitude(const Obstacle& obstacle, const Eigen::Vector2d&
             double dz = z - s.center.z();
             if (std::abs(dz) > s.radius) return kInf;
             return (xy - s.center.head<2>()).norm() - std::sqrt(s.radius * s.radius - dz * dz);
-          }},
+          },
+          [&](const MeshObstacle& m) { return m.solid->SignedDistanceAtAltitude(xy, z); }},
       obstacle);
 }
 
@@ -288,7 +294,8 @@ AlignedBox BoundingBox(const Obstacle& obstacle) {
                  },
                  [](const SphereObstacle& s) {
                    return AlignedBox{s.center.array() - s.radius, s.center.array() + s.radius};
-                 }},
+                 },
+                 [](const MeshObstacle& m) { return m.solid->bounds(); }},
       obstacle);
 }
 
@@ -322,7 +329,8 @@ Footprint FootprintOf(const Obstacle& obstacle) {
                         [&](const SphereObstacle& s) {
                           f.center = s.center.head<2>();
                           f.radius_m = s.radius;
-                        }},
+                        },
+                        [&](const MeshObstacle&) {}},  // handled above
              obstacle);
   return f;
 }
@@ -342,6 +350,8 @@ std::vector<Eigen::Vector2d> TopOutline(const Obstacle& obstacle) {
         points.push_back((c->center + R * local).head<2>());
       }
     }
+  } else if (const auto* m = std::get_if<MeshObstacle>(&obstacle)) {
+    for (const auto& v : m->solid->mesh().vertices) points.push_back(v.head<2>());
   }
   return ConvexHull(std::move(points));
 }

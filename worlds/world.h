@@ -5,6 +5,7 @@
 // shape definitions and distance functions declared here.
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
@@ -67,7 +68,23 @@ struct SphereObstacle {
   double radius = 0.5;  // m
 };
 
-using Obstacle = std::variant<BoxObstacle, CylinderObstacle, TreeObstacle, SphereObstacle>;
+class MeshSolid;  // worlds/triangle_mesh.h
+
+// A triangle mesh read from a file (STL, OBJ, DAE, ... through Assimp): each vertex is scaled
+// per axis in the mesh's own frame, then rotated by (roll, pitch, yaw) and moved to `position`.
+// The solid holds the posed, world-frame triangles and their acceleration structures; copies of
+// the obstacle share it. Build one with MakeMeshObstacle (worlds/triangle_mesh.h).
+struct MeshObstacle {
+  std::string file;                                    // as written (world JSON / SDF URI)
+  std::string resolved_path;                           // the file that was read
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();     // per axis, > 0
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // the mesh frame's origin, world, m
+  double roll_rad = 0, pitch_rad = 0, yaw_rad = 0;     // see RotationFromRollPitchYaw
+  std::shared_ptr<const MeshSolid> solid;
+};
+
+using Obstacle =
+    std::variant<BoxObstacle, CylinderObstacle, TreeObstacle, SphereObstacle, MeshObstacle>;
 
 struct World {
   std::string name;
@@ -77,7 +94,7 @@ struct World {
   std::vector<Obstacle> obstacles;
 };
 
-// "box", "cylinder", "tree" or "sphere".
+// "box", "cylinder", "tree", "sphere" or "mesh".
 std::string TypeName(const Obstacle& obstacle);
 
 // Exact signed Euclidean distance from `p` to the obstacle's surface, negative inside. For a
@@ -88,7 +105,8 @@ bool ContainsPoint(const Obstacle& obstacle, const Eigen::Vector3d& p);
 
 // Horizontal cross-section at altitude z: signed 2D distance from (x, y) to the obstacle's
 // intersection with the plane at height z (negative inside), or +inf when the obstacle does not
-// reach that altitude. Exact except inside trees (see SignedDistance) and for tilted cylinders,
+// reach that altitude. Exact except inside trees (see SignedDistance), for meshes up to their
+// inside test (see MeshSolid), and for tilted cylinders,
 // whose section (an ellipse cut by the caps) is the inscribed polygon through 256 boundary
 // points and every cap-chord end: too far by at most 1e-4 x radius / |cos tilt| outside.
 double SignedDistanceAtAltitude(const Obstacle& obstacle, const Eigen::Vector2d& xy, double z);
@@ -98,7 +116,7 @@ AlignedBox BoundingBox(const Obstacle& obstacle);
 
 // The footprint: the vertical projection of the obstacle onto the ground plane. Either a disc
 // (upright cylinders, trees, spheres) or a yawed rectangle (upright boxes). For tilted boxes and
-// cylinders it is the axis-aligned rectangle around the projection (a superset of it).
+// cylinders, and meshes, it is the axis-aligned rectangle around the projection (a superset).
 struct Footprint {
   bool is_disc = true;
   Eigen::Vector2d center = Eigen::Vector2d::Zero();
@@ -113,7 +131,8 @@ double SignedDistance(const Footprint& footprint, const Eigen::Vector2d& xy);
 double Gap(const Footprint& a, const Footprint& b);
 
 // The exact outline of the vertical projection for boxes (upright or tilted), as a convex polygon
-// counter-clockwise; tilted cylinders: the hull of 64 points on each cap circle. Empty for the
+// counter-clockwise; tilted cylinders: the hull of 64 points on each cap circle; meshes: the hull
+// of their vertices (exact for a convex mesh, a superset otherwise). Empty for the
 // round obstacles whose projection is a disc (use FootprintOf).
 std::vector<Eigen::Vector2d> TopOutline(const Obstacle& obstacle);
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <filesystem>
 
+#include "worlds/triangle_mesh.h"
 #include "worlds/world_json.h"
 
 namespace warmstart::worlds {
@@ -17,7 +18,15 @@ bool IsSdfWorldFile(const std::string& path) {
 
 World LoadWorldFile(const std::string& path, const SdfImportOptions& options,
                     std::vector<std::string>* warnings) {
-  if (!IsSdfWorldFile(path)) return LoadWorld(path);
+  if (!IsSdfWorldFile(path)) {
+    World world = LoadWorld(path);
+    for (size_t i = 0; i < world.obstacles.size() && warnings; ++i) {
+      const auto* mesh = std::get_if<MeshObstacle>(&world.obstacles[i]);
+      const std::string warning = mesh ? MeshTopologyWarning(*mesh) : "";
+      if (!warning.empty()) warnings->push_back("obstacles[" + std::to_string(i) + "]: " + warning);
+    }
+    return world;
+  }
   SdfImportResult result = ImportSdfWorld(path, options);
   if (warnings) warnings->insert(warnings->end(), result.warnings.begin(), result.warnings.end());
   return std::move(result.world);

@@ -1,6 +1,10 @@
 #include "worlds/world_json.h"
 
+#include <filesystem>
+
+#include "common/error.h"
 #include "common/json_reader.h"
+#include "worlds/triangle_mesh.h"
 
 namespace warmstart::worlds {
 namespace {
@@ -11,9 +15,23 @@ Eigen::Vector3d PositiveVector3(JsonObjectReader& r, const std::string& key) {
   return v;
 }
 
-Obstacle ObstacleFromJson(JsonObjectReader& r) {
+MeshObstacle MeshFromJson(JsonObjectReader& r, const std::string& source) {
+  const std::string file = r.String("file");
+  const Eigen::Vector3d scale = r.Has("scale") ? PositiveVector3(r, "scale") : Eigen::Vector3d::Ones();
+  const Eigen::Vector3d position = r.Vector3("position");
+  const Eigen::Vector3d rpy(r.Number("roll", 0.0), r.Number("pitch", 0.0), r.Number("yaw", 0.0));
+  // Relative mesh paths are relative to the world file.
+  const std::string base = std::filesystem::path(source).parent_path().string();
+  try {
+    return MakeMeshObstacle(file, base, scale, position, rpy);
+  } catch (const InputError& e) {
+    throw InputError(r.source() + ": " + r.KeyPath("file") + ": " + e.what());
+  }
+}
+
+Obstacle ObstacleFromJson(JsonObjectReader& r, const std::string& source) {
   r.String("type");  // required
-  std::string type = r.Choice("type", {"box", "cylinder", "tree", "sphere"}, "");
+  std::string type = r.Choice("type", {"box", "cylinder", "tree", "sphere", "mesh"}, "");
   Obstacle out;
   if (type == "box") {
     BoxObstacle b;
@@ -39,6 +57,8 @@ Obstacle ObstacleFromJson(JsonObjectReader& r) {
     t.height = r.PositiveNumber("height");
     t.crown_radius = r.PositiveNumber("crown_radius");
     out = t;
+  } else if (type == "mesh") {
+    out = MeshFromJson(r, source);
   } else {
     SphereObstacle s;
     s.center = r.Vector3("center");
@@ -67,7 +87,7 @@ World WorldFromJson(const nlohmann::json& json, const std::string& source) {
     }
     b.ExpectNoUnknownKeys();
   }
-  for (auto& o : r.ObjectArray("obstacles")) world.obstacles.push_back(ObstacleFromJson(o));
+  for (auto& o : r.ObjectArray("obstacles")) world.obstacles.push_back(ObstacleFromJson(o, source));
   r.ExpectNoUnknownKeys();
   return world;
 }
@@ -100,6 +120,13 @@ nlohmann::json ObstacleToJson(const Obstacle& obstacle) {
   } else if (const auto* s = std::get_if<SphereObstacle>(&obstacle)) {
     j["center"] = ToJson(s->center);
     j["radius"] = s->radius;
+  } else if (const auto* m = std::get_if<MeshObstacle>(&obstacle)) {
+    j["file"] = m->file;
+    j["scale"] = ToJson(m->scale);
+    j["position"] = ToJson(m->position);
+    j["roll"] = m->roll_rad;
+    j["pitch"] = m->pitch_rad;
+    j["yaw"] = m->yaw_rad;
   }
   return j;
 }

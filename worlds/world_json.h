@@ -10,9 +10,14 @@
 //     {"type": "box", "center": [x, y, z], "size": [sx, sy, sz], "yaw": rad},   (yaw optional, 0)
 //     {"type": "cylinder", "center": [x, y, z], "radius": r, "height": h},
 //     {"type": "tree", "base": [x, y, z], "trunk_radius": r, "height": h, "crown_radius": R},
-//     {"type": "sphere", "center": [x, y, z], "radius": r}
+//     {"type": "sphere", "center": [x, y, z], "radius": r},
+//     {"type": "mesh", "file": "trees/pine.stl", "scale": [sx, sy, sz], "position": [x, y, z],
+//      "roll": rad, "pitch": rad, "yaw": rad}
 //   ]
 // }
+// Boxes also take "roll" and "pitch", cylinders "roll", "pitch" and "yaw" (all optional, 0; see
+// RotationFromRollPitchYaw). A mesh file is read when the world is (relative paths against the
+// world file's directory); "scale" defaults to [1, 1, 1] and the angles to 0.
 // Centres are geometric centres. Reading is strict: unknown keys, wrong types, non-finite
 // numbers, sizes <= 0 and bounds with min > max are InputErrors naming the source and the key.
 

@@ -100,6 +100,7 @@ Eigen::Vector3d ReferencePoint(const Obstacle& obstacle) {
   if (const auto* t = std::get_if<TreeObstacle>(&obstacle)) return t->base;
   if (const auto* b = std::get_if<BoxObstacle>(&obstacle)) return b->center;
   if (const auto* c = std::get_if<CylinderObstacle>(&obstacle)) return c->center;
+  if (const auto* m = std::get_if<MeshObstacle>(&obstacle)) return m->position;
   return std::get<SphereObstacle>(obstacle).center;
 }
 
@@ -110,6 +111,9 @@ std::vector<double> Dimensions(const Obstacle& obstacle) {
   if (const auto* c = std::get_if<CylinderObstacle>(&obstacle)) return {c->radius, c->height};
   if (const auto* t = std::get_if<TreeObstacle>(&obstacle)) {
     return {t->trunk_radius, t->height, t->crown_radius};
+  }
+  if (const auto* m = std::get_if<MeshObstacle>(&obstacle)) {
+    return {m->scale.x(), m->scale.y(), m->scale.z()};
   }
   return {std::get<SphereObstacle>(obstacle).radius};
 }

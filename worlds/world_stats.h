@@ -34,7 +34,8 @@ WorldStats ComputeWorldStats(const World& world, double grid_step_m = 0.1);
 // The point that locates an obstacle: the centre (a box, cylinder, sphere) or a tree's base.
 Eigen::Vector3d ReferencePoint(const Obstacle& obstacle);
 // The obstacle's dimensions in metres: box [sx, sy, sz], cylinder [radius, height], tree
-// [trunk_radius, height, crown_radius], sphere [radius].
+// [trunk_radius, height, crown_radius], sphere [radius], mesh [its scale].
+// A mesh's reference point is its position (the mesh frame's origin).
 std::vector<double> Dimensions(const Obstacle& obstacle);
 
 // One obstacle of world A and the obstacle of world B it was matched with.

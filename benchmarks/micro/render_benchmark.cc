@@ -1,10 +1,87 @@
-// Depth rendering throughput: 640x480 of the poles scene from the start looking at the goal.
+// Depth rendering throughput: 640x480 of the poles scene from the start looking at the goal,
+// and of a 200,000-triangle mesh forest.
 #include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <memory>
 
 #include "sensors/depth_camera.h"
 #include "worlds/scene_generator.h"
+#include "worlds/triangle_mesh.h"
 
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A closed UV sphere of radius r at c: `slices` around, `stacks` from pole to pole,
+// 2 * slices * (stacks - 1) triangles.
+void AddUvSphere(const Eigen::Vector3d& c, double r, int slices, int stacks,
+                 warmstart::worlds::TriangleMesh* mesh) {
+  const int first = static_cast<int>(mesh->vertices.size());
+  mesh->vertices.push_back(c + Eigen::Vector3d(0, 0, -r));
+  for (int i = 1; i < stacks; ++i) {
+    const double theta = kPi * i / stacks;
+    for (int j = 0; j < slices; ++j) {
+      const double phi = 2 * kPi * j / slices;
+      mesh->vertices.push_back(c + r * Eigen::Vector3d(std::sin(theta) * std::cos(phi),
+                                                       std::sin(theta) * std::sin(phi),
+                                                       -std::cos(theta)));
+    }
+  }
+  mesh->vertices.push_back(c + Eigen::Vector3d(0, 0, r));
+  const int top = static_cast<int>(mesh->vertices.size()) - 1;
+  auto ring = [&](int i, int j) { return first + 1 + (i - 1) * slices + (j % slices); };
+  for (int j = 0; j < slices; ++j) {
+    mesh->triangles.emplace_back(first, ring(1, j + 1), ring(1, j));
+    mesh->triangles.emplace_back(top, ring(stacks - 1, j), ring(stacks - 1, j + 1));
+  }
+  for (int i = 1; i + 1 < stacks; ++i) {
+    for (int j = 0; j < slices; ++j) {
+      mesh->triangles.emplace_back(ring(i, j), ring(i, j + 1), ring(i + 1, j + 1));
+      mesh->triangles.emplace_back(ring(i, j), ring(i + 1, j + 1), ring(i + 1, j));
+    }
+  }
+}
+
+// 100 spheres of 2,000 triangles each (200,000 in all) on a 10 x 10 grid ahead of the camera.
+warmstart::worlds::World MeshForest() {
+  warmstart::worlds::TriangleMesh mesh;
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) {
+      AddUvSphere(Eigen::Vector3d(3 + 3.0 * i, -13.5 + 3.0 * j, 2), 1.0, 40, 26, &mesh);
+    }
+  }
+  warmstart::worlds::MeshObstacle obstacle;
+  obstacle.file = "in-memory forest";
+  obstacle.solid = std::make_shared<const warmstart::worlds::MeshSolid>(std::move(mesh));
+  warmstart::worlds::World world;
+  world.obstacles.push_back(obstacle);
+  return world;
+}
+
+void BM_RenderMeshForest640x480(benchmark::State& state) {
+  const warmstart::worlds::World world = MeshForest();
+  warmstart::sensors::CameraConfig config;
+  config.num_threads = static_cast<int>(state.range(0));
+  warmstart::sensors::DepthCamera camera(world, config);
+  const Eigen::Isometry3d pose = warmstart::sensors::PoseFromYaw(Eigen::Vector3d(0, 0, 2), 0);
+  double hit_fraction = 0;
+  for (auto _ : state) {
+    warmstart::DepthImage image = camera.Render(pose, 0.0);
+    hit_fraction = warmstart::sensors::HitFraction(image);
+    benchmark::DoNotOptimize(image.depth_m.data());
+  }
+  state.counters["triangles"] = static_cast<double>(
+      std::get<warmstart::worlds::MeshObstacle>(world.obstacles[0]).solid->mesh().triangles.size());
+  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["hit_fraction"] = hit_fraction;
+}
+BENCHMARK(BM_RenderMeshForest640x480)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_RenderPoles640x480(benchmark::State& state) {
   const warmstart::worlds::World world = warmstart::worlds::GenerateScene("poles", 1);

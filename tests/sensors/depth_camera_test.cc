@@ -7,7 +7,9 @@
 #include <functional>
 
 #include "common/error.h"
+#include "tests/support/cube_mesh.h"
 #include "worlds/scene_generator.h"
+#include "worlds/triangle_mesh.h"
 
 namespace warmstart::sensors {
 namespace {
@@ -256,6 +258,36 @@ TEST(DepthCameraTest, QuarterTurnRollRendersAsTheUprightBoxWithSwappedEdges) {
     }
   }
   EXPECT_GT(hits, 1000);
+}
+
+TEST(DepthCameraTest, MeshCubeRendersAsTheAnalyticBox) {
+  const std::string dir = ::testing::TempDir() + "/depth_camera_test_mesh";
+  testing::WriteUnitCubeObj(dir + "/cube.obj");
+  const Eigen::Vector3d rpy(0.3, -0.2, 0.8), center(4, 0.5, 2), size(2, 1, 1.5);
+  worlds::World mesh_world, box_world;
+  mesh_world.obstacles.push_back(worlds::MakeMeshObstacle("cube.obj", dir, size, center, rpy));
+  worlds::BoxObstacle b;
+  b.center = center;
+  b.size = size;
+  b.roll_rad = rpy.x();
+  b.pitch_rad = rpy.y();
+  b.yaw_rad = rpy.z();
+  box_world.obstacles.push_back(b);
+  const Eigen::Isometry3d T = PoseFromYaw({0, 0, 2}, 0.1);
+  const DepthImage mesh_image = DepthCamera(mesh_world).Render(T, 0);
+  const DepthImage box_image = DepthCamera(box_world).Render(T, 0);
+  int both = 0, silhouette = 0;
+  for (size_t i = 0; i < box_image.depth_m.size(); ++i) {
+    const bool a = std::isfinite(mesh_image.depth_m[i]), c = std::isfinite(box_image.depth_m[i]);
+    if (a && c) {
+      ASSERT_NEAR(mesh_image.depth_m[i], box_image.depth_m[i], 1e-4) << i;
+      ++both;
+    } else if (a != c) {
+      ++silhouette;  // float triangles vs double slabs on the outline
+    }
+  }
+  EXPECT_GT(both, 10000);
+  EXPECT_LT(silhouette, both / 500);
 }
 
 TEST(DepthCameraTest, GeneratedScenesMatchSphereTracing) {

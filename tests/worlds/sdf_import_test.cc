@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "tests/support/cube_mesh.h"
 #include "tests/support/my_box_model.h"
 #include "tests/support/error_of.h"
 #include "worlds/world_json.h"
@@ -80,7 +81,7 @@ constexpr char kWorld[] = R"(<?xml version="1.0"?>
       <static>true</static>
       <link name="link">
         <collision name="c">
-          <geometry><mesh><uri>file:///nonexistent/statue.dae</uri></mesh></geometry>
+          <geometry><mesh><uri>meshes/statue.obj</uri><scale>1 1 4</scale></mesh></geometry>
         </collision>
       </link>
     </model>
@@ -109,10 +110,12 @@ std::string AllWarnings(const SdfImportResult& r) {
   return all;
 }
 
-TEST(SdfImportTest, ConvertsBoxesCylindersSpheresAndReportsTheRest) {
-  SdfImportResult r = ImportSdfWorld(WriteFile("test.world", kWorld));
+TEST(SdfImportTest, ConvertsBoxesCylindersSpheresMeshesAndReportsTheRest) {
+  const std::string world_file = WriteFile("test.world", kWorld);
+  testing::WriteUnitCubeObj(TestDir() + "/meshes/statue.obj");
+  SdfImportResult r = ImportSdfWorld(world_file);
   EXPECT_EQ(r.world.name, "test_world");
-  ASSERT_EQ(r.world.obstacles.size(), 5u);
+  ASSERT_EQ(r.world.obstacles.size(), 6u);
 
   // wall: model yaw 90 deg at (10,0,0); link offset (0,1,0) in the model frame -> (9,0,0);
   // collision offset 1.5 up.
@@ -145,10 +148,14 @@ TEST(SdfImportTest, ConvertsBoxesCylindersSpheresAndReportsTheRest) {
   EXPECT_NEAR((log_box.min - Eigen::Vector3d(9.5, 2.7, 0)).norm(), 0, 1e-9);
   EXPECT_NEAR((log_box.max - Eigen::Vector3d(14.5, 3.3, 0.6)).norm(), 0, 1e-9);
 
-  // The ground plane is skipped silently; the mesh is reported.
+  // statue: the unit cube mesh, stretched to 4 m tall, relative to the world file.
+  const auto& statue = std::get<MeshObstacle>(r.world.obstacles[5]);
+  EXPECT_NEAR(BoundingBox(statue).max.z() - BoundingBox(statue).min.z(), 4.0, 1e-9);
+
+  // The ground plane is skipped silently; nothing else is reported.
   const std::string all = AllWarnings(r);
   EXPECT_THAT(all, ::testing::Not(HasSubstr("fallen_log")));
-  EXPECT_THAT(all, HasSubstr("model statue::link::c: mesh geometry skipped"));
+  EXPECT_THAT(all, ::testing::Not(HasSubstr("statue")));
   EXPECT_THAT(all, ::testing::Not(HasSubstr("ground_plane")));
   EXPECT_TRUE(r.world.bounds.Contains(r.world.start));
   EXPECT_TRUE(r.world.bounds.Contains(Eigen::Vector3d(9, 0, 3)));
