@@ -1,5 +1,6 @@
 find_package(fcl REQUIRED)
 find_package(sdformat12 REQUIRED)
+find_package(assimp REQUIRED)
 
 add_library(warmstart_worlds
   collision_world.cc
@@ -8,10 +9,12 @@ add_library(warmstart_worlds
   scene_generator.cc
   sdf_import.cc
   top_view_svg.cc
+  triangle_mesh.cc
   world.cc
   world_file.cc
   world_json.cc
   world_stats.cc
 )
 target_include_directories(warmstart_worlds PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(warmstart_worlds PUBLIC warmstart_common warmstart_mapping PRIVATE fcl sdformat12::sdformat12)
+target_link_libraries(warmstart_worlds PUBLIC warmstart_common warmstart_mapping
+                      PRIVATE fcl sdformat12::sdformat12 assimp::assimp)

@@ -26,7 +26,8 @@ struct TriangleMesh {
 
 // Reads every mesh of the file's scene with node transforms applied, then multiplies each vertex
 // by `scale` (per axis). InputError naming the file when it cannot be read, holds no triangle,
-// or a scale component is not > 0.
+// or a scale component is not > 0. COLLADA's <unit> applies, its <up_axis> does not (vertices
+// keep the file's axes, as in STL and OBJ).
 TriangleMesh LoadTriangleMesh(const std::string& path, const Eigen::Vector3d& scale);
 
 // Applies a rigid transform to every vertex.

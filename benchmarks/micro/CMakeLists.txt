@@ -18,6 +18,7 @@ endif()
 if(TARGET warmstart_worlds)
   warmstart_add_benchmark(collision_world_benchmark collision_world_benchmark.cc
                           LIBS warmstart_worlds)
+  warmstart_add_benchmark(mesh_benchmark mesh_benchmark.cc LIBS warmstart_worlds)
 endif()
 
 if(TARGET warmstart_mapping)
