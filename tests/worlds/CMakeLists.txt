@@ -9,3 +9,4 @@ warmstart_add_test(world_file_test world_file_test.cc LIBS warmstart_worlds GTes
 warmstart_add_test(world_stats_test world_stats_test.cc LIBS warmstart_worlds GTest::gmock)
 warmstart_add_test(tilted_obstacle_test tilted_obstacle_test.cc LIBS warmstart_worlds GTest::gmock)
 warmstart_add_test(mesh_obstacle_test mesh_obstacle_test.cc LIBS warmstart_worlds GTest::gmock)
+warmstart_add_test(triangle_mesh_test triangle_mesh_test.cc LIBS warmstart_worlds)
