@@ -274,6 +274,7 @@ void AttachTriangles(RTCDevice device, RTCScene scene, const worlds::TriangleMes
       for (int a = 0; a < 3; ++a) indices[3 * i + a] = static_cast<unsigned>(mesh.triangles[i](a));
     }
   }
+  rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_HIGH);
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(scene, geometry);
   rtcReleaseGeometry(geometry);
@@ -412,7 +413,7 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
   RTCScene scene = impl_->scene;
   float* out = image.depth_m.data();
 
-  constexpr int kPacket = 8;
+  constexpr int kPacket = 16;
   constexpr int kRowsPerBlock = 8;
   const int blocks = (height + kRowsPerBlock - 1) / kRowsPerBlock;
   const int threads = std::min(config_.num_threads, blocks);
@@ -421,8 +422,8 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    RTCRayHit8 packet;
-    alignas(32) int valid[kPacket];
+    RTCRayHit16 packet;
+    alignas(64) int valid[kPacket];
     for (int block = first_block; block < blocks; block += threads) {
       for (int v = block * kRowsPerBlock; v < std::min(height, (block + 1) * kRowsPerBlock); ++v) {
         const Eigen::Vector3d row_dir =
@@ -448,7 +449,7 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
             packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
             packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
           }
-          rtcIntersect8(valid, scene, &context, &packet);
+          rtcIntersect16(valid, scene, &context, &packet);
           for (int i = 0; i < kPacket && u0 + i < width; ++i) {
             if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
               out[static_cast<size_t>(v) * width + u0 + i] = packet.ray.tfar[i];

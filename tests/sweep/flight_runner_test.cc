@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "tests/support/cube_mesh.h"
 #include "tests/support/error_of.h"
 #include "tests/support/my_box_model.h"
 
@@ -38,6 +39,7 @@ void Write(const std::string& path, const std::string& text) {
 // saved state, and a mesh the importer skips with a warning.
 void WriteGazeboScene(const std::string& dir) {
   testing::WriteMyBoxModel(dir + "/models");
+  testing::WriteUnitCubeObj(dir + "/gz/meshes/statue.obj", /*drop_top=*/true);  // open: a warning
   Write(dir + "/gz/saved.world", R"(<?xml version="1.0"?>
 <sdf version="1.6">
   <world name="saved">
@@ -46,7 +48,7 @@ void WriteGazeboScene(const std::string& dir) {
     <model name="statue">
       <static>true</static>
       <link name="link">
-        <collision name="c"><geometry><mesh><uri>file:///nowhere/statue.dae</uri></mesh></geometry></collision>
+        <collision name="c"><geometry><mesh><uri>meshes/statue.obj</uri></mesh></geometry></collision>
       </link>
     </model>
     <state world_name="saved">
@@ -71,7 +73,8 @@ TEST(SweepWorldFileTest, ASweepOverASavedGazeboWorldLoadsAndExpands) {
 
   std::vector<std::string> warnings;
   const worlds::World world = WorldOfRun(runs[3], config.source, &warnings);
-  ASSERT_EQ(world.obstacles.size(), 2u);
+  ASSERT_EQ(world.obstacles.size(), 3u);
+  EXPECT_EQ(worlds::TypeName(world.obstacles[2]), "mesh");
   EXPECT_NEAR(
       (std::get<worlds::BoxObstacle>(world.obstacles[0]).center - Eigen::Vector3d(4, 1, 1)).norm(),
       0, 1e-9);
@@ -84,12 +87,13 @@ TEST(SweepWorldFileTest, ASweepOverASavedGazeboWorldLoadsAndExpands) {
   ::testing::internal::CaptureStderr();
   const std::shared_ptr<const SceneWorlds> loaded = CheckSceneWorlds(config);
   const std::string printed = ::testing::internal::GetCapturedStderr();
-  EXPECT_THAT(printed, HasSubstr("warning: " + runs[0].scene.world_file +
-                                 ": model statue::link::c: mesh geometry skipped\n"));
+  EXPECT_THAT(printed,
+              HasSubstr("warning: " + runs[0].scene.world_file + ": model statue::link::c: mesh "));
+  EXPECT_THAT(printed, HasSubstr("statue.obj is not closed"));
   EXPECT_EQ(printed.find("warning:"), printed.rfind("warning:"));
   // The runs take the loaded world.
   ASSERT_EQ(loaded->count("saved"), 1u);
-  EXPECT_EQ(WorldOfRun(runs[1], config.source, *loaded).obstacles.size(), 2u);
+  EXPECT_EQ(WorldOfRun(runs[1], config.source, *loaded).obstacles.size(), 3u);
 }
 
 TEST(SweepWorldFileTest, AModelPathThatLacksTheModelFailsBeforeAnyRun) {

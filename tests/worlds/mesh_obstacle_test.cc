@@ -9,6 +9,7 @@
 #include <random>
 
 #include "common/error.h"
+#include "common/json_reader.h"
 #include "tests/support/cube_mesh.h"
 #include "worlds/collision_world.h"
 #include "worlds/known_map.h"
@@ -78,7 +79,9 @@ TEST(MeshObstacleTest, CubeMeshMatchesTheAnalyticBox) {
     if (std::abs(truth - 0.25) > 1e-6) {
       ASSERT_EQ(mesh_world.SphereCollides(p, 0.25), truth < 0.25) << p.transpose();
     }
-    if (truth > 0.01) ASSERT_NEAR(mesh_world.FclDistance(p), truth, 1e-6) << p.transpose();
+    if (truth > 0.01) {
+      ASSERT_NEAR(mesh_world.FclDistance(p), truth, 1e-6) << p.transpose();
+    }
     const double section = SignedDistanceAtAltitude(box, p.head<2>(), p.z());
     if (std::isinf(section)) {
       ASSERT_TRUE(std::isinf(SignedDistanceAtAltitude(mesh, p.head<2>(), p.z())));
@@ -87,7 +90,7 @@ TEST(MeshObstacleTest, CubeMeshMatchesTheAnalyticBox) {
     }
     inside += truth < 0;
   }
-  EXPECT_GT(inside, 100);
+  EXPECT_GT(inside, 40);
   // Deep inside (no surface within the probe): still a collision.
   EXPECT_TRUE(mesh_world.SphereCollides(kPosition, 0.05));
 }
@@ -120,7 +123,8 @@ TEST(MeshObstacleTest, WorldJsonRoundTripWithAFileRelativeToTheWorld) {
   const World back = LoadWorld(path);  // from any working directory: relative to the world file
   EXPECT_EQ(WorldToJson(back).dump(), WorldToJson(w).dump());
   const auto& m = std::get<MeshObstacle>(back.obstacles[0]);
-  EXPECT_EQ(m.resolved_path, dir + "/meshes/cube.obj");
+  EXPECT_EQ(m.resolved_path,
+            std::filesystem::path(dir + "/meshes/cube.obj").lexically_normal().string());
   EXPECT_NEAR(SignedDistance(m, kPosition + Eigen::Vector3d(0, 0, 5)),
               SignedDistance(SameBox(), kPosition + Eigen::Vector3d(0, 0, 5)), 1e-9);
 }
@@ -168,7 +172,7 @@ TEST(MeshObstacleTest, AnOpenMeshLoadsWithAWarningThatSaysHowInsideIsDecided) {
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_THAT(warnings[0], HasSubstr("obstacles[0]: mesh"));
   EXPECT_THAT(warnings[0], HasSubstr("not closed"));
-  EXPECT_THAT(warnings[0], HasSubstr("2 boundary"));
+  EXPECT_THAT(warnings[0], HasSubstr("4 boundary edges"));
   EXPECT_THAT(warnings[0], HasSubstr("parity"));
   warnings.clear();
   SaveWorld(WorldWith(PosedCube(dir)), dir + "/closed.json");

@@ -30,7 +30,7 @@ constexpr char kSdf[] = R"(<?xml version="1.0"?>
       <pose>4 0 1 0 0 0</pose>
       <link name="link">
         <collision name="c"><geometry><box><size>1 1 2</size></box></geometry></collision>
-        <collision name="m"><geometry><mesh><uri>file:///nowhere.dae</uri></mesh></geometry></collision>
+        <collision name="m"><geometry><plane><normal>1 0 0</normal></plane></geometry></collision>
       </link>
     </model>
   </world>
@@ -50,7 +50,7 @@ TEST(WorldFileTest, DispatchesByExtension) {
     EXPECT_EQ(w.name, "one_box");
     ASSERT_EQ(w.obstacles.size(), 1u);
     ASSERT_EQ(warnings.size(), 1u);
-    EXPECT_THAT(warnings[0], HasSubstr("model box::link::m: mesh geometry skipped"));
+    EXPECT_THAT(warnings[0], HasSubstr("model box::link::m: non-horizontal plane skipped"));
   }
   const std::string json =
       WriteFile("one.json", WorldToJson(LoadWorldFile(WriteFile("two.world", kSdf))).dump());

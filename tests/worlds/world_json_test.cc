@@ -103,7 +103,7 @@ TEST(WorldJsonTest, MalformedInputNamesFileAndKey) {
               HasSubstr("w.json: obstacles[0].yaw: expected a finite number"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["obstacles"][0]["type"] = "cone"; }),
               HasSubstr("obstacles[0].type: expected one of \"box\", \"cylinder\", \"tree\", "
-                        "\"sphere\", got \"cone\""));
+                        "\"sphere\", \"mesh\", got \"cone\""));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["obstacles"][0].erase("type"); }),
               HasSubstr("obstacles[0].type: required key is missing"));
   EXPECT_THAT(error_with([](nlohmann::json& j) { j["schema"] = "warmstart.world/2"; }),
