@@ -43,7 +43,8 @@ void AddUvSphere(const Eigen::Vector3d& c, double r, int slices, int stacks,
   }
 }
 
-// 100 spheres of 2,000 triangles each (200,000 in all) on a 10 x 10 grid ahead of the camera.
+// 100 spheres of 2,000 triangles each (200,000 in all) on a 10 x 10 grid ahead of the camera,
+// plus the primitives of the poles scene (analytic user geometry in the same Embree scene).
 warmstart::worlds::World MeshForest() {
   warmstart::worlds::TriangleMesh mesh;
   for (int i = 0; i < 10; ++i) {
@@ -54,7 +55,7 @@ warmstart::worlds::World MeshForest() {
   warmstart::worlds::MeshObstacle obstacle;
   obstacle.file = "in-memory forest";
   obstacle.solid = std::make_shared<const warmstart::worlds::MeshSolid>(std::move(mesh));
-  warmstart::worlds::World world;
+  warmstart::worlds::World world = warmstart::worlds::GenerateScene("poles", 1);
   world.obstacles.push_back(obstacle);
   return world;
 }
@@ -72,7 +73,7 @@ void BM_RenderMeshForest640x480(benchmark::State& state) {
     benchmark::DoNotOptimize(image.depth_m.data());
   }
   state.counters["triangles"] = static_cast<double>(
-      std::get<warmstart::worlds::MeshObstacle>(world.obstacles[0]).solid->mesh().triangles.size());
+      std::get<warmstart::worlds::MeshObstacle>(world.obstacles.back()).solid->mesh().triangles.size());
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["hit_fraction"] = hit_fraction;
 }

@@ -280,7 +280,7 @@ TEST(DepthCameraTest, MeshCubeRendersAsTheAnalyticBox) {
   for (size_t i = 0; i < box_image.depth_m.size(); ++i) {
     const bool a = std::isfinite(mesh_image.depth_m[i]), c = std::isfinite(box_image.depth_m[i]);
     if (a && c) {
-      ASSERT_NEAR(mesh_image.depth_m[i], box_image.depth_m[i], 1e-4) << i;
+      ASSERT_NEAR(mesh_image.depth_m[i], box_image.depth_m[i], 1e-5) << i;  // float vertices
       ++both;
     } else if (a != c) {
       ++silhouette;  // float triangles vs double slabs on the outline

@@ -619,5 +619,24 @@ TEST(SdfImportTest, ImportedWorldsSurviveAJsonRoundTrip) {
   ASSERT_EQ(back.obstacles.size(), r.world.obstacles.size());
 }
 
+TEST(SdfImportTest, TiltedPrimitivesAndMeshesSurviveAJsonRoundTrip) {
+  const std::string world_file = WriteFile("test.world", kWorld);
+  testing::WriteUnitCubeObj(TestDir() + "/meshes/statue.obj");
+  const SdfImportResult r = ImportSdfWorld(world_file);
+  const std::string path = TestDir() + "/elsewhere/test.world.json";  // mesh paths are absolute
+  std::filesystem::create_directories(TestDir() + "/elsewhere");
+  SaveWorld(r.world, path);
+  const World back = LoadWorld(path);
+  EXPECT_EQ(WorldToJson(back).dump(), WorldToJson(r.world).dump());
+  ASSERT_EQ(back.obstacles.size(), r.world.obstacles.size());
+  for (size_t i = 0; i < back.obstacles.size(); ++i) {
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(12, 3, 0.5), Eigen::Vector3d(1, 1, 2),
+                                     Eigen::Vector3d(9, 0, 3)}) {
+      EXPECT_DOUBLE_EQ(SignedDistance(back.obstacles[i], p), SignedDistance(r.world.obstacles[i], p))
+          << TypeName(back.obstacles[i]);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace warmstart::worlds
