@@ -424,28 +424,38 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit16 packet;
     alignas(64) int valid[kPacket];
+    // Per ray only the direction, tfar and the hit ids change; the rest is set once.
+    for (int i = 0; i < kPacket; ++i) {
+      packet.ray.org_x[i] = origin.x();
+      packet.ray.org_y[i] = origin.y();
+      packet.ray.org_z[i] = origin.z();
+      packet.ray.tnear[i] = tnear;
+      packet.ray.time[i] = 0;
+      packet.ray.mask[i] = 0xFFFFFFFFu;
+      packet.ray.id[i] = static_cast<unsigned>(i);
+      packet.ray.flags[i] = 0;
+    }
+    // One row's directions, padded to whole packets (the padding rays are invalid).
+    const int padded_width = (width + kPacket - 1) / kPacket * kPacket;
+    std::vector<float> row_x(padded_width), row_y(padded_width), row_z(padded_width);
+    const Eigen::Vector3d du = R.col(0) * inv_fx;
     for (int block = first_block; block < blocks; block += threads) {
       for (int v = block * kRowsPerBlock; v < std::min(height, (block + 1) * kRowsPerBlock); ++v) {
         const Eigen::Vector3d row_dir =
             R * Eigen::Vector3d(0, (v + 0.5 - intrinsics_.cy_px) * inv_fy, 1.0);
-        const Eigen::Vector3d du = R.col(0) * inv_fx;
+        for (int u = 0; u < padded_width; ++u) {
+          const double s = u + 0.5 - intrinsics_.cx_px;
+          row_x[u] = static_cast<float>(row_dir.x() + du.x() * s);
+          row_y[u] = static_cast<float>(row_dir.y() + du.y() * s);
+          row_z[u] = static_cast<float>(row_dir.z() + du.z() * s);
+        }
         for (int u0 = 0; u0 < width; u0 += kPacket) {
           for (int i = 0; i < kPacket; ++i) {
-            const int u = u0 + i;
-            valid[i] = u < width ? -1 : 0;
-            const Eigen::Vector3d dir = row_dir + du * (u + 0.5 - intrinsics_.cx_px);
-            packet.ray.org_x[i] = origin.x();
-            packet.ray.org_y[i] = origin.y();
-            packet.ray.org_z[i] = origin.z();
-            packet.ray.dir_x[i] = static_cast<float>(dir.x());
-            packet.ray.dir_y[i] = static_cast<float>(dir.y());
-            packet.ray.dir_z[i] = static_cast<float>(dir.z());
-            packet.ray.tnear[i] = tnear;
+            valid[i] = u0 + i < width ? -1 : 0;
+            packet.ray.dir_x[i] = row_x[u0 + i];
+            packet.ray.dir_y[i] = row_y[u0 + i];
+            packet.ray.dir_z[i] = row_z[u0 + i];
             packet.ray.tfar[i] = tfar;
-            packet.ray.time[i] = 0;
-            packet.ray.mask[i] = 0xFFFFFFFFu;
-            packet.ray.id[i] = static_cast<unsigned>(i);
-            packet.ray.flags[i] = 0;
             packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
             packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
           }
