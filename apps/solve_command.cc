@@ -12,6 +12,7 @@
 #include "optimizer/config_json.h"
 #include "sensors/depth_camera.h"
 #include "sensors/view_integration.h"
+#include "sim/flight.h"
 #include "worlds/known_map.h"
 #include "worlds/problem_file.h"
 
@@ -37,6 +38,10 @@ nlohmann::json GuessToJson(const InitialGuess& guess) {
   return {{"waypoints", ColumnsToJson(guess.waypoints)}, {"durations_s", ToJson(guess.durations_s)}};
 }
 
+nlohmann::json FiniteOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
 nlohmann::json SamplesToJson(const Trajectory& trajectory, double step_s) {
   nlohmann::json samples = nlohmann::json::array();
   if (trajectory.empty()) return samples;
@@ -60,6 +65,8 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
     std::string output;
     uint64_t seed = 0;
     double init_budget_ms = 0;
+    double accept_min_clearance_m = sim::FlightConfig{}.accept_min_clearance_m;
+    double accept_max_speed_ratio = 1.5;
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
@@ -71,6 +78,12 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
   cmd->add_option("--seed", opt->seed, "seed for randomised initializers");
   cmd->add_option("--init-budget-ms", opt->init_budget_ms,
                   "initializer deadline in ms (0: none)");
+  cmd->add_option("--accept-min-clearance", opt->accept_min_clearance_m,
+                  "reject a solution whose clearance on the solve's map drops below this (m; the "
+                  "flights' default)");
+  cmd->add_option("--accept-max-speed-ratio", opt->accept_max_speed_ratio,
+                  "reject a solution whose peak speed exceeds this times the optimizer's limit "
+                  "(0: no such check)");
   cmd->add_flag("--json", opt->json, "print the warmstart.solve/1 JSON object");
   cmd->add_option("-o,--output", opt->output, "also write the JSON object to this file");
   cmd->callback([opt, context, exit_code] {
@@ -146,6 +159,13 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
     const Deadline deadline =
         opt->init_budget_ms > 0 ? Deadline::InMs(opt->init_budget_ms) : Deadline::Never();
     const PlanResult result = planner.Plan(obs, deadline);
+    // The flights' own check, on the solve's own map.
+    sim::FlightConfig acceptance;
+    acceptance.optimizer = config;
+    acceptance.accept_min_clearance_m = opt->accept_min_clearance_m;
+    acceptance.accept_max_speed_ratio = opt->accept_max_speed_ratio;
+    const sim::PlanVerdict verdict = sim::JudgePlan(result, *map, acceptance);
+    const bool ok = result.ok && verdict.accepted();
 
     nlohmann::json out;
     out["schema"] = "warmstart.solve/1";
@@ -161,7 +181,14 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
     out["init_metrics"] = result.init.metrics;
     out["used_fallback"] = result.used_fallback;
     out["optimized"] = optimize;
-    out["ok"] = result.ok;
+    out["ok"] = ok;
+    out["accepted"] = verdict.accepted();
+    out["rejection_reason"] = verdict.reject_reason;
+    out["map_clearance_m"] = FiniteOrNull(verdict.min_map_clearance_m);
+    out["max_speed_mps"] = verdict.max_speed_mps;
+    out["max_acceleration_mps2"] = verdict.max_acceleration_mps2;
+    out["acceptance"] = {{"min_clearance_m", acceptance.accept_min_clearance_m},
+                         {"max_speed_ratio", acceptance.accept_max_speed_ratio}};
     out["init_time_ms"] = result.init_time_ms;
     out["opt_time_ms"] = result.opt_time_ms;
     out["total_time_ms"] = result.total_time_ms;
@@ -212,9 +239,19 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
       }
       std::cout << ", init " << result.init_time_ms << " ms, opt " << result.opt_time_ms
                 << " ms, total " << result.total_time_ms << " ms"
-                << (result.used_fallback ? " (fell back to uniform)" : "") << "\n";
+                << (result.used_fallback ? " (fell back to uniform)" : "");
+      if (!verdict.accepted()) {
+        std::cout << "; REJECTED: " << verdict.reject_reason;
+        if (verdict.reject_reason == "map_clearance") {
+          std::cout << " (clearance " << verdict.min_map_clearance_m << " m < "
+                    << acceptance.accept_min_clearance_m << " m on the solve's map)";
+        } else if (verdict.reject_reason == "limits") {
+          std::cout << " (peak speed " << verdict.max_speed_mps << " m/s)";
+        }
+      }
+      std::cout << "\n";
     }
-    *exit_code = result.ok ? 0 : 1;
+    *exit_code = ok ? 0 : 1;
   });
 }
 

@@ -555,12 +555,37 @@ PlanVerdict JudgePlan(const PlanResult& plan, const MapView& map, const FlightCo
   PlanVerdict verdict;
   if (!plan.ok) {
     verdict.reject_reason = "planner_failed";
-  } else if (!AllFinite(plan.trajectory)) {
+    return verdict;
+  }
+  if (!AllFinite(plan.trajectory)) {
     verdict.reject_reason = "non_finite";
-  } else {
-    verdict.min_map_clearance_m = MinMapClearance(plan.trajectory, map);
-    if (verdict.min_map_clearance_m < config.accept_min_clearance_m) {
-      verdict.reject_reason = "map_clearance";
+    return verdict;
+  }
+  verdict.min_map_clearance_m = MinMapClearance(plan.trajectory, map);
+  if (std::isnan(verdict.min_map_clearance_m)) {
+    verdict.reject_reason = "non_finite";
+    return verdict;
+  }
+  if (verdict.min_map_clearance_m < config.accept_min_clearance_m) {
+    verdict.reject_reason = "map_clearance";
+    return verdict;
+  }
+  if (config.accept_max_speed_ratio > 0) {
+    const optimizer::CostConfig& limits = config.optimizer.cost;
+    const double duration_s = plan.trajectory.duration_s();
+    const int steps = static_cast<int>(std::ceil(duration_s / 0.05));
+    for (int k = 0; k <= steps; ++k) {
+      const double t = std::min(duration_s, k * 0.05);
+      verdict.max_speed_mps =
+          std::max(verdict.max_speed_mps, plan.trajectory.Evaluate(t, 1).norm());
+      verdict.max_acceleration_mps2 =
+          std::max(verdict.max_acceleration_mps2, plan.trajectory.Evaluate(t, 2).norm());
+    }
+    const double ratio = config.accept_max_speed_ratio;
+    if (verdict.max_speed_mps > ratio * limits.max_speed_mps ||
+        (limits.max_acceleration_mps2 > 0 &&
+         verdict.max_acceleration_mps2 > ratio * limits.max_acceleration_mps2)) {
+      verdict.reject_reason = "limits";
     }
   }
   return verdict;

@@ -64,6 +64,8 @@ void ReadFlight(JsonObjectReader r, FlightConfig* c) {
   c->fixed_latency_s = r.NonNegativeNumber("fixed_latency_s", c->fixed_latency_s);
   c->planner_failure_limit = r.Integer("planner_failure_limit", c->planner_failure_limit);
   c->accept_min_clearance_m = r.Number("accept_min_clearance_m", c->accept_min_clearance_m);
+  c->accept_max_speed_ratio =
+      r.NonNegativeNumber("accept_max_speed_ratio", c->accept_max_speed_ratio);
   c->init_budget_ms = r.NonNegativeNumber("init_budget_ms", c->init_budget_ms);
   c->position_noise_stddev_m =
       r.NonNegativeNumber("position_noise_stddev_m", c->position_noise_stddev_m);
@@ -227,6 +229,8 @@ nlohmann::json ToJson(const FlightConfig& c) {
         {"sigma_m", c.retry.sigma_m},
         {"collision_cost_tol", c.retry.collision_cost_tol}}},
   };
+  // Written only when set, so that configs (and run keys) from before the option are unchanged.
+  if (c.accept_max_speed_ratio > 0) flight["accept_max_speed_ratio"] = c.accept_max_speed_ratio;
   const VehicleParams& v = c.vehicle;
   nlohmann::json vehicle = {
       {"mass_kg", v.mass_kg},

@@ -69,6 +69,10 @@ struct FlightConfig {
   double accept_min_clearance_m = 0.25;    // a plan whose map clearance (sampled every 0.05 s)
                                            // drops below this is rejected as a failed replan
                                            // (default: the vehicle radius)
+  double accept_max_speed_ratio = 0.0;     // > 0: a plan whose peak speed (or acceleration, when
+                                           // limited) exceeds this times the optimizer's limit is
+                                           // rejected as "limits"; 0: no such check (the paper's
+                                           // protocol, and the default of flights)
   double init_budget_ms = 0.0;             // initializer deadline in wall ms (0: none; > 0 makes
                                            // flights depend on the machine's speed)
   double position_noise_stddev_m = 0.0;    // Gaussian noise on the estimated position

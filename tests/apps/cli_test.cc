@@ -132,6 +132,43 @@ TEST(CliSolveTest, DepthMapSolveUsesOneRenderedViewAndRecordsThePolicy) {
   EXPECT_FALSE(nlohmann::json::parse(known.output).contains("depth_map"));
 }
 
+// The reported case: the straight line meets a cylinder almost head-on and the optimizer
+// "converges" through it on the depth map. The flights' check must reject it.
+constexpr char kHeadOnProblem[] = R"({"schema": "warmstart.problem/1",
+ "world": {"schema": "warmstart.world/1", "name": "one-pole", "start": [0, 0, 2], "goal": [10, 0, 2],
+   "bounds": {"min": [-1, -5, 0], "max": [11, 5, 5]},
+   "obstacles": [{"type": "cylinder", "center": [4, 0.05, 2], "radius": 0.5, "height": 4}]},
+ "map_source": "depth", "pose": {"position": [0, 0, 2], "yaw_rad": 0},
+ "start": {"position": [0, 0, 2], "velocity": [0.5, 0, 0]},
+ "target": {"position": [8, 0, 2], "velocity": [0, 0, 0]}})";
+
+TEST(CliSolveTest, ACollidingSolutionIsRejectedNeverOk) {
+  const std::string problem = WriteFile("head-on.json", kHeadOnProblem);
+  const RunResult r = RunCli("solve --problem " + problem + " --json");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_FALSE(j["ok"].get<bool>());
+  EXPECT_FALSE(j["accepted"].get<bool>());
+  EXPECT_EQ(j["rejection_reason"], "map_clearance");
+  EXPECT_LT(j["map_clearance_m"].get<double>(), 0.25);
+  const RunResult text = RunCli("solve --problem " + problem);
+  EXPECT_THAT(text.output, HasSubstr("REJECTED: map_clearance"));
+  // An accepted solve records its clearance on its own map and passes the same check.
+  const RunResult good =
+      RunCli("solve --problem " + WriteFile("good.json", kOnePoleProblem) + " --json");
+  ASSERT_EQ(good.exit_code, 0) << good.output;
+  const auto g = nlohmann::json::parse(good.output);
+  EXPECT_TRUE(g["accepted"].get<bool>());
+  EXPECT_EQ(g["rejection_reason"], "");
+  EXPECT_GE(g["map_clearance_m"].get<double>(), 0.25);
+  EXPECT_GT(g["max_speed_mps"].get<double>(), 0.1);
+  // A speed limit far below what the solution flies is a "limits" rejection.
+  const RunResult slow = RunCli("solve --problem " + WriteFile("good.json", kOnePoleProblem) +
+                                " --json --accept-max-speed-ratio 0.1");
+  EXPECT_EQ(slow.exit_code, 1);
+  EXPECT_EQ(nlohmann::json::parse(slow.output)["rejection_reason"], "limits");
+}
+
 const char* kPoses = R"([{"position": [0, 0, 2], "yaw_rad": 0}, [1, 0, 2, 0], [2, 0, 2, 0.1]])";
 
 TEST(CliMapTest, WritesJsonAndPngMaps) {

@@ -101,8 +101,10 @@ TEST(LearningCliTest, DatasetInfoTrainAndSolveWithTheTrainedModel) {
 
   const RunResult raw =
       RunCli("solve --problem " + problem.string() + " --initializer neural-raw" + params);
-  ASSERT_EQ(raw.exit_code, 0) << raw.output;
+  // The raw guess of a model trained for seconds is judged like any solution: the exit code
+  // follows the verdict.
   const auto r = nlohmann::json::parse(raw.output);
+  EXPECT_EQ(raw.exit_code, r["accepted"].get<bool>() ? 0 : 1) << raw.output;
   EXPECT_FALSE(r["optimized"].get<bool>());
   EXPECT_EQ(r["status"], "not_optimized");
   EXPECT_TRUE(r["candidates"].empty());
