@@ -13,6 +13,8 @@ void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code) {
     std::string config_file, out_dir, shard = "1/1";
     int jobs = 1;
     bool resume = false;
+    bool isolate = false;
+    double run_timeout_s = sweep::SweepOptions{}.run_timeout_s;
   };
   auto opt = std::make_shared<Options>();
   auto* cmd = app->add_subcommand("sweep", "Run a sweep (warmstart.sweep/1): scenes x seeds x planners");
@@ -21,12 +23,19 @@ void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code) {
   cmd->add_option("--jobs", opt->jobs, "flights in parallel");
   cmd->add_flag("--resume", opt->resume, "skip the runs already recorded in --out");
   cmd->add_option("--shard", opt->shard, "run the K-th of N disjoint parts, as K/N");
+  cmd->add_flag("--isolate", opt->isolate,
+                "run each flight in a child process: a crash is recorded as failure_reason "
+                "\"crashed\" (with the signal), a run past --run-timeout as \"timeout\"");
+  cmd->add_option("--run-timeout", opt->run_timeout_s,
+                  "with --isolate: wall seconds a run may take before it is killed");
   cmd->callback([opt, context, exit_code] {
     const sweep::SweepConfig config = sweep::LoadSweepConfig(opt->config_file);
     sweep::SweepOptions options;
     options.out_dir = opt->out_dir;
     options.jobs = opt->jobs;
     options.resume = opt->resume;
+    options.isolate = opt->isolate;
+    options.run_timeout_s = opt->run_timeout_s;
     const auto slash = opt->shard.find('/');
     try {
       if (slash == std::string::npos) throw std::invalid_argument("no slash");

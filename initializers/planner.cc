@@ -133,7 +133,10 @@ PlanResult Planner::Plan(const Observation& obs, const Deadline& init_deadline) 
     if (result.ok) result.trajectory = result.optimization.best().trajectory;
   } else {
     const InitialGuess& guess = result.guesses.front();
-    result.ok = guess.waypoints.allFinite() && guess.durations_s.allFinite() &&
+    const bool sized = guess.waypoints.rows() == obs.dimension &&
+                       guess.waypoints.cols() == obs.piece_count - 1 &&
+                       guess.durations_s.size() == obs.piece_count;
+    result.ok = sized && guess.waypoints.allFinite() && guess.durations_s.allFinite() &&
                 (guess.durations_s.array() > 0).all();
     if (result.ok) result.trajectory = optimizer::MakeTrajectory(problem, guess);
   }

@@ -69,7 +69,11 @@ void ValidateRecord(const nlohmann::json& r, const std::string& schema, const st
   for (const char* key : kIdentityKeys) RequireOfType(r, where, "", key, T::string, "a string");
   RequireOfType(r, where, "", "world_seed", T::number_unsigned, "an integer >= 0");
   RequireOfType(r, where, "", "run_seed", T::number_unsigned, "an integer >= 0");
-  if (r["failure_reason"] == "error") {  // the run threw: only its identity and message
+  // Records the sweep runner made: the run threw ("error"), its process died ("crashed") or was
+  // killed past --run-timeout ("timeout" with wall_timeout_s). Only identity and message.
+  const bool runner_made = r["failure_reason"] == "error" || r["failure_reason"] == "crashed" ||
+                           (r["failure_reason"] == "timeout" && r.contains("wall_timeout_s"));
+  if (runner_made) {
     RequireOfType(r, where, "", "error", T::string, "the error message");
     return;
   }

@@ -1,11 +1,15 @@
 #include "benchmarks/sweep/sweep_runner.h"
 
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -57,10 +61,12 @@ class DurableAppender {
     size_t written = 0;
     while (written < text.size()) {
       const ssize_t n = write(fd_, text.data() + written, text.size() - written);
-      if (n < 0) throw std::runtime_error(path_ + ": write failed");
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
       written += static_cast<size_t>(n);
     }
-    fsync(fd_);
+    if (fsync(fd_) != 0)
+      throw std::runtime_error(path_ + ": fsync failed: " + std::strerror(errno));
   }
 
  private:
@@ -76,6 +82,103 @@ std::string FormatSeconds(double s) {
   if (total >= 60) out << std::setw(total >= 3600 ? 2 : 1) << std::setfill('0') << (total / 60) % 60 << "m";
   out << std::setw(total >= 60 ? 2 : 1) << std::setfill('0') << total % 60 << "s";
   return out.str();
+}
+
+nlohmann::json FailureRecord(const std::string& schema, const std::string& reason,
+                             const std::string& error) {
+  return {{"schema", schema}, {"success", false}, {"failure_reason", reason}, {"error", error}};
+}
+
+void WriteAll(int fd, const std::string& text) {
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = write(fd, text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    written += static_cast<size_t>(n);
+  }
+}
+
+// Runs `run(spec)` in a forked child that sends its record back through a pipe. A child killed
+// by a signal is a "crashed" run, one still running after timeout_s a "timeout" (SIGKILLed).
+nlohmann::json RunInChild(const RunFunction& run, const RunSpec& spec, const std::string& schema,
+                          double timeout_s) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    close(fds[0]);
+    std::string text;
+    try {
+      text = run(spec).dump();
+    } catch (const std::exception& e) {
+      text = FailureRecord(schema, "error", e.what()).dump();
+    }
+    WriteAll(fds[1], text);
+    close(fds[1]);
+    _exit(0);  // no destructors or atexit handlers of the parent's state
+  }
+  close(fds[1]);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::string text;
+  bool timed_out = false;
+  char buffer[65536];
+  for (;;) {
+    const double left_ms =
+        std::chrono::duration<double, std::milli>(deadline - std::chrono::steady_clock::now())
+            .count();
+    if (left_ms <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = poll(&p, 1, static_cast<int>(std::min(left_ms, 1000.0)) + 1);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) continue;
+    const ssize_t n = read(fds[0], buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // EOF: the child closed its end (done or dead)
+    text.append(buffer, static_cast<size_t>(n));
+  }
+  close(fds[0]);
+  if (timed_out) kill(pid, SIGKILL);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    std::ostringstream what;
+    what << "still running after --run-timeout " << timeout_s << " s: killed";
+    nlohmann::json record = FailureRecord(schema, "timeout", what.str());
+    record["wall_timeout_s"] = timeout_s;  // distinguishes it from a flight's own sim timeout
+    return record;
+  }
+  if (WIFSIGNALED(status)) {
+    const int signal_number = WTERMSIG(status);
+    nlohmann::json record =
+        FailureRecord(schema, "crashed",
+                      std::string("the run's process died of signal ") +
+                          std::to_string(signal_number) + " (" + strsignal(signal_number) + ")");
+    record["signal"] = signal_number;
+    record["signal_name"] = sigabbrev_np(signal_number)
+                                ? std::string("SIG") + sigabbrev_np(signal_number)
+                                : std::to_string(signal_number);
+    return record;
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || text.empty()) {
+    nlohmann::json record =
+        FailureRecord(schema, "crashed",
+                      "the run's process exited with status " +
+                          std::to_string(WEXITSTATUS(status)) + " without a record");
+    record["exit_code"] = WEXITSTATUS(status);
+    return record;
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    return FailureRecord(schema, "crashed",
+                         std::string("unreadable record from the run's process: ") + e.what());
+  }
 }
 
 }  // namespace
@@ -155,6 +258,9 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
                      std::to_string(options.shard_count));
   }
   if (options.jobs < 1) throw InputError("--jobs: expected an integer >= 1");
+  if (options.isolate && !(options.run_timeout_s > 0)) {
+    throw InputError("--run-timeout: expected a number of seconds > 0");
+  }
   std::filesystem::create_directories(options.out_dir);
   const std::string runs_path = options.out_dir + "/runs.jsonl";
   if (!options.resume && std::filesystem::exists(runs_path) &&
@@ -219,17 +325,15 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
       const int i = next.fetch_add(1);
       if (i >= static_cast<int>(todo.size())) return;
       const RunSpec& spec = todo[i];
+      const std::string schema =
+          config.experiment == "solves" ? "warmstart.solves/1" : "warmstart.flight/1";
       nlohmann::json record;
       try {
-        record = run(spec);
+        record = options.isolate ? RunInChild(run, spec, schema, options.run_timeout_s) : run(spec);
       } catch (const std::exception& e) {
-        record = {{"schema", config.experiment == "solves" ? "warmstart.solves/1"
-                                                           : "warmstart.flight/1"},
-                  {"success", false},
-                  {"failure_reason", "error"},
-                  {"error", e.what()}};
-        ++errors;
+        record = FailureRecord(schema, "error", e.what());
       }
+      if (record.contains("error")) ++errors;  // made by the runner: thrown, crashed, killed
       record["key"] = spec.key;
       record["config_hash"] = hash;
       record["sweep"] = config.name;

@@ -17,6 +17,11 @@ struct SweepOptions {
   int shard_index = 1;      // run the shard_index-th (1-based) of shard_count disjoint parts
   int shard_count = 1;
   bool force_plain_progress = false;  // plain progress lines even on a terminal
+  // Each run in a child process of its own (fork): a run that crashes the process (a signal, an
+  // abort) is recorded as failure_reason "crashed" with the signal, one still running after
+  // run_timeout_s (wall seconds, > 0) is killed and recorded as "timeout"; the sweep goes on.
+  bool isolate = false;
+  double run_timeout_s = 600;
 };
 
 // Flies (or solves) one run and returns its record; may throw: the runner records the error
@@ -32,7 +37,8 @@ struct SweepSummary {
   double wall_s = 0;
 };
 
-// Runs every run of the shard not yet recorded, `jobs` at a time. Each finished record, with
+// Runs every run of the shard not yet recorded, `jobs` at a time (in child processes when
+// options.isolate). Each finished record, with
 // the run's identity (key, config_hash, scene, world_seed, run_seed, run_index, planner,
 // initializer) merged in, is appended to out_dir/runs.jsonl and fsync'ed, so a crash or kill
 // loses at most the runs in progress. out_dir/sweep.json holds the resolved config and where it

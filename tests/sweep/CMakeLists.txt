@@ -4,3 +4,10 @@ warmstart_add_test(sweep_cli_test sweep_cli_test.cc LIBS warmstart_sweep_flights
 add_dependencies(sweep_cli_test warmstart)
 target_compile_definitions(sweep_cli_test PRIVATE WARMSTART_BINARY="$<TARGET_FILE:warmstart>")
 warmstart_add_test(flight_runner_test flight_runner_test.cc LIBS warmstart_sweep_flights GTest::gmock)
+
+# Deliberately broken initializers: a misbehaving plugin never takes a sweep down.
+add_library(test_broken_plugin MODULE test_broken_plugin.cc)
+target_link_libraries(test_broken_plugin PRIVATE warmstart_initializers)
+add_dependencies(sweep_cli_test test_broken_plugin)
+target_compile_definitions(sweep_cli_test PRIVATE
+  BROKEN_PLUGIN_PATH="$<TARGET_FILE:test_broken_plugin>")

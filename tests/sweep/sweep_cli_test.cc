@@ -1,5 +1,6 @@
 // The sweep command end to end on short real flights: an interrupted (SIGKILLed) sweep resumes
 // to exactly the records of an uninterrupted one, and --jobs does not change results.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,11 +9,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 #include <thread>
-
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include "benchmarks/sweep/solves_runner.h"
 #include "sim/flight.h"
@@ -114,6 +114,109 @@ TEST_F(SweepCliTest, KilledSweepResumesWithoutLosingOrRepeatingARun) {
   EXPECT_NE(RunCli("sweep " + kDir + "/sweep.json --out " + out), 0);  // refuses without --resume
   ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
   EXPECT_EQ(Records(out), Records(kDir + "/whole"));
+}
+
+// 100 SIGKILLs at random instants (seeded), each followed by --resume with two jobs. Whenever
+// the resumed sweep gets to finish, its runs.jsonl must hold every run exactly once, with the
+// records of the uninterrupted sweep; then it starts over, until 100 kills have landed.
+TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
+  const std::string out = kDir + "/killed100";
+  std::filesystem::remove_all(out);
+  const auto whole = Records(kDir + "/whole");
+  std::mt19937_64 rng(20261215);
+  std::uniform_int_distribution<int> delay_ms(0, 1500);
+  int kills = 0, completions = 0;
+  for (int attempt = 0; kills < 100 && attempt < 1000; ++attempt) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      execl(WARMSTART_BINARY, WARMSTART_BINARY, "sweep", (kDir + "/sweep.json").c_str(), "--out",
+            out.c_str(), "--resume", "--jobs", "2", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (WIFSIGNALED(status)) {
+      ++kills;
+      EXPECT_LE(Records(out).size(), whole.size());  // only whole records, each once
+      continue;
+    }
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "attempt " << attempt;
+    if (Records(out).size() < whole.size()) continue;  // a resume that ran nothing new: no kill
+    EXPECT_EQ(Records(out), whole) << "after " << kills << " kills";
+    ++completions;
+    std::filesystem::remove_all(out);
+  }
+  EXPECT_EQ(kills, 100);
+  ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
+  EXPECT_EQ(Records(out), whole);
+  EXPECT_GE(completions, 1);
+}
+
+// Broken plugins (tests/sweep/test_broken_plugin.cc) under --isolate: crashes and hangs become
+// records, the sweep goes on; the runs that do finish equal the same runs in-process.
+TEST(IsolatedSweepCliTest, CrashesAndHangsAreRecordedAndTheSweepGoesOn) {
+  WriteInputs();
+  const std::string kept = R"("uniform", "broken-throw", "broken-nan", "broken-wrong-size",
+                 "broken-raw-wrong-size")";
+  std::ofstream(kDir + "/broken.json") << R"({
+    "schema": "warmstart.sweep/1", "name": "broken", "scenes": [{"world_file": "short.world.json"}],
+    "world_seeds": [1], "planners": [)" + kept +
+                                              R"(, "broken-segfault", "broken-abort",
+                 {"initializer": "broken-oversleep", "params": {"sleep_s": 1000}}],
+    "flight": {"latency_model": "fixed"}})";
+  std::ofstream(kDir + "/survivors.json") << R"({
+    "schema": "warmstart.sweep/1", "name": "broken", "scenes": [{"world_file": "short.world.json"}],
+    "world_seeds": [1], "planners": [)" + kept + R"(], "flight": {"latency_model": "fixed"}})";
+  const std::string plugin = std::string("--plugin ") + BROKEN_PLUGIN_PATH + " ";
+  for (const char* dir : {"/isolated", "/in-process"}) std::filesystem::remove_all(kDir + dir);
+  ASSERT_EQ(RunCli(plugin + "sweep " + kDir + "/broken.json --out " + kDir +
+                   "/isolated --isolate --run-timeout 10 --jobs 2"),
+            0);
+  std::map<std::string, nlohmann::json> by_planner;
+  {
+    std::ifstream in(kDir + "/isolated/runs.jsonl");
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto r = nlohmann::json::parse(line);
+      by_planner[r["planner"]] = r;
+    }
+  }
+  ASSERT_EQ(by_planner.size(), 8u);
+  EXPECT_TRUE(by_planner["uniform"]["success"].get<bool>());
+  EXPECT_EQ(by_planner["broken-segfault"]["failure_reason"], "crashed");
+  EXPECT_EQ(by_planner["broken-segfault"]["signal"], SIGSEGV);
+  EXPECT_EQ(by_planner["broken-segfault"]["signal_name"], "SIGSEGV");
+  EXPECT_EQ(by_planner["broken-abort"]["failure_reason"], "crashed");
+  EXPECT_EQ(by_planner["broken-abort"]["signal"], SIGABRT);
+  EXPECT_EQ(by_planner["broken-oversleep"]["failure_reason"], "timeout");
+  EXPECT_EQ(by_planner["broken-oversleep"]["wall_timeout_s"], 10.0);
+  // A throwing initializer falls back to the uniform guess; bad guesses are failed replans.
+  EXPECT_TRUE(by_planner["broken-throw"]["replans"].get<int>() > 0);
+  for (const char* name : {"broken-nan", "broken-wrong-size", "broken-raw-wrong-size"}) {
+    EXPECT_EQ(by_planner[name]["failure_reason"], "planner_failure") << name;
+    EXPECT_FALSE(by_planner[name].contains("error")) << name;
+  }
+  for (const auto& [name, r] : by_planner) EXPECT_EQ(r["schema"], "warmstart.flight/1") << name;
+
+  // The survivors in-process give the same records as in their child processes.
+  ASSERT_EQ(RunCli(plugin + "sweep " + kDir + "/survivors.json --out " + kDir + "/in-process"), 0);
+  const auto in_process = Records(kDir + "/in-process");
+  ASSERT_EQ(in_process.size(), 5u);
+  auto result_only = [](nlohmann::json r) {  // the two sweeps differ in their planner lists
+    for (const char* key : {"key", "config_hash", "sweep_index"}) r.erase(key);
+    return r;
+  };
+  for (const auto& [key, r] : in_process) {
+    EXPECT_EQ(result_only(r),
+              result_only(warmstart::sim::WithoutWallClockFields(by_planner[r["planner"]])))
+        << key;
+  }
+  // The report reads crashed and killed runs like any failed run.
+  EXPECT_EQ(
+      RunCli(plugin + "report " + kDir + "/isolated --table planning -o " + kDir + "/broken.md"),
+      0);
 }
 
 // A solves sweep: every planner solves the same recorded problems (same fingerprints), --jobs 2
