@@ -1,6 +1,12 @@
 #include "common/json_reader.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -206,10 +212,36 @@ nlohmann::json ReadJsonFile(const std::string& path) {
 }
 
 void WriteJsonFile(const std::string& path, const nlohmann::json& value) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot write file");
-  out << value.dump(2) << "\n";
-  if (!out) throw InputError(path + ": write failed");
+  // Written beside the target and renamed over it: a full disk or a crash never leaves a
+  // truncated file where a good one was.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    std::ofstream out(path);  // a device or pipe (/dev/stdout): written in place
+    out << value.dump(2) << "\n";
+    out.close();
+    if (!out) throw InputError(path + ": write failed");
+    return;
+  }
+  const std::string temporary = path + ".tmp-" + std::to_string(getpid());
+  {
+    std::ofstream out(temporary);
+    if (!out) {
+      throw InputError(path + ": cannot write file (" + std::strerror(errno) + ")");
+    }
+    out << value.dump(2) << "\n";
+    out.close();
+    if (!out) {
+      const std::string why = std::strerror(errno);
+      std::remove(temporary.c_str());
+      throw InputError(path + ": write failed (" + why + ")");
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(temporary.c_str());
+    throw InputError(path + ": cannot write file (" + why + ")");
+  }
 }
 
 nlohmann::json ToJson(const Eigen::VectorXd& v) {

@@ -50,19 +50,28 @@ class DurableAppender {
  public:
   explicit DurableAppender(const std::string& path) : path_(path) {
     fd_ = open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd_ < 0) throw InputError(path + ": cannot open for appending");
+    if (fd_ < 0) throw InputError(path + ": cannot open for appending: " + std::strerror(errno));
   }
   ~DurableAppender() {
     if (fd_ >= 0) close(fd_);
   }
+  // Throws InputError when the line cannot be written whole (a full disk, an I/O error); the
+  // file is then cut back to its previous whole records.
   void Append(const std::string& line) {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::string text = line + "\n";
+    const off_t before = lseek(fd_, 0, SEEK_END);
     size_t written = 0;
     while (written < text.size()) {
       const ssize_t n = write(fd_, text.data() + written, text.size() - written);
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0) throw std::runtime_error(path_ + ": write failed: " + std::strerror(errno));
+      if (n <= 0) {
+        const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
+        if (before >= 0 && ftruncate(fd_, before) == 0) fsync(fd_);
+        throw InputError(path_ + ": cannot append a run record (" + why +
+                         "); the records before it are intact, rerun with --resume once there "
+                         "is room");
+      }
       written += static_cast<size_t>(n);
     }
     if (fsync(fd_) != 0)
@@ -320,8 +329,14 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
     }
   };
 
+  // A record that cannot be written stops the sweep: the first such error is rethrown after the
+  // workers have finished the runs they hold.
+  std::mutex fatal_mutex;
+  std::exception_ptr fatal;
+  std::atomic<bool> stop{false};
   auto worker = [&] {
     for (;;) {
+      if (stop.load()) return;
       const int i = next.fetch_add(1);
       if (i >= static_cast<int>(todo.size())) return;
       const RunSpec& spec = todo[i];
@@ -346,7 +361,14 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
       record["initializer"] = spec.planner.initializer;
       const bool success = record.value("success", false);
       if (!success) ++failed;
-      appender.Append(record.dump());
+      try {
+        appender.Append(record.dump());
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(fatal_mutex);
+        if (!fatal) fatal = std::current_exception();
+        stop = true;
+        return;
+      }
       ++finished;
       report(spec, success);
     }
@@ -357,6 +379,7 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
   }
   for (auto& t : threads) t.join();
   if (live && !todo.empty()) progress << "\n";
+  if (fatal) std::rethrow_exception(fatal);
   summary.ran = finished.load();
   summary.failed = failed.load();
   summary.errors = errors.load();

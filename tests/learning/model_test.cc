@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <torch/torch.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -9,8 +10,8 @@
 #include <random>
 
 #include "common/error.h"
-#include "tests/support/tiny_model.h"
 #include "tests/support/error_of.h"
+#include "tests/support/tiny_model.h"
 
 namespace warmstart::learning {
 namespace {
@@ -222,6 +223,31 @@ TEST(NeoModelErrorTest, MissingAndCorruptFilesAreInputErrorsNamingTheFile) {
   fs::copy_file(good, truncated, fs::copy_options::overwrite_existing);
   fs::resize_file(truncated, fs::file_size(good) / 2);
   EXPECT_THAT(ErrorOf([&] { NeoModel::Load(truncated); }), HasSubstr(truncated + ": "));
+}
+
+TEST(NeoModelErrorTest, WeightsOfAnotherArchitectureAreAnInputError) {
+  // The metadata of one architecture with the weights of another (a file assembled by hand, or
+  // weights copied between runs of different configs).
+  learning::ModelConfig wide = testing::TinyModelConfig();
+  wide.encoder_channels = {4, 16};
+  const std::string narrow_path = TempPath("narrow.pt").string();
+  const std::string wide_path = TempPath("wide.pt").string();
+  NeoModel(testing::TinyModelConfig(), 1).Save(narrow_path);
+  NeoModel(wide, 1).Save(wide_path);
+  torch::serialize::InputArchive narrow, wide_archive;
+  narrow.load_from(narrow_path);
+  wide_archive.load_from(wide_path);
+  c10::IValue wide_meta, narrow_net;
+  ASSERT_TRUE(wide_archive.try_read("neo_meta_json", wide_meta));
+  ASSERT_TRUE(narrow.try_read("net", narrow_net));
+  torch::serialize::OutputArchive mixed;
+  mixed.write("neo_meta_json", wide_meta);
+  mixed.write("net", narrow_net);
+  const std::string mixed_path = TempPath("mixed.pt").string();
+  mixed.save_to(mixed_path);
+  const std::string error = ErrorOf([&] { NeoModel::Load(mixed_path); });
+  EXPECT_THAT(error, HasSubstr(mixed_path + ": "));
+  EXPECT_THAT(error, HasSubstr("architecture"));
 }
 
 TEST(ModelConfigTest, StrictJson) {

@@ -1,12 +1,15 @@
 #include "benchmarks/sweep/sweep_runner.h"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/mount.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "common/error.h"
 
@@ -160,6 +163,132 @@ TEST(SweepRunnerTest, ResumeOnRunsOfAnotherConfigIsAnError) {
                                                "0123456789abcdef"));
     EXPECT_THAT(e.what(), ::testing::HasSubstr(ConfigHash(Config())));
   }
+}
+
+// A corrupt complete line in the middle of runs.jsonl: --resume refuses, naming the line, and
+// touches nothing.
+TEST(SweepRunnerTest, ResumeOnACorruptMiddleLineIsAnErrorAndChangesNothing) {
+  std::ostringstream progress;
+  SweepOptions options;
+  options.out_dir = OutDir("");
+  RunSweep(Config(), options, FakeFlight, progress);
+  const std::string path = options.out_dir + "/runs.jsonl";
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  lines[2] = lines[2].substr(0, lines[2].size() / 2) + "#garbage#";
+  {
+    std::ofstream out(path);
+    for (const auto& line : lines) out << line << "\n";
+  }
+  const auto before = std::filesystem::file_size(path);
+  options.resume = true;
+  try {
+    RunSweep(Config(), options, FakeFlight, progress);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("runs.jsonl:3: not a JSON record"));
+  }
+  EXPECT_EQ(std::filesystem::file_size(path), before);
+}
+
+// A tmpfs of `size` at `dir` (root only; the caller skips when it cannot be mounted).
+bool MountTmpfs(const std::string& dir, const std::string& size, std::string* why) {
+  std::filesystem::create_directories(dir);
+  if (mount("tmpfs", dir.c_str(), "tmpfs", 0, ("size=" + size).c_str()) != 0) {
+    *why = std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+// Records of about 1 KB, so that a small disk fills after a few.
+nlohmann::json BulkyFlight(const RunSpec& spec) {
+  nlohmann::json record = FakeFlight(spec);
+  record["padding"] = std::string(1000, 'x');
+  return record;
+}
+
+nlohmann::json NoThrow(const RunSpec& spec) {
+  try {
+    return BulkyFlight(spec);
+  } catch (const std::exception&) {
+    return {{"schema", "warmstart.flight/1"},
+            {"success", false},
+            {"failure_reason", "error"},
+            {"error", "simulated crash"}};
+  }
+}
+
+TEST(SweepRunnerFaultTest, AFullDiskIsAClearErrorAndKeepsTheWholeRecords) {
+  const std::string mount_point = OutDir("-disk");
+  std::string why;
+  if (!MountTmpfs(mount_point, "8k", &why)) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (" << why << "): full-disk test skipped";
+  }
+  std::ostringstream progress;
+  SweepOptions options;
+  options.out_dir = mount_point + "/out";
+  options.jobs = 2;
+  std::string error;
+  try {
+    RunSweep(Config(), options, NoThrow, progress);
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  EXPECT_THAT(error, ::testing::HasSubstr("runs.jsonl: cannot append a run record (No space left"));
+  // Every line on the full disk is a whole record; moved to a disk with room, --resume
+  // completes the sweep with the records of an uninterrupted one.
+  const std::string moved = OutDir("-moved");
+  std::filesystem::copy(options.out_dir, moved);
+  umount2(mount_point.c_str(), MNT_DETACH);
+  const auto partial = Records({moved});
+  EXPECT_GT(partial.size(), 0u);
+  EXPECT_LT(partial.size(), 24u);
+  options.out_dir = moved;
+  options.resume = true;
+  RunSweep(Config(), options, NoThrow, progress);
+  SweepOptions reference;
+  reference.out_dir = OutDir("-reference");
+  RunSweep(Config(), reference, NoThrow, progress);
+  EXPECT_EQ(Records({moved}), Records({reference.out_dir}));
+}
+
+TEST(SweepRunnerFaultTest, AReadOnlyOutputDirectoryIsAClearErrorAndChangesNothing) {
+  const std::string mount_point = OutDir("-ro");
+  std::string why;
+  if (!MountTmpfs(mount_point, "1m", &why)) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (" << why << "): read-only test skipped";
+  }
+  std::ostringstream progress;
+  SweepOptions options;
+  options.out_dir = mount_point + "/out";
+  int calls = 0;
+  try {
+    RunSweep(
+        Config(), options,
+        [&](const RunSpec& spec) {
+          if (++calls > 5) throw std::logic_error("stop");
+          return FakeFlight(spec);
+        },
+        progress);
+  } catch (...) {
+  }
+  const auto before = Records({options.out_dir});
+  ASSERT_EQ(mount("tmpfs", mount_point.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, nullptr), 0)
+      << std::strerror(errno);
+  options.resume = true;
+  std::string error;
+  try {
+    RunSweep(Config(), options, FakeFlight, progress);
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  EXPECT_THAT(error, ::testing::HasSubstr("Read-only file system"));
+  EXPECT_EQ(Records({options.out_dir}), before);
+  umount2(mount_point.c_str(), MNT_DETACH);
 }
 
 TEST(SweepRunnerTest, BadShardIsAnError) {
