@@ -25,7 +25,7 @@ find_package(Threads REQUIRED)
 
 # Module libraries, in dependency order. A folder without a CMakeLists.txt is not built yet.
 set(WARMSTART_MODULES common mapping optimizer worlds sensors initializers sim learning reports
-    benchmarks/sweep)
+    benchmarks/sweep benchmarks/stress)
 foreach(module IN LISTS WARMSTART_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

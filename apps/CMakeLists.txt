@@ -6,7 +6,7 @@ add_executable(warmstart ${warmstart_app_sources})
 target_link_libraries(warmstart PRIVATE CLI11::CLI11 ${CMAKE_DL_LIBS})
 foreach(lib warmstart_common warmstart_mapping warmstart_optimizer warmstart_worlds
             warmstart_sensors warmstart_initializers warmstart_sim warmstart_learning
-            warmstart_learning_torch warmstart_learning_record warmstart_reports warmstart_sweep warmstart_sweep_flights)
+            warmstart_learning_torch warmstart_learning_record warmstart_reports warmstart_sweep warmstart_sweep_flights warmstart_stress)
   if(TARGET ${lib})
     target_link_libraries(warmstart PRIVATE ${lib})
   endif()

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   warmstart::apps::AddReportCommand(&app, &exit_code);
   warmstart::apps::AddMapCommand(&app, &exit_code);
   warmstart::apps::AddSweepCommand(&app, &context, &exit_code);
+  warmstart::apps::AddStressCommand(&app, &context, &exit_code);
   warmstart::apps::AddLearningCommands(&app, &context, &exit_code);
   try {
     app.parse(argc, argv);

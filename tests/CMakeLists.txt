@@ -13,7 +13,7 @@ function(warmstart_add_test name source)
   endif()
 endfunction()
 
-foreach(module common mapping optimizer worlds sensors initializers sim learning reports sweep apps)
+foreach(module common mapping optimizer worlds sensors initializers sim learning reports sweep stress apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
