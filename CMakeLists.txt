@@ -12,10 +12,23 @@ endif()
 option(WARMSTART_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WARMSTART_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(WARMSTART_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+# libFuzzer targets of the input parsers (fuzz/, docs/reliability.md). Needs clang
+# (CC=clang-14 CXX=clang++-14); instruments every library with ASan + UBSan + coverage.
+option(WARMSTART_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(WARMSTART_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(WARMSTART_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "WARMSTART_FUZZ needs clang (configure with CXX=clang++-14)")
+  endif()
+  # The libraries get coverage instrumentation and the sanitizers; the fuzz targets themselves
+  # add -fsanitize=fuzzer (libFuzzer's main) in fuzz/CMakeLists.txt.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -66,4 +79,7 @@ if(WARMSTART_BUILD_TESTS)
 endif()
 if(WARMSTART_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks/micro)
+endif()
+if(WARMSTART_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -1,5 +1,6 @@
 #include "common/json_reader.h"
 
+#include <climits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -82,6 +83,11 @@ double JsonObjectReader::NonNegativeNumber(const std::string& key, double defaul
 int JsonObjectReader::Integer(const std::string& key) {
   const auto& v = Required(key);
   if (!v.is_number_integer()) Fail(key, "an integer", v);
+  // get<int>() would silently wrap a larger value (4294967299 -> 3).
+  const bool in_range = v.is_number_unsigned()
+                            ? v.get<uint64_t>() <= static_cast<uint64_t>(INT_MAX)
+                            : v.get<int64_t>() >= INT_MIN && v.get<int64_t>() <= INT_MAX;
+  if (!in_range) Fail(key, "an integer in [-2147483648, 2147483647]", v);
   return v.get<int>();
 }
 

@@ -1,7 +1,9 @@
-# warmstart_learning: the dataset format and the recorder interface (no libtorch).
+# warmstart_learning: the dataset format, the model's config and normalisation, and the
+# recorder interface (no libtorch).
 add_library(warmstart_learning
   dataset.cc
   fast_net.cc
+  model_config.cc
   recorder.cc
 )
 target_link_libraries(warmstart_learning PUBLIC warmstart_common)

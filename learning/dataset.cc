@@ -380,7 +380,10 @@ DatasetReader::DatasetReader(std::string dir) : dir_(std::move(dir)) {
     r.Fail("inertial_size", std::to_string(kInertialSize), index.at("inertial_size"));
   }
   meta_.piece_count = r.Integer("piece_count");
-  if (meta_.piece_count < 1) r.Fail("piece_count", "an integer >= 1", index.at("piece_count"));
+  if (meta_.piece_count < 1 || meta_.piece_count > kMaxPieceCount) {
+    r.Fail("piece_count", "an integer in [1, " + std::to_string(kMaxPieceCount) + "]",
+           index.at("piece_count"));
+  }
   meta_.dimension = r.Integer("dimension");
   if (meta_.dimension != 2 && meta_.dimension != 3) {
     r.Fail("dimension", "2 or 3", index.at("dimension"));

@@ -103,6 +103,10 @@ enum class DropReason {
 const char* ToString(DropReason reason);
 std::vector<DropReason> AllDropReasons();
 
+// The most pieces M a dataset or a model may have: far above any planner's (3 in the paper), low
+// enough that the sizes derived from it (D (M - 1) waypoint values, network outputs) fit an int.
+constexpr int kMaxPieceCount = 1000;
+
 // Everything index.json says about the dataset besides its shards.
 struct DatasetMeta {
   DepthInputConfig depth;

@@ -332,14 +332,17 @@ std::string PlanningMarkdown(const PlanningTable& table) {
         {"Replanning time", &PlanningCell::replan_time_vs_reference},
         {"Cost", &PlanningCell::cost_vs_reference}};
     for (const auto& [label, get] : changes) {
-      row(scene, label + " vs " + ref + ", both completed (primary)", [&](const PlanningCell& c) {
-        return c.has_comparison ? ChangeText((c.*get).completed, scene_level) : std::string();
-      });
+      // A structured binding cannot be captured in C++17 (clang rejects it): capture a copy.
+      row(scene, label + " vs " + ref + ", both completed (primary)",
+          [&, get = get](const PlanningCell& c) {
+            return c.has_comparison ? ChangeText((c.*get).completed, scene_level) : std::string();
+          });
     }
     for (const auto& [label, get] : changes) {
-      row(scene, label + " vs " + ref + ", all flights (secondary)", [&](const PlanningCell& c) {
-        return c.has_comparison ? ChangeText((c.*get).all, scene_level) : std::string();
-      });
+      row(scene, label + " vs " + ref + ", all flights (secondary)",
+          [&, get = get](const PlanningCell& c) {
+            return c.has_comparison ? ChangeText((c.*get).all, scene_level) : std::string();
+          });
     }
   }
   out << "\nSuccess rate over all flights; cost (" << DescribeMetric(table.metric)

@@ -14,6 +14,7 @@ packages=(
   libsdformat-dev
   libpng-dev
   libassimp-dev
+  clang-14 libclang-rt-14-dev
   python3 python3-matplotlib
   slurm-wlm munge
 )

@@ -37,6 +37,21 @@ TEST(JsonObjectReaderTest, ErrorsNameFileKeyAndExpectation) {
   EXPECT_THAT(ErrorOf([&] { r.Choice("a", {"yes"}, "yes"); }), HasSubstr("one of \"yes\""));
 }
 
+// An integer outside int's range is an error, not silently wrapped (4294967299 was read as 3).
+TEST(JsonObjectReaderTest, IntegersOutsideTheIntRangeAreErrors) {
+  auto j = nlohmann::json::parse(
+      R"({"big": 4294967299, "huge": 18446744073709551615, "low": -2147483649,
+          "max": 2147483647, "min": -2147483648})");
+  JsonObjectReader r(j, "f.json");
+  EXPECT_EQ(r.Integer("max"), 2147483647);
+  EXPECT_EQ(r.Integer("min"), -2147483647 - 1);
+  for (const char* key : {"big", "huge", "low"}) {
+    EXPECT_THAT(ErrorOf([&] { r.Integer(key); }),
+                HasSubstr(std::string("f.json: ") + key +
+                          ": expected an integer in [-2147483648, 2147483647]"));
+  }
+}
+
 TEST(JsonObjectReaderTest, RejectsNonFiniteAndSchemaMismatch) {
   nlohmann::json j = {{"x", std::numeric_limits<double>::infinity()}, {"schema", "other/1"}};
   JsonObjectReader r(j, "f.json");

@@ -395,6 +395,18 @@ TEST(DatasetErrorTest, BadIndexEntriesNameTheFileAndKey) {
   }
 }
 
+// Found by fuzz/dataset_fuzzer (fuzz/regressions/dataset/): a piece count near INT_MAX made
+// waypoint_values(), dimension * (piece_count - 1), overflow an int (UBSan) before the checks.
+TEST(DatasetErrorTest, AHugePieceCountIsAnErrorNotAnOverflow) {
+  for (const int64_t piece_count : {int64_t{1073741825}, int64_t{1001}, int64_t{4294967299}}) {
+    TempDir dir;
+    const std::string index = WriteSmallDataset(dir.str(), 4);
+    EditIndex(index, [&](nlohmann::json* j) { (*j)["piece_count"] = piece_count; });
+    const std::string error = ErrorOf([&] { DatasetReader reader(dir.str()); });
+    EXPECT_THAT(error, HasSubstr(index + ": piece_count: expected an integer in ["));
+  }
+}
+
 TEST(DatasetErrorTest, CorruptShardsNameTheShard) {
   TempDir dir;
   WriteSmallDataset(dir.str(), 4);

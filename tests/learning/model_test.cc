@@ -235,5 +235,22 @@ TEST(ModelConfigTest, StrictJson) {
   EXPECT_THAT(ErrorOf([&] { r2.ExpectNoUnknownKeys(); }), HasSubstr("layers"));
 }
 
+// Found by fuzz/model_card_fuzzer (fuzz/regressions/model_card/): a piece count near INT_MAX
+// was accepted and overflowed waypoint_values() / outputs_per_hypothesis() (UBSan); a layer
+// width of 2^32 + 1 was read as 1.
+TEST(ModelConfigTest, HugePieceCountsAndLayerWidthsAreErrors) {
+  for (const int64_t piece_count : {int64_t{1073741825}, int64_t{1001}}) {
+    ModelConfig c;
+    const nlohmann::json json = {{"piece_count", piece_count}};
+    JsonObjectReader r(json, "model.json");
+    EXPECT_THAT(ErrorOf([&] { c.Read(&r); }),
+                HasSubstr("model.json: piece_count: expected an integer in [1, 1000]"));
+  }
+  ModelConfig c;
+  const nlohmann::json wide = {{"head_hidden", {48, 4294967297}}};
+  JsonObjectReader r(wide, "model.json");
+  EXPECT_THAT(ErrorOf([&] { c.Read(&r); }), HasSubstr("model.json: head_hidden"));
+}
+
 }  // namespace
 }  // namespace warmstart::learning

@@ -1,0 +1,67 @@
+// libFuzzer target: sweep records (reports::LoadRuns on DIR/runs.jsonl, warmstart.flight/1 or
+// warmstart.solves/1), then the tables `warmstart report DIR --table all` builds from them,
+// in every format. The input is written to runs.jsonl in a per-process scratch directory.
+
+#include <algorithm>
+
+#include "fuzz/fuzz_support.h"
+#include "reports/planning_table.h"
+#include "reports/run_records.h"
+#include "reports/solves_table.h"
+
+namespace {
+
+void Report(std::vector<nlohmann::json> runs) {
+  using namespace warmstart::reports;
+  std::stable_sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
+    return a.value("sweep_index", 0) < b.value("sweep_index", 0);
+  });
+  if (runs.empty()) return;
+  std::string reference;
+  for (const auto& r : runs) {
+    if (r.value("initializer", "") == "uniform") reference = r.value("planner", "");
+    if (!reference.empty()) break;
+  }
+  if (reference.empty()) reference = runs.front().value("planner", "");
+  if (runs.front().value("schema", "") == "warmstart.solves/1") {
+    const auto problems = FlattenSolves(runs);
+    std::string cost_reference;
+    std::vector<std::string> starts;
+    for (const auto& r : runs) {
+      if (r.value("initializer", "") != "multistart") continue;
+      const nlohmann::json params = r.value("planner_params", nlohmann::json::object());
+      const std::string label = r.value("planner", "");
+      const bool one_start = params.contains("offsets_m") && params["offsets_m"].size() == 1;
+      if (cost_reference.empty() && !one_start) cost_reference = label;
+      if (one_start && std::find(starts.begin(), starts.end(), label) == starts.end()) {
+        starts.push_back(label);
+      }
+    }
+    (void)SolvesMarkdown(problems, {reference, cost_reference});
+    (void)SolvesJson(problems, {reference, cost_reference}).dump();
+    if (starts.size() >= 2) {
+      CasesOptions options;
+      options.starts = starts;
+      (void)CasesMarkdown(problems, options);
+      (void)CasesJson(problems, options).dump();
+    }
+  } else {
+    for (const char* metric : {"reference", "paper-text"}) {
+      const PlanningTable table = BuildPlanningTable(runs, reference, metric);
+      (void)PlanningMarkdown(table);
+      (void)PlanningLatex(table);
+      (void)PlanningJson(table).dump();
+    }
+    (void)TrackingMarkdown(runs);
+    (void)TrackingJson(runs).dump();
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const std::string dir = warmstart::fuzz::ScratchDir();
+  warmstart::fuzz::WriteFile(dir + "/runs.jsonl", data, size);
+  warmstart::fuzz::ExpectOnlyInputErrors([&] { Report(warmstart::reports::LoadRuns({dir})); });
+  return 0;
+}
