@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -120,13 +121,15 @@ TEST_F(SweepCliTest, KilledSweepResumesWithoutLosingOrRepeatingARun) {
 // the resumed sweep gets to finish, its runs.jsonl must hold every run exactly once, with the
 // records of the uninterrupted sweep; then it starts over, until 100 kills have landed.
 TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
+  // WARMSTART_SMALL_TESTS (scripts/sanitize.sh): 10 kills, for the slower sanitizer builds.
+  const int wanted_kills = std::getenv("WARMSTART_SMALL_TESTS") ? 10 : 100;
   const std::string out = kDir + "/killed100";
   std::filesystem::remove_all(out);
   const auto whole = Records(kDir + "/whole");
   std::mt19937_64 rng(20261215);
   std::uniform_int_distribution<int> delay_ms(0, 1500);
   int kills = 0, completions = 0;
-  for (int attempt = 0; kills < 100 && attempt < 1000; ++attempt) {
+  for (int attempt = 0; kills < wanted_kills && attempt < 1000; ++attempt) {
     const pid_t pid = fork();
     if (pid == 0) {
       execl(WARMSTART_BINARY, WARMSTART_BINARY, "sweep", (kDir + "/sweep.json").c_str(), "--out",
@@ -148,10 +151,10 @@ TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
     ++completions;
     std::filesystem::remove_all(out);
   }
-  EXPECT_EQ(kills, 100);
+  EXPECT_EQ(kills, wanted_kills);
   ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
   EXPECT_EQ(Records(out), whole);
-  EXPECT_GE(completions, 1);
+  if (wanted_kills == 100) EXPECT_GE(completions, 1);
 }
 
 // Broken plugins (tests/sweep/test_broken_plugin.cc) under --isolate: crashes and hangs become
