@@ -154,7 +154,9 @@ TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
   EXPECT_EQ(kills, wanted_kills);
   ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
   EXPECT_EQ(Records(out), whole);
-  if (wanted_kills == 100) EXPECT_GE(completions, 1);
+  if (wanted_kills == 100) {
+    EXPECT_GE(completions, 1);
+  }
 }
 
 // Broken plugins (tests/sweep/test_broken_plugin.cc) under --isolate: crashes and hangs become
