@@ -176,8 +176,10 @@ TEST(IsolatedSweepCliTest, CrashesAndHangsAreRecordedAndTheSweepGoesOn) {
     "world_seeds": [1], "planners": [)" + kept + R"(], "flight": {"latency_model": "fixed"}})";
   const std::string plugin = std::string("--plugin ") + BROKEN_PLUGIN_PATH + " ";
   for (const char* dir : {"/isolated", "/in-process"}) std::filesystem::remove_all(kDir + dir);
+  // Sanitizer builds (WARMSTART_SMALL_TESTS) fly several times slower.
+  const std::string timeout = std::getenv("WARMSTART_SMALL_TESTS") ? "60" : "10";
   ASSERT_EQ(RunCli(plugin + "sweep " + kDir + "/broken.json --out " + kDir +
-                   "/isolated --isolate --run-timeout 10 --jobs 2"),
+                   "/isolated --isolate --run-timeout " + timeout + " --jobs 2"),
             0);
   std::map<std::string, nlohmann::json> by_planner;
   {
@@ -191,12 +193,16 @@ TEST(IsolatedSweepCliTest, CrashesAndHangsAreRecordedAndTheSweepGoesOn) {
   ASSERT_EQ(by_planner.size(), 8u);
   EXPECT_TRUE(by_planner["uniform"]["success"].get<bool>());
   EXPECT_EQ(by_planner["broken-segfault"]["failure_reason"], "crashed");
+#ifdef WARMSTART_SANITIZED  // AddressSanitizer catches the SIGSEGV, reports it and aborts
+  EXPECT_EQ(by_planner["broken-segfault"]["signal"], SIGABRT);
+#else
   EXPECT_EQ(by_planner["broken-segfault"]["signal"], SIGSEGV);
   EXPECT_EQ(by_planner["broken-segfault"]["signal_name"], "SIGSEGV");
+#endif
   EXPECT_EQ(by_planner["broken-abort"]["failure_reason"], "crashed");
   EXPECT_EQ(by_planner["broken-abort"]["signal"], SIGABRT);
   EXPECT_EQ(by_planner["broken-oversleep"]["failure_reason"], "timeout");
-  EXPECT_EQ(by_planner["broken-oversleep"]["wall_timeout_s"], 10.0);
+  EXPECT_EQ(by_planner["broken-oversleep"]["wall_timeout_s"], std::stod(timeout));
   // A throwing initializer falls back to the uniform guess; bad guesses are failed replans.
   EXPECT_TRUE(by_planner["broken-throw"]["replans"].get<int>() > 0);
   for (const char* name : {"broken-nan", "broken-wrong-size", "broken-raw-wrong-size"}) {
