@@ -20,7 +20,6 @@ option(WARMSTART_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(WARMSTART_SANITIZE)
-  add_compile_definitions(WARMSTART_SANITIZED=1)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -11,3 +11,6 @@ target_link_libraries(test_broken_plugin PRIVATE warmstart_initializers)
 add_dependencies(sweep_cli_test test_broken_plugin)
 target_compile_definitions(sweep_cli_test PRIVATE
   BROKEN_PLUGIN_PATH="$<TARGET_FILE:test_broken_plugin>")
+if(WARMSTART_SANITIZE)
+  target_compile_definitions(sweep_cli_test PRIVATE WARMSTART_SANITIZED=1)
+endif()
