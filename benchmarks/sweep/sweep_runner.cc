@@ -114,7 +114,13 @@ nlohmann::json RunInChild(const RunFunction& run, const RunSpec& spec, const std
                           double timeout_s) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  const pid_t pid = fork();
+  // One fork at a time: a child must not inherit another worker's half-done fork.
+  static std::mutex fork_mutex;
+  pid_t pid;
+  {
+    std::lock_guard<std::mutex> lock(fork_mutex);
+    pid = fork();
+  }
   if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     close(fds[0]);

@@ -176,10 +176,13 @@ TEST(IsolatedSweepCliTest, CrashesAndHangsAreRecordedAndTheSweepGoesOn) {
     "world_seeds": [1], "planners": [)" + kept + R"(], "flight": {"latency_model": "fixed"}})";
   const std::string plugin = std::string("--plugin ") + BROKEN_PLUGIN_PATH + " ";
   for (const char* dir : {"/isolated", "/in-process"}) std::filesystem::remove_all(kDir + dir);
-  // Sanitizer builds (WARMSTART_SMALL_TESTS) fly several times slower.
-  const std::string timeout = std::getenv("WARMSTART_SMALL_TESTS") ? "60" : "10";
+  // Sanitizer builds (WARMSTART_SMALL_TESTS) fly several times slower. Under ASan a child forked
+  // while the other job allocated deadlocked once (docs/reliability.md): one job there.
+  const bool small = std::getenv("WARMSTART_SMALL_TESTS") != nullptr;
+  const std::string timeout = small ? "60" : "10";
   ASSERT_EQ(RunCli(plugin + "sweep " + kDir + "/broken.json --out " + kDir +
-                   "/isolated --isolate --run-timeout " + timeout + " --jobs 2"),
+                   "/isolated --isolate --run-timeout " + timeout + " --jobs " +
+                   (small ? "1" : "2")),
             0);
   std::map<std::string, nlohmann::json> by_planner;
   {
