@@ -96,13 +96,6 @@ bool Blocked(const worlds::World& world, const Eigen::Vector3d& a, const Eigen::
   return false;
 }
 
-bool AllFinite(const Trajectory& trajectory) {
-  for (const auto& piece : trajectory.pieces()) {
-    if (!std::isfinite(piece.duration_s) || !piece.coefficients.allFinite()) return false;
-  }
-  return true;
-}
-
 std::string StatusOf(const PlanResult& result, bool optimize) {
   if (optimize && result.optimization.ok()) {
     return optimizer::ToString(result.optimization.best().stats.status);
@@ -332,8 +325,8 @@ StressReport RunStress(const InitializerRegistry& registry, const StressOptions&
           c.max_total_ms = std::max(c.max_total_ms, result.total_time_ms);
           const bool finite_cost =
               !result.optimization.ok() || std::isfinite(result.optimization.best().stats.final.total);
-          if ((result.ok && !AllFinite(result.trajectory)) || !finite_cost ||
-              verdict.reject_reason == "non_finite") {
+          // JudgePlan already rejects an ok result whose trajectory is not finite.
+          if (!finite_cost || verdict.reject_reason == "non_finite") {
             ++c.non_finite;
           }
           if (verdict.accepted()) {
