@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <cctype>
+#include <iterator>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <sdf/Box.hh>
@@ -451,7 +454,35 @@ std::vector<ModelSearchDirectory> ModelSearchPath(const SdfImportOptions& option
   return out;
 }
 
+// libsdformat 12 terminates the process (std::stoi inside a noexcept path) on an <sdf version>
+// that is not "MAJOR.MINOR": checked here first. Found by the sdf_import fuzz target.
+void CheckSdfVersion(const std::string& path) {
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t tag = text.find("<sdf");
+  if (tag == std::string::npos) return;
+  const size_t end = text.find('>', tag);
+  const size_t key = text.find("version", tag);
+  if (key == std::string::npos || key > end) return;
+  const size_t quote = text.find_first_of("\"'", key);
+  if (quote == std::string::npos || quote > end) return;
+  const size_t close = text.find(text[quote], quote + 1);
+  if (close == std::string::npos) return;
+  const std::string version = text.substr(quote + 1, close - quote - 1);
+  const size_t dot = version.find('.');
+  auto digits = [](const std::string& s) {
+    return !s.empty() && s.size() <= 4 &&
+           std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c); });
+  };
+  if (dot == std::string::npos || !digits(version.substr(0, dot)) ||
+      !digits(version.substr(dot + 1))) {
+    throw InputError(path + ": <sdf version>: expected MAJOR.MINOR (e.g. 1.6), got \"" + version +
+                     "\"");
+  }
+}
+
 SdfImportResult ImportSdfWorld(const std::string& path, const SdfImportOptions& options) {
+  CheckSdfVersion(path);
   const std::vector<ModelSearchDirectory> search = ModelSearchPath(options);
   sdf::ParserConfig config;
   for (const auto& d : search) config.AddURIPath(kModelScheme, d.directory);

@@ -161,6 +161,18 @@ TEST(SdfImportTest, ConvertsBoxesCylindersSpheresMeshesAndReportsTheRest) {
   EXPECT_TRUE(r.world.bounds.Contains(Eigen::Vector3d(9, 0, 3)));
 }
 
+TEST(SdfImportTest, AMalformedSdfVersionIsAnInputErrorNotATermination) {
+  // The sdf_import fuzz target's finding: libsdformat terminates on version "1.r".
+  const std::string path = WriteFile("bad-version.world", R"(<?xml version="1.0"?>
+<sdf version="1.r"><world name="w"></world></sdf>)");
+  try {
+    ImportSdfWorld(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bad-version.world: <sdf version>: expected MAJOR.MINOR"));
+  }
+}
+
 TEST(SdfImportTest, UnreadableFilesAreInputErrors) {
   auto error_of = [](const std::string& path) {
     try {
