@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -12,6 +13,7 @@ namespace warmstart::apps {
 struct AppContext {
   InitializerRegistry registry;
   std::string command_line;  // argv joined by spaces, for provenance records
+  std::vector<std::string> arguments;  // argv, for the child processes of `sweep --isolate`
 };
 
 // Each subcommand group adds itself to the app; the callback runs the command and sets the exit

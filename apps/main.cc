@@ -35,7 +35,10 @@ int main(int argc, char** argv) {
                  "shared library defining warmstart_register_initializers (repeatable)");
   int exit_code = 0;
   warmstart::apps::AppContext context;
-  for (int i = 0; i < argc; ++i) context.command_line += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 0; i < argc; ++i) {
+    context.command_line += (i ? " " : "") + std::string(argv[i]);
+    context.arguments.push_back(argv[i]);
+  }
   try {
     warmstart::RegisterBuiltinInitializers(&context.registry);
     for (const auto& path : PluginPaths(argc, argv)) {

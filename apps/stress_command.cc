@@ -34,7 +34,7 @@ std::vector<std::string> SplitCommas(const std::string& text) {
 
 // At least `flights` flights: every scene x every initializer x enough world seeds, in isolated
 // child processes with the sweep's failure capture. Returns counts by outcome.
-nlohmann::json StressFlights(const StressCliOptions& opt, const InitializerRegistry& registry,
+nlohmann::json StressFlights(const StressCliOptions& opt, const AppContext& context,
                              const std::vector<std::string>& initializers) {
   std::vector<std::string> scenes;
   for (const auto& s : worlds::SceneNames()) scenes.push_back(s.name);
@@ -54,11 +54,12 @@ nlohmann::json StressFlights(const StressCliOptions& opt, const InitializerRegis
   options.jobs = opt.run.jobs;
   options.isolate = true;
   options.run_timeout_s = opt.run_timeout_s;
+  options.child_command = context.arguments;
   options.resume = true;
   options.force_plain_progress = true;
   std::ostringstream progress;  // one line per flight: not printed
   const sweep::SweepSummary summary = sweep::RunSweep(
-      config, options, sweep::MakeFlightRunFunction(config, registry), progress);
+      config, options, sweep::MakeFlightRunFunction(config, context.registry), progress);
   std::map<std::string, std::map<std::string, int>> outcomes;  // planner -> outcome -> count
   int non_finite = 0, crashed = 0;
   std::ifstream in(opt.flights_out + "/runs.jsonl");
@@ -110,6 +111,9 @@ void AddStressCommand(CLI::App* app, AppContext* context, int* exit_code) {
     if (opt->run.jobs < 1) throw InputError("--jobs: expected an integer >= 1");
     opt->run.initializers = SplitCommas(opt->initializers);
     for (const auto& name : opt->run.initializers) context->registry.Info(name);  // known?
+    // A flight's child process (sweep --isolate) re-runs this command: straight to its flight.
+    const bool child = sweep::IsIsolatedRunChild();
+    if (child) opt->run.problems = 0;
     const stress::StressReport report = stress::RunStress(context->registry, opt->run);
     nlohmann::json out = stress::ToJson(report);
     bool clean = report.clean();
@@ -120,9 +124,9 @@ void AddStressCommand(CLI::App* app, AppContext* context, int* exit_code) {
         opt->flights_out = (std::filesystem::temp_directory_path() /
                             ("warmstart-stress-flights-" + std::to_string(opt->run.seed)))
                                .string();
-        std::filesystem::remove_all(opt->flights_out);
+        if (!child) std::filesystem::remove_all(opt->flights_out);
       }
-      out["flights"] = StressFlights(*opt, context->registry, names);
+      out["flights"] = StressFlights(*opt, *context, names);
       clean = clean && out["flights"]["crashed_or_killed"] == 0 &&
               out["flights"]["non_finite"] == 0 && out["flights"]["runner_errors"] == 0;
       out["clean"] = clean;

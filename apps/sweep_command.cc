@@ -36,6 +36,7 @@ void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code) {
     options.resume = opt->resume;
     options.isolate = opt->isolate;
     options.run_timeout_s = opt->run_timeout_s;
+    options.child_command = context->arguments;
     const auto slash = opt->shard.find('/');
     try {
       if (slash == std::string::npos) throw std::invalid_argument("no slash");

@@ -1,7 +1,6 @@
 #include "mapping/occupancy_map.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -47,11 +46,23 @@ OccupancyMap::OccupancyMap(MappingConfig config)
       working_(InitialMap(config_)),
       log_odds_(geometry_.num_cells(), 0.0f),
       flags_(geometry_.num_cells(), 0) {
-  current_ = std::make_shared<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0);
-  published_ = current_;
+  pool_ = std::make_shared<SnapshotPool>();
+  pool_->free.reserve(1);  // so that handing a buffer back never allocates
+  published_ = Share(std::make_unique<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0));
   // The second buffer, allocated (and its pages touched) now rather than in the first frame.
-  spare_ = std::make_shared<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0);
+  pool_->free.push_back(
+      std::make_unique<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0));
   touched_.reserve(1 << 16);
+}
+
+std::shared_ptr<const EsdfSnapshot> OccupancyMap::Share(
+    std::unique_ptr<EsdfSnapshot> snapshot) const {
+  return std::shared_ptr<const EsdfSnapshot>(
+      snapshot.release(), [pool = pool_](EsdfSnapshot* released) {
+        std::unique_ptr<EsdfSnapshot> owned(released);
+        std::lock_guard<std::mutex> lock(pool->mutex);
+        if (pool->free.empty()) pool->free.push_back(std::move(owned));
+      });
 }
 
 std::shared_ptr<const EsdfSnapshot> OccupancyMap::Snapshot() const {
@@ -348,23 +359,26 @@ void OccupancyMap::UpdateViewDependentCells(IntegrationStats* stats) {
 
 void OccupancyMap::Publish(double stamp_s, IntegrationStats* stats) {
   const auto start = std::chrono::steady_clock::now();
-  std::shared_ptr<EsdfSnapshot> next;
-  if (spare_ && spare_.use_count() == 1) {
-    // No reader holds the spare any more; the acquire fence orders our writes after their
-    // last reads (their reference-count decrements are release operations).
-    std::atomic_thread_fence(std::memory_order_acquire);
-    next = std::move(spare_);
+  std::unique_ptr<EsdfSnapshot> next;
+  {
+    std::lock_guard<std::mutex> lock(pool_->mutex);
+    if (!pool_->free.empty()) {
+      next = std::move(pool_->free.back());
+      pool_->free.pop_back();
+    }
+  }
+  if (next) {
     next->Assign(working_, frames_integrated_, stamp_s);
-  } else {
-    next = std::make_shared<EsdfSnapshot>(working_, config_.unknown_policy, frames_integrated_,
+  } else {  // every buffer is held by a reader
+    next = std::make_unique<EsdfSnapshot>(working_, config_.unknown_policy, frames_integrated_,
                                           stamp_s);
   }
+  std::shared_ptr<const EsdfSnapshot> shared = Share(std::move(next));
   {
     std::lock_guard<std::mutex> lock(publish_mutex_);
-    published_ = next;
+    published_.swap(shared);
   }
-  spare_ = std::move(current_);
-  current_ = std::move(next);
+  shared.reset();  // the previous snapshot: back to the pool unless a reader still holds it
   stats->publish_ms = MsSince(start);
 }
 

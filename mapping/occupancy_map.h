@@ -134,10 +134,18 @@ class OccupancyMap : public MapView {
   CellBox view_box_ = CellBox::Empty();  // cells that may be in view for the current frame
   CellBox previous_view_box_ = CellBox::Empty();
 
+  // Snapshot buffers that no reader holds any more, for the next Publish() to overwrite. The
+  // last holder's deleter hands a buffer back under the pool's mutex, which orders every read of
+  // it before the writer's reuse. Snapshots keep the pool alive past the map.
+  struct SnapshotPool {
+    std::mutex mutex;
+    std::vector<std::unique_ptr<EsdfSnapshot>> free;  // at most one: the rest are deleted
+  };
+  std::shared_ptr<const EsdfSnapshot> Share(std::unique_ptr<EsdfSnapshot> snapshot) const;
+
+  std::shared_ptr<SnapshotPool> pool_;
   mutable std::mutex publish_mutex_;
   std::shared_ptr<const EsdfSnapshot> published_;  // guarded by publish_mutex_
-  std::shared_ptr<EsdfSnapshot> current_;          // == published_, writable handle
-  std::shared_ptr<EsdfSnapshot> spare_;            // the previous one, reused once unshared
 };
 
 }  // namespace warmstart::mapping

@@ -5,7 +5,8 @@
 # a target finds a crash, a sanitizer report, a leak, a timeout (> 5 s) or an out-of-memory
 # (> 2048 MB), keeping the input under BUILD/fuzz-artifacts/TARGET/. docs/reliability.md.
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
-# Environment: WARMSTART_FUZZ_BUILD_DIR (build-fuzz), WARMSTART_FUZZ_JOBS (nproc).
+# Environment: WARMSTART_FUZZ_BUILD_DIR (build-fuzz), WARMSTART_FUZZ_JOBS (nproc),
+# WARMSTART_FUZZ_SEED (libFuzzer's -seed; unset: a random seed per run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
@@ -41,6 +42,7 @@ for t in "${targets[@]}"; do
   options=(-max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -print_final_stats=1
            -artifact_prefix="$artifacts/")
   if [ -f "fuzz/dict/$t.dict" ]; then options+=(-dict="$root/fuzz/dict/$t.dict"); fi
+  if [ -n "${WARMSTART_FUZZ_SEED:-}" ]; then options+=(-seed="$WARMSTART_FUZZ_SEED"); fi
   status=ok
   # Run from the scratch copy (crash-*, leak-* and timeout-* files go to $artifacts).
   if ! (cd "$work" && "$build/fuzz/${t}_fuzzer" "${options[@]}" "${inputs[@]}" >"$work/log" 2>&1); then

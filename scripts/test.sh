@@ -8,7 +8,7 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 # The input parsers under libFuzzer (clang-14, ASan + UBSan), 20 s per target (docs/reliability.md).
-bash scripts/fuzz.sh 20
+WARMSTART_FUZZ_SEED=1 bash scripts/fuzz.sh 20
 bash scripts/check-plugin-example.sh build
 # Distributed sweeps: a 4-task Slurm array on a local single-node cluster equals one process.
 if [ "$(id -u)" -eq 0 ]; then

@@ -3,8 +3,11 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+extern char** environ;
 
 #include <atomic>
 #include <chrono>
@@ -108,31 +111,89 @@ void WriteAll(int fd, const std::string& text) {
   }
 }
 
-// Runs `run(spec)` in a forked child that sends its record back through a pipe. A child killed
-// by a signal is a "crashed" run, one still running after timeout_s a "timeout" (SIGKILLed).
-nlohmann::json RunInChild(const RunFunction& run, const RunSpec& spec, const std::string& schema,
-                          double timeout_s) {
-  int fds[2];
-  if (pipe(fds) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  // One fork at a time: a child must not inherit another worker's half-done fork.
-  static std::mutex fork_mutex;
-  pid_t pid;
-  {
-    std::lock_guard<std::mutex> lock(fork_mutex);
-    pid = fork();
-  }
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
-  if (pid == 0) {
-    close(fds[0]);
-    std::string text;
-    try {
-      text = run(spec).dump();
-    } catch (const std::exception& e) {
-      text = FailureRecord(schema, "error", e.what()).dump();
+// How a parent names the run its child is to run, and where the child writes the record.
+constexpr char kChildIndexVariable[] = "WARMSTART_ISOLATED_RUN_INDEX";
+constexpr char kChildKeyVariable[] = "WARMSTART_ISOLATED_RUN_KEY";
+constexpr int kChildRecordFd = 3;
+
+// In the child: runs the run named by the environment, writes its record (or an error record)
+// to kChildRecordFd and exits without returning.
+[[noreturn]] void RunIsolatedChild(const SweepConfig& config, const RunFunction& run) {
+  const std::string schema =
+      config.experiment == "solves" ? "warmstart.solves/1" : "warmstart.flight/1";
+  const std::string index_text = std::getenv(kChildIndexVariable);
+  const char* key = std::getenv(kChildKeyVariable);
+  std::string text;
+  try {
+    const RunSpec* found = nullptr;
+    const std::vector<RunSpec> runs = ExpandRuns(config);
+    for (const auto& spec : runs) {
+      if (std::to_string(spec.index) == index_text) found = &spec;
     }
-    WriteAll(fds[1], text);
+    if (!found || !key || found->key != key) {
+      throw std::runtime_error("isolated child: run " + index_text + " (" + (key ? key : "?") +
+                               ") is not in the sweep this process expanded");
+    }
+    text = run(*found).dump();
+  } catch (const std::exception& e) {
+    text = FailureRecord(schema, "error", e.what()).dump();
+  }
+  WriteAll(kChildRecordFd, text);
+  close(kChildRecordFd);
+  std::fflush(nullptr);
+  _exit(0);  // skip static destructors: nothing of this process outlives the record
+}
+
+// Runs `spec` in a fresh child process (options.child_command) that sends its record back
+// through a pipe. A child killed by a signal is a "crashed" run, one still running after
+// timeout_s a "timeout" (SIGKILLed).
+nlohmann::json RunInChild(const RunSpec& spec, const std::string& schema,
+                          const SweepOptions& options) {
+  const double timeout_s = options.run_timeout_s;
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) {
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  }
+  // The write end above kChildRecordFd, so that the dup2 in the child always makes a new,
+  // inheritable descriptor; every other descriptor of ours stays close-on-exec, so children
+  // spawned at once by other jobs never hold this pipe open.
+  const int write_fd = fcntl(fds[1], F_DUPFD_CLOEXEC, 10);
+  close(fds[1]);
+  fds[1] = write_fd;
+  if (write_fd < 0) {
+    close(fds[0]);
+    throw std::runtime_error(std::string("fcntl: ") + std::strerror(errno));
+  }
+  std::vector<std::string> environment;
+  for (char** e = environ; *e; ++e) {
+    const std::string entry = *e;
+    if (entry.rfind(std::string(kChildIndexVariable) + "=", 0) == 0 ||
+        entry.rfind(std::string(kChildKeyVariable) + "=", 0) == 0) {
+      continue;
+    }
+    environment.push_back(entry);
+  }
+  environment.push_back(std::string(kChildIndexVariable) + "=" + std::to_string(spec.index));
+  environment.push_back(std::string(kChildKeyVariable) + "=" + spec.key);
+  std::vector<char*> envp, argv;
+  for (auto& entry : environment) envp.push_back(entry.data());
+  envp.push_back(nullptr);
+  std::vector<std::string> arguments = options.child_command;
+  for (auto& argument : arguments) argv.push_back(argument.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, write_fd, kChildRecordFd);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int spawned =
+      posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) {
+    close(fds[0]);
     close(fds[1]);
-    _exit(0);  // no destructors or atexit handlers of the parent's state
+    throw std::runtime_error(std::string("posix_spawn: ") + std::strerror(spawned));
   }
   close(fds[1]);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -264,6 +325,8 @@ std::vector<std::string> RecordedKeys(const std::string& runs_path,
   return keys;
 }
 
+bool IsIsolatedRunChild() { return std::getenv(kChildIndexVariable) != nullptr; }
+
 SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
                       const RunFunction& run, std::ostream& progress) {
   if (options.shard_count < 1 || options.shard_index < 1 ||
@@ -273,8 +336,12 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
                      std::to_string(options.shard_count));
   }
   if (options.jobs < 1) throw InputError("--jobs: expected an integer >= 1");
+  if (IsIsolatedRunChild()) RunIsolatedChild(config, run);
   if (options.isolate && !(options.run_timeout_s > 0)) {
     throw InputError("--run-timeout: expected a number of seconds > 0");
+  }
+  if (options.isolate && options.child_command.empty()) {
+    throw std::invalid_argument("RunSweep: isolate needs options.child_command");
   }
   std::filesystem::create_directories(options.out_dir);
   const std::string runs_path = options.out_dir + "/runs.jsonl";
@@ -350,7 +417,7 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
           config.experiment == "solves" ? "warmstart.solves/1" : "warmstart.flight/1";
       nlohmann::json record;
       try {
-        record = options.isolate ? RunInChild(run, spec, schema, options.run_timeout_s) : run(spec);
+        record = options.isolate ? RunInChild(spec, schema, options) : run(spec);
       } catch (const std::exception& e) {
         record = FailureRecord(schema, "error", e.what());
       }

@@ -3,6 +3,7 @@
 #include <functional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -17,12 +18,21 @@ struct SweepOptions {
   int shard_index = 1;      // run the shard_index-th (1-based) of shard_count disjoint parts
   int shard_count = 1;
   bool force_plain_progress = false;  // plain progress lines even on a terminal
-  // Each run in a child process of its own (fork): a run that crashes the process (a signal, an
+  // Each run in a child process of its own: a run that crashes the process (a signal, an
   // abort) is recorded as failure_reason "crashed" with the signal, one still running after
   // run_timeout_s (wall seconds, > 0) is killed and recorded as "timeout"; the sweep goes on.
+  // The child is a fresh process (posix_spawn of this executable with child_command as its
+  // argv, so nothing of this process's threads or locks is inherited) that re-runs the same
+  // command; RunSweep in the child finds one run through the environment (IsIsolatedRunChild)
+  // and sends its record back through a pipe.
   bool isolate = false;
   double run_timeout_s = 600;
+  std::vector<std::string> child_command;  // with isolate: this process's argv
 };
+
+// True in a child started by an isolated sweep: RunSweep runs that one run and exits, so a
+// command that does other work before RunSweep (`stress`) skips it when this is true.
+bool IsIsolatedRunChild();
 
 // Flies (or solves) one run and returns its record; may throw: the runner records the error
 // as a failed run and goes on.

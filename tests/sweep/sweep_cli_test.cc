@@ -176,13 +176,11 @@ TEST(IsolatedSweepCliTest, CrashesAndHangsAreRecordedAndTheSweepGoesOn) {
     "world_seeds": [1], "planners": [)" + kept + R"(], "flight": {"latency_model": "fixed"}})";
   const std::string plugin = std::string("--plugin ") + BROKEN_PLUGIN_PATH + " ";
   for (const char* dir : {"/isolated", "/in-process"}) std::filesystem::remove_all(kDir + dir);
-  // Sanitizer builds (WARMSTART_SMALL_TESTS) fly several times slower. Under ASan a child forked
-  // while the other job allocated deadlocked once (docs/reliability.md): one job there.
+  // Sanitizer builds (WARMSTART_SMALL_TESTS) fly several times slower.
   const bool small = std::getenv("WARMSTART_SMALL_TESTS") != nullptr;
   const std::string timeout = small ? "60" : "10";
   ASSERT_EQ(RunCli(plugin + "sweep " + kDir + "/broken.json --out " + kDir +
-                   "/isolated --isolate --run-timeout " + timeout + " --jobs " +
-                   (small ? "1" : "2")),
+                   "/isolated --isolate --run-timeout " + timeout + " --jobs 2"),
             0);
   std::map<std::string, nlohmann::json> by_planner;
   {
@@ -253,6 +251,12 @@ TEST(SolvesSweepCliTest, PlannersSolveTheSameProblemsAndJobsDoNotMatter) {
   const auto one = load(kDir + "/solves1");
   ASSERT_EQ(one.size(), 8u);  // 2 worlds x 4 planners
   EXPECT_EQ(load(kDir + "/solves2"), one);
+  // Each run in a child process of its own gives the same records.
+  std::filesystem::remove_all(kDir + "/solves-isolated");
+  ASSERT_EQ(RunCli("sweep " + kDir + "/solves.json --out " + kDir +
+                   "/solves-isolated --jobs 2 --isolate --run-timeout 120"),
+            0);
+  EXPECT_EQ(load(kDir + "/solves-isolated"), one);
   std::map<std::string, std::set<std::string>> fingerprints;  // world seed|index -> prints
   for (const auto& [key, r] : one) {
     EXPECT_EQ(r["schema"], "warmstart.solves/1");
