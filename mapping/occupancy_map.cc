@@ -50,19 +50,19 @@ OccupancyMap::OccupancyMap(MappingConfig config)
   pool_->free.reserve(1);  // so that handing a buffer back never allocates
   published_ = Share(std::make_unique<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0));
   // The second buffer, allocated (and its pages touched) now rather than in the first frame.
-  pool_->free.push_back(
-      std::make_unique<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0));
+  pool_->free.push_back(std::make_unique<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0));
   touched_.reserve(1 << 16);
 }
 
 std::shared_ptr<const EsdfSnapshot> OccupancyMap::Share(
     std::unique_ptr<EsdfSnapshot> snapshot) const {
-  return std::shared_ptr<const EsdfSnapshot>(
-      snapshot.release(), [pool = pool_](EsdfSnapshot* released) {
-        std::unique_ptr<EsdfSnapshot> owned(released);
-        std::lock_guard<std::mutex> lock(pool->mutex);
-        if (pool->free.empty()) pool->free.push_back(std::move(owned));
-      });
+  return std::shared_ptr<const EsdfSnapshot>(snapshot.release(),
+                                             [pool = pool_](EsdfSnapshot* released) {
+                                               std::unique_ptr<EsdfSnapshot> owned(released);
+                                               std::lock_guard<std::mutex> lock(pool->mutex);
+                                               if (pool->free.empty())
+                                                 pool->free.push_back(std::move(owned));
+                                             });
 }
 
 std::shared_ptr<const EsdfSnapshot> OccupancyMap::Snapshot() const {
