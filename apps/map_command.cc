@@ -32,23 +32,17 @@ mapping::MappingConfig ResolveMappingConfig(const std::string& file,
                                             const std::vector<std::string>& sets) {
   mapping::MappingConfig config;
   if (!file.empty()) config = mapping::MappingConfigFromJson(ReadJsonFile(file), file);
-  if (sets.empty()) return config;
-  nlohmann::json merged = mapping::ToJson(config);
   for (const std::string& set : sets) {
-    const auto eq = set.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw InputError("--set: expected KEY=VALUE, got \"" + set + "\"");
-    }
-    const std::string key = set.substr(0, eq), text = set.substr(eq + 1);
-    nlohmann::json value;
-    try {
-      value = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception&) {
-      value = text;  // a bare word: a string
-    }
-    merged[key] = value;
+    std::string key;
+    const nlohmann::json patch = KeyValuePatch(set, "--set", 1, "key", "", &key);
+    ApplyJson(patch, "--set", &config);
   }
-  return mapping::MappingConfigFromJson(merged, "--set");
+  try {
+    config.Validate();
+  } catch (const InputError& e) {
+    throw InputError("--set: " + std::string(e.what()));
+  }
+  return config;
 }
 
 }  // namespace

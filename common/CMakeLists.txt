@@ -1,4 +1,5 @@
 add_library(warmstart_common
+  config_archive.cc
   json_reader.cc
   trajectory.cc
 )

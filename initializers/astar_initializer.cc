@@ -9,20 +9,6 @@
 
 namespace warmstart {
 
-void AstarConfig::Read(JsonObjectReader* r) {
-  resolution_m = r->PositiveNumber("resolution_m", resolution_m);
-  clearance_m = r->NonNegativeNumber("clearance_m", clearance_m);
-  margin_m = r->NonNegativeNumber("margin_m", margin_m);
-  max_expansions = r->Integer("max_expansions", max_expansions);
-  if (max_expansions < 1) r->Fail("max_expansions", "an integer >= 1", max_expansions);
-  shortcut = r->Bool("shortcut", shortcut);
-}
-
-nlohmann::json AstarConfig::ToJson() const {
-  return {{"resolution_m", resolution_m}, {"clearance_m", clearance_m}, {"margin_m", margin_m},
-          {"max_expansions", max_expansions}, {"shortcut", shortcut}};
-}
-
 namespace {
 
 // The search grid: cells of size resolution over a box; index = x + nx (y + ny z).

@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "initializers/initializer.h"
-#include "common/json_reader.h"
+#include "common/config_archive.h"
 #include "initializers/registry.h"
 
 namespace warmstart {
@@ -22,8 +22,15 @@ struct AstarConfig {
   double margin_m = 3.0;      // the grid spans the start-target box grown by this margin
   int max_expansions = 500000;
   bool shortcut = true;       // line-of-sight shortcutting of the grid path
-  void Read(JsonObjectReader* reader);
-  nlohmann::json ToJson() const;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("resolution_m", &resolution_m, Positive());
+    a->Visit("clearance_m", &clearance_m, NonNegative());
+    a->Visit("margin_m", &margin_m, NonNegative());
+    a->Visit("max_expansions", &max_expansions, AtLeast{1});
+    a->Visit("shortcut", &shortcut);
+  }
 };
 
 class AstarInitializer : public Initializer {

@@ -2,27 +2,48 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <utility>
 
+#include "common/config_archive.h"
 #include "common/json_reader.h"
 #include "initializers/registry.h"
 
 namespace warmstart {
 
-// Builds the registry entry of an initializer `Impl` configured by `Config`, where Config has
+namespace internal {
+template <typename Config, typename = void>
+struct HasSerialize : std::false_type {};
+template <typename Config>
+struct HasSerialize<Config, std::void_t<decltype(std::declval<Config&>().Serialize(
+                                static_cast<JsonWriteArchive*>(nullptr)))>> : std::true_type {};
+}  // namespace internal
+
+// Builds the registry entry of an initializer `Impl` configured by `Config`, and Impl has a
+// constructor taking a Config. Config declares its params with a `Serialize(Archive*)` member
+// template (common/config_archive.h). Configs written for the older interface, with
 // `void Read(JsonObjectReader*)` (overriding its defaults) and `nlohmann::json ToJson() const`,
-// and Impl has a constructor taking a Config.
+// still work.
 template <typename Config, typename Impl>
 InitializerInfo MakeInitializerInfo(std::string name, std::string summary) {
   InitializerInfo info;
   info.name = std::move(name);
   info.summary = std::move(summary);
-  info.default_config = Config{}.ToJson();
+  if constexpr (internal::HasSerialize<Config>::value) {
+    info.default_config = WriteJson(Config{});
+  } else {
+    info.default_config = Config{}.ToJson();
+  }
   info.factory = [](const nlohmann::json& params,
                     const std::string& source) -> std::unique_ptr<Initializer> {
-    JsonObjectReader reader(params, source);
     Config config;
-    config.Read(&reader);
-    reader.ExpectNoUnknownKeys();
+    if constexpr (internal::HasSerialize<Config>::value) {
+      ApplyJson(params, source, &config);
+    } else {
+      JsonObjectReader reader(params, source);
+      config.Read(&reader);
+      reader.ExpectNoUnknownKeys();
+    }
     return std::make_unique<Impl>(config);
   };
   return info;

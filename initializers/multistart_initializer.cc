@@ -5,28 +5,6 @@
 
 namespace warmstart {
 
-void MultistartConfig::Read(JsonObjectReader* r) {
-  if (r->Has("offsets_m")) {
-    const Eigen::VectorXd v = r->Vector("offsets_m", -1);
-    if (v.size() == 0) r->Fail("offsets_m", "a non-empty array of numbers", r->json()["offsets_m"]);
-    offsets_m.assign(v.data(), v.data() + v.size());
-  }
-  if (r->Has("duration_shares")) {
-    const Eigen::VectorXd v = r->Vector("duration_shares", -1);
-    if (v.size() == 0 || (v.array() <= 0).any()) {
-      r->Fail("duration_shares", "a non-empty array of numbers > 0", r->json()["duration_shares"]);
-    }
-    duration_shares.assign(v.data(), v.data() + v.size());
-  }
-  duration_scale_s = r->PositiveNumber("duration_scale_s", duration_scale_s);
-}
-
-nlohmann::json MultistartConfig::ToJson() const {
-  return {{"offsets_m", offsets_m},
-          {"duration_shares", duration_shares},
-          {"duration_scale_s", duration_scale_s}};
-}
-
 InitResult MultistartInitializer::Initialize(const Observation& obs, const Deadline&) const {
   InitResult result;
   result.status = InitStatus::kOk;

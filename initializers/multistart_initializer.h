@@ -2,8 +2,8 @@
 
 #include <vector>
 
+#include "common/config_archive.h"
 #include "initializers/initializer.h"
-#include "common/json_reader.h"
 #include "initializers/registry.h"
 
 namespace warmstart {
@@ -14,8 +14,13 @@ struct MultistartConfig {
   std::vector<double> offsets_m = {0.0, 0.6, -0.6};   // lateral shift of every waypoint
   std::vector<double> duration_shares = {1.5, 1.0, 1.5};  // used when it has M entries
   double duration_scale_s = 2.5;                      // duration_i = share_i x scale
-  void Read(JsonObjectReader* reader);
-  nlohmann::json ToJson() const;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("offsets_m", &offsets_m, NonEmpty());
+    a->Visit("duration_shares", &duration_shares, NonEmpty(), Positive());
+    a->Visit("duration_scale_s", &duration_scale_s, Positive());
+  }
 };
 
 class MultistartInitializer : public Initializer {

@@ -19,19 +19,6 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-void NeuralConfig::Read(JsonObjectReader* r) {
-  model_path = r->String("model_path", model_path);
-  if (model_path.empty()) r->Fail("model_path", "a file path", model_path);
-  threads = r->Integer("threads", threads);
-  if (threads < 1) r->Fail("threads", "an integer >= 1", threads);
-  max_candidates = r->Integer("max_candidates", max_candidates);
-  if (max_candidates < 0) r->Fail("max_candidates", "an integer >= 0", max_candidates);
-}
-
-nlohmann::json NeuralConfig::ToJson() const {
-  return {{"model_path", model_path}, {"threads", threads}, {"max_candidates", max_candidates}};
-}
-
 std::string ResolveModelPath(const std::string& model_path) {
   namespace fs = std::filesystem;
   const fs::path path(model_path);

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "common/json_reader.h"
+#include "common/config_archive.h"
 #include "initializers/initializer.h"
 #include "initializers/registry.h"
 
@@ -27,8 +27,14 @@ struct NeuralConfig {
   std::string model_path = "models/neo-poles.pt";
   int threads = 1;         // libtorch intra-op threads (process-wide setting), 1 for timing
   int max_candidates = 0;  // with k hypotheses: return at most this many (0: all k)
-  void Read(JsonObjectReader* reader);
-  nlohmann::json ToJson() const;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("model_path", &model_path);
+    a->Check(!model_path.empty(), "model_path", "a file path", model_path);
+    a->Visit("threads", &threads, AtLeast{1});
+    a->Visit("max_candidates", &max_candidates, AtLeast{0});
+  }
 };
 
 // The path `model_path` resolves to; throws InputError naming it (and where it looked).

@@ -11,7 +11,7 @@ InitializerInfo Unavailable(std::string name, std::string summary, bool optimize
   InitializerInfo info;
   info.name = std::move(name);
   info.summary = std::move(summary);
-  info.default_config = NeuralConfig{}.ToJson();
+  info.default_config = WriteJson(NeuralConfig{});
   info.available = false;
   info.unavailable_reason = "warmstart was built without libtorch";
   info.optimize_candidates = optimize;
@@ -22,16 +22,6 @@ InitializerInfo Unavailable(std::string name, std::string summary, bool optimize
 }
 
 }  // namespace
-
-void NeuralConfig::Read(JsonObjectReader* r) {
-  model_path = r->String("model_path", model_path);
-  threads = r->Integer("threads", threads);
-  max_candidates = r->Integer("max_candidates", max_candidates);
-}
-
-nlohmann::json NeuralConfig::ToJson() const {
-  return {{"model_path", model_path}, {"threads", threads}, {"max_candidates", max_candidates}};
-}
 
 InitializerInfo NeuralInitializerInfo() {
   return Unavailable("neural", "Paper NEO (needs libtorch)", true);

@@ -106,29 +106,18 @@ std::vector<std::string> OmplPlannerNames() {
   return names;
 }
 
-void OmplConfig::Read(JsonObjectReader* r) {
-  planner = r->String("planner", planner);
+std::string OmplPlannerExpected(const std::string& planner) {
   if (std::find(kRefusedPlanners.begin(), kRefusedPlanners.end(), planner) !=
       kRefusedPlanners.end()) {
-    r->Fail("planner",
-            "a planner that does not use projections (Debian's OMPL 1.5.2 with Eigen 3.4 aborts "
-            "inside KPIECE-family/projection planners)",
-            planner);
+    return "a planner that does not use projections (Debian's OMPL 1.5.2 with Eigen 3.4 aborts "
+           "inside KPIECE-family/projection planners)";
   }
   if (!Planners().count(planner)) {
     std::string known;
     for (const auto& n : OmplPlannerNames()) known += (known.empty() ? "" : ", ") + n;
-    r->Fail("planner", "one of " + known, planner);
+    return "one of " + known;
   }
-  time_budget_ms = r->PositiveNumber("time_budget_ms", time_budget_ms);
-  clearance_m = r->NonNegativeNumber("clearance_m", clearance_m);
-  margin_m = r->NonNegativeNumber("margin_m", margin_m);
-  range_m = r->NonNegativeNumber("range_m", range_m);
-}
-
-nlohmann::json OmplConfig::ToJson() const {
-  return {{"planner", planner}, {"time_budget_ms", time_budget_ms}, {"clearance_m", clearance_m},
-          {"margin_m", margin_m}, {"range_m", range_m}};
+  return "";
 }
 
 InitResult OmplInitializer::Initialize(const Observation& obs, const Deadline& deadline) const {

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "common/json_reader.h"
+#include "common/config_archive.h"
 #include "initializers/initializer.h"
 #include "initializers/registry.h"
 
@@ -27,12 +27,28 @@ struct OmplConfig {
   double clearance_m = 0.5;
   double margin_m = 3.0;       // the sampling box: start-target box grown by this much
   double range_m = 0;          // planner step (0: OMPL's default)
-  void Read(JsonObjectReader* reader);
-  nlohmann::json ToJson() const;
+
+  template <class Archive>
+  void Serialize(Archive* a);
 };
 
 // The planner names `ompl` accepts.
 std::vector<std::string> OmplPlannerNames();
+// Empty when `ompl` accepts `planner`, else what was expected instead.
+std::string OmplPlannerExpected(const std::string& planner);
+
+template <class Archive>
+void OmplConfig::Serialize(Archive* a) {
+  a->Visit("planner", &planner);
+  if (Archive::kReading) {
+    const std::string expected = OmplPlannerExpected(planner);
+    a->Check(expected.empty(), "planner", expected, planner);
+  }
+  a->Visit("time_budget_ms", &time_budget_ms, Positive());
+  a->Visit("clearance_m", &clearance_m, NonNegative());
+  a->Visit("margin_m", &margin_m, NonNegative());
+  a->Visit("range_m", &range_m, NonNegative());
+}
 
 class OmplInitializer : public Initializer {
  public:

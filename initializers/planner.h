@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_archive.h"
 #include "initializers/initializer.h"
 #include "optimizer/optimizer.h"
 
@@ -20,6 +21,14 @@ struct RetryPolicy {
   int attempts = 5;                // most solves per replan, the first one included (>= 1)
   double sigma_m = 0.5;            // standard deviation of each waypoint coordinate's offset
   double collision_cost_tol = 10;  // retry while w_o * obstacle is above this
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("enabled", &enabled);
+    a->Visit("attempts", &attempts, AtLeast{1});
+    a->Visit("sigma_m", &sigma_m, NonNegative());
+    a->Visit("collision_cost_tol", &collision_cost_tol, NonNegative());
+  }
 };
 
 // What each solve of a replan did.

@@ -7,12 +7,6 @@
 
 namespace warmstart {
 
-void PreviousConfig::Read(JsonObjectReader* r) {
-  min_remaining_s = r->NonNegativeNumber("min_remaining_s", min_remaining_s);
-}
-
-nlohmann::json PreviousConfig::ToJson() const { return {{"min_remaining_s", min_remaining_s}}; }
-
 InitResult PreviousInitializer::Initialize(const Observation& obs, const Deadline& deadline) const {
   const Trajectory* previous = obs.previous;
   const double t0 = obs.previous_time_at_start_s;

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "initializers/initializer.h"
-#include "common/json_reader.h"
+#include "common/config_archive.h"
 #include "initializers/registry.h"
 #include "initializers/uniform_initializer.h"
 
@@ -13,8 +13,11 @@ namespace warmstart {
 // speed). Without a previous trajectory it falls back to `uniform` (metric fallback_uniform=1).
 struct PreviousConfig {
   double min_remaining_s = 0.3;  // a shorter remainder counts as no previous trajectory
-  void Read(JsonObjectReader* reader);
-  nlohmann::json ToJson() const;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("min_remaining_s", &min_remaining_s, NonNegative());
+  }
 };
 
 class PreviousInitializer : public Initializer {

@@ -5,12 +5,6 @@
 
 namespace warmstart {
 
-void UniformConfig::Read(JsonObjectReader* r) {
-  total_duration_s = r->NonNegativeNumber("total_duration_s", total_duration_s);
-}
-
-nlohmann::json UniformConfig::ToJson() const { return {{"total_duration_s", total_duration_s}}; }
-
 InitialGuess UniformInitializer::Guess(const Observation& obs) const {
   const double distance =
       (obs.target.position - obs.start.position).head(obs.dimension).norm();

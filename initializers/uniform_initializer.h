@@ -1,7 +1,7 @@
 #pragma once
 
 #include "initializers/initializer.h"
-#include "common/json_reader.h"
+#include "common/config_archive.h"
 #include "initializers/registry.h"
 
 namespace warmstart {
@@ -10,8 +10,11 @@ namespace warmstart {
 // the first and last 1.5x longer.
 struct UniformConfig {
   double total_duration_s = 0;  // total of the durations; 0: start-target distance / max speed
-  void Read(JsonObjectReader* reader);
-  nlohmann::json ToJson() const;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("total_duration_s", &total_duration_s, NonNegative());
+  }
 };
 
 class UniformInitializer : public Initializer {

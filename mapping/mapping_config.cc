@@ -17,30 +17,32 @@ namespace {
 
 }  // namespace
 
+const EnumNames<UnknownPolicy>& UnknownPolicyNames() {
+  static const EnumNames<UnknownPolicy> names = {
+      {UnknownPolicy::kFree, "free"},
+      {UnknownPolicy::kOccupied, "occupied"},
+      {UnknownPolicy::kOptimisticWithinView, "optimistic-within-view"}};
+  return names;
+}
+
+const EnumNames<MapLayout>& MapLayoutNames() {
+  static const EnumNames<MapLayout> names = {{MapLayout::k2d, "2d"}, {MapLayout::k3d, "3d"}};
+  return names;
+}
+
 std::string_view UnknownPolicyName(UnknownPolicy policy) {
-  switch (policy) {
-    case UnknownPolicy::kFree:
-      return "free";
-    case UnknownPolicy::kOccupied:
-      return "occupied";
-    case UnknownPolicy::kOptimisticWithinView:
-      return "optimistic-within-view";
-  }
-  return "?";
+  return UnknownPolicyNames().Name(policy);
 }
 
 UnknownPolicy ParseUnknownPolicy(const std::string& name) {
-  for (UnknownPolicy p :
-       {UnknownPolicy::kFree, UnknownPolicy::kOccupied, UnknownPolicy::kOptimisticWithinView}) {
-    if (UnknownPolicyName(p) == name) return p;
-  }
+  if (const auto policy = UnknownPolicyNames().Find(name)) return *policy;
   throw InputError(
       "unknown_policy: expected one of \"free\", \"occupied\", "
       "\"optimistic-within-view\", got \"" +
       name + "\"");
 }
 
-std::string_view MapLayoutName(MapLayout layout) { return layout == MapLayout::k2d ? "2d" : "3d"; }
+std::string_view MapLayoutName(MapLayout layout) { return MapLayoutNames().Name(layout); }
 
 void MappingConfig::Validate() const {
   if (!(resolution_m > 0) || !std::isfinite(resolution_m)) {
@@ -105,30 +107,8 @@ EsdfOptions MappingConfig::Esdf() const {
 }
 
 MappingConfig MappingConfigFromJson(const nlohmann::json& json, const std::string& source) {
-  JsonObjectReader r(json, source);
   MappingConfig c;
-  c.layout = r.Choice("layout", {"2d", "3d"}, "2d") == "2d" ? MapLayout::k2d : MapLayout::k3d;
-  c.resolution_m = r.PositiveNumber("resolution_m", c.resolution_m);
-  if (r.Has("bounds_min_m")) c.bounds_min_m = r.Vector3("bounds_min_m");
-  if (r.Has("bounds_max_m")) c.bounds_max_m = r.Vector3("bounds_max_m");
-  c.band_min_z_m = r.Number("band_min_z_m", c.band_min_z_m);
-  c.band_max_z_m = r.Number("band_max_z_m", c.band_max_z_m);
-  c.pixel_stride = r.Integer("pixel_stride", c.pixel_stride);
-  if (c.pixel_stride < 1) r.Fail("pixel_stride", "an integer >= 1", json.at("pixel_stride"));
-  c.max_range_m = r.PositiveNumber("max_range_m", c.max_range_m);
-  c.min_range_m = r.NonNegativeNumber("min_range_m", c.min_range_m);
-  c.hit_log_odds = r.PositiveNumber("hit_log_odds", c.hit_log_odds);
-  c.miss_log_odds = r.Number("miss_log_odds", c.miss_log_odds);
-  c.min_log_odds = r.Number("min_log_odds", c.min_log_odds);
-  c.max_log_odds = r.Number("max_log_odds", c.max_log_odds);
-  c.occupied_threshold_log_odds =
-      r.NonNegativeNumber("occupied_threshold_log_odds", c.occupied_threshold_log_odds);
-  c.free_threshold_log_odds = r.Number("free_threshold_log_odds", c.free_threshold_log_odds);
-  c.unknown_policy = ParseUnknownPolicy(
-      r.Choice("unknown_policy", {"free", "occupied", "optimistic-within-view"}, "free"));
-  c.esdf_max_distance_m = r.NonNegativeNumber("esdf_max_distance_m", c.esdf_max_distance_m);
-  c.esdf_half_cell_shift = r.Bool("esdf_half_cell_shift", c.esdf_half_cell_shift);
-  r.ExpectNoUnknownKeys();
+  ApplyJson(json, source, &c);
   try {
     c.Validate();
   } catch (const InputError& e) {
@@ -137,25 +117,6 @@ MappingConfig MappingConfigFromJson(const nlohmann::json& json, const std::strin
   return c;
 }
 
-nlohmann::json ToJson(const MappingConfig& c) {
-  return {{"layout", std::string(MapLayoutName(c.layout))},
-          {"resolution_m", c.resolution_m},
-          {"bounds_min_m", warmstart::ToJson(c.bounds_min_m)},
-          {"bounds_max_m", warmstart::ToJson(c.bounds_max_m)},
-          {"band_min_z_m", c.band_min_z_m},
-          {"band_max_z_m", c.band_max_z_m},
-          {"pixel_stride", c.pixel_stride},
-          {"max_range_m", c.max_range_m},
-          {"min_range_m", c.min_range_m},
-          {"hit_log_odds", c.hit_log_odds},
-          {"miss_log_odds", c.miss_log_odds},
-          {"min_log_odds", c.min_log_odds},
-          {"max_log_odds", c.max_log_odds},
-          {"occupied_threshold_log_odds", c.occupied_threshold_log_odds},
-          {"free_threshold_log_odds", c.free_threshold_log_odds},
-          {"unknown_policy", std::string(UnknownPolicyName(c.unknown_policy))},
-          {"esdf_max_distance_m", c.esdf_max_distance_m},
-          {"esdf_half_cell_shift", c.esdf_half_cell_shift}};
-}
+nlohmann::json ToJson(const MappingConfig& c) { return WriteJson(c); }
 
 }  // namespace warmstart::mapping

@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "common/config_archive.h"
 #include "mapping/esdf.h"
 
 namespace warmstart::mapping {
@@ -34,6 +35,8 @@ enum class MapLayout {
   k3d,  // voxels
 };
 std::string_view MapLayoutName(MapLayout layout);  // "2d", "3d"
+const EnumNames<UnknownPolicy>& UnknownPolicyNames();
+const EnumNames<MapLayout>& MapLayoutNames();
 
 // Online mapping from depth images. JSON keys are the field names (bounds as [x, y, z] arrays,
 // enums by their names); unknown keys are errors.
@@ -58,6 +61,27 @@ struct MappingConfig {
   double esdf_max_distance_m = 2.0;   // ESDF truncation (|distance| capped); 0: untruncated
   bool esdf_half_cell_shift = false;  // see mapping/esdf.h
 
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("layout", &layout, MapLayoutNames());
+    a->Visit("resolution_m", &resolution_m, Positive());
+    a->Visit("bounds_min_m", &bounds_min_m);
+    a->Visit("bounds_max_m", &bounds_max_m);
+    a->Visit("band_min_z_m", &band_min_z_m);
+    a->Visit("band_max_z_m", &band_max_z_m);
+    a->Visit("pixel_stride", &pixel_stride, AtLeast{1});
+    a->Visit("max_range_m", &max_range_m, Positive());
+    a->Visit("min_range_m", &min_range_m, NonNegative());
+    a->Visit("hit_log_odds", &hit_log_odds, Positive());
+    a->Visit("miss_log_odds", &miss_log_odds);
+    a->Visit("min_log_odds", &min_log_odds);
+    a->Visit("max_log_odds", &max_log_odds);
+    a->Visit("occupied_threshold_log_odds", &occupied_threshold_log_odds, NonNegative());
+    a->Visit("free_threshold_log_odds", &free_threshold_log_odds);
+    a->Visit("unknown_policy", &unknown_policy, UnknownPolicyNames());
+    a->Visit("esdf_max_distance_m", &esdf_max_distance_m, NonNegative());
+    a->Visit("esdf_half_cell_shift", &esdf_half_cell_shift);
+  }
   // Throws InputError naming the offending field and value.
   void Validate() const;
   // The grid the bounds and resolution give (2d: one layer, origin z = band_min_z_m).

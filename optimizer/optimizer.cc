@@ -21,15 +21,22 @@ const char* ToString(SolveStatus status) {
   return "unknown";
 }
 
-const char* ToString(LineSearchKind kind) {
-  switch (kind) {
-    case LineSearchKind::kBacktrackingArmijo: return "backtracking_armijo";
-    case LineSearchKind::kBacktrackingWolfe: return "backtracking_wolfe";
-    case LineSearchKind::kBracketing: return "bracketing";
-    case LineSearchKind::kNocedalWright: return "nocedal_wright";
-  }
-  return "unknown";
+const EnumNames<LineSearchKind>& LineSearchKindNames() {
+  static const EnumNames<LineSearchKind> names = {
+      {LineSearchKind::kBracketing, "bracketing"},
+      {LineSearchKind::kBacktrackingArmijo, "backtracking_armijo"},
+      {LineSearchKind::kBacktrackingWolfe, "backtracking_wolfe"},
+      {LineSearchKind::kNocedalWright, "nocedal_wright"}};
+  return names;
 }
+
+const EnumNames<PenaltyKind>& PenaltyKindNames() {
+  static const EnumNames<PenaltyKind> names = {{PenaltyKind::kCubic, "cubic"},
+                                               {PenaltyKind::kSmoothedL1, "smoothed_l1"}};
+  return names;
+}
+
+const char* ToString(LineSearchKind kind) { return LineSearchKindNames().Name(kind); }
 
 namespace {
 

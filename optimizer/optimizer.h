@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "common/config_archive.h"
 #include "common/initial_guess.h"
 #include "common/map_view.h"
 #include "common/state.h"
@@ -34,11 +35,45 @@ struct SolverConfig {
   LineSearchKind line_search = LineSearchKind::kBracketing;
 };
 
+const EnumNames<LineSearchKind>& LineSearchKindNames();
+const EnumNames<PenaltyKind>& PenaltyKindNames();
+
 struct OptimizerConfig {
   CostConfig cost;
   TimeMap time_map;                 // piece duration bounds (paper: 0.5 .. 5.0 s)
   SolverConfig solver;
   bool optimize_durations = true;   // false: spatial-only, durations held at the guess
+
+  // One flat object: CostConfig's and SolverConfig's field names, min_piece_duration_s and
+  // max_piece_duration_s (TimeMap), optimize_durations (common/config_archive.h).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("weight_effort", &cost.weight_effort, NonNegative());
+    a->Visit("weight_time", &cost.weight_time, NonNegative());
+    a->Visit("weight_obstacle", &cost.weight_obstacle, NonNegative());
+    a->Visit("weight_dynamics", &cost.weight_dynamics, NonNegative());
+    a->Visit("safe_distance_m", &cost.safe_distance_m, NonNegative());
+    a->Visit("max_speed_mps", &cost.max_speed_mps, Positive());
+    a->Visit("max_acceleration_mps2", &cost.max_acceleration_mps2, NonNegative());
+    a->Visit("samples_per_piece", &cost.samples_per_piece, AtLeast{1});
+    a->Visit("penalty", &cost.penalty, PenaltyKindNames());
+    a->Visit("smoothing", &cost.smoothing, Positive());
+    a->Visit("min_piece_duration_s", &time_map.min_s, Positive());
+    a->Visit("max_piece_duration_s", &time_map.max_s, Positive());
+    if (Archive::kReading) {
+      a->Check(time_map.max_s > time_map.min_s, "max_piece_duration_s",
+               "a number > min_piece_duration_s (" + std::to_string(time_map.min_s) + ")",
+               time_map.max_s);
+    }
+    a->Visit("max_iterations", &solver.max_iterations, AtLeast{1});
+    a->Visit("gradient_tolerance", &solver.gradient_tolerance, Positive());
+    a->Visit("relative_cost_tolerance", &solver.relative_cost_tolerance, NonNegative());
+    a->Visit("past", &solver.past, AtLeast{0});
+    a->Visit("memory", &solver.memory, AtLeast{1});
+    a->Visit("max_line_search", &solver.max_line_search, AtLeast{1});
+    a->Visit("line_search", &solver.line_search, LineSearchKindNames());
+    a->Visit("optimize_durations", &optimize_durations);
+  }
 };
 
 // One planning instance. For dimension 2 the trajectory lies in the plane z = start altitude.

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "common/config_archive.h"
 #include "common/depth_image.h"
 #include "worlds/world.h"
 
@@ -31,6 +32,19 @@ struct CameraConfig {
   double noise_stddev_per_m2 = 0.0;  // Gaussian noise sigma = this * depth^2 (0: no noise)
   uint64_t noise_seed = 0;           // noise of one Render call: f(noise_seed, stamp_s)
   int num_threads = 1;               // threads tracing rows (>= 1)
+
+  // JSON: the fields above but the mount and the noise seed (set per flight, not configured).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("width_px", &width_px);
+    a->Visit("height_px", &height_px);
+    a->Visit("horizontal_fov_deg", &horizontal_fov_deg, Positive());
+    a->Visit("vertical_fov_deg", &vertical_fov_deg, Positive());
+    a->Visit("min_range_m", &min_range_m, NonNegative());
+    a->Visit("max_range_m", &max_range_m, Positive());
+    a->Visit("noise_stddev_per_m2", &noise_stddev_per_m2, NonNegative());
+    a->Visit("num_threads", &num_threads);
+  }
 };
 
 // Intrinsics of the configured pinhole: fx = (width/2) / tan(hfov/2), cx = width/2, same in y.

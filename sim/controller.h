@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "common/config_archive.h"
 #include "sim/quadrotor.h"
 
 namespace warmstart::sim {
@@ -21,6 +22,17 @@ struct ControllerGains {
   double max_tilt_deg = 35.0;    // limit on the thrust direction's tilt
   bool drag_feedforward = true;  // compensate the vehicle's linear drag at the
                                  // desired velocity
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("position_gain", &position_gain);
+    a->Visit("velocity_gain", &velocity_gain);
+    a->Visit("attitude_frequency_radps", &attitude_frequency_radps, Positive());
+    a->Visit("yaw_frequency_radps", &yaw_frequency_radps, Positive());
+    a->Visit("attitude_damping", &attitude_damping, Positive());
+    a->Visit("max_tilt_deg", &max_tilt_deg, Positive());
+    a->Visit("drag_feedforward", &drag_feedforward);
+  }
 };
 
 // What the trajectory tracker receives (at the set-point rate).

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_archive.h"
 #include "initializers/planner.h"
 #include "mapping/mapping_config.h"
 #include "optimizer/optimizer.h"
@@ -43,6 +44,12 @@ enum class MapRender {
 const char* ToString(MapRender mode);
 const char* ToString(LatencyModel model);
 const char* ToString(LatencyClock clock);
+const EnumNames<MapRender>& MapRenderNames();
+const EnumNames<LatencyModel>& LatencyModelNames();
+const EnumNames<LatencyClock>& LatencyClockNames();
+
+// flight.retry: "paper", "off" or an object of RetryPolicy's fields (`enabled` defaults to true).
+void ReadRetry(JsonObjectReader* flight, RetryPolicy* retry);
 
 struct FlightConfig {
   // --- "flight" section ---
@@ -93,11 +100,66 @@ struct FlightConfig {
   mapping::MappingConfig map;                            // "map"
   optimizer::OptimizerConfig optimizer;                  // "optimizer"
 
+  template <class Archive>
+  void Serialize(Archive* a) {
+    auto flight = FieldGroup([this](auto* f) { SerializeFlightSection(f); });
+    a->Visit("flight", &flight);
+    a->Visit("vehicle", &vehicle);
+    a->Visit("controller", &controller);
+    a->Visit("camera", &camera);
+    a->Visit("map", &map);
+    a->Visit("optimizer", &optimizer);
+  }
+  template <class Archive>
+  void SerializeFlightSection(Archive* a);
+
   // The paper's camera with one render thread (sweeps run flights in parallel).
   static sensors::CameraConfig DefaultFlightCamera();
   // Throws InputError naming the first invalid field.
   void Validate() const;
 };
+
+template <class Archive>
+void FlightConfig::SerializeFlightSection(Archive* a) {
+  if constexpr (Archive::kReading) {
+    if (a->Has("retry")) ReadRetry(a->reader(), &retry);
+  }
+  a->Visit("replan_interval_s", &replan_interval_s, Positive());
+  a->Visit("foresight_s", &foresight_s, NonNegative());
+  a->Visit("camera_rate_hz", &camera_rate_hz, Positive());
+  a->Visit("map_render", &map_render, MapRenderNames());
+  a->Visit("control_rate_hz", &control_rate_hz, Positive());
+  a->Visit("dynamics_step_s", &dynamics_step_s, Positive());
+  a->Visit("timeout_s", &timeout_s, Positive());
+  a->Visit("vehicle_radius_m", &vehicle_radius_m, NonNegative());
+  a->Visit("goal_tolerance_m", &goal_tolerance_m, Positive());
+  a->Visit("local_target_distance_m", &local_target.distance_m, Positive());
+  a->Visit("local_target_clearance_m", &local_target.min_clearance_m);
+  a->Visit("local_target_shift_step_m", &local_target.shift_step_m, Positive());
+  a->Visit("local_target_max_shift_m", &local_target.max_shift_m, NonNegative());
+  a->Visit("target_speed_fraction", &local_target.speed_fraction, NonNegative());
+  a->Visit("piece_count", &piece_count);
+  a->Visit("dimension", &dimension);
+  a->Visit("latency_model", &latency_model, LatencyModelNames());
+  a->Visit("latency_clock", &latency_clock, LatencyClockNames());
+  a->Visit("latency_scale", &latency_scale, NonNegative());
+  a->Visit("injected_delay_s", &injected_delay_s, NonNegative());
+  a->Visit("fixed_latency_s", &fixed_latency_s, NonNegative());
+  a->Visit("planner_failure_limit", &planner_failure_limit);
+  a->Visit("accept_min_clearance_m", &accept_min_clearance_m);
+  // Written only when set, so that configs (and run keys) from before the option are unchanged.
+  if (Archive::kReading || accept_max_speed_ratio > 0) {
+    a->Visit("accept_max_speed_ratio", &accept_max_speed_ratio, NonNegative());
+  }
+  a->Visit("init_budget_ms", &init_budget_ms, NonNegative());
+  a->Visit("position_noise_stddev_m", &position_noise_stddev_m, NonNegative());
+  a->Visit("velocity_noise_stddev_mps", &velocity_noise_stddev_mps, NonNegative());
+  a->Visit("yaw_hold_speed_mps", &yaw_hold_speed_mps, NonNegative());
+  a->Visit("sample_interval_s", &sample_interval_s, Positive());
+  a->Visit("quality_safe_distance_m", &quality_safe_distance_m, NonNegative());
+  a->Visit("quality_obstacle_weight", &quality_obstacle_weight, NonNegative());
+  if constexpr (!Archive::kReading) a->Visit("retry", &retry);
+}
 
 // Reads `json` (an object of sections) on top of `base`; `source` names the file or flag.
 FlightConfig FlightConfigFromJson(const nlohmann::json& json, const std::string& source,

@@ -9,6 +9,8 @@
 #include <Eigen/Geometry>
 #include <array>
 
+#include "common/config_archive.h"
+
 namespace warmstart::sim {
 
 // Physical parameters; the defaults describe a 1.5 kg Iris-class vehicle.
@@ -22,6 +24,19 @@ struct VehicleParams {
   double motor_time_constant_s = 0.02;                         // first-order rotor lag
   Eigen::Vector3d drag_coefficients_nspm{0.25, 0.25, 0.35};    // body-frame linear drag, N/(m/s)
   double gravity_mps2 = 9.81;                                  // magnitude, along -z
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("mass_kg", &mass_kg, Positive());
+    a->Visit("inertia_kgm2", &inertia_kgm2, Positive());
+    a->Visit("arm_length_m", &arm_length_m, Positive());
+    a->Visit("max_rotor_thrust_n", &max_rotor_thrust_n, Positive());
+    a->Visit("min_rotor_thrust_n", &min_rotor_thrust_n, NonNegative());
+    a->Visit("yaw_torque_per_thrust_m", &yaw_torque_per_thrust_m, Positive());
+    a->Visit("motor_time_constant_s", &motor_time_constant_s, Positive());
+    a->Visit("drag_coefficients_nspm", &drag_coefficients_nspm, NonNegative());
+    a->Visit("gravity_mps2", &gravity_mps2, Positive());
+  }
 };
 
 // Rotor thrusts (N), in the order front-left, rear-left, rear-right, front-right.

@@ -2,7 +2,7 @@
 // gradient until they have the wanted clearance. Registered as "clearance-bulge".
 #include <memory>
 
-#include "common/json_reader.h"
+#include "common/config_archive.h"
 #include "initializers/guess_shapes.h"
 #include "initializers/initializer_info.h"
 #include "initializers/registry.h"
@@ -12,20 +12,19 @@ namespace {
 using warmstart::InitialGuess;
 using warmstart::InitResult;
 using warmstart::InitStatus;
-using warmstart::JsonObjectReader;
 using warmstart::Observation;
 
 struct BulgeConfig {
   double clearance_m = 0.8;  // push waypoints until they are this far from obstacles
   double step_m = 0.05;      // length of one push
   int max_steps = 40;        // pushes per waypoint
-  void Read(JsonObjectReader* r) {
-    clearance_m = r->PositiveNumber("clearance_m", clearance_m);
-    step_m = r->PositiveNumber("step_m", step_m);
-    max_steps = r->Integer("max_steps", max_steps);
-  }
-  nlohmann::json ToJson() const {
-    return {{"clearance_m", clearance_m}, {"step_m", step_m}, {"max_steps", max_steps}};
+  // Each param once: read from the sweep's "params" (unknown keys are errors), written for
+  // `warmstart list` and the records (common/config_archive.h).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("clearance_m", &clearance_m, warmstart::Positive());
+    a->Visit("step_m", &step_m, warmstart::Positive());
+    a->Visit("max_steps", &max_steps);
   }
 };
 

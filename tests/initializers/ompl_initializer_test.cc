@@ -13,9 +13,8 @@ using ::testing::HasSubstr;
 
 OmplConfig ConfigFor(const std::string& planner) {
   nlohmann::json j = {{"planner", planner}, {"time_budget_ms", 500}};
-  JsonObjectReader reader(j, "test");
   OmplConfig config;
-  config.Read(&reader);
+  ApplyJson(j, "test", &config);
   return config;
 }
 

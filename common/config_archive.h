@@ -1,0 +1,220 @@
+#pragma once
+
+// One way to declare, read, write and override a config (docs/configs.md). A config struct
+// declares each field once, in a member template:
+//
+//   template <class Archive>
+//   void Serialize(Archive* a) {
+//     a->Visit("resolution_m", &resolution_m, Positive());
+//     a->Visit("layout", &layout, kMapLayoutNames);   // an enum, through its name table
+//     a->Visit("retry", &retry);                      // a struct with its own Serialize
+//     a->Check(max_s > min_s, "max_s", "a number > min_s", max_s);  // across fields
+//   }
+//
+// JsonReadArchive applies a JSON object to the struct through JsonObjectReader (so every error
+// names the source, the key path and what was expected, and unknown keys are rejected). Keys
+// that are absent keep the struct's current values, so the same code reads a whole file, a
+// sweep section, a problem's overrides or one `--set`. JsonWriteArchive writes every field.
+// Checks that need the whole struct stay in the struct's Validate().
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "common/json_reader.h"
+
+namespace warmstart {
+
+// Field options of Visit.
+struct Positive {};     // a finite number > 0 (a vector: every element)
+struct NonNegative {};  // a finite number >= 0 (a vector: every element)
+struct AtLeast {        // an integer >= min
+  int min;
+};
+struct NonEmpty {};     // an array of at least one element
+
+// The names of an enum's values, in the order an error lists them.
+template <class E>
+class EnumNames {
+ public:
+  EnumNames(std::initializer_list<std::pair<E, const char*>> entries) : entries_(entries) {}
+
+  const char* Name(E value) const {
+    for (const auto& [v, name] : entries_) {
+      if (v == value) return name;
+    }
+    return "?";
+  }
+  std::optional<E> Find(std::string_view name) const {
+    for (const auto& [v, n] : entries_) {
+      if (name == n) return v;
+    }
+    return std::nullopt;
+  }
+  std::vector<std::string> Names() const {
+    std::vector<std::string> names;
+    for (const auto& entry : entries_) names.push_back(entry.second);
+    return names;
+  }
+
+ private:
+  std::vector<std::pair<E, const char*>> entries_;
+};
+
+// Fields of a struct that its JSON keeps in an object of their own: a->Visit("flight", &group)
+// with group = FieldGroup(lambda), where the lambda visits the fields.
+template <class VisitFields>
+struct FieldGroupOf {
+  VisitFields visit;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    visit(a);
+  }
+};
+template <class VisitFields>
+FieldGroupOf<VisitFields> FieldGroup(VisitFields visit) {
+  return {std::move(visit)};
+}
+
+class JsonReadArchive {
+ public:
+  static constexpr bool kReading = true;
+
+  explicit JsonReadArchive(JsonObjectReader* reader) : r_(reader) {}
+
+  void Visit(const char* key, double* v) { *v = r_->Number(key, *v); }
+  void Visit(const char* key, double* v, Positive) { *v = r_->PositiveNumber(key, *v); }
+  void Visit(const char* key, double* v, NonNegative) { *v = r_->NonNegativeNumber(key, *v); }
+  void Visit(const char* key, int* v) { *v = r_->Integer(key, *v); }
+  void Visit(const char* key, int* v, AtLeast bound) {
+    *v = r_->Integer(key, *v);
+    if (*v < bound.min) r_->Fail(key, "an integer >= " + std::to_string(bound.min), *v);
+  }
+  void Visit(const char* key, bool* v) { *v = r_->Bool(key, *v); }
+  void Visit(const char* key, std::string* v) { *v = r_->String(key, *v); }
+  void Visit(const char* key, Eigen::Vector3d* v) { *v = r_->Vector3(key, *v); }
+  void Visit(const char* key, Eigen::Vector3d* v, Positive) {
+    *v = r_->Vector3(key, *v);
+    if ((v->array() <= 0).any()) r_->Fail(key, "three numbers > 0", r_->json().at(key));
+  }
+  void Visit(const char* key, Eigen::Vector3d* v, NonNegative) {
+    *v = r_->Vector3(key, *v);
+    if ((v->array() < 0).any()) r_->Fail(key, "three numbers >= 0", r_->json().at(key));
+  }
+  void Visit(const char* key, std::vector<double>* v, NonEmpty) {
+    ReadNumbers(key, v, "a non-empty array of numbers", [](double) { return true; });
+  }
+  void Visit(const char* key, std::vector<double>* v, NonEmpty, Positive) {
+    ReadNumbers(key, v, "a non-empty array of numbers > 0", [](double x) { return x > 0; });
+  }
+  template <class E>
+  void Visit(const char* key, E* v, const EnumNames<E>& names) {
+    *v = *names.Find(r_->Choice(key, names.Names(), names.Name(*v)));
+  }
+  // A nested struct: a JSON object with its own keys, applied over the struct's values.
+  template <class T>
+  void Visit(const char* key, T* nested) {
+    static_assert(std::is_class_v<T>, "Visit: a struct with a Serialize member");
+    if (!r_->Has(key)) return;
+    JsonObjectReader reader = r_->Object(key);
+    JsonReadArchive archive(&reader);
+    nested->Serialize(&archive);
+    reader.ExpectNoUnknownKeys();
+  }
+
+  // Fails naming `key` unless `ok` (a check across fields, or a bound no option expresses).
+  template <class Value>
+  void Check(bool ok, const char* key, const std::string& expected, const Value& got) {
+    if (!ok) r_->Fail(key, expected, got);
+  }
+
+  bool Has(const char* key) const { return r_->Has(key); }
+  JsonObjectReader* reader() { return r_; }
+
+ private:
+  template <class Accept>
+  void ReadNumbers(const char* key, std::vector<double>* v, const char* expected, Accept accept) {
+    if (!r_->Has(key)) return;
+    const Eigen::VectorXd read = r_->Vector(key, -1);
+    bool ok = read.size() > 0;
+    for (Eigen::Index i = 0; i < read.size(); ++i) ok = ok && accept(read[i]);
+    if (!ok) r_->Fail(key, expected, r_->json().at(key));
+    v->assign(read.data(), read.data() + read.size());
+  }
+
+  JsonObjectReader* r_;
+};
+
+class JsonWriteArchive {
+ public:
+  static constexpr bool kReading = false;
+
+  template <class T, class... Options>
+  void Visit(const char* key, T* v, const Options&... options) {
+    if constexpr (std::is_enum_v<T>) {
+      static_assert(sizeof...(Options) == 1, "Visit: an enum needs its EnumNames");
+      json_[key] = std::string((options.Name(*v), ...));
+    } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+      json_[key] = warmstart::ToJson(*v);
+    } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string> ||
+                         std::is_same_v<T, std::vector<double>>) {
+      json_[key] = *v;
+    } else {
+      JsonWriteArchive archive;
+      v->Serialize(&archive);
+      json_[key] = std::move(archive.json_);
+    }
+  }
+  template <class Value>
+  void Check(bool, const char*, const std::string&, const Value&) {}
+  bool Has(const char*) const { return true; }
+
+  nlohmann::json& json() { return json_; }
+
+ private:
+  nlohmann::json json_ = nlohmann::json::object();
+};
+
+// A JSON object read by `reader` (a file, or an object of a bigger file: the reader knows its
+// key path) applied over `config`: absent keys keep their values, unknown keys are errors. On an
+// error `config` is left as it was.
+template <class T>
+void ApplyJson(JsonObjectReader reader, T* config) {
+  T result = *config;
+  JsonReadArchive archive(&reader);
+  result.Serialize(&archive);
+  reader.ExpectNoUnknownKeys();
+  *config = std::move(result);
+}
+
+// The same for `patch`, a JSON object from `source`.
+template <class T>
+void ApplyJson(const nlohmann::json& patch, const std::string& source, T* config) {
+  JsonObjectReader reader(patch, source);
+  ApplyJson(std::move(reader), config);
+}
+
+// Every field of `config` as JSON.
+template <class T>
+nlohmann::json WriteJson(const T& config) {
+  T copy = config;  // Serialize is one template for both directions, so it takes a mutable struct
+  JsonWriteArchive archive;
+  copy.Serialize(&archive);
+  return std::move(archive.json());
+}
+
+// One `--set`-style override, `a.b=value`, as the patch {"a": {"b": value}}: the value is JSON
+// when it parses as JSON and a string otherwise (`occupied`). The key must have `parts`
+// dot-separated names; `form` spells that form in errors ("section.key"), `help` is appended to
+// the error for a key of the wrong form. Sets *key to the item's key. InputErrors name `flag`.
+nlohmann::json KeyValuePatch(const std::string& item, const std::string& flag, int parts,
+                             const std::string& form, const std::string& help, std::string* key);
+
+}  // namespace warmstart
