@@ -17,6 +17,9 @@
 // sweep section, a problem's overrides or one `--set`. JsonWriteArchive writes every field.
 // Checks that need the whole struct stay in the struct's Validate().
 
+#include <array>
+#include <climits>
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -39,6 +42,20 @@ struct AtLeast {        // an integer >= min
   int min;
 };
 struct NonEmpty {};     // an array of at least one element
+struct InRange {        // an integer in [min, max]
+  int min, max;
+};
+struct OneOf {  // a string, one of `names` (the error lists them)
+  std::vector<std::string> names;
+};
+
+class JsonWriteArchive;
+// True for a struct with a Serialize(Archive*) member template.
+template <typename T, typename = void>
+struct HasSerialize : std::false_type {};
+template <typename T>
+struct HasSerialize<T, std::void_t<decltype(std::declval<T&>().Serialize(
+                           static_cast<JsonWriteArchive*>(nullptr)))>> : std::true_type {};
 
 // The names of an enum's values, in the order an error lists them.
 template <class E>
@@ -97,7 +114,47 @@ class JsonReadArchive {
     *v = r_->Integer(key, *v);
     if (*v < bound.min) r_->Fail(key, "an integer >= " + std::to_string(bound.min), *v);
   }
+  void Visit(const char* key, int* v, InRange range) {
+    *v = r_->Integer(key, *v);
+    if (*v < range.min || *v > range.max) {
+      r_->Fail(key,
+               "an integer in [" + std::to_string(range.min) + ", " + std::to_string(range.max) +
+                   "]",
+               *v);
+    }
+  }
+  void Visit(const char* key, uint64_t* v) {
+    if (!r_->Has(key)) return;
+    const nlohmann::json& value = r_->Raw(key);
+    if (!value.is_number_unsigned()) r_->Fail(key, "an integer >= 0", value);
+    *v = value.get<uint64_t>();
+  }
   void Visit(const char* key, bool* v) { *v = r_->Bool(key, *v); }
+  void Visit(const char* key, std::string* v, const OneOf& choice) {
+    *v = r_->Choice(key, choice.names, *v);
+  }
+  void Visit(const char* key, std::vector<int>* v, NonEmpty, AtLeast bound) {
+    if (!r_->Has(key)) return;
+    const nlohmann::json& value = r_->Raw(key);
+    const std::string expected = "a non-empty array of integers >= " + std::to_string(bound.min);
+    if (!value.is_array() || value.empty()) r_->Fail(key, expected, value);
+    std::vector<int> read;
+    for (const auto& x : value) {
+      if (!x.is_number_integer() || x.get<int64_t>() < bound.min || x.get<int64_t>() > INT_MAX) {
+        r_->Fail(key, expected, value);
+      }
+      read.push_back(x.get<int>());
+    }
+    *v = std::move(read);
+  }
+  template <size_t N>
+  void Visit(const char* key, std::array<double, N>* v) {
+    ReadArray(key, v, "numbers", [](double) { return true; });
+  }
+  template <size_t N>
+  void Visit(const char* key, std::array<double, N>* v, Positive) {
+    ReadArray(key, v, "numbers > 0", [](double x) { return x > 0; });
+  }
   void Visit(const char* key, std::string* v) { *v = r_->String(key, *v); }
   void Visit(const char* key, Eigen::Vector3d* v) { *v = r_->Vector3(key, *v); }
   void Visit(const char* key, Eigen::Vector3d* v, Positive) {
@@ -135,10 +192,21 @@ class JsonReadArchive {
     if (!ok) r_->Fail(key, expected, got);
   }
 
+  // The key must be present (an error naming it otherwise); its Visit follows.
+  void Require(const char* key) { r_->Raw(key); }
   bool Has(const char* key) const { return r_->Has(key); }
   JsonObjectReader* reader() { return r_; }
 
  private:
+  template <size_t N, class Accept>
+  void ReadArray(const char* key, std::array<double, N>* v, const char* expected, Accept accept) {
+    if (!r_->Has(key)) return;
+    const Eigen::VectorXd read = r_->Vector(key, static_cast<int>(N));
+    for (size_t i = 0; i < N; ++i) {
+      if (!accept(read[i])) r_->Fail(key, expected, r_->json().at(key));
+      (*v)[i] = read[i];
+    }
+  }
   template <class Accept>
   void ReadNumbers(const char* key, std::vector<double>* v, const char* expected, Accept accept) {
     if (!r_->Has(key)) return;
@@ -163,17 +231,17 @@ class JsonWriteArchive {
       json_[key] = std::string((options.Name(*v), ...));
     } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
       json_[key] = warmstart::ToJson(*v);
-    } else if constexpr (std::is_arithmetic_v<T> || std::is_same_v<T, std::string> ||
-                         std::is_same_v<T, std::vector<double>>) {
-      json_[key] = *v;
-    } else {
+    } else if constexpr (HasSerialize<T>::value) {
       JsonWriteArchive archive;
       v->Serialize(&archive);
       json_[key] = std::move(archive.json_);
+    } else {  // numbers, strings, arrays of them
+      json_[key] = *v;
     }
   }
   template <class Value>
   void Check(bool, const char*, const std::string&, const Value&) {}
+  void Require(const char*) {}
   bool Has(const char*) const { return true; }
 
   nlohmann::json& json() { return json_; }

@@ -11,13 +11,6 @@
 
 namespace warmstart {
 
-namespace internal {
-template <typename Config, typename = void>
-struct HasSerialize : std::false_type {};
-template <typename Config>
-struct HasSerialize<Config, std::void_t<decltype(std::declval<Config&>().Serialize(
-                                static_cast<JsonWriteArchive*>(nullptr)))>> : std::true_type {};
-}  // namespace internal
 
 // Builds the registry entry of an initializer `Impl` configured by `Config`, and Impl has a
 // constructor taking a Config. Config declares its params with a `Serialize(Archive*)` member
@@ -29,7 +22,7 @@ InitializerInfo MakeInitializerInfo(std::string name, std::string summary) {
   InitializerInfo info;
   info.name = std::move(name);
   info.summary = std::move(summary);
-  if constexpr (internal::HasSerialize<Config>::value) {
+  if constexpr (HasSerialize<Config>::value) {
     info.default_config = WriteJson(Config{});
   } else {
     info.default_config = Config{}.ToJson();
@@ -37,7 +30,7 @@ InitializerInfo MakeInitializerInfo(std::string name, std::string summary) {
   info.factory = [](const nlohmann::json& params,
                     const std::string& source) -> std::unique_ptr<Initializer> {
     Config config;
-    if constexpr (internal::HasSerialize<Config>::value) {
+    if constexpr (HasSerialize<Config>::value) {
       ApplyJson(params, source, &config);
     } else {
       JsonObjectReader reader(params, source);

@@ -73,24 +73,6 @@ std::string ShardName(size_t index) {
 
 }  // namespace
 
-void DepthInputConfig::Read(JsonObjectReader* r) {
-  width_px = r->Integer("width_px", width_px);
-  height_px = r->Integer("height_px", height_px);
-  if (width_px < 1 || width_px > 4096) r->Fail("width_px", "an integer in [1, 4096]", width_px);
-  if (height_px < 1 || height_px > 4096) {
-    r->Fail("height_px", "an integer in [1, 4096]", height_px);
-  }
-  max_range_m = r->PositiveNumber("max_range_m", max_range_m);
-  reduction = r->Choice("reduction", {"min", "mean"}, reduction);
-}
-
-nlohmann::json DepthInputConfig::ToJson() const {
-  return {{"width_px", width_px},
-          {"height_px", height_px},
-          {"max_range_m", max_range_m},
-          {"reduction", reduction}};
-}
-
 std::vector<float> DownsampleDepth(const DepthImage* image, const DepthInputConfig& config) {
   const int w = config.width_px, h = config.height_px;
   const float max_range = static_cast<float>(config.max_range_m);

@@ -19,6 +19,7 @@
 
 #include "common/depth_image.h"
 #include "common/initial_guess.h"
+#include "common/config_archive.h"
 #include "common/json_reader.h"
 #include "initializers/initializer.h"
 
@@ -31,8 +32,19 @@ struct DepthInputConfig {
   double max_range_m = 6.0;       // depth is clipped to [0, max_range_m]; no return -> max_range_m
   std::string reduction = "min";  // "min" (block minimum, keeps thin poles) or "mean" (area mean)
 
-  void Read(JsonObjectReader* reader);
-  nlohmann::json ToJson() const;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("width_px", &width_px, InRange{1, 4096});
+    a->Visit("height_px", &height_px, InRange{1, 4096});
+    a->Visit("max_range_m", &max_range_m, Positive());
+    a->Visit("reduction", &reduction, OneOf{{"min", "mean"}});
+  }
+  // Applies `reader`'s keys (the caller rejects unknown keys); every field as JSON.
+  void Read(JsonObjectReader* reader) {
+    JsonReadArchive archive(reader);
+    Serialize(&archive);
+  }
+  nlohmann::json ToJson() const { return WriteJson(*this); }
 };
 
 // Downsamples metric depth to width_px x height_px (row-major, metres). Each output pixel

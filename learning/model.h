@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/initial_guess.h"
+#include "common/config_archive.h"
 #include "common/json_reader.h"
 #include "learning/dataset.h"
 
@@ -52,8 +53,34 @@ struct ModelConfig {
   double min_piece_duration_s = 0.5;
   double max_piece_duration_s = 5.0;
 
-  void Read(JsonObjectReader* reader);
-  nlohmann::json ToJson() const;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("encoder", &encoder, OneOf{{"small_resnet", "resnet18"}});
+    a->Visit("encoder_channels", &encoder_channels, NonEmpty(), AtLeast{1});
+    a->Visit("stem_kernel", &stem_kernel, InRange{1, 9});
+    a->Visit("stem_stride", &stem_stride, InRange{1, 8});
+    a->Visit("batch_norm", &batch_norm);
+    a->Visit("depth_features", &depth_features, AtLeast{1});
+    a->Visit("inertial_layers", &inertial_layers, NonEmpty(), AtLeast{1});
+    a->Visit("head_hidden", &head_hidden, NonEmpty(), AtLeast{1});
+    a->Visit("leaky_relu_slope", &leaky_relu_slope, NonNegative());
+    a->Visit("hypotheses", &hypotheses, InRange{1, 64});
+    a->Visit("waypoint_residual", &waypoint_residual);
+    a->Visit("depth_input", &depth_input);
+    a->Visit("piece_count", &piece_count, InRange{1, kMaxPieceCount});
+    a->Visit("dimension", &dimension);
+    a->Check(dimension == 2 || dimension == 3, "dimension", "2 or 3", dimension);
+    a->Visit("min_piece_duration_s", &min_piece_duration_s, Positive());
+    a->Visit("max_piece_duration_s", &max_piece_duration_s, Positive());
+    a->Check(max_piece_duration_s > min_piece_duration_s, "max_piece_duration_s",
+             "a number > min_piece_duration_s", max_piece_duration_s);
+  }
+  // Applies `reader`'s keys (the caller rejects unknown keys); every field as JSON.
+  void Read(JsonObjectReader* reader) {
+    JsonReadArchive archive(reader);
+    Serialize(&archive);
+  }
+  nlohmann::json ToJson() const { return WriteJson(*this); }
   int waypoint_values() const { return dimension * (piece_count - 1); }
   int outputs_per_hypothesis() const { return waypoint_values() + piece_count; }
 };
@@ -67,8 +94,21 @@ struct InputNormalization {
   static InputNormalization Identity(double depth_scale_m);
   static InputNormalization FromSamples(const std::vector<DatasetSample>& samples,
                                         const std::vector<size_t>& indices, double depth_scale_m);
-  nlohmann::json ToJson() const;
-  void Read(JsonObjectReader* reader);
+  // Every key required (statistics have no defaults).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Require("inertial_mean");
+    a->Visit("inertial_mean", &inertial_mean);
+    a->Require("inertial_std");
+    a->Visit("inertial_std", &inertial_std, Positive());
+    a->Require("depth_scale_m");
+    a->Visit("depth_scale_m", &depth_scale_m, Positive());
+  }
+  nlohmann::json ToJson() const { return WriteJson(*this); }
+  void Read(JsonObjectReader* reader) {
+    JsonReadArchive archive(reader);
+    Serialize(&archive);
+  }
 };
 
 // One prediction in the planning body frame: waypoints D x (M-1), durations M.

@@ -55,23 +55,6 @@ double Seconds(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
-nlohmann::json TrainConfig::ToJson() const {
-  return {{"epochs", epochs},
-          {"batch_size", batch_size},
-          {"learning_rate", learning_rate},
-          {"weight_decay", weight_decay},
-          {"mirror", mirror},
-          {"lr_schedule", lr_schedule},
-          {"lr_step_epochs", lr_step_epochs},
-          {"lr_gamma", lr_gamma},
-          {"seed", seed},
-          {"val_fraction", val_fraction},
-          {"duration_loss_weight", duration_loss_weight},
-          {"wta_epsilon", wta_epsilon},
-          {"threads", threads},
-          {"model", model.ToJson()}};
-}
-
 std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count, double val_fraction,
                                                                  uint64_t seed) {
   std::vector<size_t> all(count);

@@ -29,7 +29,25 @@ struct TrainConfig {
   int threads = 1;                    // libtorch intra-op threads; 1 is deterministic
   ModelConfig model;                  // its data fields are overwritten from the dataset meta
 
-  nlohmann::json ToJson() const;
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("epochs", &epochs, AtLeast{1});
+    a->Visit("batch_size", &batch_size, AtLeast{1});
+    a->Visit("learning_rate", &learning_rate, Positive());
+    a->Visit("weight_decay", &weight_decay, NonNegative());
+    a->Visit("mirror", &mirror);
+    a->Visit("lr_schedule", &lr_schedule, OneOf{{"none", "step", "cosine"}});
+    a->Visit("lr_step_epochs", &lr_step_epochs, AtLeast{1});
+    a->Visit("lr_gamma", &lr_gamma, Positive());
+    a->Visit("seed", &seed);
+    a->Visit("val_fraction", &val_fraction, NonNegative());
+    a->Check(val_fraction < 1, "val_fraction", "a number in [0, 1)", val_fraction);
+    a->Visit("duration_loss_weight", &duration_loss_weight, NonNegative());
+    a->Visit("wta_epsilon", &wta_epsilon, NonNegative());
+    a->Visit("threads", &threads, AtLeast{1});
+    a->Visit("model", &model);
+  }
+  nlohmann::json ToJson() const { return WriteJson(*this); }
 };
 
 struct EpochStats {

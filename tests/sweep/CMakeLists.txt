@@ -14,3 +14,6 @@ target_compile_definitions(sweep_cli_test PRIVATE
 if(WARMSTART_SANITIZE)
   target_compile_definitions(sweep_cli_test PRIVATE WARMSTART_SANITIZED=1)
 endif()
+if(WARMSTART_TSAN)
+  target_compile_definitions(sweep_cli_test PRIVATE WARMSTART_THREAD_SANITIZED=1)
+endif()

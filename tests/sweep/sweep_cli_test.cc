@@ -194,8 +194,12 @@ TEST(IsolatedSweepCliTest, CrashesAndHangsAreRecordedAndTheSweepGoesOn) {
   ASSERT_EQ(by_planner.size(), 8u);
   EXPECT_TRUE(by_planner["uniform"]["success"].get<bool>());
   EXPECT_EQ(by_planner["broken-segfault"]["failure_reason"], "crashed");
-#ifdef WARMSTART_SANITIZED  // AddressSanitizer catches the SIGSEGV, reports it and aborts
+#if defined(WARMSTART_SANITIZED)  // AddressSanitizer catches the SIGSEGV, reports it and aborts
   EXPECT_EQ(by_planner["broken-segfault"]["signal"], SIGABRT);
+#elif defined(WARMSTART_THREAD_SANITIZED)  // ThreadSanitizer reports it and exits with its code
+  EXPECT_TRUE(by_planner["broken-segfault"].contains("signal") ||
+              by_planner["broken-segfault"].contains("exit_code"))
+      << by_planner["broken-segfault"].dump();
 #else
   EXPECT_EQ(by_planner["broken-segfault"]["signal"], SIGSEGV);
   EXPECT_EQ(by_planner["broken-segfault"]["signal_name"], "SIGSEGV");
