@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "common/initial_guess.h"
 #include "common/config_archive.h"
+#include "common/initial_guess.h"
 #include "common/json_reader.h"
 #include "learning/dataset.h"
 
