@@ -31,6 +31,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "common/error.h"
 #include "common/json_reader.h"
 
 namespace warmstart {
@@ -49,6 +50,8 @@ struct OneOf {  // a string, one of `names` (the error lists them)
   std::vector<std::string> names;
 };
 
+struct AnyObject {};  // a JSON object kept as it is (nlohmann::json fields)
+
 class JsonWriteArchive;
 // True for a struct with a Serialize(Archive*) member template.
 template <typename T, typename = void>
@@ -56,6 +59,17 @@ struct HasSerialize : std::false_type {};
 template <typename T>
 struct HasSerialize<T, std::void_t<decltype(std::declval<T&>().Serialize(
                            static_cast<JsonWriteArchive*>(nullptr)))>> : std::true_type {};
+// True for a struct that an array entry may also give as a bare string: a member
+// `void ReadShorthand(const std::string&)`.
+template <typename T, typename = void>
+struct HasShorthand : std::false_type {};
+template <typename T>
+struct HasShorthand<T, std::void_t<decltype(std::declval<T&>().ReadShorthand(std::string()))>>
+    : std::true_type {};
+template <typename T>
+struct IsVector : std::false_type {};
+template <typename T>
+struct IsVector<std::vector<T>> : std::true_type {};
 
 // The names of an enum's values, in the order an error lists them.
 template <class E>
@@ -147,6 +161,47 @@ class JsonReadArchive {
     }
     *v = std::move(read);
   }
+  void Visit(const char* key, std::vector<uint64_t>* v, NonEmpty) {
+    if (!r_->Has(key)) return;
+    const nlohmann::json& value = r_->Raw(key);
+    const char* expected = "a non-empty array of integers >= 0";
+    if (!value.is_array() || value.empty()) r_->Fail(key, expected, value);
+    std::vector<uint64_t> read;
+    for (const auto& x : value) {
+      if (!x.is_number_unsigned()) r_->Fail(key, expected, value);
+      read.push_back(x.get<uint64_t>());
+    }
+    *v = std::move(read);
+  }
+  void Visit(const char* key, nlohmann::json* v, AnyObject) {
+    if (r_->Has(key)) *v = r_->Object(key).json();
+  }
+  // An array of structs: each entry an object (or, for a struct with ReadShorthand, a string),
+  // read over a default-constructed T; errors name the entry ("planners[2].label").
+  template <class T>
+  void Visit(const char* key, std::vector<T>* v, NonEmpty) {
+    if (!r_->Has(key)) return;
+    const nlohmann::json& value = r_->Raw(key);
+    if (!value.is_array() || value.empty()) r_->Fail(key, "a non-empty array", value);
+    std::vector<T> read;
+    for (size_t i = 0; i < value.size(); ++i) {
+      T entry;
+      if constexpr (HasShorthand<T>::value) {
+        if (value[i].is_string()) {
+          entry.ReadShorthand(value[i].template get<std::string>());
+          read.push_back(std::move(entry));
+          continue;
+        }
+      }
+      JsonObjectReader reader(value[i], r_->source(),
+                              r_->KeyPath(key) + "[" + std::to_string(i) + "]");
+      JsonReadArchive archive(&reader);
+      entry.Serialize(&archive);
+      reader.ExpectNoUnknownKeys();
+      read.push_back(std::move(entry));
+    }
+    *v = std::move(read);
+  }
   template <size_t N>
   void Visit(const char* key, std::array<double, N>* v) {
     ReadArray(key, v, "numbers", [](double) { return true; });
@@ -180,6 +235,13 @@ class JsonReadArchive {
   void Visit(const char* key, T* nested) {
     static_assert(std::is_class_v<T>, "Visit: a struct with a Serialize member");
     if (!r_->Has(key)) return;
+    if constexpr (HasShorthand<T>::value) {
+      const nlohmann::json& value = r_->Raw(key);
+      if (value.is_string()) {
+        nested->ReadShorthand(value.template get<std::string>());
+        return;
+      }
+    }
     JsonObjectReader reader = r_->Object(key);
     JsonReadArchive archive(&reader);
     nested->Serialize(&archive);
@@ -192,6 +254,12 @@ class JsonReadArchive {
     if (!ok) r_->Fail(key, expected, got);
   }
 
+  // Fails naming this object (not one key) unless `ok`.
+  void CheckObject(bool ok, const std::string& expected) {
+    if (ok) return;
+    throw InputError(r_->source() + ": " + (r_->path().empty() ? "top level" : r_->path()) +
+                     ": expected " + expected);
+  }
   // The key must be present (an error naming it otherwise); its Visit follows.
   void Require(const char* key) { r_->Raw(key); }
   bool Has(const char* key) const { return r_->Has(key); }
@@ -235,6 +303,18 @@ class JsonWriteArchive {
       JsonWriteArchive archive;
       v->Serialize(&archive);
       json_[key] = std::move(archive.json_);
+    } else if constexpr (IsVector<T>::value) {
+      if constexpr (HasSerialize<typename T::value_type>::value) {
+        nlohmann::json entries = nlohmann::json::array();
+        for (auto& entry : *v) {
+          JsonWriteArchive archive;
+          entry.Serialize(&archive);
+          entries.push_back(std::move(archive.json_));
+        }
+        json_[key] = std::move(entries);
+      } else {
+        json_[key] = *v;
+      }
     } else {  // numbers, strings, arrays of them
       json_[key] = *v;
     }
@@ -242,6 +322,7 @@ class JsonWriteArchive {
   template <class Value>
   void Check(bool, const char*, const std::string&, const Value&) {}
   void Require(const char*) {}
+  void CheckObject(bool, const std::string&) {}
   bool Has(const char*) const { return true; }
 
   nlohmann::json& json() { return json_; }

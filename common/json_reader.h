@@ -55,6 +55,7 @@ class JsonObjectReader {
                          const nlohmann::json& got) const;
   std::string KeyPath(const std::string& key) const;
   const std::string& source() const { return source_; }
+  const std::string& path() const { return path_; }  // this object's key path ("" at the top)
   const nlohmann::json& json() const { return value_; }
 
  private:

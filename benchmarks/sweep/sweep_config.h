@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_archive.h"
+
 namespace warmstart::sweep {
 
 inline constexpr char kSweepSchema[] = "warmstart.sweep/1";
@@ -19,6 +21,31 @@ struct SceneSpec {
   // World files only: directories for the `<include> model://NAME` of a .world / .sdf file
   // (worlds::SdfImportOptions::model_paths), made absolute relative to the sweep file.
   std::vector<std::string> model_path;
+
+  // Read as written; SweepConfigFromJson then resolves the paths and defaults the label.
+  template <class Archive>
+  void Serialize(Archive* a) {
+    const bool generated = Archive::kReading ? a->Has("scene") : !generator.empty();
+    if constexpr (Archive::kReading) {
+      a->CheckObject(a->Has("scene") != a->Has("world_file"),
+                     "exactly one of \"scene\" or \"world_file\"");
+    }
+    a->Visit("label", &label);
+    if (generated) {
+      a->Visit("scene", &generator);
+      a->Visit("overrides", &overrides, AnyObject());
+    } else {
+      a->Visit("world_file", &world_file);
+      // Only when given, so that the hashes (and run keys) of the other sweeps stay as they were.
+      if constexpr (Archive::kReading) {
+        ReadModelPath(a->reader(), &model_path);
+      } else if (!model_path.empty()) {
+        a->Visit("model_path", &model_path);
+      }
+    }
+  }
+  void ReadShorthand(const std::string& name) { generator = label = name; }
+  static void ReadModelPath(JsonObjectReader* entry, std::vector<std::string>* model_path);
 };
 
 // One planner entry: a registry name with params and a label.
@@ -28,6 +55,16 @@ struct PlannerSpec {
   nlohmann::json params = nlohmann::json::object();
   // Per-planner config sections on top of the sweep's: {"flight": {...}, "optimizer": {...}}.
   nlohmann::json overrides = nlohmann::json::object();
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("label", &label);  // default: the initializer (SweepConfigFromJson)
+    a->Require("initializer");
+    a->Visit("initializer", &initializer);
+    a->Visit("params", &params, AnyObject());
+    a->Visit("overrides", &overrides, AnyObject());
+  }
+  void ReadShorthand(const std::string& name) { initializer = label = name; }
 };
 
 // The "solves" section (experiment "solves" only): which planner flies the source flights whose
@@ -36,6 +73,15 @@ struct SolvesSpec {
   PlannerSpec source_planner{"multistart", "multistart", nlohmann::json::object(),
                              nlohmann::json::object()};
   int max_problems_per_flight = 0;  // 0: all; else the first this many
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    if constexpr (Archive::kReading) {
+      if (a->Has("source_planner")) source_planner = PlannerSpec{};  // no default label left
+    }
+    a->Visit("source_planner", &source_planner);
+    a->Visit("max_problems_per_flight", &max_problems_per_flight, AtLeast{0});
+  }
 };
 
 // `warmstart.sweep/1`. Every planner sees the same worlds, goals and noise for the same run
@@ -53,6 +99,42 @@ struct SweepConfig {
   nlohmann::json map = nlohmann::json::object();        // mapping overrides
   SolvesSpec solves;                                     // experiment "solves"
   nlohmann::json raw;  // the file as read, for the record
+
+  // The file's keys ("schema" is checked by SweepConfigFromJson). Written: the resolved config,
+  // plus the world generator's version, which is part of the config hash (docs/formats.md).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    if constexpr (!Archive::kReading) {
+      std::string schema = kSweepSchema;
+      a->Visit("schema", &schema);
+      int world_generator = WorldGeneratorVersion();
+      a->Visit("world_generator", &world_generator);
+    }
+    a->Require("name");
+    a->Visit("name", &name);
+    a->Visit("experiment", &experiment, OneOf{{"flights", "solves", "latency"}});
+    a->Require("scenes");
+    a->Visit("scenes", &scenes, NonEmpty());
+    a->Visit("world_seeds", &world_seeds, NonEmpty());
+    a->Visit("runs_per_cell", &runs_per_cell, AtLeast{1});
+    a->Require("planners");
+    a->Visit("planners", &planners, NonEmpty());
+    a->Visit("flight", &flight, AnyObject());
+    a->Visit("optimizer", &optimizer, AnyObject());
+    a->Visit("map", &map, AnyObject());
+    // Only for solves sweeps, so that the hashes (and run keys) of the others stay as they were.
+    if constexpr (Archive::kReading) {
+      if (a->Has("solves")) {
+        a->Check(experiment == "solves", "solves",
+                 "no \"solves\" section unless experiment is \"solves\"",
+                 a->reader()->json().at("solves"));
+        a->Visit("solves", &solves);
+      }
+    } else if (experiment == "solves") {
+      a->Visit("solves", &solves);
+    }
+  }
+  static int WorldGeneratorVersion();
 };
 
 // Strict: unknown keys, wrong types, duplicate planner labels are InputErrors naming file/key.

@@ -1,4 +1,6 @@
 warmstart_add_test(sweep_config_test sweep_config_test.cc LIBS warmstart_sweep GTest::gmock)
+target_compile_definitions(sweep_config_test PRIVATE
+  WARMSTART_SOURCE_DIR_FOR_TESTS="${PROJECT_SOURCE_DIR}")
 warmstart_add_test(sweep_runner_test sweep_runner_test.cc LIBS warmstart_sweep GTest::gmock)
 warmstart_add_test(sweep_cli_test sweep_cli_test.cc LIBS warmstart_sweep_flights)
 add_dependencies(sweep_cli_test warmstart)

@@ -1,5 +1,6 @@
 #include "benchmarks/sweep/sweep_config.h"
 
+#include <filesystem>
 #include <functional>
 #include <set>
 
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "common/json_reader.h"
 
 namespace warmstart::sweep {
 namespace {
@@ -35,6 +37,28 @@ TEST(SweepConfigTest, ExpandsAPairedDesign) {
   EXPECT_NE(runs[0].run_seed, runs[2].run_seed);
   EXPECT_EQ(runs[1].planner.params["clearance_m"], 0.4);
   EXPECT_EQ(runs.back().scene.label, "r4");
+}
+
+// The written form of every shipped sweep reads back to the same config and hash (the config
+// declares its keys once: common/config_archive.h).
+TEST(SweepConfigTest, EveryShippedSweepRoundTrips) {
+  int read = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(
+           std::filesystem::path(WARMSTART_SOURCE_DIR_FOR_TESTS) / "benchmarks/configs")) {
+    if (entry.path().extension() != ".json") continue;
+    const std::string file = entry.path().string();
+    const nlohmann::json raw = ReadJsonFile(file);
+    if (raw.value("schema", "") != kSweepSchema) continue;
+    const SweepConfig config = SweepConfigFromJson(raw, file);
+    nlohmann::json written = ToJson(config);
+    EXPECT_EQ(written["world_generator"], SweepConfig::WorldGeneratorVersion()) << file;
+    written.erase("world_generator");  // written for the hash; not a key of sweep files
+    const SweepConfig again = SweepConfigFromJson(written, file);
+    EXPECT_EQ(ToJson(again), ToJson(config)) << file;
+    EXPECT_EQ(ConfigHash(again), ConfigHash(config)) << file;
+    ++read;
+  }
+  EXPECT_GE(read, 5);
 }
 
 TEST(SweepConfigTest, HashChangesWithTheConfig) {
