@@ -10,12 +10,18 @@
 
 namespace warmstart {
 
-inline uint64_t SplitMix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
+inline constexpr uint64_t kSplitMix64Increment = 0x9E3779B97F4A7C15ull;  // 2^64 / golden ratio
+
+// splitmix64's output function: mixes the bits of z (well enough that neighbouring inputs give
+// unrelated outputs).
+inline uint64_t SplitMix64Finalize(uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
 }
+
+// One step of splitmix64 from state x.
+inline uint64_t SplitMix64(uint64_t x) { return SplitMix64Finalize(x + kSplitMix64Increment); }
 
 inline double StandardNormal(std::mt19937_64& rng) {
   auto unit = [&rng] {  // (0, 1)

@@ -5,18 +5,18 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "common/config_archive.h"
 #include "common/error.h"
 
 namespace warmstart {
 
 const char* ToString(InitStatus status) {
-  switch (status) {
-    case InitStatus::kOk: return "ok";
-    case InitStatus::kNoPath: return "no_path";
-    case InitStatus::kTimeout: return "timeout";
-    case InitStatus::kFailed: return "failed";
-  }
-  return "unknown";
+  static const EnumNames<InitStatus> names = {
+      {InitStatus::kOk, "ok"},
+      {InitStatus::kNoPath, "no_path"},
+      {InitStatus::kTimeout, "timeout"},
+      {InitStatus::kFailed, "failed"}};
+  return names.Name(status);
 }
 
 void InitializerRegistry::Add(InitializerInfo info) {

@@ -142,7 +142,7 @@ InertialVector24 InertialVector(const Observation& obs) {
 
 Eigen::MatrixXd WaypointsToBody(const Observation& obs, const Eigen::MatrixXd& world) {
   const int d = static_cast<int>(world.rows());
-  if (d != 2 && d != 3) throw std::invalid_argument("WaypointsToBody: 2 or 3 rows expected");
+  if (d != 2 && d != 3) throw InputError("WaypointsToBody: 2 or 3 rows expected");
   const Eigen::Isometry3d frame = BodyFrameOfPlanningStart(obs);
   Eigen::MatrixXd body(d, world.cols());
   for (int i = 0; i < world.cols(); ++i) {
@@ -155,7 +155,7 @@ Eigen::MatrixXd WaypointsToBody(const Observation& obs, const Eigen::MatrixXd& w
 
 Eigen::MatrixXd WaypointsToWorld(const Observation& obs, const Eigen::MatrixXd& body) {
   const int d = static_cast<int>(body.rows());
-  if (d != 2 && d != 3) throw std::invalid_argument("WaypointsToWorld: 2 or 3 rows expected");
+  if (d != 2 && d != 3) throw InputError("WaypointsToWorld: 2 or 3 rows expected");
   const Eigen::Isometry3d frame = BodyFrameOfPlanningStart(obs);
   const Eigen::Matrix3d& r = frame.linear();
   Eigen::MatrixXd world(d, body.cols());
@@ -207,19 +207,13 @@ DatasetSample MirrorSample(const DatasetSample& sample, int width_px, int height
 }
 
 const char* ToString(DropReason reason) {
-  switch (reason) {
-    case DropReason::kExpertFailed:
-      return "expert_failed";
-    case DropReason::kCollision:
-      return "collision";
-    case DropReason::kFlightCrashed:
-      return "flight_crashed";
-    case DropReason::kNonFinite:
-      return "non_finite";
-    case DropReason::kBadShape:
-      return "bad_shape";
-  }
-  return "unknown";
+  static const EnumNames<DropReason> names = {
+      {DropReason::kExpertFailed, "expert_failed"},
+      {DropReason::kCollision, "collision"},
+      {DropReason::kFlightCrashed, "flight_crashed"},
+      {DropReason::kNonFinite, "non_finite"},
+      {DropReason::kBadShape, "bad_shape"}};
+  return names.Name(reason);
 }
 
 std::vector<DropReason> AllDropReasons() {

@@ -4,6 +4,7 @@
 
 #include "common/error.h"
 #include "learning/model_impl.h"
+#include "optimizer/time_map.h"
 
 namespace warmstart::learning {
 namespace {
@@ -382,7 +383,7 @@ std::vector<BodyPrediction> NeoModel::Predict(const std::vector<float>& depth_m,
   const ModelConfig& c = impl_->config;
   const int h = c.depth_input.height_px, w = c.depth_input.width_px;
   if (depth_m.size() != static_cast<size_t>(h) * w) {
-    throw std::invalid_argument("NeoModel::Predict: depth image of the wrong size");
+    throw InputError("NeoModel::Predict: depth image of the wrong size");
   }
   float inertial_f[kInertialSize];
   for (int i = 0; i < kInertialSize; ++i) inertial_f[i] = static_cast<float>(inertial(i));
@@ -398,15 +399,14 @@ std::vector<BodyPrediction> NeoModel::Predict(const std::vector<float>& depth_m,
     raw = Eigen::Map<const Eigen::VectorXf>(out.data_ptr<float>(), out.numel());
   }
   const int wv = c.waypoint_values(), m = c.piece_count, p = c.outputs_per_hypothesis();
-  const double range = c.max_piece_duration_s - c.min_piece_duration_s;
+  const optimizer::TimeMap time_map{c.min_piece_duration_s, c.max_piece_duration_s};
   std::vector<BodyPrediction> out(c.hypotheses);
   for (int k = 0; k < c.hypotheses; ++k) {
     out[k].waypoints.resize(c.dimension, c.piece_count - 1);
     for (int i = 0; i < wv; ++i) out[k].waypoints.data()[i] = raw(k * p + i);  // column-major
     out[k].durations_s.resize(m);
     for (int i = 0; i < m; ++i) {
-      const double tau = raw(k * p + wv + i);
-      out[k].durations_s(i) = range / (1.0 + std::exp(-tau)) + c.min_piece_duration_s;
+      out[k].durations_s(i) = time_map.Duration(raw(k * p + wv + i));
     }
   }
   return out;

@@ -1,5 +1,3 @@
-find_package(PNG REQUIRED)
-
 add_library(warmstart_mapping
   esdf.cc
   map_io.cc
@@ -7,5 +5,4 @@ add_library(warmstart_mapping
   occupancy_map.cc
 )
 target_include_directories(warmstart_mapping PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(warmstart_mapping PUBLIC warmstart_common Threads::Threads
-                      PRIVATE PNG::PNG)
+target_link_libraries(warmstart_mapping PUBLIC warmstart_common Threads::Threads)

@@ -1,7 +1,5 @@
 #include "mapping/map_io.h"
 
-#include <png.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/png_file.h"
 #include "common/json_reader.h"
 
 namespace warmstart::mapping {
@@ -180,28 +179,7 @@ void WritePng(const EsdfMap& map, const std::string& path, const PngOptions& opt
     }
   }
 
-  std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!file) throw InputError(path + ": cannot open for writing");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) {
-    png_destroy_write_struct(&png, &info);
-    throw InputError(path + ": cannot initialise libpng");
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw InputError(path + ": libpng failed to write the image");
-  }
-  png_init_io(png, file.get());
-  png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (int row = 0; row < height; ++row) {
-    png_write_row(png, rgb.data() + static_cast<size_t>(row) * width * 3);
-  }
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  if (std::fflush(file.get()) != 0) throw InputError(path + ": write failed");
+  WritePngFile(path, width, height, PngPixels::kRgb8, rgb);
 }
 
 }  // namespace warmstart::mapping

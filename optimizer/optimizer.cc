@@ -11,14 +11,13 @@
 namespace warmstart::optimizer {
 
 const char* ToString(SolveStatus status) {
-  switch (status) {
-    case SolveStatus::kConverged: return "converged";
-    case SolveStatus::kMaxIterations: return "max_iterations";
-    case SolveStatus::kLineSearchFailed: return "line_search_failed";
-    case SolveStatus::kInvalidInput: return "invalid_input";
-    case SolveStatus::kNonFiniteCost: return "non_finite_cost";
-  }
-  return "unknown";
+  static const EnumNames<SolveStatus> names = {
+      {SolveStatus::kConverged, "converged"},
+      {SolveStatus::kMaxIterations, "max_iterations"},
+      {SolveStatus::kLineSearchFailed, "line_search_failed"},
+      {SolveStatus::kInvalidInput, "invalid_input"},
+      {SolveStatus::kNonFiniteCost, "non_finite_cost"}};
+  return names.Name(status);
 }
 
 const EnumNames<LineSearchKind>& LineSearchKindNames() {

@@ -6,6 +6,8 @@
 #include <numeric>
 #include <random>
 
+#include "common/summary_statistics.h"
+
 namespace warmstart::reports {
 namespace {
 
@@ -26,16 +28,11 @@ Interval CentralInterval95(std::vector<double>* statistics) {
 }  // namespace
 
 double Mean(const std::vector<double>& values) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  return std::accumulate(values.begin(), values.end(), 0.0) / values.size();
+  return MeanOr(values, std::numeric_limits<double>::quiet_NaN());
 }
 
 double Median(const std::vector<double>& values) {
-  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> sorted = values;
-  std::sort(sorted.begin(), sorted.end());
-  const size_t n = sorted.size();
-  return n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  return MedianOr(values, std::numeric_limits<double>::quiet_NaN());
 }
 
 Interval WilsonInterval(int successes, int trials, double z) {

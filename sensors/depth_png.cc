@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "common/error.h"
+#include "common/png_file.h"
 
 namespace warmstart::sensors {
 namespace {
@@ -25,35 +26,13 @@ uint16_t ToMillimetres(float depth_m) {
 
 void WriteDepthPng(const std::string& path, const DepthImage& image) {
   const int width = image.width(), height = image.height();
-  // Big-endian 16-bit rows, prepared before libpng can longjmp.
-  std::vector<png_byte> pixels(static_cast<size_t>(width) * height * 2);
+  std::vector<uint8_t> pixels(static_cast<size_t>(width) * height * 2);  // big-endian 16-bit
   for (size_t i = 0; i < static_cast<size_t>(width) * height; ++i) {
     uint16_t mm = ToMillimetres(image.depth_m[i]);
-    pixels[2 * i] = static_cast<png_byte>(mm >> 8);
-    pixels[2 * i + 1] = static_cast<png_byte>(mm & 0xFF);
+    pixels[2 * i] = static_cast<uint8_t>(mm >> 8);
+    pixels[2 * i + 1] = static_cast<uint8_t>(mm & 0xFF);
   }
-  std::vector<png_bytep> rows(height);
-  for (int v = 0; v < height; ++v) rows[v] = pixels.data() + static_cast<size_t>(v) * width * 2;
-
-  std::unique_ptr<FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
-  if (!file) throw InputError(path + ": cannot write file");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) {
-    png_destroy_write_struct(&png, &info);
-    throw InputError(path + ": libpng initialisation failed");
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw InputError(path + ": writing the PNG failed");
-  }
-  png_init_io(png, file.get());
-  png_set_IHDR(png, info, width, height, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  png_write_image(png, rows.data());
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
+  WritePngFile(path, width, height, PngPixels::kGray16, pixels);
 }
 
 DepthPng ReadDepthPng(const std::string& path) {

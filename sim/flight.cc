@@ -11,6 +11,7 @@
 
 #include "common/error.h"
 #include "common/random.h"
+#include "common/summary_statistics.h"
 #include "mapping/occupancy_map.h"
 #include "optimizer/config_json.h"
 #include "sensors/depth_camera.h"
@@ -40,19 +41,9 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-double Mean(const std::vector<double>& values) {
-  if (values.empty()) return 0;
-  double sum = 0;
-  for (double v : values) sum += v;
-  return sum / values.size();
-}
+// Of no replans: 0 in the record.
+double Median(const std::vector<double>& values) { return MedianOr(values, 0.0); }
+double Mean(const std::vector<double>& values) { return MeanOr(values, 0.0); }
 
 std::vector<Eigen::Vector3d> Sample(const Trajectory& trajectory, double step_s) {
   std::vector<Eigen::Vector3d> points;
@@ -315,128 +306,156 @@ class FlightRunner {
     return ms * 1e-3 * config_.latency_scale + config_.injected_delay_s;
   }
 
+  // One replanning cycle at sim time t_x, for the plan that takes over at t_x + foresight.
   void Replan(double t_x) {
     ReplanRecord record;
     record.index = static_cast<int>(result_.replan_log.size());
     record.sim_time_s = t_x;
     record.initializer = planner_.name();
     const double t_start = t_x + config_.foresight_s;
-    record.start = reference_.At(t_start);
-
     const std::shared_ptr<const mapping::EsdfSnapshot> snapshot = map_->Snapshot();
-    Eigen::Vector3d position, velocity;
-    Estimate(&position, &velocity);
-    const Eigen::Matrix3d R = vehicle_.state().attitude.toRotationMatrix();
-    const double altitude = config_.dimension == 2 ? record.start.position.z() : world_.goal.z();
-    const double v_max = planner_.optimizer().config().cost.max_speed_mps;
-    record.target =
-        SelectLocalTarget(position, world_.goal, altitude, v_max, *snapshot, config_.local_target);
-
-    Observation obs;
-    obs.depth = have_depth_ ? &latest_depth_ : nullptr;
-    obs.T_world_body.linear() = R;
-    obs.T_world_body.translation() = position;
-    obs.body_velocity = R.transpose() * velocity;
-    obs.start = record.start;
-    obs.target = record.target.state;
-    obs.map = snapshot.get();
-    obs.previous = previous_.get();
-    obs.previous_time_at_start_s = previous_ ? t_start - previous_origin_s_ : 0.0;
-    obs.piece_count = config_.piece_count;
-    obs.dimension = config_.dimension;
-    ApplyOptimizerSettings(planner_.optimizer().config(), &obs);
-    obs.seed = StreamSeed(run_seed_, kInitializer, static_cast<uint64_t>(record.index));
-    const Deadline deadline =
-        config_.init_budget_ms > 0 ? Deadline::InMs(config_.init_budget_ms) : Deadline::Never();
-
-    const PlanResult plan = planner_.Plan(obs, deadline);
-    if (on_replan_) on_replan_(obs, plan);
-    record.init_status = ToString(plan.init.status);
-    record.init_message = plan.init.message;
-    record.candidates = static_cast<int>(plan.guesses.size());
-    record.fell_back = plan.used_fallback;
-    record.init_wall_ms = plan.init_time_ms;
-    record.init_cpu_ms = plan.init_cpu_ms;
-    record.opt_wall_ms = plan.opt_time_ms;
-    record.opt_cpu_ms = plan.opt_cpu_ms;
-    record.total_wall_ms = plan.total_time_ms;
-    record.total_cpu_ms = plan.total_cpu_ms;
-    record.attempts = static_cast<int>(plan.attempts.size());
-    record.iterations = plan.Iterations();
-    record.total_iterations = plan.TotalIterations();
-    record.evaluations = plan.Evaluations();
-    if (plan.optimization.ok()) {
-      const auto& best = plan.optimization.best();
-      record.cost = best.stats.final;
-      record.status = optimizer::ToString(best.stats.status);
-    } else {
-      record.status =
-          plan.optimization.candidates.empty() && plan.ok
-              ? "not_optimized"
-              : (plan.optimization.candidates.empty()
-                     ? "no_trajectory"
-                     : optimizer::ToString(plan.optimization.candidates.front().stats.status));
-    }
-    record.latency_s = Latency(plan);
-
-    auto trajectory = std::make_shared<const Trajectory>(plan.trajectory);
-    const PlanVerdict verdict = JudgePlan(plan, *snapshot, config_);
-    record.reject_reason = verdict.reject_reason;
-    record.min_map_clearance_m = verdict.min_map_clearance_m;
-    record.accepted = verdict.accepted();
+    const Observation obs = Observe(t_start, *snapshot, &record);
+    const PlanResult plan = PlanFrom(obs);
+    RecordPlan(plan, &record);
+    JudgeOnMap(plan, *snapshot, &record);
     // The planner is busy until its result is available; the next replan waits for it.
     planner_busy_until_s_ = t_x + record.latency_s;
-
     if (record.accepted) {
-      const double origin = t_start;
-      const SpliceOutcome splice =
-          reference_.SpliceWhenAvailable(trajectory, origin, t_x + record.latency_s, record.index);
-      record.activation_s = splice.activation_s;
-      record.late_splice = splice.late;
-      record.jump_position_m = splice.jump_position_m.norm();
-      record.jump_velocity_mps = splice.jump_velocity_mps.norm();
-      record.jump_acceleration_mps2 = splice.jump_acceleration_mps2.norm();
-      if (splice.late) {
-        LateSplice late;
-        late.replan_index = record.index;
-        late.sim_time_s = t_x;
-        late.latency_s = record.latency_s;
-        late.activation_s = splice.activation_s;
-        late.jump_position_m = record.jump_position_m;
-        late.jump_velocity_mps = record.jump_velocity_mps;
-        result_.late_splices.push_back(late);
-      }
-      previous_ = trajectory;
-      previous_origin_s_ = origin;
-      consecutive_failures_ = 0;
+      Splice(plan, t_x, t_start, &record);
     } else {
       ++consecutive_failures_;
       ++result_.failed_replans;
     }
-
-    if (trace_) {
-      FlightTrace::Plan traced;
-      traced.replan_index = record.index;
-      traced.sim_time_s = t_x;
-      traced.origin_s = t_start;
-      traced.accepted = record.accepted;
-      traced.trajectory = Sample(plan.trajectory, config_.sample_interval_s);
-      const optimizer::PlanningProblem problem = ProblemFromObservation(obs);
-      for (const auto& guess : plan.guesses) {
-        if (guess.waypoints.allFinite() && guess.durations_s.allFinite() &&
-            (guess.durations_s.array() > 0).all()) {
-          traced.guesses.push_back(
-              Sample(optimizer::MakeTrajectory(problem, guess), config_.sample_interval_s));
-        }
-      }
-      trace_->plans.push_back(std::move(traced));
-    }
+    if (trace_) TracePlan(obs, plan, t_x, t_start, record);
     result_.replan_log.push_back(std::move(record));
     if (consecutive_failures_ >= config_.planner_failure_limit) {
       End(FailureReason::kPlannerFailure, std::to_string(consecutive_failures_) +
                                               " consecutive failed replans (last: " +
                                               result_.replan_log.back().reject_reason + ")");
     }
+  }
+
+  // What the planner sees: the reference state at t_start, a local target on the map, the
+  // latest depth image, the estimated pose and the previous plan. Sets record->start, ->target.
+  Observation Observe(double t_start, const mapping::EsdfSnapshot& snapshot,
+                      ReplanRecord* record) {
+    record->start = reference_.At(t_start);
+    Eigen::Vector3d position, velocity;
+    Estimate(&position, &velocity);
+    const Eigen::Matrix3d R = vehicle_.state().attitude.toRotationMatrix();
+    const double altitude = config_.dimension == 2 ? record->start.position.z() : world_.goal.z();
+    const double v_max = planner_.optimizer().config().cost.max_speed_mps;
+    record->target =
+        SelectLocalTarget(position, world_.goal, altitude, v_max, snapshot, config_.local_target);
+
+    Observation obs;
+    obs.depth = have_depth_ ? &latest_depth_ : nullptr;
+    obs.T_world_body.linear() = R;
+    obs.T_world_body.translation() = position;
+    obs.body_velocity = R.transpose() * velocity;
+    obs.start = record->start;
+    obs.target = record->target.state;
+    obs.map = &snapshot;
+    obs.previous = previous_.get();
+    obs.previous_time_at_start_s = previous_ ? t_start - previous_origin_s_ : 0.0;
+    obs.piece_count = config_.piece_count;
+    obs.dimension = config_.dimension;
+    ApplyOptimizerSettings(planner_.optimizer().config(), &obs);
+    obs.seed = StreamSeed(run_seed_, kInitializer, static_cast<uint64_t>(record->index));
+    return obs;
+  }
+
+  PlanResult PlanFrom(const Observation& obs) {
+    const Deadline deadline =
+        config_.init_budget_ms > 0 ? Deadline::InMs(config_.init_budget_ms) : Deadline::Never();
+    PlanResult plan = planner_.Plan(obs, deadline);
+    if (on_replan_) on_replan_(obs, plan);
+    return plan;
+  }
+
+  // What the planner did: initializer, timings, iterations, status, cost, latency.
+  void RecordPlan(const PlanResult& plan, ReplanRecord* record) const {
+    record->init_status = ToString(plan.init.status);
+    record->init_message = plan.init.message;
+    record->candidates = static_cast<int>(plan.guesses.size());
+    record->fell_back = plan.used_fallback;
+    record->init_wall_ms = plan.init_time_ms;
+    record->init_cpu_ms = plan.init_cpu_ms;
+    record->opt_wall_ms = plan.opt_time_ms;
+    record->opt_cpu_ms = plan.opt_cpu_ms;
+    record->total_wall_ms = plan.total_time_ms;
+    record->total_cpu_ms = plan.total_cpu_ms;
+    record->attempts = static_cast<int>(plan.attempts.size());
+    record->iterations = plan.Iterations();
+    record->total_iterations = plan.TotalIterations();
+    record->evaluations = plan.Evaluations();
+    if (plan.optimization.ok()) {
+      const auto& best = plan.optimization.best();
+      record->cost = best.stats.final;
+      record->status = optimizer::ToString(best.stats.status);
+    } else {
+      record->status =
+          plan.optimization.candidates.empty() && plan.ok
+              ? "not_optimized"
+              : (plan.optimization.candidates.empty()
+                     ? "no_trajectory"
+                     : optimizer::ToString(plan.optimization.candidates.front().stats.status));
+    }
+    record->latency_s = Latency(plan);
+  }
+
+  // The acceptance check on the map the plan was made on.
+  void JudgeOnMap(const PlanResult& plan, const mapping::EsdfSnapshot& snapshot,
+                  ReplanRecord* record) const {
+    const PlanVerdict verdict = JudgePlan(plan, snapshot, config_);
+    record->reject_reason = verdict.reject_reason;
+    record->min_map_clearance_m = verdict.min_map_clearance_m;
+    record->accepted = verdict.accepted();
+  }
+
+  // An accepted plan joins the reference when it becomes available (t_x + latency).
+  void Splice(const PlanResult& plan, double t_x, double t_start, ReplanRecord* record) {
+    auto trajectory = std::make_shared<const Trajectory>(plan.trajectory);
+    const SpliceOutcome splice =
+        reference_.SpliceWhenAvailable(trajectory, t_start, t_x + record->latency_s, record->index);
+    record->activation_s = splice.activation_s;
+    record->late_splice = splice.late;
+    record->jump_position_m = splice.jump_position_m.norm();
+    record->jump_velocity_mps = splice.jump_velocity_mps.norm();
+    record->jump_acceleration_mps2 = splice.jump_acceleration_mps2.norm();
+    if (splice.late) {
+      LateSplice late;
+      late.replan_index = record->index;
+      late.sim_time_s = t_x;
+      late.latency_s = record->latency_s;
+      late.activation_s = splice.activation_s;
+      late.jump_position_m = record->jump_position_m;
+      late.jump_velocity_mps = record->jump_velocity_mps;
+      result_.late_splices.push_back(late);
+    }
+    previous_ = trajectory;
+    previous_origin_s_ = t_start;
+    consecutive_failures_ = 0;
+  }
+
+  // The plan and its guesses, sampled, for `fly --trace`.
+  void TracePlan(const Observation& obs, const PlanResult& plan, double t_x, double t_start,
+                 const ReplanRecord& record) {
+    FlightTrace::Plan traced;
+    traced.replan_index = record.index;
+    traced.sim_time_s = t_x;
+    traced.origin_s = t_start;
+    traced.accepted = record.accepted;
+    traced.trajectory = Sample(plan.trajectory, config_.sample_interval_s);
+    const optimizer::PlanningProblem problem = ProblemFromObservation(obs);
+    for (const auto& guess : plan.guesses) {
+      if (guess.waypoints.allFinite() && guess.durations_s.allFinite() &&
+          (guess.durations_s.array() > 0).all()) {
+        traced.guesses.push_back(
+            Sample(optimizer::MakeTrajectory(problem, guess), config_.sample_interval_s));
+      }
+    }
+    trace_->plans.push_back(std::move(traced));
   }
 
   void Finish() {
@@ -530,19 +549,13 @@ class FlightRunner {
 }  // namespace
 
 const char* ToString(FailureReason reason) {
-  switch (reason) {
-    case FailureReason::kNone:
-      return "";
-    case FailureReason::kCollision:
-      return "collision";
-    case FailureReason::kTimeout:
-      return "timeout";
-    case FailureReason::kPlannerFailure:
-      return "planner_failure";
-    case FailureReason::kError:
-      return "error";
-  }
-  return "error";
+  static const EnumNames<FailureReason> names = {
+      {FailureReason::kNone, ""},
+      {FailureReason::kCollision, "collision"},
+      {FailureReason::kTimeout, "timeout"},
+      {FailureReason::kPlannerFailure, "planner_failure"},
+      {FailureReason::kError, "error"}};
+  return names.Name(reason);
 }
 
 FlightResult RunFlight(const worlds::World& world, const Planner& planner,

@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/fnv1a.h"
+#include "common/random.h"
 
 namespace warmstart::worlds {
 namespace {
@@ -180,10 +181,8 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
 uint64_t SceneStreamSeed(const std::string& scene_name, uint64_t world_seed) {
   // FNV-1a of "name\0seed" (decimal), then a splitmix64 finaliser so that neighbouring seeds
   // give unrelated generator states.
-  uint64_t z = Fnv1a64(scene_name + std::string(1, '\0') + std::to_string(world_seed));
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return SplitMix64Finalize(
+      Fnv1a64(scene_name + std::string(1, '\0') + std::to_string(world_seed)));
 }
 
 World GenerateScene(const std::string& scene_name, uint64_t seed, const SceneOverrides& overrides) {

@@ -149,16 +149,15 @@ void Merge(const InitializerCounts& from, InitializerCounts* to) {
 }  // namespace
 
 const char* ToString(ProblemKind kind) {
-  switch (kind) {
-    case ProblemKind::kRandom: return "random";
-    case ProblemKind::kOnTarget: return "on-target";
-    case ProblemKind::kInMargin: return "in-margin";
-    case ProblemKind::kBehindWall: return "behind-wall";
-    case ProblemKind::kTiny: return "tiny";
-    case ProblemKind::kAtLimit: return "at-limit";
-    case ProblemKind::kThreeD: return "three-d";
-  }
-  return "?";
+  static const EnumNames<ProblemKind> names = {
+      {ProblemKind::kRandom, "random"},
+      {ProblemKind::kOnTarget, "on-target"},
+      {ProblemKind::kInMargin, "in-margin"},
+      {ProblemKind::kBehindWall, "behind-wall"},
+      {ProblemKind::kTiny, "tiny"},
+      {ProblemKind::kAtLimit, "at-limit"},
+      {ProblemKind::kThreeD, "three-d"}};
+  return names.Name(kind);
 }
 
 worlds::World StressWorld(uint64_t seed, int world_index) {

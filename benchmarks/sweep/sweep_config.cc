@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "common/fnv1a.h"
 #include "common/json_reader.h"
+#include "common/random.h"
 #include "worlds/scene_generator.h"
 
 namespace warmstart::sweep {
@@ -90,10 +91,8 @@ std::string ConfigHash(const SweepConfig& config) {
 
 uint64_t RunSeed(uint64_t world_seed, int run_index) {
   // splitmix64 of the pair: well-mixed, stable, independent of the planner.
-  uint64_t z = world_seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(run_index) + 1;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return (z ^ (z >> 31)) & 0xFFFFFFFFull;  // 32 bits: readable in records
+  const uint64_t z = world_seed * kSplitMix64Increment + static_cast<uint64_t>(run_index) + 1;
+  return SplitMix64Finalize(z) & 0xFFFFFFFFull;  // 32 bits: readable in records
 }
 
 std::vector<RunSpec> ExpandRuns(const SweepConfig& config) {
