@@ -77,6 +77,82 @@ void CheckValidationData(const learning::DatasetMeta& train, const learning::Dat
   }
 }
 
+struct TrainOptions {
+  std::string data, val_data, out, model_json = "{}", lr_schedule = "none";
+  int epochs = 30, batch = 64, threads = 1, hypotheses = 1;
+  double lr = 1e-3, val_fraction = 0.1, weight_decay = 0.0;
+  uint64_t seed = 1;
+  bool mirror = false;
+};
+
+#ifdef WARMSTART_HAVE_TORCH
+// The flags as a TrainConfig; --model applies architecture keys over the defaults.
+learning::TrainConfig TrainConfigOf(const TrainOptions& opt) {
+  learning::TrainConfig config;
+  config.epochs = opt.epochs;
+  config.batch_size = opt.batch;
+  config.learning_rate = opt.lr;
+  config.lr_schedule = opt.lr_schedule;
+  config.seed = opt.seed;
+  config.val_fraction = opt.val_fraction;
+  config.weight_decay = opt.weight_decay;
+  config.mirror = opt.mirror;
+  config.threads = opt.threads;
+  nlohmann::json model_json;
+  try {
+    model_json = nlohmann::json::parse(opt.model_json);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("--model: expected a JSON object: ") + e.what());
+  }
+  JsonObjectReader reader(model_json, "--model");
+  config.model.Read(&reader);
+  reader.ExpectNoUnknownKeys();
+  if (!model_json.contains("hypotheses")) config.model.hypotheses = opt.hypotheses;
+  return config;
+}
+
+// Trains, writes the model and its card beside it, and prints the progress.
+void RunTrain(const TrainOptions& opt, const std::string& command_line) {
+  const learning::TrainConfig config = TrainConfigOf(opt);
+  if (opt.out.size() < 4 || opt.out.substr(opt.out.size() - 3) != ".pt") {
+    throw InputError("--out: expected a path ending in .pt, got \"" + opt.out + "\"");
+  }
+  const learning::DatasetReader data(opt.data);
+  PrintDatasetInfo(data, false);
+  const auto samples = data.ReadAll();
+  std::unique_ptr<learning::DatasetReader> val_data;
+  std::vector<learning::DatasetSample> val_samples;
+  if (!opt.val_data.empty()) {
+    val_data = std::make_unique<learning::DatasetReader>(opt.val_data);
+    PrintDatasetInfo(*val_data, false);
+    CheckValidationData(data.meta(), val_data->meta(), opt.data, opt.val_data);
+    val_samples = val_data->ReadAll();
+  }
+  std::printf("training %s encoder, %d epochs, batch %d, lr %g (%s), seed %llu\n",
+              config.model.encoder.c_str(), config.epochs, config.batch_size,
+              config.learning_rate, config.lr_schedule.c_str(),
+              static_cast<unsigned long long>(config.seed));
+  const learning::TrainResult result = learning::Train(
+      samples, data.meta(), config, opt.out,
+      [](const learning::EpochStats& e) {
+        std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch, e.train_loss,
+                    e.val_loss, e.learning_rate, e.time_s, e.best ? "  (saved)" : "");
+        std::fflush(stdout);
+      },
+      val_data ? &val_samples : nullptr);
+  const std::string card_path = std::filesystem::path(opt.out).replace_extension(".json").string();
+  WriteJsonFile(card_path,
+                learning::ModelCard(config, result, command_line, opt.data, data.index_hash(),
+                                    opt.val_data, val_data ? val_data->index_hash() : std::string()));
+  std::printf(
+      "best epoch %d (val %.5f); %lld train / %lld val samples, %.0f samples/s; "
+      "wrote %s and %s\n",
+      result.best_epoch, result.best_val_loss, static_cast<long long>(result.train_samples),
+      static_cast<long long>(result.val_samples), result.train_samples_per_s, opt.out.c_str(),
+      card_path.c_str());
+}
+#endif
+
 }  // namespace
 
 void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
@@ -139,14 +215,7 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
     });
   }
 
-  struct Options {
-    std::string data, val_data, out, model_json = "{}", lr_schedule = "none";
-    int epochs = 30, batch = 64, threads = 1, hypotheses = 1;
-    double lr = 1e-3, val_fraction = 0.1, weight_decay = 0.0;
-    uint64_t seed = 1;
-    bool mirror = false;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<TrainOptions>();
   auto* cmd = app->add_subcommand(
       "train", "Train the NEO network on a dataset; writes NAME.pt and the model card NAME.json");
   cmd->add_option("--data", opt->data, "dataset directory (warmstart.dataset/1)")->required();
@@ -174,65 +243,7 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
                   "architecture overrides as a JSON object (learning::ModelConfig keys)");
   cmd->callback([opt, context, exit_code] {
 #ifdef WARMSTART_HAVE_TORCH
-    learning::TrainConfig config;
-    config.epochs = opt->epochs;
-    config.batch_size = opt->batch;
-    config.learning_rate = opt->lr;
-    config.lr_schedule = opt->lr_schedule;
-    config.seed = opt->seed;
-    config.val_fraction = opt->val_fraction;
-    config.weight_decay = opt->weight_decay;
-    config.mirror = opt->mirror;
-    config.threads = opt->threads;
-    nlohmann::json model_json;
-    try {
-      model_json = nlohmann::json::parse(opt->model_json);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(std::string("--model: expected a JSON object: ") + e.what());
-    }
-    JsonObjectReader reader(model_json, "--model");
-    config.model.Read(&reader);
-    reader.ExpectNoUnknownKeys();
-    if (!model_json.contains("hypotheses")) config.model.hypotheses = opt->hypotheses;
-    if (opt->out.size() < 4 || opt->out.substr(opt->out.size() - 3) != ".pt") {
-      throw InputError("--out: expected a path ending in .pt, got \"" + opt->out + "\"");
-    }
-
-    const learning::DatasetReader data(opt->data);
-    PrintDatasetInfo(data, false);
-    const auto samples = data.ReadAll();
-    std::unique_ptr<learning::DatasetReader> val_data;
-    std::vector<learning::DatasetSample> val_samples;
-    if (!opt->val_data.empty()) {
-      val_data = std::make_unique<learning::DatasetReader>(opt->val_data);
-      PrintDatasetInfo(*val_data, false);
-      CheckValidationData(data.meta(), val_data->meta(), opt->data, opt->val_data);
-      val_samples = val_data->ReadAll();
-    }
-    std::printf("training %s encoder, %d epochs, batch %d, lr %g (%s), seed %llu\n",
-                config.model.encoder.c_str(), config.epochs, config.batch_size,
-                config.learning_rate, config.lr_schedule.c_str(),
-                static_cast<unsigned long long>(config.seed));
-    const learning::TrainResult result = learning::Train(
-        samples, data.meta(), config, opt->out,
-        [](const learning::EpochStats& e) {
-          std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch, e.train_loss,
-                      e.val_loss, e.learning_rate, e.time_s, e.best ? "  (saved)" : "");
-          std::fflush(stdout);
-        },
-        val_data ? &val_samples : nullptr);
-    const std::string card_path =
-        std::filesystem::path(opt->out).replace_extension(".json").string();
-    WriteJsonFile(
-        card_path,
-        learning::ModelCard(config, result, context->command_line, opt->data, data.index_hash(),
-                            opt->val_data, val_data ? val_data->index_hash() : std::string()));
-    std::printf(
-        "best epoch %d (val %.5f); %lld train / %lld val samples, %.0f samples/s; "
-        "wrote %s and %s\n",
-        result.best_epoch, result.best_val_loss, static_cast<long long>(result.train_samples),
-        static_cast<long long>(result.val_samples), result.train_samples_per_s, opt->out.c_str(),
-        card_path.c_str());
+    RunTrain(*opt, context->command_line);
     *exit_code = 0;
 #else
     (void)context;

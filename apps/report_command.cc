@@ -10,19 +10,130 @@
 
 namespace warmstart::apps {
 
+namespace {
+
+struct ReportOptions {
+  std::vector<std::string> directories;
+  std::string format = "markdown";
+  std::string table = "planning";
+  std::string reference;  // default: the planner whose initializer is uniform
+  std::string cost_reference;  // default: the multistart expert
+  std::string metric = "reference";  // trajectory-cost metric of the planning table
+  std::vector<std::string> starts;  // default: multistart planners with one offset
+  int cases = 3;
+  std::string output;
+};
+
+// The records of every directory, in the sweep's order (parallel jobs record in completion
+// order; the tables list scenes and planners as configured).
+std::vector<nlohmann::json> LoadSortedRuns(const std::vector<std::string>& directories) {
+  auto runs = reports::LoadRuns(directories);
+  std::stable_sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
+    return a.value("sweep_index", 0) < b.value("sweep_index", 0);
+  });
+  if (runs.empty()) throw InputError(directories.front() + "/runs.jsonl: no runs recorded");
+  return runs;
+}
+
+// --reference, else the first planner whose initializer is uniform, else the first planner.
+std::string ReferencePlanner(const std::vector<nlohmann::json>& runs, std::string reference) {
+  for (const auto& r : runs) {
+    if (!reference.empty()) break;
+    if (r.value("initializer", "") == "uniform") reference = r.value("planner", "");
+  }
+  if (reference.empty()) reference = runs.front().value("planner", "");
+  return reference;
+}
+
+// The solves and cases tables of a solves sweep: appends the text, sets the JSON entries.
+void SolvesTables(const ReportOptions& opt, const std::vector<nlohmann::json>& runs,
+                  const std::string& reference, std::string* text, nlohmann::json* json) {
+  const std::string& t = opt.table;
+  if (t == "planning" || t == "tracking") {
+    throw InputError(opt.directories.front() + ": --table " + t +
+                     ": these are solves records; use --table solves or cases");
+  }
+  if (opt.format == "latex") throw InputError("--format latex: only the planning table has a LaTeX layout");
+  const auto problems = reports::FlattenSolves(runs);
+  std::string cost_reference = opt.cost_reference;
+  std::vector<std::string> starts = opt.starts;
+  for (const auto& r : runs) {
+    if (r.value("initializer", "") != "multistart") continue;
+    const nlohmann::json params = r.value("planner_params", nlohmann::json::object());
+    const std::string label = r.value("planner", "");
+    const bool one_start = params.contains("offsets_m") && params["offsets_m"].size() == 1;
+    if (cost_reference.empty() && !one_start) cost_reference = label;
+    if (opt.starts.empty() && one_start &&
+        std::find(starts.begin(), starts.end(), label) == starts.end()) {
+      starts.push_back(label);
+    }
+  }
+  if (t == "solves" || t == "all") {
+    reports::SolvesOptions options{reference, cost_reference};
+    if (opt.format == "markdown") *text += reports::SolvesMarkdown(problems, options);
+    (*json)["solves"] = reports::SolvesJson(problems, options);
+  }
+  if (t == "cases" || (t == "all" && starts.size() >= 2)) {
+    reports::CasesOptions options;
+    options.starts = starts;
+    options.cases = opt.cases;
+    if (opt.format == "markdown") {
+      *text += (text->empty() ? "" : "\n") + reports::CasesMarkdown(problems, options);
+    }
+    (*json)["cases"] = reports::CasesJson(problems, options);
+  }
+}
+
+// The planning and tracking tables of a flight sweep.
+void FlightTables(const ReportOptions& opt, const std::vector<nlohmann::json>& runs,
+                  const std::string& reference, std::string* text, nlohmann::json* json) {
+  if (opt.table == "solves" || opt.table == "cases") {
+    throw InputError(opt.directories.front() + ": --table " + opt.table +
+                     ": these are flight records; the table needs a sweep with experiment "
+                     "\"solves\"");
+  }
+  const bool planning = opt.table == "planning" || opt.table == "all";
+  const bool tracking = opt.table == "tracking" || opt.table == "all";
+  if (planning) {
+    const auto table = reports::BuildPlanningTable(runs, reference, opt.metric);
+    if (opt.format == "markdown") *text += reports::PlanningMarkdown(table);
+    if (opt.format == "latex") *text += reports::PlanningLatex(table);
+    (*json)["planning"] = reports::PlanningJson(table);
+  }
+  if (tracking) {
+    if (opt.format == "markdown") {
+      *text += (text->empty() ? "" : "\n") + reports::TrackingMarkdown(runs);
+    }
+    if (opt.format == "latex") {
+      throw InputError("--format latex: only the planning table has a LaTeX layout");
+    }
+    (*json)["tracking"] = reports::TrackingJson(runs);
+  }
+}
+
+void RunReport(const ReportOptions& opt) {
+  const auto runs = LoadSortedRuns(opt.directories);
+  const std::string reference = ReferencePlanner(runs, opt.reference);
+  std::string text;
+  nlohmann::json json = nlohmann::json::object();
+  if (runs.front().value("schema", "") == "warmstart.solves/1") {
+    SolvesTables(opt, runs, reference, &text, &json);
+  } else {
+    FlightTables(opt, runs, reference, &text, &json);
+  }
+  if (opt.format == "json") text = json.dump(2) + "\n";
+  if (opt.output.empty()) {
+    std::cout << text;
+  } else {
+    std::ofstream out(opt.output);
+    if (!(out << text)) throw InputError(opt.output + ": cannot write");
+  }
+}
+
+}  // namespace
+
 void AddReportCommand(CLI::App* app, int* exit_code) {
-  struct Options {
-    std::vector<std::string> directories;
-    std::string format = "markdown";
-    std::string table = "planning";
-    std::string reference;  // default: the planner whose initializer is uniform
-    std::string cost_reference;  // default: the multistart expert
-    std::string metric = "reference";  // trajectory-cost metric of the planning table
-    std::vector<std::string> starts;  // default: multistart planners with one offset
-    int cases = 3;
-    std::string output;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<ReportOptions>();
   auto* cmd = app->add_subcommand("report", "Tables from sweep directories (shards are merged)");
   cmd->add_option("directories", opt->directories, "sweep output directories")->required();
   cmd->add_option("--format", opt->format, "markdown | latex | json")
@@ -47,86 +158,7 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
   cmd->add_option("--cases", opt->cases, "cases: how many cases to show")->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "write here instead of stdout");
   cmd->callback([opt, exit_code] {
-    auto runs = reports::LoadRuns(opt->directories);
-    // Parallel jobs record in completion order: restore the sweep's order (scenes and planners
-    // as configured) before building tables.
-    std::stable_sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
-      return a.value("sweep_index", 0) < b.value("sweep_index", 0);
-    });
-    if (runs.empty()) throw InputError(opt->directories.front() + "/runs.jsonl: no runs recorded");
-    std::string reference = opt->reference;
-    for (const auto& r : runs) {
-      if (!reference.empty()) break;
-      if (r.value("initializer", "") == "uniform") reference = r.value("planner", "");
-    }
-    if (reference.empty()) reference = runs.front().value("planner", "");
-    std::string text;
-    nlohmann::json json = nlohmann::json::object();
-    const bool solves_sweep = runs.front().value("schema", "") == "warmstart.solves/1";
-    if (solves_sweep) {
-      const std::string& t = opt->table;
-      if (t == "planning" || t == "tracking") {
-        throw InputError(opt->directories.front() + ": --table " + t +
-                         ": these are solves records; use --table solves or cases");
-      }
-      if (opt->format == "latex") throw InputError("--format latex: only the planning table has a LaTeX layout");
-      const auto problems = reports::FlattenSolves(runs);
-      std::string cost_reference = opt->cost_reference;
-      std::vector<std::string> starts = opt->starts;
-      for (const auto& r : runs) {
-        if (r.value("initializer", "") != "multistart") continue;
-        const nlohmann::json params = r.value("planner_params", nlohmann::json::object());
-        const std::string label = r.value("planner", "");
-        const bool one_start = params.contains("offsets_m") && params["offsets_m"].size() == 1;
-        if (cost_reference.empty() && !one_start) cost_reference = label;
-        if (opt->starts.empty() && one_start &&
-            std::find(starts.begin(), starts.end(), label) == starts.end()) {
-          starts.push_back(label);
-        }
-      }
-      if (t == "solves" || t == "all") {
-        reports::SolvesOptions options{reference, cost_reference};
-        if (opt->format == "markdown") text += reports::SolvesMarkdown(problems, options);
-        json["solves"] = reports::SolvesJson(problems, options);
-      }
-      if (t == "cases" || (t == "all" && starts.size() >= 2)) {
-        reports::CasesOptions options;
-        options.starts = starts;
-        options.cases = opt->cases;
-        if (opt->format == "markdown") {
-          text += (text.empty() ? "" : "\n") + reports::CasesMarkdown(problems, options);
-        }
-        json["cases"] = reports::CasesJson(problems, options);
-      }
-    } else {
-      if (opt->table == "solves" || opt->table == "cases") {
-        throw InputError(opt->directories.front() + ": --table " + opt->table +
-                         ": these are flight records; the table needs a sweep with experiment "
-                         "\"solves\"");
-      }
-      const bool planning = opt->table == "planning" || opt->table == "all";
-      const bool tracking = opt->table == "tracking" || opt->table == "all";
-      if (planning) {
-        const auto table = reports::BuildPlanningTable(runs, reference, opt->metric);
-        if (opt->format == "markdown") text += reports::PlanningMarkdown(table);
-        if (opt->format == "latex") text += reports::PlanningLatex(table);
-        json["planning"] = reports::PlanningJson(table);
-      }
-      if (tracking) {
-        if (opt->format == "markdown") text += (text.empty() ? "" : "\n") + reports::TrackingMarkdown(runs);
-        if (opt->format == "latex") {
-          throw InputError("--format latex: only the planning table has a LaTeX layout");
-        }
-        json["tracking"] = reports::TrackingJson(runs);
-      }
-    }
-    if (opt->format == "json") text = json.dump(2) + "\n";
-    if (opt->output.empty()) {
-      std::cout << text;
-    } else {
-      std::ofstream out(opt->output);
-      if (!(out << text)) throw InputError(opt->output + ": cannot write");
-    }
+    RunReport(*opt);
     *exit_code = 0;
   });
 }
