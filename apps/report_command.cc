@@ -24,25 +24,12 @@ struct ReportOptions {
   std::string output;
 };
 
-// The records of every directory, in the sweep's order (parallel jobs record in completion
-// order; the tables list scenes and planners as configured).
+// The records of every directory, in the sweep's order.
 std::vector<nlohmann::json> LoadSortedRuns(const std::vector<std::string>& directories) {
   auto runs = reports::LoadRuns(directories);
-  std::stable_sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
-    return a.value("sweep_index", 0) < b.value("sweep_index", 0);
-  });
+  reports::SortBySweepIndex(&runs);
   if (runs.empty()) throw InputError(directories.front() + "/runs.jsonl: no runs recorded");
   return runs;
-}
-
-// --reference, else the first planner whose initializer is uniform, else the first planner.
-std::string ReferencePlanner(const std::vector<nlohmann::json>& runs, std::string reference) {
-  for (const auto& r : runs) {
-    if (!reference.empty()) break;
-    if (r.value("initializer", "") == "uniform") reference = r.value("planner", "");
-  }
-  if (reference.empty()) reference = runs.front().value("planner", "");
-  return reference;
 }
 
 // The solves and cases tables of a solves sweep: appends the text, sets the JSON entries.
@@ -55,19 +42,10 @@ void SolvesTables(const ReportOptions& opt, const std::vector<nlohmann::json>& r
   }
   if (opt.format == "latex") throw InputError("--format latex: only the planning table has a LaTeX layout");
   const auto problems = reports::FlattenSolves(runs);
-  std::string cost_reference = opt.cost_reference;
-  std::vector<std::string> starts = opt.starts;
-  for (const auto& r : runs) {
-    if (r.value("initializer", "") != "multistart") continue;
-    const nlohmann::json params = r.value("planner_params", nlohmann::json::object());
-    const std::string label = r.value("planner", "");
-    const bool one_start = params.contains("offsets_m") && params["offsets_m"].size() == 1;
-    if (cost_reference.empty() && !one_start) cost_reference = label;
-    if (opt.starts.empty() && one_start &&
-        std::find(starts.begin(), starts.end(), label) == starts.end()) {
-      starts.push_back(label);
-    }
-  }
+  const reports::MultistartRoles defaults = reports::MultistartRolesOf(runs);
+  const std::string cost_reference =
+      opt.cost_reference.empty() ? defaults.cost_reference : opt.cost_reference;
+  const std::vector<std::string> starts = opt.starts.empty() ? defaults.starts : opt.starts;
   if (t == "solves" || t == "all") {
     reports::SolvesOptions options{reference, cost_reference};
     if (opt.format == "markdown") *text += reports::SolvesMarkdown(problems, options);
@@ -113,7 +91,8 @@ void FlightTables(const ReportOptions& opt, const std::vector<nlohmann::json>& r
 
 void RunReport(const ReportOptions& opt) {
   const auto runs = LoadSortedRuns(opt.directories);
-  const std::string reference = ReferencePlanner(runs, opt.reference);
+  const std::string reference =
+      opt.reference.empty() ? reports::DefaultReferencePlanner(runs) : opt.reference;
   std::string text;
   nlohmann::json json = nlohmann::json::object();
   if (runs.front().value("schema", "") == "warmstart.solves/1") {

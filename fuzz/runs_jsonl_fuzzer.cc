@@ -13,30 +13,14 @@ namespace {
 
 void Report(std::vector<nlohmann::json> runs) {
   using namespace warmstart::reports;
-  std::stable_sort(runs.begin(), runs.end(), [](const auto& a, const auto& b) {
-    return a.value("sweep_index", 0) < b.value("sweep_index", 0);
-  });
+  SortBySweepIndex(&runs);
   if (runs.empty()) return;
-  std::string reference;
-  for (const auto& r : runs) {
-    if (r.value("initializer", "") == "uniform") reference = r.value("planner", "");
-    if (!reference.empty()) break;
-  }
-  if (reference.empty()) reference = runs.front().value("planner", "");
+  const std::string reference = DefaultReferencePlanner(runs);
   if (runs.front().value("schema", "") == "warmstart.solves/1") {
     const auto problems = FlattenSolves(runs);
-    std::string cost_reference;
-    std::vector<std::string> starts;
-    for (const auto& r : runs) {
-      if (r.value("initializer", "") != "multistart") continue;
-      const nlohmann::json params = r.value("planner_params", nlohmann::json::object());
-      const std::string label = r.value("planner", "");
-      const bool one_start = params.contains("offsets_m") && params["offsets_m"].size() == 1;
-      if (cost_reference.empty() && !one_start) cost_reference = label;
-      if (one_start && std::find(starts.begin(), starts.end(), label) == starts.end()) {
-        starts.push_back(label);
-      }
-    }
+    const MultistartRoles roles = MultistartRolesOf(runs);
+    const std::string& cost_reference = roles.cost_reference;
+    const std::vector<std::string>& starts = roles.starts;
     (void)SolvesMarkdown(problems, {reference, cost_reference});
     (void)SolvesJson(problems, {reference, cost_reference}).dump();
     if (starts.size() >= 2) {

@@ -1,5 +1,7 @@
 #include "reports/run_records.h"
 
+#include <algorithm>
+
 #include <fstream>
 #include <limits>
 #include <map>
@@ -159,6 +161,35 @@ std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories
     }
   }
   return runs;
+}
+
+void SortBySweepIndex(std::vector<nlohmann::json>* runs) {
+  std::stable_sort(runs->begin(), runs->end(), [](const auto& a, const auto& b) {
+    return a.value("sweep_index", 0) < b.value("sweep_index", 0);
+  });
+}
+
+std::string DefaultReferencePlanner(const std::vector<nlohmann::json>& runs) {
+  for (const auto& r : runs) {
+    if (r.value("initializer", "") == "uniform") return r.value("planner", "");
+  }
+  return runs.empty() ? "" : runs.front().value("planner", "");
+}
+
+MultistartRoles MultistartRolesOf(const std::vector<nlohmann::json>& runs) {
+  MultistartRoles roles;
+  for (const auto& r : runs) {
+    if (r.value("initializer", "") != "multistart") continue;
+    const nlohmann::json params = r.value("planner_params", nlohmann::json::object());
+    const std::string label = r.value("planner", "");
+    const bool one_start = params.contains("offsets_m") && params["offsets_m"].size() == 1;
+    if (roles.cost_reference.empty() && !one_start) roles.cost_reference = label;
+    if (one_start && std::find(roles.starts.begin(), roles.starts.end(), label) ==
+                         roles.starts.end()) {
+      roles.starts.push_back(label);
+    }
+  }
+  return roles;
 }
 
 }  // namespace warmstart::reports

@@ -17,6 +17,23 @@ namespace warmstart::reports {
 // interrupted writer) is skipped.
 std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories);
 
+// Restores the sweep's order (scenes and planners as configured): parallel jobs record in
+// completion order.
+void SortBySweepIndex(std::vector<nlohmann::json>* runs);
+
+// The planner the others are compared with by default: the first whose initializer is
+// uniform, else the first planner. Empty for no runs.
+std::string DefaultReferencePlanner(const std::vector<nlohmann::json>& runs);
+
+// What the multistart planners of a solves sweep are, by default: the cost reference is the
+// first with more than one start (the expert); the starts of the cases table are those with
+// one offset, in order of appearance.
+struct MultistartRoles {
+  std::string cost_reference;
+  std::vector<std::string> starts;
+};
+MultistartRoles MultistartRolesOf(const std::vector<nlohmann::json>& runs);
+
 // A numeric field, NaN when absent or not a number.
 double NumberOrNaN(const nlohmann::json& record, const char* key);
 
