@@ -42,9 +42,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
-# Module libraries, in dependency order. A folder without a CMakeLists.txt is not built yet.
-set(WARMSTART_MODULES common mapping optimizer worlds sensors initializers sim learning reports
-    benchmarks/sweep benchmarks/stress)
+# Module libraries, bottom layer first (docs/architecture.md; the `layering` test checks that no
+# folder includes a header from a folder above it).
+set(WARMSTART_MODULES common mapping optimizer reports worlds planning sensors initializers
+    learning sim benchmarks/sweep benchmarks/stress benchmarks/expert_data)
 foreach(module IN LISTS WARMSTART_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
@@ -54,21 +55,17 @@ endforeach()
 add_subdirectory(apps)
 
 # The CMake package plugin authors use: find_package(warmstart) gives
-# warmstart::warmstart_initializers (with the optimizer and common types it needs) and the
-# headers under include/warmstart. See docs/adding-an-initializer.md.
+# warmstart::warmstart_planning (the initializer interface, with the optimizer and common types
+# it needs), warmstart::warmstart_initializers (the classical initializers, to reuse or extend)
+# and the headers under include/warmstart. See docs/adding-an-initializer.md.
 include(CMakePackageConfigHelpers)
 install(TARGETS warmstart RUNTIME DESTINATION bin)
-set(warmstart_exported_targets warmstart_common warmstart_optimizer warmstart_initializers)
-set(WARMSTART_WITH_TORCH OFF)
-if(TARGET warmstart_learning_torch)
-  # warmstart_initializers links the network library (neural, neural-raw).
-  list(APPEND warmstart_exported_targets warmstart_learning warmstart_learning_torch)
-  set(WARMSTART_WITH_TORCH ON)
-endif()
+set(warmstart_exported_targets warmstart_common warmstart_optimizer warmstart_planning
+    warmstart_initializers)
 install(TARGETS ${warmstart_exported_targets}
         EXPORT warmstartTargets ARCHIVE DESTINATION lib)
-install(DIRECTORY common optimizer initializers learning DESTINATION include/warmstart
-        FILES_MATCHING PATTERN "*.h" PATTERN "model_impl.h" EXCLUDE)
+install(DIRECTORY common optimizer planning initializers DESTINATION include/warmstart
+        FILES_MATCHING PATTERN "*.h")
 install(EXPORT warmstartTargets NAMESPACE warmstart:: DESTINATION lib/cmake/warmstart)
 configure_package_config_file(cmake/warmstartConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/warmstartConfig.cmake

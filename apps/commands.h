@@ -5,7 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "initializers/registry.h"
+#include "planning/registry.h"
 
 namespace warmstart::apps {
 

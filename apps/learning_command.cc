@@ -6,10 +6,10 @@
 #include <set>
 
 #include "apps/commands.h"
+#include "benchmarks/expert_data/expert_dataset.h"
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "learning/dataset.h"
-#include "learning/expert_dataset.h"
 #include "sim/flight_config.h"
 #ifdef WARMSTART_HAVE_TORCH
 #include "learning/trainer.h"

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/builtin_initializers.h"
 #include "apps/commands.h"
 #include "common/error.h"
 

@@ -4,8 +4,8 @@
 #include <limits>
 #include <queue>
 
-#include "initializers/guess_shapes.h"
-#include "initializers/initializer_info.h"
+#include "planning/guess_shapes.h"
+#include "planning/initializer_info.h"
 
 namespace warmstart {
 

@@ -4,9 +4,9 @@
 
 #include <Eigen/Core>
 
-#include "initializers/initializer.h"
 #include "common/config_archive.h"
-#include "initializers/registry.h"
+#include "planning/initializer.h"
+#include "planning/registry.h"
 
 namespace warmstart {
 

@@ -1,45 +1,4 @@
 #pragma once
-
-#include <memory>
-#include <string>
-#include <type_traits>
-#include <utility>
-
-#include "common/config_archive.h"
-#include "common/json_reader.h"
-#include "initializers/registry.h"
-
-namespace warmstart {
-
-
-// Builds the registry entry of an initializer `Impl` configured by `Config`, and Impl has a
-// constructor taking a Config. Config declares its params with a `Serialize(Archive*)` member
-// template (common/config_archive.h). Configs written for the older interface, with
-// `void Read(JsonObjectReader*)` (overriding its defaults) and `nlohmann::json ToJson() const`,
-// still work.
-template <typename Config, typename Impl>
-InitializerInfo MakeInitializerInfo(std::string name, std::string summary) {
-  InitializerInfo info;
-  info.name = std::move(name);
-  info.summary = std::move(summary);
-  if constexpr (HasSerialize<Config>::value) {
-    info.default_config = WriteJson(Config{});
-  } else {
-    info.default_config = Config{}.ToJson();
-  }
-  info.factory = [](const nlohmann::json& params,
-                    const std::string& source) -> std::unique_ptr<Initializer> {
-    Config config;
-    if constexpr (HasSerialize<Config>::value) {
-      ApplyJson(params, source, &config);
-    } else {
-      JsonObjectReader reader(params, source);
-      config.Read(&reader);
-      reader.ExpectNoUnknownKeys();
-    }
-    return std::make_unique<Impl>(config);
-  };
-  return info;
-}
-
-}  // namespace warmstart
+// Moved to planning/initializer_info.h (docs/architecture.md). Kept so that plugins
+// written against the earlier layout still compile; new code includes planning/.
+#include "planning/initializer_info.h"

@@ -1,7 +1,7 @@
 #include "initializers/multistart_initializer.h"
 
-#include "initializers/guess_shapes.h"
-#include "initializers/initializer_info.h"
+#include "planning/guess_shapes.h"
+#include "planning/initializer_info.h"
 
 namespace warmstart {
 

@@ -3,8 +3,8 @@
 #include <vector>
 
 #include "common/config_archive.h"
-#include "initializers/initializer.h"
-#include "initializers/registry.h"
+#include "planning/initializer.h"
+#include "planning/registry.h"
 
 namespace warmstart {
 

@@ -22,8 +22,8 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 
-#include "initializers/guess_shapes.h"
-#include "initializers/initializer_info.h"
+#include "planning/guess_shapes.h"
+#include "planning/initializer_info.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;

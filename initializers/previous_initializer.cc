@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "initializers/guess_shapes.h"
-#include "initializers/initializer_info.h"
+#include "planning/guess_shapes.h"
+#include "planning/initializer_info.h"
 
 namespace warmstart {
 

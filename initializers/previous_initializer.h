@@ -1,9 +1,9 @@
 #pragma once
 
-#include "initializers/initializer.h"
 #include "common/config_archive.h"
-#include "initializers/registry.h"
 #include "initializers/uniform_initializer.h"
+#include "planning/initializer.h"
+#include "planning/registry.h"
 
 namespace warmstart {
 

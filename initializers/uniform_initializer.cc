@@ -1,19 +1,12 @@
 #include "initializers/uniform_initializer.h"
 
-#include "initializers/guess_shapes.h"
-#include "initializers/initializer_info.h"
+#include "planning/guess_shapes.h"
+#include "planning/initializer_info.h"
 
 namespace warmstart {
 
 InitialGuess UniformInitializer::Guess(const Observation& obs) const {
-  const double distance =
-      (obs.target.position - obs.start.position).head(obs.dimension).norm();
-  const double total =
-      config_.total_duration_s > 0 ? config_.total_duration_s : distance / obs.max_speed_mps;
-  InitialGuess guess;
-  guess.waypoints = StraightWaypoints(obs);
-  guess.durations_s = ClampDurations(obs, BaselineDurations(obs.piece_count, total));
-  return guess;
+  return UniformGuess(obs, config_.total_duration_s);
 }
 
 InitResult UniformInitializer::Initialize(const Observation& obs, const Deadline&) const {

@@ -1,8 +1,8 @@
 #pragma once
 
-#include "initializers/initializer.h"
 #include "common/config_archive.h"
-#include "initializers/registry.h"
+#include "planning/initializer.h"
+#include "planning/registry.h"
 
 namespace warmstart {
 

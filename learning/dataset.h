@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "common/config_archive.h"
 #include "common/depth_image.h"
 #include "common/initial_guess.h"
-#include "common/config_archive.h"
 #include "common/json_reader.h"
-#include "initializers/initializer.h"
+#include "planning/initializer.h"
 
 namespace warmstart::learning {
 

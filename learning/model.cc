@@ -1,6 +1,8 @@
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
+#include <string>
 
 #include "common/error.h"
 #include "learning/model_impl.h"
@@ -442,8 +444,20 @@ nlohmann::json NeoModel::Describe() const {
           {"parameter_count", parameter_count()}};
 }
 
-void SetTorchThreads(int threads) {
-  if (threads >= 1) torch::set_num_threads(threads);
+void ConfigureTorchThreads(int threads) {
+  static std::mutex mutex;
+  static int configured = 0;  // 0: not yet set by this process
+  if (threads < 1)
+    throw InputError("libtorch threads: expected >= 1, got " + std::to_string(threads));
+  std::lock_guard<std::mutex> lock(mutex);
+  if (configured == 0) {
+    torch::set_num_threads(threads);
+    configured = threads;
+  } else if (configured != threads) {
+    throw InputError("libtorch threads: this process already uses " + std::to_string(configured) +
+                     " intra-op thread(s), and the count is process-wide; " +
+                     std::to_string(threads) + " was asked for (use one value per process)");
+  }
 }
 
 }  // namespace warmstart::learning

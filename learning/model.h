@@ -152,7 +152,11 @@ class NeoModel {
   std::unique_ptr<Impl> impl_;
 };
 
-// Sets the number of intra-op threads libtorch uses (process-wide).
-void SetTorchThreads(int threads);
+// The one place that sets libtorch's intra-op thread count, which is process-wide: the trainer
+// (TrainConfig::threads) and the `neural` initializers (NeuralConfig::threads, used by the
+// libtorch path of models with a pretrained encoder; the Eigen path is single-threaded) call
+// it. The first call sets the count; a later call with the same count does nothing, and one with
+// another count throws InputError instead of changing it under every other user in the process.
+void ConfigureTorchThreads(int threads);
 
 }  // namespace warmstart::learning

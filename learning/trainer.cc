@@ -87,7 +87,7 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
     throw InputError("train: lr schedule: expected none, step or cosine, got \"" +
                      config.lr_schedule + "\"");
   }
-  SetTorchThreads(config.threads);
+  ConfigureTorchThreads(config.threads);
 
   ModelConfig model_config = config.model;
   model_config.depth_input = meta.depth;

@@ -8,5 +8,5 @@ add_library(warmstart_sim
   reference_buffer.cc
 )
 target_include_directories(warmstart_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(warmstart_sim PUBLIC warmstart_initializers warmstart_optimizer
+target_link_libraries(warmstart_sim PUBLIC warmstart_planning warmstart_optimizer
                       warmstart_mapping warmstart_sensors warmstart_worlds warmstart_common)

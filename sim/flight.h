@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "initializers/planner.h"
-#include "initializers/registry.h"
 #include "optimizer/cost.h"
+#include "planning/planner.h"
+#include "planning/registry.h"
 #include "sim/flight_config.h"
 #include "sim/local_target.h"
 #include "worlds/world.h"

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "common/config_archive.h"
-#include "initializers/planner.h"
 #include "mapping/mapping_config.h"
 #include "optimizer/optimizer.h"
+#include "planning/planner.h"
 #include "sensors/depth_camera.h"
 #include "sim/controller.h"
 #include "sim/local_target.h"

@@ -13,8 +13,25 @@ function(warmstart_add_test name source)
   endif()
 endfunction()
 
-foreach(module common mapping optimizer worlds sensors initializers sim learning reports sweep stress apps)
+foreach(module common mapping optimizer planning worlds sensors initializers learning sim reports sweep stress expert_data apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
+endforeach()
+
+# The layering of docs/architecture.md, over the real tree, and the checker itself over fixture
+# trees that each break it one way.
+set(layer_checker ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${layer_checker})
+foreach(case_and_expect
+        "upward|low/a.h: includes .high/b.h.: low/ .layer 0. may not include high/ .layer 1."
+        "declared_upward|low/ .layer 0. may include high/ .layer 1.: not a lower layer"
+        "unlisted|stray/c.h: its folder is not in the layer table")
+  string(REPLACE "|" ";" parts "${case_and_expect}")
+  list(GET parts 0 case)
+  list(GET parts 1 expect)
+  add_test(NAME layering.detects_${case}
+           COMMAND ${CMAKE_COMMAND} -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/layering/${case}
+                   -DCHECKER=${layer_checker} "-DEXPECT=${expect}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/expect_violation.cmake)
 endforeach()

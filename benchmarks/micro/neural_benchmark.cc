@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <random>
 
-#include "initializers/neural_initializer.h"
 #include "learning/dataset.h"
 #include "learning/model.h"
+#include "learning/neural_initializer.h"
 #include "learning/trainer.h"
 
 namespace {
@@ -34,7 +34,7 @@ learning::InertialVector24 SomeInertial() {
 }
 
 void PredictBenchmark(benchmark::State& state, const learning::ModelConfig& config) {
-  learning::SetTorchThreads(1);
+  learning::ConfigureTorchThreads(1);
   const learning::NeoModel model(config, 1);
   const auto depth = RandomDepth(config);
   const auto inertial = SomeInertial();
@@ -129,7 +129,7 @@ void BM_TrainEpoch(benchmark::State& state) {
   std::filesystem::remove(out);
   state.counters["train_samples_per_s"] = samples_per_s;
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(samples.size()));
-  learning::SetTorchThreads(1);
+  learning::ConfigureTorchThreads(1);
 }
 BENCHMARK(BM_TrainEpoch)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(2);
 

@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "common/random.h"
-#include "initializers/planner.h"
 #include "initializers/uniform_initializer.h"
+#include "planning/planner.h"
 #include "sensors/depth_camera.h"
 #include "sim/flight.h"
 #include "worlds/known_map.h"

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/state.h"
-#include "initializers/registry.h"
+#include "planning/registry.h"
 #include "worlds/world.h"
 
 namespace warmstart::stress {

@@ -7,7 +7,7 @@
 
 #include "benchmarks/sweep/sweep_config.h"
 #include "benchmarks/sweep/sweep_runner.h"
-#include "initializers/registry.h"
+#include "planning/registry.h"
 #include "sim/flight_config.h"
 #include "worlds/scene_generator.h"
 

@@ -2,7 +2,7 @@
 
 #include "benchmarks/sweep/sweep_config.h"
 #include "benchmarks/sweep/sweep_runner.h"
-#include "initializers/registry.h"
+#include "planning/registry.h"
 
 namespace warmstart::sweep {
 

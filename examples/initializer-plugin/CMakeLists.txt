@@ -10,4 +10,4 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(warmstart REQUIRED)
 add_library(clearance_bulge MODULE clearance_bulge.cc)
-target_link_libraries(clearance_bulge PRIVATE warmstart::warmstart_initializers)
+target_link_libraries(clearance_bulge PRIVATE warmstart::warmstart_planning)

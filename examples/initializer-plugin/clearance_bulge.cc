@@ -3,9 +3,9 @@
 #include <memory>
 
 #include "common/config_archive.h"
-#include "initializers/guess_shapes.h"
-#include "initializers/initializer_info.h"
-#include "initializers/registry.h"
+#include "planning/guess_shapes.h"
+#include "planning/initializer_info.h"
+#include "planning/registry.h"
 
 namespace {
 

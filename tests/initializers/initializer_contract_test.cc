@@ -1,8 +1,9 @@
 // One contract every registered initializer must honour, run over every name in the registry.
 #include <gtest/gtest.h>
 
-#include "initializers/planner.h"
-#include "initializers/registry.h"
+#include "apps/builtin_initializers.h"
+#include "planning/planner.h"
+#include "planning/registry.h"
 #include "tests/support/disc_map.h"
 #ifdef WARMSTART_TEST_HAVE_TORCH
 #include "tests/support/tiny_model.h"

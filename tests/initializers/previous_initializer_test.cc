@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "initializers/planner.h"
+#include "planning/planner.h"
 #include "tests/support/disc_map.h"
 
 namespace warmstart {

@@ -1,8 +1,9 @@
 warmstart_add_test(dataset_test dataset_test.cc LIBS warmstart_learning GTest::gmock)
-warmstart_add_test(recorder_test recorder_test.cc LIBS warmstart_learning GTest::gmock)
 if(TARGET warmstart_learning_torch)
   find_package(Torch QUIET)  # model_test writes archives by hand
   warmstart_add_test(model_test model_test.cc LIBS warmstart_learning_torch GTest::gmock
                      "${TORCH_LIBRARIES}")
   warmstart_add_test(trainer_test trainer_test.cc LIBS warmstart_learning_torch GTest::gmock)
+  warmstart_add_test(neural_initializer_test neural_initializer_test.cc
+                     LIBS warmstart_builtin_initializers warmstart_learning_torch GTest::gmock)
 endif()

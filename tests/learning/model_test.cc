@@ -278,5 +278,15 @@ TEST(ModelConfigTest, HugePieceCountsAndLayerWidthsAreErrors) {
   EXPECT_THAT(ErrorOf([&] { c.Read(&r); }), HasSubstr("model.json: head_hidden"));
 }
 
+// libtorch's thread count is process-wide: the first setting holds, an equal one is a no-op, and a
+// different one is refused rather than applied under every other user of the process.
+TEST(TorchThreadsTest, TheProcessWideCountIsSetOnceAndNeverChangedUnderneath) {
+  ConfigureTorchThreads(1);
+  ConfigureTorchThreads(1);
+  EXPECT_THAT(ErrorOf<InputError>([] { ConfigureTorchThreads(2); }),
+              HasSubstr("already uses 1 intra-op thread(s)"));
+  EXPECT_THAT(ErrorOf<InputError>([] { ConfigureTorchThreads(0); }), HasSubstr("expected >= 1"));
+}
+
 }  // namespace
 }  // namespace warmstart::learning

@@ -1,4 +1,4 @@
-set(sim_test_libs warmstart_sim GTest::gmock)
+set(sim_test_libs warmstart_sim warmstart_builtin_initializers GTest::gmock)
 warmstart_add_test(quadrotor_test quadrotor_test.cc LIBS ${sim_test_libs})
 warmstart_add_test(controller_test controller_test.cc LIBS ${sim_test_libs})
 warmstart_add_test(reference_buffer_test reference_buffer_test.cc LIBS ${sim_test_libs})

@@ -1,7 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "initializers/registry.h"
+#include "apps/builtin_initializers.h"
+#include "planning/registry.h"
 #include "sim/flight.h"
 #include "worlds/scene_generator.h"
 

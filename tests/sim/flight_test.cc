@@ -1,9 +1,10 @@
+#include "apps/builtin_initializers.h"
 #include "sim/flight.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "initializers/registry.h"
+#include "planning/registry.h"
 #include "worlds/scene_generator.h"
 
 namespace warmstart::sim {

@@ -1,1 +1,1 @@
-warmstart_add_test(stress_test stress_test.cc LIBS warmstart_stress)
+warmstart_add_test(stress_test stress_test.cc LIBS warmstart_stress warmstart_builtin_initializers)

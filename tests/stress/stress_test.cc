@@ -1,12 +1,13 @@
 // The stress generator against its documented problem kinds, and a small stress run through every
 // registered initializer.
+#include "apps/builtin_initializers.h"
 #include "benchmarks/stress/stress.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "initializers/registry.h"
+#include "planning/registry.h"
 #include "worlds/world.h"
 
 namespace warmstart::stress {

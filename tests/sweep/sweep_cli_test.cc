@@ -235,6 +235,33 @@ TEST(IsolatedSweepCliTest, CrashesAndHangsAreRecordedAndTheSweepGoesOn) {
       0);
 }
 
+// The shipped quick sweep, re-run, gives the committed out/quick records (timings aside): a
+// refactor that changes no behaviour leaves them byte-identical, and a change that alters
+// results shows here until out/quick (scripts/reproduce-paper.sh) is regenerated with it.
+TEST(QuickSweepTest, RecordsMatchTheCommittedOutQuick) {
+#if defined(WARMSTART_SANITIZED) || defined(WARMSTART_THREAD_SANITIZED)
+  GTEST_SKIP() << "27 flights under a sanitizer take minutes; the normal build checks this";
+#endif
+  const char* source_dir = std::getenv("WARMSTART_SOURCE_DIR");
+  ASSERT_NE(source_dir, nullptr);
+  const std::string source(source_dir);
+  std::filesystem::remove_all(kDir + "/quick");
+  ASSERT_EQ(RunCli("sweep " + source + "/benchmarks/configs/quick.json --out " + kDir +
+                   "/quick --jobs 2"),
+            0);
+  const auto committed = Records(source + "/out/quick");
+  const auto rerun = Records(kDir + "/quick");
+  ASSERT_EQ(committed.size(), 27u);  // 3 scenes x 3 world seeds x 3 planners
+  ASSERT_EQ(rerun.size(), committed.size());
+  for (const auto& [key, record] : committed) {
+    const auto it = rerun.find(key);
+    ASSERT_NE(it, rerun.end()) << "run " << key << " is missing from the re-run";
+    EXPECT_EQ(it->second.dump(), record.dump())
+        << "run " << key << " differs from out/quick: "
+        << nlohmann::json::diff(record, it->second).dump().substr(0, 2000);
+  }
+}
+
 // A solves sweep: every planner solves the same recorded problems (same fingerprints), --jobs 2
 // gives the same records apart from timings, and the solves and cases tables read them.
 TEST(SolvesSweepCliTest, PlannersSolveTheSameProblemsAndJobsDoNotMatter) {

@@ -15,8 +15,8 @@
 #include <thread>
 
 #include "common/json_reader.h"
-#include "initializers/registry.h"
 #include "initializers/uniform_initializer.h"
+#include "planning/registry.h"
 
 namespace {
 

@@ -4,8 +4,8 @@
 #include <ostream>
 #include <string>
 
-#include "initializers/registry.h"
 #include "learning/dataset.h"
+#include "planning/registry.h"
 #include "sim/flight_config.h"
 
 namespace warmstart::learning {

@@ -1,4 +1,4 @@
-#include "initializers/planner.h"
+#include "planning/planner.h"
 
 #include <chrono>
 #include <limits>
@@ -7,7 +7,7 @@
 #include "common/cpu_time.h"
 #include "common/error.h"
 #include "common/random.h"
-#include "initializers/uniform_initializer.h"
+#include "planning/guess_shapes.h"
 
 namespace warmstart {
 namespace {
@@ -70,7 +70,7 @@ int PlanResult::Evaluations() const {
 }
 
 InitialGuess PerturbedUniformGuess(const Observation& obs, double sigma_m, int attempt) {
-  InitialGuess guess = UniformInitializer().Guess(obs);
+  InitialGuess guess = UniformGuess(obs);
   std::mt19937_64 rng(
       SplitMix64(SplitMix64(obs.seed ^ 0x7265747279ull) ^ static_cast<uint64_t>(attempt)));
   for (Eigen::Index j = 0; j < guess.waypoints.cols(); ++j) {
@@ -106,7 +106,7 @@ PlanResult Planner::Plan(const Observation& obs, const Deadline& init_deadline) 
   result.guesses = result.init.candidates;
   if (result.init.status != InitStatus::kOk || result.guesses.empty()) {
     result.used_fallback = true;
-    result.guesses = {UniformInitializer().Guess(obs)};
+    result.guesses = {UniformGuess(obs)};
   }
   const double wall1 = WallMs(), cpu1 = ThreadCpuMs();
   result.init_time_ms = wall1 - wall0;

@@ -1,4 +1,4 @@
-#include "learning/recorder.h"
+#include "benchmarks/expert_data/recorder.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

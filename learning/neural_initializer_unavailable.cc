@@ -2,7 +2,7 @@
 // names, configs and sweeps stay stable) but are marked unavailable.
 #include <stdexcept>
 
-#include "initializers/neural_initializer.h"
+#include "learning/neural_initializer.h"
 
 namespace warmstart {
 namespace {

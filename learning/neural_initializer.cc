@@ -1,14 +1,14 @@
-#include "initializers/neural_initializer.h"
+#include "learning/neural_initializer.h"
 
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 
 #include "common/error.h"
-#include "initializers/guess_shapes.h"
-#include "initializers/initializer_info.h"
 #include "learning/dataset.h"
 #include "learning/model.h"
+#include "planning/guess_shapes.h"
+#include "planning/initializer_info.h"
 
 namespace warmstart {
 namespace {
@@ -43,7 +43,7 @@ std::string ResolveModelPath(const std::string& model_path) {
 }
 
 NeuralInitializer::NeuralInitializer(NeuralConfig config) : config_(std::move(config)) {
-  learning::SetTorchThreads(config_.threads);
+  learning::ConfigureTorchThreads(config_.threads);
   model_ = std::make_shared<const learning::NeoModel>(
       learning::NeoModel::Load(ResolveModelPath(config_.model_path)));
 }

@@ -1,4 +1,4 @@
-#include "learning/expert_dataset.h"
+#include "benchmarks/expert_data/expert_dataset.h"
 
 #include <memory>
 

@@ -1,4 +1,4 @@
-#include "initializers/registry.h"
+#include "planning/registry.h"
 
 #include <dlfcn.h>
 

@@ -1,6 +1,6 @@
 // A plugin that registers one initializer, for registry_test.
-#include "initializers/registry.h"
 #include "initializers/uniform_initializer.h"
+#include "planning/registry.h"
 
 extern "C" void warmstart_register_initializers(warmstart::InitializerRegistry* registry) {
   warmstart::InitializerInfo info = warmstart::UniformInitializerInfo();

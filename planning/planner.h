@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "common/config_archive.h"
-#include "initializers/initializer.h"
 #include "optimizer/optimizer.h"
+#include "planning/initializer.h"
 
 namespace warmstart {
 

@@ -1,16 +1,17 @@
-#include "initializers/neural_initializer.h"
+#include "learning/neural_initializer.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
 
+#include "apps/builtin_initializers.h"
 #include "common/error.h"
-#include "initializers/planner.h"
 #include "learning/dataset.h"
 #include "learning/model.h"
-#include "tests/support/tiny_model.h"
+#include "planning/planner.h"
 #include "tests/support/error_of.h"
+#include "tests/support/tiny_model.h"
 
 namespace warmstart {
 namespace {

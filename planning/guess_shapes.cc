@@ -1,4 +1,4 @@
-#include "initializers/guess_shapes.h"
+#include "planning/guess_shapes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +19,15 @@ Eigen::VectorXd ClampDurations(const Observation& obs, const Eigen::VectorXd& du
   return durations_s.cwiseMax(obs.min_piece_duration_s).cwiseMin(obs.max_piece_duration_s);
 }
 
+InitialGuess UniformGuess(const Observation& obs, double total_duration_s) {
+  const double distance = (obs.target.position - obs.start.position).head(obs.dimension).norm();
+  const double total = total_duration_s > 0 ? total_duration_s : distance / obs.max_speed_mps;
+  InitialGuess guess;
+  guess.waypoints = StraightWaypoints(obs);
+  guess.durations_s = ClampDurations(obs, BaselineDurations(obs.piece_count, total));
+  return guess;
+}
+
 Eigen::MatrixXd StraightWaypoints(const Observation& obs) {
   const int dim = obs.dimension;
   const Eigen::VectorXd start = obs.start.position.head(dim);
@@ -32,7 +41,8 @@ Eigen::MatrixXd StraightWaypoints(const Observation& obs) {
 
 double PolylineLength(const Eigen::MatrixXd& polyline) {
   double length = 0;
-  for (int i = 1; i < polyline.cols(); ++i) length += (polyline.col(i) - polyline.col(i - 1)).norm();
+  for (int i = 1; i < polyline.cols(); ++i)
+    length += (polyline.col(i) - polyline.col(i - 1)).norm();
   return length;
 }
 
@@ -61,8 +71,8 @@ Eigen::MatrixXd WaypointsAlongPolyline(const Eigen::MatrixXd& polyline, int piec
     waypoints.col(i - 1) =
         polyline.col(segment - 1) + s * (polyline.col(segment) - polyline.col(segment - 1));
     if (waypoint_times) {
-      (*waypoint_times)(i - 1) =
-          (*vertex_times)(segment - 1) + s * ((*vertex_times)(segment) - (*vertex_times)(segment - 1));
+      (*waypoint_times)(i - 1) = (*vertex_times)(segment - 1) +
+                                 s * ((*vertex_times)(segment) - (*vertex_times)(segment - 1));
     }
   }
   return waypoints;

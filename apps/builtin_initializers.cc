@@ -1,15 +1,15 @@
+#include "apps/builtin_initializers.h"
+
 #include "initializers/astar_initializer.h"
 #include "initializers/multistart_initializer.h"
-#include "initializers/neural_initializer.h"
 #include "initializers/ompl_initializer.h"
 #include "initializers/previous_initializer.h"
-#include "initializers/registry.h"
 #include "initializers/uniform_initializer.h"
+#include "learning/neural_initializer.h"
 
 namespace warmstart {
 
-// Every built-in initializer, one line each, sorted by name. No self-registering statics: an
-// entry missing here is missing everywhere, visibly.
+// No self-registering statics: an entry missing here is missing everywhere, visibly.
 void RegisterBuiltinInitializers(InitializerRegistry* registry) {
   registry->Add(AstarInitializerInfo());
   registry->Add(MultistartInitializerInfo());

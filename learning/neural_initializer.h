@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "common/config_archive.h"
-#include "initializers/initializer.h"
-#include "initializers/registry.h"
+#include "planning/initializer.h"
+#include "planning/registry.h"
 
 namespace warmstart {
 
@@ -25,7 +25,10 @@ struct NeuralConfig {
   // order: the current directory, $WARMSTART_SOURCE_DIR, the source tree this binary was built
   // from. A missing or corrupt file is an InputError when the initializer is made.
   std::string model_path = "models/neo-poles.pt";
-  int threads = 1;         // libtorch intra-op threads (process-wide setting), 1 for timing
+  // libtorch intra-op threads for models with a pretrained encoder (the Eigen path is
+  // single-threaded); process-wide, so every neural initializer of a process must agree
+  // (learning::ConfigureTorchThreads). 1 for timing.
+  int threads = 1;
   int max_candidates = 0;  // with k hypotheses: return at most this many (0: all k)
 
   template <class Archive>

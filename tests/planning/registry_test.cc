@@ -1,8 +1,9 @@
-#include "initializers/registry.h"
+#include "planning/registry.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "apps/builtin_initializers.h"
 #include "common/error.h"
 #include "initializers/uniform_initializer.h"
 #include "tests/support/error_of.h"

@@ -1,4 +1,4 @@
-#include "initializers/planner.h"
+#include "planning/planner.h"
 
 #include <gtest/gtest.h>
 

@@ -1,0 +1,2 @@
+#pragma once
+#include "high/b.h"  // upward: low/ may include nothing
