@@ -11,9 +11,7 @@
 #include "common/json_reader.h"
 #include "learning/dataset.h"
 #include "sim/flight_config.h"
-#ifdef WARMSTART_HAVE_TORCH
 #include "learning/trainer.h"
-#endif
 
 namespace warmstart::apps {
 namespace {
@@ -77,27 +75,17 @@ void CheckValidationData(const learning::DatasetMeta& train, const learning::Dat
   }
 }
 
+// The train flags bind to `config` directly; --model and --hypotheses are applied over it.
 struct TrainOptions {
-  std::string data, val_data, out, model_json = "{}", lr_schedule = "none";
-  int epochs = 30, batch = 64, threads = 1, hypotheses = 1;
-  double lr = 1e-3, val_fraction = 0.1, weight_decay = 0.0;
-  uint64_t seed = 1;
-  bool mirror = false;
+  std::string data, val_data, out, model_json = "{}";
+  int hypotheses = 1;
+  learning::TrainConfig config;
 };
 
 #ifdef WARMSTART_HAVE_TORCH
 // The flags as a TrainConfig; --model applies architecture keys over the defaults.
 learning::TrainConfig TrainConfigOf(const TrainOptions& opt) {
-  learning::TrainConfig config;
-  config.epochs = opt.epochs;
-  config.batch_size = opt.batch;
-  config.learning_rate = opt.lr;
-  config.lr_schedule = opt.lr_schedule;
-  config.seed = opt.seed;
-  config.val_fraction = opt.val_fraction;
-  config.weight_decay = opt.weight_decay;
-  config.mirror = opt.mirror;
-  config.threads = opt.threads;
+  learning::TrainConfig config = opt.config;
   nlohmann::json model_json;
   try {
     model_json = nlohmann::json::parse(opt.model_json);
@@ -153,69 +141,63 @@ void RunTrain(const TrainOptions& opt, const std::string& command_line) {
 }
 #endif
 
-}  // namespace
+void AddDatasetCommand(CLI::App* app, AppContext* context, int* exit_code) {
+  struct Options {
+    std::string out, config_file;
+    std::vector<std::string> overrides;
+    learning::ExpertDatasetConfig config;
+  };
+  auto opt = std::make_shared<Options>();
+  learning::ExpertDatasetConfig& c = opt->config;
+  auto* cmd = app->add_subcommand(
+      "dataset", "Record a training dataset by flying the multistart expert through a scene");
+  cmd->add_option("--scene", c.scene, "scene generator")->capture_default_str();
+  cmd->add_option("--seed", c.world_seed, "the scene's world seed")->capture_default_str();
+  cmd->add_option("--world-seeds", c.world_seed_count,
+                  "fly worlds --seed .. --seed + N - 1 in turn (flight k: --seed + k % N)")
+      ->capture_default_str();
+  cmd->add_option("--flights", c.flights, "expert flights")->capture_default_str();
+  cmd->add_option("--first-run-seed", c.first_run_seed, "run seed of flight 0 (then +1)")
+      ->capture_default_str();
+  cmd->add_option("--jobs", c.jobs, "flights in parallel (the data does not depend on it)");
+  cmd->add_option("--config", opt->config_file, "flight config file (sections)");
+  cmd->add_option("--set", opt->overrides, "section.key=value flight config override");
+  cmd->add_option("--out", opt->out, "dataset directory (must not hold a dataset)")->required();
+  cmd->callback([opt, context, exit_code] {
+    learning::ExpertDatasetConfig config = opt->config;
+    if (!opt->config_file.empty()) {
+      config.flight = sim::FlightConfigFromJson(ReadJsonFile(opt->config_file), opt->config_file);
+    }
+    sim::ApplyOverrides(opt->overrides, &config.flight);
+    const auto summary =
+        learning::RecordExpertDataset(config, context->registry, opt->out, std::cerr);
+    std::cout << "dataset " << opt->out << ": " << summary.samples << " samples from "
+              << summary.flights << " expert flights (" << summary.successful_flights
+              << " reached the goal), " << summary.dropped << " dropped, " << summary.wall_s
+              << " s\n";
+    *exit_code = 0;
+  });
+}
 
-void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
-  {
-    struct Options {
-      std::string scene = "poles", out, config_file;
-      uint64_t seed = 1, first_run_seed = 1000;
-      int flights = 100, jobs = 1, world_seeds = 1;
-      std::vector<std::string> overrides;
-    };
-    auto opt = std::make_shared<Options>();
-    auto* cmd = app->add_subcommand(
-        "dataset", "Record a training dataset by flying the multistart expert through a scene");
-    cmd->add_option("--scene", opt->scene, "scene generator")->capture_default_str();
-    cmd->add_option("--seed", opt->seed, "the scene's world seed")->capture_default_str();
-    cmd->add_option("--world-seeds", opt->world_seeds,
-                    "fly worlds --seed .. --seed + N - 1 in turn (flight k: --seed + k % N)")
-        ->capture_default_str();
-    cmd->add_option("--flights", opt->flights, "expert flights")->capture_default_str();
-    cmd->add_option("--first-run-seed", opt->first_run_seed, "run seed of flight 0 (then +1)")
-        ->capture_default_str();
-    cmd->add_option("--jobs", opt->jobs, "flights in parallel (the data does not depend on it)");
-    cmd->add_option("--config", opt->config_file, "flight config file (sections)");
-    cmd->add_option("--set", opt->overrides, "section.key=value flight config override");
-    cmd->add_option("--out", opt->out, "dataset directory (must not hold a dataset)")->required();
-    cmd->callback([opt, context, exit_code] {
-      learning::ExpertDatasetConfig config;
-      config.scene = opt->scene;
-      config.world_seed = opt->seed;
-      config.world_seed_count = opt->world_seeds;
-      config.flights = opt->flights;
-      config.first_run_seed = opt->first_run_seed;
-      config.jobs = opt->jobs;
-      if (!opt->config_file.empty()) {
-        config.flight = sim::FlightConfigFromJson(ReadJsonFile(opt->config_file), opt->config_file);
-      }
-      sim::ApplyOverrides(opt->overrides, &config.flight);
-      const auto summary =
-          learning::RecordExpertDataset(config, context->registry, opt->out, std::cerr);
-      std::cout << "dataset " << opt->out << ": " << summary.samples << " samples from "
-                << summary.flights << " expert flights (" << summary.successful_flights
-                << " reached the goal), " << summary.dropped << " dropped, " << summary.wall_s
-                << " s\n";
-      *exit_code = 0;
-    });
-  }
-  {
-    struct Options {
-      std::string dir;
-      bool json = false;
-    };
-    auto opt = std::make_shared<Options>();
-    auto* cmd = app->add_subcommand("dataset-info", "Summarise a warmstart.dataset/1 directory");
-    cmd->add_option("dir", opt->dir, "dataset directory")->required();
-    cmd->add_flag("--json", opt->json, "print JSON");
-    cmd->callback([opt, exit_code] {
-      const learning::DatasetReader data(opt->dir);
-      PrintDatasetInfo(data, opt->json);
-      *exit_code = 0;
-    });
-  }
+void AddDatasetInfoCommand(CLI::App* app, int* exit_code) {
+  struct Options {
+    std::string dir;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  auto* cmd = app->add_subcommand("dataset-info", "Summarise a warmstart.dataset/1 directory");
+  cmd->add_option("dir", opt->dir, "dataset directory")->required();
+  cmd->add_flag("--json", opt->json, "print JSON");
+  cmd->callback([opt, exit_code] {
+    const learning::DatasetReader data(opt->dir);
+    PrintDatasetInfo(data, opt->json);
+    *exit_code = 0;
+  });
+}
 
+void AddTrainCommand(CLI::App* app, AppContext* context, int* exit_code) {
   auto opt = std::make_shared<TrainOptions>();
+  learning::TrainConfig& c = opt->config;
   auto* cmd = app->add_subcommand(
       "train", "Train the NEO network on a dataset; writes NAME.pt and the model card NAME.json");
   cmd->add_option("--data", opt->data, "dataset directory (warmstart.dataset/1)")->required();
@@ -223,19 +205,19 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
                   "validation dataset of other worlds (a per-world split: early stopping and "
                   "model selection on it; --val-fraction is then unused)");
   cmd->add_option("--out", opt->out, "model file, e.g. models/neo-poles.pt")->required();
-  cmd->add_option("--epochs", opt->epochs, "epochs")->capture_default_str();
-  cmd->add_option("--batch", opt->batch, "batch size")->capture_default_str();
-  cmd->add_option("--lr", opt->lr, "Adam learning rate")->capture_default_str();
-  cmd->add_option("--lr-schedule", opt->lr_schedule, "none | step | cosine")->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "seed of the weights, split and shuffling")
+  cmd->add_option("--epochs", c.epochs, "epochs")->capture_default_str();
+  cmd->add_option("--batch", c.batch_size, "batch size")->capture_default_str();
+  cmd->add_option("--lr", c.learning_rate, "Adam learning rate")->capture_default_str();
+  cmd->add_option("--lr-schedule", c.lr_schedule, "none | step | cosine")->capture_default_str();
+  cmd->add_option("--seed", c.seed, "seed of the weights, split and shuffling")
       ->capture_default_str();
-  cmd->add_option("--val-fraction", opt->val_fraction, "held-out validation fraction")
+  cmd->add_option("--val-fraction", c.val_fraction, "held-out validation fraction")
       ->capture_default_str();
-  cmd->add_option("--weight-decay", opt->weight_decay, "Adam's L2 weight decay")
+  cmd->add_option("--weight-decay", c.weight_decay, "Adam's L2 weight decay")
       ->capture_default_str();
-  cmd->add_flag("--mirror", opt->mirror,
+  cmd->add_flag("--mirror", c.mirror,
                 "also train on every training sample's mirror image (left and right swapped)");
-  cmd->add_option("--threads", opt->threads, "libtorch threads (1: deterministic)")
+  cmd->add_option("--threads", c.threads, "libtorch threads (1: deterministic)")
       ->capture_default_str();
   cmd->add_option("--hypotheses", opt->hypotheses, "k predictions (winner-takes-all when > 1)")
       ->capture_default_str();
@@ -250,6 +232,14 @@ void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
     throw InputError("train: this warmstart was built without libtorch");
 #endif
   });
+}
+
+}  // namespace
+
+void AddLearningCommands(CLI::App* app, AppContext* context, int* exit_code) {
+  AddDatasetCommand(app, context, exit_code);
+  AddDatasetInfoCommand(app, exit_code);
+  AddTrainCommand(app, context, exit_code);
 }
 
 }  // namespace warmstart::apps

@@ -350,6 +350,20 @@ void ApplyJson(const nlohmann::json& patch, const std::string& source, T* config
   ApplyJson(std::move(reader), config);
 }
 
+// `patch` applied over `config` (as ApplyJson), then the whole-config checks of its
+// `Validate()`, whose InputError is prefixed with `source`.
+template <class T>
+void ApplyJsonAndValidate(const nlohmann::json& patch, const std::string& source, T* config) {
+  T result = *config;
+  ApplyJson(patch, source, &result);
+  try {
+    result.Validate();
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
+  }
+  *config = std::move(result);
+}
+
 // Every field of `config` as JSON.
 template <class T>
 nlohmann::json WriteJson(const T& config) {

@@ -108,12 +108,7 @@ EsdfOptions MappingConfig::Esdf() const {
 
 MappingConfig MappingConfigFromJson(const nlohmann::json& json, const std::string& source) {
   MappingConfig c;
-  ApplyJson(json, source, &c);
-  try {
-    c.Validate();
-  } catch (const InputError& e) {
-    throw InputError(source + ": " + e.what());
-  }
+  ApplyJsonAndValidate(json, source, &c);
   return c;
 }
 

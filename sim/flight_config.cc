@@ -77,12 +77,7 @@ void FlightConfig::Validate() const {
 FlightConfig FlightConfigFromJson(const nlohmann::json& json, const std::string& source,
                                   const FlightConfig& base) {
   FlightConfig c = base;
-  ApplyJson(json, source, &c);
-  try {
-    c.Validate();
-  } catch (const InputError& e) {
-    throw InputError(source + ": " + e.what());
-  }
+  ApplyJsonAndValidate(json, source, &c);
   return c;
 }
 

@@ -29,6 +29,13 @@ MeshObstacle MeshFromJson(JsonObjectReader& r, const std::string& source) {
   }
 }
 
+// The optional `roll`, `pitch` and `yaw` keys (radians, 0 when absent).
+void ReadAttitude(JsonObjectReader& r, double* roll_rad, double* pitch_rad, double* yaw_rad) {
+  *roll_rad = r.Number("roll", 0.0);
+  *pitch_rad = r.Number("pitch", 0.0);
+  *yaw_rad = r.Number("yaw", 0.0);
+}
+
 Obstacle ObstacleFromJson(JsonObjectReader& r, const std::string& source) {
   r.String("type");  // required
   std::string type = r.Choice("type", {"box", "cylinder", "tree", "sphere", "mesh"}, "");
@@ -37,18 +44,14 @@ Obstacle ObstacleFromJson(JsonObjectReader& r, const std::string& source) {
     BoxObstacle b;
     b.center = r.Vector3("center");
     b.size = PositiveVector3(r, "size");
-    b.yaw_rad = r.Number("yaw", 0.0);
-    b.roll_rad = r.Number("roll", 0.0);
-    b.pitch_rad = r.Number("pitch", 0.0);
+    ReadAttitude(r, &b.roll_rad, &b.pitch_rad, &b.yaw_rad);
     out = b;
   } else if (type == "cylinder") {
     CylinderObstacle c;
     c.center = r.Vector3("center");
     c.radius = r.PositiveNumber("radius");
     c.height = r.PositiveNumber("height");
-    c.roll_rad = r.Number("roll", 0.0);
-    c.pitch_rad = r.Number("pitch", 0.0);
-    c.yaw_rad = r.Number("yaw", 0.0);
+    ReadAttitude(r, &c.roll_rad, &c.pitch_rad, &c.yaw_rad);
     out = c;
   } else if (type == "tree") {
     TreeObstacle t;

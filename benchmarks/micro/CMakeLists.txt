@@ -7,23 +7,13 @@ function(warmstart_add_benchmark name source)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
 endfunction()
 
-if(TARGET warmstart_initializers AND TARGET warmstart_worlds)
-  warmstart_add_benchmark(optimizer_benchmark optimizer_benchmark.cc
-                          LIBS warmstart_initializers warmstart_worlds)
-endif()
-
-if(TARGET warmstart_sensors)
-  warmstart_add_benchmark(render_benchmark render_benchmark.cc LIBS warmstart_sensors)
-endif()
-if(TARGET warmstart_worlds)
-  warmstart_add_benchmark(collision_world_benchmark collision_world_benchmark.cc
-                          LIBS warmstart_worlds)
-  warmstart_add_benchmark(mesh_benchmark mesh_benchmark.cc LIBS warmstart_worlds)
-endif()
-
-if(TARGET warmstart_mapping)
-  warmstart_add_benchmark(mapping_benchmark mapping_benchmark.cc LIBS warmstart_mapping)
-endif()
+warmstart_add_benchmark(optimizer_benchmark optimizer_benchmark.cc
+                        LIBS warmstart_initializers warmstart_worlds)
+warmstart_add_benchmark(render_benchmark render_benchmark.cc LIBS warmstart_sensors)
+warmstart_add_benchmark(collision_world_benchmark collision_world_benchmark.cc
+                        LIBS warmstart_worlds)
+warmstart_add_benchmark(mesh_benchmark mesh_benchmark.cc LIBS warmstart_worlds)
+warmstart_add_benchmark(mapping_benchmark mapping_benchmark.cc LIBS warmstart_mapping)
 
 if(TARGET warmstart_learning_torch)
   warmstart_add_benchmark(neural_benchmark neural_benchmark.cc

@@ -20,39 +20,32 @@ std::vector<Eigen::Vector3d> QueryPoints(const warmstart::worlds::World& world) 
   return points;
 }
 
-void BM_ClearanceRandom9(benchmark::State& state) {
+// Times `query(world, point)` over 4096 random points of random-9, one point an iteration.
+template <class Query>
+void TimeQueries(benchmark::State& state, Query query) {
   const auto world = warmstart::worlds::GenerateScene("random-9", 1);
   warmstart::worlds::CollisionWorld cw(world);
   const auto points = QueryPoints(world);
   size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(cw.Clearance(points[i++ & 4095]));
+    benchmark::DoNotOptimize(query(cw, points[i++ & 4095]));
   }
   state.SetItemsProcessed(state.iterations());
+}
+
+void BM_ClearanceRandom9(benchmark::State& state) {
+  TimeQueries(state, [](const auto& cw, const Eigen::Vector3d& p) { return cw.Clearance(p); });
 }
 BENCHMARK(BM_ClearanceRandom9)->Unit(benchmark::kNanosecond);
 
 void BM_SphereCollidesRandom9(benchmark::State& state) {
-  const auto world = warmstart::worlds::GenerateScene("random-9", 1);
-  warmstart::worlds::CollisionWorld cw(world);
-  const auto points = QueryPoints(world);
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(cw.SphereCollides(points[i++ & 4095], 0.3));
-  }
-  state.SetItemsProcessed(state.iterations());
+  TimeQueries(state,
+              [](const auto& cw, const Eigen::Vector3d& p) { return cw.SphereCollides(p, 0.3); });
 }
 BENCHMARK(BM_SphereCollidesRandom9)->Unit(benchmark::kNanosecond);
 
 void BM_FclDistanceRandom9(benchmark::State& state) {
-  const auto world = warmstart::worlds::GenerateScene("random-9", 1);
-  warmstart::worlds::CollisionWorld cw(world);
-  const auto points = QueryPoints(world);
-  size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(cw.FclDistance(points[i++ & 4095]));
-  }
-  state.SetItemsProcessed(state.iterations());
+  TimeQueries(state, [](const auto& cw, const Eigen::Vector3d& p) { return cw.FclDistance(p); });
 }
 BENCHMARK(BM_FclDistanceRandom9)->Unit(benchmark::kMicrosecond);
 

@@ -141,24 +141,20 @@ void SetMeshCounters(benchmark::State& state, const MeshSolid& solid) {
   state.counters["triangles"] = static_cast<double>(solid.mesh().triangles.size());
 }
 
-void BM_LoadBinaryStl(benchmark::State& state) {
+// Times loading one of the files written by Files().
+void TimeLoad(benchmark::State& state, const std::string& path) {
   Files();  // written before the timing starts
   size_t triangles = 0;
   for (auto _ : state) {
-    triangles = LoadTriangleMesh(Files().binary_stl, Eigen::Vector3d::Ones()).triangles.size();
+    triangles = LoadTriangleMesh(path, Eigen::Vector3d::Ones()).triangles.size();
   }
   state.counters["triangles"] = static_cast<double>(triangles);
 }
+
+void BM_LoadBinaryStl(benchmark::State& state) { TimeLoad(state, Files().binary_stl); }
 BENCHMARK(BM_LoadBinaryStl)->Unit(benchmark::kMillisecond);
 
-void BM_LoadAsciiStl(benchmark::State& state) {
-  Files();
-  size_t triangles = 0;
-  for (auto _ : state) {
-    triangles = LoadTriangleMesh(Files().ascii_stl, Eigen::Vector3d::Ones()).triangles.size();
-  }
-  state.counters["triangles"] = static_cast<double>(triangles);
-}
+void BM_LoadAsciiStl(benchmark::State& state) { TimeLoad(state, Files().ascii_stl); }
 BENCHMARK(BM_LoadAsciiStl)->Unit(benchmark::kMillisecond);
 
 void BM_BuildMeshSolid(benchmark::State& state) {

@@ -60,56 +60,44 @@ warmstart::worlds::World MeshForest() {
   return world;
 }
 
-void BM_RenderMeshForest640x480(benchmark::State& state) {
-  const warmstart::worlds::World world = MeshForest();
+// Renders `world` 640x480 from `pose` with state.range(0) threads, one image an iteration.
+void TimeRender(benchmark::State& state, const warmstart::worlds::World& world,
+                const Eigen::Isometry3d& pose) {
   warmstart::sensors::CameraConfig config;
   config.num_threads = static_cast<int>(state.range(0));
   warmstart::sensors::DepthCamera camera(world, config);
-  const Eigen::Isometry3d pose = warmstart::sensors::PoseFromYaw(Eigen::Vector3d(0, 0, 2), 0);
   double hit_fraction = 0;
   for (auto _ : state) {
     warmstart::DepthImage image = camera.Render(pose, 0.0);
     hit_fraction = warmstart::sensors::HitFraction(image);
     benchmark::DoNotOptimize(image.depth_m.data());
   }
-  state.counters["triangles"] = static_cast<double>(
-      std::get<warmstart::worlds::MeshObstacle>(world.obstacles.back()).solid->mesh().triangles.size());
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["hit_fraction"] = hit_fraction;
 }
-BENCHMARK(BM_RenderMeshForest640x480)
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+
+// One and two render threads, timed in real time (the threads' CPU time would not add up).
+void OneAndTwoThreads(benchmark::internal::Benchmark* b) {
+  b->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+void BM_RenderMeshForest640x480(benchmark::State& state) {
+  const warmstart::worlds::World world = MeshForest();
+  TimeRender(state, world, warmstart::sensors::PoseFromYaw(Eigen::Vector3d(0, 0, 2), 0));
+  state.counters["triangles"] = static_cast<double>(
+      std::get<warmstart::worlds::MeshObstacle>(world.obstacles.back()).solid->mesh().triangles.size());
+}
+BENCHMARK(BM_RenderMeshForest640x480)->Apply(OneAndTwoThreads);
 
 void BM_RenderPoles640x480(benchmark::State& state) {
   const warmstart::worlds::World world = warmstart::worlds::GenerateScene("poles", 1);
-  warmstart::sensors::CameraConfig config;
-  config.num_threads = static_cast<int>(state.range(0));
-  warmstart::sensors::DepthCamera camera(world, config);
   const Eigen::Vector3d to_goal = world.goal - world.start;
-  const Eigen::Isometry3d pose =
-      warmstart::sensors::PoseFromYaw(world.start, std::atan2(to_goal.y(), to_goal.x()));
-  double hit_fraction = 0;
-  for (auto _ : state) {
-    warmstart::DepthImage image = camera.Render(pose, 0.0);
-    hit_fraction = warmstart::sensors::HitFraction(image);
-    benchmark::DoNotOptimize(image.depth_m.data());
-  }
-  const double rays = 640.0 * 480.0;
+  TimeRender(state, world,
+             warmstart::sensors::PoseFromYaw(world.start, std::atan2(to_goal.y(), to_goal.x())));
   state.counters["rays_per_s"] =
-      benchmark::Counter(rays, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["hit_fraction"] = hit_fraction;
+      benchmark::Counter(640.0 * 480.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_RenderPoles640x480)
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_RenderPoles640x480)->Apply(OneAndTwoThreads);
 
 void BM_BuildScene(benchmark::State& state) {
   const warmstart::worlds::World world = warmstart::worlds::GenerateScene("random-9", 1);
