@@ -216,13 +216,8 @@ void PrintDiff(const std::string& file_a, const worlds::World& a, const std::str
   PrintUnmatched(b, d.unmatched_b, 'B');
 }
 
-}  // namespace
-
-void AddWorldCommands(CLI::App* app, int* exit_code) {
-  auto* world =
-      app->add_subcommand("world", "Scenes: generate, list, show, import SDFormat, stats, diff");
-  world->require_subcommand(1);
-
+// The `world` subcommands, one builder each.
+void AddGenerateCommand(CLI::App* world, int* exit_code) {
   struct GenerateOptions {
     std::string scene, output;
     uint64_t seed = 0;
@@ -257,7 +252,9 @@ void AddWorldCommands(CLI::App* app, int* exit_code) {
     WriteWorld(worlds::GenerateScene(gen->scene, gen->seed, overrides), gen->output);
     *exit_code = 0;
   });
+}
 
+void AddListCommand(CLI::App* world, int* exit_code) {
   auto* list = world->add_subcommand("list", "List the scene generators");
   list->callback([exit_code] {
     for (const auto& s : worlds::SceneNames()) {
@@ -266,7 +263,9 @@ void AddWorldCommands(CLI::App* app, int* exit_code) {
     }
     *exit_code = 0;
   });
+}
 
+void AddShowCommand(CLI::App* world, int* exit_code) {
   struct ShowOptions {
     std::string input, output;
     std::vector<std::string> model_paths;
@@ -284,7 +283,9 @@ void AddWorldCommands(CLI::App* app, int* exit_code) {
     std::cout << "wrote " << show_opt->output << " (" << w.obstacles.size() << " obstacles)\n";
     *exit_code = 0;
   });
+}
 
+void AddImportSdfCommand(CLI::App* world, int* exit_code) {
   struct ImportOptions {
     std::string input, output;
     std::vector<std::string> model_paths;
@@ -296,65 +297,83 @@ void AddWorldCommands(CLI::App* app, int* exit_code) {
   AddModelPathOption(import, &import_opt->model_paths);
   import->callback([import_opt, exit_code] {
     worlds::SdfImportOptions options;
-  options.model_paths = import_opt->model_paths;
-  const worlds::SdfImportResult result = worlds::ImportSdfWorld(import_opt->input, options);
-  for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
-  WriteWorld(result.world, import_opt->output);
-  if (!import_opt->output.empty()) {
-    std::cerr << "imported " << result.world.obstacles.size() << " obstacles ("
-              << result.warnings.size() << " warnings)\n";
-  }
-  *exit_code = 0;
-});
+    options.model_paths = import_opt->model_paths;
+    const worlds::SdfImportResult result = worlds::ImportSdfWorld(import_opt->input, options);
+    for (const auto& w : result.warnings) std::cerr << "warning: " << w << "\n";
+    WriteWorld(result.world, import_opt->output);
+    if (!import_opt->output.empty()) {
+      std::cerr << "imported " << result.world.obstacles.size() << " obstacles ("
+                << result.warnings.size() << " warnings)\n";
+    }
+    *exit_code = 0;
+  });
+}
 
-struct StatsOptions {
-  std::string input;
-  std::vector<std::string> model_paths;
-  bool json = false;
-};
-auto stats_opt = std::make_shared<StatsOptions>();
-auto* stats = world->add_subcommand(
-    "stats", "Obstacle counts, bounds and the free fraction of the flight plane of a world");
-stats->add_option("file", stats_opt->input, "world file (warmstart.world/1, .world or .sdf)")
-    ->required();
-AddModelPathOption(stats, &stats_opt->model_paths);
-stats->add_flag("--json", stats_opt->json, "print warmstart.world-stats/1 JSON");
-stats->callback([stats_opt, exit_code] {
-  std::vector<std::string> warnings;
-  const worlds::World w = LoadWorldArgument(stats_opt->input, stats_opt->model_paths, &warnings);
-  const worlds::WorldStats s = worlds::ComputeWorldStats(w);
-  if (stats_opt->json) {
-    std::cout << StatsJson(stats_opt->input, w, s, warnings).dump(2) << "\n";
-  } else {
-    PrintStats(stats_opt->input, w, s);
-  }
-  *exit_code = 0;
-});
+void AddStatsCommand(CLI::App* world, int* exit_code) {
+  struct StatsOptions {
+    std::string input;
+    std::vector<std::string> model_paths;
+    bool json = false;
+  };
+  auto stats_opt = std::make_shared<StatsOptions>();
+  auto* stats = world->add_subcommand(
+      "stats", "Obstacle counts, bounds and the free fraction of the flight plane of a world");
+  stats->add_option("file", stats_opt->input, "world file (warmstart.world/1, .world or .sdf)")
+      ->required();
+  AddModelPathOption(stats, &stats_opt->model_paths);
+  stats->add_flag("--json", stats_opt->json, "print warmstart.world-stats/1 JSON");
+  stats->callback([stats_opt, exit_code] {
+    std::vector<std::string> warnings;
+    const worlds::World w = LoadWorldArgument(stats_opt->input, stats_opt->model_paths, &warnings);
+    const worlds::WorldStats s = worlds::ComputeWorldStats(w);
+    if (stats_opt->json) {
+      std::cout << StatsJson(stats_opt->input, w, s, warnings).dump(2) << "\n";
+    } else {
+      PrintStats(stats_opt->input, w, s);
+    }
+    *exit_code = 0;
+  });
+}
 
-struct DiffOptions {
-  std::string a, b;
-  std::vector<std::string> model_paths;
-  bool json = false;
-};
-auto diff_opt = std::make_shared<DiffOptions>();
-auto* diff = world->add_subcommand(
-    "diff", "Match the obstacles of two worlds: largest displacement, size changes, unmatched");
-diff->add_option("a", diff_opt->a, "world file A (warmstart.world/1, .world or .sdf)")->required();
-diff->add_option("b", diff_opt->b, "world file B")->required();
-AddModelPathOption(diff, &diff_opt->model_paths);
-diff->add_flag("--json", diff_opt->json, "print warmstart.world-diff/1 JSON");
-diff->callback([diff_opt, exit_code] {
-  std::vector<std::string> warnings;
-  const worlds::World a = LoadWorldArgument(diff_opt->a, diff_opt->model_paths, &warnings);
-  const worlds::World b = LoadWorldArgument(diff_opt->b, diff_opt->model_paths, &warnings);
-  const worlds::WorldDiff d = worlds::DiffWorlds(a, b);
-  if (diff_opt->json) {
-    std::cout << DiffJson(diff_opt->a, a, diff_opt->b, b, d).dump(2) << "\n";
-  } else {
-    PrintDiff(diff_opt->a, a, diff_opt->b, b, d);
-  }
-  *exit_code = 0;
-});
-}  // namespace warmstart::apps
+void AddDiffCommand(CLI::App* world, int* exit_code) {
+  struct DiffOptions {
+    std::string a, b;
+    std::vector<std::string> model_paths;
+    bool json = false;
+  };
+  auto diff_opt = std::make_shared<DiffOptions>();
+  auto* diff = world->add_subcommand(
+      "diff", "Match the obstacles of two worlds: largest displacement, size changes, unmatched");
+  diff->add_option("a", diff_opt->a, "world file A (warmstart.world/1, .world or .sdf)")->required();
+  diff->add_option("b", diff_opt->b, "world file B")->required();
+  AddModelPathOption(diff, &diff_opt->model_paths);
+  diff->add_flag("--json", diff_opt->json, "print warmstart.world-diff/1 JSON");
+  diff->callback([diff_opt, exit_code] {
+    std::vector<std::string> warnings;
+    const worlds::World a = LoadWorldArgument(diff_opt->a, diff_opt->model_paths, &warnings);
+    const worlds::World b = LoadWorldArgument(diff_opt->b, diff_opt->model_paths, &warnings);
+    const worlds::WorldDiff d = worlds::DiffWorlds(a, b);
+    if (diff_opt->json) {
+      std::cout << DiffJson(diff_opt->a, a, diff_opt->b, b, d).dump(2) << "\n";
+    } else {
+      PrintDiff(diff_opt->a, a, diff_opt->b, b, d);
+    }
+    *exit_code = 0;
+  });
+}
+
+}  // namespace
+
+void AddWorldCommands(CLI::App* app, int* exit_code) {
+  auto* world =
+      app->add_subcommand("world", "Scenes: generate, list, show, import SDFormat, stats, diff");
+  world->require_subcommand(1);
+  AddGenerateCommand(world, exit_code);
+  AddListCommand(world, exit_code);
+  AddShowCommand(world, exit_code);
+  AddImportSdfCommand(world, exit_code);
+  AddStatsCommand(world, exit_code);
+  AddDiffCommand(world, exit_code);
+}
 
 }  // namespace warmstart::apps

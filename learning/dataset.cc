@@ -335,65 +335,63 @@ void DatasetWriter::Finish() {
 
 // ---- reader ------------------------------------------------------------------------------
 
-DatasetReader::DatasetReader(std::string dir) : dir_(std::move(dir)) {
-  const std::string index_path = (fs::path(dir_) / "index.json").string();
-  if (!fs::exists(index_path)) {
-    throw InputError(index_path +
-                     ": no dataset index here (expected a directory written by "
-                     "DatasetWriter)");
-  }
-  index_hash_ = Fnv1a64Hex(ReadBinaryFile(index_path));
-  const nlohmann::json index = ReadJsonFile(index_path);
-  JsonObjectReader r(index, index_path);
-  r.ExpectSchema(kSchema);
-  sample_count_ = r.Integer("sample_count");
+namespace {
+
+// The index's description of the samples (everything but the counts and shards).
+void ReadIndexMeta(JsonObjectReader& r, const nlohmann::json& index, DatasetMeta* meta) {
   {
     JsonObjectReader depth = r.Object("depth");
-    meta_.depth.Read(&depth);
+    meta->depth.Read(&depth);
     depth.ExpectNoUnknownKeys();
   }
   if (r.Integer("inertial_size") != kInertialSize) {
     r.Fail("inertial_size", std::to_string(kInertialSize), index.at("inertial_size"));
   }
-  meta_.piece_count = r.Integer("piece_count");
-  if (meta_.piece_count < 1 || meta_.piece_count > kMaxPieceCount) {
+  meta->piece_count = r.Integer("piece_count");
+  if (meta->piece_count < 1 || meta->piece_count > kMaxPieceCount) {
     r.Fail("piece_count", "an integer in [1, " + std::to_string(kMaxPieceCount) + "]",
            index.at("piece_count"));
   }
-  meta_.dimension = r.Integer("dimension");
-  if (meta_.dimension != 2 && meta_.dimension != 3) {
+  meta->dimension = r.Integer("dimension");
+  if (meta->dimension != 2 && meta->dimension != 3) {
     r.Fail("dimension", "2 or 3", index.at("dimension"));
   }
-  if (r.Integer("waypoint_values") != meta_.waypoint_values()) {
+  if (r.Integer("waypoint_values") != meta->waypoint_values()) {
     r.Fail("waypoint_values", "dimension * (piece_count - 1)", index.at("waypoint_values"));
   }
-  meta_.min_piece_duration_s = r.PositiveNumber("min_piece_duration_s");
-  meta_.max_piece_duration_s = r.PositiveNumber("max_piece_duration_s");
-  meta_.scene = r.String("scene");
+  meta->min_piece_duration_s = r.PositiveNumber("min_piece_duration_s");
+  meta->max_piece_duration_s = r.PositiveNumber("max_piece_duration_s");
+  meta->scene = r.String("scene");
   const auto& seeds = r.Raw("seeds");
   if (!seeds.is_array()) r.Fail("seeds", "an array of unsigned integers", seeds);
   for (const auto& s : seeds) {
     if (!s.is_number_unsigned() && !(s.is_number_integer() && s.get<int64_t>() >= 0)) {
       r.Fail("seeds", "an array of unsigned integers", seeds);
     }
-    meta_.seeds.push_back(s.get<uint64_t>());
+    meta->seeds.push_back(s.get<uint64_t>());
   }
-  meta_.expert_config = r.Raw("expert_config");
-  if (!meta_.expert_config.is_object()) {
-    r.Fail("expert_config", "an object", meta_.expert_config);
+  meta->expert_config = r.Raw("expert_config");
+  if (!meta->expert_config.is_object()) {
+    r.Fail("expert_config", "an object", meta->expert_config);
   }
-  meta_.notes = r.Raw("notes");
-  if (!meta_.notes.is_object()) r.Fail("notes", "an object", meta_.notes);
-  meta_.samples_per_shard = r.Integer("samples_per_shard");
-  {
-    JsonObjectReader dropped = r.Object("dropped");
-    for (DropReason reason : AllDropReasons()) {
-      const int n = dropped.Integer(ToString(reason), 0);
-      if (n < 0) dropped.Fail(ToString(reason), "a count >= 0", n);
-      dropped_[ToString(reason)] = n;
-    }
-    dropped.ExpectNoUnknownKeys();
+  meta->notes = r.Raw("notes");
+  if (!meta->notes.is_object()) r.Fail("notes", "an object", meta->notes);
+  meta->samples_per_shard = r.Integer("samples_per_shard");
+}
+
+// The `dropped` object: a count >= 0 per drop reason.
+void ReadDropCounts(JsonObjectReader& r, std::map<std::string, int64_t>* counts) {
+  JsonObjectReader dropped = r.Object("dropped");
+  for (DropReason reason : AllDropReasons()) {
+    const int n = dropped.Integer(ToString(reason), 0);
+    if (n < 0) dropped.Fail(ToString(reason), "a count >= 0", n);
+    (*counts)[ToString(reason)] = n;
   }
+  dropped.ExpectNoUnknownKeys();
+}
+
+// The `shards` array; returns the samples they hold together.
+int64_t ReadShardList(JsonObjectReader& r, std::vector<ShardInfo>* shards) {
   int64_t total = 0;
   for (auto& shard : r.ObjectArray("shards")) {
     ShardInfo info;
@@ -406,8 +404,28 @@ DatasetReader::DatasetReader(std::string dir) : dir_(std::move(dir)) {
     info.fnv1a64 = shard.String("fnv1a64");
     shard.ExpectNoUnknownKeys();
     total += info.samples;
-    shards_.push_back(info);
+    shards->push_back(info);
   }
+  return total;
+}
+
+}  // namespace
+
+DatasetReader::DatasetReader(std::string dir) : dir_(std::move(dir)) {
+  const std::string index_path = (fs::path(dir_) / "index.json").string();
+  if (!fs::exists(index_path)) {
+    throw InputError(index_path +
+                     ": no dataset index here (expected a directory written by "
+                     "DatasetWriter)");
+  }
+  index_hash_ = Fnv1a64Hex(ReadBinaryFile(index_path));
+  const nlohmann::json index = ReadJsonFile(index_path);
+  JsonObjectReader r(index, index_path);
+  r.ExpectSchema(kSchema);
+  sample_count_ = r.Integer("sample_count");
+  ReadIndexMeta(r, index, &meta_);
+  ReadDropCounts(r, &dropped_);
+  const int64_t total = ReadShardList(r, &shards_);
   r.ExpectNoUnknownKeys();
   if (total != sample_count_) {
     throw InputError(index_path + ": sample_count: expected the sum of the shards' samples (" +

@@ -71,11 +71,9 @@ std::pair<std::vector<size_t>, std::vector<size_t>> SplitIndices(size_t count, d
   return {train, validation};
 }
 
-TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& meta,
-                  const TrainConfig& config, const std::string& out_path,
-                  const std::function<void(const EpochStats&)>& progress,
-                  const std::vector<DatasetSample>* validation) {
-  if (samples.empty()) throw InputError("train: the dataset has no samples");
+namespace {
+
+void CheckTrainConfig(const TrainConfig& config) {
   if (config.epochs < 1 || config.batch_size < 1 || !(config.learning_rate > 0) ||
       !(config.val_fraction >= 0 && config.val_fraction < 1)) {
     throw InputError(
@@ -87,50 +85,118 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
     throw InputError("train: lr schedule: expected none, step or cosine, got \"" +
                      config.lr_schedule + "\"");
   }
-  ConfigureTorchThreads(config.threads);
+}
 
+// The architecture of `config` with the data fields of the dataset.
+ModelConfig ModelConfigFor(const TrainConfig& config, const DatasetMeta& meta) {
   ModelConfig model_config = config.model;
   model_config.depth_input = meta.depth;
   model_config.piece_count = meta.piece_count;
   model_config.dimension = meta.dimension;
   model_config.min_piece_duration_s = meta.min_piece_duration_s;
   model_config.max_piece_duration_s = meta.max_piece_duration_s;
+  return model_config;
+}
 
-  std::vector<size_t> split_train_idx, val_idx;
+// What an epoch trains on and validates on, by index into `*train_samples` and `*val_samples`.
+struct TrainingSets {
+  std::vector<DatasetSample> mirrored;  // with `mirror`: the split's samples, then their mirrors
+  const std::vector<DatasetSample>* train_samples = nullptr;
+  const std::vector<DatasetSample>* val_samples = nullptr;
+  std::vector<size_t> train_idx, val_idx;
+};
+
+// The training set is the split's samples, and with `mirror` their mirror images after them;
+// validation stays unmirrored. Filled in place: `train_samples` may point into `sets` itself.
+void MakeTrainingSets(const std::vector<DatasetSample>& samples, const DatasetMeta& meta,
+                      const TrainConfig& config, const std::vector<DatasetSample>* validation,
+                      TrainingSets* sets) {
+  std::vector<size_t> split_train_idx;
   if (validation != nullptr) {
     if (validation->empty()) throw InputError("train: the validation dataset has no samples");
     split_train_idx.resize(samples.size());
     for (size_t i = 0; i < samples.size(); ++i) split_train_idx[i] = i;
-    val_idx.resize(validation->size());
-    for (size_t i = 0; i < validation->size(); ++i) val_idx[i] = i;
+    sets->val_idx.resize(validation->size());
+    for (size_t i = 0; i < validation->size(); ++i) sets->val_idx[i] = i;
   } else {
-    std::tie(split_train_idx, val_idx) =
+    std::tie(split_train_idx, sets->val_idx) =
         SplitIndices(samples.size(), config.val_fraction, config.seed);
   }
-  const std::vector<DatasetSample>& val_samples = validation != nullptr ? *validation : samples;
-  // The training set: the split's samples, and with `mirror` their mirror images after them
-  // (validation stays unmirrored).
-  std::vector<DatasetSample> mirrored;
-  std::vector<size_t> train_idx = split_train_idx;
-  const std::vector<DatasetSample>* train_samples = &samples;
+  sets->val_samples = validation != nullptr ? validation : &samples;
+  sets->train_idx = split_train_idx;
+  sets->train_samples = &samples;
   if (config.mirror) {
-    mirrored.reserve(2 * split_train_idx.size());
-    for (size_t i : split_train_idx) mirrored.push_back(samples[i]);
+    sets->mirrored.reserve(2 * split_train_idx.size());
+    for (size_t i : split_train_idx) sets->mirrored.push_back(samples[i]);
     for (size_t i : split_train_idx) {
-      mirrored.push_back(
+      sets->mirrored.push_back(
           MirrorSample(samples[i], meta.depth.width_px, meta.depth.height_px, meta.dimension));
     }
-    train_idx.resize(mirrored.size());
-    for (size_t i = 0; i < train_idx.size(); ++i) train_idx[i] = i;
-    train_samples = &mirrored;
+    sets->train_idx.resize(sets->mirrored.size());
+    for (size_t i = 0; i < sets->train_idx.size(); ++i) sets->train_idx[i] = i;
+    sets->train_samples = &sets->mirrored;
   }
+}
+
+// One pass over `train` in `order`, a batch a step; the summed loss (per-sample mean x rows).
+double TrainOneEpoch(NeoNetImpl& net, torch::optim::Adam& optimizer, const SampleTensors& train,
+                     const std::vector<size_t>& order, const TrainConfig& config) {
+  net.train();
+  double loss_sum = 0;
+  for (size_t begin = 0; begin < order.size(); begin += config.batch_size) {
+    const size_t end = std::min(order.size(), begin + config.batch_size);
+    std::vector<int64_t> rows(order.begin() + begin, order.begin() + end);
+    const torch::Tensor index = torch::tensor(rows, torch::kLong);
+    optimizer.zero_grad();
+    const torch::Tensor loss =
+        SampleLoss(net, Rows(train.depth, index), Rows(train.inertial, index),
+                   Rows(train.waypoints, index), Rows(train.durations, index), config)
+            .mean();
+    loss.backward();
+    optimizer.step();
+    loss_sum += loss.item<double>() * static_cast<double>(end - begin);
+  }
+  return loss_sum;
+}
+
+// The mean loss over the validation tensors, in chunks of 512 samples.
+double ValidationLoss(NeoNetImpl& net, const SampleTensors& val, const TrainConfig& config) {
+  torch::NoGradGuard no_grad;
+  double sum = 0;
+  const int64_t n = val.depth.size(0);
+  for (int64_t begin = 0; begin < n; begin += 512) {
+    const int64_t len = std::min<int64_t>(512, n - begin);
+    sum += SampleLoss(net, val.depth.narrow(0, begin, len), val.inertial.narrow(0, begin, len),
+                      val.waypoints.narrow(0, begin, len), val.durations.narrow(0, begin, len),
+                      config)
+               .sum()
+               .item<double>();
+  }
+  return sum / static_cast<double>(n);
+}
+
+}  // namespace
+
+TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& meta,
+                  const TrainConfig& config, const std::string& out_path,
+                  const std::function<void(const EpochStats&)>& progress,
+                  const std::vector<DatasetSample>* validation) {
+  if (samples.empty()) throw InputError("train: the dataset has no samples");
+  CheckTrainConfig(config);
+  ConfigureTorchThreads(config.threads);
+  const ModelConfig model_config = ModelConfigFor(config, meta);
+  TrainingSets sets;
+  MakeTrainingSets(samples, meta, config, validation, &sets);
+  const std::vector<size_t>& train_idx = sets.train_idx;
+  const std::vector<size_t>& val_idx = sets.val_idx;
+
   NeoModel model(model_config, config.seed);
   model.set_normalization(
-      InputNormalization::FromSamples(*train_samples, train_idx, meta.depth.max_range_m));
+      InputNormalization::FromSamples(*sets.train_samples, train_idx, meta.depth.max_range_m));
   NeoNetImpl& net = *model.impl()->net;
 
-  const SampleTensors train = StackSamples(*train_samples, train_idx, model_config);
-  const SampleTensors val = StackSamples(val_samples, val_idx, model_config);
+  const SampleTensors train = StackSamples(*sets.train_samples, train_idx, model_config);
+  const SampleTensors val = StackSamples(*sets.val_samples, val_idx, model_config);
   torch::optim::Adam optimizer(
       net.parameters(),
       torch::optim::AdamOptions(config.learning_rate).weight_decay(config.weight_decay));
@@ -152,24 +218,8 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
     }
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     Shuffle(&order, &rng);
-
-    net.train();
-    double loss_sum = 0;
-    for (size_t begin = 0; begin < order.size(); begin += config.batch_size) {
-      const size_t end = std::min(order.size(), begin + config.batch_size);
-      std::vector<int64_t> rows(order.begin() + begin, order.begin() + end);
-      const torch::Tensor index = torch::tensor(rows, torch::kLong);
-      optimizer.zero_grad();
-      const torch::Tensor loss =
-          SampleLoss(net, Rows(train.depth, index), Rows(train.inertial, index),
-                     Rows(train.waypoints, index), Rows(train.durations, index), config)
-              .mean();
-      loss.backward();
-      optimizer.step();
-      loss_sum += loss.item<double>() * static_cast<double>(end - begin);
-    }
-    const double epoch_train_s = Seconds(epoch_start);
-    train_time_s += epoch_train_s;
+    const double loss_sum = TrainOneEpoch(net, optimizer, train, order, config);
+    train_time_s += Seconds(epoch_start);
     trained += static_cast<int64_t>(order.size());
 
     EpochStats stats;
@@ -179,18 +229,7 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
     stats.val_loss = std::numeric_limits<double>::quiet_NaN();
     net.eval();
     if (!val_idx.empty()) {
-      torch::NoGradGuard no_grad;
-      double sum = 0;
-      const int64_t n = val.depth.size(0);
-      for (int64_t begin = 0; begin < n; begin += 512) {
-        const int64_t len = std::min<int64_t>(512, n - begin);
-        sum += SampleLoss(net, val.depth.narrow(0, begin, len), val.inertial.narrow(0, begin, len),
-                          val.waypoints.narrow(0, begin, len), val.durations.narrow(0, begin, len),
-                          config)
-                   .sum()
-                   .item<double>();
-      }
-      stats.val_loss = sum / static_cast<double>(n);
+      stats.val_loss = ValidationLoss(net, val, config);
       stats.best = stats.val_loss < result.best_val_loss;
     } else {
       stats.best = true;  // no validation: keep the last

@@ -147,6 +147,12 @@ class FlightRunner {
     }
   }
 
+  // The last set-point the controller took from the reference, and when.
+  struct HeldSetpoint {
+    State state;
+    double time_s = 0;
+  };
+
   void Loop() {
     const double dt = config_.dynamics_step_s;
     const double camera_period = 1.0 / config_.camera_rate_hz;
@@ -154,13 +160,10 @@ class FlightRunner {
     const double eps = 1e-9;
     double next_camera = 0, next_control = 0, next_replan = 0, next_sample = 0;
     int64_t step = 0;
-    Setpoint setpoint;
-    double setpoint_time = 0;
-    State setpoint_state;
+    HeldSetpoint held;
     while (!ended_) {
       const double t = step * dt;
       now_s_ = t;
-      const QuadrotorState& s = vehicle_.state();
       {
         Stopwatch watch;
         CheckEnd(t);
@@ -172,67 +175,88 @@ class FlightRunner {
       }
       if (ended_) break;
       if (t >= next_camera - eps) {
-        Stopwatch watch;
-        const sensors::DepthCamera& camera = map_camera_ ? *map_camera_ : *camera_;
-        DepthImage frame = camera.Render(s.Pose(), t);
-        result_.timing.rendering_ms += watch.ElapsedMs();
-        Stopwatch map_watch;
-        const mapping::IntegrationStats stats =
-            map_->Integrate(frame, s.Pose() * camera.config().T_body_camera);
-        result_.timing.mapping_ms += map_watch.ElapsedMs();
-        result_.timing.mapping_raycast_ms += stats.raycast_ms;
-        result_.timing.mapping_esdf_ms += stats.esdf_ms;
-        result_.timing.mapping_publish_ms += stats.publish_ms;
-        if (!map_camera_) {
-          latest_depth_ = std::move(frame);
-          have_depth_ = true;
-        }
+        RenderAndMap(t);
         next_camera += camera_period;
       }
       if (t >= next_replan - eps && t >= planner_busy_until_s_ - eps) {
-        if (map_camera_) {  // the Observation's full-resolution image, at t_x
-          Stopwatch watch;
-          latest_depth_ = camera_->Render(s.Pose(), t);
-          have_depth_ = true;
-          result_.timing.rendering_ms += watch.ElapsedMs();
-        }
-        Stopwatch watch;
-        Replan(t);
-        result_.timing.planning_ms += watch.ElapsedMs();
+        RenderObservationAndReplan(t);
         next_replan = t + config_.replan_interval_s;
         if (ended_) break;
       }
       Stopwatch dynamics_watch;
       if (t >= next_control - eps) {
-        setpoint_state = reference_.At(t);
-        setpoint_time = t;
-        const Eigen::Vector2d v_h = setpoint_state.velocity.head<2>();
-        if (v_h.norm() > config_.yaw_hold_speed_mps) {
-          yaw_setpoint_rad_ = std::atan2(v_h.y(), v_h.x());
-        }
+        TakeSetpoint(t, &held);
         next_control += control_period;
-        reference_.Prune(t);
       }
-      // Between set-points the controller extrapolates the last one with its own derivatives.
-      const double age = t - setpoint_time;
-      setpoint.position_m = setpoint_state.position + age * setpoint_state.velocity +
-                            0.5 * age * age * setpoint_state.acceleration;
-      setpoint.velocity_mps = setpoint_state.velocity + age * setpoint_state.acceleration;
-      setpoint.acceleration_mps2 = setpoint_state.acceleration;
-      setpoint.yaw_rad = yaw_setpoint_rad_;
-      ControllerInput input;
-      Estimate(&input.position_m, &input.velocity_mps);
-      input.attitude = s.attitude.toRotationMatrix();
-      input.angular_velocity_radps = s.angular_velocity_radps;
-      const RotorThrusts command = controller_.Compute(setpoint, input);
-      vehicle_.Step(command, dt);
-      if (!vehicle_.state().position_m.allFinite()) {
-        throw std::runtime_error("vehicle state became non-finite at t = " + std::to_string(t));
-      }
+      StepVehicle(t, dt, held);
       result_.timing.dynamics_ms += dynamics_watch.ElapsedMs();
       ++step;
     }
     result_.flight_time_s = now_s_;
+  }
+
+  // A camera frame at t into the map (and, without a separate map camera, the latest depth).
+  void RenderAndMap(double t) {
+    const QuadrotorState& s = vehicle_.state();
+    Stopwatch watch;
+    const sensors::DepthCamera& camera = map_camera_ ? *map_camera_ : *camera_;
+    DepthImage frame = camera.Render(s.Pose(), t);
+    result_.timing.rendering_ms += watch.ElapsedMs();
+    Stopwatch map_watch;
+    const mapping::IntegrationStats stats =
+        map_->Integrate(frame, s.Pose() * camera.config().T_body_camera);
+    result_.timing.mapping_ms += map_watch.ElapsedMs();
+    result_.timing.mapping_raycast_ms += stats.raycast_ms;
+    result_.timing.mapping_esdf_ms += stats.esdf_ms;
+    result_.timing.mapping_publish_ms += stats.publish_ms;
+    if (!map_camera_) {
+      latest_depth_ = std::move(frame);
+      have_depth_ = true;
+    }
+  }
+
+  void RenderObservationAndReplan(double t) {
+    if (map_camera_) {  // the Observation's full-resolution image, at t_x
+      Stopwatch watch;
+      latest_depth_ = camera_->Render(vehicle_.state().Pose(), t);
+      have_depth_ = true;
+      result_.timing.rendering_ms += watch.ElapsedMs();
+    }
+    Stopwatch watch;
+    Replan(t);
+    result_.timing.planning_ms += watch.ElapsedMs();
+  }
+
+  void TakeSetpoint(double t, HeldSetpoint* held) {
+    held->state = reference_.At(t);
+    held->time_s = t;
+    const Eigen::Vector2d v_h = held->state.velocity.head<2>();
+    if (v_h.norm() > config_.yaw_hold_speed_mps) {
+      yaw_setpoint_rad_ = std::atan2(v_h.y(), v_h.x());
+    }
+    reference_.Prune(t);
+  }
+
+  // One dynamics step of dt. Between set-points the controller extrapolates the last one with
+  // its own derivatives.
+  void StepVehicle(double t, double dt, const HeldSetpoint& held) {
+    const QuadrotorState& s = vehicle_.state();
+    const double age = t - held.time_s;
+    Setpoint setpoint;
+    setpoint.position_m = held.state.position + age * held.state.velocity +
+                          0.5 * age * age * held.state.acceleration;
+    setpoint.velocity_mps = held.state.velocity + age * held.state.acceleration;
+    setpoint.acceleration_mps2 = held.state.acceleration;
+    setpoint.yaw_rad = yaw_setpoint_rad_;
+    ControllerInput input;
+    Estimate(&input.position_m, &input.velocity_mps);
+    input.attitude = s.attitude.toRotationMatrix();
+    input.angular_velocity_radps = s.angular_velocity_radps;
+    const RotorThrusts command = controller_.Compute(setpoint, input);
+    vehicle_.Step(command, dt);
+    if (!vehicle_.state().position_m.allFinite()) {
+      throw std::runtime_error("vehicle state became non-finite at t = " + std::to_string(t));
+    }
   }
 
   void CheckEnd(double t) {

@@ -44,8 +44,61 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> Course(int k, uint64_t seed,
 
 bool Collides(const Trajectory& trajectory, const worlds::CollisionWorld& truth, double radius) {
   std::vector<Eigen::Vector3d> points;
-  for (double t = 0; t <= trajectory.duration_s(); t += 0.05) points.push_back(trajectory.Evaluate(t, 0));
+  for (double t = 0; t <= trajectory.duration_s(); t += 0.05) {
+    points.push_back(trajectory.Evaluate(t, 0));
+  }
   return truth.SweptCheck(points, radius).has_value();
+}
+
+// The dataset's description of what recorded it.
+DatasetMeta ExpertDatasetMeta(const ExpertDatasetConfig& config) {
+  DatasetMeta meta;
+  meta.depth = config.depth;
+  meta.piece_count = config.flight.piece_count;
+  meta.dimension = config.flight.dimension;
+  meta.min_piece_duration_s = config.flight.optimizer.time_map.min_s;
+  meta.max_piece_duration_s = config.flight.optimizer.time_map.max_s;
+  meta.scene = config.scene;
+  for (int k = 0; k < config.flights; ++k) meta.seeds.push_back(config.first_run_seed + k);
+  meta.expert_config = {{"initializer", config.expert}, {"flight", sim::ToJson(config.flight)}};
+  meta.notes = {
+      {"world_seed", config.world_seed},
+      {"world_seed_count", config.world_seed_count},
+      {"world_seed_of_flight", "world_seed + k % world_seed_count"},
+      {"courses", "flight 0: (0,0)->(30,0); then alternating x=-1 <-> x=26, y in [-2.4,1.6]"}};
+  return meta;
+}
+
+// Flies expert flight k through `world` (its course set here) and keeps, in `out`, a sample of
+// every replan whose solve succeeded and whose trajectory misses the true world.
+sim::FlightResult FlyExpert(int k, const ExpertDatasetConfig& config,
+                            const InitializerRegistry& registry, worlds::World world,
+                            const worlds::CollisionWorld& truth, int world_index,
+                            FlightSamples* out) {
+  const uint64_t run_seed = config.first_run_seed + k;
+  std::tie(world.start, world.goal) = Course(k, run_seed, truth);
+  uint32_t replan = 0;
+  const sim::ReplanCallback hook = [&](const Observation& obs, const PlanResult& plan) {
+    const uint32_t index = replan++;
+    if (!plan.ok || !plan.optimization.ok()) {
+      ++out->expert_failed;
+      return;
+    }
+    if (Collides(plan.trajectory, truth, config.flight.vehicle_radius_m)) {
+      ++out->collided;
+      return;
+    }
+    out->samples.push_back(MakeSample(obs, plan.optimization.best().solution, config.depth,
+                                      static_cast<uint32_t>(k), index));
+  };
+  sim::FlightInfo info;
+  info.scene = config.scene;
+  info.world_seed = config.world_seed + static_cast<uint64_t>(world_index);
+  info.run_seed = run_seed;
+  info.planner = config.expert;
+  const sim::FlightResult flight = sim::Fly(world, registry, info, config.flight, nullptr, hook);
+  out->success = flight.success;
+  return flight;
 }
 
 }  // namespace
@@ -65,20 +118,7 @@ ExpertDatasetSummary RecordExpertDataset(const ExpertDatasetConfig& config,
   // Validate the expert once, before any flight.
   sim::MakeFlightPlanner(registry, config.expert, nlohmann::json::object(), config.flight);
 
-  DatasetMeta meta;
-  meta.depth = config.depth;
-  meta.piece_count = config.flight.piece_count;
-  meta.dimension = config.flight.dimension;
-  meta.min_piece_duration_s = config.flight.optimizer.time_map.min_s;
-  meta.max_piece_duration_s = config.flight.optimizer.time_map.max_s;
-  meta.scene = config.scene;
-  for (int k = 0; k < config.flights; ++k) meta.seeds.push_back(config.first_run_seed + k);
-  meta.expert_config = {{"initializer", config.expert}, {"flight", sim::ToJson(config.flight)}};
-  meta.notes = {{"world_seed", config.world_seed},
-                {"world_seed_count", config.world_seed_count},
-                {"world_seed_of_flight", "world_seed + k % world_seed_count"},
-                {"courses", "flight 0: (0,0)->(30,0); then alternating x=-1 <-> x=26, y in [-2.4,1.6]"}};
-  DatasetWriter writer(out_dir, meta);
+  DatasetWriter writer(out_dir, ExpertDatasetMeta(config));
 
   std::vector<FlightSamples> results(config.flights);
   std::atomic<int> next{0}, done{0};
@@ -87,33 +127,10 @@ ExpertDatasetSummary RecordExpertDataset(const ExpertDatasetConfig& config,
     for (;;) {
       const int k = next.fetch_add(1);
       if (k >= config.flights) return;
-      const uint64_t run_seed = config.first_run_seed + k;
       const int world_index = k % config.world_seed_count;
-      const worlds::CollisionWorld& truth = *truths[world_index];
-      worlds::World world = base_worlds[world_index];
-      std::tie(world.start, world.goal) = Course(k, run_seed, truth);
       FlightSamples& out = results[k];
-      uint32_t replan = 0;
-      const sim::ReplanCallback hook = [&](const Observation& obs, const PlanResult& plan) {
-        const uint32_t index = replan++;
-        if (!plan.ok || !plan.optimization.ok()) {
-          ++out.expert_failed;
-          return;
-        }
-        if (Collides(plan.trajectory, truth, config.flight.vehicle_radius_m)) {
-          ++out.collided;
-          return;
-        }
-        out.samples.push_back(MakeSample(obs, plan.optimization.best().solution, config.depth,
-                                         static_cast<uint32_t>(k), index));
-      };
-      sim::FlightInfo info;
-      info.scene = config.scene;
-      info.world_seed = config.world_seed + static_cast<uint64_t>(world_index);
-      info.run_seed = run_seed;
-      info.planner = config.expert;
-      const sim::FlightResult flight = sim::Fly(world, registry, info, config.flight, nullptr, hook);
-      out.success = flight.success;
+      const sim::FlightResult flight = FlyExpert(k, config, registry, base_worlds[world_index],
+                                                 *truths[world_index], world_index, &out);
       std::lock_guard<std::mutex> lock(progress_mutex);
       progress << "[" << ++done << "/" << config.flights << "] flight " << k << ": "
                << (flight.success ? "success" : sim::ToString(flight.failure)) << ", "
@@ -121,7 +138,8 @@ ExpertDatasetSummary RecordExpertDataset(const ExpertDatasetConfig& config,
     }
   };
   std::vector<std::thread> threads;
-  for (int j = 0; j < std::max(1, std::min(config.jobs, config.flights)); ++j) threads.emplace_back(worker);
+  const int jobs = std::max(1, std::min(config.jobs, config.flights));
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
 
   ExpertDatasetSummary summary;

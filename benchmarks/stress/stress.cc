@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "common/random.h"
-#include "initializers/uniform_initializer.h"
+#include "planning/guess_shapes.h"
 #include "planning/planner.h"
 #include "sensors/depth_camera.h"
 #include "sim/flight.h"
@@ -146,6 +146,77 @@ void Merge(const InitializerCounts& from, InitializerCounts* to) {
   to->max_total_ms = std::max(to->max_total_ms, from.max_total_ms);
 }
 
+// One planner per initializer, each worker its own (planners are not shared between threads).
+std::vector<PlannerSlot> MakePlannerSlots(const InitializerRegistry& registry,
+                                          const std::vector<std::string>& names,
+                                          const optimizer::OptimizerConfig& config) {
+  std::vector<PlannerSlot> planners;
+  for (const auto& name : names) {
+    PlannerSlot slot;
+    slot.name = name;
+    slot.optimize = registry.Info(name).optimize_candidates;
+    slot.planner = std::make_unique<Planner>(name, registry.Make(name, {}, "stress"),
+                                             optimizer::MincoOptimizer(config), slot.optimize);
+    planners.push_back(std::move(slot));
+  }
+  return planners;
+}
+
+// The observation of problem `index` seen through `depth` from `pose`.
+Observation ObservationOf(const StressProblem& problem, const WorldContext& context, int index,
+                          const optimizer::OptimizerConfig& config, const DepthImage& depth,
+                          const Eigen::Isometry3d& pose) {
+  Observation obs;
+  obs.depth = &depth;
+  obs.T_world_body = pose;
+  obs.body_velocity = pose.linear().transpose() * problem.start.velocity;
+  obs.start = problem.start;
+  obs.target = problem.target;
+  obs.map = problem.dimension == 3 ? static_cast<const MapView*>(context.map_3d.get())
+                                   : context.map_2d.get();
+  obs.dimension = problem.dimension;
+  obs.seed = static_cast<uint64_t>(index);
+  ApplyOptimizerSettings(config, &obs);
+  return obs;
+}
+
+// Plans problem `index` with one planner and counts what came of it.
+void SolveAndCount(const PlannerSlot& slot, const Observation& obs, const StressProblem& problem,
+                   int index, const sim::FlightConfig& acceptance, InitializerCounts* counts,
+                   std::vector<std::string>* crashes) {
+  InitializerCounts& c = *counts;
+  ++c.solves;
+  PlanResult result;
+  try {
+    result = slot.planner->Plan(obs, Deadline::Never());
+  } catch (const std::exception& e) {
+    ++c.crashes;
+    if (crashes->size() < 5) {
+      crashes->push_back("problem " + std::to_string(index) + " (" + ToString(problem.kind) +
+                         "), " + slot.name + ": " + e.what());
+    }
+    return;
+  }
+  const sim::PlanVerdict verdict = sim::JudgePlan(result, *obs.map, acceptance);
+  ++c.by_status[StatusOf(result, slot.optimize)];
+  if (result.used_fallback) ++c.fell_back;
+  c.max_total_ms = std::max(c.max_total_ms, result.total_time_ms);
+  const bool finite_cost =
+      !result.optimization.ok() || std::isfinite(result.optimization.best().stats.final.total);
+  // JudgePlan already rejects an ok result whose trajectory is not finite.
+  if (!finite_cost || verdict.reject_reason == "non_finite") {
+    ++c.non_finite;
+  }
+  if (verdict.accepted()) {
+    ++c.accepted;
+  } else if (verdict.reject_reason.empty()) {
+    ++c.unexplained;
+  } else {
+    ++c.by_rejection[verdict.reject_reason];
+    ++c.by_kind_rejected[ToString(problem.kind)];
+  }
+}
+
 }  // namespace
 
 const char* ToString(ProblemKind kind) {
@@ -264,15 +335,7 @@ StressReport RunStress(const InitializerRegistry& registry, const StressOptions&
   const auto t0 = std::chrono::steady_clock::now();
 
   auto worker = [&] {
-    std::vector<PlannerSlot> planners;
-    for (const auto& name : names) {
-      PlannerSlot slot;
-      slot.name = name;
-      slot.optimize = registry.Info(name).optimize_candidates;
-      slot.planner = std::make_unique<Planner>(name, registry.Make(name, {}, "stress"),
-                                               optimizer::MincoOptimizer(config), slot.optimize);
-      planners.push_back(std::move(slot));
-    }
+    const std::vector<PlannerSlot> planners = MakePlannerSlots(registry, names, config);
     std::map<std::string, InitializerCounts> counts;
     std::vector<std::string> crashes;
     for (;;) {
@@ -287,55 +350,14 @@ StressReport RunStress(const InitializerRegistry& registry, const StressOptions&
                                                   config.cost.safe_distance_m);
         const Eigen::Isometry3d pose = sensors::PoseFromYaw(problem.start.position, problem.yaw_rad);
         const DepthImage depth = context.camera->Render(pose, 0.0);
-        Observation obs;
-        obs.depth = &depth;
-        obs.T_world_body = pose;
-        obs.body_velocity = pose.linear().transpose() * problem.start.velocity;
-        obs.start = problem.start;
-        obs.target = problem.target;
-        obs.map = problem.dimension == 3 ? static_cast<const MapView*>(context.map_3d.get())
-                                         : context.map_2d.get();
-        obs.dimension = problem.dimension;
-        obs.seed = static_cast<uint64_t>(i);
-        ApplyOptimizerSettings(config, &obs);
+        Observation obs = ObservationOf(problem, context, i, config, depth, pose);
         Trajectory previous;
         if (problem.with_previous) {
-          previous = optimizer::MakeTrajectory(ProblemFromObservation(obs),
-                                               UniformInitializer().Guess(obs));
+          previous = optimizer::MakeTrajectory(ProblemFromObservation(obs), UniformGuess(obs));
           obs.previous = &previous;
         }
         for (const auto& slot : planners) {
-          InitializerCounts& c = counts[slot.name];
-          ++c.solves;
-          PlanResult result;
-          try {
-            result = slot.planner->Plan(obs, Deadline::Never());
-          } catch (const std::exception& e) {
-            ++c.crashes;
-            if (crashes.size() < 5) {
-              crashes.push_back("problem " + std::to_string(i) + " (" + ToString(problem.kind) +
-                                "), " + slot.name + ": " + e.what());
-            }
-            continue;
-          }
-          const sim::PlanVerdict verdict = sim::JudgePlan(result, *obs.map, acceptance);
-          ++c.by_status[StatusOf(result, slot.optimize)];
-          if (result.used_fallback) ++c.fell_back;
-          c.max_total_ms = std::max(c.max_total_ms, result.total_time_ms);
-          const bool finite_cost =
-              !result.optimization.ok() || std::isfinite(result.optimization.best().stats.final.total);
-          // JudgePlan already rejects an ok result whose trajectory is not finite.
-          if (!finite_cost || verdict.reject_reason == "non_finite") {
-            ++c.non_finite;
-          }
-          if (verdict.accepted()) {
-            ++c.accepted;
-          } else if (verdict.reject_reason.empty()) {
-            ++c.unexplained;
-          } else {
-            ++c.by_rejection[verdict.reject_reason];
-            ++c.by_kind_rejected[ToString(problem.kind)];
-          }
+          SolveAndCount(slot, obs, problem, i, acceptance, &counts[slot.name], &crashes);
         }
       }
     }
