@@ -177,9 +177,9 @@ nlohmann::json SolveRecord(const SolveOptions& opt, const worlds::ProblemFile& p
   out["max_acceleration_mps2"] = verdict.max_acceleration_mps2;
   out["acceptance"] = {{"min_clearance_m", acceptance.accept_min_clearance_m},
                        {"max_speed_ratio", acceptance.accept_max_speed_ratio}};
-  out["init_time_ms"] = result.init_time_ms;
-  out["opt_time_ms"] = result.opt_time_ms;
-  out["total_time_ms"] = result.total_time_ms;
+  out["init_time_ms"] = result.init_wall_ms;
+  out["opt_time_ms"] = result.opt_wall_ms;
+  out["total_time_ms"] = result.total_wall_ms;
   out["init_cpu_ms"] = result.init_cpu_ms;
   out["opt_cpu_ms"] = result.opt_cpu_ms;
   nlohmann::json candidates = nlohmann::json::array();
@@ -226,8 +226,8 @@ void PrintSolveSummary(const nlohmann::json& out, const PlanResult& result,
     std::cout << ", iterations " << out["iterations"] << ", cost "
               << out["cost"]["total"].get<double>();
   }
-  std::cout << ", init " << result.init_time_ms << " ms, opt " << result.opt_time_ms
-            << " ms, total " << result.total_time_ms << " ms"
+  std::cout << ", init " << result.init_wall_ms << " ms, opt " << result.opt_wall_ms
+            << " ms, total " << result.total_wall_ms << " ms"
             << (result.used_fallback ? " (fell back to uniform)" : "");
   if (!verdict.accepted()) {
     std::cout << "; REJECTED: " << verdict.reject_reason;

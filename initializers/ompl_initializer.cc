@@ -170,7 +170,7 @@ InitResult OmplInitializer::Initialize(const Observation& obs, const Deadline& d
     goal_state[a] = target(a);
   }
   setup.setStartAndGoalStates(start_state, goal_state, 1e-6);
-  ob::PlannerPtr planner = Planners().at(config_.planner)(setup.getSpaceInformation());
+  ob::PlannerPtr planner = Planners().at(config_.ompl_planner)(setup.getSpaceInformation());
   if (config_.range_m > 0 && planner->params().hasParam("range")) {
     planner->params().setParam("range", std::to_string(config_.range_m));
   }
@@ -183,7 +183,7 @@ InitResult OmplInitializer::Initialize(const Observation& obs, const Deadline& d
     result.status = deadline.expired() || status == ob::PlannerStatus::TIMEOUT
                         ? InitStatus::kTimeout
                         : InitStatus::kNoPath;
-    result.message = std::string("OMPL ") + config_.planner + ": " + status.asString();
+    result.message = std::string("OMPL ") + config_.ompl_planner + ": " + status.asString();
     return result;
   }
   const auto& path = setup.getSolutionPath();

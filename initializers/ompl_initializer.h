@@ -22,7 +22,7 @@ namespace warmstart {
 // Projection-based planners (KPIECE family, ProjEST, SBL, PDST, STRIDE) abort inside Debian's
 // OMPL 1.5.2 with Eigen 3.4 and are refused when the config is read.
 struct OmplConfig {
-  std::string planner = "RRTConnect";
+  std::string ompl_planner = "RRTConnect";  // key "planner": an OMPL geometric planner
   double time_budget_ms = 50;  // planner time limit (the deadline also bounds it)
   double clearance_m = 0.5;
   double margin_m = 3.0;       // the sampling box: start-target box grown by this much
@@ -39,10 +39,10 @@ std::string OmplPlannerExpected(const std::string& planner);
 
 template <class Archive>
 void OmplConfig::Serialize(Archive* a) {
-  a->Visit("planner", &planner);
+  a->Visit("planner", &ompl_planner);
   if (Archive::kReading) {
-    const std::string expected = OmplPlannerExpected(planner);
-    a->Check(expected.empty(), "planner", expected, planner);
+    const std::string expected = OmplPlannerExpected(ompl_planner);
+    a->Check(expected.empty(), "planner", expected, ompl_planner);
   }
   a->Visit("time_budget_ms", &time_budget_ms, Positive());
   a->Visit("clearance_m", &clearance_m, NonNegative());

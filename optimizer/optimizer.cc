@@ -249,10 +249,10 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem,
   CandidateResult result;
   SolveStats& stats = result.stats;
   auto finish = [&] {
-    stats.wall_time_ms =
+    stats.wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
             .count();
-    stats.cpu_time_ms = ThreadCpuMs() - cpu_start;
+    stats.cpu_ms = ThreadCpuMs() - cpu_start;
     return result;
   };
 
@@ -327,10 +327,10 @@ OptimizeResult MincoOptimizer::Optimize(const PlanningProblem& problem,
       result.best_index = static_cast<int>(result.candidates.size()) - 1;
     }
   }
-  result.wall_time_ms =
+  result.wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall_start)
           .count();
-  result.cpu_time_ms = ThreadCpuMs() - cpu_start;
+  result.cpu_ms = ThreadCpuMs() - cpu_start;
   return result;
 }
 

@@ -100,8 +100,8 @@ struct SolveStats {
   std::string message;
   int iterations = 0;    // L-BFGS iterations
   int evaluations = 0;   // cost + gradient evaluations
-  double wall_time_ms = 0;
-  double cpu_time_ms = 0;  // thread CPU time
+  double wall_ms = 0;
+  double cpu_ms = 0;  // thread CPU time
   int clamped_durations = 0;  // guess durations moved inside the open time bounds
   int non_finite_evaluations = 0;  // trial points whose cost read as +inf
   double initial_gradient_norm = 0;       // |grad K| at the guess (L-BFGS's first trial step is
@@ -124,8 +124,8 @@ struct CandidateResult {
 struct OptimizeResult {
   int best_index = -1;  // into candidates; -1 when no candidate produced a trajectory
   std::vector<CandidateResult> candidates;
-  double wall_time_ms = 0;  // all candidates together
-  double cpu_time_ms = 0;
+  double wall_ms = 0;  // all candidates together
+  double cpu_ms = 0;
   bool ok() const { return best_index >= 0; }
   const CandidateResult& best() const { return candidates.at(best_index); }
 };

@@ -109,7 +109,7 @@ PlanResult Planner::Plan(const Observation& obs, const Deadline& init_deadline) 
     result.guesses = {UniformGuess(obs)};
   }
   const double wall1 = WallMs(), cpu1 = ThreadCpuMs();
-  result.init_time_ms = wall1 - wall0;
+  result.init_wall_ms = wall1 - wall0;
   result.init_cpu_ms = cpu1 - cpu0;
 
   const optimizer::PlanningProblem problem = ProblemFromObservation(obs);
@@ -141,9 +141,9 @@ PlanResult Planner::Plan(const Observation& obs, const Deadline& init_deadline) 
     if (result.ok) result.trajectory = optimizer::MakeTrajectory(problem, guess);
   }
   const double wall2 = WallMs(), cpu2 = ThreadCpuMs();
-  result.opt_time_ms = wall2 - wall1;
+  result.opt_wall_ms = wall2 - wall1;
   result.opt_cpu_ms = cpu2 - cpu1;
-  result.total_time_ms = wall2 - wall0;
+  result.total_wall_ms = wall2 - wall0;
   result.total_cpu_ms = cpu2 - cpu0;
   return result;
 }

@@ -52,9 +52,9 @@ struct PlanResult {
   int kept_attempt = 0;                    // index into `attempts` of `optimization`
   Trajectory trajectory;                   // the chosen trajectory; empty on failure
   bool ok = false;
-  double init_time_ms = 0, init_cpu_ms = 0;
-  double opt_time_ms = 0, opt_cpu_ms = 0;
-  double total_time_ms = 0, total_cpu_ms = 0;
+  double init_wall_ms = 0, init_cpu_ms = 0;
+  double opt_wall_ms = 0, opt_cpu_ms = 0;
+  double total_wall_ms = 0, total_cpu_ms = 0;
 
   // Summed over the attempts: the paper's iteration count (each attempt's chosen candidate),
   // every candidate's iterations (for the multistart expert: all starts), cost evaluations.

@@ -326,7 +326,7 @@ class FlightRunner {
   double Latency(const PlanResult& plan) const {
     if (config_.latency_model == LatencyModel::kFixed) return config_.fixed_latency_s;
     const double ms =
-        config_.latency_clock == LatencyClock::kCpu ? plan.total_cpu_ms : plan.total_time_ms;
+        config_.latency_clock == LatencyClock::kCpu ? plan.total_cpu_ms : plan.total_wall_ms;
     return ms * 1e-3 * config_.latency_scale + config_.injected_delay_s;
   }
 
@@ -403,11 +403,11 @@ class FlightRunner {
     record->init_message = plan.init.message;
     record->candidates = static_cast<int>(plan.guesses.size());
     record->fell_back = plan.used_fallback;
-    record->init_wall_ms = plan.init_time_ms;
+    record->init_wall_ms = plan.init_wall_ms;
     record->init_cpu_ms = plan.init_cpu_ms;
-    record->opt_wall_ms = plan.opt_time_ms;
+    record->opt_wall_ms = plan.opt_wall_ms;
     record->opt_cpu_ms = plan.opt_cpu_ms;
-    record->total_wall_ms = plan.total_time_ms;
+    record->total_wall_ms = plan.total_wall_ms;
     record->total_cpu_ms = plan.total_cpu_ms;
     record->attempts = static_cast<int>(plan.attempts.size());
     record->iterations = plan.Iterations();

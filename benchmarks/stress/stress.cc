@@ -200,7 +200,7 @@ void SolveAndCount(const PlannerSlot& slot, const Observation& obs, const Stress
   const sim::PlanVerdict verdict = sim::JudgePlan(result, *obs.map, acceptance);
   ++c.by_status[StatusOf(result, slot.optimize)];
   if (result.used_fallback) ++c.fell_back;
-  c.max_total_ms = std::max(c.max_total_ms, result.total_time_ms);
+  c.max_total_ms = std::max(c.max_total_ms, result.total_wall_ms);
   const bool finite_cost =
       !result.optimization.ok() || std::isfinite(result.optimization.best().stats.final.total);
   // JudgePlan already rejects an ok result whose trajectory is not finite.

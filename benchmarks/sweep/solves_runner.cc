@@ -111,11 +111,11 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
                         {"attempts", static_cast<int>(plan.attempts.size())},
                         {"total_iterations", plan.TotalIterations()},
                         {"evaluations", plan.Evaluations()},
-                        {"init_ms", plan.init_time_ms},
+                        {"init_ms", plan.init_wall_ms},
                         {"init_cpu_ms", plan.init_cpu_ms},
-                        {"opt_ms", plan.opt_time_ms},
+                        {"opt_ms", plan.opt_wall_ms},
                         {"opt_cpu_ms", plan.opt_cpu_ms},
-                        {"total_ms", plan.total_time_ms},
+                        {"total_ms", plan.total_wall_ms},
                         {"total_cpu_ms", plan.total_cpu_ms}};
   if (plan.optimization.ok()) {
     const auto& best = plan.optimization.best();

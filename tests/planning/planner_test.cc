@@ -29,7 +29,7 @@ TEST(PlannerTest, EveryCandidateIsOptimizedAndTheCheapestWins) {
     EXPECT_LE(result.optimization.best().stats.final.total, c.stats.final.total);
   }
   EXPECT_FALSE(result.used_fallback);
-  EXPECT_GE(result.total_time_ms, result.opt_time_ms);
+  EXPECT_GE(result.total_wall_ms, result.opt_wall_ms);
 }
 
 TEST(PlannerTest, FailedInitializerFallsBackToUniformAndSaysSo) {
