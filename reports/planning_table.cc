@@ -188,6 +188,136 @@ std::string ChangeText(const PairedComparison& c, bool scene_level) {
   return text + " (n=" + std::to_string(c.pairs) + ")";
 }
 
+void WriteMarkdownHeader(const PlanningTable& table, std::ostream& out) {
+  out << "| Scene | Metric |";
+  for (const auto& p : table.planners) out << " " << p << " |";
+  out << "\n|---|---|";
+  for (size_t i = 0; i < table.planners.size(); ++i) out << "---:|";
+  out << "\n";
+}
+
+// One row with `text` of each planner's cell in `scene`: blank where it has no cell or the text
+// is empty.
+void WriteMarkdownRow(const PlanningTable& table, const std::string& scene,
+                      const std::string& label,
+                      const std::function<std::string(const PlanningCell&)>& text,
+                      std::ostream& out) {
+  out << "| " << scene << " | " << label << " |";
+  for (const auto& p : table.planners) {
+    const PlanningCell* c = table.Find(scene, p);
+    const std::string cell = c ? text(*c) : std::string();
+    out << (cell.empty() ? "" : " " + cell) << " |";
+  }
+  out << "\n";
+}
+
+// The paper's rows, the best value of each in bold.
+void WritePaperRows(const PlanningTable& table, const std::string& scene, std::ostream& out) {
+  for (const auto& paper_row : PaperRows()) {
+    std::vector<double> values;
+    for (const auto& p : table.planners) {
+      const PlanningCell* c = table.Find(scene, p);
+      values.push_back(c ? paper_row.value(*c) : NAN);
+    }
+    const auto best = Best(values, paper_row);
+    out << "| " << scene << " | " << paper_row.label << " |";
+    for (size_t i = 0; i < values.size(); ++i) {
+      const std::string text = Fixed(values[i], paper_row.digits);
+      out << " " << (best[i] ? "**" + text + "**" : text) << " |";
+    }
+    out << "\n";
+  }
+}
+
+void WriteSuccessRows(const PlanningTable& table, const std::string& scene, bool scene_level,
+                      std::ostream& out) {
+  WriteMarkdownRow(
+      table, scene, "Success [Wilson 95%]",
+      [](const PlanningCell& c) {
+        return std::to_string(c.successes) + "/" + std::to_string(c.flights) + " [" +
+               Fixed(c.success_wilson.low, 2) + ", " + Fixed(c.success_wilson.high, 2) + "]";
+      },
+      out);
+  WriteMarkdownRow(
+      table, scene, "Success vs " + table.reference + " (McNemar exact)",
+      [&](const PlanningCell& c) {
+        if (!c.has_comparison) return std::string();
+        const auto& s = c.success_vs_reference;
+        std::string text = "+" + std::to_string(s.only_planner) + "/-" +
+                           std::to_string(s.only_reference) + " " + PEquals(s.mcnemar_p);
+        if (scene_level) text += ", " + PEquals(s.mcnemar_p_holm, "Holm p");
+        return text;
+      },
+      out);
+}
+
+void WriteSummaryRows(const PlanningTable& table, const std::string& scene, std::ostream& out) {
+  struct SummaryRow {
+    const char* label;
+    MetricSummary PlanningCell::*metric;
+    int digits;
+  };
+  for (const SummaryRow& r : std::vector<SummaryRow>{
+           {"Cost", &PlanningCell::cost, 1},
+           {"Replanning time (ms)", &PlanningCell::replan_time_ms, 3},
+           {"Iterations (chosen start, summed over attempts)", &PlanningCell::iterations, 2},
+           {"Iterations (all starts and attempts)", &PlanningCell::total_iterations, 2},
+           {"Cost evaluations per replan", &PlanningCell::evaluations, 2},
+           {"Solves per replan (retry attempts)", &PlanningCell::attempts, 2},
+           {"Optimizer us per iteration", &PlanningCell::opt_us_per_iteration, 2},
+           {"Optimizer us per evaluation", &PlanningCell::opt_us_per_evaluation, 2}}) {
+    WriteMarkdownRow(
+        table, scene, std::string(r.label) + " [95% CI] (median)",
+        [&](const PlanningCell& c) { return MeanCiMedian(c.*r.metric, r.digits); }, out);
+  }
+}
+
+// The paired changes against the reference: the primary rows, then the secondary rows.
+void WriteChangeRows(const PlanningTable& table, const std::string& scene, bool scene_level,
+                     std::ostream& out) {
+  const std::string& ref = table.reference;
+  const std::vector<std::pair<std::string, MetricComparison PlanningCell::*>> changes = {
+      {"Iterations", &PlanningCell::iterations_vs_reference},
+      {"Replanning time", &PlanningCell::replan_time_vs_reference},
+      {"Cost", &PlanningCell::cost_vs_reference}};
+  for (const auto& [label, get] : changes) {
+    // A structured binding cannot be captured in C++17 (clang rejects it): capture a copy.
+    WriteMarkdownRow(
+        table, scene, label + " vs " + ref + ", both completed (primary)",
+        [&, get = get](const PlanningCell& c) {
+          return c.has_comparison ? ChangeText((c.*get).completed, scene_level) : std::string();
+        },
+        out);
+  }
+  for (const auto& [label, get] : changes) {
+    WriteMarkdownRow(
+        table, scene, label + " vs " + ref + ", all flights (secondary)",
+        [&, get = get](const PlanningCell& c) {
+          return c.has_comparison ? ChangeText((c.*get).all, scene_level) : std::string();
+        },
+        out);
+  }
+}
+
+void WriteMarkdownNotes(const PlanningTable& table, std::ostream& out) {
+  const std::string& ref = table.reference;
+  out << "\nSuccess rate over all flights; cost (" << DescribeMetric(table.metric)
+      << "), replanning time (the planner's wall time per replan, inference included) and "
+         "iterations are means over successful flights (as the paper), with bootstrap 95% "
+         "intervals and medians. Iterations are the chosen start's L-BFGS iterations summed over "
+         "the retry attempts of a replan; \"all starts and attempts\" adds every start of a "
+         "multi-start planner. Changes are against "
+      << ref
+      << " over paired flights (same scene, world seed, run seed): relative change of the mean, "
+         "paired bootstrap 95% interval, Wilcoxon signed-rank p. The primary rows pair only "
+         "flights both planners completed; the secondary rows pair all flights, failures "
+         "included. Success is compared by McNemar's exact test on the paired outcomes (+k/-l: "
+         "pairs only this planner / only "
+      << ref
+      << " completed). Holm p adjusts each planner's scene-level tests of one quantity across "
+         "the scenes; the pooled row \"all\" is a single test.\n";
+}
+
 }  // namespace
 
 const char* CostKeyOfMetric(const std::string& metric) {
@@ -266,100 +396,15 @@ PlanningTable BuildPlanningTable(const std::vector<nlohmann::json>& runs,
 
 std::string PlanningMarkdown(const PlanningTable& table) {
   std::ostringstream out;
-  out << "| Scene | Metric |";
-  for (const auto& p : table.planners) out << " " << p << " |";
-  out << "\n|---|---|";
-  for (size_t i = 0; i < table.planners.size(); ++i) out << "---:|";
-  out << "\n";
-  auto row = [&](const std::string& scene, const std::string& label,
-                 const std::function<std::string(const PlanningCell&)>& text) {
-    out << "| " << scene << " | " << label << " |";
-    for (const auto& p : table.planners) {
-      const PlanningCell* c = table.Find(scene, p);
-      const std::string cell = c ? text(*c) : std::string();
-      out << (cell.empty() ? "" : " " + cell) << " |";
-    }
-    out << "\n";
-  };
-  const std::string& ref = table.reference;
+  WriteMarkdownHeader(table, out);
   for (const auto& scene : table.scenes) {
     const bool scene_level = scene != kAllScenes;
-    for (const auto& paper_row : PaperRows()) {
-      std::vector<double> values;
-      for (const auto& p : table.planners) {
-        const PlanningCell* c = table.Find(scene, p);
-        values.push_back(c ? paper_row.value(*c) : NAN);
-      }
-      const auto best = Best(values, paper_row);
-      out << "| " << scene << " | " << paper_row.label << " |";
-      for (size_t i = 0; i < values.size(); ++i) {
-        const std::string text = Fixed(values[i], paper_row.digits);
-        out << " " << (best[i] ? "**" + text + "**" : text) << " |";
-      }
-      out << "\n";
-    }
-    row(scene, "Success [Wilson 95%]", [](const PlanningCell& c) {
-      return std::to_string(c.successes) + "/" + std::to_string(c.flights) + " [" +
-             Fixed(c.success_wilson.low, 2) + ", " + Fixed(c.success_wilson.high, 2) + "]";
-    });
-    row(scene, "Success vs " + ref + " (McNemar exact)", [&](const PlanningCell& c) {
-      if (!c.has_comparison) return std::string();
-      const auto& s = c.success_vs_reference;
-      std::string text = "+" + std::to_string(s.only_planner) + "/-" +
-                         std::to_string(s.only_reference) + " " + PEquals(s.mcnemar_p);
-      if (scene_level) text += ", " + PEquals(s.mcnemar_p_holm, "Holm p");
-      return text;
-    });
-    struct SummaryRow {
-      const char* label;
-      MetricSummary PlanningCell::*metric;
-      int digits;
-    };
-    for (const SummaryRow& r : std::vector<SummaryRow>{
-             {"Cost", &PlanningCell::cost, 1},
-             {"Replanning time (ms)", &PlanningCell::replan_time_ms, 3},
-             {"Iterations (chosen start, summed over attempts)", &PlanningCell::iterations, 2},
-             {"Iterations (all starts and attempts)", &PlanningCell::total_iterations, 2},
-             {"Cost evaluations per replan", &PlanningCell::evaluations, 2},
-             {"Solves per replan (retry attempts)", &PlanningCell::attempts, 2},
-             {"Optimizer us per iteration", &PlanningCell::opt_us_per_iteration, 2},
-             {"Optimizer us per evaluation", &PlanningCell::opt_us_per_evaluation, 2}}) {
-      row(scene, std::string(r.label) + " [95% CI] (median)",
-          [&](const PlanningCell& c) { return MeanCiMedian(c.*r.metric, r.digits); });
-    }
-    const std::vector<std::pair<std::string, MetricComparison PlanningCell::*>> changes = {
-        {"Iterations", &PlanningCell::iterations_vs_reference},
-        {"Replanning time", &PlanningCell::replan_time_vs_reference},
-        {"Cost", &PlanningCell::cost_vs_reference}};
-    for (const auto& [label, get] : changes) {
-      // A structured binding cannot be captured in C++17 (clang rejects it): capture a copy.
-      row(scene, label + " vs " + ref + ", both completed (primary)",
-          [&, get = get](const PlanningCell& c) {
-            return c.has_comparison ? ChangeText((c.*get).completed, scene_level) : std::string();
-          });
-    }
-    for (const auto& [label, get] : changes) {
-      row(scene, label + " vs " + ref + ", all flights (secondary)",
-          [&, get = get](const PlanningCell& c) {
-            return c.has_comparison ? ChangeText((c.*get).all, scene_level) : std::string();
-          });
-    }
+    WritePaperRows(table, scene, out);
+    WriteSuccessRows(table, scene, scene_level, out);
+    WriteSummaryRows(table, scene, out);
+    WriteChangeRows(table, scene, scene_level, out);
   }
-  out << "\nSuccess rate over all flights; cost (" << DescribeMetric(table.metric)
-      << "), replanning time (the planner's wall time per replan, inference included) and "
-         "iterations are means over successful flights (as the paper), with bootstrap 95% "
-         "intervals and medians. Iterations are the chosen start's L-BFGS iterations summed over "
-         "the retry attempts of a replan; \"all starts and attempts\" adds every start of a "
-         "multi-start planner. Changes are against "
-      << ref
-      << " over paired flights (same scene, world seed, run seed): relative change of the mean, "
-         "paired bootstrap 95% interval, Wilcoxon signed-rank p. The primary rows pair only "
-         "flights both planners completed; the secondary rows pair all flights, failures "
-         "included. Success is compared by McNemar's exact test on the paired outcomes (+k/-l: "
-         "pairs only this planner / only "
-      << ref
-      << " completed). Holm p adjusts each planner's scene-level tests of one quantity across "
-         "the scenes; the pooled row \"all\" is a single test.\n";
+  WriteMarkdownNotes(table, out);
   return out.str();
 }
 

@@ -73,6 +73,82 @@ struct SolvesCell {
   bool is_reference = false, is_cost_reference = false;
 };
 
+// The problems `planner` solved in `scene` (in every scene for "all").
+std::vector<const SolvedProblem*> ProblemsOf(const std::vector<SolvedProblem>& problems,
+                                             const std::string& scene, const std::string& planner) {
+  std::vector<const SolvedProblem*> out;
+  for (const auto& p : problems) {
+    if (p.planner == planner && (scene == kAllScenes || p.scene == scene)) out.push_back(&p);
+  }
+  return out;
+}
+
+// The counts, means, medians and bootstrap intervals of the problems `mine`.
+void SummariseProblems(const std::vector<const SolvedProblem*>& mine, SolvesCell* cell) {
+  SolvesCell& c = *cell;
+  std::vector<double> iterations, total, cpu, init, cost, total_iterations, evaluations, attempts,
+      opt;
+  for (const auto* p : mine) {
+    ++c.problems;
+    c.accepted += p->accepted ? 1 : 0;
+    iterations.push_back(p->iterations);
+    total_iterations.push_back(p->total_iterations);
+    evaluations.push_back(p->evaluations);
+    attempts.push_back(p->attempts);
+    opt.push_back(p->opt_ms);
+    total.push_back(p->total_ms);
+    cpu.push_back(p->total_cpu_ms);
+    init.push_back(p->init_ms);
+    if (std::isfinite(p->cost)) cost.push_back(p->cost);
+  }
+  c.iterations_mean = Mean(iterations);
+  c.iterations_median = Median(iterations);
+  c.total_ms_mean = Mean(total);
+  c.total_cpu_ms_mean = Mean(cpu);
+  c.init_ms_mean = Mean(init);
+  c.cost_mean = Mean(cost);
+  c.total_iterations_mean = Mean(total_iterations);
+  c.evaluations_mean = Mean(evaluations);
+  c.attempts_mean = Mean(attempts);
+  c.opt_ms_mean = Mean(opt);
+  c.total_ms_median = Median(total);
+  c.cost_median = Median(cost);
+  c.iterations_ci = BootstrapMeanInterval(iterations);
+  c.evaluations_ci = BootstrapMeanInterval(evaluations);
+  c.total_ms_ci = BootstrapMeanInterval(total);
+  c.init_ms_ci = BootstrapMeanInterval(init);
+  c.opt_ms_ci = BootstrapMeanInterval(opt);
+  c.cost_ci = BootstrapMeanInterval(cost);
+  // Pooled ratios: optimizer time over all problems / all iterations (evaluations).
+  if (c.total_iterations_mean > 0)
+    c.opt_us_per_iteration = 1000 * c.opt_ms_mean / c.total_iterations_mean;
+  if (c.evaluations_mean > 0) c.opt_us_per_evaluation = 1000 * c.opt_ms_mean / c.evaluations_mean;
+}
+
+// The paired changes of `mine` against the reference and the cost reference (skipped for the
+// references themselves and where they solved nothing).
+void CompareWithReferences(const std::vector<const SolvedProblem*>& mine,
+                           const std::vector<const SolvedProblem*>& reference,
+                           const std::vector<const SolvedProblem*>& cost_reference,
+                           SolvesCell* cell) {
+  SolvesCell& c = *cell;
+  if (!c.is_reference && !reference.empty()) {
+    auto iterations_of = [](const SolvedProblem& p) { return p.iterations; };
+    auto total_of = [](const SolvedProblem& p) { return p.total_ms; };
+    auto opt_of = [](const SolvedProblem& p) { return p.opt_ms; };
+    c.iterations_vs_reference = Compare(mine, reference, iterations_of, true);
+    c.time_vs_reference = Compare(mine, reference, total_of, true);
+    c.opt_time_vs_reference = Compare(mine, reference, opt_of, true);
+    c.iterations_vs_reference_all = Compare(mine, reference, iterations_of);
+    c.time_vs_reference_all = Compare(mine, reference, total_of);
+    c.opt_time_vs_reference_all = Compare(mine, reference, opt_of);
+  }
+  if (!c.is_cost_reference && !cost_reference.empty()) {
+    c.cost_vs_cost_reference =
+        Compare(mine, cost_reference, [](const SolvedProblem& p) { return p.cost; });
+  }
+}
+
 std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
                                    const SolvesOptions& options) {
   std::vector<std::string> scenes, planners;
@@ -83,76 +159,18 @@ std::vector<SolvesCell> BuildCells(const std::vector<SolvedProblem>& problems,
   if (scenes.size() > 1) scenes.push_back(kAllScenes);
   std::vector<SolvesCell> cells;
   for (const auto& scene : scenes) {
-    auto of = [&](const std::string& planner) {
-      std::vector<const SolvedProblem*> out;
-      for (const auto& p : problems) {
-        if (p.planner == planner && (scene == kAllScenes || p.scene == scene)) out.push_back(&p);
-      }
-      return out;
-    };
-    const auto reference = of(options.reference);
-    const auto cost_reference = of(options.cost_reference);
+    const auto reference = ProblemsOf(problems, scene, options.reference);
+    const auto cost_reference = ProblemsOf(problems, scene, options.cost_reference);
     for (const auto& planner : planners) {
-      const auto mine = of(planner);
+      const auto mine = ProblemsOf(problems, scene, planner);
       if (mine.empty()) continue;
       SolvesCell c;
       c.scene = scene;
       c.planner = planner;
-      std::vector<double> iterations, total, cpu, init, cost, total_iterations, evaluations,
-          attempts, opt;
-      for (const auto* p : mine) {
-        ++c.problems;
-        c.accepted += p->accepted ? 1 : 0;
-        iterations.push_back(p->iterations);
-        total_iterations.push_back(p->total_iterations);
-        evaluations.push_back(p->evaluations);
-        attempts.push_back(p->attempts);
-        opt.push_back(p->opt_ms);
-        total.push_back(p->total_ms);
-        cpu.push_back(p->total_cpu_ms);
-        init.push_back(p->init_ms);
-        if (std::isfinite(p->cost)) cost.push_back(p->cost);
-      }
-      c.iterations_mean = Mean(iterations);
-      c.iterations_median = Median(iterations);
-      c.total_ms_mean = Mean(total);
-      c.total_cpu_ms_mean = Mean(cpu);
-      c.init_ms_mean = Mean(init);
-      c.cost_mean = Mean(cost);
-      c.total_iterations_mean = Mean(total_iterations);
-      c.evaluations_mean = Mean(evaluations);
-      c.attempts_mean = Mean(attempts);
-      c.opt_ms_mean = Mean(opt);
-      c.total_ms_median = Median(total);
-      c.cost_median = Median(cost);
-      c.iterations_ci = BootstrapMeanInterval(iterations);
-      c.evaluations_ci = BootstrapMeanInterval(evaluations);
-      c.total_ms_ci = BootstrapMeanInterval(total);
-      c.init_ms_ci = BootstrapMeanInterval(init);
-      c.opt_ms_ci = BootstrapMeanInterval(opt);
-      c.cost_ci = BootstrapMeanInterval(cost);
-      // Pooled ratios: optimizer time over all problems / all iterations (evaluations).
-      if (c.total_iterations_mean > 0)
-        c.opt_us_per_iteration = 1000 * c.opt_ms_mean / c.total_iterations_mean;
-      if (c.evaluations_mean > 0)
-        c.opt_us_per_evaluation = 1000 * c.opt_ms_mean / c.evaluations_mean;
+      SummariseProblems(mine, &c);
       c.is_reference = planner == options.reference;
       c.is_cost_reference = planner == options.cost_reference;
-      if (!c.is_reference && !reference.empty()) {
-        auto iterations_of = [](const SolvedProblem& p) { return p.iterations; };
-        auto total_of = [](const SolvedProblem& p) { return p.total_ms; };
-        auto opt_of = [](const SolvedProblem& p) { return p.opt_ms; };
-        c.iterations_vs_reference = Compare(mine, reference, iterations_of, true);
-        c.time_vs_reference = Compare(mine, reference, total_of, true);
-        c.opt_time_vs_reference = Compare(mine, reference, opt_of, true);
-        c.iterations_vs_reference_all = Compare(mine, reference, iterations_of);
-        c.time_vs_reference_all = Compare(mine, reference, total_of);
-        c.opt_time_vs_reference_all = Compare(mine, reference, opt_of);
-      }
-      if (!c.is_cost_reference && !cost_reference.empty()) {
-        c.cost_vs_cost_reference =
-            Compare(mine, cost_reference, [](const SolvedProblem& p) { return p.cost; });
-      }
+      CompareWithReferences(mine, reference, cost_reference, &c);
       cells.push_back(c);
     }
   }
@@ -237,6 +255,85 @@ std::pair<std::string, double> LandsIn(const Case& c, const SolvedProblem& p,
   return {text.empty() ? "none" : text, nearest};
 }
 
+void RequireStartsSolved(const std::vector<SolvedProblem>& problems,
+                         const std::vector<std::string>& starts) {
+  for (const auto& label : starts) {
+    bool found = false;
+    for (const auto& p : problems) found = found || p.planner == label;
+    if (!found) {
+      throw InputError("cases table: no problems solved by start planner \"" + label + "\"");
+    }
+  }
+}
+
+// The case of problem `key` out of its results by planner, or false where a start has no
+// result (no finite cost or no path).
+bool MakeCase(const std::string& key, const std::map<std::string, const SolvedProblem*>& solved,
+              const std::vector<std::string>& starts, const std::vector<std::string>& others,
+              Case* out) {
+  Case& c = *out;
+  c.pair_key = key;
+  for (const auto& label : starts) {
+    auto it = solved.find(label);
+    if (it == solved.end() || !std::isfinite(it->second->cost) || it->second->path.empty()) {
+      return false;
+    }
+    c.starts.push_back(it->second);
+  }
+  c.scene = c.starts.front()->scene;
+  for (const auto& other : others) {
+    auto it = solved.find(other);
+    c.others.emplace_back(other, it == solved.end() ? nullptr : it->second);
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto* s : c.starts) {
+    lo = std::min(lo, s->cost);
+    hi = std::max(hi, s->cost);
+  }
+  c.spread = lo > 0 ? (hi - lo) / lo : 0;
+  return true;
+}
+
+// Counts `c` (an element of a->eligible): its cheapest start, the other planners that reach that
+// start's cost, and whether its starts end in distinct optima (then it is a candidate case).
+void CountCase(const Case& c, const CasesOptions& options, CasesAnalysis* a) {
+  size_t cheapest = 0;
+  for (size_t i = 1; i < c.starts.size(); ++i) {
+    if (c.starts[i]->cost < c.starts[cheapest]->cost) cheapest = i;
+  }
+  ++a->cheapest_start[options.starts[cheapest]];
+  for (const auto& [label, p] : c.others) {
+    if (p == nullptr || !p->accepted || !std::isfinite(p->cost)) continue;
+    ++a->others_solved[label];
+    if (p->cost <= 1.01 * c.starts[cheapest]->cost) ++a->reaches_best[label];
+  }
+  double separation = 0;
+  for (size_t i = 0; i < c.starts.size(); ++i) {
+    for (size_t j = i + 1; j < c.starts.size(); ++j) {
+      separation = std::max(separation, MaxDistance(*c.starts[i], *c.starts[j]));
+    }
+  }
+  if (separation > options.distinct_m) {
+    ++a->distinct;
+    a->ranked.push_back(&c);
+  }
+}
+
+// Cases where every start is flyable first (distinct feasible optima, as in the paper), then
+// those where a start ends in a rejected (colliding) optimum; each by cost spread. Keeps the
+// first `cases`.
+void RankCases(int cases, std::vector<const Case*>* ranked) {
+  auto all_accepted = [](const Case* c) {
+    return std::all_of(c->starts.begin(), c->starts.end(),
+                       [](const SolvedProblem* p) { return p->accepted; });
+  };
+  std::stable_sort(ranked->begin(), ranked->end(), [&](const Case* x, const Case* y) {
+    if (all_accepted(x) != all_accepted(y)) return all_accepted(x);
+    return x->spread > y->spread;
+  });
+  if (static_cast<int>(ranked->size()) > cases) ranked->resize(cases);
+}
+
 CasesAnalysis Analyse(const std::vector<SolvedProblem>& problems, const CasesOptions& options) {
   if (options.starts.size() < 2) {
     throw InputError("cases table: expected at least two start planners (e.g. the multistart "
@@ -252,71 +349,15 @@ CasesAnalysis Analyse(const std::vector<SolvedProblem>& problems, const CasesOpt
     if (!by_key.count(p.pair_key)) keys.push_back(p.pair_key);
     by_key[p.pair_key][p.planner] = &p;
   }
-  for (const auto& label : options.starts) {
-    bool found = false;
-    for (const auto& p : problems) found = found || p.planner == label;
-    if (!found) throw InputError("cases table: no problems solved by start planner \"" + label + "\"");
-  }
+  RequireStartsSolved(problems, options.starts);
   for (const auto& key : keys) {
-    const auto& solved = by_key[key];
     Case c;
-    c.pair_key = key;
-    bool complete = true;
-    for (const auto& label : options.starts) {
-      auto it = solved.find(label);
-      if (it == solved.end() || !std::isfinite(it->second->cost) || it->second->path.empty()) {
-        complete = false;
-        break;
-      }
-      c.starts.push_back(it->second);
-    }
-    if (!complete) continue;
-    c.scene = c.starts.front()->scene;
-    for (const auto& other : a.others) {
-      auto it = solved.find(other);
-      c.others.emplace_back(other, it == solved.end() ? nullptr : it->second);
-    }
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto* s : c.starts) {
-      lo = std::min(lo, s->cost);
-      hi = std::max(hi, s->cost);
-    }
-    c.spread = lo > 0 ? (hi - lo) / lo : 0;
-    a.eligible.push_back(std::move(c));
-  }
-  for (const auto& c : a.eligible) {
-    size_t cheapest = 0;
-    for (size_t i = 1; i < c.starts.size(); ++i) {
-      if (c.starts[i]->cost < c.starts[cheapest]->cost) cheapest = i;
-    }
-    ++a.cheapest_start[options.starts[cheapest]];
-    for (const auto& [label, p] : c.others) {
-      if (p == nullptr || !p->accepted || !std::isfinite(p->cost)) continue;
-      ++a.others_solved[label];
-      if (p->cost <= 1.01 * c.starts[cheapest]->cost) ++a.reaches_best[label];
-    }
-    double separation = 0;
-    for (size_t i = 0; i < c.starts.size(); ++i) {
-      for (size_t j = i + 1; j < c.starts.size(); ++j) {
-        separation = std::max(separation, MaxDistance(*c.starts[i], *c.starts[j]));
-      }
-    }
-    if (separation > options.distinct_m) {
-      ++a.distinct;
-      a.ranked.push_back(&c);
+    if (MakeCase(key, by_key[key], options.starts, a.others, &c)) {
+      a.eligible.push_back(std::move(c));
     }
   }
-  // Cases where every start is flyable first (distinct feasible optima, as in the paper), then
-  // those where a start ends in a rejected (colliding) optimum; each by cost spread.
-  auto all_accepted = [](const Case* c) {
-    return std::all_of(c->starts.begin(), c->starts.end(),
-                       [](const SolvedProblem* p) { return p->accepted; });
-  };
-  std::stable_sort(a.ranked.begin(), a.ranked.end(), [&](const Case* x, const Case* y) {
-    if (all_accepted(x) != all_accepted(y)) return all_accepted(x);
-    return x->spread > y->spread;
-  });
-  if (static_cast<int>(a.ranked.size()) > options.cases) a.ranked.resize(options.cases);
+  for (const auto& c : a.eligible) CountCase(c, options, &a);
+  RankCases(options.cases, &a.ranked);
   return a;
 }
 
