@@ -144,19 +144,13 @@ constexpr int kChildRecordFd = 3;
   _exit(0);  // skip static destructors: nothing of this process outlives the record
 }
 
-// Runs `spec` in a fresh child process (options.child_command) that sends its record back
-// through a pipe. A child killed by a signal is a "crashed" run, one still running after
-// timeout_s a "timeout" (SIGKILLed).
-nlohmann::json RunInChild(const RunSpec& spec, const std::string& schema,
-                          const SweepOptions& options) {
-  const double timeout_s = options.run_timeout_s;
-  int fds[2];
+// A pipe for the child's record, as `fds`. The write end is above kChildRecordFd, so that the
+// dup2 in the child always makes a new, inheritable descriptor; every other descriptor of ours
+// stays close-on-exec, so children spawned at once by other jobs never hold this pipe open.
+void OpenRecordPipe(int fds[2]) {
   if (pipe2(fds, O_CLOEXEC) != 0) {
     throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   }
-  // The write end above kChildRecordFd, so that the dup2 in the child always makes a new,
-  // inheritable descriptor; every other descriptor of ours stays close-on-exec, so children
-  // spawned at once by other jobs never hold this pipe open.
   const int write_fd = fcntl(fds[1], F_DUPFD_CLOEXEC, 10);
   close(fds[1]);
   fds[1] = write_fd;
@@ -164,6 +158,10 @@ nlohmann::json RunInChild(const RunSpec& spec, const std::string& schema,
     close(fds[0]);
     throw std::runtime_error(std::string("fcntl: ") + std::strerror(errno));
   }
+}
+
+// Our environment, with the run the child is to run in place of any such entries of ours.
+std::vector<std::string> ChildEnvironment(const RunSpec& spec) {
   std::vector<std::string> environment;
   for (char** e = environ; *e; ++e) {
     const std::string entry = *e;
@@ -175,16 +173,23 @@ nlohmann::json RunInChild(const RunSpec& spec, const std::string& schema,
   }
   environment.push_back(std::string(kChildIndexVariable) + "=" + std::to_string(spec.index));
   environment.push_back(std::string(kChildKeyVariable) + "=" + spec.key);
+  return environment;
+}
+
+// Starts `command` for `spec` with the write end of `fds` as its kChildRecordFd and its stdout
+// on /dev/null. When it cannot, closes both ends of `fds` and throws.
+pid_t SpawnChild(const RunSpec& spec, const std::vector<std::string>& command, const int fds[2]) {
+  std::vector<std::string> environment = ChildEnvironment(spec);
   std::vector<char*> envp, argv;
   for (auto& entry : environment) envp.push_back(entry.data());
   envp.push_back(nullptr);
-  std::vector<std::string> arguments = options.child_command;
+  std::vector<std::string> arguments = command;
   for (auto& argument : arguments) argv.push_back(argument.data());
   argv.push_back(nullptr);
 
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, write_fd, kChildRecordFd);
+  posix_spawn_file_actions_adddup2(&actions, fds[1], kChildRecordFd);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
   const int spawned =
@@ -195,33 +200,34 @@ nlohmann::json RunInChild(const RunSpec& spec, const std::string& schema,
     close(fds[1]);
     throw std::runtime_error(std::string("posix_spawn: ") + std::strerror(spawned));
   }
-  close(fds[1]);
+  return pid;
+}
+
+// Appends what arrives on `fd` to `text` until the writer closes its end; true when timeout_s
+// (from now) runs out first.
+bool ReadUntilClosed(int fd, double timeout_s, std::string* text) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  std::string text;
-  bool timed_out = false;
   char buffer[65536];
   for (;;) {
     const double left_ms =
         std::chrono::duration<double, std::milli>(deadline - std::chrono::steady_clock::now())
             .count();
-    if (left_ms <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd p{fds[0], POLLIN, 0};
+    if (left_ms <= 0) return true;
+    pollfd p{fd, POLLIN, 0};
     const int ready = poll(&p, 1, static_cast<int>(std::min(left_ms, 1000.0)) + 1);
     if (ready < 0 && errno == EINTR) continue;
     if (ready <= 0) continue;
-    const ssize_t n = read(fds[0], buffer, sizeof(buffer));
+    const ssize_t n = read(fd, buffer, sizeof(buffer));
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;  // EOF: the child closed its end (done or dead)
-    text.append(buffer, static_cast<size_t>(n));
+    if (n <= 0) return false;  // EOF: the child closed its end (done or dead)
+    text->append(buffer, static_cast<size_t>(n));
   }
-  close(fds[0]);
-  if (timed_out) kill(pid, SIGKILL);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+}
+
+// The run's record out of the child's `text` and wait `status`, or the failure record of a child
+// that timed out, died of a signal, exited without a record or sent one that does not parse.
+nlohmann::json ChildRecord(const std::string& schema, double timeout_s, bool timed_out, int status,
+                           const std::string& text) {
   if (timed_out) {
     std::ostringstream what;
     what << "still running after --run-timeout " << timeout_s << " s: killed";
@@ -255,6 +261,180 @@ nlohmann::json RunInChild(const RunSpec& spec, const std::string& schema,
     return FailureRecord(schema, "crashed",
                          std::string("unreadable record from the run's process: ") + e.what());
   }
+}
+
+// Runs `spec` in a fresh child process (options.child_command) that sends its record back
+// through a pipe. A child killed by a signal is a "crashed" run, one still running after
+// timeout_s a "timeout" (SIGKILLed).
+nlohmann::json RunInChild(const RunSpec& spec, const std::string& schema,
+                          const SweepOptions& options) {
+  const double timeout_s = options.run_timeout_s;
+  int fds[2];
+  OpenRecordPipe(fds);
+  const pid_t pid = SpawnChild(spec, options.child_command, fds);
+  close(fds[1]);
+  std::string text;
+  const bool timed_out = ReadUntilClosed(fds[0], timeout_s, &text);
+  close(fds[0]);
+  if (timed_out) kill(pid, SIGKILL);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return ChildRecord(schema, timeout_s, timed_out, status, text);
+}
+
+// The state that the worker threads of a sweep share.
+struct SweepWork {
+  SweepWork(const SweepConfig& config, const SweepOptions& options, const RunFunction& run,
+            std::ostream& progress, const std::vector<RunSpec>& todo, const SweepSummary& summary,
+            DurableAppender& appender)
+      : config(config),
+        options(options),
+        run(run),
+        progress(progress),
+        todo(todo),
+        summary(summary),
+        appender(appender),
+        live(!options.force_plain_progress && isatty(STDERR_FILENO) && &progress == &std::cerr),
+        start(std::chrono::steady_clock::now()),
+        hash(ConfigHash(config)) {}
+
+  const SweepConfig& config;
+  const SweepOptions& options;
+  const RunFunction& run;
+  std::ostream& progress;
+  const std::vector<RunSpec>& todo;
+  const SweepSummary& summary;  // the runs in the shard and those skipped, for the progress
+  DurableAppender& appender;
+  const bool live;  // one progress line, rewritten in place
+  const std::chrono::steady_clock::time_point start;
+  const std::string hash;
+  std::atomic<int> next{0}, finished{0}, failed{0}, errors{0};
+  std::mutex progress_mutex;
+  // A record that cannot be written stops the sweep: the first such error is rethrown after the
+  // workers have finished the runs they hold.
+  std::mutex fatal_mutex;
+  std::exception_ptr fatal;
+  std::atomic<bool> stop{false};
+};
+
+void ReportProgress(SweepWork* work, const RunSpec& spec, bool success) {
+  std::lock_guard<std::mutex> lock(work->progress_mutex);
+  const int n = work->finished.load();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - work->start).count();
+  const double eta = n > 0 ? elapsed / n * (static_cast<int>(work->todo.size()) - n) : 0;
+  std::ostringstream line;
+  line << "[" << n + work->summary.skipped << "/" << work->summary.total << "] failures "
+       << work->failed.load() << "  elapsed " << FormatSeconds(elapsed) << "  eta "
+       << FormatSeconds(eta);
+  if (work->live) {
+    work->progress << "\r" << line.str() << "   " << std::flush;
+  } else {
+    work->progress << line.str() << "  " << spec.scene.label << " seed " << spec.world_seed
+                   << " run " << spec.run_index << " " << spec.planner.label
+                   << (success ? " ok" : " FAILED") << "\n";
+  }
+}
+
+// The record of running `spec` (in a child process with options.isolate); an error record when
+// that throws.
+nlohmann::json RunRecord(const SweepWork& work, const RunSpec& spec, const std::string& schema) {
+  nlohmann::json record;
+  try {
+    record = work.options.isolate ? RunInChild(spec, schema, work.options) : work.run(spec);
+  } catch (const std::exception& e) {
+    record = FailureRecord(schema, "error", e.what());
+  }
+  return record;
+}
+
+// Names the run of `record` and its place in the sweep.
+void AddRunFields(const SweepWork& work, const RunSpec& spec, nlohmann::json* record) {
+  nlohmann::json& r = *record;
+  r["key"] = spec.key;
+  r["config_hash"] = work.hash;
+  r["sweep"] = work.config.name;
+  r["scene"] = spec.scene.label;
+  r["world_seed"] = spec.world_seed;
+  r["run_seed"] = spec.run_seed;
+  r["run_index"] = spec.run_index;
+  r["sweep_index"] = spec.index;  // position in the expanded sweep, for ordering
+  r["planner"] = spec.planner.label;
+  r["initializer"] = spec.planner.initializer;
+}
+
+// One worker thread: runs the next run to do and appends its record, until none is left or a
+// record could not be written.
+void RunWorker(SweepWork* work) {
+  for (;;) {
+    if (work->stop.load()) return;
+    const int i = work->next.fetch_add(1);
+    if (i >= static_cast<int>(work->todo.size())) return;
+    const RunSpec& spec = work->todo[i];
+    const std::string schema =
+        work->config.experiment == "solves" ? "warmstart.solves/1" : "warmstart.flight/1";
+    nlohmann::json record = RunRecord(*work, spec, schema);
+    if (record.contains("error")) ++work->errors;  // made by the runner: thrown, crashed, killed
+    AddRunFields(*work, spec, &record);
+    const bool success = record.value("success", false);
+    if (!success) ++work->failed;
+    try {
+      work->appender.Append(record.dump());
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(work->fatal_mutex);
+      if (!work->fatal) work->fatal = std::current_exception();
+      work->stop = true;
+      return;
+    }
+    ++work->finished;
+    ReportProgress(work, spec, success);
+  }
+}
+
+// The keys of the runs already recorded in `runs_path` (none without options.resume, where the
+// file must be empty or missing).
+std::set<std::string> KeysAlreadyRecorded(const SweepConfig& config, const SweepOptions& options,
+                                          const std::string& runs_path) {
+  std::filesystem::create_directories(options.out_dir);
+  if (!options.resume && std::filesystem::exists(runs_path) &&
+      std::filesystem::file_size(runs_path) > 0) {
+    throw InputError(runs_path +
+                     ": already holds runs; pass --resume to continue that sweep, or "
+                     "choose another --out");
+  }
+  const std::string config_hash = ConfigHash(config);
+  const std::vector<std::string> recorded = RecordedKeys(runs_path, &config_hash);
+  return std::set<std::string>(recorded.begin(), recorded.end());
+}
+
+// The runs of this shard that are not `done`; counts the shard's runs and the skipped ones.
+std::vector<RunSpec> RunsToDo(const SweepConfig& config, const SweepOptions& options,
+                              const std::set<std::string>& done, SweepSummary* summary) {
+  std::vector<RunSpec> todo;
+  for (const auto& spec : ExpandRuns(config)) {
+    if (spec.index % options.shard_count != options.shard_index - 1) continue;
+    ++summary->total;
+    if (done.count(spec.key)) {
+      ++summary->skipped;
+      continue;
+    }
+    todo.push_back(spec);
+  }
+  return todo;
+}
+
+void WriteSweepRecord(const SweepConfig& config, const SweepOptions& options, int runs_in_shard) {
+  nlohmann::json sweep_record = {
+      {"schema", "warmstart.sweep-run/1"},
+      {"config", ToJson(config)},
+      {"config_hash", ConfigHash(config)},
+      {"config_file", config.source},
+      {"environment", RunEnvironment()},
+      {"jobs", options.jobs},
+      {"shard", std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count)},
+      {"runs_in_shard", runs_in_shard}};
+  WriteJsonFile(options.out_dir + "/sweep.json", sweep_record);
 }
 
 }  // namespace
@@ -343,120 +523,26 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
   if (options.isolate && options.child_command.empty()) {
     throw std::invalid_argument("RunSweep: isolate needs options.child_command");
   }
-  std::filesystem::create_directories(options.out_dir);
   const std::string runs_path = options.out_dir + "/runs.jsonl";
-  if (!options.resume && std::filesystem::exists(runs_path) &&
-      std::filesystem::file_size(runs_path) > 0) {
-    throw InputError(runs_path + ": already holds runs; pass --resume to continue that sweep, or "
-                     "choose another --out");
-  }
-  const std::string config_hash = ConfigHash(config);
-  const std::vector<std::string> recorded = RecordedKeys(runs_path, &config_hash);
-  const std::set<std::string> done(recorded.begin(), recorded.end());
-
-  std::vector<RunSpec> todo;
+  const std::set<std::string> done = KeysAlreadyRecorded(config, options, runs_path);
   SweepSummary summary;
-  for (const auto& spec : ExpandRuns(config)) {
-    if (spec.index % options.shard_count != options.shard_index - 1) continue;
-    ++summary.total;
-    if (done.count(spec.key)) {
-      ++summary.skipped;
-      continue;
-    }
-    todo.push_back(spec);
-  }
-
-  nlohmann::json sweep_record = {{"schema", "warmstart.sweep-run/1"},
-                                 {"config", ToJson(config)},
-                                 {"config_hash", ConfigHash(config)},
-                                 {"config_file", config.source},
-                                 {"environment", RunEnvironment()},
-                                 {"jobs", options.jobs},
-                                 {"shard", std::to_string(options.shard_index) + "/" +
-                                               std::to_string(options.shard_count)},
-                                 {"runs_in_shard", summary.total}};
-  WriteJsonFile(options.out_dir + "/sweep.json", sweep_record);
+  const std::vector<RunSpec> todo = RunsToDo(config, options, done, &summary);
+  WriteSweepRecord(config, options, summary.total);
 
   DurableAppender appender(runs_path);
-  std::atomic<int> next{0}, finished{0}, failed{0}, errors{0};
-  std::mutex progress_mutex;
-  const bool live = !options.force_plain_progress && isatty(STDERR_FILENO) && &progress == &std::cerr;
-  const auto start = std::chrono::steady_clock::now();
-  const std::string hash = ConfigHash(config);
-
-  auto report = [&](const RunSpec& spec, bool success) {
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    const int n = finished.load();
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = n > 0 ? elapsed / n * (static_cast<int>(todo.size()) - n) : 0;
-    std::ostringstream line;
-    line << "[" << n + summary.skipped << "/" << summary.total << "] failures " << failed.load()
-         << "  elapsed " << FormatSeconds(elapsed) << "  eta " << FormatSeconds(eta);
-    if (live) {
-      progress << "\r" << line.str() << "   " << std::flush;
-    } else {
-      progress << line.str() << "  " << spec.scene.label << " seed " << spec.world_seed << " run "
-               << spec.run_index << " " << spec.planner.label << (success ? " ok" : " FAILED")
-               << "\n";
-    }
-  };
-
-  // A record that cannot be written stops the sweep: the first such error is rethrown after the
-  // workers have finished the runs they hold.
-  std::mutex fatal_mutex;
-  std::exception_ptr fatal;
-  std::atomic<bool> stop{false};
-  auto worker = [&] {
-    for (;;) {
-      if (stop.load()) return;
-      const int i = next.fetch_add(1);
-      if (i >= static_cast<int>(todo.size())) return;
-      const RunSpec& spec = todo[i];
-      const std::string schema =
-          config.experiment == "solves" ? "warmstart.solves/1" : "warmstart.flight/1";
-      nlohmann::json record;
-      try {
-        record = options.isolate ? RunInChild(spec, schema, options) : run(spec);
-      } catch (const std::exception& e) {
-        record = FailureRecord(schema, "error", e.what());
-      }
-      if (record.contains("error")) ++errors;  // made by the runner: thrown, crashed, killed
-      record["key"] = spec.key;
-      record["config_hash"] = hash;
-      record["sweep"] = config.name;
-      record["scene"] = spec.scene.label;
-      record["world_seed"] = spec.world_seed;
-      record["run_seed"] = spec.run_seed;
-      record["run_index"] = spec.run_index;
-      record["sweep_index"] = spec.index;  // position in the expanded sweep, for ordering
-      record["planner"] = spec.planner.label;
-      record["initializer"] = spec.planner.initializer;
-      const bool success = record.value("success", false);
-      if (!success) ++failed;
-      try {
-        appender.Append(record.dump());
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(fatal_mutex);
-        if (!fatal) fatal = std::current_exception();
-        stop = true;
-        return;
-      }
-      ++finished;
-      report(spec, success);
-    }
-  };
+  SweepWork work(config, options, run, progress, todo, summary, appender);
   std::vector<std::thread> threads;
   for (int j = 0; j < std::min<int>(options.jobs, std::max<size_t>(1, todo.size())); ++j) {
-    threads.emplace_back(worker);
+    threads.emplace_back(RunWorker, &work);
   }
   for (auto& t : threads) t.join();
-  if (live && !todo.empty()) progress << "\n";
-  if (fatal) std::rethrow_exception(fatal);
-  summary.ran = finished.load();
-  summary.failed = failed.load();
-  summary.errors = errors.load();
-  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (work.live && !todo.empty()) progress << "\n";
+  if (work.fatal) std::rethrow_exception(work.fatal);
+  summary.ran = work.finished.load();
+  summary.failed = work.failed.load();
+  summary.errors = work.errors.load();
+  summary.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - work.start).count();
   return summary;
 }
 
