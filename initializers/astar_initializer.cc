@@ -40,23 +40,17 @@ struct Grid {
   }
 };
 
-}  // namespace
-
-AstarInitializer::PathResult AstarInitializer::FindPath(const Observation& obs,
-                                                        const Deadline& deadline) const {
-  PathResult out;
-  const MapView& map = *obs.map;
-  const int dim = obs.dimension;
-  Eigen::Vector3d start = obs.start.position, target = obs.target.position;
-  if (dim == 2) target.z() = start.z();
-
+// The grid over the start-target box grown by margin_m, cut to the map's bounds but always
+// holding start and target; a single layer at the start's altitude in 2D.
+Grid SearchGrid(const MapView& map, const Eigen::Vector3d& start, const Eigen::Vector3d& target,
+                const AstarConfig& config, int dim) {
   Grid grid;
   grid.dim = dim;
-  grid.resolution = config_.resolution_m;
+  grid.resolution = config.resolution_m;
   grid.altitude = start.z();
   const AlignedBox bounds = map.bounds();
-  Eigen::Vector3d lo = start.cwiseMin(target).array() - config_.margin_m;
-  Eigen::Vector3d hi = start.cwiseMax(target).array() + config_.margin_m;
+  Eigen::Vector3d lo = start.cwiseMin(target).array() - config.margin_m;
+  Eigen::Vector3d hi = start.cwiseMax(target).array() + config.margin_m;
   lo = lo.cwiseMax(bounds.min).cwiseMin(start.cwiseMin(target));  // keep start/target inside
   hi = hi.cwiseMin(bounds.max).cwiseMax(start.cwiseMax(target));
   grid.origin = lo;
@@ -64,62 +58,78 @@ AstarInitializer::PathResult AstarInitializer::FindPath(const Observation& obs,
     grid.size(a) = std::max(1, static_cast<int>(std::ceil((hi(a) - lo(a)) / grid.resolution)));
   }
   if (dim == 2) grid.size.z() = 1;
+  return grid;
+}
 
-  const double start_clearance = map.Distance(start, nullptr);
-  const double target_clearance = map.Distance(target, nullptr);
-  const double clearance =
-      std::min({config_.clearance_m, start_clearance - 1e-3, target_clearance - 1e-3});
-  out.clearance_used_m = clearance;
-
-  const int count = grid.Count();
-  std::vector<int8_t> blocked(count, -1);  // -1 not yet asked, 0 free, 1 blocked
-  auto is_blocked = [&](int index) {
-    if (blocked[index] < 0) blocked[index] = map.Distance(grid.Centre(index), nullptr) < clearance;
-    return blocked[index] == 1;
-  };
-
-  // Neighbour offsets: 8 in 2D, 26 in 3D.
+// Neighbour offsets: 8 in 2D, 26 in 3D.
+std::vector<Eigen::Vector3i> NeighbourOffsets(int dim) {
   std::vector<Eigen::Vector3i> offsets;
   for (int dz = (dim == 3 ? -1 : 0); dz <= (dim == 3 ? 1 : 0); ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
         if (dx || dy || dz) offsets.emplace_back(dx, dy, dz);
+  return offsets;
+}
 
-  const int start_index = grid.Index(grid.CellOf(start));
-  const int goal_index = grid.Index(grid.CellOf(target));
+// The A* bookkeeping per cell of `grid`. Cells nearer than `clearance` to an obstacle are
+// blocked; the map is asked when a cell is first reached.
+struct GridSearch {
+  GridSearch(const Grid& grid, const MapView& map, double clearance)
+      : grid(grid),
+        map(map),
+        clearance(clearance),
+        blocked(grid.Count(), -1),
+        cost(grid.Count(), std::numeric_limits<double>::infinity()),
+        parent(grid.Count(), -1),
+        closed(grid.Count(), 0) {}
+
+  bool IsBlocked(int index) {
+    if (blocked[index] < 0) blocked[index] = map.Distance(grid.Centre(index), nullptr) < clearance;
+    return blocked[index] == 1;
+  }
+
+  const Grid& grid;
+  const MapView& map;
+  const double clearance;
+  std::vector<int8_t> blocked;  // -1 not yet asked, 0 free, 1 blocked
+  std::vector<double> cost;
+  std::vector<int> parent;
+  std::vector<char> closed;
+};
+
+// A* from start_index to goal_index with the Euclidean heuristic; fills the search's costs and
+// parents. kOk when it reaches the goal, kTimeout past the deadline (asked every 256
+// expansions), else kNoPath (no open cell left, or max_expansions reached).
+InitStatus Search(int start_index, int goal_index, int max_expansions, const Deadline& deadline,
+                  GridSearch* search, int* expanded_nodes) {
+  const Grid& grid = search->grid;
+  const std::vector<Eigen::Vector3i> offsets = NeighbourOffsets(grid.dim);
   const Eigen::Vector3d goal_centre = grid.Centre(goal_index);
-  std::vector<double> cost(count, std::numeric_limits<double>::infinity());
-  std::vector<int> parent(count, -1);
-  std::vector<char> closed(count, 0);
+  std::vector<double>& cost = search->cost;
+  std::vector<int>& parent = search->parent;
+  std::vector<char>& closed = search->closed;
   using Entry = std::pair<double, int>;  // (f, index)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   cost[start_index] = 0;
   open.emplace((grid.Centre(start_index) - goal_centre).norm(), start_index);
-  blocked[start_index] = 0;
-  blocked[goal_index] = 0;
+  search->blocked[start_index] = 0;
+  search->blocked[goal_index] = 0;
 
-  bool found = false;
   while (!open.empty()) {
     const int current = open.top().second;
     open.pop();
     if (closed[current]) continue;
     closed[current] = 1;
-    ++out.expanded_nodes;
-    if (current == goal_index) {
-      found = true;
-      break;
-    }
-    if ((out.expanded_nodes & 255) == 0 && deadline.expired()) {
-      out.status = InitStatus::kTimeout;
-      return out;
-    }
-    if (out.expanded_nodes >= config_.max_expansions) break;
+    ++*expanded_nodes;
+    if (current == goal_index) return InitStatus::kOk;
+    if ((*expanded_nodes & 255) == 0 && deadline.expired()) return InitStatus::kTimeout;
+    if (*expanded_nodes >= max_expansions) break;
     const Eigen::Vector3i cell = grid.Cell(current);
     for (const auto& offset : offsets) {
       const Eigen::Vector3i next = cell + offset;
       if ((next.array() < 0).any() || (next.array() >= grid.size.array()).any()) continue;
       const int index = grid.Index(next);
-      if (closed[index] || is_blocked(index)) continue;
+      if (closed[index] || search->IsBlocked(index)) continue;
       const double step = offset.cast<double>().norm() * grid.resolution;
       const double g = cost[current] + step;
       if (g < cost[index]) {
@@ -129,13 +139,13 @@ AstarInitializer::PathResult AstarInitializer::FindPath(const Observation& obs,
       }
     }
   }
-  if (!found) {
-    out.status = InitStatus::kNoPath;
-    return out;
-  }
-  out.grid_length_m = cost[goal_index];
+  return InitStatus::kNoPath;
+}
 
-  // Start, the cell centres between, target.
+// Start, the cell centres between (back from the goal along `parent`), target; as D x N.
+Eigen::MatrixXd GridPathPoints(const Grid& grid, const std::vector<int>& parent, int start_index,
+                               int goal_index, const Eigen::Vector3d& start,
+                               const Eigen::Vector3d& target) {
   std::vector<Eigen::Vector3d> path;
   for (int index = parent[goal_index]; index >= 0 && index != start_index; index = parent[index]) {
     path.push_back(grid.Centre(index));
@@ -144,8 +154,37 @@ AstarInitializer::PathResult AstarInitializer::FindPath(const Observation& obs,
   std::reverse(path.begin(), path.end());
   path.push_back(target);
 
-  out.points.resize(dim, path.size());
-  for (size_t k = 0; k < path.size(); ++k) out.points.col(k) = path[k].head(dim);
+  Eigen::MatrixXd points(grid.dim, path.size());
+  for (size_t k = 0; k < path.size(); ++k) points.col(k) = path[k].head(grid.dim);
+  return points;
+}
+
+}  // namespace
+
+AstarInitializer::PathResult AstarInitializer::FindPath(const Observation& obs,
+                                                        const Deadline& deadline) const {
+  PathResult out;
+  const MapView& map = *obs.map;
+  const int dim = obs.dimension;
+  Eigen::Vector3d start = obs.start.position, target = obs.target.position;
+  if (dim == 2) target.z() = start.z();
+  const Grid grid = SearchGrid(map, start, target, config_, dim);
+
+  const double start_clearance = map.Distance(start, nullptr);
+  const double target_clearance = map.Distance(target, nullptr);
+  const double clearance =
+      std::min({config_.clearance_m, start_clearance - 1e-3, target_clearance - 1e-3});
+  out.clearance_used_m = clearance;
+
+  GridSearch search(grid, map, clearance);
+  const int start_index = grid.Index(grid.CellOf(start));
+  const int goal_index = grid.Index(grid.CellOf(target));
+  out.status = Search(start_index, goal_index, config_.max_expansions, deadline, &search,
+                      &out.expanded_nodes);
+  if (out.status != InitStatus::kOk) return out;
+  out.grid_length_m = search.cost[goal_index];
+
+  out.points = GridPathPoints(grid, search.parent, start_index, goal_index, start, target);
   if (config_.shortcut) {
     out.points = ShortcutPolyline(
         out.points,
@@ -156,7 +195,6 @@ AstarInitializer::PathResult AstarInitializer::FindPath(const Observation& obs,
         },
         0.5 * grid.resolution);
   }
-  out.status = InitStatus::kOk;
   return out;
 }
 

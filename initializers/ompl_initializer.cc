@@ -98,6 +98,75 @@ class SeededSampler : public ob::StateSampler {
   std::mt19937_64 rng_;
 };
 
+// The search space over the start-target box grown by margin_m, cut to the map's bounds but
+// always holding start and target; sampled by a generator seeded with `seed`.
+std::shared_ptr<PlainRealVectorSpace> MakeSearchSpace(const MapView& map,
+                                                      const Eigen::Vector3d& start,
+                                                      const Eigen::Vector3d& target, int dim,
+                                                      double margin_m, uint64_t seed) {
+  auto space = std::make_shared<PlainRealVectorSpace>(dim);
+  ob::RealVectorBounds bounds(dim);
+  const AlignedBox map_bounds = map.bounds();
+  for (int a = 0; a < dim; ++a) {
+    const double lo = std::min(start(a), target(a)) - margin_m;
+    const double hi = std::max(start(a), target(a)) + margin_m;
+    bounds.setLow(a, std::min(std::max(lo, map_bounds.min(a)), std::min(start(a), target(a))));
+    bounds.setHigh(a, std::max(std::min(hi, map_bounds.max(a)), std::max(start(a), target(a))));
+  }
+  space->setBounds(bounds);
+  space->setStateSamplerAllocator(
+      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
+  return space;
+}
+
+// The point of a state: `start` with the state's first `dim` coordinates.
+Eigen::Vector3d PointOf(const ob::State* state, const Eigen::Vector3d& start, int dim) {
+  Eigen::Vector3d p = start;
+  const auto* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
+  for (int a = 0; a < dim; ++a) p(a) = values[a];
+  return p;
+}
+
+void SetStartAndGoal(const ob::StateSpacePtr& space, const Eigen::Vector3d& start,
+                     const Eigen::Vector3d& target, int dim, og::SimpleSetup* setup) {
+  ob::ScopedState<> start_state(space), goal_state(space);
+  for (int a = 0; a < dim; ++a) {
+    start_state[a] = start(a);
+    goal_state[a] = target(a);
+  }
+  setup->setStartAndGoalStates(start_state, goal_state, 1e-6);
+}
+
+// The configured planner, with its range set where config.range_m asks for one.
+ob::PlannerPtr MakePlanner(const OmplConfig& config, const ob::SpaceInformationPtr& si) {
+  ob::PlannerPtr planner = Planners().at(config.planner)(si);
+  if (config.range_m > 0 && planner->params().hasParam("range")) {
+    planner->params().setParam("range", std::to_string(config.range_m));
+  }
+  return planner;
+}
+
+// The path's states as D x N points.
+Eigen::MatrixXd PathPoints(const og::PathGeometric& path, const Eigen::Vector3d& start, int dim) {
+  Eigen::MatrixXd points(dim, path.getStateCount());
+  for (size_t k = 0; k < path.getStateCount(); ++k) {
+    points.col(k) = PointOf(path.getState(k), start, dim).head(dim);
+  }
+  return points;
+}
+
+// The guess along `points`: waypoints by arc length, durations from its length at full speed.
+void AddGuessAlong(const Eigen::MatrixXd& points, const Observation& obs, InitResult* result) {
+  const double length = PolylineLength(points);
+  result->metrics["path_length_m"] = length;
+  result->metrics["path_vertices"] = static_cast<double>(points.cols());
+  InitialGuess guess;
+  guess.waypoints = WaypointsAlongPolyline(points, obs.piece_count);
+  guess.durations_s =
+      ClampDurations(obs, BaselineDurations(obs.piece_count, length / obs.max_speed_mps));
+  result->candidates.push_back(std::move(guess));
+}
+
 }  // namespace
 
 std::vector<std::string> OmplPlannerNames() {
@@ -138,43 +207,16 @@ InitResult OmplInitializer::Initialize(const Observation& obs, const Deadline& d
     return result;
   }
 
-  auto space = std::make_shared<PlainRealVectorSpace>(dim);
-  ob::RealVectorBounds bounds(dim);
-  const AlignedBox map_bounds = map.bounds();
-  for (int a = 0; a < dim; ++a) {
-    const double lo = std::min(start(a), target(a)) - config_.margin_m;
-    const double hi = std::max(start(a), target(a)) + config_.margin_m;
-    bounds.setLow(a, std::min(std::max(lo, map_bounds.min(a)), std::min(start(a), target(a))));
-    bounds.setHigh(a, std::max(std::min(hi, map_bounds.max(a)), std::max(start(a), target(a))));
-  }
-  space->setBounds(bounds);
-  const uint64_t seed = obs.seed;
-  space->setStateSamplerAllocator(
-      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
-
+  auto space = MakeSearchSpace(map, start, target, dim, config_.margin_m, obs.seed);
   og::SimpleSetup setup(space);
-  auto to_point = [&](const ob::State* state) {
-    Eigen::Vector3d p = start;
-    const auto* values = state->as<ob::RealVectorStateSpace::StateType>()->values;
-    for (int a = 0; a < dim; ++a) p(a) = values[a];
-    return p;
-  };
-  setup.setStateValidityChecker(
-      [&](const ob::State* state) { return map.Distance(to_point(state), nullptr) >= clearance; });
+  setup.setStateValidityChecker([&](const ob::State* state) {
+    return map.Distance(PointOf(state, start, dim), nullptr) >= clearance;
+  });
   const double extent = space->getMaximumExtent();
   const double resolution = map.resolution() > 0 ? map.resolution() : 0.1;
   setup.getSpaceInformation()->setStateValidityCheckingResolution(0.5 * resolution / extent);
-  ob::ScopedState<> start_state(space), goal_state(space);
-  for (int a = 0; a < dim; ++a) {
-    start_state[a] = start(a);
-    goal_state[a] = target(a);
-  }
-  setup.setStartAndGoalStates(start_state, goal_state, 1e-6);
-  ob::PlannerPtr planner = Planners().at(config_.planner)(setup.getSpaceInformation());
-  if (config_.range_m > 0 && planner->params().hasParam("range")) {
-    planner->params().setParam("range", std::to_string(config_.range_m));
-  }
-  setup.setPlanner(planner);
+  SetStartAndGoal(space, start, target, dim, &setup);
+  setup.setPlanner(MakePlanner(config_, setup.getSpaceInformation()));
 
   const ob::PlannerStatus status = setup.solve(ob::plannerOrTerminationCondition(
       ob::timedPlannerTerminationCondition(budget_ms * 1e-3),
@@ -186,11 +228,7 @@ InitResult OmplInitializer::Initialize(const Observation& obs, const Deadline& d
     result.message = std::string("OMPL ") + config_.planner + ": " + status.asString();
     return result;
   }
-  const auto& path = setup.getSolutionPath();
-  Eigen::MatrixXd points(dim, path.getStateCount());
-  for (size_t k = 0; k < path.getStateCount(); ++k) {
-    points.col(k) = to_point(path.getState(k)).head(dim);
-  }
+  Eigen::MatrixXd points = PathPoints(setup.getSolutionPath(), start, dim);
   points = ShortcutPolyline(
       points,
       [&](const Eigen::VectorXd& p) {
@@ -199,14 +237,7 @@ InitResult OmplInitializer::Initialize(const Observation& obs, const Deadline& d
         return map.Distance(q, nullptr) >= clearance;
       },
       0.5 * resolution);
-  const double length = PolylineLength(points);
-  result.metrics["path_length_m"] = length;
-  result.metrics["path_vertices"] = static_cast<double>(points.cols());
-  InitialGuess guess;
-  guess.waypoints = WaypointsAlongPolyline(points, obs.piece_count);
-  guess.durations_s =
-      ClampDurations(obs, BaselineDurations(obs.piece_count, length / obs.max_speed_mps));
-  result.candidates.push_back(std::move(guess));
+  AddGuessAlong(points, obs, &result);
   result.status = InitStatus::kOk;
   return result;
 }
