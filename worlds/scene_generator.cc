@@ -77,6 +77,91 @@ Obstacle MakeObstacle(Family family, const SceneParameters& params, const Eigen:
   return c;
 }
 
+// The error for obstacles that do not fit; `why` leads up to most_placed.
+InputError CannotPlace(const std::string& scene_name, const SceneParameters& params,
+                       int most_placed, const std::string& why) {
+  const Region2d& r = params.region;
+  return InputError("scene \"" + scene_name + "\": cannot place " + std::to_string(params.count) +
+                    " obstacles of width " + Format(params.width_min_m) + "-" +
+                    Format(params.width_max_m) + " m with min spacing " +
+                    Format(params.min_spacing_m) + " m in x " + Format(r.x_min_m) + ".." +
+                    Format(r.x_max_m) + ", y " + Format(r.y_min_m) + ".." + Format(r.y_max_m) +
+                    " (" + why + std::to_string(most_placed) + ")");
+}
+
+// Packing bound: discs of diameter (width + spacing) around the centres are disjoint and lie
+// in the region grown by half that diameter.
+void CheckPackingBound(const std::string& scene_name, const SceneParameters& params) {
+  const Region2d& r = params.region;
+  const double disc_m = params.width_min_m + params.min_spacing_m;
+  const double area_m2 = (r.x_max_m - r.x_min_m + disc_m) * (r.y_max_m - r.y_min_m + disc_m);
+  if (params.count * kPi * 0.25 * disc_m * disc_m > area_m2) {
+    throw CannotPlace(scene_name, params,
+                      static_cast<int>(area_m2 / (kPi * 0.25 * disc_m * disc_m)),
+                      "by area, at most ");
+  }
+}
+
+bool ClearOfStartAndGoal(const Footprint& f, const World& world) {
+  return SignedDistance(f, world.start.head<2>()) >= kStartGoalClearanceM &&
+         SignedDistance(f, world.goal.head<2>()) >= kStartGoalClearanceM;
+}
+
+bool SpacedFromAll(const Footprint& f, const std::vector<Footprint>& footprints,
+                   double min_spacing_m) {
+  for (const auto& other : footprints) {
+    if (Gap(f, other) < min_spacing_m) return false;
+  }
+  return true;
+}
+
+// One layout attempt: replaces the world's obstacles by params.count new ones, each at the first
+// of kTriesPerObstacle random spots clear of the start, the goal and the others; false when an
+// obstacle finds no such spot.
+bool TryLayout(Family family, const SceneParameters& params, std::mt19937_64& rng, World* world) {
+  const Region2d& r = params.region;
+  world->obstacles.clear();
+  std::vector<Footprint> footprints;
+  bool stuck = false;
+  while (static_cast<int>(world->obstacles.size()) < params.count && !stuck) {
+    stuck = true;
+    for (int t = 0; t < kTriesPerObstacle; ++t) {
+      Eigen::Vector2d xy(UniformReal(rng, r.x_min_m, r.x_max_m),
+                         UniformReal(rng, r.y_min_m, r.y_max_m));
+      Obstacle candidate = MakeObstacle(family, params, xy, rng);
+      Footprint f = FootprintOf(candidate);
+      if (!ClearOfStartAndGoal(f, *world)) continue;
+      if (!SpacedFromAll(f, footprints, params.min_spacing_m)) continue;
+      world->obstacles.push_back(candidate);
+      footprints.push_back(f);
+      stuck = false;
+      break;
+    }
+  }
+  return !stuck;
+}
+
+// Bounds: the start, the goal, the region and every obstacle, with a margin; from the ground up.
+void SetBounds(const Region2d& r, World* world) {
+  Eigen::Vector3d lo = world->start.cwiseMin(world->goal);
+  Eigen::Vector3d hi = world->start.cwiseMax(world->goal);
+  lo.x() = std::min(lo.x(), r.x_min_m);
+  hi.x() = std::max(hi.x(), r.x_max_m);
+  lo.y() = std::min(lo.y(), r.y_min_m);
+  hi.y() = std::max(hi.y(), r.y_max_m);
+  for (const auto& o : world->obstacles) {
+    AlignedBox b = BoundingBox(o);
+    lo = lo.cwiseMin(b.min);
+    hi = hi.cwiseMax(b.max);
+  }
+  const double kMarginM = 2.0;
+  // Whole metres, so that map grids of common resolutions align with the bounds.
+  world->bounds.min =
+      Eigen::Vector3d(std::floor(lo.x() - kMarginM), std::floor(lo.y() - kMarginM), 0.0);
+  world->bounds.max = Eigen::Vector3d(std::ceil(hi.x() + kMarginM), std::ceil(hi.y() + kMarginM),
+                                      std::ceil(std::max(hi.z(), 4.0) + 1.0));
+}
+
 }  // namespace
 
 double UniformReal(std::mt19937_64& rng, double lo, double hi) {
@@ -194,81 +279,19 @@ World GenerateScene(const std::string& scene_name, uint64_t seed, const SceneOve
   world.goal = Eigen::Vector3d(30, 0, 2);
 
   std::mt19937_64 rng(SceneStreamSeed(scene_name, seed));
-  const Region2d& r = params.region;
-  auto impossible = [&](int most_placed, const std::string& why) {
-    return InputError("scene \"" + scene_name + "\": cannot place " + std::to_string(params.count) +
-                      " obstacles of width " + Format(params.width_min_m) + "-" +
-                      Format(params.width_max_m) + " m with min spacing " +
-                      Format(params.min_spacing_m) + " m in x " + Format(r.x_min_m) + ".." +
-                      Format(r.x_max_m) + ", y " + Format(r.y_min_m) + ".." + Format(r.y_max_m) +
-                      " (" + why + std::to_string(most_placed) + ")");
-  };
-  // Packing bound: discs of diameter (width + spacing) around the centres are disjoint and lie
-  // in the region grown by half that diameter.
-  const double disc_m = params.width_min_m + params.min_spacing_m;
-  const double area_m2 = (r.x_max_m - r.x_min_m + disc_m) * (r.y_max_m - r.y_min_m + disc_m);
-  if (params.count * kPi * 0.25 * disc_m * disc_m > area_m2) {
-    throw impossible(static_cast<int>(area_m2 / (kPi * 0.25 * disc_m * disc_m)),
-                     "by area, at most ");
-  }
-  auto clear_of_start_goal = [&](const Footprint& f) {
-    return SignedDistance(f, world.start.head<2>()) >= kStartGoalClearanceM &&
-           SignedDistance(f, world.goal.head<2>()) >= kStartGoalClearanceM;
-  };
+  CheckPackingBound(scene_name, params);
   bool placed_all = false;
   int most_placed = 0;
   for (int attempt = 0; attempt < kLayoutAttempts && !placed_all; ++attempt) {
-    world.obstacles.clear();
-    std::vector<Footprint> footprints;
-    bool stuck = false;
-    while (static_cast<int>(world.obstacles.size()) < params.count && !stuck) {
-      stuck = true;
-      for (int t = 0; t < kTriesPerObstacle; ++t) {
-        Eigen::Vector2d xy(UniformReal(rng, r.x_min_m, r.x_max_m),
-                           UniformReal(rng, r.y_min_m, r.y_max_m));
-        Obstacle candidate = MakeObstacle(family, params, xy, rng);
-        Footprint f = FootprintOf(candidate);
-        if (!clear_of_start_goal(f)) continue;
-        bool spaced = true;
-        for (const auto& other : footprints) {
-          if (Gap(f, other) < params.min_spacing_m) {
-            spaced = false;
-            break;
-          }
-        }
-        if (!spaced) continue;
-        world.obstacles.push_back(candidate);
-        footprints.push_back(f);
-        stuck = false;
-        break;
-      }
-    }
+    placed_all = TryLayout(family, params, rng, &world);
     most_placed = std::max(most_placed, static_cast<int>(world.obstacles.size()));
-    placed_all = !stuck;
   }
   if (!placed_all) {
-    throw impossible(most_placed,
-                     "at most this many fit in " + std::to_string(kLayoutAttempts) + " attempts: ");
+    throw CannotPlace(
+        scene_name, params, most_placed,
+        "at most this many fit in " + std::to_string(kLayoutAttempts) + " attempts: ");
   }
-
-  // Bounds: the start, the goal and every obstacle, with a margin; from the ground up.
-  Eigen::Vector3d lo = world.start.cwiseMin(world.goal);
-  Eigen::Vector3d hi = world.start.cwiseMax(world.goal);
-  lo.x() = std::min(lo.x(), r.x_min_m);
-  hi.x() = std::max(hi.x(), r.x_max_m);
-  lo.y() = std::min(lo.y(), r.y_min_m);
-  hi.y() = std::max(hi.y(), r.y_max_m);
-  for (const auto& o : world.obstacles) {
-    AlignedBox b = BoundingBox(o);
-    lo = lo.cwiseMin(b.min);
-    hi = hi.cwiseMax(b.max);
-  }
-  const double kMarginM = 2.0;
-  // Whole metres, so that map grids of common resolutions align with the bounds.
-  world.bounds.min =
-      Eigen::Vector3d(std::floor(lo.x() - kMarginM), std::floor(lo.y() - kMarginM), 0.0);
-  world.bounds.max = Eigen::Vector3d(std::ceil(hi.x() + kMarginM), std::ceil(hi.y() + kMarginM),
-                                     std::ceil(std::max(hi.z(), 4.0) + 1.0));
+  SetBounds(params.region, &world);
   return world;
 }
 
