@@ -26,6 +26,47 @@ int FloorToInt(double x) {
   return x < i ? i - 1 : i;
 }
 
+// The cell at grid coordinates `cells`, clamped into the grid (the only layer in 2D).
+Eigen::Vector3i ClampedCell(const Eigen::Vector3d& cells, const Eigen::Vector3i& last, bool is_2d) {
+  return Eigen::Vector3i(std::clamp(FloorToInt(cells.x()), 0, last.x()),
+                         std::clamp(FloorToInt(cells.y()), 0, last.y()),
+                         is_2d ? 0 : std::clamp(FloorToInt(cells.z()), 0, last.z()));
+}
+
+// Shortens the ray o + s * dir, s in [0, s1], whose start lies in the box [lo, hi], so that it
+// ends in the box. Checked per axis, which is what makes the common case (no clipping) cheap;
+// shortening along one axis keeps the earlier axes inside (the box is convex and contains the
+// start).
+void ShortenIntoBox(const Eigen::Vector3d& o, const Eigen::Vector3d& dir, const Eigen::Vector3d& lo,
+                    const Eigen::Vector3d& hi, double* s1) {
+  for (int a = 0; a < 3; ++a) {
+    const double e = o[a] + *s1 * dir[a];
+    if (e > hi[a]) {
+      *s1 = (hi[a] - o[a]) / dir[a];
+    } else if (e < lo[a]) {
+      *s1 = (lo[a] - o[a]) / dir[a];
+    }
+  }
+}
+
+// Clips o + s * dir, s in [s0, s1], to the box [lo, hi] (slab method); false when nothing of it
+// is left.
+bool ClipToBox(const Eigen::Vector3d& o, const Eigen::Vector3d& dir, const Eigen::Vector3d& lo,
+               const Eigen::Vector3d& hi, double* s0, double* s1) {
+  bool empty = false;
+  for (int a = 0; a < 3 && !empty; ++a) {
+    if (std::abs(dir[a]) < 1e-12) {
+      empty = o[a] < lo[a] || o[a] > hi[a];
+      continue;
+    }
+    const double ta = (lo[a] - o[a]) / dir[a], tb = (hi[a] - o[a]) / dir[a];
+    *s0 = std::max(*s0, std::min(ta, tb));
+    *s1 = std::min(*s1, std::max(ta, tb));
+    empty = *s0 > *s1;
+  }
+  return !empty;
+}
+
 MappingConfig Validated(MappingConfig config) {
   config.Validate();
   return config;
@@ -182,9 +223,7 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
   const int stride = config_.pixel_stride;
   const double min_range_m = config_.min_range_m, max_range_m = config_.max_range_m;
   // With the camera inside the box every ray starts in it (s0 = 0), and clipping only shortens
-  // a ray whose end point lies outside: checked per axis, which is what makes the common case
-  // (no clipping) cheap. Shortening along one axis keeps the earlier axes inside (the box is
-  // convex and contains the start).
+  // a ray whose end point lies outside (ShortenIntoBox).
   const bool camera_inside = (o.array() >= lo.array()).all() && (o.array() <= hi.array()).all();
   uint8_t* flags = flags_.data();
   const int columns = static_cast<int>(ray_x_.size());
@@ -206,34 +245,13 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
       const Eigen::Vector3d dir = row_dir + R.col(0) * ray_x_[column];
       double s0 = 0.0, s1 = s_end;
       if (camera_inside) {
-        for (int a = 0; a < 3; ++a) {
-          const double e = o[a] + s1 * dir[a];
-          if (e > hi[a]) {
-            s1 = (hi[a] - o[a]) / dir[a];
-          } else if (e < lo[a]) {
-            s1 = (lo[a] - o[a]) / dir[a];
-          }
-        }
-      } else {
-        // Clip o + s * dir, s in [0, s_end], to the box (slab method).
-        bool empty = false;
-        for (int a = 0; a < 3 && !empty; ++a) {
-          if (std::abs(dir[a]) < 1e-12) {
-            empty = o[a] < lo[a] || o[a] > hi[a];
-            continue;
-          }
-          const double ta = (lo[a] - o[a]) / dir[a], tb = (hi[a] - o[a]) / dir[a];
-          s0 = std::max(s0, std::min(ta, tb));
-          s1 = std::min(s1, std::max(ta, tb));
-          empty = s0 > s1;
-        }
-        if (empty) continue;
+        ShortenIntoBox(o, dir, lo, hi, &s1);
+      } else if (!ClipToBox(o, dir, lo, hi, &s0, &s1)) {
+        continue;
       }
       if (s1 < s_end) hit = false;  // the return lies outside the map (or the band)
       const Eigen::Vector3d end_cells = (o + s1 * dir - origin_m) * inv_res;
-      const Eigen::Vector3i end(std::clamp(FloorToInt(end_cells.x()), 0, last.x()),
-                                std::clamp(FloorToInt(end_cells.y()), 0, last.y()),
-                                is_2d ? 0 : std::clamp(FloorToInt(end_cells.z()), 0, last.z()));
+      const Eigen::Vector3i end = ClampedCell(end_cells, last, is_2d);
       const int64_t end_index = end.x() + nx * end.y() + nxy * end.z();
       if (s0 == 0.0 && (flags[end_index] & kTraced)) {
         // A ray from the camera centre to this end cell was traced: the same cells again.

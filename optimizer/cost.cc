@@ -29,10 +29,25 @@ CostTerms CostEvaluator::Evaluate(const Minco& minco, Eigen::MatrixXd* grad_coef
                                 : EvaluateFixed<3>(minco, grad_coefficients, grad_durations);
 }
 
+namespace {
+
+// Adds the gradients of the weighted effort and total-time terms.
+void AddEffortAndTimeGradient(const Minco& minco, const CostConfig& config, int dim,
+                              Eigen::MatrixXd* grad_coefficients, Eigen::VectorXd* grad_durations) {
+  const int m = minco.piece_count();
+  Eigen::MatrixXd effort_grad_c = Eigen::MatrixXd::Zero(6 * m, dim);
+  Eigen::VectorXd effort_grad_t = Eigen::VectorXd::Zero(m);
+  minco.AddEnergyGradient(&effort_grad_c, &effort_grad_t);
+  *grad_coefficients += config.weight_effort * effort_grad_c;
+  *grad_durations += config.weight_effort * effort_grad_t;
+  grad_durations->array() += config.weight_time;
+}
+
+}  // namespace
+
 template <int kDim>
 CostTerms CostEvaluator::EvaluateFixed(const Minco& minco, Eigen::MatrixXd* grad_coefficients,
                                        Eigen::VectorXd* grad_durations) const {
-  using Vec = Eigen::Matrix<double, kDim, 1>;
   const int m = minco.piece_count();
   const int dim = kDim;
   const bool want_gradient = grad_coefficients != nullptr;
@@ -43,7 +58,22 @@ CostTerms CostEvaluator::EvaluateFixed(const Minco& minco, Eigen::MatrixXd* grad
   CostTerms terms;
   terms.effort = minco.Energy();
   terms.time_s = minco.durations_s().sum();
+  AddSampledTerms<kDim>(minco, &terms, grad_coefficients, grad_durations);
+  terms.total = config_.weight_effort * terms.effort + config_.weight_time * terms.time_s +
+                config_.weight_obstacle * terms.obstacle + config_.weight_dynamics * terms.dynamics;
+  if (want_gradient) {
+    AddEffortAndTimeGradient(minco, config_, dim, grad_coefficients, grad_durations);
+  }
+  return terms;
+}
 
+template <int kDim>
+void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
+                                    Eigen::MatrixXd* grad_coefficients,
+                                    Eigen::VectorXd* grad_durations) const {
+  using Vec = Eigen::Matrix<double, kDim, 1>;
+  const int m = minco.piece_count();
+  const bool want_gradient = grad_coefficients != nullptr;
   const int samples = config_.samples_per_piece;
   const double v_max_sq = config_.max_speed_mps * config_.max_speed_mps;
   const double a_max_sq = config_.max_acceleration_mps2 * config_.max_acceleration_mps2;
@@ -75,8 +105,8 @@ CostTerms CostEvaluator::EvaluateFixed(const Minco& minco, Eigen::MatrixXd* grad
       if (config_.max_acceleration_mps2 > 0) accel = Penalty(acc.squaredNorm() - a_max_sq, &d_accel);
 
       const double dynamics = speed + accel;
-      terms.obstacle += weight * obstacle;
-      terms.dynamics += weight * dynamics;
+      terms->obstacle += weight * obstacle;
+      terms->dynamics += weight * dynamics;
       if (!want_gradient) continue;
 
       // Weighted integrand and its derivatives with respect to position, velocity and
@@ -100,18 +130,6 @@ CostTerms CostEvaluator::EvaluateFixed(const Minco& minco, Eigen::MatrixXd* grad
       (*grad_durations)(i) += integrand * weight / duration + weight * s * time_derivative;
     }
   }
-
-  terms.total = config_.weight_effort * terms.effort + config_.weight_time * terms.time_s +
-                config_.weight_obstacle * terms.obstacle + config_.weight_dynamics * terms.dynamics;
-  if (want_gradient) {
-    Eigen::MatrixXd effort_grad_c = Eigen::MatrixXd::Zero(6 * m, dim);
-    Eigen::VectorXd effort_grad_t = Eigen::VectorXd::Zero(m);
-    minco.AddEnergyGradient(&effort_grad_c, &effort_grad_t);
-    *grad_coefficients += config_.weight_effort * effort_grad_c;
-    *grad_durations += config_.weight_effort * effort_grad_t;
-    grad_durations->array() += config_.weight_time;
-  }
-  return terms;
 }
 
 }  // namespace warmstart::optimizer

@@ -54,6 +54,11 @@ class CostEvaluator {
   template <int kDim>
   CostTerms EvaluateFixed(const Minco& minco, Eigen::MatrixXd* grad_coefficients,
                           Eigen::VectorXd* grad_durations) const;
+  // Adds the sampled obstacle and dynamics terms to `terms`, and their gradients when the
+  // gradient pointers are not null.
+  template <int kDim>
+  void AddSampledTerms(const Minco& minco, CostTerms* terms, Eigen::MatrixXd* grad_coefficients,
+                       Eigen::VectorXd* grad_durations) const;
   // Penalty value and derivative for a violation x.
   double Penalty(double x, double* derivative) const;
 

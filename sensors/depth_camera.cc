@@ -124,6 +124,88 @@ void ClipSlab(double o, double d, double lo, double hi, Span* span) {
   span->Clip(t0, t1);
 }
 
+Span InsideBox(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  Span span;
+  Eigen::Vector3d r = o - p.center;
+  double lox = p.cos_yaw * r.x() + p.sin_yaw * r.y();
+  double loy = -p.sin_yaw * r.x() + p.cos_yaw * r.y();
+  double ldx = p.cos_yaw * d.x() + p.sin_yaw * d.y();
+  double ldy = -p.sin_yaw * d.x() + p.cos_yaw * d.y();
+  ClipSlab(lox, ldx, -p.half.x(), p.half.x(), &span);
+  ClipSlab(loy, ldy, -p.half.y(), p.half.y(), &span);
+  ClipSlab(r.z(), d.z(), -p.half.z(), p.half.z(), &span);
+  return span;
+}
+
+Span InsideSphere(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  Eigen::Vector3d r = o - p.center;
+  double a = d.squaredNorm(), b = r.dot(d), c = r.squaredNorm() - p.radius * p.radius;
+  double disc = b * b - a * c;
+  if (disc < 0) return Span{kInf, -kInf};
+  double s = std::sqrt(disc);
+  return Span{(-b - s) / a, (-b + s) / a};
+}
+
+Span InsideCylinder(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  Span span;
+  ClipSlab(o.z(), d.z(), p.z_lo, p.z_hi, &span);
+  if (span.empty()) return span;
+  double rx = o.x() - p.center.x(), ry = o.y() - p.center.y();
+  double a = d.x() * d.x() + d.y() * d.y();
+  double b = rx * d.x() + ry * d.y();
+  double c = rx * rx + ry * ry - p.radius * p.radius;
+  if (a == 0) {
+    if (c > 0) return Span{kInf, -kInf};
+    return span;
+  }
+  double disc = b * b - a * c;
+  if (disc < 0) return Span{kInf, -kInf};
+  double s = std::sqrt(disc);
+  span.Clip((-b - s) / a, (-b + s) / a);
+  return span;
+}
+
+Span InsideCone(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  Span span;
+  ClipSlab(o.z(), d.z(), p.z_lo, p.z_hi, &span);
+  if (span.empty()) return span;
+  // Inside: rho <= k w with w = z_hi - z >= 0 (guaranteed by the slab), k = R / height.
+  // f(t) = rho^2 - k^2 w^2 = A t^2 + 2 B t + C <= 0 describes the double cone.
+  double k = p.radius / (p.z_hi - p.z_lo), k2 = k * k;
+  double rx = o.x() - p.center.x(), ry = o.y() - p.center.y(), w0 = p.z_hi - o.z();
+  double A = d.x() * d.x() + d.y() * d.y() - k2 * d.z() * d.z();
+  double B = rx * d.x() + ry * d.y() + k2 * w0 * d.z();
+  double C = rx * rx + ry * ry - k2 * w0 * w0;
+  if (A == 0) {
+    if (B == 0) return C <= 0 ? span : Span{kInf, -kInf};
+    double t = -C / (2 * B);
+    if (B > 0)
+      span.Clip(-kInf, t);
+    else
+      span.Clip(t, kInf);
+    return span;
+  }
+  double disc = B * B - A * C;
+  if (A > 0) {
+    if (disc < 0) return Span{kInf, -kInf};
+    double s = std::sqrt(disc);
+    span.Clip((-B - s) / A, (-B + s) / A);
+    return span;
+  }
+  // A < 0: f <= 0 outside the roots; the slab keeps only the lower nappe's part.
+  if (disc <= 0) return span;
+  double s = std::sqrt(disc);
+  double r1 = (-B + s) / A, r2 = (-B - s) / A;  // r1 < r2 since A < 0
+  Span below = span, above = span;
+  below.Clip(-kInf, r1);
+  above.Clip(r2, kInf);
+  if (below.empty()) return above;
+  if (above.empty()) return below;
+  // Both non-empty: keep the one lying in the lower nappe (w >= 0 at its middle).
+  double tm = 0.5 * (below.lo + below.hi);
+  return (p.z_hi - (o.z() + d.z() * tm) >= 0) ? below : above;
+}
+
 // Interval of t where the ray is inside the primitive (all primitives are convex).
 Span Inside(const Primitive& p, const Eigen::Vector3d& world_o, const Eigen::Vector3d& world_d) {
   Eigen::Vector3d o = world_o, d = world_d;
@@ -131,85 +213,17 @@ Span Inside(const Primitive& p, const Eigen::Vector3d& world_o, const Eigen::Vec
     o = p.world_to_local * (world_o - p.frame_origin);
     d = p.world_to_local * world_d;
   }
-  Span span;
   switch (p.kind) {
-    case Primitive::kBox: {
-      Eigen::Vector3d r = o - p.center;
-      double lox = p.cos_yaw * r.x() + p.sin_yaw * r.y();
-      double loy = -p.sin_yaw * r.x() + p.cos_yaw * r.y();
-      double ldx = p.cos_yaw * d.x() + p.sin_yaw * d.y();
-      double ldy = -p.sin_yaw * d.x() + p.cos_yaw * d.y();
-      ClipSlab(lox, ldx, -p.half.x(), p.half.x(), &span);
-      ClipSlab(loy, ldy, -p.half.y(), p.half.y(), &span);
-      ClipSlab(r.z(), d.z(), -p.half.z(), p.half.z(), &span);
-      return span;
-    }
-    case Primitive::kSphere: {
-      Eigen::Vector3d r = o - p.center;
-      double a = d.squaredNorm(), b = r.dot(d), c = r.squaredNorm() - p.radius * p.radius;
-      double disc = b * b - a * c;
-      if (disc < 0) return Span{kInf, -kInf};
-      double s = std::sqrt(disc);
-      return Span{(-b - s) / a, (-b + s) / a};
-    }
-    case Primitive::kCylinder: {
-      ClipSlab(o.z(), d.z(), p.z_lo, p.z_hi, &span);
-      if (span.empty()) return span;
-      double rx = o.x() - p.center.x(), ry = o.y() - p.center.y();
-      double a = d.x() * d.x() + d.y() * d.y();
-      double b = rx * d.x() + ry * d.y();
-      double c = rx * rx + ry * ry - p.radius * p.radius;
-      if (a == 0) {
-        if (c > 0) return Span{kInf, -kInf};
-        return span;
-      }
-      double disc = b * b - a * c;
-      if (disc < 0) return Span{kInf, -kInf};
-      double s = std::sqrt(disc);
-      span.Clip((-b - s) / a, (-b + s) / a);
-      return span;
-    }
-    case Primitive::kCone: {
-      ClipSlab(o.z(), d.z(), p.z_lo, p.z_hi, &span);
-      if (span.empty()) return span;
-      // Inside: rho <= k w with w = z_hi - z >= 0 (guaranteed by the slab), k = R / height.
-      // f(t) = rho^2 - k^2 w^2 = A t^2 + 2 B t + C <= 0 describes the double cone.
-      double k = p.radius / (p.z_hi - p.z_lo), k2 = k * k;
-      double rx = o.x() - p.center.x(), ry = o.y() - p.center.y(), w0 = p.z_hi - o.z();
-      double A = d.x() * d.x() + d.y() * d.y() - k2 * d.z() * d.z();
-      double B = rx * d.x() + ry * d.y() + k2 * w0 * d.z();
-      double C = rx * rx + ry * ry - k2 * w0 * w0;
-      if (A == 0) {
-        if (B == 0) return C <= 0 ? span : Span{kInf, -kInf};
-        double t = -C / (2 * B);
-        if (B > 0)
-          span.Clip(-kInf, t);
-        else
-          span.Clip(t, kInf);
-        return span;
-      }
-      double disc = B * B - A * C;
-      if (A > 0) {
-        if (disc < 0) return Span{kInf, -kInf};
-        double s = std::sqrt(disc);
-        span.Clip((-B - s) / A, (-B + s) / A);
-        return span;
-      }
-      // A < 0: f <= 0 outside the roots; the slab keeps only the lower nappe's part.
-      if (disc <= 0) return span;
-      double s = std::sqrt(disc);
-      double r1 = (-B + s) / A, r2 = (-B - s) / A;  // r1 < r2 since A < 0
-      Span below = span, above = span;
-      below.Clip(-kInf, r1);
-      above.Clip(r2, kInf);
-      if (below.empty()) return above;
-      if (above.empty()) return below;
-      // Both non-empty: keep the one lying in the lower nappe (w >= 0 at its middle).
-      double tm = 0.5 * (below.lo + below.hi);
-      return (p.z_hi - (o.z() + d.z() * tm) >= 0) ? below : above;
-    }
+    case Primitive::kBox:
+      return InsideBox(p, o, d);
+    case Primitive::kSphere:
+      return InsideSphere(p, o, d);
+    case Primitive::kCylinder:
+      return InsideCylinder(p, o, d);
+    case Primitive::kCone:
+      return InsideCone(p, o, d);
   }
-  return span;
+  return Span{};
 }
 
 // First surface crossing in [tnear, tfar), or +inf.
@@ -295,6 +309,76 @@ uint64_t SplitMix(uint64_t x) {
 
 double Unit(std::mt19937_64& rng) {  // (0, 1]
   return (static_cast<double>(rng() >> 11) + 1.0) * (1.0 / 9007199254740992.0);
+}
+
+constexpr int kPacket = 16;  // rays per Embree packet
+
+// One row's ray directions, padded to whole packets (the padding rays are invalid).
+struct RowRays {
+  explicit RowRays(int padded_width) : x(padded_width), y(padded_width), z(padded_width) {}
+  std::vector<float> x, y, z;
+};
+
+// Sets what every ray of the packet shares; per ray only the direction, tfar and the hit ids
+// change.
+void InitPacket(const Eigen::Vector3f& origin, float tnear, RTCRayHit16* packet) {
+  for (int i = 0; i < kPacket; ++i) {
+    packet->ray.org_x[i] = origin.x();
+    packet->ray.org_y[i] = origin.y();
+    packet->ray.org_z[i] = origin.z();
+    packet->ray.tnear[i] = tnear;
+    packet->ray.time[i] = 0;
+    packet->ray.mask[i] = 0xFFFFFFFFu;
+    packet->ray.id[i] = static_cast<unsigned>(i);
+    packet->ray.flags[i] = 0;
+  }
+}
+
+// The directions through the pixel centres of a row: row_dir at the principal point, plus du
+// per pixel.
+void SetRowDirections(const Eigen::Vector3d& row_dir, const Eigen::Vector3d& du, double cx_px,
+                      RowRays* rays) {
+  const int padded_width = static_cast<int>(rays->x.size());
+  for (int u = 0; u < padded_width; ++u) {
+    const double s = u + 0.5 - cx_px;
+    rays->x[u] = static_cast<float>(row_dir.x() + du.x() * s);
+    rays->y[u] = static_cast<float>(row_dir.y() + du.y() * s);
+    rays->z[u] = static_cast<float>(row_dir.z() + du.z() * s);
+  }
+}
+
+// Traces row v, a packet at a time, and writes the distance of every hit into `out`.
+void TraceRow(RTCScene scene, const RowRays& rays, int v, int width, float tfar,
+              RTCIntersectContext* context, RTCRayHit16* packet, float* out) {
+  alignas(64) int valid[kPacket];
+  for (int u0 = 0; u0 < width; u0 += kPacket) {
+    for (int i = 0; i < kPacket; ++i) {
+      valid[i] = u0 + i < width ? -1 : 0;
+      packet->ray.dir_x[i] = rays.x[u0 + i];
+      packet->ray.dir_y[i] = rays.y[u0 + i];
+      packet->ray.dir_z[i] = rays.z[u0 + i];
+      packet->ray.tfar[i] = tfar;
+      packet->hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      packet->hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, scene, context, packet);
+    for (int i = 0; i < kPacket && u0 + i < width; ++i) {
+      if (packet->hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
+        out[static_cast<size_t>(v) * width + u0 + i] = packet->ray.tfar[i];
+      }
+    }
+  }
+}
+
+// Depth noise on row v of `out`, from a stream of its own.
+void AddRowNoise(uint64_t noise_seed, double stddev_per_m2, int v, int width, float* out) {
+  std::mt19937_64 rng(noise_seed ^ SplitMix(static_cast<uint64_t>(v)));
+  for (int u = 0; u < width; ++u) {
+    float& z = out[static_cast<size_t>(v) * width + u];
+    // Box-Muller; draw for every pixel so the stream does not depend on the scene.
+    double g = std::sqrt(-2.0 * std::log(Unit(rng))) * std::cos(2.0 * kPi * Unit(rng));
+    if (std::isfinite(z)) z += static_cast<float>(stddev_per_m2 * z * z * g);
+  }
 }
 
 void Validate(const CameraConfig& c) {
@@ -413,7 +497,6 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
   RTCScene scene = impl_->scene;
   float* out = image.depth_m.data();
 
-  constexpr int kPacket = 16;
   constexpr int kRowsPerBlock = 8;
   const int blocks = (height + kRowsPerBlock - 1) / kRowsPerBlock;
   const int threads = std::min(config_.num_threads, blocks);
@@ -423,58 +506,16 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
     rtcInitIntersectContext(&context);
     context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     RTCRayHit16 packet;
-    alignas(64) int valid[kPacket];
-    // Per ray only the direction, tfar and the hit ids change; the rest is set once.
-    for (int i = 0; i < kPacket; ++i) {
-      packet.ray.org_x[i] = origin.x();
-      packet.ray.org_y[i] = origin.y();
-      packet.ray.org_z[i] = origin.z();
-      packet.ray.tnear[i] = tnear;
-      packet.ray.time[i] = 0;
-      packet.ray.mask[i] = 0xFFFFFFFFu;
-      packet.ray.id[i] = static_cast<unsigned>(i);
-      packet.ray.flags[i] = 0;
-    }
-    // One row's directions, padded to whole packets (the padding rays are invalid).
-    const int padded_width = (width + kPacket - 1) / kPacket * kPacket;
-    std::vector<float> row_x(padded_width), row_y(padded_width), row_z(padded_width);
+    InitPacket(origin, tnear, &packet);
+    RowRays rays((width + kPacket - 1) / kPacket * kPacket);
     const Eigen::Vector3d du = R.col(0) * inv_fx;
     for (int block = first_block; block < blocks; block += threads) {
       for (int v = block * kRowsPerBlock; v < std::min(height, (block + 1) * kRowsPerBlock); ++v) {
         const Eigen::Vector3d row_dir =
             R * Eigen::Vector3d(0, (v + 0.5 - intrinsics_.cy_px) * inv_fy, 1.0);
-        for (int u = 0; u < padded_width; ++u) {
-          const double s = u + 0.5 - intrinsics_.cx_px;
-          row_x[u] = static_cast<float>(row_dir.x() + du.x() * s);
-          row_y[u] = static_cast<float>(row_dir.y() + du.y() * s);
-          row_z[u] = static_cast<float>(row_dir.z() + du.z() * s);
-        }
-        for (int u0 = 0; u0 < width; u0 += kPacket) {
-          for (int i = 0; i < kPacket; ++i) {
-            valid[i] = u0 + i < width ? -1 : 0;
-            packet.ray.dir_x[i] = row_x[u0 + i];
-            packet.ray.dir_y[i] = row_y[u0 + i];
-            packet.ray.dir_z[i] = row_z[u0 + i];
-            packet.ray.tfar[i] = tfar;
-            packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-            packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-          }
-          rtcIntersect16(valid, scene, &context, &packet);
-          for (int i = 0; i < kPacket && u0 + i < width; ++i) {
-            if (packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID) {
-              out[static_cast<size_t>(v) * width + u0 + i] = packet.ray.tfar[i];
-            }
-          }
-        }
-        if (noisy) {
-          std::mt19937_64 rng(noise_seed ^ SplitMix(static_cast<uint64_t>(v)));
-          for (int u = 0; u < width; ++u) {
-            float& z = out[static_cast<size_t>(v) * width + u];
-            // Box-Muller; draw for every pixel so the stream does not depend on the scene.
-            double g = std::sqrt(-2.0 * std::log(Unit(rng))) * std::cos(2.0 * kPi * Unit(rng));
-            if (std::isfinite(z)) z += static_cast<float>(config_.noise_stddev_per_m2 * z * z * g);
-          }
-        }
+        SetRowDirections(row_dir, du, intrinsics_.cx_px, &rays);
+        TraceRow(scene, rays, v, width, tfar, &context, &packet, out);
+        if (noisy) AddRowNoise(noise_seed, config_.noise_stddev_per_m2, v, width, out);
       }
     }
   };
