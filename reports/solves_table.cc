@@ -31,7 +31,7 @@ std::string PSuffix(double p) {
   return p < 0.001 ? " (p<0.001)" : " (p=" + PValue(p) + ")";
 }
 
-using Paired = PairedChange;  // NaN everywhere without pairs
+using Paired = PairedChange;
 
 // Pairs `mine` with `theirs` by pair key over the values `get` returns finite for both; with
 // `accepted_only`, only problems both solved acceptably.
@@ -52,7 +52,7 @@ Paired Compare(const std::vector<const SolvedProblem*>& mine,
     a.push_back(v);
     b.push_back(get(*found->second));
   }
-  return a.empty() ? Paired{} : ComparePaired(a, b);
+  return ComparePaired(a, b);
 }
 
 struct SolvesCell {

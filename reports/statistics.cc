@@ -163,7 +163,8 @@ std::vector<double> HolmAdjust(const std::vector<double>& p_values) {
 PairedChange ComparePaired(const std::vector<double>& a, const std::vector<double>& b) {
   PairedChange c;
   c.pairs = static_cast<int>(a.size());
-  if (c.pairs > 0 && Mean(b) != 0) c.relative_change = Mean(a) / Mean(b) - 1;
+  if (c.pairs == 0) return c;  // nothing paired: no change and no test (NaN), in every table
+  if (Mean(b) != 0) c.relative_change = Mean(a) / Mean(b) - 1;
   c.bootstrap = PairedBootstrapRelativeChange(a, b);
   std::vector<double> differences;
   for (size_t i = 0; i < a.size() && i < b.size(); ++i) differences.push_back(a[i] - b[i]);

@@ -34,8 +34,9 @@ Interval PairedBootstrapRelativeChange(const std::vector<double>& a, const std::
                                        int resamples = 2000, uint64_t seed = 1);
 
 // A paired comparison of a[i] with b[i]: the relative change of the means, mean(a) / mean(b) - 1
-// (NaN without pairs or when mean(b) is 0), its paired bootstrap 95% interval, and the Wilcoxon
-// signed-rank p of the differences a[i] - b[i] (1 without pairs).
+// (NaN when mean(b) is 0), its paired bootstrap 95% interval, and the Wilcoxon signed-rank p of
+// the differences a[i] - b[i] (1 when every difference is 0). Without pairs every field but
+// `pairs` is NaN: there is nothing to compare and no test to count in a Holm family.
 struct PairedChange {
   int pairs = 0;
   double relative_change = std::numeric_limits<double>::quiet_NaN();

@@ -77,6 +77,22 @@ TEST(StatisticsTest, HolmAdjustsInInputOrderAndSkipsNaN) {
   EXPECT_DOUBLE_EQ(HolmAdjust({0.6, 0.7})[0], 1.0);  // capped
 }
 
+// Nothing paired is no comparison and no test: NaN throughout (one result for every table), so
+// a Holm family leaves it out instead of counting a p of 1.
+TEST(StatisticsTest, ComparingNothingPairedGivesNoTest) {
+  const PairedChange none = ComparePaired({}, {});
+  EXPECT_EQ(none.pairs, 0);
+  EXPECT_TRUE(std::isnan(none.relative_change));
+  EXPECT_TRUE(std::isnan(none.bootstrap.low));
+  EXPECT_TRUE(std::isnan(none.bootstrap.high));
+  EXPECT_TRUE(std::isnan(none.wilcoxon_p));
+  const std::vector<double> adjusted = HolmAdjust({0.02, none.wilcoxon_p});
+  EXPECT_NEAR(adjusted[0], 0.02, 1e-12);  // a family of one
+  const PairedChange same = ComparePaired({1, 2}, {1, 2});  // pairs, every difference 0
+  EXPECT_DOUBLE_EQ(same.wilcoxon_p, 1.0);
+  EXPECT_DOUBLE_EQ(same.relative_change, 0.0);
+}
+
 TEST(StatisticsTest, PairedBootstrapOfRelativeChange) {
   std::vector<double> a, b;
   for (int i = 1; i <= 40; ++i) {
