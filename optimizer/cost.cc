@@ -31,16 +31,33 @@ CostTerms CostEvaluator::Evaluate(const Minco& minco, Eigen::MatrixXd* grad_coef
 
 namespace {
 
-// Adds the gradients of the weighted effort and total-time terms.
+// Adds the gradients of the weighted effort and total-time terms. The energy gradient goes
+// through per-thread buffers, so that an evaluation allocates nothing once they have grown.
 void AddEffortAndTimeGradient(const Minco& minco, const CostConfig& config, int dim,
                               Eigen::MatrixXd* grad_coefficients, Eigen::VectorXd* grad_durations) {
   const int m = minco.piece_count();
-  Eigen::MatrixXd effort_grad_c = Eigen::MatrixXd::Zero(6 * m, dim);
-  Eigen::VectorXd effort_grad_t = Eigen::VectorXd::Zero(m);
+  thread_local Eigen::MatrixXd effort_grad_c;
+  thread_local Eigen::VectorXd effort_grad_t;
+  effort_grad_c.setZero(6 * m, dim);
+  effort_grad_t.setZero(m);
   minco.AddEnergyGradient(&effort_grad_c, &effort_grad_t);
   *grad_coefficients += config.weight_effort * effort_grad_c;
   *grad_durations += config.weight_effort * effort_grad_t;
   grad_durations->array() += config.weight_time;
+}
+
+// The monomial bases of orders 0, 1 and 2 at t, as MonomialBasis computes them (the same
+// products in the same order, so the same values), sharing the powers of t.
+void MonomialBases012(double t, Eigen::Matrix<double, 6, 1>* b0,
+                             Eigen::Matrix<double, 6, 1>* b1, Eigen::Matrix<double, 6, 1>* b2) {
+  double power[6];
+  power[0] = 1;
+  for (int n = 1; n < 6; ++n) power[n] = power[n - 1] * t;
+  for (int k = 0; k < 6; ++k) {
+    (*b0)(k) = power[k];
+    (*b1)(k) = k >= 1 ? static_cast<double>(k) * power[k - 1] : 0.0;
+    (*b2)(k) = k >= 2 ? static_cast<double>(k * (k - 1)) * power[k - 2] : 0.0;
+  }
 }
 
 }  // namespace
@@ -89,8 +106,8 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
       const double s = static_cast<double>(j) / samples;
       const double t = s * duration;
       const double weight = (j == 0 || j == samples) ? 0.5 * step : step;
-      const Eigen::Matrix<double, 6, 1> b0 = MonomialBasis(t, 0), b1 = MonomialBasis(t, 1),
-                                        b2 = MonomialBasis(t, 2);
+      Eigen::Matrix<double, 6, 1> b0, b1, b2;
+      MonomialBases012(t, &b0, &b1, &b2);
       const Vec pos = piece.transpose() * b0;
       const Vec vel = piece.transpose() * b1;
       const Vec acc = piece.transpose() * b2;

@@ -77,17 +77,22 @@ class Objective {
 
   InitialGuess Unpack(const Eigen::VectorXd& x) const {
     InitialGuess guess;
-    guess.waypoints = Eigen::Map<const Eigen::MatrixXd>(x.data(), problem_.dimension,
-                                                        problem_.piece_count - 1);
+    UnpackInto(x, &guess);
+    return guess;
+  }
+
+  // Unpack into `guess`, reusing its storage.
+  void UnpackInto(const Eigen::VectorXd& x, InitialGuess* guess) const {
+    guess->waypoints = Eigen::Map<const Eigen::MatrixXd>(x.data(), problem_.dimension,
+                                                         problem_.piece_count - 1);
     if (config_.optimize_durations) {
-      guess.durations_s.resize(problem_.piece_count);
+      guess->durations_s.resize(problem_.piece_count);
       for (int i = 0; i < problem_.piece_count; ++i) {
-        guess.durations_s(i) = config_.time_map.Duration(x(waypoint_count() + i));
+        guess->durations_s(i) = config_.time_map.Duration(x(waypoint_count() + i));
       }
     } else {
-      guess.durations_s = fixed_durations_s_;
+      guess->durations_s = fixed_durations_s_;
     }
-    return guess;
   }
 
   // Cost and gradient at x. A trial point with a non-finite cost or gradient (a line search
@@ -111,15 +116,16 @@ class Objective {
   }
 
   CostTerms EvaluateAt(const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
-    const InitialGuess params = Unpack(x);
-    minco_.SetParameters(params.waypoints, params.durations_s);
-    Eigen::MatrixXd grad_c;
-    Eigen::VectorXd grad_t_explicit;
+    // The buffers are members so that an evaluation allocates nothing once they have grown.
+    UnpackInto(x, &params_);
+    minco_.SetParameters(params_.waypoints, params_.durations_s);
+    Eigen::MatrixXd& grad_c = grad_c_;
+    Eigen::VectorXd& grad_t_explicit = grad_t_explicit_;
     const CostTerms terms = evaluator_.Evaluate(minco_, grad ? &grad_c : nullptr,
                                                 grad ? &grad_t_explicit : nullptr);
     if (!grad) return terms;
-    Eigen::MatrixXd grad_q;
-    Eigen::VectorXd grad_t;
+    Eigen::MatrixXd& grad_q = grad_q_;
+    Eigen::VectorXd& grad_t = grad_t_;
     minco_.PropagateGradient(grad_c, grad_t_explicit, &grad_q, &grad_t);
     grad->resize(x.size());
     grad->head(waypoint_count()) = Eigen::Map<const Eigen::VectorXd>(grad_q.data(),
@@ -163,6 +169,9 @@ class Objective {
   CostEvaluator evaluator_;
   Eigen::VectorXd fixed_durations_s_;
   Minco minco_;
+  InitialGuess params_;
+  Eigen::MatrixXd grad_c_, grad_q_;
+  Eigen::VectorXd grad_t_explicit_, grad_t_;
   int evaluations_ = 0;
   int non_finite_evaluations_ = 0;
   Eigen::VectorXd x0_, g0_;

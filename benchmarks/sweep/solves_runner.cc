@@ -1,5 +1,11 @@
 #include "benchmarks/sweep/solves_runner.h"
 
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -7,6 +13,7 @@
 #include "benchmarks/sweep/flight_runner.h"
 #include "common/error.h"
 #include "common/fnv1a.h"
+#include "common/summary_statistics.h"
 #include "mapping/occupancy_map.h"
 #include "sim/flight.h"
 
@@ -93,14 +100,80 @@ std::vector<RecordedProblem> RecordSourceFlight(const SweepConfig& config,
   return problems;
 }
 
+// What a solve gave, apart from its times: repeated solves of one problem must agree on it.
+bool SameOutcome(const PlanResult& a, const PlanResult& b) {
+  if (a.ok != b.ok || a.used_fallback != b.used_fallback || a.Iterations() != b.Iterations() ||
+      a.TotalIterations() != b.TotalIterations() || a.Evaluations() != b.Evaluations() ||
+      a.optimization.ok() != b.optimization.ok()) {
+    return false;
+  }
+  return !a.optimization.ok() ||
+         a.optimization.best().stats.final.total == b.optimization.best().stats.final.total;
+}
+
+// The spread of the timed repeats of one problem.
+struct RepeatSpread {
+  int repeats = 1;
+  bool identical = true;  // every repeat gave the same outcome
+  double total_min_ms = 0, total_max_ms = 0, total_cpu_min_ms = 0, total_cpu_max_ms = 0;
+};
+
+// `timing.warmup` untimed solves, then `timing.repeats` timed ones. The first timed solve's
+// result, with each time the median over the repeats.
+PlanResult TimedPlan(const Planner& planner, const Observation& obs, const SolveTiming& timing,
+                     RepeatSpread* spread) {
+  for (int w = 0; w < timing.warmup; ++w) planner.Plan(obs, Deadline::Never());
+  PlanResult first = planner.Plan(obs, Deadline::Never());
+  std::vector<double> init{first.init_wall_ms}, init_cpu{first.init_cpu_ms};
+  std::vector<double> opt{first.opt_wall_ms}, opt_cpu{first.opt_cpu_ms};
+  std::vector<double> total{first.total_wall_ms}, total_cpu{first.total_cpu_ms};
+  spread->repeats = timing.repeats;
+  for (int r = 1; r < timing.repeats; ++r) {
+    const PlanResult again = planner.Plan(obs, Deadline::Never());
+    spread->identical = spread->identical && SameOutcome(first, again);
+    init.push_back(again.init_wall_ms);
+    init_cpu.push_back(again.init_cpu_ms);
+    opt.push_back(again.opt_wall_ms);
+    opt_cpu.push_back(again.opt_cpu_ms);
+    total.push_back(again.total_wall_ms);
+    total_cpu.push_back(again.total_cpu_ms);
+  }
+  if (timing.repeats > 1) {
+    first.init_wall_ms = MedianOr(init, 0);
+    first.init_cpu_ms = MedianOr(init_cpu, 0);
+    first.opt_wall_ms = MedianOr(opt, 0);
+    first.opt_cpu_ms = MedianOr(opt_cpu, 0);
+    first.total_wall_ms = MedianOr(total, 0);
+    first.total_cpu_ms = MedianOr(total_cpu, 0);
+  }
+  spread->total_min_ms = *std::min_element(total.begin(), total.end());
+  spread->total_max_ms = *std::max_element(total.begin(), total.end());
+  spread->total_cpu_min_ms = *std::min_element(total_cpu.begin(), total_cpu.end());
+  spread->total_cpu_max_ms = *std::max_element(total_cpu.begin(), total_cpu.end());
+  return first;
+}
+
+// Pins the calling thread to `cpu` (timing.pin_cpu); throws naming the CPU when it cannot.
+void PinThisThread(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  const int error = pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+  if (error != 0) {
+    throw InputError("solves.timing.pin_cpu: cannot run on CPU " + std::to_string(cpu) + ": " +
+                     std::strerror(error));
+  }
+}
+
 nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
-                        RecordedProblem& problem, int index) {
+                        const SolveTiming& timing, RecordedProblem& problem, int index) {
   Observation obs = problem.obs;
   obs.depth = problem.depth.get();
   obs.map = problem.map.get();
   obs.previous = problem.previous.get();
   ApplyOptimizerSettings(planner.optimizer().config(), &obs);
-  const PlanResult plan = planner.Plan(obs, Deadline::Never());
+  RepeatSpread spread;
+  const PlanResult plan = TimedPlan(planner, obs, timing, &spread);
   nlohmann::json out = {{"index", index},
                         {"sim_time_s", problem.sim_time_s},
                         {"fingerprint", Fingerprint(obs)},
@@ -117,6 +190,14 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
                         {"opt_cpu_ms", plan.opt_cpu_ms},
                         {"total_ms", plan.total_wall_ms},
                         {"total_cpu_ms", plan.total_cpu_ms}};
+  if (!timing.is_default()) {
+    out["repeats"] = spread.repeats;
+    out["repeats_identical"] = spread.identical;
+    out["total_min_ms"] = spread.total_min_ms;
+    out["total_max_ms"] = spread.total_max_ms;
+    out["total_cpu_min_ms"] = spread.total_cpu_min_ms;
+    out["total_cpu_max_ms"] = spread.total_cpu_max_ms;
+  }
   if (plan.optimization.ok()) {
     const auto& best = plan.optimization.best();
     out["status"] = optimizer::ToString(best.stats.status);
@@ -184,6 +265,8 @@ RunFunction MakeSolvesRunFunction(const SweepConfig& config, const InitializerRe
     sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight);
   }
   return [&config, &registry, loaded](const RunSpec& spec) {
+    const SolveTiming& timing = config.solves.timing;
+    if (timing.pin_cpu >= 0) PinThisThread(timing.pin_cpu);
     const worlds::World world = WorldOfRun(spec, config.source, *loaded);
     nlohmann::json source;
     std::vector<RecordedProblem> problems =
@@ -195,7 +278,7 @@ RunFunction MakeSolvesRunFunction(const SweepConfig& config, const InitializerRe
     int accepted = 0;
     double iterations = 0, total_ms = 0, total_cpu_ms = 0;
     for (size_t i = 0; i < problems.size(); ++i) {
-      nlohmann::json one = SolveOne(planner, flight, problems[i], static_cast<int>(i));
+      nlohmann::json one = SolveOne(planner, flight, timing, problems[i], static_cast<int>(i));
       accepted += one["accepted"].get<bool>() ? 1 : 0;
       iterations += one["iterations"].get<double>();
       total_ms += one["total_ms"].get<double>();

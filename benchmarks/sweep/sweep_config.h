@@ -69,10 +69,27 @@ struct PlannerSpec {
 
 // The "solves" section (experiment "solves" only): which planner flies the source flights whose
 // replanning problems every planner then solves, and how many of each flight's problems.
+// How a solves sweep times its solves (docs/formats.md). The defaults time each problem once, as
+// it comes; a timing study repeats it on one pinned core after untimed warm-up solves.
+struct SolveTiming {
+  int repeats = 1;   // timed solves of each problem; the record holds their median times
+  int warmup = 0;    // untimed solves of each problem before the timed ones
+  int pin_cpu = -1;  // >= 0: the run's thread runs on this CPU only (needs --jobs 1)
+
+  bool is_default() const { return repeats == 1 && warmup == 0 && pin_cpu == -1; }
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("repeats", &repeats, AtLeast{1});
+    a->Visit("warmup", &warmup, AtLeast{0});
+    a->Visit("pin_cpu", &pin_cpu, AtLeast{-1});
+  }
+};
+
 struct SolvesSpec {
   PlannerSpec source_planner{"multistart", "multistart", nlohmann::json::object(),
                              nlohmann::json::object()};
   int max_problems_per_flight = 0;  // 0: all; else the first this many
+  SolveTiming timing;  // written only when not the default, so older sweeps keep their hash
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -81,6 +98,7 @@ struct SolvesSpec {
     }
     a->Visit("source_planner", &source_planner);
     a->Visit("max_problems_per_flight", &max_problems_per_flight, AtLeast{0});
+    if (Archive::kReading || !timing.is_default()) a->Visit("timing", &timing);
   }
 };
 

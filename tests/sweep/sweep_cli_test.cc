@@ -311,4 +311,48 @@ TEST(SolvesSweepCliTest, PlannersSolveTheSameProblemsAndJobsDoNotMatter) {
   EXPECT_NE(text.find("| short.world | astar | 8 |"), std::string::npos) << text;
 }
 
+// The timing protocol (solves.timing): warm-up and repeated solves on one pinned CPU give the
+// same results as one solve each, record the median times with their spread, and need --jobs 1.
+TEST(SolvesSweepCliTest, RepeatedPinnedTimingKeepsTheResults) {
+  WriteInputs();
+  nlohmann::json config = nlohmann::json::parse(std::ifstream(kDir + "/solves.json"));
+  config["planners"] = {"uniform", "astar"};
+  std::ofstream(kDir + "/untimed.json") << config.dump();
+  config["solves"]["timing"] = {{"repeats", 3}, {"warmup", 1}, {"pin_cpu", 0}};
+  std::ofstream(kDir + "/timed.json") << config.dump();
+  for (const char* dir : {"/untimed", "/timed"}) std::filesystem::remove_all(kDir + dir);
+  ASSERT_EQ(RunCli("sweep " + kDir + "/untimed.json --out " + kDir + "/untimed"), 0);
+  EXPECT_NE(RunCli("sweep " + kDir + "/timed.json --out " + kDir + "/timed --jobs 2"), 0);
+  ASSERT_EQ(RunCli("sweep " + kDir + "/timed.json --out " + kDir + "/timed --jobs 1"), 0);
+  // Results by (world seed, planner): the timed sweep has its own config hash and run keys.
+  auto load = [](const std::string& dir, bool timed) {
+    std::map<std::string, nlohmann::json> out;
+    std::ifstream in(dir + "/runs.jsonl");
+    std::string line;
+    while (std::getline(in, line)) {
+      nlohmann::json record = nlohmann::json::parse(line);
+      for (auto& p : record["problems"]) {
+        if (timed) {
+          EXPECT_EQ(p["repeats"], 3);
+          EXPECT_EQ(p["repeats_identical"], true);
+          EXPECT_LE(p["total_min_ms"].get<double>(), p["total_ms"].get<double>());
+          EXPECT_LE(p["total_ms"].get<double>(), p["total_max_ms"].get<double>());
+          for (const char* key : {"repeats", "repeats_identical"}) p.erase(key);
+        } else {
+          EXPECT_FALSE(p.contains("repeats"));
+        }
+      }
+      const std::string id = std::to_string(record["world_seed"].get<int>()) + "|" +
+                             record["planner"].get<std::string>();
+      nlohmann::json results = warmstart::sweep::SolvesWithoutTimings(record);
+      for (const char* key : {"key", "config_hash", "config"}) results.erase(key);
+      out.emplace(id, results);
+    }
+    return out;
+  };
+  const auto untimed = load(kDir + "/untimed", false);
+  ASSERT_EQ(untimed.size(), 4u);  // 2 worlds x 2 planners
+  EXPECT_EQ(load(kDir + "/timed", true), untimed);
+}
+
 }  // namespace
