@@ -18,6 +18,15 @@ class MapView {
   // `gradient` is not null it receives d(distance)/d(p), the gradient of the same interpolant
   // that gives the distance. Outside bounds() the distance is that of the nearest point inside.
   virtual double Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const = 0;
+  // Distance at `count` points into distances[0..count), and, when `gradients` is not null,
+  // each gradient: exactly what `count` calls of Distance give. Maps override it to answer a
+  // batch (the optimizer's samples of one piece) without a virtual call a point.
+  virtual void Distances(const Eigen::Vector3d* points, int count, double* distances,
+                         Eigen::Vector3d* gradients) const {
+    for (int k = 0; k < count; ++k) {
+      distances[k] = Distance(points[k], gradients != nullptr ? &gradients[k] : nullptr);
+    }
+  }
   virtual Occupancy At(const Eigen::Vector3d& p) const = 0;
   virtual AlignedBox bounds() const = 0;
   virtual double resolution() const = 0;  // m per cell

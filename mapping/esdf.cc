@@ -342,7 +342,7 @@ CellBox EsdfMap::RecomputeDistances(const CellBox& changed) {
   return write;
 }
 
-double EsdfMap::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+inline double EsdfMap::Interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
   const float* d = distance_m_.data();
   const AxisSample sx =
       Sample(p.x() * inv_resolution_ - inv_origin_.x(), geometry_.size_cells.x(), 1);
@@ -380,6 +380,17 @@ double EsdfMap::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) co
         (b1 - b0) * inv_resolution_ * sz.active;
   }
   return b0 + tz * (b1 - b0);
+}
+
+double EsdfMap::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  return Interpolate(p, gradient);
+}
+
+void EsdfMap::Distances(const Eigen::Vector3d* points, int count, double* distances,
+                        Eigen::Vector3d* gradients) const {
+  for (int k = 0; k < count; ++k) {
+    distances[k] = Interpolate(points[k], gradients != nullptr ? &gradients[k] : nullptr);
+  }
 }
 
 Occupancy EsdfMap::At(const Eigen::Vector3d& p) const {

@@ -113,6 +113,8 @@ class EsdfMap : public MapView {
           EsdfOptions options);
 
   double Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const override;
+  void Distances(const Eigen::Vector3d* points, int count, double* distances,
+                 Eigen::Vector3d* gradients) const override;
   Occupancy At(const Eigen::Vector3d& p) const override;
   AlignedBox bounds() const override { return bounds_; }
   double resolution() const override { return geometry_.resolution_m; }
@@ -137,6 +139,8 @@ class EsdfMap : public MapView {
   CellBox RecomputeDistances(const CellBox& changed);
 
  private:
+  // The interpolation behind Distance and Distances.
+  double Interpolate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const;
   void Init();
 
   GridGeometry geometry_;

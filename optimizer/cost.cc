@@ -1,5 +1,7 @@
 #include "optimizer/cost.h"
 
+#include <vector>
+
 #include "common/trajectory.h"
 
 namespace warmstart::optimizer {
@@ -48,16 +50,31 @@ void AddEffortAndTimeGradient(const Minco& minco, const CostConfig& config, int 
 
 // The monomial bases of orders 0, 1 and 2 at t, as MonomialBasis computes them (the same
 // products in the same order, so the same values), sharing the powers of t.
-void MonomialBases012(double t, Eigen::Matrix<double, 6, 1>* b0,
+inline void MonomialBases012(double t, Eigen::Matrix<double, 6, 1>* b0,
                              Eigen::Matrix<double, 6, 1>* b1, Eigen::Matrix<double, 6, 1>* b2) {
-  double power[6];
-  power[0] = 1;
-  for (int n = 1; n < 6; ++n) power[n] = power[n - 1] * t;
-  for (int k = 0; k < 6; ++k) {
-    (*b0)(k) = power[k];
-    (*b1)(k) = k >= 1 ? static_cast<double>(k) * power[k - 1] : 0.0;
-    (*b2)(k) = k >= 2 ? static_cast<double>(k * (k - 1)) * power[k - 2] : 0.0;
-  }
+  const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
+  *b0 << 1.0, t, t2, t3, t4, t5;
+  *b1 << 0.0, 1.0, 2.0 * t, 3.0 * t2, 4.0 * t3, 5.0 * t4;
+  *b2 << 0.0, 0.0, 2.0, 6.0 * t, 12.0 * t2, 20.0 * t3;
+}
+
+// Column d of P^T b for one piece's coefficients P (6 x D): the six products summed as
+// (c0 + c2 + c4) + (c1 + c3 + c5), in that order. This is the order in which Eigen's
+// matrix-vector product on two-wide packets (SSE2, the build's target) sums them, so the
+// fixed-size path gives the same values as the general product it replaces.
+template <int kDim>
+inline double PieceDot(const Eigen::Matrix<double, 6, kDim>& p, int d,
+                       const Eigen::Matrix<double, 6, 1>& b) {
+  return (p(0, d) * b(0) + p(2, d) * b(2) + p(4, d) * b(4)) +
+         (p(1, d) * b(1) + p(3, d) * b(3) + p(5, d) * b(5));
+}
+
+template <int kDim>
+inline Eigen::Matrix<double, kDim, 1> PieceValue(const Eigen::Matrix<double, 6, kDim>& p,
+                                                 const Eigen::Matrix<double, 6, 1>& b) {
+  Eigen::Matrix<double, kDim, 1> v;
+  for (int d = 0; d < kDim; ++d) v(d) = PieceDot<kDim>(p, d, b);
+  return v;
 }
 
 }  // namespace
@@ -84,6 +101,44 @@ CostTerms CostEvaluator::EvaluateFixed(const Minco& minco, Eigen::MatrixXd* grad
   return terms;
 }
 
+namespace {
+
+// What the sample loop keeps of one sample between computing its state and using the map's
+// distance there.
+template <int kDim>
+struct PieceSample {
+  Eigen::Matrix<double, 6, 1> b0, b1, b2;  // monomial bases of orders 0, 1, 2 at its time
+  Eigen::Matrix<double, kDim, 1> vel, acc;
+};
+
+// Per-thread buffers of the sample loop for `intervals` sub-intervals a piece, reused while
+// that count stays; `fractions` holds the sample times as fractions j / intervals of a piece.
+template <int kDim>
+struct SampleBuffers {
+  int intervals = -1;
+  std::vector<double> fractions;
+  std::vector<PieceSample<kDim>> samples;
+  std::vector<Eigen::Vector3d> points, gradients;
+  std::vector<double> distances;
+
+  static SampleBuffers& ForThread(int intervals) {
+    thread_local SampleBuffers buffers;
+    if (buffers.intervals != intervals) {
+      const int count = intervals + 1;
+      buffers.intervals = intervals;
+      buffers.fractions.resize(count);
+      for (int j = 0; j < count; ++j) buffers.fractions[j] = static_cast<double>(j) / intervals;
+      buffers.samples.resize(count);
+      buffers.points.resize(count);
+      buffers.gradients.resize(count);
+      buffers.distances.resize(count);
+    }
+    return buffers;
+  }
+};
+
+}  // namespace
+
 template <int kDim>
 void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
                                     Eigen::MatrixXd* grad_coefficients,
@@ -95,27 +150,38 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
   const double v_max_sq = config_.max_speed_mps * config_.max_speed_mps;
   const double a_max_sq = config_.max_acceleration_mps2 * config_.max_acceleration_mps2;
   const auto& coefficients = minco.coefficients();
-  Eigen::Vector3d point = Eigen::Vector3d::Constant(altitude_m_);
-  Eigen::Vector3d distance_gradient;
+  SampleBuffers<kDim>& buffers = SampleBuffers<kDim>::ForThread(samples);
 
   for (int i = 0; i < m; ++i) {
     const double duration = minco.durations_s()(i);
-    const auto piece = coefficients.middleRows(6 * i, 6);
+    const Eigen::Matrix<double, 6, kDim> piece = coefficients.middleRows(6 * i, 6);
+    // The states at the piece's samples, then the map's distances there in one query.
+    for (int j = 0; j <= samples; ++j) {
+      const double t = buffers.fractions[j] * duration;
+      PieceSample<kDim>& sample = buffers.samples[j];
+      MonomialBases012(t, &sample.b0, &sample.b1, &sample.b2);
+      Eigen::Vector3d& point = buffers.points[j];
+      point = Eigen::Vector3d::Constant(altitude_m_);
+      point.head<kDim>() = PieceValue<kDim>(piece, sample.b0);
+      sample.vel = PieceValue<kDim>(piece, sample.b1);
+      sample.acc = PieceValue<kDim>(piece, sample.b2);
+    }
+    map_->Distances(buffers.points.data(), samples + 1, buffers.distances.data(),
+                    want_gradient ? buffers.gradients.data() : nullptr);
+    // The piece's rows of the coefficient gradient: only its own samples add to them, so they
+    // are summed here and stored once.
+    Eigen::Matrix<double, 6, kDim> piece_gradient = Eigen::Matrix<double, 6, kDim>::Zero();
+    bool piece_gradient_used = false;
     const double step = duration / samples;
     for (int j = 0; j <= samples; ++j) {
-      const double s = static_cast<double>(j) / samples;
+      const PieceSample<kDim>& sample = buffers.samples[j];
+      const Vec& vel = sample.vel;
+      const Vec& acc = sample.acc;
+      const double s = buffers.fractions[j];
       const double t = s * duration;
       const double weight = (j == 0 || j == samples) ? 0.5 * step : step;
-      Eigen::Matrix<double, 6, 1> b0, b1, b2;
-      MonomialBases012(t, &b0, &b1, &b2);
-      const Vec pos = piece.transpose() * b0;
-      const Vec vel = piece.transpose() * b1;
-      const Vec acc = piece.transpose() * b2;
-
-      point.head<kDim>() = pos;
-      const double distance = map_->Distance(point, want_gradient ? &distance_gradient : nullptr);
       double d_obstacle;
-      const double obstacle = Penalty(config_.safe_distance_m - distance, &d_obstacle);
+      const double obstacle = Penalty(config_.safe_distance_m - buffers.distances[j], &d_obstacle);
       double d_speed;
       const double speed = Penalty(vel.squaredNorm() - v_max_sq, &d_speed);
       double d_accel = 0, accel = 0;
@@ -132,20 +198,22 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
           config_.weight_obstacle * obstacle + config_.weight_dynamics * dynamics;
       if (integrand == 0) continue;
       const Vec grad_pos =
-          -config_.weight_obstacle * d_obstacle * distance_gradient.head<kDim>();
+          -config_.weight_obstacle * d_obstacle * buffers.gradients[j].template head<kDim>();
       const Vec grad_vel = config_.weight_dynamics * d_speed * 2.0 * vel;
       const Vec grad_acc = config_.weight_dynamics * d_accel * 2.0 * acc;
-      grad_coefficients->middleRows(6 * i, 6) +=
-          weight * (b0 * grad_pos.transpose() + b1 * grad_vel.transpose() +
-                    b2 * grad_acc.transpose());
+      piece_gradient += weight * (sample.b0 * grad_pos.transpose() +
+                                  sample.b1 * grad_vel.transpose() +
+                                  sample.b2 * grad_acc.transpose());
+      piece_gradient_used = true;
       // The sample time t = s T_i moves with T_i, and so does the trapezoid weight.
       double time_derivative = grad_pos.dot(vel) + grad_vel.dot(acc);
       if (d_accel != 0) {
-        const Vec jerk = piece.transpose() * MonomialBasis(t, 3);
+        const Vec jerk = PieceValue<kDim>(piece, MonomialBasis(t, 3));
         time_derivative += grad_acc.dot(jerk);
       }
       (*grad_durations)(i) += integrand * weight / duration + weight * s * time_derivative;
     }
+    if (piece_gradient_used) grad_coefficients->middleRows(6 * i, 6) = piece_gradient;
   }
 }
 

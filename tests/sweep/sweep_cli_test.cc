@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "benchmarks/sweep/solves_runner.h"
+#include "common/fnv1a.h"
 #include "sim/flight.h"
 
 namespace {
@@ -235,10 +236,13 @@ TEST(IsolatedSweepCliTest, CrashesAndHangsAreRecordedAndTheSweepGoesOn) {
       0);
 }
 
-// The shipped quick sweep, re-run, gives the committed out/quick records (timings aside): a
-// refactor that changes no behaviour leaves them byte-identical, and a change that alters
-// results shows here until out/quick (scripts/reproduce-paper.sh) is regenerated with it.
-TEST(QuickSweepTest, RecordsMatchTheCommittedOutQuick) {
+// The shipped quick sweep, re-run, gives the records digested in tests/sweep/quick-sweep.digest
+// (one line per run: its key and the FNV-1a 64 of its record without the wall-clock fields, as
+// nlohmann::json dumps it). A refactor that changes no behaviour leaves every line as it is; a
+// change that alters results shows here, and the digest is rewritten with
+//   WARMSTART_WRITE_QUICK_DIGEST=tests/sweep/quick-sweep.digest ctest -R QuickSweep
+// in the same change that regenerates reports/paper/.
+TEST(QuickSweepTest, RecordsMatchTheCommittedDigest) {
 #if defined(WARMSTART_SANITIZED) || defined(WARMSTART_THREAD_SANITIZED)
   GTEST_SKIP() << "27 flights under a sanitizer take minutes; the normal build checks this";
 #endif
@@ -249,16 +253,25 @@ TEST(QuickSweepTest, RecordsMatchTheCommittedOutQuick) {
   ASSERT_EQ(RunCli("sweep " + source + "/benchmarks/configs/quick.json --out " + kDir +
                    "/quick --jobs 2"),
             0);
-  const auto committed = Records(source + "/out/quick");
-  const auto rerun = Records(kDir + "/quick");
+  std::map<std::string, std::string> rerun;  // key -> digest
+  for (const auto& [key, record] : Records(kDir + "/quick")) {
+    rerun[key] = warmstart::Hex16(warmstart::Fnv1a64(record.dump()));
+  }
+  if (const char* out = std::getenv("WARMSTART_WRITE_QUICK_DIGEST")) {
+    std::ofstream digest(std::string(out[0] == '/' ? "" : source + "/") + out);
+    for (const auto& [key, hash] : rerun) digest << key << " " << hash << "\n";
+    GTEST_SKIP() << "wrote the digest to " << out;
+  }
+  std::map<std::string, std::string> committed;
+  std::ifstream digest(source + "/tests/sweep/quick-sweep.digest");
+  std::string key, hash;
+  while (digest >> key >> hash) committed[key] = hash;
   ASSERT_EQ(committed.size(), 27u);  // 3 scenes x 3 world seeds x 3 planners
-  ASSERT_EQ(rerun.size(), committed.size());
-  for (const auto& [key, record] : committed) {
-    const auto it = rerun.find(key);
-    ASSERT_NE(it, rerun.end()) << "run " << key << " is missing from the re-run";
-    EXPECT_EQ(it->second.dump(), record.dump())
-        << "run " << key << " differs from out/quick: "
-        << nlohmann::json::diff(record, it->second).dump().substr(0, 2000);
+  EXPECT_EQ(rerun.size(), committed.size());
+  for (const auto& [run, expected] : committed) {
+    const auto it = rerun.find(run);
+    ASSERT_NE(it, rerun.end()) << "run " << run << " is missing from the re-run";
+    EXPECT_EQ(it->second, expected) << "run " << run << " gives another record than committed";
   }
 }
 
