@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/summary_statistics.h"
 #include "reports/number_format.h"
 #include "reports/statistics.h"
 
@@ -398,6 +399,11 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
       s.lateral_offset_m = NumberAt(p, "lateral_offset_m");
       s.guess_lateral_offset_m = NumberAt(p, "guess_lateral_offset_m");
       if (p.contains("path")) s.path = p["path"].get<std::vector<std::vector<double>>>();
+      if (p.contains("repeats")) {
+        s.repeats = p.value("repeats", 1);
+        s.total_min_ms = NumberAt(p, "total_min_ms");
+        s.total_max_ms = NumberAt(p, "total_max_ms");
+      }
       auto [it, inserted] = fingerprints.emplace(s.pair_key, s.fingerprint);
       if (!inserted && it->second != s.fingerprint) {
         throw InputError("solves tables: problem " + s.pair_key + " differs between planners "
@@ -410,6 +416,49 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
   if (out.empty()) throw InputError("solves tables: no solved problems in the records");
   return out;
 }
+
+std::vector<TimingSpread> TimingSpreads(const std::vector<SolvedProblem>& problems) {
+  std::map<std::string, std::vector<double>> spreads;  // planner -> per-problem relative spread
+  std::map<std::string, int> repeats;
+  for (const auto& p : problems) {
+    if (p.repeats <= 1 || !(p.total_ms > 0)) continue;
+    spreads[p.planner].push_back((p.total_max_ms - p.total_min_ms) / p.total_ms);
+    repeats[p.planner] = p.repeats;
+  }
+  std::vector<TimingSpread> out;
+  for (auto& [planner, values] : spreads) {
+    std::sort(values.begin(), values.end());
+    TimingSpread t;
+    t.planner = planner;
+    t.problems = static_cast<int>(values.size());
+    t.repeats = repeats[planner];
+    t.median_relative_spread = MedianOr(values, kNaN);
+    t.p90_relative_spread = values[std::min(values.size() - 1, values.size() * 9 / 10)];
+    out.push_back(t);
+  }
+  return out;
+}
+
+namespace {
+
+// The timing-spread section of the solves Markdown; empty without timed repeats.
+std::string TimingSpreadMarkdown(const std::vector<SolvedProblem>& problems) {
+  const std::vector<TimingSpread> spreads = TimingSpreads(problems);
+  if (spreads.empty()) return "";
+  std::ostringstream s;
+  s << "\n| Planner | Problems | Timed repeats | Run-to-run spread of total time, median | "
+       "90th percentile |\n|---|---:|---:|---:|---:|\n";
+  for (const auto& t : spreads) {
+    s << "| " << t.planner << " | " << t.problems << " | " << t.repeats << " | "
+      << Fixed(100 * t.median_relative_spread, 1) << "% | " << Fixed(100 * t.p90_relative_spread, 1)
+      << "% |\n";
+  }
+  s << "\nSpread: per problem, (slowest - fastest) / median of the timed repeats' total wall "
+       "time (solves.timing); a change in mean total time well inside it is not resolvable.\n";
+  return s.str();
+}
+
+}  // namespace
 
 std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const SolvesOptions& options) {
   const auto cells = BuildCells(problems, options);
@@ -455,6 +504,7 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
        "Changes are paired over the same problems: mean(planner) / mean(reference) - 1, paired "
        "bootstrap 95% interval, Wilcoxon signed-rank p; the primary rows pair the problems "
        "both planners solved acceptably, the secondary rows all problems.\n";
+  s << TimingSpreadMarkdown(problems);
   return s.str();
 }
 
@@ -493,8 +543,22 @@ nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const Solv
                      {"opt_time_vs_reference_all", PairedJson(c.opt_time_vs_reference_all)},
                      {"cost_vs_cost_reference", PairedJson(c.cost_vs_cost_reference)}});
   }
-  return {{"reference", options.reference}, {"cost_reference", options.cost_reference},
-          {"cells", cells}};
+  nlohmann::json out = {{"reference", options.reference},
+                        {"cost_reference", options.cost_reference},
+                        {"cells", cells}};
+  const std::vector<TimingSpread> spreads = TimingSpreads(problems);
+  if (!spreads.empty()) {
+    nlohmann::json timing = nlohmann::json::array();
+    for (const auto& t : spreads) {
+      timing.push_back({{"planner", t.planner},
+                        {"problems", t.problems},
+                        {"repeats", t.repeats},
+                        {"median_relative_spread", JsonNumber(t.median_relative_spread)},
+                        {"p90_relative_spread", JsonNumber(t.p90_relative_spread)}});
+    }
+    out["timing_spread"] = timing;
+  }
+  return out;
 }
 
 std::string CasesMarkdown(const std::vector<SolvedProblem>& problems, const CasesOptions& options) {

@@ -3,6 +3,7 @@
 // Tables of "solves" sweeps (warmstart.solves/1 records: the replanning problems of recorded
 // flights, each solved by every planner; see benchmarks/sweep/solves_runner.h).
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,23 @@ struct SolvedProblem {
   double total_iterations = 0, evaluations = 0, attempts = 0, opt_ms = 0;
   double lateral_offset_m = 0, guess_lateral_offset_m = 0;
   std::vector<std::vector<double>> path;  // the result sampled at evenly spaced times
+  // Under the timing protocol (solves.timing): timed repeats, and the least and greatest total
+  // wall time among them (total_ms is then their median). 1 and NaN without it.
+  int repeats = 1;
+  double total_min_ms = std::numeric_limits<double>::quiet_NaN();
+  double total_max_ms = std::numeric_limits<double>::quiet_NaN();
 };
+
+// The run-to-run spread of one planner's timed repeats: per problem (max - min) / median of the
+// total wall time, summarised over the problems by its median and 90th percentile. A difference
+// in mean total time well below that spread cannot be read from the data. Planners without
+// repeats are absent.
+struct TimingSpread {
+  std::string planner;
+  int problems = 0, repeats = 0;
+  double median_relative_spread = 0, p90_relative_spread = 0;
+};
+std::vector<TimingSpread> TimingSpreads(const std::vector<SolvedProblem>& problems);
 
 // Every problem of every record. A problem solved by two planners under the same pair key
 // (scene, seeds, index) must have the same fingerprint: else an InputError (not the same

@@ -2,9 +2,10 @@
 // of the paper problem (M = 3, D = 2, 32 samples a piece, uniform guess).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <random>
 
-#include "initializers/uniform_initializer.h"
+#include "planning/guess_shapes.h"
 #include "optimizer/minco.h"
 #include "optimizer/optimizer.h"
 #include "worlds/known_map.h"
@@ -63,19 +64,27 @@ void BM_SolvePaperProblemPoles(benchmark::State& state) {
     Observation obs;
     obs.start = p.start;
     obs.target = p.target;
-    guesses.push_back(UniformInitializer().Guess(obs));
+    guesses.push_back(UniformGuess(obs));
   }
   size_t i = 0;
-  int64_t iterations = 0;
+  int64_t iterations = 0, evaluations = 0, first_line_search = 0;
   for (auto _ : state) {
     const size_t k = i++ % problems.size();
     const auto result = solver.Solve(problems[k], guesses[k]);
     iterations += result.stats.iterations;
+    evaluations += result.stats.evaluations;
+    first_line_search += result.stats.first_line_search_evaluations;
     benchmark::DoNotOptimize(result.stats.final.total);
   }
   state.counters["problems"] = static_cast<double>(problems.size());
   state.counters["mean_iterations"] =
       benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+  // Cost evaluations per L-BFGS iteration (1 + the line search's extra trial points), and the
+  // trial points of the first line search, whose first step is always of length 1.
+  state.counters["evaluations_per_iteration"] =
+      static_cast<double>(evaluations) / static_cast<double>(std::max<int64_t>(1, iterations));
+  state.counters["first_line_search_evaluations"] =
+      benchmark::Counter(static_cast<double>(first_line_search), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_SolvePaperProblemPoles)->Unit(benchmark::kMicrosecond)->Repetitions(5)
     ->ReportAggregatesOnly(true);

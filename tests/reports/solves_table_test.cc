@@ -76,6 +76,34 @@ TEST(SolvesTableTest, MeansAndPairedChangesByHand) {
   EXPECT_THAT(md, HasSubstr("| poles | N (all problems, secondary) | -50.0%"));
 }
 
+// Timed repeats (solves.timing) give a spread section; untimed records give none.
+TEST(SolvesTableTest, TimedRepeatsReportTheirRunToRunSpread) {
+  auto timed = [](nlohmann::json p, double min_ms, double max_ms) {
+    p["repeats"] = 5;
+    p["total_min_ms"] = min_ms;
+    p["total_max_ms"] = max_ms;
+    return p;
+  };
+  // U: spreads (0.22 - 0.18) / 0.2 = 0.2 and (0.42 - 0.38) / 0.4 = 0.1.
+  const std::vector<nlohmann::json> runs = {
+      Record("U", "uniform", {timed(Problem(0, 20, 0.2, 10, true, 0), 0.18, 0.22),
+                              timed(Problem(1, 30, 0.4, 20, true, 0), 0.38, 0.42)}),
+      Record("N", "neural", {Problem(0, 10, 0.1, 10, true, 0), Problem(1, 15, 0.2, 12, true, 0)})};
+  const auto problems = FlattenSolves(runs);
+  const std::vector<TimingSpread> spreads = TimingSpreads(problems);
+  ASSERT_EQ(spreads.size(), 1u);  // N has no repeats
+  EXPECT_EQ(spreads[0].planner, "U");
+  EXPECT_EQ(spreads[0].repeats, 5);
+  EXPECT_NEAR(spreads[0].median_relative_spread, 0.15, 1e-12);
+  EXPECT_NEAR(spreads[0].p90_relative_spread, 0.2, 1e-12);
+  EXPECT_THAT(SolvesMarkdown(problems, {"U", ""}), HasSubstr("| U | 2 | 5 | 15.0% | 20.0% |"));
+  EXPECT_EQ(SolvesJson(problems, {"U", ""})["timing_spread"][0]["repeats"], 5);
+  const auto untimed = FlattenSolves({runs[1]});
+  EXPECT_TRUE(TimingSpreads(untimed).empty());
+  EXPECT_EQ(SolvesMarkdown(untimed, {"", ""}).find("Run-to-run"), std::string::npos);
+  EXPECT_FALSE(SolvesJson(untimed, {"", ""}).contains("timing_spread"));
+}
+
 TEST(SolvesTableTest, ProblemsThatDifferBetweenPlannersAreAnError) {
   const std::vector<nlohmann::json> runs = {
       Record("U", "uniform", {Problem(0, 20, 0.2, 10, true, 0, "aaaa")}),
