@@ -11,6 +11,7 @@
 #include "common/json_reader.h"
 #include "learning/dataset.h"
 #include "sim/flight_config.h"
+#include "learning/torch_library.h"
 #include "learning/trainer.h"
 
 namespace warmstart::apps {
@@ -120,7 +121,7 @@ void RunTrain(const TrainOptions& opt, const std::string& command_line) {
               config.model.encoder.c_str(), config.epochs, config.batch_size,
               config.learning_rate, config.lr_schedule.c_str(),
               static_cast<unsigned long long>(config.seed));
-  const learning::TrainResult result = learning::Train(
+  const learning::TrainResult result = learning::LoadTorchLibrary().train(
       samples, data.meta(), config, opt.out,
       [](const learning::EpochStats& e) {
         std::printf("epoch %3d  train %.5f  val %.5f  lr %.2e  %.2f s%s\n", e.epoch, e.train_loss,

@@ -1,27 +1,36 @@
-# warmstart_learning: the dataset format, the model's config and normalisation, the Eigen
-# inference path (no libtorch).
+# warmstart_learning: the dataset format, the model's config and normalisation, the model card,
+# the registry entries of the neural initializers and the loader of the network library
+# (no libtorch).
 add_library(warmstart_learning
   dataset.cc
   fast_net.cc
+  model_card.cc
   model_config.cc
 )
-target_link_libraries(warmstart_learning PUBLIC warmstart_planning warmstart_common)
+target_link_libraries(warmstart_learning PUBLIC warmstart_planning warmstart_common
+                      PRIVATE ${CMAKE_DL_LIBS})
 
 # warmstart_learning_torch: the NEO network, training, inference and the `neural` and
-# `neural-raw` initializers. The only library that compiles <torch/torch.h> (model.cc,
-# trainer.cc); its headers carry no torch types. Without libtorch the two initializers are
-# registered as unavailable (neural_initializer_unavailable.cc).
+# `neural-raw` initializers; the only library that compiles <torch/torch.h> (model.cc,
+# trainer.cc), and its headers carry no torch types. A shared library that the CLI opens only
+# when it needs it (learning/torch_library.h); tests and benchmarks link it. Without libtorch the
+# two initializers are registered as unavailable (neural_initializer_unavailable.cc).
 find_package(Torch QUIET)
 if(Torch_FOUND)
-  add_library(warmstart_learning_torch
+  add_library(warmstart_learning_torch SHARED
     model.cc
     neural_initializer.cc
+    torch_library_entry.cc
     trainer.cc
   )
   target_link_libraries(warmstart_learning_torch PUBLIC warmstart_learning
                         PRIVATE ${TORCH_LIBRARIES})
   set_source_files_properties(neural_initializer.cc PROPERTIES
     COMPILE_DEFINITIONS "WARMSTART_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  target_sources(warmstart_learning PRIVATE neural_initializer_info.cc torch_library.cc)
+  set_source_files_properties(torch_library.cc PROPERTIES COMPILE_DEFINITIONS
+    "WARMSTART_TORCH_LIBRARY_BUILD_PATH=\"$<TARGET_FILE:warmstart_learning_torch>\"")
+  install(TARGETS warmstart_learning_torch LIBRARY DESTINATION lib)
 else()
   target_sources(warmstart_learning PRIVATE neural_initializer_unavailable.cc)
 endif()

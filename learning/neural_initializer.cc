@@ -8,7 +8,6 @@
 #include "learning/dataset.h"
 #include "learning/model.h"
 #include "planning/guess_shapes.h"
-#include "planning/initializer_info.h"
 
 namespace warmstart {
 namespace {
@@ -87,18 +86,6 @@ InitResult NeuralInitializer::Initialize(const Observation& obs, const Deadline&
   }
   result.status = InitStatus::kOk;
   return result;
-}
-
-InitializerInfo NeuralInitializerInfo() {
-  return MakeInitializerInfo<NeuralConfig, NeuralInitializer>(
-      "neural", "Paper NEO: network-predicted (Q, T) from depth + inertial state, then optimized");
-}
-
-InitializerInfo NeuralRawInitializerInfo() {
-  InitializerInfo info = MakeInitializerInfo<NeuralConfig, NeuralInitializer>(
-      "neural-raw", "NN-only planner: the network's (Q, T) flown as predicted, not optimized");
-  info.optimize_candidates = false;
-  return info;
 }
 
 }  // namespace warmstart
