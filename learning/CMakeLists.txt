@@ -6,6 +6,8 @@ add_library(warmstart_learning
   fast_net.cc
   model_card.cc
   model_config.cc
+  neural_initializer_info.cc
+  torch_library.cc
 )
 target_link_libraries(warmstart_learning PUBLIC warmstart_planning warmstart_common
                       PRIVATE ${CMAKE_DL_LIBS})
@@ -14,7 +16,7 @@ target_link_libraries(warmstart_learning PUBLIC warmstart_planning warmstart_com
 # `neural-raw` initializers; the only library that compiles <torch/torch.h> (model.cc,
 # trainer.cc), and its headers carry no torch types. A shared library that the CLI opens only
 # when it needs it (learning/torch_library.h); tests and benchmarks link it. Without libtorch the
-# two initializers are registered as unavailable (neural_initializer_unavailable.cc).
+# two initializers are registered as unavailable (neural_initializer_info.cc).
 find_package(Torch QUIET)
 if(Torch_FOUND)
   add_library(warmstart_learning_torch SHARED
@@ -27,10 +29,9 @@ if(Torch_FOUND)
                         PRIVATE ${TORCH_LIBRARIES})
   set_source_files_properties(neural_initializer.cc PROPERTIES
     COMPILE_DEFINITIONS "WARMSTART_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
-  target_sources(warmstart_learning PRIVATE neural_initializer_info.cc torch_library.cc)
   set_source_files_properties(torch_library.cc PROPERTIES COMPILE_DEFINITIONS
     "WARMSTART_TORCH_LIBRARY_BUILD_PATH=\"$<TARGET_FILE:warmstart_learning_torch>\"")
+  set_source_files_properties(neural_initializer_info.cc PROPERTIES COMPILE_DEFINITIONS
+    WARMSTART_WITH_TORCH=1)
   install(TARGETS warmstart_learning_torch LIBRARY DESTINATION lib)
-else()
-  target_sources(warmstart_learning PRIVATE neural_initializer_unavailable.cc)
 endif()

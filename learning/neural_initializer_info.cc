@@ -1,6 +1,7 @@
 // The registry entries of the network's initializers. Making one opens the network library
 // (learning/torch_library.h); listing them, reading their params and writing their defaults
-// does not.
+// does not. Built without libtorch, the entries exist (so names, configs and sweeps stay
+// stable) but are marked unavailable.
 #include <memory>
 
 #include "common/config_archive.h"
@@ -16,6 +17,10 @@ InitializerInfo NeuralInfo(std::string name, std::string summary, bool optimize)
   info.summary = std::move(summary);
   info.default_config = WriteJson(NeuralConfig{});
   info.optimize_candidates = optimize;
+#ifndef WARMSTART_WITH_TORCH
+  info.available = false;
+  info.unavailable_reason = "warmstart was built without libtorch";
+#endif
   info.factory = [](const nlohmann::json& params,
                     const std::string& source) -> std::unique_ptr<Initializer> {
     NeuralConfig config;
@@ -29,9 +34,9 @@ InitializerInfo NeuralInfo(std::string name, std::string summary, bool optimize)
 }  // namespace
 
 InitializerInfo NeuralInitializerInfo() {
-  return NeuralInfo("neural",
-                    "Paper NEO: network-predicted (Q, T) from depth + inertial state, then optimized",
-                    true);
+  return NeuralInfo(
+      "neural", "Paper NEO: network-predicted (Q, T) from depth + inertial state, then optimized",
+      true);
 }
 
 InitializerInfo NeuralRawInitializerInfo() {

@@ -201,9 +201,9 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
           -config_.weight_obstacle * d_obstacle * buffers.gradients[j].template head<kDim>();
       const Vec grad_vel = config_.weight_dynamics * d_speed * 2.0 * vel;
       const Vec grad_acc = config_.weight_dynamics * d_accel * 2.0 * acc;
-      piece_gradient += weight * (sample.b0 * grad_pos.transpose() +
-                                  sample.b1 * grad_vel.transpose() +
-                                  sample.b2 * grad_acc.transpose());
+      piece_gradient +=
+          weight * (sample.b0 * grad_pos.transpose() + sample.b1 * grad_vel.transpose() +
+                    sample.b2 * grad_acc.transpose());
       piece_gradient_used = true;
       // The sample time t = s T_i moves with T_i, and so does the trapezoid weight.
       double time_derivative = grad_pos.dot(vel) + grad_vel.dot(acc);

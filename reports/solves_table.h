@@ -4,10 +4,9 @@
 // flights, each solved by every planner; see benchmarks/sweep/solves_runner.h).
 
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace warmstart::reports {
 

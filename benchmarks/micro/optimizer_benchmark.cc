@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <random>
 
-#include "planning/guess_shapes.h"
 #include "optimizer/minco.h"
 #include "optimizer/optimizer.h"
+#include "planning/guess_shapes.h"
 #include "worlds/known_map.h"
 #include "worlds/scene_generator.h"
 
@@ -83,8 +83,8 @@ void BM_SolvePaperProblemPoles(benchmark::State& state) {
   // trial points of the first line search, whose first step is always of length 1.
   state.counters["evaluations_per_iteration"] =
       static_cast<double>(evaluations) / static_cast<double>(std::max<int64_t>(1, iterations));
-  state.counters["first_line_search_evaluations"] =
-      benchmark::Counter(static_cast<double>(first_line_search), benchmark::Counter::kAvgIterations);
+  state.counters["first_line_search_evaluations"] = benchmark::Counter(
+      static_cast<double>(first_line_search), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_SolvePaperProblemPoles)->Unit(benchmark::kMicrosecond)->Repetitions(5)
     ->ReportAggregatesOnly(true);

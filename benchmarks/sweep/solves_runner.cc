@@ -165,6 +165,38 @@ void PinThisThread(int cpu) {
   }
 }
 
+// The solver's outcome: status, iterations, the kept solve's line-search figures and the final
+// cost (for a planner that does not optimize, the cost of what it flies).
+void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Observation& obs,
+                      nlohmann::json* record) {
+  nlohmann::json& out = *record;
+  if (plan.optimization.ok()) {
+    const auto& best = plan.optimization.best();
+    out["status"] = optimizer::ToString(best.stats.status);
+    out["iterations"] = plan.Iterations();
+    out["initial_gradient_norm"] = best.stats.initial_gradient_norm;
+    out["first_line_search_evaluations"] = best.stats.first_line_search_evaluations;
+    out["cost"] = {{"total", best.stats.final.total},
+                   {"effort", best.stats.final.effort},
+                   {"time_s", best.stats.final.time_s},
+                   {"obstacle", best.stats.final.obstacle},
+                   {"dynamics", best.stats.final.dynamics}};
+  } else {
+    out["status"] = plan.ok ? "not_optimized" : "no_trajectory";
+    out["iterations"] = 0;
+    if (plan.ok && !plan.guesses.empty()) {
+      // A planner that does not optimize (NN-only): the cost of what it flies.
+      const optimizer::CostTerms c =
+          planner.optimizer().Evaluate(ProblemFromObservation(obs), plan.guesses.front());
+      out["cost"] = {{"total", c.total},
+                     {"effort", c.effort},
+                     {"time_s", c.time_s},
+                     {"obstacle", c.obstacle},
+                     {"dynamics", c.dynamics}};
+    }
+  }
+}
+
 nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
                         const SolveTiming& timing, RecordedProblem& problem, int index) {
   Observation obs = problem.obs;
@@ -198,29 +230,7 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
     out["total_cpu_min_ms"] = spread.total_cpu_min_ms;
     out["total_cpu_max_ms"] = spread.total_cpu_max_ms;
   }
-  if (plan.optimization.ok()) {
-    const auto& best = plan.optimization.best();
-    out["status"] = optimizer::ToString(best.stats.status);
-    out["iterations"] = plan.Iterations();
-    out["initial_gradient_norm"] = best.stats.initial_gradient_norm;
-    out["first_line_search_evaluations"] = best.stats.first_line_search_evaluations;
-    out["cost"] = {{"total", best.stats.final.total},
-                   {"effort", best.stats.final.effort},
-                   {"time_s", best.stats.final.time_s},
-                   {"obstacle", best.stats.final.obstacle},
-                   {"dynamics", best.stats.final.dynamics}};
-  } else {
-    out["status"] = plan.ok ? "not_optimized" : "no_trajectory";
-    out["iterations"] = 0;
-    if (plan.ok && !plan.guesses.empty()) {
-      // A planner that does not optimize (NN-only): the cost of what it flies.
-      const optimizer::CostTerms c =
-          planner.optimizer().Evaluate(ProblemFromObservation(obs), plan.guesses.front());
-      out["cost"] = {{"total", c.total},       {"effort", c.effort},
-                     {"time_s", c.time_s},     {"obstacle", c.obstacle},
-                     {"dynamics", c.dynamics}};
-    }
-  }
+  AddOutcomeFields(plan, planner, obs, &out);
   if (!plan.guesses.empty()) {
     const Eigen::MatrixXd& w = plan.guesses.front().waypoints;
     std::vector<Eigen::Vector3d> points;

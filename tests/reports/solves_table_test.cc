@@ -86,8 +86,9 @@ TEST(SolvesTableTest, TimedRepeatsReportTheirRunToRunSpread) {
   };
   // U: spreads (0.22 - 0.18) / 0.2 = 0.2 and (0.42 - 0.38) / 0.4 = 0.1.
   const std::vector<nlohmann::json> runs = {
-      Record("U", "uniform", {timed(Problem(0, 20, 0.2, 10, true, 0), 0.18, 0.22),
-                              timed(Problem(1, 30, 0.4, 20, true, 0), 0.38, 0.42)}),
+      Record("U", "uniform",
+             {timed(Problem(0, 20, 0.2, 10, true, 0), 0.18, 0.22),
+              timed(Problem(1, 30, 0.4, 20, true, 0), 0.38, 0.42)}),
       Record("N", "neural", {Problem(0, 10, 0.1, 10, true, 0), Problem(1, 15, 0.2, 12, true, 0)})};
   const auto problems = FlattenSolves(runs);
   const std::vector<TimingSpread> spreads = TimingSpreads(problems);
