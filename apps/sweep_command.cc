@@ -30,11 +30,6 @@ void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code) {
                   "with --isolate: wall seconds a run may take before it is killed");
   cmd->callback([opt, context, exit_code] {
     const sweep::SweepConfig config = sweep::LoadSweepConfig(opt->config_file);
-    if (config.solves.timing.pin_cpu >= 0 && opt->jobs != 1) {
-      throw InputError(opt->config_file + ": solves.timing.pin_cpu: the runs of a pinned timing "
-                       "study share one CPU, so it needs --jobs 1 (got --jobs " +
-                       std::to_string(opt->jobs) + ")");
-    }
     sweep::SweepOptions options;
     options.out_dir = opt->out_dir;
     options.jobs = opt->jobs;

@@ -119,21 +119,17 @@ class Objective {
     // The buffers are members so that an evaluation allocates nothing once they have grown.
     UnpackInto(x, &params_);
     minco_.SetParameters(params_.waypoints, params_.durations_s);
-    Eigen::MatrixXd& grad_c = grad_c_;
-    Eigen::VectorXd& grad_t_explicit = grad_t_explicit_;
-    const CostTerms terms = evaluator_.Evaluate(minco_, grad ? &grad_c : nullptr,
-                                                grad ? &grad_t_explicit : nullptr);
+    const CostTerms terms =
+        evaluator_.Evaluate(minco_, grad ? &grad_c_ : nullptr, grad ? &grad_t_explicit_ : nullptr);
     if (!grad) return terms;
-    Eigen::MatrixXd& grad_q = grad_q_;
-    Eigen::VectorXd& grad_t = grad_t_;
-    minco_.PropagateGradient(grad_c, grad_t_explicit, &grad_q, &grad_t);
+    minco_.PropagateGradient(grad_c_, grad_t_explicit_, &grad_q_, &grad_t_);
     grad->resize(x.size());
-    grad->head(waypoint_count()) = Eigen::Map<const Eigen::VectorXd>(grad_q.data(),
-                                                                     waypoint_count());
+    grad->head(waypoint_count()) =
+        Eigen::Map<const Eigen::VectorXd>(grad_q_.data(), waypoint_count());
     if (config_.optimize_durations) {
       for (int i = 0; i < problem_.piece_count; ++i) {
         const double tau = x(waypoint_count() + i);
-        (*grad)(waypoint_count() + i) = grad_t(i) * config_.time_map.Derivative(tau);
+        (*grad)(waypoint_count() + i) = grad_t_(i) * config_.time_map.Derivative(tau);
       }
     }
     return terms;

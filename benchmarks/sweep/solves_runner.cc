@@ -4,7 +4,6 @@
 #include <sched.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -123,33 +122,29 @@ struct RepeatSpread {
 PlanResult TimedPlan(const Planner& planner, const Observation& obs, const SolveTiming& timing,
                      RepeatSpread* spread) {
   for (int w = 0; w < timing.warmup; ++w) planner.Plan(obs, Deadline::Never());
-  PlanResult first = planner.Plan(obs, Deadline::Never());
-  std::vector<double> init{first.init_wall_ms}, init_cpu{first.init_cpu_ms};
-  std::vector<double> opt{first.opt_wall_ms}, opt_cpu{first.opt_cpu_ms};
-  std::vector<double> total{first.total_wall_ms}, total_cpu{first.total_cpu_ms};
+  std::vector<PlanResult> timed;
+  for (int r = 0; r < timing.repeats; ++r) timed.push_back(planner.Plan(obs, Deadline::Never()));
+  auto values = [&](double PlanResult::*time_ms) {
+    std::vector<double> v;
+    for (const PlanResult& p : timed) v.push_back(p.*time_ms);
+    return v;
+  };
   spread->repeats = timing.repeats;
-  for (int r = 1; r < timing.repeats; ++r) {
-    const PlanResult again = planner.Plan(obs, Deadline::Never());
-    spread->identical = spread->identical && SameOutcome(first, again);
-    init.push_back(again.init_wall_ms);
-    init_cpu.push_back(again.init_cpu_ms);
-    opt.push_back(again.opt_wall_ms);
-    opt_cpu.push_back(again.opt_cpu_ms);
-    total.push_back(again.total_wall_ms);
-    total_cpu.push_back(again.total_cpu_ms);
+  for (const PlanResult& again : timed) {
+    spread->identical = spread->identical && SameOutcome(timed.front(), again);
   }
-  if (timing.repeats > 1) {
-    first.init_wall_ms = MedianOr(init, 0);
-    first.init_cpu_ms = MedianOr(init_cpu, 0);
-    first.opt_wall_ms = MedianOr(opt, 0);
-    first.opt_cpu_ms = MedianOr(opt_cpu, 0);
-    first.total_wall_ms = MedianOr(total, 0);
-    first.total_cpu_ms = MedianOr(total_cpu, 0);
-  }
+  const std::vector<double> total = values(&PlanResult::total_wall_ms);
+  const std::vector<double> total_cpu = values(&PlanResult::total_cpu_ms);
   spread->total_min_ms = *std::min_element(total.begin(), total.end());
   spread->total_max_ms = *std::max_element(total.begin(), total.end());
   spread->total_cpu_min_ms = *std::min_element(total_cpu.begin(), total_cpu.end());
   spread->total_cpu_max_ms = *std::max_element(total_cpu.begin(), total_cpu.end());
+  PlanResult first = timed.front();
+  for (double PlanResult::*time_ms :
+       {&PlanResult::init_wall_ms, &PlanResult::init_cpu_ms, &PlanResult::opt_wall_ms,
+        &PlanResult::opt_cpu_ms, &PlanResult::total_wall_ms, &PlanResult::total_cpu_ms}) {
+    first.*time_ms = MedianOr(values(time_ms), 0);  // one repeat: its own time
+  }
   return first;
 }
 

@@ -67,8 +67,6 @@ struct PlannerSpec {
   void ReadShorthand(const std::string& name) { initializer = label = name; }
 };
 
-// The "solves" section (experiment "solves" only): which planner flies the source flights whose
-// replanning problems every planner then solves, and how many of each flight's problems.
 // How a solves sweep times its solves (docs/formats.md). The defaults time each problem once, as
 // it comes; a timing study repeats it on one pinned core after untimed warm-up solves.
 struct SolveTiming {
@@ -85,6 +83,9 @@ struct SolveTiming {
   }
 };
 
+// The "solves" section (experiment "solves" only): which planner flies the source flights whose
+// replanning problems every planner then solves, how many of each flight's problems, and how
+// the solves are timed.
 struct SolvesSpec {
   PlannerSpec source_planner{"multistart", "multistart", nlohmann::json::object(),
                              nlohmann::json::object()};

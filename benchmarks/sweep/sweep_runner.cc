@@ -287,7 +287,7 @@ nlohmann::json RunInChild(const RunSpec& spec, const std::string& schema,
 struct SweepWork {
   SweepWork(const SweepConfig& config, const SweepOptions& options, const RunFunction& run,
             std::ostream& progress, const std::vector<RunSpec>& todo, const SweepSummary& summary,
-            DurableAppender& appender)
+            DurableAppender& appender, const std::string& hash)
       : config(config),
         options(options),
         run(run),
@@ -297,7 +297,7 @@ struct SweepWork {
         appender(appender),
         live(!options.force_plain_progress && isatty(STDERR_FILENO) && &progress == &std::cerr),
         start(std::chrono::steady_clock::now()),
-        hash(ConfigHash(config)) {}
+        hash(hash) {}
 
   const SweepConfig& config;
   const SweepOptions& options;
@@ -394,8 +394,8 @@ void RunWorker(SweepWork* work) {
 
 // The keys of the runs already recorded in `runs_path` (none without options.resume, where the
 // file must be empty or missing).
-std::set<std::string> KeysAlreadyRecorded(const SweepConfig& config, const SweepOptions& options,
-                                          const std::string& runs_path) {
+std::set<std::string> KeysAlreadyRecorded(const SweepOptions& options, const std::string& runs_path,
+                                          const std::string& config_hash) {
   std::filesystem::create_directories(options.out_dir);
   if (!options.resume && std::filesystem::exists(runs_path) &&
       std::filesystem::file_size(runs_path) > 0) {
@@ -403,7 +403,6 @@ std::set<std::string> KeysAlreadyRecorded(const SweepConfig& config, const Sweep
                      ": already holds runs; pass --resume to continue that sweep, or "
                      "choose another --out");
   }
-  const std::string config_hash = ConfigHash(config);
   const std::vector<std::string> recorded = RecordedKeys(runs_path, &config_hash);
   return std::set<std::string>(recorded.begin(), recorded.end());
 }
@@ -424,11 +423,12 @@ std::vector<RunSpec> RunsToDo(const SweepConfig& config, const SweepOptions& opt
   return todo;
 }
 
-void WriteSweepRecord(const SweepConfig& config, const SweepOptions& options, int runs_in_shard) {
+void WriteSweepRecord(const SweepConfig& config, const SweepOptions& options,
+                      const std::string& config_hash, int runs_in_shard) {
   nlohmann::json sweep_record = {
       {"schema", "warmstart.sweep-run/1"},
       {"config", ToJson(config)},
-      {"config_hash", ConfigHash(config)},
+      {"config_hash", config_hash},
       {"config_file", config.source},
       {"environment", RunEnvironment()},
       {"jobs", options.jobs},
@@ -516,6 +516,12 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
                      std::to_string(options.shard_count));
   }
   if (options.jobs < 1) throw InputError("--jobs: expected an integer >= 1");
+  if (config.solves.timing.pin_cpu >= 0 && options.jobs != 1) {
+    throw InputError(config.source +
+                     ": solves.timing.pin_cpu: the runs of a pinned timing "
+                     "study share one CPU, so it needs --jobs 1 (got --jobs " +
+                     std::to_string(options.jobs) + ")");
+  }
   if (IsIsolatedRunChild()) RunIsolatedChild(config, run);
   if (options.isolate && !(options.run_timeout_s > 0)) {
     throw InputError("--run-timeout: expected a number of seconds > 0");
@@ -524,13 +530,14 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
     throw std::invalid_argument("RunSweep: isolate needs options.child_command");
   }
   const std::string runs_path = options.out_dir + "/runs.jsonl";
-  const std::set<std::string> done = KeysAlreadyRecorded(config, options, runs_path);
+  const std::string config_hash = ConfigHash(config);
+  const std::set<std::string> done = KeysAlreadyRecorded(options, runs_path, config_hash);
   SweepSummary summary;
   const std::vector<RunSpec> todo = RunsToDo(config, options, done, &summary);
-  WriteSweepRecord(config, options, summary.total);
+  WriteSweepRecord(config, options, config_hash, summary.total);
 
   DurableAppender appender(runs_path);
-  SweepWork work(config, options, run, progress, todo, summary, appender);
+  SweepWork work(config, options, run, progress, todo, summary, appender, config_hash);
   std::vector<std::thread> threads;
   for (int j = 0; j < std::min<int>(options.jobs, std::max<size_t>(1, todo.size())); ++j) {
     threads.emplace_back(RunWorker, &work);
