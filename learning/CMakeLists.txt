@@ -35,3 +35,7 @@ if(Torch_FOUND)
     WARMSTART_WITH_TORCH=1)
   install(TARGETS warmstart_learning_torch LIBRARY DESTINATION lib)
 endif()
+
+# The network's conv kernel runs on the widest instruction set the CPU has (fast_net.cc); without
+# fused multiply-add every one gives the same bits.
+set_source_files_properties(fast_net.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -71,6 +71,19 @@ std::string ShardName(size_t index) {
   return name.str();
 }
 
+// rows[x] = min(rows[x], row[x]) where row[x] is a number (a NaN pixel leaves rows[x] as it is):
+// the exact minimum, so the instruction set that runs it changes nothing but the speed.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void MinIntoRow(const float* row, int n, float* rows) {
+  for (int x = 0; x < n; ++x) rows[x] = row[x] < rows[x] ? row[x] : rows[x];
+}
+
+int BlockStart(int i, int src, int dst) {
+  return static_cast<int>(static_cast<int64_t>(i) * src / dst);
+}
+
 }  // namespace
 
 std::vector<float> DownsampleDepth(const DepthImage* image, const DepthInputConfig& config) {
@@ -85,35 +98,42 @@ std::vector<float> DownsampleDepth(const DepthImage* image, const DepthInputConf
     d = d < max_range ? d : max_range;
     return d > 0.0f ? d : 0.0f;
   };
-  auto block_start = [](int i, int src, int dst) {
-    return static_cast<int>(static_cast<int64_t>(i) * src / dst);
-  };
   std::vector<int> u0(w), u1(w);
   for (int u = 0; u < w; ++u) {
-    u0[u] = block_start(u, src_w, w);
-    u1[u] = std::max(u0[u] + 1, block_start(u + 1, src_w, w));
+    u0[u] = BlockStart(u, src_w, w);
+    u1[u] = std::max(u0[u] + 1, BlockStart(u + 1, src_w, w));
   }
   // Per output row: first reduce the block's source rows element-wise into one source-width
-  // row (a loop the compiler vectorises), then each block of columns of that row.
+  // row, then each block of columns of that row. The minimum is taken over the raw depths,
+  // starting from max range, and clamped at 0 at the end: the same as the minimum of the
+  // cleaned depths, since clamping commutes with the minimum and NaN never wins it.
   std::vector<float> rows(src_w);
   for (int v = 0; v < h; ++v) {
-    const int v0 = block_start(v, src_h, h);
-    const int v1 = std::max(v0 + 1, block_start(v + 1, src_h, h));
-    const float* first = image->depth_m.data() + static_cast<size_t>(v0) * src_w;
-    for (int x = 0; x < src_w; ++x) rows[x] = clean(first[x]);
-    for (int y = v0 + 1; y < v1; ++y) {
-      const float* row = image->depth_m.data() + static_cast<size_t>(y) * src_w;
-      if (use_min) {
-        for (int x = 0; x < src_w; ++x) rows[x] = std::min(rows[x], clean(row[x]));
-      } else {
-        for (int x = 0; x < src_w; ++x) rows[x] += clean(row[x]);
-      }
-    }
+    const int v0 = BlockStart(v, src_h, h);
+    const int v1 = std::max(v0 + 1, BlockStart(v + 1, src_h, h));
+    const float* block = image->depth_m.data() + static_cast<size_t>(v0) * src_w;
     float* dst = out.data() + static_cast<size_t>(v) * w;
+    if (use_min) {
+      std::fill(rows.begin(), rows.end(), max_range);
+      for (int y = v0; y < v1; ++y) {
+        MinIntoRow(block + static_cast<size_t>(y - v0) * src_w, src_w, rows.data());
+      }
+      for (int u = 0; u < w; ++u) {
+        float a = rows[u0[u]];
+        for (int x = u0[u] + 1; x < u1[u]; ++x) a = rows[x] < a ? rows[x] : a;
+        dst[u] = a > 0.0f ? a : 0.0f;
+      }
+      continue;
+    }
+    for (int x = 0; x < src_w; ++x) rows[x] = clean(block[x]);
+    for (int y = v0 + 1; y < v1; ++y) {
+      const float* row = block + static_cast<size_t>(y - v0) * src_w;
+      for (int x = 0; x < src_w; ++x) rows[x] += clean(row[x]);
+    }
     for (int u = 0; u < w; ++u) {
       float a = rows[u0[u]];
-      for (int x = u0[u] + 1; x < u1[u]; ++x) a = use_min ? std::min(a, rows[x]) : a + rows[x];
-      dst[u] = use_min ? a : a / static_cast<float>((v1 - v0) * (u1[u] - u0[u]));
+      for (int x = u0[u] + 1; x < u1[u]; ++x) a += rows[x];
+      dst[u] = a / static_cast<float>((v1 - v0) * (u1[u] - u0[u]));
     }
   }
   return out;

@@ -14,11 +14,20 @@ namespace warmstart::learning {
 using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 struct FastConv {
+  // Output channels are computed in blocks of this many (one vector register's worth).
+  static constexpr int kChannelBlock = 16;
+
   int in_channels = 0, out_channels = 0, kernel = 1, stride = 1, padding = 0;
   RowMatrixXf weight;  // out x (in * kernel * kernel), torch's [out][in][ky][kx] order
   Eigen::VectorXf bias;
   // input: in x (h * w) channel-major; returns out x (ho * wo), updates h, w.
   RowMatrixXf Forward(const RowMatrixXf& input, int* h, int* w) const;
+  // Fills weight_by_tap from weight; call once after setting weight.
+  void Prepare();
+
+  // (in * kernel * kernel) x out_channels rounded up to kChannelBlock, zero-padded: the weights
+  // of one tap are contiguous over output channels.
+  std::vector<float> weight_by_tap;
 };
 
 struct FastLinear {

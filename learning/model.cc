@@ -198,6 +198,7 @@ FastConv FoldConv(const torch::nn::Conv2d& conv, const torch::nn::BatchNorm2d& b
     f.weight = scale.asDiagonal() * f.weight;
     f.bias = (f.bias - mean).cwiseProduct(scale) + beta;
   }
+  f.Prepare();
   return f;
 }
 

@@ -7,3 +7,6 @@ if(TARGET warmstart_learning_torch)
   warmstart_add_test(neural_initializer_test neural_initializer_test.cc
                      LIBS warmstart_builtin_initializers warmstart_learning_torch GTest::gmock)
 endif()
+warmstart_add_test(fast_net_test fast_net_test.cc LIBS warmstart_learning)
+# Its reference conv must round each product as fast_net.cc does (no fused multiply-add).
+set_source_files_properties(fast_net_test.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

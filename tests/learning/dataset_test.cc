@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <random>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -111,6 +113,48 @@ TEST(DownsampleDepthTest, BlockMinimumAndMeanOfMetricDepthWithNoReturnsAtMaxRang
   config.reduction = "mean";
   // Block 1: 1, 2, 4, 9 -> 6 (clipped) = 13 / 4; block 2: 3, 6 (inf), 6 (NaN), 0 = 15 / 4.
   EXPECT_THAT(DownsampleDepth(&image, config), ::testing::ElementsAre(13.0f / 4, 15.0f / 4));
+}
+
+// The block minimum against the plain definition (clean each pixel, then take the minimum), on
+// an image with every kind of value: the fast path takes the minimum of the raw depths first.
+TEST(DownsampleDepthTest, TheMinimumIsTheMinimumOfTheCleanedPixelsBitForBit) {
+  DepthImage image;
+  image.intrinsics.width_px = 640;
+  image.intrinsics.height_px = 480;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> depth(-0.5f, 8.0f);
+  std::uniform_int_distribution<int> kind(0, 9);
+  image.depth_m.resize(640 * 480);
+  for (float& d : image.depth_m) {
+    const int k = kind(rng);
+    d = k == 0 ? std::nanf("") : k == 1 ? DepthImage::kNoReturn : k == 2 ? -0.0f : depth(rng);
+  }
+  // Some blocks with no number at all, and one of -infinity.
+  for (int y = 0; y < 10; ++y) {
+    for (int x = 0; x < 10; ++x) image.at(x, y) = std::nanf("");
+    for (int x = 10; x < 20; ++x) image.at(x, y) = DepthImage::kNoReturn;
+    image.at(25, y) = -std::numeric_limits<float>::infinity();
+  }
+  const DepthInputConfig config;
+  const float max_range = static_cast<float>(config.max_range_m);
+  const auto out = DownsampleDepth(&image, config);
+  for (int v = 0; v < 48; ++v) {
+    for (int u = 0; u < 64; ++u) {
+      float expected = std::numeric_limits<float>::infinity();
+      for (int y = 10 * v; y < 10 * v + 10; ++y) {
+        for (int x = 10 * u; x < 10 * u + 10; ++x) {
+          const float d = image.at(x, y);
+          const float clean = !(d < max_range) ? max_range : d > 0.0f ? d : 0.0f;
+          expected = std::min(expected, clean);
+        }
+      }
+      const float got = out[static_cast<size_t>(v) * 64 + u];
+      ASSERT_EQ(std::memcmp(&got, &expected, sizeof(float)), 0) << "block " << u << ", " << v;
+    }
+  }
+  EXPECT_EQ(out[0], max_range);
+  EXPECT_EQ(out[1], max_range);
+  EXPECT_EQ(out[2], 0.0f);
 }
 
 TEST(DownsampleDepthTest, NoImageIsNothingSeen) {
