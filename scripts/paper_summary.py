@@ -33,6 +33,10 @@ either bare or wrapped as {"T": {...}}). Writes Markdown (stdout without -o):
   * with --tracking: position and velocity RMSE with and without the foreseeing horizon;
   * with --solves: per planner, the solves report's iterations, evaluations, times per iteration
     and per evaluation, cost gap, and the primary / secondary paired changes;
+  * with --solves: the break-even of the time claim (the initializer budget below which the
+    candidate's total time would equal the reference's, and the iteration reduction it would
+    need at its measured initializer time); with --sizes, the network-size study on validation
+    worlds as a table and (--tradeoff-figure) a figure;
   * with --timing: the machine and the step times recorded by scripts/reproduce-paper.sh.
 
 Every table is followed by a paragraph that says which flights are paired, which are means and
@@ -954,6 +958,199 @@ def seeds_section(path, table, card_path):
     return "\n".join(out)
 
 
+def solves_cell(table, planner):
+    """The pooled ("all") or only scene's cell of a planner in a solves report, or None."""
+    cells = [c for c in table.get("cells", []) if isinstance(c, dict)
+             and c.get("planner") == planner]
+    pooled = [c for c in cells if c.get("scene") == "all"]
+    return (pooled or cells or [None])[0]
+
+
+def share(x, digits=1):
+    """A fraction as an unsigned percentage (a reduction, a share)."""
+    return f"{100 * x:.{digits}f}%" if is_number(x) else "n/a"
+
+
+def break_even(ref, cand):
+    """Per replanning problem, from means over all problems: what the candidate's initializer
+    may cost for its total time to equal the reference's, and the iteration reduction it would
+    need at its measured initializer cost. Returns a dict of floats (NaN where undefined)."""
+    ref_total, ref_iters = num(ref.get("total_ms_mean")), num(ref.get("total_iterations_mean"))
+    ref_us_it = num(ref.get("opt_us_per_iteration"))
+    init, opt = num(cand.get("init_ms_mean")), num(cand.get("opt_ms_mean"))
+    cand_us_it = num(cand.get("opt_us_per_iteration"))
+    cand_iters = num(cand.get("total_iterations_mean"))
+    out = {"ref_total_ms": ref_total, "init_ms": init, "opt_ms": opt,
+           "budget_ms": ref_total - opt, "ref_us_per_iteration": ref_us_it,
+           "cand_us_per_iteration": cand_us_it,
+           "measured_reduction": 1 - cand_iters / ref_iters if ref_iters else NAN}
+
+    def needed(us_per_iteration):
+        if not (is_number(us_per_iteration) and us_per_iteration > 0 and ref_iters):
+            return NAN
+        return 1 - (ref_total - init) * 1e3 / (us_per_iteration * ref_iters)
+    out["needed_reduction"] = needed(cand_us_it)
+    out["needed_reduction_at_ref_cost"] = needed(ref_us_it)
+    return out
+
+
+def sizes_rows(table, config_path, reference):
+    """One row per network of the size study: label, parameters (from the model card beside the
+    model file the sweep config names), the initializer time and the changes vs reference."""
+    try:
+        with open(config_path) as f:
+            planners = json.load(f).get("planners", [])
+    except (OSError, ValueError):
+        planners = []
+    rows = []
+    for planner in planners:
+        label = planner.get("label")
+        model = (planner.get("params") or {}).get("model_path")
+        c = solves_cell(table, label)
+        if label == reference or c is None or not model:
+            continue
+        params = NAN
+        try:
+            with open(os.path.splitext(model)[0] + ".json") as f:
+                params = json.load(f).get("model", {}).get("parameter_count", NAN)
+        except (OSError, ValueError):
+            pass
+        rows.append({"label": label, "params": params, "init_ms": num(c.get("init_ms_mean")),
+                     "iterations": paired(c, "iterations_vs_reference"),
+                     "time": paired(c, "time_vs_reference"),
+                     "opt_us_per_iteration": num(c.get("opt_us_per_iteration")), "cell": c})
+    return rows
+
+
+def tradeoff_figure(rows, ref, path):
+    """Iteration reduction against initializer time for each network of the size study, with the
+    break-even lines of the reference's total time: above a line, a network would be faster."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    ref_total, ref_iters = num(ref.get("total_ms_mean")), num(ref.get("total_iterations_mean"))
+    xs = [r["init_ms"] for r in rows if is_number(r["init_ms"])]
+    x_max = max(xs + [ref_total * 0.5]) * 1.3
+    grid = [x_max * i / 100 for i in range(101)]
+    lines = [("NEO iterations at Baseline's cost per iteration",
+              num(ref.get("opt_us_per_iteration")), "--")]
+    for r in rows:
+        if r["label"] == "NEO-default":
+            lines.append(("at the default network's cost per iteration",
+                          r["opt_us_per_iteration"], ":"))
+    for text, us_it, style in lines:
+        if is_number(us_it) and us_it > 0:
+            ys = [100 * (1 - (ref_total - x) * 1e3 / (us_it * ref_iters)) for x in grid]
+            ax.plot(grid, ys, style, color="gray", label="break-even, " + text)
+    for r in rows:
+        y = -100 * r["iterations"].rc if is_number(r["iterations"].rc) else NAN
+        size = 30 + 120 * (r["params"] / 1e5 if is_number(r["params"]) else 0.3)
+        ax.scatter([r["init_ms"]], [y], s=size, zorder=3)
+        params = f"{r['params'] / 1e3:.0f}k" if is_number(r["params"]) else "?"
+        ax.annotate(f"{r['label']} ({params} params)\ntotal {pct(r['time'].rc)}",
+                    (r["init_ms"], y), textcoords="offset points", xytext=(6, -4), fontsize=7)
+    ax.set_xlabel("initializer time per replan (ms, mean; depth downsampling + network)")
+    ax.set_ylabel("iterations saved vs Baseline (%, primary)")
+    ax.set_xlim(0, x_max)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title("Network size vs iterations saved vs total time (validation worlds)", fontsize=9)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def break_even_section(solves_path, table, reference, candidate, sizes=None):
+    """The time claim settled on the timing study: whether the candidate's total replanning time
+    (inference included) is below the reference's, and else the measured break-even. `sizes`:
+    (path, table, config path, figure path, figure link) of the network-size study on
+    validation worlds."""
+    out = ["## Replanning time: the break-even\n"]
+    ref, cand = solves_cell(table, reference), solves_cell(table, candidate)
+    if ref is None or cand is None:
+        out.append(f"`{solves_path}` lacks {reference!r} or {candidate!r}: not measured.\n")
+        return "\n".join(out)
+    total = paired(cand, "time_vs_reference")
+    opt = paired(cand, "opt_time_vs_reference")
+    b = break_even(ref, cand)
+    wins = is_number(total.rc) and total.rc < 0 and is_number(total.p) and total.p < 0.05
+    verdict = (f"**{candidate} is faster**" if wins else f"**{candidate} is not faster**")
+    out.append("| quantity | value |")
+    out.append("|---|---:|")
+    rows = [
+        (f"total time vs {reference}, inference included (primary)", change_text(total)),
+        (f"optimizer time alone vs {reference} (primary)", change_text(opt)),
+        (f"{reference} total time per problem (ms, mean)", fmt(b["ref_total_ms"], 4)),
+        (f"{candidate} initializer time per problem (ms, mean)", fmt(b["init_ms"], 4)),
+        (f"{candidate} optimizer time per problem (ms, mean)", fmt(b["opt_ms"], 4)),
+        ("break-even initializer budget (ms): reference total - candidate optimizer",
+         fmt(b["budget_ms"], 4)),
+        (f"iterations saved, measured (all problems)", share(b["measured_reduction"])),
+        (f"iterations saved needed at today's initializer time, at {candidate}'s cost per "
+         "iteration", share(b["needed_reduction"])),
+        ("the same, if its iterations cost what the reference's do", share(
+            b["needed_reduction_at_ref_cost"])),
+        (f"optimizer us / iteration, {reference} / {candidate}",
+         f"{fmt(b['ref_us_per_iteration'], 2)} / {fmt(b['cand_us_per_iteration'], 2)}"),
+    ]
+    for name, value in rows:
+        out.append(f"| {md_cell(name)} | {md_cell(value)} |")
+    out.append("")
+    budget = b["budget_ms"]
+    out.append(
+        f"{verdict} than {reference} on the timing study ({change_text(total)}). " + (
+            "" if wins else
+            f"It would break even with an initializer of {fmt(budget * 1e3, 1)} us per problem "
+            f"(today {fmt(b['init_ms'] * 1e3, 1)} us), or, at today's initializer time, with "
+            f"{share(b['needed_reduction'])} fewer iterations than {reference} (measured: "
+            f"{share(b['measured_reduction'])})."))
+    out.append("")
+    out.append(
+        f"Source: `{solves_path}`, the timing study (each problem solved after a warm-up, the "
+        "median of its timed repeats, one pinned CPU, `--jobs 1`). Changes: paired over the "
+        "problems both planners solved acceptably, [95% CI], Wilcoxon p, n pairs. Break-even "
+        "quantities use means over all problems: budget = reference total time - candidate "
+        "optimizer time; the iteration reduction needed = 1 - (reference total - candidate "
+        "initializer) / (cost per iteration x reference iterations, all starts).\n")
+    if sizes:
+        out.append(sizes_subsection(ref, *sizes))
+    return "\n".join(out)
+
+
+def sizes_subsection(ref_test, path, table, config_path, figure_path, figure_link):
+    out = ["### Network size vs iterations saved vs total time (validation worlds)\n"]
+    reference = table.get("reference") or "Baseline"
+    rows = sizes_rows(table, config_path, reference)
+    ref = solves_cell(table, reference)
+    if not rows or ref is None:
+        out.append(f"`{path}`: no networks with model cards: not measured.\n")
+        return "\n".join(out)
+    out.append(f"| network | parameters | initializer (ms, mean) | iterations vs {reference}, "
+               f"primary | total time vs {reference}, primary | optimizer us / iteration |")
+    out.append("|---|---:|---:|---:|---:|---:|")
+    for r in rows:
+        params = f"{r['params']:.0f}" if is_number(r["params"]) else "-"
+        out.append(f"| {r['label']} | {params} | {fmt(r['init_ms'], 4)} | "
+                   f"{md_cell(change_text(r['iterations']))} | {md_cell(change_text(r['time']))} | "
+                   f"{fmt(r['opt_us_per_iteration'], 2)} |")
+    out.append("")
+    if figure_path:
+        try:
+            tradeoff_figure(rows, ref, figure_path)
+            out.append(f"![trade-off]({figure_link})\n")
+        except ImportError:
+            out.append("(matplotlib is missing: no figure.)\n")
+    out.append(
+        f"Source: `{path}` (`benchmarks/configs/{os.path.basename(config_path)}`): the "
+        "replanning problems of expert flights in the validation worlds (poles 181-188), never "
+        "the test worlds, solved under the same timing protocol by Baseline and by networks of "
+        "three sizes trained by the same command on the same data (`models/README.md`). The "
+        "figure's lines are the break-even of the reference's mean total time there: a network "
+        "above a line would be faster than the reference.\n")
+    return "\n".join(out)
+
+
 def timing_section(path):
     out = ["## Timing\n"]
     try:
@@ -988,6 +1185,12 @@ def main():
     parser.add_argument("--seeds",
                         help="report --table solves --format json of neural-seeds-test.json "
                              "(optional): the held-out spread over training seeds")
+    parser.add_argument("--sizes", help="report --table solves --format json of the network-size "
+                        "study on validation worlds (models/sizes/validation.json)")
+    parser.add_argument("--sizes-config", default="benchmarks/configs/neural-sizes-val.json",
+                        help="the size study's sweep config (which model each label is)")
+    parser.add_argument("--tradeoff-figure",
+                        help="write the network-size / iterations / time figure here (PNG)")
     parser.add_argument("--shipped-card", default="models/neo-poles.json",
                         help="the shipped model's card (its training seed is marked)")
     parser.add_argument("--timing", help="timing.md written by scripts/reproduce-paper.sh")
@@ -1046,6 +1249,18 @@ def main():
             parts.append(solves_section(args.solves, solves, protocol))
         else:
             parts.append(f"## Solves\n\n`{args.solves}` not found: not measured.\n")
+    if args.solves and os.path.exists(args.solves):
+        sizes = None
+        if args.sizes and os.path.exists(args.sizes):
+            link = args.tradeoff_figure
+            if link and args.output:
+                link = os.path.relpath(os.path.abspath(link),
+                                       os.path.dirname(os.path.abspath(args.output)))
+            sizes = (args.sizes, load_table(args.sizes, "solves", strict=False),
+                     args.sizes_config, args.tradeoff_figure, link)
+        parts.append(break_even_section(args.solves, load_table(args.solves, "solves",
+                                                                strict=False),
+                                        args.reference, args.candidate, sizes))
     if args.seeds:
         if os.path.exists(args.seeds):
             seeds = load_table(args.seeds, "solves", strict=False)

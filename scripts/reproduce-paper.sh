@@ -13,9 +13,12 @@
 #             on the held-out test problems) -> out/paper/neural-seeds; tables neural-seeds.*
 #   tracking  sweep benchmarks/configs/paper-tracking.json -> out/paper/tracking; tables
 #   cases     sweep benchmarks/configs/paper-cases.json -> out/paper/cases; tables
-#   solves    sweep benchmarks/configs/neural-solves.json -> out/paper/neural-solves; tables
+#   solves    sweep benchmarks/configs/neural-solves.json -> out/paper/neural-solves; tables (the
+#             timing study: its timing protocol pins the runs to CPU 0, so it runs with --jobs 1)
 #   figures   scripts/plot_report.py on the planning sweep, plus one traced NEO flight per scene
-#   summary   scripts/paper_summary.py: claim | paper | measured here | holds?
+#   summary   scripts/paper_summary.py: claim | paper | measured here | holds?; the time claim's
+#             break-even, and (from models/sizes/validation.json, scripts/train-neo.sh) the
+#             network-size trade-off figure figures/neo-tradeoff.png
 #
 # Sweeps run with --resume: an interrupted run picks up where it stopped (and the step time then
 # counts only the flights flown this time; timing.md says how many were already recorded).
@@ -210,10 +213,20 @@ report_tables() {
   echo "wrote $REPORTS/$base.md${latex:+, $base.tex}, $base.json"
 }
 
+# sweep_jobs CONFIG: --jobs for CONFIG's sweep: 1 when its timing protocol pins the runs to one
+# CPU (solves.timing.pin_cpu >= 0, e.g. neural-solves.json), else $JOBS.
+sweep_jobs() {
+  "$PYTHON" -c 'import json, sys
+c = json.load(open(sys.argv[1]))
+pin = c.get("solves", {}).get("timing", {}).get("pin_cpu", -1)
+print(1 if pin >= 0 else sys.argv[2])' "$1" "$JOBS"
+}
+
 # sweep_and_report STEP CONFIG OUTDIR TABLE BASENAME [latex]
 sweep_and_report() {
   local step="$1" config="$2" dir="$3" table="$4" base="$5" latex="${6:-}"
-  run_step "$step-sweep" "$BIN" sweep "$config" --out "$dir" --jobs "$JOBS" --resume
+  run_step "$step-sweep" "$BIN" sweep "$config" --out "$dir" --jobs "$(sweep_jobs "$config")" \
+    --resume
   STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note "$step-sweep")"
   write_timing
   run_step "$step-report" report_tables "$dir" "$table" "$base" "$latex"
@@ -309,6 +322,10 @@ if ! skipped summary; then
   fi
   if [ -f "$REPORTS/neural-seeds.json" ]; then
     SUMMARY_ARGS+=(--seeds "$REPORTS/neural-seeds.json")
+  fi
+  # The network-size study on validation worlds (scripts/train-neo.sh --from sizes).
+  if [ -f models/sizes/validation.json ]; then
+    SUMMARY_ARGS+=(--sizes models/sizes/validation.json --tradeoff-figure "$FIGURES/neo-tradeoff.png")
   fi
   run_step summary "$PYTHON" scripts/paper_summary.py "${SUMMARY_ARGS[@]}"
 fi

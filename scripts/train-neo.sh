@@ -17,7 +17,11 @@
 # The test-set spread of the three seeds is measured by scripts/reproduce-paper.sh (step
 # "seeds", benchmarks/configs/neural-seeds-test.json), after this selection.
 #
-#   scripts/train-neo.sh [--from STEP]     STEP: dataset | train | select (default: dataset)
+#   5. sizes    two more network sizes (slim, wide), same data and command, and their solves on
+#               the validation worlds under the timing protocol -> models/sizes/ (ships nothing;
+#               reports/paper/summary.md draws the size / iterations / time trade-off from it)
+#
+#   scripts/train-neo.sh [--from STEP]     STEP: dataset | train | select | sizes (default: dataset)
 #
 # About 13 min for the datasets, 9 min per model and 1 min for the selection on 2 cores.
 set -euo pipefail
@@ -25,11 +29,11 @@ cd "$(dirname "$0")/.."
 BIN="${WARMSTART_BIN:-./build/apps/warmstart}"
 FROM=dataset
 if [ "${1:-}" = "--from" ]; then FROM="${2:?--from needs a step}"; fi
-case "$FROM" in dataset|train|select) ;; *) echo "train-neo: unknown step '$FROM'" >&2; exit 2 ;; esac
+case "$FROM" in dataset|train|select|sizes) ;; *) echo "train-neo: unknown step '$FROM'" >&2; exit 2 ;; esac
 after() {  # whether step $1 runs
   case "$FROM:$1" in
     dataset:*) return 0 ;;
-    train:train|train:select|select:select) return 0 ;;
+    train:train|train:select|train:sizes|select:select|select:sizes|sizes:sizes) return 0 ;;
     *) return 1 ;;
   esac
 }
@@ -69,4 +73,26 @@ EOF
   echo "train-neo: median model on validation: seed $MEDIAN"
   cp "models/seeds/neo-poles-seed$MEDIAN.pt" models/neo-poles.pt
   cp "models/seeds/neo-poles-seed$MEDIAN.json" models/neo-poles.json
+fi
+
+# The network-size study (issue 17): two more architectures trained by the same command on the
+# same data (slim: about a quarter of the default's parameters, wide: about four times), solved
+# on the validation worlds' problems under the timing protocol (one pinned CPU, so --jobs 1).
+# It measures what a network's size buys in iterations and costs in time; it ships nothing.
+if after sizes; then
+  mkdir -p models/sizes
+  "$BIN" train --data data/poles-train --val-data data/poles-val \
+    --out models/sizes/neo-poles-slim.pt --epochs 100 --batch 64 --lr 2e-3 \
+    --lr-schedule cosine --seed 1 --mirror \
+    --model '{"encoder_channels":[4,8,16],"depth_features":16,"inertial_layers":[32,16,16],"head_hidden":[32,64,64]}' \
+    | tee models/sizes/train-slim.log
+  "$BIN" train --data data/poles-train --val-data data/poles-val \
+    --out models/sizes/neo-poles-wide.pt --epochs 100 --batch 64 --lr 2e-3 \
+    --lr-schedule cosine --seed 1 --mirror \
+    --model '{"encoder_channels":[16,32,64],"depth_features":32,"inertial_layers":[48,32,32],"head_hidden":[64,128,128]}' \
+    | tee models/sizes/train-wide.log
+  rm -rf out/neural-sizes-val
+  "$BIN" sweep benchmarks/configs/neural-sizes-val.json --out out/neural-sizes-val --jobs 1
+  "$BIN" report out/neural-sizes-val --table solves --format json -o models/sizes/validation.json
+  "$BIN" report out/neural-sizes-val --table solves -o models/sizes/validation.md
 fi
