@@ -9,6 +9,14 @@ target_link_libraries(warmstart_builtin_initializers PUBLIC warmstart_initialize
 file(GLOB warmstart_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cc)
 add_executable(warmstart main.cc ${warmstart_app_sources})
 target_link_libraries(warmstart PRIVATE CLI11::CLI11 ${CMAKE_DL_LIBS})
+# `warmstart --version`: the project version and the git revision, regenerated at every build.
+set(version_header ${CMAKE_CURRENT_BINARY_DIR}/generated/warmstart_version.h)
+add_custom_target(warmstart_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${version_header} -P ${PROJECT_SOURCE_DIR}/cmake/write_version_header.cmake
+  BYPRODUCTS ${version_header} VERBATIM)
+add_dependencies(warmstart warmstart_version_header)
+target_include_directories(warmstart PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 foreach(lib warmstart_common warmstart_mapping warmstart_optimizer warmstart_worlds
             warmstart_sensors warmstart_planning warmstart_initializers warmstart_sim
             warmstart_learning warmstart_expert_data warmstart_reports
@@ -24,3 +32,8 @@ if(TARGET warmstart_learning_torch)
   target_compile_definitions(warmstart PRIVATE WARMSTART_HAVE_TORCH=1)
   add_dependencies(warmstart warmstart_learning_torch)
 endif()
+# `report --format html` runs scripts/html_report.py from the source tree (or the installed copy).
+set_source_files_properties(report_command.cc PROPERTIES COMPILE_DEFINITIONS
+                            "WARMSTART_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/html_report.py ${PROJECT_SOURCE_DIR}/scripts/load_runs.py
+        DESTINATION share/warmstart/scripts)

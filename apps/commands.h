@@ -28,6 +28,8 @@ void AddWorldCommands(CLI::App* app, int* exit_code);
 // `sweep CONFIG --out DIR`: every run of a sweep, resumable and shardable.
 void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code);
 void AddStressCommand(CLI::App* app, AppContext* context, int* exit_code);
+// "0.1.0+<git revision>": the build's version (main.cc, from the generated header).
+const char* WarmstartVersion();
 // `report`: planning / tracking tables from sweep directories.
 void AddReportCommand(CLI::App* app, int* exit_code);
 // `train` (the NEO network on a warmstart.dataset/1 directory) and `dataset-info`.

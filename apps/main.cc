@@ -1,14 +1,14 @@
 // The warmstart command-line tool: parses arguments and calls the libraries.
+#include <CLI/CLI.hpp>
 #include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "apps/builtin_initializers.h"
 #include "apps/commands.h"
 #include "common/error.h"
+#include "warmstart_version.h"
 
 namespace {
 
@@ -27,10 +27,23 @@ std::vector<std::string> PluginPaths(int argc, char** argv) {
 
 }  // namespace
 
+const char* warmstart::apps::WarmstartVersion() {
+  return WARMSTART_VERSION "+" WARMSTART_GIT_REVISION;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"warmstart: benchmark harness for learned initialization of drone trajectory "
                "optimization"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("warmstart ") + WARMSTART_VERSION + " (git " +
+                                        WARMSTART_GIT_REVISION + ")");
+  // Every option's --help line shows its default (subcommands inherit this).
+  app.option_defaults()->always_capture_default();
+  app.footer(
+      "Exit codes: 0 done; 1 a flight, solve or check did not succeed (recorded, e.g. fly's "
+      "failed flight, stress's crash counts), or an internal error; 2 bad input (a malformed "
+      "file, flag or value: the message names the file or flag, the key and what was "
+      "expected).");
   std::vector<std::string> plugin_paths;
   app.add_option("--plugin", plugin_paths,
                  "shared library defining warmstart_register_initializers (repeatable)");
@@ -62,7 +75,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; a malformed command line is bad input.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const warmstart::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -2,6 +2,9 @@ add_library(warmstart_reports
   planning_table.cc
   solves_table.cc
   run_records.cc
+  ompl_benchmark.cc
+  runs_csv.cc
   statistics.cc
 )
-target_link_libraries(warmstart_reports PUBLIC warmstart_common)
+find_package(SQLite3 REQUIRED)  # libsqlite3-dev: the Planner Arena database
+target_link_libraries(warmstart_reports PUBLIC warmstart_common PRIVATE SQLite::SQLite3)

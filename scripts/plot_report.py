@@ -3,7 +3,8 @@
 
   scripts/plot_report.py DIR [DIR ...] -o FIG_DIR [--traces TRACE.json ...] [--formats png,pdf]
 
-Writes, as PNG and PDF (or the --formats given):
+Records are loaded by scripts/load_runs.py (a pandas DataFrame). Writes, as PNG and PDF (or the
+--formats given):
   iterations.*      box plots of mean L-BFGS iterations per flight, per scene and planner
   replan_time.*     box plots of mean replanning time (ms) per flight, per scene and planner
   success.*         success rate per scene and planner, with Wilson 95% intervals
@@ -21,23 +22,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def load_runs(directories):
-    runs = []
-    for directory in directories:
-        path = os.path.join(directory, "runs.jsonl")
-        with open(path) as f:
-            for number, line in enumerate(f, 1):
-                if not line.endswith("\n"):
-                    break  # torn last line of an interrupted sweep
-                line = line.strip()
-                if not line:
-                    continue
-                try:
-                    runs.append(json.loads(line))
-                except json.JSONDecodeError as e:
-                    sys.exit(f"{path}:{number}: not a JSON record ({e})")
-    return runs
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from load_runs import load_runs  # noqa: E402
 
 
 def ordered(values):
@@ -68,17 +54,18 @@ def save(fig, out_dir, name):
 
 
 def box_plot(runs, key, ylabel, out_dir, name):
-    scenes = ordered(r.get("scene", "?") for r in runs)
-    planners = ordered(r.get("planner", "?") for r in runs)
+    """runs: the DataFrame of load_runs (one row per flight)."""
+    scenes = ordered(runs["scene"])
+    planners = ordered(runs["planner"])
     fig, ax = plt.subplots(figsize=(max(6, 1.2 * len(scenes) * len(planners) / 2), 4))
     width = 0.8 / max(1, len(planners))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    successful = runs[runs["success"] == True]  # noqa: E712 (NaN for a run that threw)
     for j, planner in enumerate(planners):
         data, positions = [], []
         for i, scene in enumerate(scenes):
-            values = [r[key] for r in runs
-                      if r.get("scene") == scene and r.get("planner") == planner
-                      and isinstance(r.get(key), (int, float)) and r.get("success")]
+            cell = successful[(successful["scene"] == scene) & (successful["planner"] == planner)]
+            values = cell[key].dropna().tolist() if key in cell else []
             data.append(values if values else [float("nan")])
             positions.append(i + (j - (len(planners) - 1) / 2) * width)
         parts = ax.boxplot(data, positions=positions, widths=width * 0.9, patch_artist=True,
@@ -97,16 +84,16 @@ def box_plot(runs, key, ylabel, out_dir, name):
 
 
 def success_bars(runs, out_dir):
-    scenes = ordered(r.get("scene", "?") for r in runs)
-    planners = ordered(r.get("planner", "?") for r in runs)
+    scenes = ordered(runs["scene"])
+    planners = ordered(runs["planner"])
     fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(scenes) * len(planners)), 4))
     width = 0.8 / max(1, len(planners))
     for j, planner in enumerate(planners):
         rates, lows, highs, xs = [], [], [], []
         for i, scene in enumerate(scenes):
-            cell = [r for r in runs if r.get("scene") == scene and r.get("planner") == planner]
+            cell = runs[(runs["scene"] == scene) & (runs["planner"] == planner)]
             n = len(cell)
-            k = sum(1 for r in cell if r.get("success"))
+            k = int((cell["success"] == True).sum())  # noqa: E712
             rate = k / n if n else 0.0
             low, high = wilson(k, n)
             rates.append(rate)
@@ -182,8 +169,9 @@ def main():
         parser.error("--formats: give at least one file type, e.g. png")
     os.makedirs(args.out, exist_ok=True)
     if args.directories:
-        runs = [r for r in load_runs(args.directories) if r.get("schema") == "warmstart.flight/1"]
-        if not runs:
+        runs = load_runs(args.directories)
+        runs = runs[runs["schema"] == "warmstart.flight/1"] if "schema" in runs else runs[:0]
+        if runs.empty:
             sys.exit("no flight records in " + ", ".join(args.directories))
         box_plot(runs, "mean_iterations", "mean L-BFGS iterations", args.out, "iterations")
         box_plot(runs, "mean_replan_time_ms", "mean replanning time (ms)", args.out, "replan_time")

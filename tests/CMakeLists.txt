@@ -13,7 +13,7 @@ function(warmstart_add_test name source)
   endif()
 endfunction()
 
-foreach(module common mapping optimizer planning worlds sensors initializers learning sim reports sweep stress expert_data apps)
+foreach(module common mapping optimizer planning worlds sensors initializers learning sim reports sweep stress expert_data apps exports)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
