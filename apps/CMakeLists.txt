@@ -36,4 +36,5 @@ endif()
 set_source_files_properties(report_command.cc PROPERTIES COMPILE_DEFINITIONS
                             "WARMSTART_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/html_report.py ${PROJECT_SOURCE_DIR}/scripts/load_runs.py
+                 ${PROJECT_SOURCE_DIR}/scripts/report_helpers.py
         DESTINATION share/warmstart/scripts)

@@ -1086,7 +1086,7 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
         (f"{candidate} optimizer time per problem (ms, mean)", fmt(b["opt_ms"], 4)),
         ("break-even initializer budget (ms): reference total - candidate optimizer",
          fmt(b["budget_ms"], 4)),
-        (f"iterations saved, measured (all problems)", share(b["measured_reduction"])),
+        ("iterations saved, measured (all problems)", share(b["measured_reduction"])),
         (f"iterations saved needed at today's initializer time, at {candidate}'s cost per "
          "iteration", share(b["needed_reduction"])),
         ("the same, if its iterations cost what the reference's do", share(

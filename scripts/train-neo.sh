@@ -33,7 +33,7 @@ case "$FROM" in dataset|train|select|sizes) ;; *) echo "train-neo: unknown step 
 after() {  # whether step $1 runs
   case "$FROM:$1" in
     dataset:*) return 0 ;;
-    train:train|train:select|train:sizes|select:select|select:sizes|sizes:sizes) return 0 ;;
+    train:train|train:select|train:sizes|select:select|sizes:sizes) return 0 ;;
     *) return 1 ;;
   esac
 }
