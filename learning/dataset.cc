@@ -11,6 +11,7 @@
 
 #include "common/error.h"
 #include "common/fnv1a.h"
+#include "common/target_clones.h"
 
 namespace warmstart::learning {
 namespace {
@@ -73,9 +74,7 @@ std::string ShardName(size_t index) {
 
 // rows[x] = min(rows[x], row[x]) where row[x] is a number (a NaN pixel leaves rows[x] as it is):
 // the exact minimum, so the instruction set that runs it changes nothing but the speed.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx512f", "avx2", "default")))
-#endif
+WARMSTART_TARGET_CLONES
 void MinIntoRow(const float* row, int n, float* rows) {
   for (int x = 0; x < n; ++x) rows[x] = row[x] < rows[x] ? row[x] : rows[x];
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "common/target_clones.h"
 #include "learning/dataset.h"
 
 namespace warmstart::learning {
@@ -28,9 +29,7 @@ struct ConvShape {
 // product rounded and then added: this file is compiled with -ffp-contract=off (no fused
 // multiply-add), so the instruction set that runs it changes the speed, never a bit of the
 // result. kPixels output pixels at a time, so that many independent sums are in flight.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx512f", "avx2", "default")))
-#endif
+WARMSTART_TARGET_CLONES
 void ConvChannelBlock(const ConvShape& s, const float* padded_input, const float* weight_by_tap,
                       int o0, float* out /* ho * wo x kChannelBlock */) {
   constexpr int kPixels = 8;
@@ -56,7 +55,8 @@ void ConvChannelBlock(const ConvShape& s, const float* padded_input, const float
       }
     }
     for (int q = 0; q < kPixels && p0 + q < pixels; ++q) {
-      std::memcpy(out + static_cast<size_t>(p0 + q) * 16, &acc[q], sizeof acc[q]);
+      std::memcpy(out + static_cast<size_t>(p0 + q) * FastConv::kChannelBlock, &acc[q],
+                  sizeof acc[q]);
     }
   }
 }

@@ -16,7 +16,14 @@
 namespace warmstart::reports {
 namespace {
 
-using Value = std::function<std::string(const nlohmann::json&)>;
+// One run of the export: a flight record (data = run = the record), or a solved problem of a
+// solves record (data = the problem, run = its record).
+struct Item {
+  const nlohmann::json* data;
+  const nlohmann::json* run;
+};
+
+using Value = std::function<std::string(const Item&)>;
 
 struct PropertySpec {
   BenchmarkProperty property;
@@ -30,14 +37,28 @@ std::string Text(double x) {
   return buffer;
 }
 
-// The number at a path of keys ("" when absent, null or not a number), times `scale`.
-Value Number(std::vector<std::string> path, double scale = 1.0) {
-  return [path, scale](const nlohmann::json& record) -> std::string {
-    const nlohmann::json* v = &record;
-    for (const auto& key : path) {
-      if (!v->is_object() || !v->contains(key)) return "";
-      v = &(*v)[key];
-    }
+// The value at a path of keys, nullptr when a key is absent.
+const nlohmann::json* At(const nlohmann::json& record, const std::vector<std::string>& path) {
+  const nlohmann::json* v = &record;
+  for (const auto& key : path) {
+    if (!v->is_object() || !v->contains(key)) return nullptr;
+    v = &(*v)[key];
+  }
+  return v;
+}
+
+// The number at a path of keys, NaN when absent, null or not a number.
+double NumberAt(const nlohmann::json& record, const std::vector<std::string>& path) {
+  const nlohmann::json* v = At(record, path);
+  return v != nullptr && v->is_number() ? v->get<double>() : std::nan("");
+}
+
+// The number at a path of keys of the item's data (or of its run record) as text, times
+// `scale`: "" when absent, null or not a number; a boolean as 1 / 0.
+Value Number(std::vector<std::string> path, double scale = 1.0, bool of_run = false) {
+  return [path, scale, of_run](const Item& item) -> std::string {
+    const nlohmann::json* v = At(of_run ? *item.run : *item.data, path);
+    if (v == nullptr) return "";
     if (v->is_boolean()) return v->get<bool>() ? "1" : "0";
     if (!v->is_number()) return "";
     if (v->is_number_integer() && scale == 1.0) return v->dump();
@@ -47,19 +68,18 @@ Value Number(std::vector<std::string> path, double scale = 1.0) {
 
 // The index of a string field in its enum's values.
 Value EnumIndex(std::string key, const std::vector<std::string>* values) {
-  return [key, values](const nlohmann::json& record) -> std::string {
-    const std::string v = record.value(key, "");
+  return [key, values](const Item& item) -> std::string {
+    const std::string v = item.data->value(key, "");
     const auto it = std::find(values->begin(), values->end(), v.empty() ? "none" : v);
     return it == values->end() ? "" : std::to_string(it - values->begin());
   };
 }
 
 // The distinct values of a string field over `items`, sorted, "" spelled "none" and first.
-std::vector<std::string> EnumValues(const std::vector<const nlohmann::json*>& items,
-                                    const std::string& key) {
+std::vector<std::string> EnumValues(const std::vector<Item>& items, const std::string& key) {
   std::vector<std::string> values;
-  for (const auto* item : items) {
-    std::string v = item->value(key, "");
+  for (const auto& item : items) {
+    std::string v = item.data->value(key, "");
     if (v.empty()) v = "none";
     if (std::find(values.begin(), values.end(), v) == values.end()) values.push_back(v);
   }
@@ -77,9 +97,9 @@ Layout FlightLayout(const std::vector<std::string>* failure_reasons) {
   Layout l;
   l.run = {
       {{"solved", "BOOLEAN"},
-       [](const nlohmann::json& r) -> std::string {
-         if (!r.contains("failed_replans") || !r["failed_replans"].is_number()) return "";
-         return r["failed_replans"].get<double>() == 0 ? "1" : "0";
+       [](const Item& item) -> std::string {
+         const double failed = NumberAt(*item.data, {"failed_replans"});
+         return std::isnan(failed) ? "" : failed == 0 ? "1" : "0";
        }},
       {{"success", "BOOLEAN"}, Number({"success"})},
       {{"failure_reason", "ENUM"}, EnumIndex("failure_reason", failure_reasons)},
@@ -110,7 +130,7 @@ Layout FlightLayout(const std::vector<std::string>* failure_reasons) {
   return l;
 }
 
-// A solved problem with its run's identity copied in, so one record answers every property.
+// A solved problem; its seeds are its run record's.
 Layout SolvesLayout(const std::vector<std::string>* statuses) {
   Layout l;
   l.run = {
@@ -126,14 +146,13 @@ Layout SolvesLayout(const std::vector<std::string>* statuses) {
       {{"map_clearance", "REAL"}, Number({"min_map_clearance_m"})},
       {{"sim_time", "REAL"}, Number({"sim_time_s"})},
       {{"problem", "INTEGER"}, Number({"index"})},
-      {{"world_seed", "INTEGER"}, Number({"world_seed"})},
-      {{"run_seed", "INTEGER"}, Number({"run_seed"})},
+      {{"world_seed", "INTEGER"}, Number({"world_seed"}, 1.0, true)},
+      {{"run_seed", "INTEGER"}, Number({"run_seed"}, 1.0, true)},
   };
   return l;
 }
 
-std::vector<std::string> Values(const std::vector<PropertySpec>& specs,
-                                const nlohmann::json& item) {
+std::vector<std::string> Values(const std::vector<PropertySpec>& specs, const Item& item) {
   std::vector<std::string> out;
   for (const auto& spec : specs) out.push_back(spec.value(item));
   return out;
@@ -148,24 +167,20 @@ std::vector<std::pair<std::string, std::string>> SettingsOf(const nlohmann::json
   return s;
 }
 
-// The flights, or the solved problems (with world_seed and run_seed of their run), of a scene's
-// records, each with the record it came from.
-std::vector<nlohmann::json> Items(const nlohmann::json& record, bool solves) {
-  if (!solves) return {record};
-  std::vector<nlohmann::json> items;
-  for (const auto& problem : record.value("problems", nlohmann::json::array())) {
-    nlohmann::json item = problem;
-    item["world_seed"] = record.value("world_seed", nlohmann::json());
-    item["run_seed"] = record.value("run_seed", nlohmann::json());
-    items.push_back(std::move(item));
-  }
+// The runs of a record: the flight itself, or each solved problem.
+std::vector<Item> Items(const nlohmann::json& record, bool solves) {
+  if (!solves) return {{&record, &record}};
+  std::vector<Item> items;
+  const auto problems = record.find("problems");
+  if (problems == record.end() || !problems->is_array()) return items;
+  for (const auto& problem : *problems) items.push_back({&problem, &record});
   return items;
 }
 
-double WallSeconds(const nlohmann::json& item, bool solves) {
-  const std::string v = solves ? Number({"total_ms"}, 1e-3)(item)
-                               : Number({"timing_breakdown_ms", "total"}, 1e-3)(item);
-  return v.empty() ? 0.0 : std::stod(v);
+double WallSeconds(const Item& item, bool solves) {
+  const double ms = solves ? NumberAt(*item.data, {"total_ms"})
+                           : NumberAt(*item.data, {"timing_breakdown_ms", "total"});
+  return std::isfinite(ms) ? ms * 1e-3 : 0.0;
 }
 
 BenchmarkExperiment Experiment(const std::string& sweep, const std::string& scene,
@@ -179,17 +194,17 @@ BenchmarkExperiment Experiment(const std::string& sweep, const std::string& scen
     auto [it, added] = planner_of.emplace(label, e.planners.size());
     if (added) {
       e.planners.push_back({label, SettingsOf(*record), {}, {}});
-      const std::string limit = Number({"config", "flight", "timeout_s"})(*record);
-      if (!solves && !limit.empty()) e.time_limit_s = std::stod(limit);
+      const double limit = NumberAt(*record, {"config", "flight", "timeout_s"});
+      if (!solves && std::isfinite(limit)) e.time_limit_s = limit;
     }
     BenchmarkPlanner& planner = e.planners[it->second];
     for (const auto& item : Items(*record, solves)) {
       planner.runs.push_back(Values(layout.run, item));
       std::vector<std::vector<std::string>> samples;
-      if (!solves) {
-        for (const auto& replan : item.value("replan_log", nlohmann::json::array())) {
-          samples.push_back(Values(layout.progress, replan));
-        }
+      const auto log = item.data->find("replan_log");
+      if (!solves && log != item.data->end() && log->is_array()) {
+        for (const auto& replan : *log)
+          samples.push_back(Values(layout.progress, {&replan, &replan}));
       }
       planner.progress.push_back(std::move(samples));
       e.total_time_s += WallSeconds(item, solves);
@@ -211,18 +226,12 @@ BenchmarkExport BuildBenchmarkExport(const std::vector<nlohmann::json>& runs,
   out.version = version;
   if (runs.empty()) return out;
   const bool solves = runs.front().value("schema", "") == "warmstart.solves/1";
-  std::vector<const nlohmann::json*> items_for_enums;
-  std::vector<nlohmann::json> problems;
-  if (solves) {
-    for (const auto& r : runs) {
-      for (auto& item : Items(r, true)) problems.push_back(std::move(item));
-    }
-    for (const auto& p : problems) items_for_enums.push_back(&p);
-  } else {
-    for (const auto& r : runs) items_for_enums.push_back(&r);
+  std::vector<Item> items;
+  for (const auto& r : runs) {
+    for (const auto& item : Items(r, solves)) items.push_back(item);
   }
   const std::string enum_key = solves ? "status" : "failure_reason";
-  out.enums.emplace_back(enum_key, EnumValues(items_for_enums, enum_key));
+  out.enums.emplace_back(enum_key, EnumValues(items, enum_key));
   const Layout layout =
       solves ? SolvesLayout(&out.enums.front().second) : FlightLayout(&out.enums.front().second);
   for (const auto& spec : layout.run) out.run_properties.push_back(spec.property);
@@ -305,31 +314,49 @@ struct Database {
       throw InputError(path + ": SQLite: " + what + " (in: " + sql.substr(0, 80) + ")");
     }
   }
-  // Inserts one row; "" binds NULL, other text lets the column's affinity convert it.
-  int64_t Insert(const std::string& table, const std::vector<std::string>& columns,
-                 const std::vector<std::string>& values) const {
+};
+
+// An INSERT prepared once and run once per row; "" binds NULL, other text lets the column's
+// affinity convert it.
+class InsertStatement {
+ public:
+  InsertStatement(const Database& d, const std::string& table,
+                  const std::vector<std::string>& columns)
+      : d_(d), statement_(nullptr, sqlite3_finalize) {
     std::string sql = "INSERT INTO " + table + " (";
     for (size_t i = 0; i < columns.size(); ++i) sql += (i ? ", " : "") + columns[i];
     sql += ") VALUES (";
     for (size_t i = 0; i < columns.size(); ++i) sql += i ? ", ?" : "?";
     sql += ")";
     sqlite3_stmt* raw = nullptr;
-    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &raw, nullptr) != SQLITE_OK) {
-      throw InputError(path + ": SQLite: " + sqlite3_errmsg(db));
+    if (sqlite3_prepare_v2(d.db, sql.c_str(), -1, &raw, nullptr) != SQLITE_OK) {
+      throw InputError(d.path + ": SQLite: " + sqlite3_errmsg(d.db));
     }
-    std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> statement(raw, sqlite3_finalize);
+    statement_.reset(raw);
+  }
+
+  // Inserts one row; returns its rowid.
+  int64_t Run(const std::vector<std::string>& values) {
+    sqlite3_stmt* s = statement_.get();
+    sqlite3_reset(s);
+    sqlite3_clear_bindings(s);
     for (size_t i = 0; i < values.size(); ++i) {
       const int index = static_cast<int>(i) + 1;
       if (values[i].empty()) {
-        sqlite3_bind_null(raw, index);
+        sqlite3_bind_null(s, index);
       } else {
-        sqlite3_bind_text(raw, index, values[i].c_str(), -1, SQLITE_TRANSIENT);
+        sqlite3_bind_text(s, index, values[i].c_str(), -1, SQLITE_TRANSIENT);
       }
     }
-    if (sqlite3_step(raw) != SQLITE_DONE)
-      throw InputError(path + ": SQLite: " + sqlite3_errmsg(db));
-    return sqlite3_last_insert_rowid(db);
+    if (sqlite3_step(s) != SQLITE_DONE) {
+      throw InputError(d_.path + ": SQLite: " + sqlite3_errmsg(d_.db));
+    }
+    return sqlite3_last_insert_rowid(d_.db);
   }
+
+ private:
+  const Database& d_;
+  std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> statement_;
 };
 
 std::string ColumnList(const std::vector<BenchmarkProperty>& properties, size_t first) {
@@ -379,36 +406,38 @@ void WritePlannerArenaDatabase(const BenchmarkExport& data, const std::string& p
   }
   d.Exec("BEGIN");
   CreateTables(d, data);
+  InsertStatement enums(d, "enums", {"name", "value", "description"});
   for (const auto& [name, values] : data.enums) {
-    for (size_t v = 0; v < values.size(); ++v) {
-      d.Insert("enums", {"name", "value", "description"}, {name, std::to_string(v), values[v]});
-    }
+    for (size_t v = 0; v < values.size(); ++v) enums.Run({name, std::to_string(v), values[v]});
   }
+  InsertStatement experiments(d, "experiments",
+                              {"name", "totaltime", "timelimit", "memorylimit", "runcount",
+                               "version", "hostname", "cpuinfo", "date", "seed", "setup"});
+  InsertStatement configs(d, "plannerConfigs", {"name", "settings"});
   std::vector<std::string> run_columns = {"experimentid", "plannerid"};
   for (const auto& p : data.run_properties) run_columns.push_back(p.name);
+  InsertStatement runs(d, "runs", run_columns);
   std::vector<std::string> progress_columns = {"runid"};
   for (const auto& p : data.progress_properties) progress_columns.push_back(p.name);
+  InsertStatement progress(d, "progress", progress_columns);
   std::map<std::pair<std::string, std::string>, int64_t> config_ids;
   for (const auto& e : data.experiments) {
-    const int64_t experiment = d.Insert(
-        "experiments",
-        {"name", "totaltime", "timelimit", "memorylimit", "runcount", "version", "hostname",
-         "cpuinfo", "date", "seed", "setup"},
+    const int64_t experiment = experiments.Run(
         {e.name, Text(e.total_time_s), Text(e.time_limit_s), "0", std::to_string(e.run_count),
          "warmstart " + data.version, "unknown", "", "unknown", "0", e.setup});
     for (const auto& p : e.planners) {
       std::string settings;  // as ompl_benchmark_statistics.py keeps them: each line, then ';'
       for (const auto& [key, value] : p.settings) settings += key + " = " + value + "\n;";
       auto [it, added] = config_ids.emplace(std::make_pair(p.name, settings), 0);
-      if (added) it->second = d.Insert("plannerConfigs", {"name", "settings"}, {p.name, settings});
+      if (added) it->second = configs.Run({p.name, settings});
       for (size_t r = 0; r < p.runs.size(); ++r) {
         std::vector<std::string> values = {std::to_string(experiment), std::to_string(it->second)};
         values.insert(values.end(), p.runs[r].begin(), p.runs[r].end());
-        const int64_t run = d.Insert("runs", run_columns, values);
+        const int64_t run = runs.Run(values);
         for (const auto& sample : p.progress[r]) {
           std::vector<std::string> row = {std::to_string(run)};
           row.insert(row.end(), sample.begin(), sample.end());
-          d.Insert("progress", progress_columns, row);
+          progress.Run(row);
         }
       }
     }

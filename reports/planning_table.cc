@@ -280,22 +280,19 @@ void WriteChangeRows(const PlanningTable& table, const std::string& scene, bool 
       {"Iterations", &PlanningCell::iterations_vs_reference},
       {"Replanning time", &PlanningCell::replan_time_vs_reference},
       {"Cost", &PlanningCell::cost_vs_reference}};
-  for (const auto& [label, get] : changes) {
-    // A structured binding cannot be captured in C++17 (clang rejects it): capture a copy.
-    WriteMarkdownRow(
-        table, scene, label + " vs " + ref + ", both completed (primary)",
-        [&, get = get](const PlanningCell& c) {
-          return c.has_comparison ? ChangeText((c.*get).completed, scene_level) : std::string();
-        },
-        out);
-  }
-  for (const auto& [label, get] : changes) {
-    WriteMarkdownRow(
-        table, scene, label + " vs " + ref + ", all flights (secondary)",
-        [&, get = get](const PlanningCell& c) {
-          return c.has_comparison ? ChangeText((c.*get).all, scene_level) : std::string();
-        },
-        out);
+  const std::pair<const char*, PairedComparison MetricComparison::*> scopes[] = {
+      {", both completed (primary)", &MetricComparison::completed},
+      {", all flights (secondary)", &MetricComparison::all}};
+  for (const auto& [suffix, scope] : scopes) {
+    for (const auto& [label, get] : changes) {
+      // A structured binding cannot be captured in C++17 (clang rejects it): capture copies.
+      WriteMarkdownRow(
+          table, scene, label + " vs " + ref + suffix,
+          [&, get = get, scope = scope](const PlanningCell& c) {
+            return c.has_comparison ? ChangeText((c.*get).*scope, scene_level) : std::string();
+          },
+          out);
+    }
   }
 }
 

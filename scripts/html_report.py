@@ -27,8 +27,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from load_runs import load_runs, read_records  # noqa: E402
-from report_helpers import ordered, wilson  # noqa: E402
+from load_runs import frame_of, read_records  # noqa: E402
+from report_helpers import box_corners, ordered, wilson  # noqa: E402
 
 try:
     import plotly
@@ -140,18 +140,13 @@ def obstacle_shapes(world):
     shapes = []
     for o in world.get("obstacles", []):
         kind = o.get("type")
-        if kind in ("cylinder", "sphere") or kind == "tree":
+        if kind in ("cylinder", "sphere", "tree"):
             cx, cy = (o["base"] if kind == "tree" else o["center"])[:2]
             r = o["crown_radius"] if kind == "tree" else o["radius"]
             shapes.append(dict(type="circle", x0=cx - r, y0=cy - r, x1=cx + r, y1=cy + r,
                                fillcolor="#999", line=dict(width=0), layer="below"))
         elif kind == "box":
-            cx, cy = o["center"][0], o["center"][1]
-            sx, sy = o["size"][0] / 2, o["size"][1] / 2
-            c, s = math.cos(o.get("yaw", 0.0)), math.sin(o.get("yaw", 0.0))
-            pts = [(cx + c * x - s * y, cy + s * x + c * y)
-                   for x, y in ((-sx, -sy), (sx, -sy), (sx, sy), (-sx, sy))]
-            path = "M " + " L ".join(f"{x:.3f},{y:.3f}" for x, y in pts) + " Z"
+            path = "M " + " L ".join(f"{x:.3f},{y:.3f}" for x, y in box_corners(o)) + " Z"
             shapes.append(dict(type="path", path=path, fillcolor="#999", line=dict(width=0),
                                layer="below"))
     return shapes
@@ -238,7 +233,7 @@ def build(directories, binary, trace_paths):
     records = read_records(directories)
     if not records:
         sys.exit(f"html_report: no records in {', '.join(directories)}")
-    df = load_runs(directories)
+    df = frame_of(records)
     solves = records[0].get("schema") == "warmstart.solves/1"
     traces = []
     for path in trace_paths:

@@ -93,8 +93,13 @@ def rows_of(records):
 
 def load_runs(directories):
     """A pandas DataFrame of the sweep(s): one row per flight, or per solved problem."""
+    return frame_of(read_records(directories))
+
+
+def frame_of(records):
+    """The DataFrame of records already read (read_records), as load_runs gives it."""
     import pandas as pd
-    rows = rows_of(read_records(directories))
+    rows = rows_of(records)
     columns = []
     for row in rows:
         for column in row:

@@ -1114,11 +1114,11 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
         "optimizer time; the iteration reduction needed = 1 - (reference total - candidate "
         "initializer) / (cost per iteration x reference iterations, all starts).\n")
     if sizes:
-        out.append(sizes_subsection(ref, *sizes))
+        out.append(sizes_subsection(*sizes))
     return "\n".join(out)
 
 
-def sizes_subsection(ref_test, path, table, config_path, figure_path, figure_link):
+def sizes_subsection(path, table, config_path, figure_path, figure_link):
     out = ["### Network size vs iterations saved vs total time (validation worlds)\n"]
     reference = table.get("reference") or "Baseline"
     rows = sizes_rows(table, config_path, reference)
@@ -1243,13 +1243,14 @@ def main():
                                           args.tracking_without, args.tracking_with, protocol))
         else:
             parts.append(f"## Tracking\n\n`{args.tracking}` not found: not measured.\n")
+    solves = None
     if args.solves:
         if os.path.exists(args.solves):
             solves = load_table(args.solves, "solves", strict=False)
             parts.append(solves_section(args.solves, solves, protocol))
         else:
             parts.append(f"## Solves\n\n`{args.solves}` not found: not measured.\n")
-    if args.solves and os.path.exists(args.solves):
+    if solves is not None:
         sizes = None
         if args.sizes and os.path.exists(args.sizes):
             link = args.tradeoff_figure
@@ -1258,9 +1259,8 @@ def main():
                                        os.path.dirname(os.path.abspath(args.output)))
             sizes = (args.sizes, load_table(args.sizes, "solves", strict=False),
                      args.sizes_config, args.tradeoff_figure, link)
-        parts.append(break_even_section(args.solves, load_table(args.solves, "solves",
-                                                                strict=False),
-                                        args.reference, args.candidate, sizes))
+        parts.append(break_even_section(args.solves, solves, args.reference, args.candidate,
+                                        sizes))
     if args.seeds:
         if os.path.exists(args.seeds):
             seeds = load_table(args.seeds, "solves", strict=False)

@@ -13,7 +13,6 @@ Records are loaded by scripts/load_runs.py (a pandas DataFrame). Writes, as PNG 
 """
 import argparse
 import json
-import math
 import os
 import sys
 
@@ -24,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from load_runs import load_runs  # noqa: E402
-from report_helpers import ordered, wilson  # noqa: E402
+from report_helpers import box_corners, ordered, wilson  # noqa: E402
 
 
 FORMATS = ("png", "pdf")
@@ -97,12 +96,7 @@ def success_bars(runs, out_dir):
 def draw_obstacle(ax, o):
     kind = o.get("type")
     if kind == "box":
-        cx, cy = o["center"][0], o["center"][1]
-        sx, sy = o["size"][0] / 2, o["size"][1] / 2
-        c, s = math.cos(o.get("yaw", 0.0)), math.sin(o.get("yaw", 0.0))
-        corners = [(cx + c * x - s * y, cy + s * x + c * y)
-                   for x, y in ((-sx, -sy), (sx, -sy), (sx, sy), (-sx, sy))]
-        ax.add_patch(plt.Polygon(corners, color="0.45"))
+        ax.add_patch(plt.Polygon(box_corners(o), color="0.45"))
     elif kind in ("cylinder", "sphere"):
         ax.add_patch(plt.Circle((o["center"][0], o["center"][1]), o["radius"], color="0.45"))
     elif kind == "tree":

@@ -14,11 +14,11 @@ import math
 import os
 import shutil
 import sqlite3
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+from export_test_support import cut_config, run, two_scenes_one_seed  # noqa: E402
 from ompl_log_reader import read_log  # noqa: E402
 
 FAILURES = []
@@ -35,22 +35,6 @@ def close(a, b, rel=1e-12):
     return math.isclose(float(a), float(b), rel_tol=rel, abs_tol=1e-15)
 
 
-def run(*args):
-    result = subprocess.run(list(args), capture_output=True, text=True)
-    if result.returncode != 0:
-        sys.exit(f"{' '.join(args)} exited {result.returncode}:\n{result.stderr[-2000:]}")
-    return result.stdout
-
-
-def cut_config(source, path, name, edit):
-    with open(source) as f:
-        config = json.load(f)
-    config["name"] = name
-    edit(config)
-    with open(path, "w") as f:
-        json.dump(config, f, indent=2)
-
-
 def db_runs(db):
     db.row_factory = sqlite3.Row
     return db.execute(
@@ -63,7 +47,7 @@ def check_flights(args, load_runs, read_records):
     sweep = os.path.join(args.work, "flights")
     config = os.path.join(args.work, "flights.json")
     cut_config(os.path.join(args.source, "benchmarks/configs/quick.json"), config, "exports",
-               lambda c: c.update(scenes=c["scenes"][:2], world_seeds=c["world_seeds"][:1]))
+               two_scenes_one_seed)
     run(args.bin, "sweep", config, "--out", sweep, "--jobs", "2")
     records = read_records([sweep])
     check(len(records) == 6, f"flights: {len(records)} records, expected 6")

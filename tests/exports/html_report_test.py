@@ -8,12 +8,14 @@ written to the work directory. Exits 77 (ctest: skipped) saying so when no brows
   html_report_test.py --bin build/apps/warmstart --source . --work DIR
 """
 import argparse
-import json
 import os
 import re
 import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from export_test_support import cut_config, run, two_scenes_one_seed  # noqa: E402
 
 SKIP = 77
 
@@ -24,13 +26,6 @@ def browser():
         if path:
             return path
     return None
-
-
-def run(*args):
-    result = subprocess.run(list(args), capture_output=True, text=True)
-    if result.returncode != 0:
-        sys.exit(f"{' '.join(args)} exited {result.returncode}:\n{result.stderr[-2000:]}")
-    return result
 
 
 def headless(chrome, *args):
@@ -49,12 +44,9 @@ def main():
     args = parser.parse_args()
     shutil.rmtree(args.work, ignore_errors=True)
     os.makedirs(args.work)
-    with open(os.path.join(args.source, "benchmarks/configs/quick.json")) as f:
-        config = json.load(f)
-    config.update(name="html", scenes=config["scenes"][:2], world_seeds=config["world_seeds"][:1])
     config_path = os.path.join(args.work, "html.json")
-    with open(config_path, "w") as f:
-        json.dump(config, f)
+    config = cut_config(os.path.join(args.source, "benchmarks/configs/quick.json"), config_path,
+                        "html", two_scenes_one_seed)
     sweep = os.path.join(args.work, "sweep")
     run(args.bin, "sweep", config_path, "--out", sweep, "--jobs", "2")
     page = os.path.join(args.work, "report.html")
