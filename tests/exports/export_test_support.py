@@ -1,5 +1,8 @@
 """What the export tests share: running the CLI, and sweep configs cut from the shipped ones."""
+import argparse
 import json
+import os
+import shutil
 import subprocess
 import sys
 
@@ -26,3 +29,16 @@ def cut_config(source, path, name, edit):
 def two_scenes_one_seed(config):
     """quick.json cut to its first 2 scenes and first world seed: 6 flights."""
     config.update(scenes=config["scenes"][:2], world_seeds=config["world_seeds"][:1])
+
+
+def test_arguments(doc):
+    """--bin (the warmstart binary), --source (the repository) and --work (a directory, emptied)."""
+    parser = argparse.ArgumentParser(description=doc,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--bin", required=True)
+    parser.add_argument("--source", required=True)
+    parser.add_argument("--work", required=True)
+    args = parser.parse_args()
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    return args

@@ -7,18 +7,16 @@ with the records and with `report --format json`.
 
   exports_test.py --bin build/apps/warmstart --source . --work DIR
 """
-import argparse
 import csv
 import json
 import math
 import os
-import shutil
 import sqlite3
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from export_test_support import cut_config, run, two_scenes_one_seed  # noqa: E402
+from export_test_support import cut_config, run, test_arguments, two_scenes_one_seed  # noqa: E402
 from ompl_log_reader import read_log  # noqa: E402
 
 FAILURES = []
@@ -186,16 +184,9 @@ def check_solves(args, load_runs, read_records):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True)
-    parser.add_argument("--source", required=True)
-    parser.add_argument("--work", required=True)
-    args = parser.parse_args()
+    args = test_arguments(__doc__)
     sys.path.insert(0, os.path.join(args.source, "scripts"))
     from load_runs import load_runs, read_records
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
     check_flights(args, load_runs, read_records)
     check_solves(args, load_runs, read_records)
     if FAILURES:

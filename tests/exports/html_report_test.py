@@ -7,7 +7,6 @@ written to the work directory. Exits 77 (ctest: skipped) saying so when no brows
 
   html_report_test.py --bin build/apps/warmstart --source . --work DIR
 """
-import argparse
 import os
 import re
 import shutil
@@ -15,7 +14,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from export_test_support import cut_config, run, two_scenes_one_seed  # noqa: E402
+from export_test_support import cut_config, run, test_arguments, two_scenes_one_seed  # noqa: E402
 
 SKIP = 77
 
@@ -36,14 +35,7 @@ def headless(chrome, *args):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True)
-    parser.add_argument("--source", required=True)
-    parser.add_argument("--work", required=True)
-    args = parser.parse_args()
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
+    args = test_arguments(__doc__)
     config_path = os.path.join(args.work, "html.json")
     config = cut_config(os.path.join(args.source, "benchmarks/configs/quick.json"), config_path,
                         "html", two_scenes_one_seed)
