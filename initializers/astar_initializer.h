@@ -37,6 +37,7 @@ class AstarInitializer : public Initializer {
  public:
   explicit AstarInitializer(AstarConfig config) : config_(config) {}
   InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+  bool ReadsDepth() const override { return false; }
 
   struct PathResult {
     InitStatus status = InitStatus::kNoPath;

@@ -27,6 +27,7 @@ class MultistartInitializer : public Initializer {
  public:
   explicit MultistartInitializer(MultistartConfig config) : config_(std::move(config)) {}
   InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+  bool ReadsDepth() const override { return false; }
 
  private:
   MultistartConfig config_;

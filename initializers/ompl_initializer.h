@@ -54,6 +54,7 @@ class OmplInitializer : public Initializer {
  public:
   explicit OmplInitializer(OmplConfig config) : config_(std::move(config)) {}
   InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+  bool ReadsDepth() const override { return false; }
 
  private:
   OmplConfig config_;

@@ -24,6 +24,7 @@ class PreviousInitializer : public Initializer {
  public:
   explicit PreviousInitializer(PreviousConfig config) : config_(config) {}
   InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+  bool ReadsDepth() const override { return false; }
 
  private:
   PreviousConfig config_;

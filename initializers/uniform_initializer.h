@@ -21,6 +21,7 @@ class UniformInitializer : public Initializer {
  public:
   explicit UniformInitializer(UniformConfig config = {}) : config_(config) {}
   InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
+  bool ReadsDepth() const override { return false; }
   // The guess itself, for initializers that fall back to it.
   InitialGuess Guess(const Observation& obs) const;
 

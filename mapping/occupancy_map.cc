@@ -203,18 +203,23 @@ void OccupancyMap::PrepareRayTable(const CameraIntrinsics& in) {
   ray_table_intrinsics_ = in;
 }
 
+AlignedBox OccupancyMap::RayBox() const {
+  AlignedBox box = geometry_.Bounds();
+  if (geometry_.is_2d()) {
+    box.min.z() = config_.band_min_z_m;
+    box.max.z() = config_.band_max_z_m;
+  }
+  return box;
+}
+
 void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
   const CameraIntrinsics& in = depth.intrinsics;
   PrepareRayTable(in);
   const Eigen::Matrix3d R = T_camera_world_.rotation().transpose();
   const Eigen::Vector3d o = camera_origin_m_;
   const bool is_2d = geometry_.is_2d();
-  const AlignedBox grid = geometry_.Bounds();
-  Eigen::Vector3d lo = grid.min, hi = grid.max;
-  if (is_2d) {
-    lo.z() = config_.band_min_z_m;
-    hi.z() = config_.band_max_z_m;
-  }
+  const AlignedBox ray_box = RayBox();
+  const Eigen::Vector3d lo = ray_box.min, hi = ray_box.max;
   const double inv_res = 1.0 / geometry_.resolution_m;
   const Eigen::Vector3i last = geometry_.size_cells - Eigen::Vector3i::Ones();
   const Eigen::Vector3d origin_m = geometry_.origin_m;

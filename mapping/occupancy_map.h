@@ -93,6 +93,10 @@ class OccupancyMap : public MapView {
   AlignedBox bounds() const override { return geometry_.Bounds(); }
   double resolution() const override { return geometry_.resolution_m; }
 
+  // The box every ray is clipped to: the grid's bounds (2d: in z, the band). Together with
+  // min_range_m and max_range_m it bounds what Integrate() reads of a depth image.
+  AlignedBox RayBox() const;
+
   const MappingConfig& config() const { return config_; }
   const GridGeometry& geometry() const { return geometry_; }
   std::string_view unknown_policy_name() const { return UnknownPolicyName(config_.unknown_policy); }

@@ -78,6 +78,10 @@ class Initializer {
  public:
   virtual ~Initializer() = default;
   virtual InitResult Initialize(const Observation& observation, const Deadline& deadline) const = 0;
+  // Whether Initialize() reads Observation::depth. A flight renders the full-resolution image
+  // for a replan only when it is read; the default, true, is right for any initializer that
+  // does not say.
+  virtual bool ReadsDepth() const { return true; }
 };
 
 }  // namespace warmstart

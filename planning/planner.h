@@ -71,6 +71,8 @@ class Planner {
 
   PlanResult Plan(const Observation& obs, const Deadline& init_deadline) const;
   const std::string& name() const { return name_; }
+  // Whether planning reads the observation's depth image (the uniform fallback does not).
+  bool ReadsDepth() const { return initializer_->ReadsDepth(); }
   const optimizer::MincoOptimizer& optimizer() const { return optimizer_; }
   const RetryPolicy& retry() const { return retry_; }
 

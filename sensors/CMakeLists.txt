@@ -9,3 +9,5 @@ add_library(warmstart_sensors
 target_include_directories(warmstart_sensors PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(warmstart_sensors PUBLIC warmstart_worlds warmstart_mapping warmstart_common
                       PRIVATE embree PNG::PNG Threads::Threads)
+# The ray-limit loop takes square roots; without errno to set, it vectorises.
+set_source_files_properties(depth_camera.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

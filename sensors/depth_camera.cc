@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "common/target_clones.h"
 #include "worlds/triangle_mesh.h"
 
 namespace warmstart::sensors {
@@ -313,10 +314,12 @@ double Unit(std::mt19937_64& rng) {  // (0, 1]
 
 constexpr int kPacket = 16;  // rays per Embree packet
 
-// One row's ray directions, padded to whole packets (the padding rays are invalid).
+// One row's ray directions and far limits, padded to whole packets (the padding rays are
+// invalid).
 struct RowRays {
-  explicit RowRays(int padded_width) : x(padded_width), y(padded_width), z(padded_width) {}
-  std::vector<float> x, y, z;
+  explicit RowRays(int padded_width)
+      : x(padded_width), y(padded_width), z(padded_width), tfar(padded_width) {}
+  std::vector<float> x, y, z, tfar;
 };
 
 // Sets what every ray of the packet shares; per ray only the direction, tfar and the hit ids
@@ -335,21 +338,81 @@ void InitPacket(const Eigen::Vector3f& origin, float tnear, RTCRayHit16* packet)
 }
 
 // The directions through the pixel centres of a row: row_dir at the principal point, plus du
-// per pixel.
+// per pixel. Every ray's tfar is `tfar`.
 void SetRowDirections(const Eigen::Vector3d& row_dir, const Eigen::Vector3d& du, double cx_px,
-                      RowRays* rays) {
+                      float tfar, RowRays* rays) {
   const int padded_width = static_cast<int>(rays->x.size());
   for (int u = 0; u < padded_width; ++u) {
     const double s = u + 0.5 - cx_px;
     rays->x[u] = static_cast<float>(row_dir.x() + du.x() * s);
     rays->y[u] = static_cast<float>(row_dir.y() + du.y() * s);
     rays->z[u] = static_cast<float>(row_dir.z() + du.z() * s);
+    rays->tfar[u] = tfar;
+  }
+}
+
+// What one Render call needs of a TraceRegion, relative to the camera centre, in float. The box
+// is widened by kRegionSlackM on every side, which keeps the cut beyond the consumer's own
+// clipping (in double, along its own direction) by more than float rounding can move it.
+struct RegionCut {
+  float lo[3], hi[3];  // box corners minus the camera centre: lo < 0 < hi
+  float max_length_m, min_length_m, tnear, relative_margin, absolute_margin_m;
+};
+constexpr double kRegionSlackM = 0.01;
+
+// Null when the camera centre is not inside the box (then every ray is traced in full).
+bool MakeRegionCut(const Eigen::Vector3d& origin, const TraceRegion& region, float tnear,
+                   RegionCut* cut) {
+  for (int a = 0; a < 3; ++a) {
+    if (!(origin[a] > region.box.min[a] && origin[a] < region.box.max[a])) return false;
+    cut->lo[a] = static_cast<float>(region.box.min[a] - kRegionSlackM - origin[a]);
+    cut->hi[a] = static_cast<float>(region.box.max[a] + kRegionSlackM - origin[a]);
+  }
+  cut->max_length_m = static_cast<float>(std::min(region.max_length_m, 1e30));
+  cut->min_length_m = static_cast<float>(region.min_length_m);
+  cut->tnear = tnear;
+  cut->relative_margin = 1e-3f;
+  cut->absolute_margin_m = 1e-3f;
+  return true;
+}
+
+// Lowers each ray's tfar to where it leaves the widened box or reaches max_length_m (never
+// below min_length_m, nor tnear), plus TraceRegion's margin. Branch-free, so it vectorises:
+// a zero direction component gives +-inf slab bounds (lo < 0 < hi, so never NaN).
+WARMSTART_TARGET_CLONES void LimitToRegion(const RegionCut& cut, RowRays* rays) {
+  const int padded_width = static_cast<int>(rays->x.size());
+  const float* __restrict dx = rays->x.data();
+  const float* __restrict dy = rays->y.data();
+  const float* __restrict dz = rays->z.data();
+  float* __restrict tfar = rays->tfar.data();
+  const float lo_x = cut.lo[0], lo_y = cut.lo[1], lo_z = cut.lo[2];
+  const float hi_x = cut.hi[0], hi_y = cut.hi[1], hi_z = cut.hi[2];
+  const float max_length = cut.max_length_m, min_length = cut.min_length_m, tnear = cut.tnear;
+  const float scale = 1.0f + cut.relative_margin, margin = cut.absolute_margin_m;
+  auto exit = [](float lo, float hi, float d) {
+    const float inv = 1.0f / d, ta = lo * inv, tb = hi * inv;
+    return ta > tb ? ta : tb;
+  };
+  for (int u = 0; u < padded_width; ++u) {
+    const float inv_norm = 1.0f / std::sqrt(dx[u] * dx[u] + dy[u] * dy[u] + dz[u] * dz[u]);
+    float t = max_length * inv_norm;
+    const float ex = exit(lo_x, hi_x, dx[u]);
+    const float ey = exit(lo_y, hi_y, dy[u]);
+    const float ez = exit(lo_z, hi_z, dz[u]);
+    t = ex < t ? ex : t;
+    t = ey < t ? ey : t;
+    t = ez < t ? ez : t;
+    const float t_min = min_length * inv_norm;
+    t = t > t_min ? t : t_min;
+    t = t * scale + margin;
+    t = t > tnear ? t : tnear;
+    tfar[u] = t < tfar[u] ? t : tfar[u];
   }
 }
 
 // Traces row v, a packet at a time, and writes the distance of every hit into `out`.
-void TraceRow(RTCScene scene, const RowRays& rays, int v, int width, float tfar,
-              RTCIntersectContext* context, RTCRayHit16* packet, float* out) {
+void TraceRow(RTCScene scene, const RowRays& rays, int v, int width, RTCIntersectContext* context,
+              RTCRayHit16* packet, float* out) {
   alignas(64) int valid[kPacket];
   for (int u0 = 0; u0 < width; u0 += kPacket) {
     for (int i = 0; i < kPacket; ++i) {
@@ -357,7 +420,7 @@ void TraceRow(RTCScene scene, const RowRays& rays, int v, int width, float tfar,
       packet->ray.dir_x[i] = rays.x[u0 + i];
       packet->ray.dir_y[i] = rays.y[u0 + i];
       packet->ray.dir_z[i] = rays.z[u0 + i];
-      packet->ray.tfar[i] = tfar;
+      packet->ray.tfar[i] = rays.tfar[u0 + i];
       packet->hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       packet->hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     }
@@ -476,7 +539,8 @@ DepthCamera::~DepthCamera() = default;
 DepthCamera::DepthCamera(DepthCamera&&) noexcept = default;
 DepthCamera& DepthCamera::operator=(DepthCamera&&) noexcept = default;
 
-DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double stamp_s) const {
+DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double stamp_s,
+                               const TraceRegion* region) const {
   DepthImage image;
   image.intrinsics = intrinsics_;
   image.stamp_s = stamp_s;
@@ -490,6 +554,7 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
   const float tfar = static_cast<float>(config_.max_range_m);
   const double inv_fx = 1.0 / intrinsics_.fx_px, inv_fy = 1.0 / intrinsics_.fy_px;
   const bool noisy = config_.noise_stddev_per_m2 > 0;
+  if (noisy) region = nullptr;  // noise could bring a return cut beyond the region back in
   uint64_t stamp_bits = 0;
   static_assert(sizeof(stamp_bits) == sizeof(stamp_s));
   std::memcpy(&stamp_bits, &stamp_s, sizeof(stamp_bits));
@@ -500,6 +565,10 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
   constexpr int kRowsPerBlock = 8;
   const int blocks = (height + kRowsPerBlock - 1) / kRowsPerBlock;
   const int threads = std::min(config_.num_threads, blocks);
+
+  RegionCut cut;
+  const bool have_cut =
+      region && MakeRegionCut(T_world_camera.translation(), *region, tnear, &cut);
 
   auto trace_rows = [&](int first_block) {
     RTCIntersectContext context;
@@ -513,8 +582,9 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
       for (int v = block * kRowsPerBlock; v < std::min(height, (block + 1) * kRowsPerBlock); ++v) {
         const Eigen::Vector3d row_dir =
             R * Eigen::Vector3d(0, (v + 0.5 - intrinsics_.cy_px) * inv_fy, 1.0);
-        SetRowDirections(row_dir, du, intrinsics_.cx_px, &rays);
-        TraceRow(scene, rays, v, width, tfar, &context, &packet, out);
+        SetRowDirections(row_dir, du, intrinsics_.cx_px, tfar, &rays);
+        if (have_cut) LimitToRegion(cut, &rays);
+        TraceRow(scene, rays, v, width, &context, &packet, out);
         if (noisy) AddRowNoise(noise_seed, config_.noise_stddev_per_m2, v, width, out);
       }
     }

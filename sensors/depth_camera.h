@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <memory>
 
 #include "common/config_archive.h"
@@ -47,6 +48,18 @@ struct CameraConfig {
   }
 };
 
+// The part of each pixel's ray that a consumer of the image uses: from the camera centre until
+// the ray leaves `box` (world frame) or is max_length_m long. A return beyond that part, by more
+// than a margin of 1 mm + 0.1% of its depth, may be reported as no return (+inf); every other
+// pixel is exactly as without a region. Returns nearer than min_length_m are always kept (the
+// consumer skips them by their own depth). Saves tracing what nobody reads: the map reads only
+// its box (the flight band in 2d) and max range.
+struct TraceRegion {
+  AlignedBox box;                                              // world frame
+  double max_length_m = std::numeric_limits<double>::infinity();  // Euclidean, from the centre
+  double min_length_m = 0;
+};
+
 // Intrinsics of the configured pinhole: fx = (width/2) / tan(hfov/2), cx = width/2, same in y.
 CameraIntrinsics IntrinsicsOf(const CameraConfig& config);
 
@@ -60,8 +73,11 @@ class DepthCamera {
   DepthCamera& operator=(DepthCamera&&) noexcept;
 
   // Renders z-depth (metres along the optical axis) from the body pose; pixels whose ray hits
-  // nothing with depth in [min_range_m, max_range_m) hold +inf. Thread-safe (const).
-  DepthImage Render(const Eigen::Isometry3d& T_world_body, double stamp_s) const;
+  // nothing with depth in [min_range_m, max_range_m) hold +inf. With a `region`, returns outside
+  // it may also hold +inf (see TraceRegion); a noisy camera ignores the region, since noise can
+  // move a return from outside it back in. Thread-safe (const).
+  DepthImage Render(const Eigen::Isometry3d& T_world_body, double stamp_s,
+                    const TraceRegion* region = nullptr) const;
 
   const CameraConfig& config() const { return config_; }
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }

@@ -118,6 +118,9 @@ class FlightRunner {
       map_config.pixel_stride = 1;
     }
     map_ = std::make_unique<mapping::OccupancyMap>(map_config);
+    map_region_.box = map_->RayBox();
+    map_region_.max_length_m = map_config.max_range_m;
+    map_region_.min_length_m = map_config.min_range_m;
     const Eigen::Vector2d to_goal = (world_.goal - world_.start).head<2>();
     yaw_setpoint_rad_ = to_goal.norm() > 1e-9 ? std::atan2(to_goal.y(), to_goal.x()) : 0.0;
     vehicle_.ResetHover(world_.start, yaw_setpoint_rad_);
@@ -200,7 +203,8 @@ class FlightRunner {
     const QuadrotorState& s = vehicle_.state();
     Stopwatch watch;
     const sensors::DepthCamera& camera = map_camera_ ? *map_camera_ : *camera_;
-    DepthImage frame = camera.Render(s.Pose(), t);
+    // The map camera's images only feed the map, so it traces only what the map reads.
+    DepthImage frame = camera.Render(s.Pose(), t, map_camera_ ? &map_region_ : nullptr);
     result_.timing.rendering_ms += watch.ElapsedMs();
     Stopwatch map_watch;
     const mapping::IntegrationStats stats =
@@ -216,7 +220,8 @@ class FlightRunner {
   }
 
   void RenderObservationAndReplan(double t) {
-    if (map_camera_) {  // the Observation's full-resolution image, at t_x
+    if (map_camera_ && (planner_.ReadsDepth() || on_replan_)) {
+      // The Observation's full-resolution image, at t_x, for whoever reads it.
       Stopwatch watch;
       latest_depth_ = camera_->Render(vehicle_.state().Pose(), t);
       have_depth_ = true;
@@ -544,6 +549,7 @@ class FlightRunner {
   std::unique_ptr<worlds::CollisionWorld> collision_;
   std::unique_ptr<sensors::DepthCamera> camera_;
   std::unique_ptr<sensors::DepthCamera> map_camera_;  // MapRender::kStrided only
+  sensors::TraceRegion map_region_;                    // what the map reads of its images
   std::unique_ptr<mapping::OccupancyMap> map_;
   DepthImage latest_depth_;
   bool have_depth_ = false;

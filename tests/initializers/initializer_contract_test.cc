@@ -141,6 +141,31 @@ TEST_P(InitializerContractTest, SameSeedSameOutput) {
                          initializer->Initialize(obs, Deadline::Never())));
 }
 
+// A flight renders the observation's image only for initializers that read it, so one that says
+// it does not must answer the same whatever the image, or without one.
+TEST_P(InitializerContractTest, OneThatDoesNotReadDepthIgnoresIt) {
+  const auto initializer = MakeUnderTest();
+  auto cases = Cases();
+  const Observation without = MakeObservation(&cases[2].map, nullptr);
+  DepthImage open_space, near_wall;
+  for (DepthImage* image : {&open_space, &near_wall}) {
+    image->intrinsics = CameraIntrinsics{64, 48, 32.0, 32.0, 32.0, 24.0};
+  }
+  open_space.depth_m.assign(64 * 48, DepthImage::kNoReturn);
+  near_wall.depth_m.assign(64 * 48, 0.6f);
+  Observation with_open = without, with_wall = without;
+  with_open.depth = &open_space;
+  with_wall.depth = &near_wall;
+  const InitResult a = initializer->Initialize(without, Deadline::Never());
+  const InitResult b = initializer->Initialize(with_open, Deadline::Never());
+  const InitResult c = initializer->Initialize(with_wall, Deadline::Never());
+  if (initializer->ReadsDepth()) {
+    GTEST_SKIP() << GetParam() << " reads the depth image";
+  }
+  EXPECT_TRUE(SameResult(a, b)) << GetParam() << " says it does not read depth";
+  EXPECT_TRUE(SameResult(a, c)) << GetParam() << " says it does not read depth";
+}
+
 TEST_P(InitializerContractTest, ItsCandidatesOptimize) {
   auto cases = Cases();
   const Observation obs = MakeObservation(&cases[2].map, nullptr);

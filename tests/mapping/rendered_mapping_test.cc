@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -293,6 +294,112 @@ TEST_F(PolesFlightTest, TheLineIsCollisionFreeAndMappedFree) {
     EXPECT_EQ(map_->At(Eigen::Vector3d(x, kLineYM, kAltitudeM)), Occupancy::kFree) << x;
   }
 }
+
+// A camera that traces only the map's TraceRegion (what a flight's map camera does) must give the
+// same map as one that traces everything: every cell's log-odds and every frame's statistics,
+// over poses all around the grid and the band, on its edges, tilted, and outside it.
+struct RegionCase {
+  const char* scene;
+  MapLayout layout;
+  double min_range_m;
+};
+
+class TraceRegionTest : public ::testing::TestWithParam<RegionCase> {};
+
+std::vector<Eigen::Isometry3d> RegionPoses(uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  const double edge_heights[] = {1.5, 2.5, 1.5 + 1e-5, 2.5 - 1e-5, 1.5 - 1e-5, 1.5 + 1e-3,
+                                 2.5 - 1e-3, 0.2, 3.9};
+  std::vector<Eigen::Isometry3d> poses;
+  for (int k = 0; k < 48; ++k) {
+    Eigen::Vector3d p(uniform(-6, 36), uniform(-13, 13), uniform(1.2, 2.8));
+    if (k % 3 == 0) p.z() = edge_heights[(k / 3) % 9];
+    Eigen::Isometry3d T = sensors::PoseFromYaw(p, uniform(-kPi, kPi));
+    if (k % 2 == 1) {  // tilted, as a braking or turning drone is
+      T.linear() = T.linear() * Eigen::AngleAxisd(uniform(-0.35, 0.35), Eigen::Vector3d::UnitY()) *
+                   Eigen::AngleAxisd(uniform(-0.35, 0.35), Eigen::Vector3d::UnitX());
+    }
+    poses.push_back(T);
+  }
+  return poses;
+}
+
+TEST_P(TraceRegionTest, TheMapIsTheMapOfTheFullImage) {
+  const RegionCase c = GetParam();
+  const worlds::World world = worlds::GenerateScene(c.scene, 3);
+  MappingConfig config;
+  config.layout = c.layout;
+  config.min_range_m = c.min_range_m;
+  sensors::CameraConfig camera_config;  // a flight's map camera: the map's pixel grid
+  camera_config.width_px = 320;
+  camera_config.height_px = 240;
+  const sensors::DepthCamera camera(world, camera_config);
+  OccupancyMap full_map(config), region_map(config);
+  sensors::TraceRegion region;
+  region.box = region_map.RayBox();
+  region.max_length_m = config.max_range_m;
+  region.min_length_m = config.min_range_m;
+
+  int64_t cut_pixels = 0, frames = 0;
+  for (const Eigen::Isometry3d& T : RegionPoses(7)) {
+    const double stamp_s = 0.1 * frames++;
+    const DepthImage full = camera.Render(T, stamp_s);
+    const DepthImage cut = camera.Render(T, stamp_s, &region);
+    for (size_t i = 0; i < full.depth_m.size(); ++i) {
+      if (full.depth_m[i] == cut.depth_m[i]) continue;
+      ASSERT_TRUE(std::isinf(cut.depth_m[i])) << "only returns may be dropped, pixel " << i;
+      ++cut_pixels;
+    }
+    const Eigen::Isometry3d T_world_camera = sensors::CameraPoseInWorld(camera, T);
+    const IntegrationStats a = full_map.Integrate(full, T_world_camera);
+    const IntegrationStats b = region_map.Integrate(cut, T_world_camera);
+    ASSERT_EQ(a.rays, b.rays) << "frame " << frames;
+    ASSERT_EQ(a.rays_traced, b.rays_traced) << "frame " << frames;
+    ASSERT_EQ(a.cells_updated, b.cells_updated) << "frame " << frames;
+    ASSERT_EQ(a.cells_changed, b.cells_changed) << "frame " << frames;
+  }
+  const GridGeometry& g = full_map.geometry();
+  for (int64_t i = 0; i < g.num_cells(); ++i) {
+    ASSERT_EQ(full_map.LogOddsAtCell(i), region_map.LogOddsAtCell(i)) << "cell " << i;
+  }
+  // The region did drop returns, so the comparison above tested something.
+  EXPECT_GT(cut_pixels, 10000);
+  std::printf("%lld returns beyond the region dropped in %lld frames\n",
+              static_cast<long long>(cut_pixels), static_cast<long long>(frames));
+}
+
+TEST(TraceRegionNoiseTest, ANoisyCameraTracesEverything) {
+  const worlds::World world = worlds::GenerateScene("poles", 3);
+  sensors::CameraConfig camera_config;
+  camera_config.width_px = 160;
+  camera_config.height_px = 120;
+  camera_config.noise_stddev_per_m2 = 0.01;
+  const sensors::DepthCamera camera(world, camera_config);
+  sensors::TraceRegion region;
+  region.box = OccupancyMap(MappingConfig{}).RayBox();
+  region.max_length_m = 1.0;
+  for (const Eigen::Isometry3d& T : RegionPoses(11)) {
+    EXPECT_EQ(camera.Render(T, 0.5).depth_m, camera.Render(T, 0.5, &region).depth_m);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, TraceRegionTest,
+    ::testing::Values(RegionCase{"poles", MapLayout::k2d, 0.05},
+                      RegionCase{"forest", MapLayout::k2d, 0.05},
+                      RegionCase{"bricks", MapLayout::k2d, 0.05},
+                      RegionCase{"random-9", MapLayout::k2d, 1.5},
+                      RegionCase{"poles", MapLayout::k3d, 0.05},
+                      RegionCase{"forest", MapLayout::k3d, 1.5}),
+    [](const ::testing::TestParamInfo<RegionCase>& info) {
+      std::string name = std::string(info.param.scene) + "_" +
+                         std::string(MapLayoutName(info.param.layout)) +
+                         (info.param.min_range_m > 1 ? "_far_min_range" : "");
+      std::replace(name.begin(), name.end(), '-', '_');
+      return name;
+    });
 
 }  // namespace
 }  // namespace warmstart::mapping
