@@ -53,6 +53,13 @@ void MappingConfig::Validate() const {
       Bad("bounds_max_m", "each bound >= bounds_min_m + resolution_m", bounds_max_m[a]);
     }
   }
+  double cells = 1;  // the ray casting indexes cells in 32 bits (mapping/row_ray_ends.h)
+  for (int a = 0; a < (layout == MapLayout::k2d ? 2 : 3); ++a) {
+    cells *= std::ceil((bounds_max_m[a] - bounds_min_m[a]) / resolution_m);
+  }
+  if (!(cells <= double{1 << 30})) {
+    Bad("resolution_m", "a grid of at most 2^30 cells over the bounds", resolution_m);
+  }
   if (layout == MapLayout::k2d && !(band_max_z_m > band_min_z_m)) {
     Bad("band_max_z_m", "a number > band_min_z_m", band_max_z_m);
   }

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "common/error.h"
+#include "mapping/row_ray_ends.h"
 
 namespace warmstart::mapping {
 namespace {
@@ -200,6 +202,20 @@ void OccupancyMap::PrepareRayTable(const CameraIntrinsics& in) {
   for (const double y : ray_y_) {
     for (const double x : ray_x_) ray_norm_.push_back(std::sqrt(x * x + y * y + 1.0));
   }
+  // RowRayEnds' copies, each row padded to whole vectors (the padding is never read back).
+  const size_t columns = ray_x_.size();
+  const size_t padded = (columns + kRowRayLanes - 1) / kRowRayLanes * kRowRayLanes;
+  lane_ray_x_.assign(padded, 0.0);
+  std::copy(ray_x_.begin(), ray_x_.end(), lane_ray_x_.begin());
+  lane_norm_.assign(padded * ray_y_.size(), 1.0);
+  lane_far_z_.assign(padded * ray_y_.size(), 1.0);
+  for (size_t row = 0; row < ray_y_.size(); ++row) {
+    for (size_t column = 0; column < columns; ++column) {
+      const double norm = ray_norm_[row * columns + column];
+      lane_norm_[row * padded + column] = norm;
+      lane_far_z_[row * padded + column] = config_.max_range_m / norm;
+    }
+  }
   ray_table_intrinsics_ = in;
 }
 
@@ -232,11 +248,57 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
   const bool camera_inside = (o.array() >= lo.array()).all() && (o.array() <= hi.array()).all();
   uint8_t* flags = flags_.data();
   const int columns = static_cast<int>(ray_x_.size());
+  RowRayInputs row_inputs;
+  for (int a = 0; a < 3; ++a) {
+    row_inputs.column_dir[a] = R(a, 0);
+    row_inputs.origin[a] = o[a];
+    row_inputs.lo[a] = lo[a];
+    row_inputs.hi[a] = hi[a];
+    row_inputs.grid_origin[a] = origin_m[a];
+    row_inputs.last[a] = last[a];
+  }
+  row_inputs.inv_res = inv_res;
+  row_inputs.nx = static_cast<int32_t>(nx);
+  row_inputs.nxy = static_cast<int32_t>(nxy);
+  row_inputs.is_2d = is_2d;
+  row_inputs.min_range_m = min_range_m;
+  row_inputs.max_range_m = max_range_m;
+  const int padded_columns = static_cast<int>(lane_ray_x_.size());
+  row_depth_m_.assign(padded_columns, std::numeric_limits<float>::quiet_NaN());  // pads: skipped
+  row_end_code_.resize(padded_columns);
   for (int row = 0; row < static_cast<int>(ray_y_.size()); ++row) {
     const int pv = row * stride;
     const Eigen::Vector3d row_dir = R.col(1) * ray_y_[row] + R.col(2);
     const float* depth_row = depth_m + static_cast<int64_t>(pv) * in.width_px;
     const double* norm_row = ray_norm_.data() + static_cast<int64_t>(row) * columns;
+    if (camera_inside) {
+      // Every ray starts at the camera centre: the end cells of the whole row at once, then
+      // each ray in column order (the flags make the order matter).
+      for (int column = 0; column < columns; ++column) {
+        row_depth_m_[column] = depth_row[column * stride];
+      }
+      for (int a = 0; a < 3; ++a) row_inputs.row_dir[a] = row_dir[a];
+      const int64_t lane_row = static_cast<int64_t>(row) * padded_columns;
+      RowRayEnds(row_inputs, padded_columns, row_depth_m_.data(), lane_norm_.data() + lane_row,
+                 lane_far_z_.data() + lane_row, lane_ray_x_.data(), row_end_code_.data());
+      for (int column = 0; column < columns; ++column) {
+        const int32_t code = row_end_code_[column];
+        if (code == kSkipRay) continue;
+        ++stats->rays;
+        const bool hit = code & 1;
+        const int64_t end_index = code >> 1;
+        if (flags[end_index] & kTraced) {
+          flags[end_index] |= hit ? kHit : kMiss;
+          continue;
+        }
+        const Eigen::Vector3d dir = row_dir + R.col(0) * ray_x_[column];
+        Eigen::Vector3d start_cells = (o + 0.0 * dir - origin_m) * inv_res;
+        if (is_2d) start_cells.z() = 0.5;
+        Trace(start_cells, geometry_.CellOfIndex(end_index), hit, true);
+        ++stats->rays_traced;
+      }
+      continue;
+    }
     for (int column = 0; column < columns; ++column) {
       const float z = depth_row[column * stride];
       if (!(z > 0)) continue;  // NaN or non-positive: invalid pixel

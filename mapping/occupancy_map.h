@@ -135,6 +135,11 @@ class OccupancyMap : public MapView {
   CameraIntrinsics ray_table_intrinsics_;  // of the cached table (fx = 0: none yet)
   std::vector<double> ray_x_, ray_y_;  // per integrated column / row: x / z, y / z
   std::vector<double> ray_norm_;       // per integrated pixel, row-major: |(x, y, 1)|
+  // The same per row, padded to whole vectors for RowRayEnds, with max_range_m / ray_norm_.
+  std::vector<double> lane_ray_x_, lane_norm_, lane_far_z_;
+  // CastRays' per-row scratch, padded as above: the row's depths and ray codes (RowRayEnds).
+  std::vector<float> row_depth_m_;
+  std::vector<int32_t> row_end_code_;
   CellBox view_box_ = CellBox::Empty();  // cells that may be in view for the current frame
   CellBox previous_view_box_ = CellBox::Empty();
 

@@ -64,6 +64,11 @@ TEST(MappingConfigTest, ErrorsNameTheKeyAndValue) {
               }),
               HasSubstr("m.json: MappingConfig: max_log_odds: expected a number > "
                         "occupied_threshold_log_odds, got 0.1"));
+  EXPECT_THAT(ErrorOf([] {
+                MappingConfigFromJson({{"layout", "3d"}, {"resolution_m", 0.001}}, "m.json");
+              }),
+              HasSubstr("m.json: MappingConfig: resolution_m: expected a grid of at most 2^30 "
+                        "cells over the bounds, got 0.001"));
   EXPECT_THAT(ErrorOf([] { ParseUnknownPolicy("none"); }), HasSubstr("got \"none\""));
 }
 
