@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <functional>
 
 #include "common/error.h"
@@ -338,6 +340,83 @@ TEST(DepthCameraTest, NoiseIsSeededPerCallAndScalesWithDepthSquared) {
   double mean = sum / n, stddev = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 0.0, 0.001);
   EXPECT_NEAR(stddev, 0.002 * 16, 0.002 * 16 * 0.05);
+}
+
+// Worlds without meshes are traced without Embree; the image must be Embree's, bit for bit, for
+// every primitive kind, tilted or not, from poses in and out of the clutter, with and without a
+// TraceRegion, at the flight's two image sizes.
+worlds::World EveryPrimitiveKind() {
+  worlds::World w;
+  worlds::BoxObstacle box;
+  box.center = Eigen::Vector3d(4, 1, 1.8);
+  box.size = Eigen::Vector3d(2, 0.6, 1.2);
+  box.yaw_rad = 0.5;
+  w.obstacles.push_back(box);
+  box.center = Eigen::Vector3d(7, -2, 2.2);
+  box.roll_rad = 0.4;
+  box.pitch_rad = -0.6;
+  w.obstacles.push_back(box);
+  worlds::CylinderObstacle cylinder;
+  cylinder.center = Eigen::Vector3d(5, -1.5, 2.2);
+  cylinder.radius = 0.35;
+  cylinder.height = 3;
+  w.obstacles.push_back(cylinder);
+  cylinder.center = Eigen::Vector3d(3, 2.5, 2.0);
+  cylinder.roll_rad = 1.1;
+  cylinder.pitch_rad = 0.3;
+  w.obstacles.push_back(cylinder);
+  worlds::TreeObstacle tree;
+  tree.base = Eigen::Vector3d(6, 1.5, 0);
+  tree.height = 5;
+  tree.crown_radius = 1.4;
+  tree.trunk_radius = 0.25;
+  w.obstacles.push_back(tree);
+  w.obstacles.push_back(worlds::SphereObstacle{Eigen::Vector3d(2.5, -1, 2.5), 0.6});
+  return w;
+}
+
+TEST(DepthCameraTest, WorldsWithoutMeshesRenderAsThroughEmbreeBitForBit) {
+  std::vector<worlds::World> worlds = {EveryPrimitiveKind(), worlds::GenerateScene("poles", 2),
+                                       worlds::GenerateScene("forest", 2),
+                                       worlds::GenerateScene("bricks", 2),
+                                       worlds::GenerateScene("random-9", 2)};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  TraceRegion region;  // the flight's map region: the band, 6 m
+  region.box.min = Eigen::Vector3d(-5, -12, 1.5);
+  region.box.max = Eigen::Vector3d(35, 12, 2.5);
+  region.max_length_m = 6;
+  region.min_length_m = 0.05;
+  int64_t compared = 0, hits = 0;
+  for (const worlds::World& world : worlds) {
+    for (const bool small : {false, true}) {
+      CameraConfig config;
+      if (small) {
+        config.width_px = 320;
+        config.height_px = 240;
+      }
+      const DepthCamera direct(world, config);
+      config.embree_always = true;
+      const DepthCamera embree(world, config);
+      for (int k = 0; k < 12; ++k) {
+        const Eigen::Vector3d p(30 * unit(rng) - 2, 10 * unit(rng) - 5, 0.5 + 3 * unit(rng));
+        Eigen::Isometry3d T = PoseFromYaw(p, 2 * kPi * unit(rng));
+        T.linear() = T.linear() * Eigen::AngleAxisd(unit(rng) - 0.5, Eigen::Vector3d::UnitY()) *
+                     Eigen::AngleAxisd(0.6 * unit(rng) - 0.3, Eigen::Vector3d::UnitX());
+        const TraceRegion* r = k % 2 == 1 ? &region : nullptr;
+        const DepthImage a = direct.Render(T, 0, r), b = embree.Render(T, 0, r);
+        ASSERT_EQ(a.depth_m.size(), b.depth_m.size());
+        for (size_t i = 0; i < a.depth_m.size(); ++i) {
+          ASSERT_EQ(std::memcmp(&a.depth_m[i], &b.depth_m[i], sizeof(float)), 0)
+              << world.name << " pose " << k << " pixel " << i << ": " << a.depth_m[i] << " vs "
+              << b.depth_m[i];
+          hits += std::isfinite(b.depth_m[i]) ? 1 : 0;
+        }
+        compared += static_cast<int64_t>(a.depth_m.size());
+      }
+    }
+  }
+  EXPECT_GT(hits, compared / 20);  // the poses do see the obstacles
 }
 
 TEST(DepthCameraTest, InvalidConfigIsInputError) {
