@@ -516,7 +516,9 @@ bool Overlaps(const FloatBox& box, const float lo[3], const float hi[3]) {
   return true;
 }
 
-// Row v without Embree, for worlds of primitives only: what TraceRow gives, bit for bit. The
+// Row v without Embree, for worlds of primitives only: what TraceRow gives, bit for bit. Faster
+// than Embree for the short rays of a TraceRegion (the map camera's: 1.8x), slower for full-range
+// images (0.6x), so Render uses it only with a region. The
 // primitives whose boxes meet the box around the row's rays (from the centre to their tfar) are
 // the row's candidates; per packet of rays, those whose boxes meet the packet's box; per ray,
 // those whose boxes it passes through. Each ray keeps the nearest FirstHit, as Embree's
@@ -720,7 +722,7 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
             R * Eigen::Vector3d(0, (v + 0.5 - intrinsics_.cy_px) * inv_fy, 1.0);
         SetRowDirections(row_dir, du, intrinsics_.cx_px, tfar, &rays);
         if (have_cut) LimitToRegion(cut, &rays);
-        if (impl_->direct) {
+        if (impl_->direct && have_cut) {
           TraceRowDirect(impl_->primitives, impl_->boxes, origin, rays, v, width, tnear,
                          &scratch, out);
         } else {

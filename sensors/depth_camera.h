@@ -34,8 +34,7 @@ struct CameraConfig {
   uint64_t noise_seed = 0;           // noise of one Render call: f(noise_seed, stamp_s)
   int num_threads = 1;               // threads tracing rows (>= 1)
   // Not configured (a test and benchmark hook): trace analytic primitives through Embree even
-  // when the world has no mesh. By default such worlds are traced without Embree, with the
-  // same result bit for bit (see Render).
+  // when Render could trace them without it, with the same result bit for bit (see Render).
   bool embree_always = false;
 
   // JSON: the fields above but the mount, the noise seed (set per flight, not configured) and
@@ -80,10 +79,11 @@ class DepthCamera {
   // Renders z-depth (metres along the optical axis) from the body pose; pixels whose ray hits
   // nothing with depth in [min_range_m, max_range_m) hold +inf. With a `region`, returns outside
   // it may also hold +inf (see TraceRegion); a noisy camera ignores the region, since noise can
-  // move a return from outside it back in. A world without meshes is traced without Embree:
-  // per image row, the primitives whose boxes its rays can reach are intersected directly, which
-  // gives Embree's result exactly (the nearest intersection over all primitives, rounded to
-  // float, does not depend on the order they are tested in). Thread-safe (const).
+  // move a return from outside it back in. With a region, a world without meshes is traced
+  // without Embree: per image row, the primitives whose boxes its rays can reach are intersected
+  // directly, which gives Embree's result exactly (the nearest intersection over all
+  // primitives, rounded to float, does not depend on the order they are tested in) and is
+  // faster for short rays. Thread-safe (const).
   DepthImage Render(const Eigen::Isometry3d& T_world_body, double stamp_s,
                     const TraceRegion* region = nullptr) const;
 

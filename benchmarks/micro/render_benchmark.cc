@@ -60,15 +60,17 @@ warmstart::worlds::World MeshForest() {
   return world;
 }
 
-// Renders `world` 640x480 from `pose` with state.range(0) threads, one image an iteration.
+// Renders `world` 640x480 (or `config`'s size) from `pose` with state.range(0) threads, one image
+// an iteration; state.range(1) = 1 traces through Embree even without meshes.
 void TimeRender(benchmark::State& state, const warmstart::worlds::World& world,
-                const Eigen::Isometry3d& pose) {
-  warmstart::sensors::CameraConfig config;
+                const Eigen::Isometry3d& pose, warmstart::sensors::CameraConfig config = {},
+                const warmstart::sensors::TraceRegion* region = nullptr) {
   config.num_threads = static_cast<int>(state.range(0));
+  config.embree_always = state.range(1) != 0;
   warmstart::sensors::DepthCamera camera(world, config);
   double hit_fraction = 0;
   for (auto _ : state) {
-    warmstart::DepthImage image = camera.Render(pose, 0.0);
+    warmstart::DepthImage image = camera.Render(pose, 0.0, region);
     hit_fraction = warmstart::sensors::HitFraction(image);
     benchmark::DoNotOptimize(image.depth_m.data());
   }
@@ -76,9 +78,13 @@ void TimeRender(benchmark::State& state, const warmstart::worlds::World& world,
   state.counters["hit_fraction"] = hit_fraction;
 }
 
-// One and two render threads, timed in real time (the threads' CPU time would not add up).
+// One and two render threads, timed in real time (the threads' CPU time would not add up), with
+// the default tracer and through Embree.
 void OneAndTwoThreads(benchmark::internal::Benchmark* b) {
-  b->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMillisecond)->UseRealTime();
+  b->ArgsProduct({{1, 2}, {0, 1}})
+      ->ArgNames({"threads", "embree"})
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
 }
 
 void BM_RenderMeshForest640x480(benchmark::State& state) {
@@ -98,6 +104,27 @@ void BM_RenderPoles640x480(benchmark::State& state) {
       benchmark::Counter(640.0 * 480.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_RenderPoles640x480)->Apply(OneAndTwoThreads);
+
+// A flight's map camera: 320x240, tracing only the default map's region (the band, 6 m).
+void BM_MapViewPoles320x240(benchmark::State& state) {
+  const warmstart::worlds::World world = warmstart::worlds::GenerateScene("poles", 1);
+  const Eigen::Vector3d to_goal = world.goal - world.start;
+  warmstart::sensors::CameraConfig config;
+  config.width_px = 320;
+  config.height_px = 240;
+  warmstart::sensors::TraceRegion region;
+  region.box.min = Eigen::Vector3d(-5, -12, 1.5);
+  region.box.max = Eigen::Vector3d(35, 12, 2.5);
+  region.max_length_m = 6;
+  region.min_length_m = 0.05;
+  TimeRender(state, world,
+             warmstart::sensors::PoseFromYaw(world.start, std::atan2(to_goal.y(), to_goal.x())),
+             config, &region);
+}
+BENCHMARK(BM_MapViewPoles320x240)
+    ->ArgsProduct({{1}, {0, 1}})
+    ->ArgNames({"threads", "embree"})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_BuildScene(benchmark::State& state) {
   const warmstart::worlds::World world = warmstart::worlds::GenerateScene("random-9", 1);

@@ -342,9 +342,9 @@ TEST(DepthCameraTest, NoiseIsSeededPerCallAndScalesWithDepthSquared) {
   EXPECT_NEAR(stddev, 0.002 * 16, 0.002 * 16 * 0.05);
 }
 
-// Worlds without meshes are traced without Embree; the image must be Embree's, bit for bit, for
-// every primitive kind, tilted or not, from poses in and out of the clutter, with and without a
-// TraceRegion, at the flight's two image sizes.
+// With a TraceRegion, worlds without meshes are traced without Embree; the image must be
+// Embree's, bit for bit, for every primitive kind, tilted or not, from poses in and out of the
+// clutter, for the map's band and for rays to full range, at the flight's two image sizes.
 worlds::World EveryPrimitiveKind() {
   worlds::World w;
   worlds::BoxObstacle box;
@@ -382,11 +382,14 @@ TEST(DepthCameraTest, WorldsWithoutMeshesRenderAsThroughEmbreeBitForBit) {
                                        worlds::GenerateScene("random-9", 2)};
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  TraceRegion region;  // the flight's map region: the band, 6 m
-  region.box.min = Eigen::Vector3d(-5, -12, 1.5);
-  region.box.max = Eigen::Vector3d(35, 12, 2.5);
-  region.max_length_m = 6;
-  region.min_length_m = 0.05;
+  TraceRegion band;  // the flight's map region: the band, 6 m
+  band.box.min = Eigen::Vector3d(-5, -12, 1.5);
+  band.box.max = Eigen::Vector3d(35, 12, 2.5);
+  band.max_length_m = 6;
+  band.min_length_m = 0.05;
+  TraceRegion everything;  // rays to the camera's full range
+  everything.box.min = Eigen::Vector3d(-100, -100, -100);
+  everything.box.max = Eigen::Vector3d(100, 100, 100);
   int64_t compared = 0, hits = 0;
   for (const worlds::World& world : worlds) {
     for (const bool small : {false, true}) {
@@ -403,7 +406,7 @@ TEST(DepthCameraTest, WorldsWithoutMeshesRenderAsThroughEmbreeBitForBit) {
         Eigen::Isometry3d T = PoseFromYaw(p, 2 * kPi * unit(rng));
         T.linear() = T.linear() * Eigen::AngleAxisd(unit(rng) - 0.5, Eigen::Vector3d::UnitY()) *
                      Eigen::AngleAxisd(0.6 * unit(rng) - 0.3, Eigen::Vector3d::UnitX());
-        const TraceRegion* r = k % 2 == 1 ? &region : nullptr;
+        const TraceRegion* r = k % 2 == 1 ? &band : &everything;
         const DepthImage a = direct.Render(T, 0, r), b = embree.Render(T, 0, r);
         ASSERT_EQ(a.depth_m.size(), b.depth_m.size());
         for (size_t i = 0; i < a.depth_m.size(); ++i) {
