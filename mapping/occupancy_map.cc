@@ -261,6 +261,10 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
   row_inputs.nx = static_cast<int32_t>(nx);
   row_inputs.nxy = static_cast<int32_t>(nxy);
   row_inputs.is_2d = is_2d;
+  // A ray ends at most max_range_m from the camera (up to rounding, far below the 1 mm here).
+  const double reach_m = max_range_m + 1e-3;
+  row_inputs.inside_xy = o.x() - lo.x() > reach_m && hi.x() - o.x() > reach_m &&
+                         o.y() - lo.y() > reach_m && hi.y() - o.y() > reach_m;
   row_inputs.min_range_m = min_range_m;
   row_inputs.max_range_m = max_range_m;
   const int padded_columns = static_cast<int>(lane_ray_x_.size());

@@ -18,6 +18,9 @@ struct RowRayInputs {
   int last[3];           // the last cell index per axis
   int32_t nx, nxy;       // cells per row and per layer (the grid has < 2^30 cells)
   bool is_2d;
+  // The caller has shown that no ray can leave the box in x or y (the camera is farther than
+  // max_range_m from those faces), so ShortenIntoBox's x and y tests are skipped.
+  bool inside_xy;
   double min_range_m, max_range_m;
 };
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -46,7 +48,7 @@ int32_t ReferenceCode(const RowRayInputs& in, float z, double norm, double ray_x
   return 2 * index + (hit ? 1 : 0);
 }
 
-RowRayInputs Inputs(bool is_2d, std::mt19937_64& rng) {
+RowRayInputs Inputs(bool is_2d, std::mt19937_64& rng, double* ray_y) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   RowRayInputs in{};
   // The default map: x [-5, 35], y [-12, 12], 0.1 m; 2d: the band [1.5, 2.5], else z [0, 4].
@@ -55,10 +57,17 @@ RowRayInputs Inputs(bool is_2d, std::mt19937_64& rng) {
     in.lo[a] = lo[a];
     in.hi[a] = hi[a];
     in.grid_origin[a] = lo[a];
-    in.row_dir[a] = unit(rng);
-    in.column_dir[a] = unit(rng);
   }
-  in.row_dir[0] += 1.5;  // mostly forward
+  // The camera's rotation, and the row's y / z (so a ray's length per metre of depth is
+  // |(x, y, 1)|, as in CastRays).
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng)).normalized().toRotationMatrix();
+  const double row_y = 0.6 * unit(rng);
+  for (int a = 0; a < 3; ++a) {
+    in.row_dir[a] = R(a, 1) * row_y + R(a, 2);
+    in.column_dir[a] = R(a, 0);
+  }
+  *ray_y = row_y;
   // The camera somewhere in the box, now and then near a face or on it.
   in.origin[0] = 35 * (0.5 + 0.5 * unit(rng)) - 4.9;
   in.origin[1] = 11.9 * unit(rng);
@@ -74,6 +83,12 @@ RowRayInputs Inputs(bool is_2d, std::mt19937_64& rng) {
   in.is_2d = is_2d;
   in.min_range_m = 0.05;
   in.max_range_m = 6.0;
+  // As CastRays decides it: no ray can reach the x and y faces.
+  const double reach_m = in.max_range_m + 1e-3;
+  in.inside_xy = true;
+  for (int a = 0; a < 2; ++a) {
+    in.inside_xy = in.inside_xy && in.origin[a] - lo[a] > reach_m && hi[a] - in.origin[a] > reach_m;
+  }
   return in;
 }
 
@@ -84,17 +99,19 @@ TEST(RowRayEndsTest, EveryLaneIsTheScalarRayBitForBit) {
                             std::numeric_limits<float>::infinity(),
                             -std::numeric_limits<float>::infinity(), 0.0f, -0.0f, -1.0f,
                             0.01f, 0.05f, 6.0f, 5.9999f, 1e-30f, 3e30f};
-  int64_t hits = 0, clears = 0, skips = 0;
+  int64_t hits = 0, clears = 0, skips = 0, inside_xy_rows = 0;
   for (bool is_2d : {true, false}) {
     for (int row = 0; row < 400; ++row) {
-      const RowRayInputs in = Inputs(is_2d, rng);
+      double ray_y = 0;
+      const RowRayInputs in = Inputs(is_2d, rng, &ray_y);
+      inside_xy_rows += in.inside_xy ? 1 : 0;
       const int padded = 8 * (1 + static_cast<int>(rng() % 40));
       std::vector<float> depth(padded);
       std::vector<double> norm(padded), far_z(padded), ray_x(padded);
       std::vector<int32_t> code(padded);
       for (int c = 0; c < padded; ++c) {
         ray_x[c] = 2 * unit(rng) - 1;
-        norm[c] = std::sqrt(1 + ray_x[c] * ray_x[c] + 0.3 * unit(rng));
+        norm[c] = std::sqrt(ray_x[c] * ray_x[c] + ray_y * ray_y + 1.0);
         far_z[c] = in.max_range_m / norm[c];
         depth[c] = rng() % 5 == 0 ? kSpecial[rng() % 12] : static_cast<float>(8 * unit(rng));
       }
@@ -114,6 +131,8 @@ TEST(RowRayEndsTest, EveryLaneIsTheScalarRayBitForBit) {
   EXPECT_GT(hits, 1000);
   EXPECT_GT(clears, 1000);
   EXPECT_GT(skips, 1000);
+  EXPECT_GT(inside_xy_rows, 100);  // both loops were compared
+  EXPECT_LT(inside_xy_rows, 700);
 }
 
 }  // namespace
