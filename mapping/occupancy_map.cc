@@ -94,7 +94,7 @@ OccupancyMap::OccupancyMap(MappingConfig config)
   published_ = Share(std::make_unique<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0));
   // The second buffer, allocated (and its pages touched) now rather than in the first frame.
   pool_->free.push_back(std::make_unique<EsdfSnapshot>(working_, config_.unknown_policy, 0, 0.0));
-  touched_.reserve(1 << 16);
+  touched_.resize(geometry_.num_cells());  // a cell is listed at most once a frame
 }
 
 std::shared_ptr<const EsdfSnapshot> OccupancyMap::Share(
@@ -285,10 +285,13 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
       const int64_t lane_row = static_cast<int64_t>(row) * padded_columns;
       RowRayEnds(row_inputs, padded_columns, row_depth_m_.data(), lane_norm_.data() + lane_row,
                  lane_far_z_.data() + lane_row, lane_ray_x_.data(), row_end_code_.data());
+      // Counted in locals: the byte stores to flags may alias *stats.
+      const int32_t* codes = row_end_code_.data();
+      int64_t rays = 0, rays_traced = 0;
       for (int column = 0; column < columns; ++column) {
-        const int32_t code = row_end_code_[column];
+        const int32_t code = codes[column];
         if (code == kSkipRay) continue;
-        ++stats->rays;
+        ++rays;
         const bool hit = code & 1;
         const int64_t end_index = code >> 1;
         if (flags[end_index] & kTraced) {
@@ -299,8 +302,10 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
         Eigen::Vector3d start_cells = (o + 0.0 * dir - origin_m) * inv_res;
         if (is_2d) start_cells.z() = 0.5;
         Trace(start_cells, geometry_.CellOfIndex(end_index), hit, true);
-        ++stats->rays_traced;
+        ++rays_traced;
       }
+      stats->rays += rays;
+      stats->rays_traced += rays_traced;
       continue;
     }
     for (int column = 0; column < columns; ++column) {
@@ -339,9 +344,13 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
 
 void OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector3i& end, bool hit,
                          bool from_camera) {
+  // Locals, not members: a store to the byte flags may alias any member, so the compiler would
+  // reload them after each one.
   uint8_t* flags = flags_.data();
+  int32_t* touched = touched_.data();
+  int64_t touched_count = touched_count_;
   auto mark = [&](int64_t index, uint8_t bit) {
-    if (flags[index] == 0) touched_.push_back(index);
+    if (flags[index] == 0) touched[touched_count++] = static_cast<int32_t>(index);
     flags[index] |= bit;
   };
   const int64_t end_index = geometry_.Index(end);
@@ -385,6 +394,7 @@ void OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector
       }
     }
     mark(end_index, hit ? kHit : kMiss);
+    touched_count_ = touched_count;
     return;
   }
   int total = remaining[0] + remaining[1] + remaining[2];
@@ -398,6 +408,7 @@ void OccupancyMap::Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector
     t_max[a] = remaining[a] > 0 ? t_max[a] + t_delta[a] : std::numeric_limits<double>::infinity();
   }
   mark(end_index, hit ? kHit : kMiss);
+  touched_count_ = touched_count;
 }
 
 void OccupancyMap::ApplyUpdates(IntegrationStats* stats) {
@@ -405,7 +416,8 @@ void OccupancyMap::ApplyUpdates(IntegrationStats* stats) {
   const float miss = static_cast<float>(config_.miss_log_odds);
   const float lo = static_cast<float>(config_.min_log_odds);
   const float hi = static_cast<float>(config_.max_log_odds);
-  for (const int64_t index : touched_) {
+  for (int64_t t = 0; t < touched_count_; ++t) {
+    const int64_t index = touched_[t];
     const uint8_t f = flags_[index];
     flags_[index] = 0;
     if ((f & (kHit | kMiss)) == 0) continue;
@@ -423,7 +435,7 @@ void OccupancyMap::ApplyUpdates(IntegrationStats* stats) {
       ++stats->cells_changed;
     }
   }
-  touched_.clear();
+  touched_count_ = 0;
 }
 
 void OccupancyMap::UpdateViewDependentCells(IntegrationStats* stats) {

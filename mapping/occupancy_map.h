@@ -124,7 +124,8 @@ class OccupancyMap : public MapView {
   EsdfMap working_;               // writer-side state; copied into each snapshot
   std::vector<float> log_odds_;   // per cell
   std::vector<uint8_t> flags_;    // per cell, this frame: kTraced, kHit, kMiss
-  std::vector<int64_t> touched_;  // cells with flags set this frame
+  std::vector<int32_t> touched_;  // cells with flags set this frame: the first touched_count_
+  int64_t touched_count_ = 0;
   int64_t frames_integrated_ = 0;
 
   // The current frame's camera, for tracing and the view test.
