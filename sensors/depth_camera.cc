@@ -357,6 +357,9 @@ void SetRowDirections(const Eigen::Vector3d& row_dir, const Eigen::Vector3d& du,
 struct RegionCut {
   float lo[3], hi[3];  // box corners minus the camera centre: lo < 0 < hi
   float max_length_m, min_length_m, tnear, relative_margin, absolute_margin_m;
+  // The centre is within max_length_m of an x or y face: only then can a ray leave the box
+  // through one before max_length_m.
+  bool near_xy_face;
 };
 constexpr double kRegionSlackM = 0.01;
 
@@ -373,13 +376,20 @@ bool MakeRegionCut(const Eigen::Vector3d& origin, const TraceRegion& region, flo
   cut->tnear = tnear;
   cut->relative_margin = 1e-3f;
   cut->absolute_margin_m = 1e-3f;
+  cut->near_xy_face = false;
+  for (int a = 0; a < 2; ++a) {
+    cut->near_xy_face = cut->near_xy_face || -cut->lo[a] <= cut->max_length_m ||
+                        cut->hi[a] <= cut->max_length_m;
+  }
   return true;
 }
 
 // Lowers each ray's tfar to where it leaves the widened box or reaches max_length_m (never
 // below min_length_m, nor tnear), plus TraceRegion's margin. Branch-free, so it vectorises:
 // a zero direction component gives +-inf slab bounds (lo < 0 < hi, so never NaN).
-WARMSTART_TARGET_CLONES void LimitToRegion(const RegionCut& cut, RowRays* rays) {
+// kNearXYFace false leaves out the x and y faces, which no ray reaches within max_length_m.
+template <bool kNearXYFace>
+WARMSTART_TARGET_CLONES void LimitToRegionLoop(const RegionCut& cut, RowRays* rays) {
   const int padded_width = static_cast<int>(rays->x.size());
   const float* __restrict dx = rays->x.data();
   const float* __restrict dy = rays->y.data();
@@ -396,17 +406,27 @@ WARMSTART_TARGET_CLONES void LimitToRegion(const RegionCut& cut, RowRays* rays) 
   for (int u = 0; u < padded_width; ++u) {
     const float inv_norm = 1.0f / std::sqrt(dx[u] * dx[u] + dy[u] * dy[u] + dz[u] * dz[u]);
     float t = max_length * inv_norm;
-    const float ex = exit(lo_x, hi_x, dx[u]);
-    const float ey = exit(lo_y, hi_y, dy[u]);
+    if constexpr (kNearXYFace) {
+      const float ex = exit(lo_x, hi_x, dx[u]);
+      const float ey = exit(lo_y, hi_y, dy[u]);
+      t = ex < t ? ex : t;
+      t = ey < t ? ey : t;
+    }
     const float ez = exit(lo_z, hi_z, dz[u]);
-    t = ex < t ? ex : t;
-    t = ey < t ? ey : t;
     t = ez < t ? ez : t;
     const float t_min = min_length * inv_norm;
     t = t > t_min ? t : t_min;
     t = t * scale + margin;
     t = t > tnear ? t : tnear;
     tfar[u] = t < tfar[u] ? t : tfar[u];
+  }
+}
+
+void LimitToRegion(const RegionCut& cut, RowRays* rays) {
+  if (cut.near_xy_face) {
+    LimitToRegionLoop<true>(cut, rays);
+  } else {
+    LimitToRegionLoop<false>(cut, rays);
   }
 }
 
