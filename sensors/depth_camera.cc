@@ -484,7 +484,7 @@ struct DirectScratch {
 // Which of the rays [u0, u0 + n) pass through `box` between tnear and their nearest hit so far
 // (loosely: the test only has to keep every ray that can hit the primitive, so float rounding
 // and the instruction set do not matter).
-WARMSTART_TARGET_CLONES void PassesThrough(const FloatBox& box, const Eigen::Vector3f& origin,
+void PassesThrough(const FloatBox& box, const Eigen::Vector3f& origin,
                                            const RowRays& rays, int u0, int n, float tnear,
                                            const float* __restrict nearest,
                                            uint8_t* __restrict passes) {
