@@ -26,10 +26,8 @@ inline int32_t Cell(double cells, int32_t last) {
 // (with C++ bools it gives up on the mask conversions).
 template <bool kShortenXY>
 WARMSTART_TARGET_CLONES void RowLoop(const RowRayInputs& in, int padded_columns,
-                                     const float* __restrict depth_m,
-                                     const double* __restrict norm,
-                                     const double* __restrict far_z,
-                                     const double* __restrict ray_x,
+                                     const float* __restrict depth_m, const double* __restrict norm,
+                                     const double* __restrict far_z, const double* __restrict ray_x,
                                      int32_t* __restrict end_code) {
   const double r0 = in.row_dir[0], r1 = in.row_dir[1], r2 = in.row_dir[2];
   const double c0 = in.column_dir[0], c1 = in.column_dir[1], c2 = in.column_dir[2];

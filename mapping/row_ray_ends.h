@@ -9,14 +9,14 @@ namespace warmstart::mapping {
 
 // What every ray of one image row shares, for RowRayEnds.
 struct RowRayInputs {
-  double row_dir[3];    // the direction at ray_x = 0 (world frame, per metre of z-depth)
+  double row_dir[3];     // the direction at ray_x = 0 (world frame, per metre of z-depth)
   double column_dir[3];  // added per unit of ray_x
   double origin[3];      // camera centre, inside the ray box
   double lo[3], hi[3];   // the ray box
   double grid_origin[3];
   double inv_res;
-  int last[3];           // the last cell index per axis
-  int32_t nx, nxy;       // cells per row and per layer (the grid has < 2^30 cells)
+  int last[3];      // the last cell index per axis
+  int32_t nx, nxy;  // cells per row and per layer (the grid has < 2^30 cells)
   bool is_2d;
   // The caller has shown that no ray can leave the box in x or y (the camera is farther than
   // max_range_m from those faces), so ShortenIntoBox's x and y tests are skipped.

@@ -378,8 +378,8 @@ bool MakeRegionCut(const Eigen::Vector3d& origin, const TraceRegion& region, flo
   cut->absolute_margin_m = 1e-3f;
   cut->near_xy_face = false;
   for (int a = 0; a < 2; ++a) {
-    cut->near_xy_face = cut->near_xy_face || -cut->lo[a] <= cut->max_length_m ||
-                        cut->hi[a] <= cut->max_length_m;
+    cut->near_xy_face =
+        cut->near_xy_face || -cut->lo[a] <= cut->max_length_m || cut->hi[a] <= cut->max_length_m;
   }
   return true;
 }
@@ -477,17 +477,16 @@ std::vector<FloatBox> FloatBoxes(const std::vector<Primitive>& primitives) {
 struct DirectScratch {
   std::vector<int> candidates;
   std::vector<float> packet_t_max;  // per packet of kPacket rays: the largest tfar
-  std::vector<float> nearest;   // per pixel: the ray's tfar, lowered by each hit
-  std::vector<uint8_t> passes;  // per pixel: the ray passes through the candidate's box
+  std::vector<float> nearest;       // per pixel: the ray's tfar, lowered by each hit
+  std::vector<uint8_t> passes;      // per pixel: the ray passes through the candidate's box
 };
 
 // Which of the rays [u0, u0 + n) pass through `box` between tnear and their nearest hit so far
 // (loosely: the test only has to keep every ray that can hit the primitive, so float rounding
 // and the instruction set do not matter).
-void PassesThrough(const FloatBox& box, const Eigen::Vector3f& origin,
-                                           const RowRays& rays, int u0, int n, float tnear,
-                                           const float* __restrict nearest,
-                                           uint8_t* __restrict passes) {
+void PassesThrough(const FloatBox& box, const Eigen::Vector3f& origin, const RowRays& rays, int u0,
+                   int n, float tnear, const float* __restrict nearest,
+                   uint8_t* __restrict passes) {
   const float lo_x = box.lo[0] - origin.x(), hi_x = box.hi[0] - origin.x();
   const float lo_y = box.lo[1] - origin.y(), hi_y = box.hi[1] - origin.y();
   const float lo_z = box.lo[2] - origin.z(), hi_z = box.hi[2] - origin.z();
@@ -724,8 +723,7 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
   const int threads = std::min(config_.num_threads, blocks);
 
   RegionCut cut;
-  const bool have_cut =
-      region && MakeRegionCut(T_world_camera.translation(), *region, tnear, &cut);
+  const bool have_cut = region && MakeRegionCut(T_world_camera.translation(), *region, tnear, &cut);
 
   auto trace_rows = [&](int first_block) {
     RTCIntersectContext context;
@@ -743,8 +741,8 @@ DepthImage DepthCamera::Render(const Eigen::Isometry3d& T_world_body, double sta
         SetRowDirections(row_dir, du, intrinsics_.cx_px, tfar, &rays);
         if (have_cut) LimitToRegion(cut, &rays);
         if (impl_->direct && have_cut) {
-          TraceRowDirect(impl_->primitives, impl_->boxes, origin, rays, v, width, tnear,
-                         &scratch, out);
+          TraceRowDirect(impl_->primitives, impl_->boxes, origin, rays, v, width, tnear, &scratch,
+                         out);
         } else {
           TraceRow(scene, rays, v, width, &context, &packet, out);
         }

@@ -59,7 +59,7 @@ struct CameraConfig {
 // consumer skips them by their own depth). Saves tracing what nobody reads: the map reads only
 // its box (the flight band in 2d) and max range.
 struct TraceRegion {
-  AlignedBox box;                                              // world frame
+  AlignedBox box;                                                 // world frame
   double max_length_m = std::numeric_limits<double>::infinity();  // Euclidean, from the centre
   double min_length_m = 0;
 };

@@ -549,7 +549,7 @@ class FlightRunner {
   std::unique_ptr<worlds::CollisionWorld> collision_;
   std::unique_ptr<sensors::DepthCamera> camera_;
   std::unique_ptr<sensors::DepthCamera> map_camera_;  // MapRender::kStrided only
-  sensors::TraceRegion map_region_;                    // what the map reads of its images
+  sensors::TraceRegion map_region_;                   // what the map reads of its images
   std::unique_ptr<mapping::OccupancyMap> map_;
   DepthImage latest_depth_;
   bool have_depth_ = false;

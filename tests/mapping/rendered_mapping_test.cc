@@ -310,8 +310,8 @@ std::vector<Eigen::Isometry3d> RegionPoses(uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
-  const double edge_heights[] = {1.5, 2.5, 1.5 + 1e-5, 2.5 - 1e-5, 1.5 - 1e-5, 1.5 + 1e-3,
-                                 2.5 - 1e-3, 0.2, 3.9};
+  const double edge_heights[] = {1.5,        2.5,        1.5 + 1e-5, 2.5 - 1e-5, 1.5 - 1e-5,
+                                 1.5 + 1e-3, 2.5 - 1e-3, 0.2,        3.9};
   std::vector<Eigen::Isometry3d> poses;
   for (int k = 0; k < 48; ++k) {
     Eigen::Vector3d p(uniform(-6, 36), uniform(-13, 13), uniform(1.2, 2.8));
@@ -385,21 +385,20 @@ TEST(TraceRegionNoiseTest, ANoisyCameraTracesEverything) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Scenes, TraceRegionTest,
-    ::testing::Values(RegionCase{"poles", MapLayout::k2d, 0.05},
-                      RegionCase{"forest", MapLayout::k2d, 0.05},
-                      RegionCase{"bricks", MapLayout::k2d, 0.05},
-                      RegionCase{"random-9", MapLayout::k2d, 1.5},
-                      RegionCase{"poles", MapLayout::k3d, 0.05},
-                      RegionCase{"forest", MapLayout::k3d, 1.5}),
-    [](const ::testing::TestParamInfo<RegionCase>& info) {
-      std::string name = std::string(info.param.scene) + "_" +
-                         std::string(MapLayoutName(info.param.layout)) +
-                         (info.param.min_range_m > 1 ? "_far_min_range" : "");
-      std::replace(name.begin(), name.end(), '-', '_');
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Scenes, TraceRegionTest,
+                         ::testing::Values(RegionCase{"poles", MapLayout::k2d, 0.05},
+                                           RegionCase{"forest", MapLayout::k2d, 0.05},
+                                           RegionCase{"bricks", MapLayout::k2d, 0.05},
+                                           RegionCase{"random-9", MapLayout::k2d, 1.5},
+                                           RegionCase{"poles", MapLayout::k3d, 0.05},
+                                           RegionCase{"forest", MapLayout::k3d, 1.5}),
+                         [](const ::testing::TestParamInfo<RegionCase>& info) {
+                           std::string name = std::string(info.param.scene) + "_" +
+                                              std::string(MapLayoutName(info.param.layout)) +
+                                              (info.param.min_range_m > 1 ? "_far_min_range" : "");
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace warmstart::mapping

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -60,8 +59,9 @@ RowRayInputs Inputs(bool is_2d, std::mt19937_64& rng, double* ray_y) {
   }
   // The camera's rotation, and the row's y / z (so a ray's length per metre of depth is
   // |(x, y, 1)|, as in CastRays).
-  const Eigen::Matrix3d R =
-      Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng)).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R = Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng))
+                                .normalized()
+                                .toRotationMatrix();
   const double row_y = 0.6 * unit(rng);
   for (int a = 0; a < 3; ++a) {
     in.row_dir[a] = R(a, 1) * row_y + R(a, 2);
@@ -97,8 +97,16 @@ TEST(RowRayEndsTest, EveryLaneIsTheScalarRayBitForBit) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const float kSpecial[] = {std::numeric_limits<float>::quiet_NaN(),
                             std::numeric_limits<float>::infinity(),
-                            -std::numeric_limits<float>::infinity(), 0.0f, -0.0f, -1.0f,
-                            0.01f, 0.05f, 6.0f, 5.9999f, 1e-30f, 3e30f};
+                            -std::numeric_limits<float>::infinity(),
+                            0.0f,
+                            -0.0f,
+                            -1.0f,
+                            0.01f,
+                            0.05f,
+                            6.0f,
+                            5.9999f,
+                            1e-30f,
+                            3e30f};
   int64_t hits = 0, clears = 0, skips = 0, inside_xy_rows = 0;
   for (bool is_2d : {true, false}) {
     for (int row = 0; row < 400; ++row) {

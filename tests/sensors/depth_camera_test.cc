@@ -5,8 +5,8 @@
 
 #include <cmath>
 #include <cstring>
-#include <random>
 #include <functional>
+#include <random>
 
 #include "common/error.h"
 #include "tests/support/cube_mesh.h"
@@ -376,10 +376,9 @@ worlds::World EveryPrimitiveKind() {
 }
 
 TEST(DepthCameraTest, WorldsWithoutMeshesRenderAsThroughEmbreeBitForBit) {
-  std::vector<worlds::World> worlds = {EveryPrimitiveKind(), worlds::GenerateScene("poles", 2),
-                                       worlds::GenerateScene("forest", 2),
-                                       worlds::GenerateScene("bricks", 2),
-                                       worlds::GenerateScene("random-9", 2)};
+  std::vector<worlds::World> worlds = {
+      EveryPrimitiveKind(), worlds::GenerateScene("poles", 2), worlds::GenerateScene("forest", 2),
+      worlds::GenerateScene("bricks", 2), worlds::GenerateScene("random-9", 2)};
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   TraceRegion band;  // the flight's map region: the band, 6 m
