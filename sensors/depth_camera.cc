@@ -342,12 +342,19 @@ void InitPacket(const Eigen::Vector3f& origin, float tnear, RTCRayHit16* packet)
 void SetRowDirections(const Eigen::Vector3d& row_dir, const Eigen::Vector3d& du, double cx_px,
                       float tfar, RowRays* rays) {
   const int padded_width = static_cast<int>(rays->x.size());
+  // Locals and restrict pointers, so that the loop vectorises (the arithmetic is the same).
+  float* __restrict x = rays->x.data();
+  float* __restrict y = rays->y.data();
+  float* __restrict z = rays->z.data();
+  float* __restrict far = rays->tfar.data();
+  const double r0 = row_dir.x(), r1 = row_dir.y(), r2 = row_dir.z();
+  const double d0 = du.x(), d1 = du.y(), d2 = du.z();
   for (int u = 0; u < padded_width; ++u) {
     const double s = u + 0.5 - cx_px;
-    rays->x[u] = static_cast<float>(row_dir.x() + du.x() * s);
-    rays->y[u] = static_cast<float>(row_dir.y() + du.y() * s);
-    rays->z[u] = static_cast<float>(row_dir.z() + du.z() * s);
-    rays->tfar[u] = tfar;
+    x[u] = static_cast<float>(r0 + d0 * s);
+    y[u] = static_cast<float>(r1 + d1 * s);
+    z[u] = static_cast<float>(r2 + d2 * s);
+    far[u] = tfar;
   }
 }
 
