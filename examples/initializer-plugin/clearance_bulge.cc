@@ -31,6 +31,8 @@ struct BulgeConfig {
 class BulgeInitializer : public warmstart::Initializer {
  public:
   explicit BulgeInitializer(BulgeConfig config) : config_(config) {}
+  // Reads the map, never the depth image: flights then skip rendering it.
+  bool ReadsDepth() const override { return false; }
 
   InitResult Initialize(const Observation& obs, const warmstart::Deadline&) const override {
     InitialGuess guess;
