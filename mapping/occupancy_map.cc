@@ -299,6 +299,7 @@ void OccupancyMap::CastRays(const DepthImage& depth, IntegrationStats* stats) {
           continue;
         }
         const Eigen::Vector3d dir = row_dir + R.col(0) * ray_x_[column];
+        // The general path's start with s0 = 0, written the same way so it rounds the same.
         Eigen::Vector3d start_cells = (o + 0.0 * dir - origin_m) * inv_res;
         if (is_2d) start_cells.z() = 0.5;
         Trace(start_cells, geometry_.CellOfIndex(end_index), hit, true);

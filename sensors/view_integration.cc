@@ -14,6 +14,14 @@ Eigen::Isometry3d CameraPoseInWorld(const DepthCamera& camera,
   return T_world_body * camera.config().T_body_camera;
 }
 
+TraceRegion MapTraceRegion(const mapping::OccupancyMap& map) {
+  TraceRegion region;
+  region.box = map.RayBox();
+  region.max_length_m = map.config().max_range_m;
+  region.min_length_m = map.config().min_range_m;
+  return region;
+}
+
 IntegratedView RenderAndIntegrate(const DepthCamera& camera, const Eigen::Isometry3d& T_world_body,
                                   double stamp_s, mapping::OccupancyMap* map) {
   using Clock = std::chrono::steady_clock;

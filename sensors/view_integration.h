@@ -29,6 +29,10 @@ struct IntegratedView {
 Eigen::Isometry3d CameraPoseInWorld(const DepthCamera& camera,
                                     const Eigen::Isometry3d& T_world_body);
 
+// What `map` reads of an image (its ray box, min and max range), for a camera whose images feed
+// only that map: see DepthCamera::Render.
+TraceRegion MapTraceRegion(const mapping::OccupancyMap& map);
+
 // Renders the view from T_world_body (stamped stamp_s) and integrates it into `map`.
 IntegratedView RenderAndIntegrate(const DepthCamera& camera, const Eigen::Isometry3d& T_world_body,
                                   double stamp_s, mapping::OccupancyMap* map);

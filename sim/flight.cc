@@ -15,6 +15,7 @@
 #include "mapping/occupancy_map.h"
 #include "optimizer/config_json.h"
 #include "sensors/depth_camera.h"
+#include "sensors/view_integration.h"
 #include "sim/controller.h"
 #include "sim/quadrotor.h"
 #include "sim/reference_buffer.h"
@@ -118,9 +119,7 @@ class FlightRunner {
       map_config.pixel_stride = 1;
     }
     map_ = std::make_unique<mapping::OccupancyMap>(map_config);
-    map_region_.box = map_->RayBox();
-    map_region_.max_length_m = map_config.max_range_m;
-    map_region_.min_length_m = map_config.min_range_m;
+    map_region_ = sensors::MapTraceRegion(*map_);
     const Eigen::Vector2d to_goal = (world_.goal - world_.start).head<2>();
     yaw_setpoint_rad_ = to_goal.norm() > 1e-9 ? std::atan2(to_goal.y(), to_goal.x()) : 0.0;
     vehicle_.ResetHover(world_.start, yaw_setpoint_rad_);

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "sensors/depth_camera.h"
+#include "sensors/view_integration.h"
 #include "worlds/scene_generator.h"
 #include "worlds/triangle_mesh.h"
 
@@ -112,11 +113,8 @@ void BM_MapViewPoles320x240(benchmark::State& state) {
   warmstart::sensors::CameraConfig config;
   config.width_px = 320;
   config.height_px = 240;
-  warmstart::sensors::TraceRegion region;
-  region.box.min = Eigen::Vector3d(-5, -12, 1.5);
-  region.box.max = Eigen::Vector3d(35, 12, 2.5);
-  region.max_length_m = 6;
-  region.min_length_m = 0.05;
+  const warmstart::sensors::TraceRegion region = warmstart::sensors::MapTraceRegion(
+      warmstart::mapping::OccupancyMap(warmstart::mapping::MappingConfig{}));
   TimeRender(state, world,
              warmstart::sensors::PoseFromYaw(world.start, std::atan2(to_goal.y(), to_goal.x())),
              config, &region);

@@ -337,10 +337,7 @@ TEST_P(TraceRegionTest, TheMapIsTheMapOfTheFullImage) {
   camera_config.height_px = 240;
   const sensors::DepthCamera camera(world, camera_config);
   OccupancyMap full_map(config), region_map(config);
-  sensors::TraceRegion region;
-  region.box = region_map.RayBox();
-  region.max_length_m = config.max_range_m;
-  region.min_length_m = config.min_range_m;
+  const sensors::TraceRegion region = sensors::MapTraceRegion(region_map);
 
   int64_t cut_pixels = 0, frames = 0;
   for (const Eigen::Isometry3d& T : RegionPoses(7)) {

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "common/error.h"
+#include "sensors/view_integration.h"
 #include "tests/support/cube_mesh.h"
 #include "worlds/scene_generator.h"
 #include "worlds/triangle_mesh.h"
@@ -199,7 +200,8 @@ TEST(DepthCameraTest, BoxSeenAtAnAngle) {
   EXPECT_GT(checked, 5);
 }
 
-TEST(DepthCameraTest, TreesAndSpheresMatchSphereTracing) {
+// A tree and a sphere ahead of a camera at (0, 0, 2) looking along x.
+worlds::World TreeAndSphere() {
   worlds::World w;
   worlds::TreeObstacle t;
   t.base = Eigen::Vector3d(5, 0.5, 0);
@@ -208,14 +210,11 @@ TEST(DepthCameraTest, TreesAndSpheresMatchSphereTracing) {
   t.trunk_radius = 0.25;
   w.obstacles.push_back(t);
   w.obstacles.push_back(worlds::SphereObstacle{Eigen::Vector3d(4, -2, 2.5), 0.6});
-  ExpectMatchesSphereTracing(w, PoseFromYaw({0, 0, 2}, 0), 4);
-  // From above, looking down at the crown: the body pitched down.
-  Eigen::Isometry3d pitched = PoseFromYaw({2, 0.5, 6}, 0);
-  pitched.linear() = pitched.linear() * Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitY());
-  ExpectMatchesSphereTracing(w, pitched, 4);
+  return w;
 }
 
-TEST(DepthCameraTest, TiltedBoxesAndCylindersMatchSphereTracing) {
+// A box and a cylinder, both tilted, ahead of the same camera.
+worlds::World TiltedBoxAndCylinder() {
   worlds::World w;
   worlds::BoxObstacle b;
   b.center = Eigen::Vector3d(4, 1, 1.8);
@@ -231,6 +230,20 @@ TEST(DepthCameraTest, TiltedBoxesAndCylindersMatchSphereTracing) {
   c.roll_rad = 1.1;
   c.pitch_rad = 0.3;
   w.obstacles.push_back(c);
+  return w;
+}
+
+TEST(DepthCameraTest, TreesAndSpheresMatchSphereTracing) {
+  const worlds::World w = TreeAndSphere();
+  ExpectMatchesSphereTracing(w, PoseFromYaw({0, 0, 2}, 0), 4);
+  // From above, looking down at the crown: the body pitched down.
+  Eigen::Isometry3d pitched = PoseFromYaw({2, 0.5, 6}, 0);
+  pitched.linear() = pitched.linear() * Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitY());
+  ExpectMatchesSphereTracing(w, pitched, 4);
+}
+
+TEST(DepthCameraTest, TiltedBoxesAndCylindersMatchSphereTracing) {
+  const worlds::World w = TiltedBoxAndCylinder();
   ExpectMatchesSphereTracing(w, PoseFromYaw({0, 0, 2}, 0), 4);
   Eigen::Isometry3d pitched = PoseFromYaw({1, 0, 5}, 0);
   pitched.linear() = pitched.linear() * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY());
@@ -345,33 +358,20 @@ TEST(DepthCameraTest, NoiseIsSeededPerCallAndScalesWithDepthSquared) {
 // With a TraceRegion, worlds without meshes are traced without Embree; the image must be
 // Embree's, bit for bit, for every primitive kind, tilted or not, from poses in and out of the
 // clutter, for the map's band and for rays to full range, at the flight's two image sizes.
+// The two worlds above in one, with an upright yawed box and an upright cylinder.
 worlds::World EveryPrimitiveKind() {
-  worlds::World w;
+  worlds::World w = TreeAndSphere();
+  for (const auto& obstacle : TiltedBoxAndCylinder().obstacles) w.obstacles.push_back(obstacle);
   worlds::BoxObstacle box;
-  box.center = Eigen::Vector3d(4, 1, 1.8);
+  box.center = Eigen::Vector3d(7, -2, 2.2);
   box.size = Eigen::Vector3d(2, 0.6, 1.2);
   box.yaw_rad = 0.5;
   w.obstacles.push_back(box);
-  box.center = Eigen::Vector3d(7, -2, 2.2);
-  box.roll_rad = 0.4;
-  box.pitch_rad = -0.6;
-  w.obstacles.push_back(box);
   worlds::CylinderObstacle cylinder;
-  cylinder.center = Eigen::Vector3d(5, -1.5, 2.2);
+  cylinder.center = Eigen::Vector3d(3, 2.5, 2.0);
   cylinder.radius = 0.35;
   cylinder.height = 3;
   w.obstacles.push_back(cylinder);
-  cylinder.center = Eigen::Vector3d(3, 2.5, 2.0);
-  cylinder.roll_rad = 1.1;
-  cylinder.pitch_rad = 0.3;
-  w.obstacles.push_back(cylinder);
-  worlds::TreeObstacle tree;
-  tree.base = Eigen::Vector3d(6, 1.5, 0);
-  tree.height = 5;
-  tree.crown_radius = 1.4;
-  tree.trunk_radius = 0.25;
-  w.obstacles.push_back(tree);
-  w.obstacles.push_back(worlds::SphereObstacle{Eigen::Vector3d(2.5, -1, 2.5), 0.6});
   return w;
 }
 
@@ -381,11 +381,8 @@ TEST(DepthCameraTest, WorldsWithoutMeshesRenderAsThroughEmbreeBitForBit) {
       worlds::GenerateScene("bricks", 2), worlds::GenerateScene("random-9", 2)};
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  TraceRegion band;  // the flight's map region: the band, 6 m
-  band.box.min = Eigen::Vector3d(-5, -12, 1.5);
-  band.box.max = Eigen::Vector3d(35, 12, 2.5);
-  band.max_length_m = 6;
-  band.min_length_m = 0.05;
+  // The flight's map region: the default map's band, 6 m.
+  const TraceRegion band = MapTraceRegion(mapping::OccupancyMap(mapping::MappingConfig{}));
   TraceRegion everything;  // rays to the camera's full range
   everything.box.min = Eigen::Vector3d(-100, -100, -100);
   everything.box.max = Eigen::Vector3d(100, 100, 100);
