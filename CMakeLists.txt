@@ -19,6 +19,11 @@ option(WARMSTART_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" 
 option(WARMSTART_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# The sanitizers instrument the ifunc resolvers of target_clones, which run before their runtime
+# exists (common/target_clones.h): their builds compile those functions for the baseline only.
+if(WARMSTART_SANITIZE OR WARMSTART_TSAN OR WARMSTART_FUZZ)
+  add_compile_definitions(WARMSTART_NO_TARGET_CLONES)
+endif()
 if(WARMSTART_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -33,9 +33,11 @@ struct ReportOptions {
   std::string output;
 };
 
-// The records of every directory, in the sweep's order.
+// The records of every directory, in the sweep's order; a torn final line is named on stderr.
 std::vector<nlohmann::json> LoadSortedRuns(const std::vector<std::string>& directories) {
-  auto runs = reports::LoadRuns(directories);
+  std::vector<std::string> notices;
+  auto runs = reports::LoadRuns(directories, &notices);
+  for (const auto& notice : notices) std::cerr << notice << "\n";
   reports::SortBySweepIndex(&runs);
   if (runs.empty()) throw InputError(directories.front() + "/runs.jsonl: no runs recorded");
   return runs;

@@ -107,7 +107,12 @@ double NumberOrNaN(const nlohmann::json& record, const char* key) {
   return it->get<double>();
 }
 
-std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories) {
+std::string TornFinalLineNotice(const std::string& runs_path) {
+  return runs_path + ": 1 torn final line ignored (the run will be redone by --resume)";
+}
+
+std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories,
+                                     std::vector<std::string>* notices) {
   std::vector<nlohmann::json> runs;
   std::map<std::string, std::string> seen;  // key -> where
   std::string schema;
@@ -123,7 +128,10 @@ std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories
     while (begin < text.size()) {
       size_t end = text.find('\n', begin);
       ++line_number;
-      if (end == std::string::npos) break;  // torn last line
+      if (end == std::string::npos) {  // a sweep still running, or killed mid-append
+        if (notices) notices->push_back(TornFinalLineNotice(path));
+        break;
+      }
       const std::string line = text.substr(begin, end - begin);
       begin = end + 1;
       if (line.empty()) continue;

@@ -13,9 +13,14 @@ namespace warmstart::reports {
 // InputError naming file and line. Records are read strictly: every key a report reads must be
 // there with the right type (a number, or null for a value that was not finite), else an
 // InputError names the file, the line and the key. A record of a run that threw
-// (failure_reason "error") needs only its identity and the error. A torn last line (an
-// interrupted writer) is skipped.
-std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories);
+// (failure_reason "error") needs only its identity and the error. A torn final line (text
+// after the last newline: a sweep still running, or killed mid-append) is skipped, and
+// `notices` gets TornFinalLineNotice(path) for it; a torn line elsewhere is a malformed line.
+std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories,
+                                     std::vector<std::string>* notices = nullptr);
+
+// "PATH: 1 torn final line ignored (the run will be redone by --resume)".
+std::string TornFinalLineNotice(const std::string& runs_path);
 
 // Restores the sweep's order (scenes and planners as configured): parallel jobs record in
 // completion order.

@@ -12,9 +12,10 @@ run's fields, then the problem's prefixed "problem."), with the same columns as
 `warmstart report DIR --format csv` (docs/formats.md, "CSV"): every scalar field, nested objects
 flattened with "." (timing_breakdown_ms.rendering), a numeric array of at most 4 entries as one
 column per entry (final_position.0), longer arrays (replan_log, path) left out; the identity
-columns first, rows in the sweep's order. Several directories (the shards of one sweep, or several sweeps) are merged; a
-torn last line (an interrupted sweep) is skipped, and a run key seen twice is an error naming
-both places, as in `warmstart report`.
+columns first, rows in the sweep's order. Several directories (the shards of one sweep, or
+several sweeps) are merged; a torn final line (a sweep still running, or killed mid-append) is
+skipped with a notice on stderr, while a malformed line elsewhere, or a run key seen twice, is an
+error naming the file and line, as in `warmstart report`.
 """
 import argparse
 import json
@@ -23,6 +24,11 @@ import sys
 
 MAX_EXPANDED_ARRAY = 4
 LEADING_COLUMNS = ["sweep", "scene", "planner", "world_seed", "run_seed", "run_index", "success"]
+
+
+def torn_final_line_notice(path):
+    """What readers say of a runs.jsonl whose last line has no newline, as `warmstart report`."""
+    return f"{path}: 1 torn final line ignored (the run will be redone by --resume)"
 
 
 def read_records(directories):
@@ -37,8 +43,9 @@ def read_records(directories):
             sys.exit(f"{path}: cannot open ({e.strerror}; is {directory} a sweep directory?)")
         with f:
             for number, line in enumerate(f, 1):
-                if not line.endswith("\n"):
-                    break  # torn last line of an interrupted sweep
+                if not line.endswith("\n"):  # a sweep still running, or killed mid-append
+                    print(torn_final_line_notice(path), file=sys.stderr)
+                    break
                 if not line.strip():
                     continue
                 where = f"{path}:{number}"

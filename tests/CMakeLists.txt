@@ -35,3 +35,28 @@ foreach(case_and_expect
                    -DCHECKER=${layer_checker} "-DEXPECT=${expect}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/expect_violation.cmake)
 endforeach()
+
+# Function multi-versioning only through WARMSTART_TARGET_CLONES, which sanitizer builds compile
+# out (common/target_clones.h); the checker itself over fixtures that each break it.
+set(clones_checker ${PROJECT_SOURCE_DIR}/cmake/check_target_clones.cmake)
+add_test(NAME target_clones.only_in_macro
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${clones_checker})
+foreach(case_and_expect "stray_clone|mapping/kernel.cc:2: function multi-versioning"
+                        "stray_ifunc|sensors/resolver.cc:4: function multi-versioning")
+  string(REPLACE "|" ";" parts "${case_and_expect}")
+  list(GET parts 0 case)
+  list(GET parts 1 expect)
+  add_test(NAME target_clones.detects_${case}
+           COMMAND ${CMAKE_COMMAND} -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/target_clones/${case}
+                   -DCHECKER=${clones_checker} "-DEXPECT=${expect}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/expect_violation.cmake)
+endforeach()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(expect_clones ON)
+else()
+  set(expect_clones OFF)
+endif()
+add_test(NAME target_clones.guard
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+                 -DEXPECT_CLONES=${expect_clones} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_target_clones_guard.cmake)

@@ -12,6 +12,7 @@ extern char** environ;
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -48,7 +49,51 @@ std::string CpuModel() {
   return "unknown";
 }
 
-// Appends whole lines to a file, each followed by fsync.
+// Test hooks of the kill-and-resume tests (tests/sweep/sweep_cli_test.cc), read once per
+// process from the environment; unset, they change nothing.
+//   WARMSTART_TEST_RECORD_PADDING_BYTES=N: each record line gets N spaces before its closing
+//     brace: the same JSON value, in a write large enough to be torn by a kill.
+//   WARMSTART_TEST_TEAR_APPEND_BYTES=N with WARMSTART_TEST_TEAR_APPEND_MARKER=PATH: the first
+//     append of the process writes the first N bytes of its line (fsync'ed), creates PATH and
+//     waits 60 s before it writes the rest, so that a test can kill it with a torn last line.
+struct AppendTestHooks {
+  size_t padding_bytes = 0;
+  size_t tear_after_bytes = 0;
+  std::string tear_marker;
+};
+
+const AppendTestHooks& TestHooks() {
+  static const AppendTestHooks hooks = [] {
+    AppendTestHooks h;
+    if (const char* padding = std::getenv("WARMSTART_TEST_RECORD_PADDING_BYTES")) {
+      h.padding_bytes = std::strtoul(padding, nullptr, 10);
+    }
+    const char* tear = std::getenv("WARMSTART_TEST_TEAR_APPEND_BYTES");
+    const char* marker = std::getenv("WARMSTART_TEST_TEAR_APPEND_MARKER");
+    if (tear && marker) {
+      h.tear_after_bytes = std::strtoul(tear, nullptr, 10);
+      h.tear_marker = marker;
+    }
+    return h;
+  }();
+  return hooks;
+}
+
+// Writes text[from, to) to fd; the errno of a failed write, or 0.
+int WriteRange(int fd, const std::string& text, size_t from, size_t to) {
+  while (from < to) {
+    const ssize_t n = write(fd, text.data() + from, to - from);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return errno;
+    if (n == 0) return EIO;
+    from += static_cast<size_t>(n);
+  }
+  return 0;
+}
+
+// Appends whole lines to a file, each followed by fsync. A kill can still end a large write()
+// between page copies: the file may then end in one torn line (no newline), which the next
+// --resume cuts off before it appends (RecordedKeys) and readers ignore with a notice.
 class DurableAppender {
  public:
   explicit DurableAppender(const std::string& path) : path_(path) {
@@ -62,20 +107,30 @@ class DurableAppender {
   // file is then cut back to its previous whole records.
   void Append(const std::string& line) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::string text = line + "\n";
+    const AppendTestHooks& hooks = TestHooks();
+    std::string text = line;
+    if (hooks.padding_bytes > 0 && !text.empty() && text.back() == '}') {
+      text.insert(text.size() - 1, hooks.padding_bytes, ' ');
+    }
+    text += "\n";
     const off_t before = lseek(fd_, 0, SEEK_END);
-    size_t written = 0;
-    while (written < text.size()) {
-      const ssize_t n = write(fd_, text.data() + written, text.size() - written);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        const std::string why = n < 0 ? std::strerror(errno) : "nothing written";
-        if (before >= 0 && ftruncate(fd_, before) == 0) fsync(fd_);
-        throw InputError(path_ + ": cannot append a run record (" + why +
-                         "); the records before it are intact, rerun with --resume once there "
-                         "is room");
-      }
-      written += static_cast<size_t>(n);
+    size_t split = 0;  // where the tear hook pauses; 0: no pause
+    if (!hooks.tear_marker.empty() && !tore_once_) {
+      tore_once_ = true;
+      split = std::min(hooks.tear_after_bytes, text.size());
+    }
+    int error = WriteRange(fd_, text, 0, split);
+    if (error == 0 && split > 0) {
+      fsync(fd_);
+      std::ofstream(hooks.tear_marker) << split << "\n";
+      std::this_thread::sleep_for(std::chrono::seconds(60));
+    }
+    if (error == 0) error = WriteRange(fd_, text, split, text.size());
+    if (error != 0) {
+      if (before >= 0 && ftruncate(fd_, before) == 0) fsync(fd_);
+      throw InputError(path_ + ": cannot append a run record (" + std::strerror(error) +
+                       "); the records before it are intact, rerun with --resume once there "
+                       "is room");
     }
     if (fsync(fd_) != 0)
       throw std::runtime_error(path_ + ": fsync failed: " + std::strerror(errno));
@@ -85,6 +140,7 @@ class DurableAppender {
   std::string path_;
   int fd_ = -1;
   std::mutex mutex_;
+  bool tore_once_ = false;
 };
 
 std::string FormatSeconds(double s) {
@@ -395,7 +451,7 @@ void RunWorker(SweepWork* work) {
 // The keys of the runs already recorded in `runs_path` (none without options.resume, where the
 // file must be empty or missing).
 std::set<std::string> KeysAlreadyRecorded(const SweepOptions& options, const std::string& runs_path,
-                                          const std::string& config_hash) {
+                                          const std::string& config_hash, std::ostream& progress) {
   std::filesystem::create_directories(options.out_dir);
   if (!options.resume && std::filesystem::exists(runs_path) &&
       std::filesystem::file_size(runs_path) > 0) {
@@ -403,7 +459,12 @@ std::set<std::string> KeysAlreadyRecorded(const SweepOptions& options, const std
                      ": already holds runs; pass --resume to continue that sweep, or "
                      "choose another --out");
   }
-  const std::vector<std::string> recorded = RecordedKeys(runs_path, &config_hash);
+  bool cut_torn_line = false;
+  const std::vector<std::string> recorded = RecordedKeys(runs_path, &config_hash, &cut_torn_line);
+  if (cut_torn_line) {
+    progress << runs_path << ": 1 torn final line cut off (an interrupted append); its run is "
+             << "redone\n";
+  }
   return std::set<std::string>(recorded.begin(), recorded.end());
 }
 
@@ -456,7 +517,9 @@ nlohmann::json RunEnvironment() {
 }
 
 std::vector<std::string> RecordedKeys(const std::string& runs_path,
-                                      const std::string* expected_config_hash) {
+                                      const std::string* expected_config_hash,
+                                      bool* cut_torn_line) {
+  if (cut_torn_line) *cut_torn_line = false;
   std::vector<std::string> keys;
   std::ifstream in(runs_path);
   if (!in) return keys;
@@ -501,6 +564,7 @@ std::vector<std::string> RecordedKeys(const std::string& runs_path,
   }
   if (good_end < text.size()) {  // truncate the torn line so that appends start clean
     std::filesystem::resize_file(runs_path, good_end);
+    if (cut_torn_line) *cut_torn_line = true;
   }
   return keys;
 }
@@ -531,7 +595,7 @@ SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
   }
   const std::string runs_path = options.out_dir + "/runs.jsonl";
   const std::string config_hash = ConfigHash(config);
-  const std::set<std::string> done = KeysAlreadyRecorded(options, runs_path, config_hash);
+  const std::set<std::string> done = KeysAlreadyRecorded(options, runs_path, config_hash, progress);
   SweepSummary summary;
   const std::vector<RunSpec> todo = RunsToDo(config, options, done, &summary);
   WriteSweepRecord(config, options, config_hash, summary.total);

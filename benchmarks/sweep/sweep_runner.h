@@ -56,12 +56,13 @@ struct SweepSummary {
 SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
                       const RunFunction& run, std::ostream& progress);
 
-// The keys recorded in a runs.jsonl; a torn last line (a killed writer) is dropped from the
-// file. A malformed complete line is an InputError naming file and line, and so is, when
+// The keys recorded in a runs.jsonl; a torn last line (a killed writer: text after the last
+// newline) is cut off the file, so that appends start clean, and *cut_torn_line says so. A malformed complete line is an InputError naming file and line, and so is, when
 // `expected_config_hash` is given, a record made with another config hash (another config, or
 // an older world generator): resuming would silently mix two experiments.
 std::vector<std::string> RecordedKeys(const std::string& runs_path,
-                                      const std::string* expected_config_hash = nullptr);
+                                      const std::string* expected_config_hash = nullptr,
+                                      bool* cut_torn_line = nullptr);
 
 // Where the sweep ran: git revision, build type, host, CPU.
 nlohmann::json RunEnvironment();

@@ -7,11 +7,15 @@ with the records and with `report --format json`.
 
   exports_test.py --bin build/apps/warmstart --source . --work DIR
 """
+import contextlib
 import csv
+import io
 import json
 import math
 import os
+import shutil
 import sqlite3
+import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -143,6 +147,47 @@ def check_flights(args, load_runs, read_records):
                 count = db.execute("SELECT COUNT(*) FROM progress WHERE runid = ?",
                                    (row["id"],)).fetchone()[0]
                 check(len(progress) == count, "log: progress samples")
+    check_torn_lines(args, sweep, read_records)
+
+
+def check_torn_lines(args, sweep, read_records):
+    """A sweep killed mid-append (a torn final line) reads as its whole records, with a notice,
+    in `report`, every export and load_runs; a torn line in the middle is an error at file:line."""
+    torn = os.path.join(args.work, "flights-torn")
+    shutil.copytree(sweep, torn)
+    runs_path = os.path.join(torn, "runs.jsonl")
+    with open(runs_path) as f:
+        lines = f.readlines()
+    notice = f"{runs_path}: 1 torn final line ignored (the run will be redone by --resume)"
+    with open(runs_path, "w") as f:
+        f.writelines(lines[:-1])
+        f.write(lines[-1][:len(lines[-1]) // 2])  # the last record, half written
+    for extra in ([], ["--format", "csv"], ["--format", "planner-arena", "-o",
+                                             os.path.join(args.work, "torn.db")]):
+        result = subprocess.run([args.bin, "report", torn] + extra, capture_output=True,
+                                text=True)
+        check(result.returncode == 0, f"torn: report {extra} exited {result.returncode}: "
+              f"{result.stderr[-500:]}")
+        check(notice in result.stderr, f"torn: report {extra} did not say {notice!r}: "
+              f"{result.stderr[-500:]}")
+    stderr = io.StringIO()
+    with contextlib.redirect_stderr(stderr):
+        records = read_records([torn])
+    check(len(records) == len(lines) - 1, f"torn: load_runs read {len(records)} records")
+    check(notice in stderr.getvalue(), f"torn: load_runs said {stderr.getvalue()!r}")
+
+    # The torn line followed by a whole record: line len(lines) is corrupt, not final.
+    with open(runs_path, "a") as f:
+        f.write(lines[-1])
+    where = f"{runs_path}:{len(lines)}"
+    result = subprocess.run([args.bin, "report", torn], capture_output=True, text=True)
+    check(result.returncode != 0 and where in result.stderr,
+          f"torn in the middle: report exited {result.returncode}: {result.stderr[-500:]}")
+    try:
+        read_records([torn])
+        check(False, "torn in the middle: load_runs read it")
+    except SystemExit as e:
+        check(where in str(e), f"torn in the middle: load_runs said {e}")
 
 
 def check_solves(args, load_runs, read_records):

@@ -57,9 +57,24 @@ TEST(RunRecordsTest, MergesShardsAndSkipsATornLastLine) {
   const auto a =
       MakeDir("a", FlightLine("k1") + R"({"schema":"warmstart.flight/1","key":"k2","suc)");
   const auto b = MakeDir("b", FlightLine("k3", {{"success", false}}));
-  const auto runs = LoadRuns({a, b});
+  std::vector<std::string> notices;
+  const auto runs = LoadRuns({a, b}, &notices);
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[1]["key"], "k3");
+  EXPECT_EQ(notices, std::vector<std::string>{
+                         a + "/runs.jsonl: 1 torn final line ignored (the run will be redone by "
+                             "--resume)"});
+  notices.clear();
+  EXPECT_EQ(LoadRuns({b}, &notices).size(), 1u);
+  EXPECT_TRUE(notices.empty());
+}
+
+// A line torn by a kill and then followed by more records (appends that did not cut it off
+// first) is not a final line: it is an error naming the file and line.
+TEST(RunRecordsTest, ATornLineInTheMiddleIsAnErrorNamingTheLine) {
+  const std::string torn = R"({"schema":"warmstart.flight/1","key":"k2","suc)";
+  const auto dir = MakeDir("middle", FlightLine("k1") + torn + FlightLine("k3"));
+  EXPECT_THAT(ErrorOf([&] { LoadRuns({dir}); }), HasSubstr("runs.jsonl:2: not a JSON object"));
 }
 
 TEST(RunRecordsTest, MalformedMixedAndDuplicateLinesNameTheLine) {

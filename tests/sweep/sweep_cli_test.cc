@@ -2,6 +2,7 @@
 // to exactly the records of an uninterrupted one, and --jobs does not change results.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -59,6 +61,17 @@ std::map<std::string, nlohmann::json> Records(const std::string& dir) {
         << "run recorded twice: " << record["key"];
   }
   return out;
+}
+
+// Runs the CLI with its stdout discarded and its stderr in `stderr_path`; its exit status.
+int RunCliKeepingStderr(const std::string& args, const std::string& stderr_path) {
+  return std::system((std::string(WARMSTART_BINARY) + " " + args + " >/dev/null 2>" +
+                      stderr_path).c_str());
+}
+
+std::string TextOf(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 size_t LineCount(const std::string& path) {
@@ -118,46 +131,177 @@ TEST_F(SweepCliTest, KilledSweepResumesWithoutLosingOrRepeatingARun) {
   EXPECT_EQ(Records(out), Records(kDir + "/whole"));
 }
 
-// 100 SIGKILLs at random instants (seeded), each followed by --resume with two jobs. Whenever
-// the resumed sweep gets to finish, its runs.jsonl must hold every run exactly once, with the
-// records of the uninterrupted sweep; then it starts over, until 100 kills have landed.
+// What a SIGKILL may leave in runs.jsonl: whole records, each once and each the record of the
+// uninterrupted sweep, then at most one torn final line. A kill can end a large write() between
+// page copies, so the last line may be a prefix of a record: not empty, no newline in it. Any
+// other damage (a line in the middle that does not parse, a key twice) fails the test.
+struct KilledRuns {
+  std::map<std::string, nlohmann::json> records;
+  size_t whole_bytes = 0;  // the file up to its last newline
+  std::string torn;        // what follows it
+};
+
+KilledRuns ReadKilledRuns(const std::string& dir,
+                          const std::map<std::string, nlohmann::json>& whole) {
+  KilledRuns killed;
+  const std::string text = TextOf(dir + "/runs.jsonl");
+  size_t begin = 0;
+  for (int line_number = 1;; ++line_number) {
+    const size_t end = text.find('\n', begin);
+    if (end == std::string::npos) break;
+    const auto record = nlohmann::json::parse(text.substr(begin, end - begin), nullptr, false);
+    EXPECT_FALSE(record.is_discarded())
+        << dir << "/runs.jsonl:" << line_number << ": a line before the last does not parse";
+    if (record.is_discarded()) return killed;
+    const auto stripped = warmstart::sim::WithoutWallClockFields(record);
+    const std::string key = record["key"];
+    EXPECT_TRUE(killed.records.emplace(key, stripped).second) << "run recorded twice: " << key;
+    const auto expected = whole.find(key);
+    EXPECT_TRUE(expected != whole.end() && expected->second == stripped)
+        << "run " << key << " differs from the uninterrupted sweep's";
+    begin = end + 1;
+  }
+  killed.whole_bytes = begin;
+  killed.torn = text.substr(begin);
+  if (!killed.torn.empty()) {
+    EXPECT_EQ(killed.torn.front(), '{') << "the torn final line is not a record's beginning";
+  }
+  return killed;
+}
+
+// A test-only padding (sweep_runner.cc's test hooks) makes every record line over 64 KiB: spaces
+// before its closing brace, the same JSON value.
+constexpr char kRecordPaddingBytes[] = "70000";
+// An aimed kill: the sweep pauses inside its first append after this many bytes of the line.
+constexpr size_t kTearBytes = 20000;
+
+// Starts `warmstart sweep --resume --jobs 2` on `out` with padded records; with `tear_marker`,
+// its first append pauses after kTearBytes and creates that file.
+pid_t StartResumingSweep(const std::string& out, const std::string& tear_marker) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("WARMSTART_TEST_RECORD_PADDING_BYTES", kRecordPaddingBytes, 1);
+    if (!tear_marker.empty()) {
+      setenv("WARMSTART_TEST_TEAR_APPEND_BYTES", std::to_string(kTearBytes).c_str(), 1);
+      setenv("WARMSTART_TEST_TEAR_APPEND_MARKER", tear_marker.c_str(), 1);
+    }
+    const int null_fd = open("/dev/null", O_WRONLY);
+    dup2(null_fd, STDERR_FILENO);
+    execl(WARMSTART_BINARY, WARMSTART_BINARY, "sweep", (kDir + "/sweep.json").c_str(), "--out",
+          out.c_str(), "--resume", "--jobs", "2", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// True once `path` exists; false when `pid` exits first or 120 s pass.
+bool WaitForFileOrExit(const std::string& path, pid_t pid) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (std::filesystem::exists(path)) return true;
+    siginfo_t info{};
+    if (waitid(P_PID, pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid) {
+      return false;  // exited (not reaped: the caller waits for it)
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+// 100 SIGKILLs, each followed by --resume with two jobs, on records padded past 64 KiB. Most land
+// at instants drawn from a seeded generator; every tenth and eleventh are aimed at an append (a
+// test hook pauses it after its first kTearBytes), so that the torn-record path is taken on every
+// run: the first aimed kill leaves exactly that torn line, and the second, in the next resume,
+// shows that the resume cut it off before it appended anything (else the torn line would be two
+// appends long). After each kill, the file holds what a kill may leave (ReadKilledRuns); whenever
+// a resumed sweep finishes, every run exactly once, with the records of the uninterrupted sweep;
+// then it starts over, until 100 kills have landed.
 TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
-  // WARMSTART_SMALL_TESTS (scripts/sanitize.sh): 10 kills, for the slower sanitizer builds.
-  const int wanted_kills = std::getenv("WARMSTART_SMALL_TESTS") ? 10 : 100;
+  // WARMSTART_SMALL_TESTS (scripts/sanitize.sh): 12 kills, for the slower sanitizer builds.
+  const bool small = std::getenv("WARMSTART_SMALL_TESTS") != nullptr;
+  const int wanted_kills = small ? 12 : 100;
   const std::string out = kDir + "/killed100";
+  const std::string marker = kDir + "/killed100-tear";
   std::filesystem::remove_all(out);
   const auto whole = Records(kDir + "/whole");
   std::mt19937_64 rng(20261215);
-  std::uniform_int_distribution<int> delay_ms(0, 1500);
-  int kills = 0, completions = 0;
+  std::uniform_int_distribution<int> delay_ms(0, small ? 3000 : 600);
+  int kills = 0, completions = 0, aimed_tears = 0, cut_before_append = 0, random_tears = 0;
+  KilledRuns last;  // what the previous kill left
   for (int attempt = 0; kills < wanted_kills && attempt < 1000; ++attempt) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      execl(WARMSTART_BINARY, WARMSTART_BINARY, "sweep", (kDir + "/sweep.json").c_str(), "--out",
-            out.c_str(), "--resume", "--jobs", "2", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    const bool aimed = kills % 10 == 9 || kills % 10 == 0;  // kills 9, 10, 19, 20, ...
+    std::filesystem::remove(marker);
+    const pid_t pid = StartResumingSweep(out, aimed ? marker : "");
+    const bool paused_in_append =
+        aimed ? WaitForFileOrExit(marker, pid)
+              : (std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng))), false);
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
     if (WIFSIGNALED(status)) {
       ++kills;
-      EXPECT_LE(Records(out).size(), whole.size());  // only whole records, each once
+      KilledRuns now = ReadKilledRuns(out, whole);
+      if (paused_in_append) {
+        ++aimed_tears;
+        EXPECT_EQ(now.torn.size(), kTearBytes) << "an aimed kill, after " << kills << " kills";
+        if (last.torn.size() == kTearBytes && now.whole_bytes == last.whole_bytes) {
+          ++cut_before_append;  // the previous torn line is gone, and only this one is left
+        }
+      }
+      if (!paused_in_append && !now.torn.empty()) ++random_tears;
+      last = std::move(now);
       continue;
     }
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "attempt " << attempt;
     if (Records(out).size() < whole.size()) continue;  // a resume that ran nothing new: no kill
     EXPECT_EQ(Records(out), whole) << "after " << kills << " kills";
     ++completions;
+    last = KilledRuns();
     std::filesystem::remove_all(out);
   }
+  std::cout << kills << " kills (" << aimed_tears << " aimed inside an append, " << random_tears
+            << " random ones that tore a line), " << completions << " completed sweeps\n";
   EXPECT_EQ(kills, wanted_kills);
+  EXPECT_GE(aimed_tears, 2);
+  EXPECT_GE(cut_before_append, 1) << "no aimed kill followed another's torn line";
   ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
   EXPECT_EQ(Records(out), whole);
-  if (wanted_kills == 100) {
+  if (!small) {
     EXPECT_GE(completions, 1);
   }
+}
+
+// A sweep killed while it appends a record leaves a torn final line; `report` reads the whole
+// records before it and says so, and the next --resume cuts it off, says so, and redoes its run.
+TEST_F(SweepCliTest, ATornFinalLineIsReportedThenCutOffByResume) {
+  const std::string out = kDir + "/torn";
+  const std::string marker = kDir + "/torn-tear";
+  std::filesystem::remove_all(out);
+  std::filesystem::remove(marker);
+  const pid_t pid = StartResumingSweep(out, marker);
+  ASSERT_TRUE(WaitForFileOrExit(marker, pid)) << "the sweep never paused inside an append";
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  const auto whole = Records(kDir + "/whole");
+  const KilledRuns killed = ReadKilledRuns(out, whole);
+  EXPECT_TRUE(killed.records.empty());
+  ASSERT_EQ(killed.torn.size(), kTearBytes);
+
+  const std::string runs = out + "/runs.jsonl";
+  const std::string notice =
+      runs + ": 1 torn final line ignored (the run will be redone by --resume)";
+  const std::string report_err = kDir + "/torn-report.err";
+  // No whole record yet: the report refuses, after naming the torn line.
+  EXPECT_NE(RunCliKeepingStderr("report " + out, report_err), 0);
+  EXPECT_NE(TextOf(report_err).find(notice), std::string::npos) << TextOf(report_err);
+
+  const std::string resume_err = kDir + "/torn-resume.err";
+  ASSERT_EQ(RunCliKeepingStderr("sweep " + kDir + "/sweep.json --out " + out + " --resume",
+                                resume_err),
+            0);
+  EXPECT_NE(TextOf(resume_err).find(runs + ": 1 torn final line cut off"), std::string::npos)
+      << TextOf(resume_err);
+  EXPECT_EQ(Records(out), whole);
 }
 
 // Broken plugins (tests/sweep/test_broken_plugin.cc) under --isolate: crashes and hangs become
