@@ -38,20 +38,20 @@ def read_records(directories):
     for directory in directories:
         path = os.path.join(directory, "runs.jsonl")
         try:
-            f = open(path)
+            f = open(path, "rb")  # bytes: a torn line may end inside a UTF-8 character
         except OSError as e:
             sys.exit(f"{path}: cannot open ({e.strerror}; is {directory} a sweep directory?)")
         with f:
             for number, line in enumerate(f, 1):
-                if not line.endswith("\n"):  # a sweep still running, or killed mid-append
+                if not line.endswith(b"\n"):  # a sweep still running, or killed mid-append
                     print(torn_final_line_notice(path), file=sys.stderr)
                     break
                 if not line.strip():
                     continue
                 where = f"{path}:{number}"
                 try:
-                    record = json.loads(line)
-                except json.JSONDecodeError as e:
+                    record = json.loads(line.decode("utf-8"))
+                except (UnicodeDecodeError, json.JSONDecodeError) as e:
                     sys.exit(f"{where}: not a JSON record ({e})")
                 if not isinstance(record, dict) or not isinstance(record.get("schema"), str):
                     sys.exit(f"{where}: expected a run record with a \"schema\"")

@@ -42,7 +42,8 @@ set(clones_checker ${PROJECT_SOURCE_DIR}/cmake/check_target_clones.cmake)
 add_test(NAME target_clones.only_in_macro
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${clones_checker})
 foreach(case_and_expect "stray_clone|mapping/kernel.cc:2: function multi-versioning"
-                        "stray_ifunc|sensors/resolver.cc:4: function multi-versioning")
+                        "stray_ifunc|sensors/resolver.cc:7: function multi-versioning"
+                        "stray_target|learning/kernel.cc:2: function multi-versioning")
   string(REPLACE "|" ";" parts "${case_and_expect}")
   list(GET parts 0 case)
   list(GET parts 1 expect)

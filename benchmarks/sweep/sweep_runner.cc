@@ -9,6 +9,7 @@
 
 extern char** environ;
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -54,8 +55,9 @@ std::string CpuModel() {
 //   WARMSTART_TEST_RECORD_PADDING_BYTES=N: each record line gets N spaces before its closing
 //     brace: the same JSON value, in a write large enough to be torn by a kill.
 //   WARMSTART_TEST_TEAR_APPEND_BYTES=N with WARMSTART_TEST_TEAR_APPEND_MARKER=PATH: the first
-//     append of the process writes the first N bytes of its line (fsync'ed), creates PATH and
-//     waits 60 s before it writes the rest, so that a test can kill it with a torn last line.
+//     append of each appender (a sweep process has one) writes the first N bytes of its line
+//     (fsync'ed), creates PATH and waits 60 s before it writes the rest, so that a test can kill
+//     it with a torn last line.
 struct AppendTestHooks {
   size_t padding_bytes = 0;
   size_t tear_after_bytes = 0;

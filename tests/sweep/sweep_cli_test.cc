@@ -1,13 +1,15 @@
 // The sweep command end to end on short real flights: an interrupted (SIGKILLed) sweep resumes
 // to exactly the records of an uninterrupted one, and --jobs does not change results.
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -15,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 #include "benchmarks/sweep/solves_runner.h"
@@ -84,9 +87,17 @@ class SweepCliTest : public ::testing::Test {
   static void SetUpTestSuite() {
     WriteInputs();
     std::filesystem::remove_all(kDir + "/whole");
+    const auto start = std::chrono::steady_clock::now();
     ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + kDir + "/whole"), 0);
+    whole_sweep_ms_ = std::chrono::duration<double, std::milli>(
+                          std::chrono::steady_clock::now() - start)
+                          .count();
   }
+  // Wall time of the uninterrupted one-job sweep on this machine, now: the scale of the kill
+  // instants, so that a loaded machine or a sanitizer build still gets killed mid-sweep.
+  static double whole_sweep_ms_;
 };
+double SweepCliTest::whole_sweep_ms_ = 0;
 
 TEST_F(SweepCliTest, EveryRunOnceWithItsIdentity) {
   const auto records = Records(kDir + "/whole");
@@ -105,36 +116,11 @@ TEST_F(SweepCliTest, TwoJobsGiveTheSameResults) {
   EXPECT_EQ(Records(kDir + "/jobs2"), Records(kDir + "/whole"));
 }
 
-TEST_F(SweepCliTest, KilledSweepResumesWithoutLosingOrRepeatingARun) {
-  const std::string out = kDir + "/killed";
-  std::filesystem::remove_all(out);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl(WARMSTART_BINARY, WARMSTART_BINARY, "sweep", (kDir + "/sweep.json").c_str(), "--out",
-          out.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Kill it after the second record, in the middle of the sweep.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (LineCount(out + "/runs.jsonl") < 2 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it could be killed";
-  const size_t before = Records(out).size();
-  EXPECT_GE(before, 2u);
-  EXPECT_LT(before, 6u);
-  EXPECT_NE(RunCli("sweep " + kDir + "/sweep.json --out " + out), 0);  // refuses without --resume
-  ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
-  EXPECT_EQ(Records(out), Records(kDir + "/whole"));
-}
-
 // What a SIGKILL may leave in runs.jsonl: whole records, each once and each the record of the
 // uninterrupted sweep, then at most one torn final line. A kill can end a large write() between
-// page copies, so the last line may be a prefix of a record: not empty, no newline in it. Any
-// other damage (a line in the middle that does not parse, a key twice) fails the test.
+// page copies, so the last line may be the beginning of a record: not empty, starting with '{',
+// no newline in it. Any other damage (a line in the middle that does not parse, a key twice)
+// fails the test.
 struct KilledRuns {
   std::map<std::string, nlohmann::json> records;
   size_t whole_bytes = 0;  // the file up to its last newline
@@ -177,8 +163,10 @@ constexpr size_t kTearBytes = 20000;
 
 // Starts `warmstart sweep --resume --jobs 2` on `out` with padded records; with `tear_marker`,
 // its first append pauses after kTearBytes and creates that file.
+// Throws when fork fails (a pid of -1 must never reach kill()).
 pid_t StartResumingSweep(const std::string& out, const std::string& tear_marker) {
   const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid == 0) {
     setenv("WARMSTART_TEST_RECORD_PADDING_BYTES", kRecordPaddingBytes, 1);
     if (!tear_marker.empty()) {
@@ -187,6 +175,7 @@ pid_t StartResumingSweep(const std::string& out, const std::string& tear_marker)
     }
     const int null_fd = open("/dev/null", O_WRONLY);
     dup2(null_fd, STDERR_FILENO);
+    close(null_fd);
     execl(WARMSTART_BINARY, WARMSTART_BINARY, "sweep", (kDir + "/sweep.json").c_str(), "--out",
           out.c_str(), "--resume", "--jobs", "2", static_cast<char*>(nullptr));
     _exit(127);
@@ -208,14 +197,44 @@ bool WaitForFileOrExit(const std::string& path, pid_t pid) {
   return false;
 }
 
+TEST_F(SweepCliTest, KilledSweepResumesWithoutLosingOrRepeatingARun) {
+  const std::string out = kDir + "/killed";
+  std::filesystem::remove_all(out);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0) << "fork: " << std::strerror(errno);
+  if (pid == 0) {
+    execl(WARMSTART_BINARY, WARMSTART_BINARY, "sweep", (kDir + "/sweep.json").c_str(), "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it after the second record, in the middle of the sweep.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (LineCount(out + "/runs.jsonl") < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+      << "the sweep finished (or crashed) before it could be killed";
+  const size_t before = ReadKilledRuns(out, Records(kDir + "/whole")).records.size();
+  EXPECT_GE(before, 2u);
+  EXPECT_LT(before, 6u);
+  EXPECT_NE(RunCli("sweep " + kDir + "/sweep.json --out " + out), 0);  // refuses without --resume
+  ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
+  EXPECT_EQ(Records(out), Records(kDir + "/whole"));
+}
+
 // 100 SIGKILLs, each followed by --resume with two jobs, on records padded past 64 KiB. Most land
-// at instants drawn from a seeded generator; every tenth and eleventh are aimed at an append (a
-// test hook pauses it after its first kTearBytes), so that the torn-record path is taken on every
-// run: the first aimed kill leaves exactly that torn line, and the second, in the next resume,
-// shows that the resume cut it off before it appended anything (else the torn line would be two
-// appends long). After each kill, the file holds what a kill may leave (ReadKilledRuns); whenever
-// a resumed sweep finishes, every run exactly once, with the records of the uninterrupted sweep;
-// then it starts over, until 100 kills have landed.
+// at instants drawn from a seeded generator, scaled to this machine's time for the uninterrupted
+// sweep. The 10th and 11th of every ten (kills 9, 10, 19, 20, ...) are aimed at an append: a
+// test hook pauses it after its first kTearBytes, so that the torn-record path is taken on every
+// run. The first of a pair must leave exactly that torn line; the second, in the next resume,
+// must leave exactly its own after the same whole records, which shows that the resume cut the
+// first off before it appended anything (else the torn line would be two appends long). After
+// each kill the file holds what a kill may leave (ReadKilledRuns) and keeps every record the
+// previous kill left; whenever a resumed sweep finishes, it holds every run exactly once, with the
+// records of the uninterrupted sweep; then it starts over, until 100 kills have landed.
 TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
   // WARMSTART_SMALL_TESTS (scripts/sanitize.sh): 12 kills, for the slower sanitizer builds.
   const bool small = std::getenv("WARMSTART_SMALL_TESTS") != nullptr;
@@ -224,32 +243,50 @@ TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
   const std::string marker = kDir + "/killed100-tear";
   std::filesystem::remove_all(out);
   const auto whole = Records(kDir + "/whole");
+  // The two-job resumes record their first runs after about 0.2 of the one-job sweep's time:
+  // kills up to 0.4 of it land before, during and after the first appends.
+  const double max_delay_ms = std::max(100.0, 0.4 * whole_sweep_ms_);
   std::mt19937_64 rng(20261215);
-  std::uniform_int_distribution<int> delay_ms(0, small ? 3000 : 600);
+  std::uniform_real_distribution<double> delay_fraction(0, 1);
   int kills = 0, completions = 0, aimed_tears = 0, cut_before_append = 0, random_tears = 0;
   KilledRuns last;  // what the previous kill left
+  bool last_was_aimed_tear = false;
   for (int attempt = 0; kills < wanted_kills && attempt < 1000; ++attempt) {
-    const bool aimed = kills % 10 == 9 || kills % 10 == 0;  // kills 9, 10, 19, 20, ...
+    const bool aimed = kills % 10 == 9 || (kills % 10 == 0 && kills > 0);
     std::filesystem::remove(marker);
     const pid_t pid = StartResumingSweep(out, aimed ? marker : "");
-    const bool paused_in_append =
-        aimed ? WaitForFileOrExit(marker, pid)
-              : (std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng))), false);
+    bool paused_in_append = false;
+    if (aimed) {
+      paused_in_append = WaitForFileOrExit(marker, pid);
+    } else {
+      std::this_thread::sleep_for(
+          std::chrono::duration<double, std::milli>(max_delay_ms * delay_fraction(rng)));
+    }
     kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
     if (WIFSIGNALED(status)) {
+      ASSERT_EQ(WTERMSIG(status), SIGKILL) << "attempt " << attempt << " crashed";
       ++kills;
       KilledRuns now = ReadKilledRuns(out, whole);
+      for (const auto& [key, record] : last.records) {
+        EXPECT_EQ(now.records.count(key), 1u) << "run " << key << " was lost after " << kills
+                                              << " kills";
+      }
       if (paused_in_append) {
         ++aimed_tears;
         EXPECT_EQ(now.torn.size(), kTearBytes) << "an aimed kill, after " << kills << " kills";
-        if (last.torn.size() == kTearBytes && now.whole_bytes == last.whole_bytes) {
-          ++cut_before_append;  // the previous torn line is gone, and only this one is left
+        EXPECT_TRUE(nlohmann::json::parse(now.torn, nullptr, false).is_discarded())
+            << "the torn line of an aimed kill parses";
+        if (last_was_aimed_tear) {  // the resume cut the previous torn line before appending
+          EXPECT_EQ(now.whole_bytes, last.whole_bytes) << "after " << kills << " kills";
+          ++cut_before_append;
         }
+      } else if (!now.torn.empty()) {
+        ++random_tears;
       }
-      if (!paused_in_append && !now.torn.empty()) ++random_tears;
       last = std::move(now);
+      last_was_aimed_tear = paused_in_append;
       continue;
     }
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "attempt " << attempt;
@@ -257,10 +294,12 @@ TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
     EXPECT_EQ(Records(out), whole) << "after " << kills << " kills";
     ++completions;
     last = KilledRuns();
+    last_was_aimed_tear = false;
     std::filesystem::remove_all(out);
   }
   std::cout << kills << " kills (" << aimed_tears << " aimed inside an append, " << random_tears
-            << " random ones that tore a line), " << completions << " completed sweeps\n";
+            << " random ones that tore a line), " << completions
+            << " completed sweeps; kill instants 0-" << max_delay_ms << " ms\n";
   EXPECT_EQ(kills, wanted_kills);
   EXPECT_GE(aimed_tears, 2);
   EXPECT_GE(cut_before_append, 1) << "no aimed kill followed another's torn line";
@@ -279,9 +318,10 @@ TEST_F(SweepCliTest, ATornFinalLineIsReportedThenCutOffByResume) {
   std::filesystem::remove_all(out);
   std::filesystem::remove(marker);
   const pid_t pid = StartResumingSweep(out, marker);
-  ASSERT_TRUE(WaitForFileOrExit(marker, pid)) << "the sweep never paused inside an append";
+  const bool paused_in_append = WaitForFileOrExit(marker, pid);
   kill(pid, SIGKILL);
   waitpid(pid, nullptr, 0);
+  ASSERT_TRUE(paused_in_append) << "the sweep never paused inside an append";
   const auto whole = Records(kDir + "/whole");
   const KilledRuns killed = ReadKilledRuns(out, whole);
   EXPECT_TRUE(killed.records.empty());
