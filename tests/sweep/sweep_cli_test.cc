@@ -233,8 +233,11 @@ TEST_F(SweepCliTest, KilledSweepResumesWithoutLosingOrRepeatingARun) {
 // must leave exactly its own after the same whole records, which shows that the resume cut the
 // first off before it appended anything (else the torn line would be two appends long). After
 // each kill the file holds what a kill may leave (ReadKilledRuns) and keeps every record the
-// previous kill left; whenever a resumed sweep finishes, it holds every run exactly once, with the
-// records of the uninterrupted sweep; then it starts over, until 100 kills have landed.
+// previous kill left. Whenever a resumed sweep finishes, it must hold every run exactly once, with
+// the records of the uninterrupted sweep; then it starts over from an empty directory, so that
+// kills land in every stage of a sweep. A resume finishes by luck (a kill instant after its last
+// run), and at the latest after 25 kills, when one resume is left to finish unkilled. This goes on
+// until 100 kills have landed.
 TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
   // WARMSTART_SMALL_TESTS (scripts/sanitize.sh): 12 kills, for the slower sanitizer builds.
   const bool small = std::getenv("WARMSTART_SMALL_TESTS") != nullptr;
@@ -244,25 +247,27 @@ TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
   std::filesystem::remove_all(out);
   const auto whole = Records(kDir + "/whole");
   // The two-job resumes record their first runs after about 0.2 of the one-job sweep's time:
-  // kills up to 0.4 of it land before, during and after the first appends.
-  const double max_delay_ms = std::max(100.0, 0.4 * whole_sweep_ms_);
+  // kills up to 0.3 of it land before, during and after the first appends.
+  const double max_delay_ms = std::max(100.0, 0.3 * whole_sweep_ms_);
   std::mt19937_64 rng(20261215);
   std::uniform_real_distribution<double> delay_fraction(0, 1);
   int kills = 0, completions = 0, aimed_tears = 0, cut_before_append = 0, random_tears = 0;
   KilledRuns last;  // what the previous kill left
   bool last_was_aimed_tear = false;
+  int kills_at_last_completion = 0;
   for (int attempt = 0; kills < wanted_kills && attempt < 1000; ++attempt) {
     const bool aimed = kills % 10 == 9 || (kills % 10 == 0 && kills > 0);
+    const bool left_to_finish = !aimed && kills - kills_at_last_completion >= 25;
     std::filesystem::remove(marker);
     const pid_t pid = StartResumingSweep(out, aimed ? marker : "");
     bool paused_in_append = false;
     if (aimed) {
       paused_in_append = WaitForFileOrExit(marker, pid);
-    } else {
+    } else if (!left_to_finish) {
       std::this_thread::sleep_for(
           std::chrono::duration<double, std::milli>(max_delay_ms * delay_fraction(rng)));
     }
-    kill(pid, SIGKILL);
+    if (!left_to_finish) kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
     if (WIFSIGNALED(status)) {
@@ -290,9 +295,9 @@ TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
       continue;
     }
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "attempt " << attempt;
-    if (Records(out).size() < whole.size()) continue;  // a resume that ran nothing new: no kill
     EXPECT_EQ(Records(out), whole) << "after " << kills << " kills";
     ++completions;
+    kills_at_last_completion = kills;
     last = KilledRuns();
     last_was_aimed_tear = false;
     std::filesystem::remove_all(out);
@@ -305,9 +310,7 @@ TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
   EXPECT_GE(cut_before_append, 1) << "no aimed kill followed another's torn line";
   ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
   EXPECT_EQ(Records(out), whole);
-  if (!small) {
-    EXPECT_GE(completions, 1);
-  }
+  EXPECT_GE(completions, wanted_kills / 25);
 }
 
 // A sweep killed while it appends a record leaves a torn final line; `report` reads the whole
