@@ -19,39 +19,39 @@ foreach(module common mapping optimizer planning worlds sensors initializers lea
   endif()
 endforeach()
 
-# The layering of docs/architecture.md, over the real tree, and the checker itself over fixture
-# trees that each break it one way.
-set(layer_checker ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
-add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${layer_checker})
-foreach(case_and_expect
-        "upward|low/a.h: includes .high/b.h.: low/ .layer 0. may not include high/ .layer 1."
-        "declared_upward|low/ .layer 0. may include high/ .layer 1.: not a lower layer"
-        "unlisted|stray/c.h: its folder is not in the layer table")
-  string(REPLACE "|" ";" parts "${case_and_expect}")
-  list(GET parts 0 case)
-  list(GET parts 1 expect)
-  add_test(NAME layering.detects_${case}
-           COMMAND ${CMAKE_COMMAND} -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/layering/${case}
-                   -DCHECKER=${layer_checker} "-DEXPECT=${expect}"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/expect_violation.cmake)
-endforeach()
+# warmstart_add_checker_tests(NAME CHECKER FIXTURES CASES "case|expected finding" ...): the
+# CMake check CHECKER over the real tree (test NAME), and over each fixture tree FIXTURES/case,
+# which breaks it one way (test NAME.detects_case: passes only when the check fails with a
+# message matching the expected finding, tests/layering/expect_violation.cmake).
+function(warmstart_add_checker_tests name checker fixtures)
+  cmake_parse_arguments(ARG "" "" "CASES" ${ARGN})
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${checker})
+  foreach(case_and_expect IN LISTS ARG_CASES)
+    string(REPLACE "|" ";" parts "${case_and_expect}")
+    list(GET parts 0 case)
+    list(GET parts 1 expect)
+    add_test(NAME ${name}.detects_${case}
+             COMMAND ${CMAKE_COMMAND} -DFIXTURE=${fixtures}/${case} -DCHECKER=${checker}
+                     "-DEXPECT=${expect}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/expect_violation.cmake)
+  endforeach()
+endfunction()
+
+# The layering of docs/architecture.md.
+warmstart_add_checker_tests(layering ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  ${CMAKE_CURRENT_SOURCE_DIR}/layering CASES
+  "upward|low/a.h: includes .high/b.h.: low/ .layer 0. may not include high/ .layer 1."
+  "declared_upward|low/ .layer 0. may include high/ .layer 1.: not a lower layer"
+  "unlisted|stray/c.h: its folder is not in the layer table")
 
 # Function multi-versioning only through WARMSTART_TARGET_CLONES, which sanitizer builds compile
-# out (common/target_clones.h); the checker itself over fixtures that each break it.
-set(clones_checker ${PROJECT_SOURCE_DIR}/cmake/check_target_clones.cmake)
-add_test(NAME target_clones.only_in_macro
-         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${clones_checker})
-foreach(case_and_expect "stray_clone|mapping/kernel.cc:2: function multi-versioning"
-                        "stray_ifunc|sensors/resolver.cc:7: function multi-versioning"
-                        "stray_target|learning/kernel.cc:2: function multi-versioning")
-  string(REPLACE "|" ";" parts "${case_and_expect}")
-  list(GET parts 0 case)
-  list(GET parts 1 expect)
-  add_test(NAME target_clones.detects_${case}
-           COMMAND ${CMAKE_COMMAND} -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/target_clones/${case}
-                   -DCHECKER=${clones_checker} "-DEXPECT=${expect}"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/expect_violation.cmake)
-endforeach()
+# out (common/target_clones.h).
+warmstart_add_checker_tests(target_clones.only_in_macro
+  ${PROJECT_SOURCE_DIR}/cmake/check_target_clones.cmake
+  ${CMAKE_CURRENT_SOURCE_DIR}/target_clones CASES
+  "stray_clone|mapping/kernel.cc:2: function multi-versioning"
+  "stray_ifunc|sensors/resolver.cc:7: function multi-versioning"
+  "stray_target|learning/kernel.cc:2: function multi-versioning")
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(expect_clones ON)
 else()
