@@ -64,8 +64,24 @@ struct SolveOptions {
   double init_budget_ms = 0;
   double accept_min_clearance_m = sim::FlightConfig{}.accept_min_clearance_m;
   double accept_max_speed_ratio = 1.5;
+  std::string retry;  // --retry: "paper", "reference" or "off"; empty: the problem's, else off
   bool json = false;
 };
+
+// The retry protocol of a solve: --retry, else the problem file's "retry", else off.
+RetryPolicy RetryOf(const SolveOptions& opt, const worlds::ProblemFile& problem) {
+  RetryPolicy retry;
+  if (!opt.retry.empty()) {
+    const nlohmann::json given = {{"retry", opt.retry}};
+    JsonObjectReader reader(given, "--retry", "");
+    sim::ReadRetry(&reader, &retry);
+  } else if (!problem.retry.is_null()) {
+    const nlohmann::json given = {{"retry", problem.retry}};
+    JsonObjectReader reader(given, problem.source, "");
+    sim::ReadRetry(&reader, &retry);
+  }
+  return retry;
+}
 
 // The map the planner sees: the true world rasterised ("known"), or an online map built from
 // one depth view at the drone pose ("depth").
@@ -153,8 +169,9 @@ ChosenInitializer ChooseInitializer(const SolveOptions& opt, const worlds::Probl
 // The warmstart.solve/1 record (docs/formats.md).
 nlohmann::json SolveRecord(const SolveOptions& opt, const worlds::ProblemFile& problem,
                            const SolveMap& map, const ChosenInitializer& chosen,
-                           const optimizer::OptimizerConfig& config, const PlanResult& result,
-                           const sim::FlightConfig& acceptance, const sim::PlanVerdict& verdict) {
+                           const optimizer::OptimizerConfig& config, const RetryPolicy& planner_retry,
+                           const PlanResult& result, const sim::FlightConfig& acceptance,
+                           const sim::PlanVerdict& verdict) {
   nlohmann::json out;
   out["schema"] = "warmstart.solve/1";
   out["problem_file"] = problem.source;
@@ -192,9 +209,20 @@ nlohmann::json SolveRecord(const SolveOptions& opt, const worlds::ProblemFile& p
   }
   out["candidates"] = candidates;
   out["best_candidate"] = result.optimization.best_index;
+  out["retry"] = WriteJson(planner_retry);
+  nlohmann::json attempts = nlohmann::json::array();
+  for (const AttemptStats& a : result.attempts) {
+    attempts.push_back({{"iterations", a.iterations},
+                        {"evaluations", a.evaluations},
+                        {"stop_reason", a.stop_reason},
+                        {"collision_cost", FiniteOrNull(a.collision_cost)}});
+  }
+  out["attempts"] = attempts;
+  out["kept_attempt"] = result.kept_attempt;
   if (result.optimization.ok()) {
     const auto& best = result.optimization.best();
     out["status"] = optimizer::ToString(best.stats.status);
+    out["stop_reason"] = optimizer::ToString(best.stats.stop_reason);
     out["iterations"] = best.stats.iterations;
     out["evaluations"] = best.stats.evaluations;
     out["cost"] = optimizer::ToJson(best.stats.final);
@@ -223,8 +251,9 @@ void PrintSolveSummary(const nlohmann::json& out, const PlanResult& result,
   std::cout << "solve " << out["problem_file"].get<std::string>() << " with "
             << out["initializer"].get<std::string>() << ": " << out["status"].get<std::string>();
   if (result.optimization.ok()) {
-    std::cout << ", iterations " << out["iterations"] << ", cost "
-              << out["cost"]["total"].get<double>();
+    std::cout << " (" << out["stop_reason"].get<std::string>() << "), iterations "
+              << out["iterations"] << ", cost " << out["cost"]["total"].get<double>();
+    if (result.attempts.size() > 1) std::cout << ", " << result.attempts.size() << " attempts";
   }
   std::cout << ", init " << result.init_wall_ms << " ms, opt " << result.opt_wall_ms
             << " ms, total " << result.total_wall_ms << " ms"
@@ -250,8 +279,9 @@ int RunSolve(const SolveOptions& opt, const InitializerRegistry& registry) {
   const SolveMap map = BuildSolveMap(problem);
   const Observation obs = ObservationOf(problem, map, opt.seed, config);
   ChosenInitializer chosen = ChooseInitializer(opt, problem, registry);
+  const RetryPolicy retry = RetryOf(opt, problem);
   const Planner planner(chosen.name, std::move(chosen.initializer),
-                        optimizer::MincoOptimizer(config), chosen.optimize);
+                        optimizer::MincoOptimizer(config), chosen.optimize, retry);
   const Deadline deadline =
       opt.init_budget_ms > 0 ? Deadline::InMs(opt.init_budget_ms) : Deadline::Never();
   const PlanResult result = planner.Plan(obs, deadline);
@@ -262,7 +292,7 @@ int RunSolve(const SolveOptions& opt, const InitializerRegistry& registry) {
   acceptance.accept_max_speed_ratio = opt.accept_max_speed_ratio;
   const sim::PlanVerdict verdict = sim::JudgePlan(result, *map.map, acceptance);
   const nlohmann::json out =
-      SolveRecord(opt, problem, map, chosen, config, result, acceptance, verdict);
+      SolveRecord(opt, problem, map, chosen, config, retry, result, acceptance, verdict);
   if (!opt.output.empty()) WriteJsonFile(opt.output, out);
   if (opt.json) {
     std::cout << out.dump(2) << "\n";
@@ -290,6 +320,10 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
   cmd->add_option("--accept-max-speed-ratio", opt->accept_max_speed_ratio,
                   "reject a solution whose peak speed exceeds this times the optimizer's limit "
                   "(0: no such check)");
+  cmd->add_option("--retry", opt->retry,
+                  "the flights' retry protocol: paper, reference or off (default: the problem "
+                  "file's \"retry\", else off)")
+      ->check(CLI::IsMember({"paper", "reference", "off"}));
   cmd->add_flag("--json", opt->json, "print the warmstart.solve/1 JSON object");
   cmd->add_option("-o,--output", opt->output, "also write the JSON object to this file");
   cmd->callback([opt, context, exit_code] { *exit_code = RunSolve(*opt, context->registry); });

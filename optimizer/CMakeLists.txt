@@ -4,5 +4,7 @@ add_library(warmstart_optimizer
   cost.cc
   minco.cc
   optimizer.cc
+  reference_grid.cc
+  scipy_lbfgsb.cc
 )
 target_link_libraries(warmstart_optimizer PUBLIC warmstart_common)

@@ -20,6 +20,7 @@ nlohmann::json ToJson(const CostTerms& t) {
 
 nlohmann::json ToJson(const SolveStats& s) {
   return {{"status", ToString(s.status)},
+          {"stop_reason", ToString(s.stop_reason)},
           {"message", s.message},
           {"iterations", s.iterations},
           {"evaluations", s.evaluations},

@@ -137,6 +137,24 @@ struct SampleBuffers {
   }
 };
 
+// The samples of piece i: their count, and each one's time, weight and fraction.
+struct PieceSampling {
+  int count = 0;
+  double duration = 0;
+  double step = 0;   // trapezoid: T_i / K; fixed_step: sample_step_s
+  int intervals = 0; // trapezoid: K; fixed_step: N_i
+  bool trapezoid = true;
+  const std::vector<double>* fractions = nullptr;  // trapezoid: j / K
+
+  double Time(int j) const { return trapezoid ? (*fractions)[j] * duration : j * step; }
+  // Trapezoid: half weight at both ends of the K sub-intervals; fixed_step (the reference's
+  // omega): half at the first and the last of the N_i samples.
+  double Weight(int j) const {
+    const int last = trapezoid ? intervals : count - 1;
+    return (j == 0 || j == last) ? 0.5 * step : step;
+  }
+};
+
 }  // namespace
 
 template <int kDim>
@@ -146,18 +164,33 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
   using Vec = Eigen::Matrix<double, kDim, 1>;
   const int m = minco.piece_count();
   const bool want_gradient = grad_coefficients != nullptr;
-  const int samples = config_.samples_per_piece;
+  const bool trapezoid = config_.sampling == SampleRule::kTrapezoid;
+  const bool reference_time_gradient = config_.time_gradient == TimeGradient::kReference;
   const double v_max_sq = config_.max_speed_mps * config_.max_speed_mps;
   const double a_max_sq = config_.max_acceleration_mps2 * config_.max_acceleration_mps2;
   const auto& coefficients = minco.coefficients();
-  SampleBuffers<kDim>& buffers = SampleBuffers<kDim>::ForThread(samples);
 
   for (int i = 0; i < m; ++i) {
-    const double duration = minco.durations_s()(i);
+    PieceSampling plan;
+    plan.duration = minco.durations_s()(i);
+    plan.trapezoid = trapezoid;
+    if (trapezoid) {
+      plan.intervals = config_.samples_per_piece;
+      plan.count = plan.intervals + 1;
+      plan.step = plan.duration / plan.intervals;
+    } else {
+      plan.intervals = static_cast<int>(plan.duration / config_.sample_step_s);
+      plan.count = plan.intervals;
+      plan.step = config_.sample_step_s;
+    }
+    if (plan.count == 0) continue;
+    SampleBuffers<kDim>& buffers =
+        SampleBuffers<kDim>::ForThread(trapezoid ? plan.intervals : std::max(plan.count, 1));
+    plan.fractions = &buffers.fractions;
     const Eigen::Matrix<double, 6, kDim> piece = coefficients.middleRows(6 * i, 6);
     // The states at the piece's samples, then the map's distances there in one query.
-    for (int j = 0; j <= samples; ++j) {
-      const double t = buffers.fractions[j] * duration;
+    for (int j = 0; j < plan.count; ++j) {
+      const double t = plan.Time(j);
       PieceSample<kDim>& sample = buffers.samples[j];
       MonomialBases012(t, &sample.b0, &sample.b1, &sample.b2);
       Eigen::Vector3d& point = buffers.points[j];
@@ -166,20 +199,18 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
       sample.vel = PieceValue<kDim>(piece, sample.b1);
       sample.acc = PieceValue<kDim>(piece, sample.b2);
     }
-    map_->Distances(buffers.points.data(), samples + 1, buffers.distances.data(),
+    map_->Distances(buffers.points.data(), plan.count, buffers.distances.data(),
                     want_gradient ? buffers.gradients.data() : nullptr);
     // The piece's rows of the coefficient gradient: only its own samples add to them, so they
     // are summed here and stored once.
     Eigen::Matrix<double, 6, kDim> piece_gradient = Eigen::Matrix<double, 6, kDim>::Zero();
     bool piece_gradient_used = false;
-    const double step = duration / samples;
-    for (int j = 0; j <= samples; ++j) {
+    for (int j = 0; j < plan.count; ++j) {
       const PieceSample<kDim>& sample = buffers.samples[j];
       const Vec& vel = sample.vel;
       const Vec& acc = sample.acc;
-      const double s = buffers.fractions[j];
-      const double t = s * duration;
-      const double weight = (j == 0 || j == samples) ? 0.5 * step : step;
+      const double t = plan.Time(j);
+      const double weight = plan.Weight(j);
       double d_obstacle;
       const double obstacle = Penalty(config_.safe_distance_m - buffers.distances[j], &d_obstacle);
       double d_speed;
@@ -205,13 +236,23 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
           weight * (sample.b0 * grad_pos.transpose() + sample.b1 * grad_vel.transpose() +
                     sample.b2 * grad_acc.transpose());
       piece_gradient_used = true;
-      // The sample time t = s T_i moves with T_i, and so does the trapezoid weight.
+      if (!trapezoid && !reference_time_gradient) continue;  // fixed times: no explicit term
+      // The rate of change of the integrand along the trajectory at the sample.
       double time_derivative = grad_pos.dot(vel) + grad_vel.dot(acc);
       if (d_accel != 0) {
         const Vec jerk = PieceValue<kDim>(piece, MonomialBasis(t, 3));
         time_derivative += grad_acc.dot(jerk);
       }
-      (*grad_durations)(i) += integrand * weight / duration + weight * s * time_derivative;
+      if (trapezoid) {
+        // The sample time t = s T_i moves with T_i, and so does the trapezoid weight.
+        const double s = (*plan.fractions)[j];
+        (*grad_durations)(i) += integrand * weight / plan.duration + weight * s * time_derivative;
+      } else {
+        // The reference's formula: the trapezoid's, with dt in place of T_i / N_i.
+        const double omega = weight / plan.step;
+        const double n = plan.intervals;
+        (*grad_durations)(i) += integrand * omega / n + weight * (j / n) * time_derivative;
+      }
     }
     if (piece_gradient_used) grad_coefficients->middleRows(6 * i, 6) = piece_gradient;
   }

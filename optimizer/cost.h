@@ -12,6 +12,29 @@ enum class PenaltyKind {
   kSmoothedL1,  // 0 for x <= 0, (mu - x/2) (x/mu)^3 for x < mu, x - mu/2 beyond (GCOPTER-style)
 };
 
+// Where the obstacle and dynamics integrals are sampled.
+enum class SampleRule {
+  kTrapezoid,  // "trapezoid": samples_per_piece equal sub-intervals of each piece (times j T_i/K,
+               // j = 0..K), trapezoid weights: smooth in T_i
+  kFixedStep,  // "fixed_step": the reference's rule: N_i = int(T_i / sample_step_s) samples at
+               // times j * sample_step_s, j = 0..N_i-1, weight sample_step_s (half at the first
+               // and last); the tail of the piece is not sampled and N_i jumps with T_i
+};
+// Where the obstacle distance comes from.
+enum class DistanceSource {
+  kMap,            // "map": the map's own distance interpolant and its exact gradient
+  kReferenceGrid,  // "reference_grid": the reference's ESDF (optimizer/reference_grid.h)
+};
+// The explicit time derivative of the sampled terms.
+enum class TimeGradient {
+  kExact,      // "exact": the derivative of the sampled cost as sampled (fixed_step: the
+               // sample times do not move with T_i; the jumps of N_i are not differentiated)
+  kReference,  // "reference": as the reference writes it: sample j of N_i adds
+               // w (omega f / N_i + omega dt (j / N_i) df/dt), the trapezoid's formula with
+               // dt in place of T_i / N_i; and the last piece's MINCO term evaluated at the
+               // previous piece's duration (the reference's loop variable)
+};
+
 // The cost K = w_e effort + w_t time + w_o obstacle + w_d dynamics of the paper. Obstacle and
 // dynamics terms are time integrals sampled by the trapezoid rule at `samples_per_piece` equal
 // sub-intervals of each piece (times j T_i / K), so the sampled cost is smooth in T_i.
@@ -26,6 +49,11 @@ struct CostConfig {
   int samples_per_piece = 32;        // trapezoid sub-intervals per piece
   PenaltyKind penalty = PenaltyKind::kCubic;
   double smoothing = 0.01;           // mu of the smoothed-L1 penalty, in the penalty's units
+  SampleRule sampling = SampleRule::kTrapezoid;
+  double sample_step_s = 0.1;                   // fixed_step: time between samples
+  DistanceSource distance = DistanceSource::kMap;
+  double distance_grid_resolution_m = 0.1;      // reference_grid: cell size
+  TimeGradient time_gradient = TimeGradient::kExact;
 };
 
 // Unweighted terms and the weighted total.

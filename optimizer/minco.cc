@@ -134,7 +134,8 @@ void Minco::AddEnergyGradient(Eigen::MatrixXd* grad_coefficients,
 void Minco::PropagateGradient(const Eigen::MatrixXd& grad_coefficients,
                               const Eigen::VectorXd& grad_durations_explicit,
                               Eigen::MatrixXd* grad_waypoints,
-                              Eigen::VectorXd* grad_durations) const {
+                              Eigen::VectorXd* grad_durations,
+                              bool last_piece_at_previous_duration) const {
   const int m = piece_count_;
   const int dim = dimension();
   // Adjoint: G = A^{-T} dK/dC; then dK/dQ_i = G(waypoint row of joint i) and
@@ -157,7 +158,8 @@ void Minco::PropagateGradient(const Eigen::MatrixXd& grad_coefficients,
     return dot;
   };
   for (int i = 0; i < m; ++i) {
-    const Powers powers(durations_s_(i));
+    const bool slip = last_piece_at_previous_duration && i + 1 == m && m >= 2;
+    const Powers powers(durations_s_(slip ? i - 1 : i));
     if (i + 1 < m) {
       grad_waypoints->col(i) = adjoint_.row(6 * i + 3 + kWaypointRow).transpose();
       for (int r = 0; r < 6; ++r) {

@@ -31,9 +31,12 @@ class Minco {
   void AddEnergyGradient(Eigen::MatrixXd* grad_coefficients, Eigen::VectorXd* grad_durations) const;
   // Given the partial derivatives of a cost K with respect to C (6M x D) and T (M, explicit
   // dependence only), returns dK/dQ (D x (M-1)) and the total dK/dT (M) through C(Q, T).
+  // `last_piece_at_previous_duration` reproduces the reference implementation's slip: the last
+  // piece's term dA/dT_M C evaluated at T_{M-1} (its loop variable) instead of T_M (M >= 2).
   void PropagateGradient(const Eigen::MatrixXd& grad_coefficients,
                          const Eigen::VectorXd& grad_durations_explicit,
-                         Eigen::MatrixXd* grad_waypoints, Eigen::VectorXd* grad_durations) const;
+                         Eigen::MatrixXd* grad_waypoints, Eigen::VectorXd* grad_durations,
+                         bool last_piece_at_previous_duration = false) const;
 
   // The dense 6M x 6M system matrix, for tests.
   Eigen::MatrixXd DenseSystemMatrix() const;

@@ -3,10 +3,15 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <stdexcept>
 
 #include <LBFGS.h>
 
 #include "common/cpu_time.h"
+#include "optimizer/packed_objective.h"
+#include "optimizer/reference_grid.h"
+#include "optimizer/scipy_lbfgsb.h"
 
 namespace warmstart::optimizer {
 
@@ -36,6 +41,84 @@ const EnumNames<PenaltyKind>& PenaltyKindNames() {
 }
 
 const char* ToString(LineSearchKind kind) { return LineSearchKindNames().Name(kind); }
+
+const EnumNames<StopReason>& StopReasonNames() {
+  static const EnumNames<StopReason> names = {{StopReason::kGradient, "gradient"},
+                                              {StopReason::kRelativeCost, "relative_cost"},
+                                              {StopReason::kMaxIterations, "max_iterations"},
+                                              {StopReason::kLineSearchFailed, "line_search_failed"},
+                                              {StopReason::kNonFinite, "non_finite"},
+                                              {StopReason::kInvalidInput, "invalid_input"}};
+  return names;
+}
+
+const char* ToString(StopReason reason) { return StopReasonNames().Name(reason); }
+
+const EnumNames<SolverAlgorithm>& SolverAlgorithmNames() {
+  static const EnumNames<SolverAlgorithm> names = {{SolverAlgorithm::kLbfgspp, "lbfgspp"},
+                                                   {SolverAlgorithm::kScipyLbfgsb, "scipy_lbfgsb"}};
+  return names;
+}
+
+const EnumNames<FirstStep>& FirstStepNames() {
+  static const EnumNames<FirstStep> names = {{FirstStep::kUnit, "unit"},
+                                             {FirstStep::kScaled, "scaled"}};
+  return names;
+}
+
+const EnumNames<SampleRule>& SampleRuleNames() {
+  static const EnumNames<SampleRule> names = {{SampleRule::kTrapezoid, "trapezoid"},
+                                              {SampleRule::kFixedStep, "fixed_step"}};
+  return names;
+}
+
+const EnumNames<DistanceSource>& DistanceSourceNames() {
+  static const EnumNames<DistanceSource> names = {{DistanceSource::kMap, "map"},
+                                                  {DistanceSource::kReferenceGrid, "reference_grid"}};
+  return names;
+}
+
+const EnumNames<TimeGradient>& TimeGradientNames() {
+  static const EnumNames<TimeGradient> names = {{TimeGradient::kExact, "exact"},
+                                                {TimeGradient::kReference, "reference"}};
+  return names;
+}
+
+const EnumNames<OptimizerPreset>& OptimizerPresetNames() {
+  static const EnumNames<OptimizerPreset> names = {{OptimizerPreset::kDefault, "default"},
+                                                   {OptimizerPreset::kReference, "reference"}};
+  return names;
+}
+
+void ApplyPreset(OptimizerPreset preset, OptimizerConfig* config) {
+  const CostConfig default_cost;
+  CostConfig& cost = config->cost;
+  config->preset = preset;
+  if (preset == OptimizerPreset::kDefault) {
+    config->solver = SolverConfig{};
+    cost.sampling = default_cost.sampling;
+    cost.sample_step_s = default_cost.sample_step_s;
+    cost.distance = default_cost.distance;
+    cost.distance_grid_resolution_m = default_cost.distance_grid_resolution_m;
+    cost.time_gradient = default_cost.time_gradient;
+    return;
+  }
+  // expert_planner.py's plan_once: minimize(method="L-BFGS-B", tol=1e-4, maxcor 10, maxls 20,
+  // maxiter 15000); add_sampled_cost: delta_t 0.1; esdf.py: the 0.1 m grid.
+  SolverConfig& solver = config->solver;
+  solver = SolverConfig{};
+  solver.algorithm = SolverAlgorithm::kScipyLbfgsb;
+  solver.gradient_tolerance = 1e-4;
+  solver.relative_cost_tolerance = 1e-4;
+  solver.memory = 10;
+  solver.max_line_search = 20;
+  solver.max_iterations = 15000;
+  cost.sampling = SampleRule::kFixedStep;
+  cost.sample_step_s = 0.1;
+  cost.distance = DistanceSource::kReferenceGrid;
+  cost.distance_grid_resolution_m = 0.1;
+  cost.time_gradient = TimeGradient::kReference;
+}
 
 namespace {
 
@@ -122,7 +205,8 @@ class Objective {
     const CostTerms terms =
         evaluator_.Evaluate(minco_, grad ? &grad_c_ : nullptr, grad ? &grad_t_explicit_ : nullptr);
     if (!grad) return terms;
-    minco_.PropagateGradient(grad_c_, grad_t_explicit_, &grad_q_, &grad_t_);
+    minco_.PropagateGradient(grad_c_, grad_t_explicit_, &grad_q_, &grad_t_,
+                             config_.cost.time_gradient == TimeGradient::kReference);
     grad->resize(x.size());
     grad->head(waypoint_count()) =
         Eigen::Map<const Eigen::VectorXd>(grad_q_.data(), waypoint_count());
@@ -152,6 +236,19 @@ class Objective {
     if (on_first_ray_) ++first_line_search_evaluations_;
   }
 
+  // FirstStep::kScaled: every line search after the first starts at the previous accepted step
+  // times the ratio of the previous and the current directional derivatives.
+  void ScaleFirstStep(double slope, double* step) const {
+    if (line_searches_ > 0 && previous_slope_ < 0 && slope < 0) {
+      *step = previous_step_ * previous_slope_ / slope;
+    }
+  }
+  void RememberStep(double step, double slope) {
+    ++line_searches_;
+    previous_step_ = step;
+    previous_slope_ = slope;
+  }
+
   double initial_gradient_norm() const { return initial_gradient_norm_; }
   int first_line_search_evaluations() const { return first_line_search_evaluations_; }
   int evaluations() const { return evaluations_; }
@@ -175,8 +272,29 @@ class Objective {
   bool on_first_ray_ = true;
   int first_line_search_evaluations_ = 0;
   int improvements_ = 0;
+  int line_searches_ = 0;
+  double previous_step_ = 0, previous_slope_ = 0;
   double best_cost_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x_;
+};
+
+// An LBFGSpp line search whose first trial step is scaled (FirstStep::kScaled).
+template <template <class> class Inner>
+struct ScaledFirstStep {
+  template <class Scalar>
+  class Search {
+   public:
+    using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+    template <class Foo>
+    static void LineSearch(Foo& f, Scalar& fx, Vector& x, Vector& grad, Scalar& step,
+                           const Vector& drt, const Vector& xp,
+                           const LBFGSpp::LBFGSParam<Scalar>& param) {
+      const Scalar slope = grad.dot(drt);
+      f.ScaleFirstStep(slope, &step);
+      Inner<Scalar>::LineSearch(f, fx, x, grad, step, drt, xp, param);
+      f.RememberStep(step, slope);
+    }
+  };
 };
 
 template <template <class> class LineSearch>
@@ -195,8 +313,35 @@ int RunLbfgs(const SolverConfig& solver, int linesearch_condition, Objective& ob
   return lbfgs.minimize(objective, x, fx);
 }
 
+template <template <class> class Bracketing, template <class> class Backtracking,
+          template <class> class NocedalWright>
+int RunLbfgsWith(const SolverConfig& solver, Objective& objective, Eigen::VectorXd& x,
+                 double& fx) {
+  switch (solver.line_search) {
+    case LineSearchKind::kBacktrackingArmijo:
+      return RunLbfgs<Backtracking>(solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_ARMIJO,
+                                    objective, x, fx);
+    case LineSearchKind::kBacktrackingWolfe:
+      return RunLbfgs<Backtracking>(solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE,
+                                    objective, x, fx);
+    case LineSearchKind::kBracketing:
+      return RunLbfgs<Bracketing>(solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE, objective,
+                                  x, fx);
+    case LineSearchKind::kNocedalWright:
+      return RunLbfgs<NocedalWright>(solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE,
+                                     objective, x, fx);
+  }
+  return 0;
+}
+
 int RunConfiguredLbfgs(const SolverConfig& solver, Objective& objective, Eigen::VectorXd& x,
                        double& fx) {
+  if (solver.first_step == FirstStep::kScaled) {
+    return RunLbfgsWith<ScaledFirstStep<LBFGSpp::LineSearchBracketing>::Search,
+                        ScaledFirstStep<LBFGSpp::LineSearchBacktracking>::Search,
+                        ScaledFirstStep<LBFGSpp::LineSearchNocedalWright>::Search>(solver,
+                                                                                  objective, x, fx);
+  }
   switch (solver.line_search) {
     case LineSearchKind::kBacktrackingArmijo:
       return RunLbfgs<LBFGSpp::LineSearchBacktracking>(
@@ -247,7 +392,42 @@ std::string PrepareGuess(const PlanningProblem& problem, const OptimizerConfig& 
 
 }  // namespace
 
-CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem,
+namespace {
+
+// The reference grid's window: the box around the start, the target and the guess's waypoints,
+// grown by this margin (see ReferenceDistanceGrid).
+constexpr double kReferenceGridMarginM = 3.0;
+
+AlignedBox ReferenceGridWindow(const PlanningProblem& problem, const InitialGuess& guess) {
+  AlignedBox box;
+  box.min = box.max = problem.start.position;
+  auto grow = [&](const Eigen::Vector3d& p) {
+    box.min = box.min.cwiseMin(p);
+    box.max = box.max.cwiseMax(p);
+  };
+  grow(problem.target.position);
+  for (int k = 0; k < guess.waypoints.cols(); ++k) {
+    Eigen::Vector3d p = problem.start.position;
+    p.head(guess.waypoints.rows()) = guess.waypoints.col(k);
+    grow(p);
+  }
+  box.min.array() -= kReferenceGridMarginM;
+  box.max.array() += kReferenceGridMarginM;
+  return box;
+}
+
+// The default solver's stop reason, read off its result: LBFGSpp returns after the gradient
+// test, the relative cost test or the iteration limit, in that order, and says not which. At
+// the limit both tests are checked again here (the cost test cannot be, and the limit wins).
+StopReason LbfgsppStopReason(const SolverConfig& solver, int iterations, double gradient_norm) {
+  if (gradient_norm <= solver.gradient_tolerance) return StopReason::kGradient;
+  if (iterations >= solver.max_iterations) return StopReason::kMaxIterations;
+  return StopReason::kRelativeCost;
+}
+
+}  // namespace
+
+CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
                                       const InitialGuess& guess_in) const {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = ThreadCpuMs();
@@ -260,58 +440,92 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem,
     stats.cpu_ms = ThreadCpuMs() - cpu_start;
     return result;
   };
+  auto fail = [&](SolveStatus status, StopReason reason, std::string message) {
+    stats.status = status;
+    stats.stop_reason = reason;
+    stats.message = std::move(message);
+    return finish();
+  };
 
   InitialGuess guess = guess_in;
-  const std::string invalid = PrepareGuess(problem, config_, &guess, &stats.clamped_durations);
-  if (!invalid.empty()) {
-    stats.status = SolveStatus::kInvalidInput;
-    stats.message = invalid;
-    return finish();
+  const std::string invalid = PrepareGuess(problem_in, config_, &guess, &stats.clamped_durations);
+  if (!invalid.empty()) return fail(SolveStatus::kInvalidInput, StopReason::kInvalidInput, invalid);
+
+  PlanningProblem problem = problem_in;
+  std::optional<ReferenceDistanceGrid> grid;
+  if (config_.cost.distance == DistanceSource::kReferenceGrid && problem.map != nullptr) {
+    grid.emplace(*problem.map, config_.cost.distance_grid_resolution_m,
+                 problem.start.position.z(), ReferenceGridWindow(problem, guess));
+    problem.map = &*grid;
   }
 
   Objective objective(problem, config_, guess.durations_s);
   Eigen::VectorXd x = objective.Pack(guess);
   stats.initial = objective.EvaluateAt(x, nullptr);
   if (!std::isfinite(stats.initial.total)) {
-    stats.status = SolveStatus::kNonFiniteCost;
-    stats.message = "the initial guess has a non-finite cost";
-    return finish();
+    return fail(SolveStatus::kNonFiniteCost, StopReason::kNonFinite,
+                "the initial guess has a non-finite cost");
   }
 
   double fx = 0;
-  try {
-    if (x.size() > 0) {
-      stats.iterations = RunConfiguredLbfgs(config_.solver, objective, x, fx);
+  bool scipy_says_max_iterations = false;
+  if (config_.solver.algorithm == SolverAlgorithm::kScipyLbfgsb) {
+    ScipyLbfgsbSettings settings;
+    settings.memory = config_.solver.memory;
+    settings.max_iterations = config_.solver.max_iterations;
+    settings.ftol = config_.solver.relative_cost_tolerance;
+    settings.pgtol = config_.solver.gradient_tolerance;
+    settings.max_line_search = config_.solver.max_line_search;
+    settings.scaled_first_step = config_.solver.first_step == FirstStep::kScaled;
+    const ScipyLbfgsbResult run = MinimizeScipyLbfgsb(
+        [&objective](const Eigen::VectorXd& at, Eigen::VectorXd& grad) {
+          return objective(at, grad);
+        },
+        settings, &x, &fx);
+    stats.iterations = run.iterations;
+    stats.stop_reason = run.reason;
+    stats.message = run.message;
+    stats.status = run.reason == StopReason::kLineSearchFailed ? SolveStatus::kLineSearchFailed
+                                                               : SolveStatus::kConverged;
+    scipy_says_max_iterations = run.reason == StopReason::kMaxIterations;
+    if (run.reason == StopReason::kNonFinite) {
+      return fail(SolveStatus::kNonFiniteCost, StopReason::kNonFinite, run.message);
     }
-    stats.status = SolveStatus::kConverged;
-  } catch (const std::exception& e) {
-    // LBFGSpp may leave x at a rejected trial point: take the best iterate seen instead.
-    stats.status = SolveStatus::kLineSearchFailed;
-    stats.message = e.what();
-    stats.iterations = std::max(0, objective.improvements() - 1);
-    x = objective.best_x();
+  } else {
+    try {
+      if (x.size() > 0) {
+        stats.iterations = RunConfiguredLbfgs(config_.solver, objective, x, fx);
+      }
+      stats.status = SolveStatus::kConverged;
+    } catch (const std::exception& e) {
+      // LBFGSpp may leave x at a rejected trial point: take the best iterate seen instead.
+      stats.status = SolveStatus::kLineSearchFailed;
+      stats.stop_reason = StopReason::kLineSearchFailed;
+      stats.message = e.what();
+      stats.iterations = std::max(0, objective.improvements() - 1);
+      x = objective.best_x();
+    }
   }
   stats.evaluations = objective.evaluations();
   stats.non_finite_evaluations = objective.non_finite_evaluations();
   stats.initial_gradient_norm = objective.initial_gradient_norm();
   stats.first_line_search_evaluations = objective.first_line_search_evaluations();
   if (objective.best_x().size() != x.size()) {  // no finite evaluation at all
-    stats.status = SolveStatus::kNonFiniteCost;
-    stats.message = "every evaluation of the cost or its gradient was non-finite";
-    return finish();
+    return fail(SolveStatus::kNonFiniteCost, StopReason::kNonFinite,
+                "every evaluation of the cost or its gradient was non-finite");
   }
 
   Eigen::VectorXd grad;
   stats.final = objective.EvaluateAt(x, &grad);
   if (!std::isfinite(stats.final.total) || !grad.allFinite()) {
-    stats.status = SolveStatus::kNonFiniteCost;
-    stats.message = "the final cost or its gradient is non-finite";
-    return finish();
+    return fail(SolveStatus::kNonFiniteCost, StopReason::kNonFinite,
+                "the final cost or its gradient is non-finite");
   }
-  if (stats.status == SolveStatus::kConverged &&
-      stats.iterations >= config_.solver.max_iterations &&
-      grad.norm() > config_.solver.gradient_tolerance) {
-    stats.status = SolveStatus::kMaxIterations;
+  if (config_.solver.algorithm == SolverAlgorithm::kScipyLbfgsb) {
+    if (scipy_says_max_iterations) stats.status = SolveStatus::kMaxIterations;
+  } else if (stats.status == SolveStatus::kConverged) {
+    stats.stop_reason = LbfgsppStopReason(config_.solver, stats.iterations, grad.norm());
+    if (stats.stop_reason == StopReason::kMaxIterations) stats.status = SolveStatus::kMaxIterations;
   }
   result.solution = objective.Unpack(x);
   result.trajectory = MakeTrajectory(problem, result.solution);
@@ -349,8 +563,49 @@ CostTerms MincoOptimizer::Evaluate(const PlanningProblem& problem,
     bad.total = std::numeric_limits<double>::quiet_NaN();
     return bad;
   }
-  Objective objective(problem, config_, guess.durations_s);
+  PlanningProblem problem_with_grid = problem;
+  std::optional<ReferenceDistanceGrid> grid;
+  if (config_.cost.distance == DistanceSource::kReferenceGrid && problem.map != nullptr) {
+    grid.emplace(*problem.map, config_.cost.distance_grid_resolution_m,
+                 problem.start.position.z(), ReferenceGridWindow(problem, guess));
+    problem_with_grid.map = &*grid;
+  }
+  Objective objective(problem_with_grid, config_, guess.durations_s);
   return objective.EvaluateAt(objective.Pack(guess), nullptr);
+}
+
+struct PackedObjective::Impl {
+  OptimizerConfig config;
+  PlanningProblem problem;
+  std::optional<ReferenceDistanceGrid> grid;
+  std::optional<Objective> objective;
+  Eigen::VectorXd x0;
+};
+
+PackedObjective::PackedObjective(const OptimizerConfig& config, const PlanningProblem& problem,
+                                 const InitialGuess& guess_in)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->config = config;
+  impl_->problem = problem;
+  InitialGuess guess = guess_in;
+  int clamped = 0;
+  const std::string invalid = PrepareGuess(problem, config, &guess, &clamped);
+  if (!invalid.empty()) throw std::invalid_argument(invalid);
+  if (config.cost.distance == DistanceSource::kReferenceGrid && problem.map != nullptr) {
+    impl_->grid.emplace(*problem.map, config.cost.distance_grid_resolution_m,
+                        problem.start.position.z(), ReferenceGridWindow(problem, guess));
+    impl_->problem.map = &*impl_->grid;
+  }
+  impl_->objective.emplace(impl_->problem, impl_->config, guess.durations_s);
+  impl_->x0 = impl_->objective->Pack(guess);
+}
+
+PackedObjective::~PackedObjective() = default;
+
+const Eigen::VectorXd& PackedObjective::x0() const { return impl_->x0; }
+
+double PackedObjective::operator()(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) {
+  return (*impl_->objective)(x, *gradient);
 }
 
 Trajectory MakeTrajectory(const PlanningProblem& problem, const InitialGuess& solution) {

@@ -11,6 +11,7 @@
 #include "common/state.h"
 #include "common/trajectory.h"
 #include "optimizer/cost.h"
+#include "optimizer/stop_reason.h"
 #include "optimizer/time_map.h"
 
 namespace warmstart::optimizer {
@@ -23,9 +24,28 @@ enum class LineSearchKind {
   kNocedalWright,       // strong Wolfe conditions, Nocedal & Wright's zoom
 };
 
-// L-BFGS settings (LBFGSpp). Termination: gradient norm <= gradient_tolerance, or a relative
-// cost decrease <= relative_cost_tolerance over `past` iterations, or max_iterations.
+// Which L-BFGS runs the solve.
+enum class SolverAlgorithm {
+  kLbfgspp,      // "lbfgspp": LBFGSpp's LBFGSSolver with `line_search`; termination on the
+                 // gradient's 2-norm <= gradient_tolerance, or a relative cost decrease
+                 // <= relative_cost_tolerance over `past` iterations, or max_iterations
+  kScipyLbfgsb,  // "scipy_lbfgsb": SciPy's L-BFGS-B without bounds (optimizer/scipy_lbfgsb.h),
+                 // the reference implementation's solver; termination on the gradient's
+                 // infinity norm <= gradient_tolerance (pgtol) or a one-iteration relative
+                 // reduction <= relative_cost_tolerance (ftol); `past` and `line_search` unused
+};
+// The first trial step of every line search after the first (the first one always tries a
+// step of length 1 along -grad).
+enum class FirstStep {
+  kUnit,    // "unit": 1, the quasi-Newton step
+  kScaled,  // "scaled": the previous accepted step times g_{k-1}.d_{k-1} / g_k.d_k (Nocedal &
+            // Wright, eq. 3.60)
+};
+
+// L-BFGS settings. See SolverAlgorithm for the termination tests of each algorithm.
 struct SolverConfig {
+  SolverAlgorithm algorithm = SolverAlgorithm::kLbfgspp;
+  FirstStep first_step = FirstStep::kUnit;
   int max_iterations = 200;
   double gradient_tolerance = 1e-4;       // absolute, on the gradient norm
   double relative_cost_tolerance = 1e-4;  // LBFGSpp `delta`, relative to max(|K|, 1)
@@ -37,8 +57,31 @@ struct SolverConfig {
 
 const EnumNames<LineSearchKind>& LineSearchKindNames();
 const EnumNames<PenaltyKind>& PenaltyKindNames();
+const EnumNames<SolverAlgorithm>& SolverAlgorithmNames();
+const EnumNames<FirstStep>& FirstStepNames();
+const EnumNames<SampleRule>& SampleRuleNames();
+const EnumNames<DistanceSource>& DistanceSourceNames();
+const EnumNames<TimeGradient>& TimeGradientNames();
+
+// Named bundles of settings: "optimizer": {"preset": "reference"} sets every field the preset
+// names, and keys given next to "preset" override it.
+enum class OptimizerPreset {
+  kDefault,    // "default": this project's solver (the struct defaults)
+  kReference,  // "reference": the numerics of the paper's public reference implementation
+               // (Amos-Chen98/neo-planner, expert_planner.py + esdf.py): SciPy L-BFGS-B with
+               // tol 1e-4, maxcor 10, maxls 20, maxiter 15000; samples every 0.1 s with end
+               // weights 0.5; the unsigned nearest-cell distance grid with unscaled central
+               // differences; the reference's time gradient (docs/solver.md)
+};
+const EnumNames<OptimizerPreset>& OptimizerPresetNames();
+
+struct OptimizerConfig;
+// Sets every field `preset` covers (the cost weights, bounds and limits are not among them: both
+// solvers use the paper's).
+void ApplyPreset(OptimizerPreset preset, OptimizerConfig* config);
 
 struct OptimizerConfig {
+  OptimizerPreset preset = OptimizerPreset::kDefault;  // provenance: the last preset applied
   CostConfig cost;
   TimeMap time_map;                 // piece duration bounds (paper: 0.5 .. 5.0 s)
   SolverConfig solver;
@@ -48,6 +91,16 @@ struct OptimizerConfig {
   // max_piece_duration_s (TimeMap), optimize_durations (common/config_archive.h).
   template <class Archive>
   void Serialize(Archive* a) {
+    // The preset first, so that the keys beside it override it. Written only when it is not
+    // the default, so that configs (and run keys) from before presets are unchanged.
+    if constexpr (Archive::kReading) {
+      if (a->Has("preset")) {
+        a->Visit("preset", &preset, OptimizerPresetNames());
+        ApplyPreset(preset, this);
+      }
+    } else if (preset != OptimizerPreset::kDefault) {
+      a->Visit("preset", &preset, OptimizerPresetNames());
+    }
     a->Visit("weight_effort", &cost.weight_effort, NonNegative());
     a->Visit("weight_time", &cost.weight_time, NonNegative());
     a->Visit("weight_obstacle", &cost.weight_obstacle, NonNegative());
@@ -58,6 +111,15 @@ struct OptimizerConfig {
     a->Visit("samples_per_piece", &cost.samples_per_piece, AtLeast{1});
     a->Visit("penalty", &cost.penalty, PenaltyKindNames());
     a->Visit("smoothing", &cost.smoothing, Positive());
+    // The reference's numerics, each its own option; written only when not the default, so that
+    // configs (and run keys) from before them are unchanged.
+    VisitUnlessDefault(a, "sampling", &cost.sampling, SampleRule::kTrapezoid, SampleRuleNames());
+    VisitUnlessDefault(a, "sample_step_s", &cost.sample_step_s, 0.1, Positive());
+    VisitUnlessDefault(a, "distance", &cost.distance, DistanceSource::kMap, DistanceSourceNames());
+    VisitUnlessDefault(a, "distance_grid_resolution_m", &cost.distance_grid_resolution_m, 0.1,
+                       Positive());
+    VisitUnlessDefault(a, "time_gradient", &cost.time_gradient, TimeGradient::kExact,
+                       TimeGradientNames());
     a->Visit("min_piece_duration_s", &time_map.min_s, Positive());
     a->Visit("max_piece_duration_s", &time_map.max_s, Positive());
     if (Archive::kReading) {
@@ -65,6 +127,9 @@ struct OptimizerConfig {
                "a number > min_piece_duration_s (" + std::to_string(time_map.min_s) + ")",
                time_map.max_s);
     }
+    VisitUnlessDefault(a, "algorithm", &solver.algorithm, SolverAlgorithm::kLbfgspp,
+                       SolverAlgorithmNames());
+    VisitUnlessDefault(a, "first_step", &solver.first_step, FirstStep::kUnit, FirstStepNames());
     a->Visit("max_iterations", &solver.max_iterations, AtLeast{1});
     a->Visit("gradient_tolerance", &solver.gradient_tolerance, Positive());
     a->Visit("relative_cost_tolerance", &solver.relative_cost_tolerance, NonNegative());
@@ -73,6 +138,13 @@ struct OptimizerConfig {
     a->Visit("max_line_search", &solver.max_line_search, AtLeast{1});
     a->Visit("line_search", &solver.line_search, LineSearchKindNames());
     a->Visit("optimize_durations", &optimize_durations);
+  }
+
+ private:
+  template <class Archive, class T, class... Rule>
+  static void VisitUnlessDefault(Archive* a, const char* key, T* value, const T& default_value,
+                                 const Rule&... rule) {
+    if (Archive::kReading || !(*value == default_value)) a->Visit(key, value, rule...);
   }
 };
 
@@ -93,12 +165,14 @@ enum class SolveStatus {
   kNonFiniteCost,      // the cost or its gradient became NaN/inf; no trajectory returned
 };
 const char* ToString(SolveStatus status);
+
 const char* ToString(LineSearchKind kind);
 
 struct SolveStats {
   SolveStatus status = SolveStatus::kInvalidInput;
+  StopReason stop_reason = StopReason::kInvalidInput;
   std::string message;
-  int iterations = 0;    // L-BFGS iterations
+  int iterations = 0;    // L-BFGS iterations (scipy_lbfgsb: accepted steps, as SciPy's `nit`)
   int evaluations = 0;   // cost + gradient evaluations
   double wall_ms = 0;
   double cpu_ms = 0;  // thread CPU time

@@ -21,8 +21,12 @@ AttemptStats Summarize(const optimizer::OptimizeResult& result, double weight_ob
   if (result.ok()) {
     a.iterations = result.best().stats.iterations;
     a.collision_cost = weight_obstacle * result.best().stats.final.obstacle;
+    a.stop_reason = optimizer::ToString(result.best().stats.stop_reason);
   } else {
     a.collision_cost = std::numeric_limits<double>::infinity();
+    if (!result.candidates.empty()) {
+      a.stop_reason = optimizer::ToString(result.candidates.front().stats.stop_reason);
+    }
   }
   return a;
 }
@@ -67,6 +71,13 @@ int PlanResult::Evaluations() const {
   int n = 0;
   for (const auto& a : attempts) n += a.evaluations;
   return n;
+}
+
+RetryPolicy ReferenceRetryPolicy() {
+  RetryPolicy policy;
+  policy.enabled = true;
+  policy.collision_cost_tol = 5;
+  return policy;
 }
 
 InitialGuess PerturbedUniformGuess(const Observation& obs, double sigma_m, int attempt) {

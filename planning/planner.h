@@ -31,12 +31,18 @@ struct RetryPolicy {
   }
 };
 
+// The protocol as the reference's simulation runs used it: launch/config/planner_config.yaml,
+// which planner.launch loads into the planner node, sets collision_cost_tol 5; 10 is only the
+// nodes' and expert_planner.py's fallback default (this project's "paper" mode).
+RetryPolicy ReferenceRetryPolicy();
+
 // What each solve of a replan did.
 struct AttemptStats {
   int iterations = 0;         // the attempt's chosen candidate
   int total_iterations = 0;   // every candidate of the attempt
   int evaluations = 0;        // every candidate of the attempt
   double collision_cost = 0;  // w_o * obstacle of the chosen candidate; +inf without one
+  std::string stop_reason;    // the chosen candidate's (optimizer::StopReason), else the first's
 };
 
 // A planner is an initializer plus the one shared optimizer: every candidate the initializer

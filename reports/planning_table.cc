@@ -27,6 +27,18 @@ std::string PairKey(const nlohmann::json& r) {
          std::to_string(r.value("run_seed", 0ull));
 }
 
+std::map<std::string, int> SumStopReasons(const std::vector<const nlohmann::json*>& flights) {
+  std::map<std::string, int> counts;
+  for (const nlohmann::json* r : flights) {
+    const auto it = r->find("stop_reasons");
+    if (it == r->end() || !it->is_object()) continue;
+    for (const auto& [reason, n] : it->items()) {
+      if (n.is_number_integer()) counts[reason] += n.get<int>();
+    }
+  }
+  return counts;
+}
+
 MetricSummary Summarise(const std::vector<const nlohmann::json*>& flights, const char* key,
                         double scale = 1.0) {
   std::vector<double> all, successful;
@@ -272,6 +284,24 @@ void WriteSummaryRows(const PlanningTable& table, const std::string& scene, std:
   }
 }
 
+// "gradient 40, relative_cost 12, ..." in the order of the names, with each one's share.
+std::string StopReasonsText(const std::map<std::string, int>& counts) {
+  int total = 0;
+  for (const auto& [reason, n] : counts) total += n;
+  std::string text;
+  for (const auto& [reason, n] : counts) {
+    if (!text.empty()) text += ", ";
+    text += reason + " " + std::to_string(n) + " (" + Fixed(100.0 * n / total, 0) + "%)";
+  }
+  return text;
+}
+
+void WriteStopReasonRow(const PlanningTable& table, const std::string& scene, std::ostream& out) {
+  WriteMarkdownRow(
+      table, scene, "Stop reasons of the kept solves (replans)",
+      [](const PlanningCell& c) { return StopReasonsText(c.stop_reasons); }, out);
+}
+
 // The paired changes against the reference: the primary rows, then the secondary rows.
 void WriteChangeRows(const PlanningTable& table, const std::string& scene, bool scene_level,
                      std::ostream& out) {
@@ -375,6 +405,7 @@ PlanningTable BuildPlanningTable(const std::vector<nlohmann::json>& runs,
       cell.attempts = Summarise(flights, "mean_attempts");
       cell.opt_us_per_iteration = Summarise(flights, "opt_time_per_iteration_ms", 1000.0);
       cell.opt_us_per_evaluation = Summarise(flights, "opt_time_per_evaluation_ms", 1000.0);
+      cell.stop_reasons = SumStopReasons(flights);
       const auto ref = groups.find({scene, reference_planner});
       if (planner != reference_planner && ref != groups.end()) {
         cell.has_comparison = true;
@@ -399,6 +430,7 @@ std::string PlanningMarkdown(const PlanningTable& table) {
     WritePaperRows(table, scene, out);
     WriteSuccessRows(table, scene, scene_level, out);
     WriteSummaryRows(table, scene, out);
+    WriteStopReasonRow(table, scene, out);
     WriteChangeRows(table, scene, scene_level, out);
   }
   WriteMarkdownNotes(table, out);
@@ -484,7 +516,8 @@ nlohmann::json PlanningJson(const PlanningTable& table) {
                             {"evaluations", metric(c.evaluations)},
                             {"attempts", metric(c.attempts)},
                             {"opt_us_per_iteration", metric(c.opt_us_per_iteration)},
-                            {"opt_us_per_evaluation", metric(c.opt_us_per_evaluation)}};
+                            {"opt_us_per_evaluation", metric(c.opt_us_per_evaluation)},
+                            {"stop_reasons", c.stop_reasons}};
     if (c.has_comparison) {
       const auto& s = c.success_vs_reference;
       entry["success_vs_reference"] = {{"pairs", s.pairs},

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -59,6 +60,9 @@ struct PlanningCell {
   Interval success_wilson;
   MetricSummary cost, replan_time_ms, iterations, total_iterations, evaluations, attempts,
       opt_us_per_iteration, opt_us_per_evaluation;
+  // Replans per stop reason of the kept solve (optimizer::StopReason names), summed over the
+  // cell's flights (records' `stop_reasons`; records from before it have none).
+  std::map<std::string, int> stop_reasons;
   bool has_comparison = false;  // false for the reference itself
   SuccessComparison success_vs_reference;
   MetricComparison iterations_vs_reference, replan_time_vs_reference, cost_vs_reference;

@@ -71,6 +71,7 @@ struct SolvesCell {
   Paired iterations_vs_reference, time_vs_reference, opt_time_vs_reference;
   Paired iterations_vs_reference_all, time_vs_reference_all, opt_time_vs_reference_all;
   Paired cost_vs_cost_reference;
+  std::map<std::string, int> stop_reasons;  // problems per stop reason of the kept solve
   bool is_reference = false, is_cost_reference = false;
 };
 
@@ -92,6 +93,7 @@ void SummariseProblems(const std::vector<const SolvedProblem*>& mine, SolvesCell
   for (const auto* p : mine) {
     ++c.problems;
     c.accepted += p->accepted ? 1 : 0;
+    if (!p->stop_reason.empty()) ++c.stop_reasons[p->stop_reason];
     iterations.push_back(p->iterations);
     total_iterations.push_back(p->total_iterations);
     evaluations.push_back(p->evaluations);
@@ -398,6 +400,9 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
       s.cost = p.contains("cost") ? NumberAt(p["cost"], "total") : kNaN;
       s.lateral_offset_m = NumberAt(p, "lateral_offset_m");
       s.guess_lateral_offset_m = NumberAt(p, "guess_lateral_offset_m");
+      if (p.contains("stop_reason") && p["stop_reason"].is_string()) {
+        s.stop_reason = p["stop_reason"].get<std::string>();
+      }
       if (p.contains("path")) s.path = p["path"].get<std::vector<std::vector<double>>>();
       if (p.contains("repeats")) {
         s.repeats = p.value("repeats", 1);
@@ -496,6 +501,16 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
       << " | " << ChangeText(c.opt_time_vs_reference_all) << " | "
       << c.iterations_vs_reference_all.pairs << " |\n";
   }
+  s << "\n| Scene | Planner | Stop reasons of the kept solves |\n|---|---|---|\n";
+  for (const auto& c : cells) {
+    std::string text;
+    for (const auto& [reason, n] : c.stop_reasons) {
+      if (!text.empty()) text += ", ";
+      text += reason + " " + std::to_string(n) + " (" +
+              Fixed(100.0 * n / std::max(1, c.problems), 0) + "%)";
+    }
+    s << "| " << c.scene << " | " << c.planner << " | " << text << " |\n";
+  }
   s << "\nTimes are wall-clock per replanning problem (total = initializer + optimizer, every "
        "retry attempt included); us / iteration and us / evaluation are the optimizer time over "
        "all problems divided by all L-BFGS iterations (every start and attempt) and all cost "
@@ -515,6 +530,7 @@ nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const Solv
                      {"planner", c.planner},
                      {"problems", c.problems},
                      {"accepted", c.accepted},
+                     {"stop_reasons", c.stop_reasons},
                      {"iterations_mean", JsonNumber(c.iterations_mean)},
                      {"iterations_median", JsonNumber(c.iterations_median)},
                      {"total_ms_mean", JsonNumber(c.total_ms_mean)},

@@ -18,6 +18,7 @@ struct SolvedProblem {
   double iterations = 0, total_ms = 0, total_cpu_ms = 0, init_ms = 0, cost = 0;  // cost: NaN if none
   double total_iterations = 0, evaluations = 0, attempts = 0, opt_ms = 0;
   double lateral_offset_m = 0, guess_lateral_offset_m = 0;
+  std::string stop_reason;  // optimizer::StopReason of the kept solve; "" when none (or older)
   std::vector<std::vector<double>> path;  // the result sampled at evenly spaced times
   // Under the timing protocol (solves.timing): timed repeats, and the least and greatest total
   // wall time among them (total_ms is then their median). 1 and NaN without it.

@@ -15,7 +15,7 @@ packages=(
   libpng-dev
   libassimp-dev
   clang-14 libclang-rt-14-dev
-  python3 python3-matplotlib python3-pandas python3-plotly
+  python3 python3-matplotlib python3-pandas python3-plotly python3-numpy python3-scipy
   chromium
   libsqlite3-dev
   slurm-wlm munge

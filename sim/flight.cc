@@ -421,7 +421,12 @@ class FlightRunner {
       const auto& best = plan.optimization.best();
       record->cost = best.stats.final;
       record->status = optimizer::ToString(best.stats.status);
+      record->stop_reason = optimizer::ToString(best.stats.stop_reason);
     } else {
+      if (!plan.optimization.candidates.empty()) {
+        record->stop_reason =
+            optimizer::ToString(plan.optimization.candidates.front().stats.stop_reason);
+      }
       record->status =
           plan.optimization.candidates.empty() && plan.ok
               ? "not_optimized"
@@ -512,6 +517,7 @@ class FlightRunner {
       init_ms.push_back(r.init_wall_ms);
       opt_ms.push_back(r.opt_wall_ms);
       if (r.attempts > 1) ++result_.retried_replans;
+      if (!r.stop_reason.empty()) ++result_.stop_reasons[r.stop_reason];
       opt_ms_sum += r.opt_wall_ms;
       total_iterations_sum += r.total_iterations;
       evaluations_sum += r.evaluations;

@@ -23,6 +23,7 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,8 @@ struct ReplanRecord {
   double total_wall_ms = 0, total_cpu_ms = 0;
   optimizer::CostTerms cost;       // of the chosen candidate (zero when none)
   std::string status;              // SolveStatus of the chosen candidate, or "no_trajectory"
+  std::string stop_reason;         // optimizer::StopReason of the chosen candidate (else the
+                                   // first candidate's); empty when nothing was optimized
   bool fell_back = false;          // the planner replaced a failed initializer by uniform
   bool accepted = false;           // spliced into the reference
   std::string reject_reason;       // "", "planner_failed", "non_finite", "map_clearance"
@@ -112,6 +115,7 @@ struct FlightResult {
   double mean_evaluations = 0;                         // all candidates and attempts
   double mean_attempts = 0;                            // solves per replan (retry protocol)
   int retried_replans = 0;                             // replans that needed more than one solve
+  std::map<std::string, int> stop_reasons;             // replans per stop reason of the kept solve
   double mean_init_time_ms = 0, mean_opt_time_ms = 0;  // wall, per replan
   // Optimizer wall time over all replans divided by all iterations / evaluations (NaN: none).
   double opt_time_per_iteration_ms = 0, opt_time_per_evaluation_ms = 0;

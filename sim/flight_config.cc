@@ -33,14 +33,18 @@ void ReadRetry(JsonObjectReader* flight, RetryPolicy* retry) {
     if (mode == "paper") {
       *retry = RetryPolicy{};
       retry->enabled = true;
+    } else if (mode == "reference") {
+      *retry = ReferenceRetryPolicy();
     } else if (mode == "off") {
       retry->enabled = false;
     } else {
-      flight->Fail("retry", "\"paper\", \"off\" or an object", value);
+      flight->Fail("retry", "\"paper\", \"reference\", \"off\" or an object", value);
     }
     return;
   }
-  if (!value.is_object()) flight->Fail("retry", "\"paper\", \"off\" or an object", value);
+  if (!value.is_object()) {
+    flight->Fail("retry", "\"paper\", \"reference\", \"off\" or an object", value);
+  }
   retry->enabled = true;  // an object turns the protocol on unless it says otherwise
   ApplyJson(flight->Object("retry"), retry);
 }

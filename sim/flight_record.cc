@@ -53,6 +53,7 @@ nlohmann::json ReplanToJson(const ReplanRecord& r) {
       {"total_cpu_ms", r.total_cpu_ms},
       {"cost", optimizer::ToJson(r.cost)},
       {"status", r.status},
+      {"stop_reason", r.stop_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stop_reason)},
       {"fell_back", r.fell_back},
       {"accepted", r.accepted},
       {"reject_reason", r.reject_reason},
@@ -112,6 +113,7 @@ nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
   out["mean_evaluations"] = r.mean_evaluations;
   out["mean_attempts"] = r.mean_attempts;
   out["retried_replans"] = r.retried_replans;
+  out["stop_reasons"] = r.stop_reasons;
   out["mean_init_time_ms"] = r.mean_init_time_ms;
   out["mean_opt_time_ms"] = r.mean_opt_time_ms;
   out["opt_time_per_iteration_ms"] = Number(r.opt_time_per_iteration_ms);

@@ -70,6 +70,7 @@ ProblemFile ProblemFromJson(const nlohmann::json& json, const std::string& sourc
     r.Object("optimizer");
     problem.optimizer_overrides = json.at("optimizer");
   }
+  if (r.Has("retry")) problem.retry = r.Raw("retry");
   if (r.Has("initial_guess")) {
     JsonObjectReader g = r.Object("initial_guess");
     InitialGuess guess;

@@ -24,6 +24,7 @@ inline constexpr char kProblemSchema[] = "warmstart.problem/1";
 //    "target": {"position": [..], "velocity": [..], "acceleration": [..]},
 //    "pieces": 3, "dimension": 2,                         optional
 //    "optimizer": {...overrides, see optimizer/config_json.h...},          optional
+//    "retry": "paper" | "reference" | "off" | {...},      the flights' retry protocol, optional
 //    "initial_guess": {"waypoints": [[x, y], ...], "durations_s": [..]}}   optional
 struct ProblemFile {
   std::string source;  // the file it came from
@@ -35,6 +36,7 @@ struct ProblemFile {
   int pieces = 3;
   int dimension = 2;
   nlohmann::json optimizer_overrides = nlohmann::json::object();  // validated by the caller
+  nlohmann::json retry;  // the "retry" value as given (null: none); validated by the caller
   std::optional<InitialGuess> initial_guess;
 };
 

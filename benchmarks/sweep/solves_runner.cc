@@ -4,6 +4,10 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <deque>
+#include <functional>
+#include <future>
+#include <mutex>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -99,6 +103,48 @@ std::vector<RecordedProblem> RecordSourceFlight(const SweepConfig& config,
   return problems;
 }
 
+// The source flights of the runs in progress. Every planner of a cell (scene, world seed, run
+// seed) solves the same recorded problems, and a sweep runs a cell's planners one after another,
+// so the flight is flown once per cell instead of once per run. The problems are only read once
+// recorded, so runs on several threads may share them. Holds the last few cells.
+class SourceFlightCache {
+ public:
+  struct Entry {
+    std::vector<RecordedProblem> problems;
+    nlohmann::json summary;
+  };
+  using Fly = std::function<Entry()>;
+
+  std::shared_ptr<const Entry> Get(const std::string& key, const Fly& fly) {
+    std::promise<std::shared_ptr<const Entry>> promise;
+    std::shared_future<std::shared_ptr<const Entry>> flown_or_flying;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const auto& [k, future] : entries_) {
+        if (k == key) flown_or_flying = future;
+      }
+      if (!flown_or_flying.valid()) {
+        entries_.emplace_back(key, promise.get_future().share());
+        if (entries_.size() > kCapacity) entries_.pop_front();
+      }
+    }
+    if (flown_or_flying.valid()) return flown_or_flying.get();
+    try {
+      auto entry = std::make_shared<const Entry>(fly());
+      promise.set_value(entry);
+      return entry;
+    } catch (...) {
+      promise.set_exception(std::current_exception());
+      throw;
+    }
+  }
+
+ private:
+  static constexpr size_t kCapacity = 4;
+  std::mutex mutex_;
+  std::deque<std::pair<std::string, std::shared_future<std::shared_ptr<const Entry>>>> entries_;
+};
+
 // What a solve gave, apart from its times: repeated solves of one problem must agree on it.
 bool SameOutcome(const PlanResult& a, const PlanResult& b) {
   if (a.ok != b.ok || a.used_fallback != b.used_fallback || a.Iterations() != b.Iterations() ||
@@ -168,6 +214,7 @@ void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Obse
   if (plan.optimization.ok()) {
     const auto& best = plan.optimization.best();
     out["status"] = optimizer::ToString(best.stats.status);
+    out["stop_reason"] = optimizer::ToString(best.stats.stop_reason);
     out["iterations"] = plan.Iterations();
     out["initial_gradient_norm"] = best.stats.initial_gradient_norm;
     out["first_line_search_evaluations"] = best.stats.first_line_search_evaluations;
@@ -178,6 +225,10 @@ void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Obse
                    {"dynamics", best.stats.final.dynamics}};
   } else {
     out["status"] = plan.ok ? "not_optimized" : "no_trajectory";
+    out["stop_reason"] = plan.optimization.candidates.empty()
+                             ? nlohmann::json(nullptr)
+                             : nlohmann::json(optimizer::ToString(
+                                   plan.optimization.candidates.front().stats.stop_reason));
     out["iterations"] = 0;
     if (plan.ok && !plan.guesses.empty()) {
       // A planner that does not optimize (NN-only): the cost of what it flies.
@@ -193,7 +244,7 @@ void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Obse
 }
 
 nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
-                        const SolveTiming& timing, RecordedProblem& problem, int index) {
+                        const SolveTiming& timing, const RecordedProblem& problem, int index) {
   Observation obs = problem.obs;
   obs.depth = problem.depth.get();
   obs.map = problem.map.get();
@@ -269,13 +320,20 @@ RunFunction MakeSolvesRunFunction(const SweepConfig& config, const InitializerRe
     const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
     sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight);
   }
-  return [&config, &registry, loaded](const RunSpec& spec) {
+  auto cache = std::make_shared<SourceFlightCache>();
+  return [&config, &registry, loaded, cache](const RunSpec& spec) {
     const SolveTiming& timing = config.solves.timing;
     if (timing.pin_cpu >= 0) PinThisThread(timing.pin_cpu);
-    const worlds::World world = WorldOfRun(spec, config.source, *loaded);
-    nlohmann::json source;
-    std::vector<RecordedProblem> problems =
-        RecordSourceFlight(config, registry, spec, world, &source);
+    const std::string cell = spec.scene.label + "|" + std::to_string(spec.world_seed) + "|" +
+                             std::to_string(spec.run_seed);
+    const auto recorded = cache->Get(cell, [&] {
+      SourceFlightCache::Entry entry;
+      const worlds::World world = WorldOfRun(spec, config.source, *loaded);
+      entry.problems = RecordSourceFlight(config, registry, spec, world, &entry.summary);
+      return entry;
+    });
+    const std::vector<RecordedProblem>& problems = recorded->problems;
+    const nlohmann::json& source = recorded->summary;
     const sim::FlightConfig flight = FlightConfigOfRun(config, spec.planner);
     const Planner planner =
         sim::MakeFlightPlanner(registry, spec.planner.initializer, spec.planner.params, flight);

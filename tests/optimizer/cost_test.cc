@@ -137,6 +137,65 @@ TEST(CostTest, SampledCostIsContinuousInDuration) {
   EXPECT_NEAR(CostAndGradient(p, config, p.waypoints, tau).value, base, 1e-4 * std::abs(base));
 }
 
+TEST(CostGradientTest, FixedStepSamplesHaveTheExactGradientAwayFromTheCountJumps) {
+  // N_i = int(T_i / 0.1) is constant near the test point (checked), so the cost is smooth there.
+  for (int pieces : {1, 3}) {
+    RandomProblem p = MakeProblem(pieces, 2, 11 + pieces);
+    TimeMap time_map;
+    for (int i = 0; i < pieces; ++i) {
+      const double t = time_map.Duration(p.tau(i));
+      const double frac = t / 0.1 - std::floor(t / 0.1);
+      if (frac < 0.01 || frac > 0.99) p.tau(i) += 0.05;  // keep away from a jump of N_i
+    }
+    CostConfig config;
+    config.sampling = SampleRule::kFixedStep;
+    config.max_acceleration_mps2 = 1.0;
+    ExpectGradientMatchesFiniteDifferences(p, config, "fixed_step M=" + std::to_string(pieces));
+  }
+}
+
+TEST(CostTest, FixedStepSamplingIsTheReferencesSum) {
+  // One piece of T = 1.27 s: int(12.7) = 12 samples at 0, 0.1, ..., 1.1 s, weights 0.05 at the
+  // first and last, 0.1 between; the speed penalty summed by hand.
+  RandomProblem p = MakeProblem(1, 2, 5);
+  TimeMap time_map;
+  Eigen::VectorXd tau(1);
+  tau(0) = time_map.Tau(1.27);
+  CostConfig config;
+  config.sampling = SampleRule::kFixedStep;
+  config.weight_obstacle = 0;
+  config.max_speed_mps = 0.5;
+  Minco minco;
+  minco.SetConditions(p.head, p.tail, 1);
+  minco.SetParameters(p.waypoints, Eigen::VectorXd::Constant(1, time_map.Duration(tau(0))));
+  const CostTerms terms = CostEvaluator(config, &p.map, 2.0).Evaluate(minco, nullptr, nullptr);
+  double expected = 0;
+  for (int j = 0; j < 12; ++j) {
+    Eigen::Matrix<double, 6, 1> b1;
+    const double t = j * 0.1;
+    b1 << 0, 1, 2 * t, 3 * t * t, 4 * t * t * t, 5 * t * t * t * t;
+    const Eigen::Vector2d v = minco.coefficients().topRows(6).transpose() * b1;
+    const double violation = std::max(0.0, v.squaredNorm() - 0.25);
+    expected += (j == 0 || j == 11 ? 0.05 : 0.1) * violation * violation * violation;
+  }
+  ASSERT_GT(expected, 0);
+  EXPECT_NEAR(terms.dynamics, expected, 1e-12 * expected);
+}
+
+TEST(CostGradientTest, TheReferenceTimeGradientIsTheTrapezoidFormulaWithTheStep) {
+  // Same cost as fixed_step; only the duration gradient differs, by the reference's formula.
+  const RandomProblem p = MakeProblem(3, 2, 17);
+  CostConfig exact;
+  exact.sampling = SampleRule::kFixedStep;
+  CostConfig reference = exact;
+  reference.time_gradient = TimeGradient::kReference;
+  const Gradient a = CostAndGradient(p, exact, p.waypoints, p.tau);
+  const Gradient b = CostAndGradient(p, reference, p.waypoints, p.tau);
+  EXPECT_EQ(a.value, b.value);
+  EXPECT_LE((a.q - b.q).norm(), 1e-12 * (1 + a.q.norm()));
+  EXPECT_GT((a.tau - b.tau).norm(), 1e-6 * (1 + a.tau.norm()));
+}
+
 TEST(TimeMapTest, MapsEveryRealIntoTheBoundsAndInverts) {
   TimeMap map;
   for (double tau : {-50.0, -3.0, 0.0, 2.5, 50.0}) {

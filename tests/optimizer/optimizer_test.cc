@@ -139,6 +139,57 @@ TEST(OptimizerTest, RecordsTheFirstLineSearchAndTheInitialGradient) {
   EXPECT_LT(again.stats.initial_gradient_norm, 0.05 * far.stats.initial_gradient_norm);
 }
 
+TEST(OptimizerTest, EverySolveSaysWhichTestStoppedIt) {
+  testing::DiscMap map({{2.5, 0.3, 0.4}});
+  const PlanningProblem problem = StraightProblem(&map);
+  OptimizerConfig config;
+  const CandidateResult solved = MincoOptimizer(config).Solve(problem, UniformGuess(problem, 1.0));
+  ASSERT_TRUE(solved.stats.ok());
+  EXPECT_TRUE(solved.stats.stop_reason == StopReason::kGradient ||
+              solved.stats.stop_reason == StopReason::kRelativeCost);
+  config.solver.max_iterations = 2;
+  const CandidateResult limited = MincoOptimizer(config).Solve(problem, UniformGuess(problem, 1.0));
+  EXPECT_EQ(limited.stats.stop_reason, StopReason::kMaxIterations);
+  EXPECT_EQ(limited.stats.status, SolveStatus::kMaxIterations);
+  // A huge gradient tolerance is met at the first iterate after x0.
+  config = OptimizerConfig{};
+  config.solver.gradient_tolerance = 1e12;
+  EXPECT_EQ(MincoOptimizer(config).Solve(problem, UniformGuess(problem, 1.0)).stats.stop_reason,
+            StopReason::kGradient);
+  InitialGuess bad = UniformGuess(problem, 1.0);
+  bad.durations_s(0) = -1;
+  EXPECT_EQ(MincoOptimizer(config).Solve(problem, bad).stats.stop_reason,
+            StopReason::kInvalidInput);
+}
+
+TEST(OptimizerTest, TheReferenceSolverCountsIterationsAsSciPyDoes) {
+  testing::DiscMap map({{2.5, 0.3, 0.4}});
+  const PlanningProblem problem = StraightProblem(&map);
+  OptimizerConfig config;
+  ApplyPreset(OptimizerPreset::kReference, &config);
+  const CandidateResult result = MincoOptimizer(config).Solve(problem, UniformGuess(problem, 1.0));
+  ASSERT_TRUE(result.stats.ok()) << result.stats.message;
+  EXPECT_GT(result.stats.iterations, 0);
+  EXPECT_GT(result.stats.evaluations, result.stats.iterations);
+  EXPECT_FALSE(result.stats.message.empty());  // SciPy's wording of the reason
+  // Started at its own result the solve stops at once or soon: fewer iterations.
+  const CandidateResult again = MincoOptimizer(config).Solve(problem, result.solution);
+  EXPECT_LT(again.stats.iterations, result.stats.iterations);
+}
+
+TEST(OptimizerTest, AScaledFirstStepChangesTheTrialsNotTheOptimum) {
+  testing::DiscMap map({{2.5, 0.3, 0.4}});
+  const PlanningProblem problem = StraightProblem(&map);
+  OptimizerConfig unit, scaled;
+  scaled.solver.first_step = FirstStep::kScaled;
+  unit.solver.gradient_tolerance = scaled.solver.gradient_tolerance = 1e-6;
+  const CandidateResult a = MincoOptimizer(unit).Solve(problem, UniformGuess(problem, 1.0));
+  const CandidateResult b = MincoOptimizer(scaled).Solve(problem, UniformGuess(problem, 1.0));
+  ASSERT_TRUE(a.stats.ok() && b.stats.ok());
+  EXPECT_NE(a.stats.evaluations, b.stats.evaluations);
+  EXPECT_NEAR(a.stats.final.total, b.stats.final.total, 1e-3 * a.stats.final.total);
+}
+
 TEST(OptimizerTest, NonFiniteCostIsAStatusNotATrajectory) {
   NanMap map;
   const PlanningProblem problem = StraightProblem(&map);

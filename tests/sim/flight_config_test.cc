@@ -98,7 +98,7 @@ TEST(FlightConfigTest, UnknownAndMalformedKeysNameTheKey) {
   EXPECT_DOUBLE_EQ(c.timeout_s, 60.0);
 }
 
-TEST(FlightConfigTest, RetryProtocolIsPaperOffOrAnObject) {
+TEST(FlightConfigTest, RetryProtocolIsPaperReferenceOffOrAnObject) {
   EXPECT_FALSE(FlightConfig{}.retry.enabled);  // one solve per replan unless a config says so
   FlightConfig c;
   ApplyOverrides({"flight.retry=paper"}, &c);
@@ -106,6 +106,11 @@ TEST(FlightConfigTest, RetryProtocolIsPaperOffOrAnObject) {
   EXPECT_EQ(c.retry.attempts, 5);
   EXPECT_DOUBLE_EQ(c.retry.sigma_m, 0.5);
   EXPECT_DOUBLE_EQ(c.retry.collision_cost_tol, 10.0);
+  ApplyOverrides({"flight.retry=reference"}, &c);  // the reference's launch config: tolerance 5
+  EXPECT_TRUE(c.retry.enabled);
+  EXPECT_EQ(c.retry.attempts, 5);
+  EXPECT_DOUBLE_EQ(c.retry.sigma_m, 0.5);
+  EXPECT_DOUBLE_EQ(c.retry.collision_cost_tol, 5.0);
   ApplyOverrides({"flight.retry=off"}, &c);
   EXPECT_FALSE(c.retry.enabled);
   ApplyOverrides({R"(flight.retry={"attempts": 3, "sigma_m": 0.2})"}, &c);
@@ -114,7 +119,7 @@ TEST(FlightConfigTest, RetryProtocolIsPaperOffOrAnObject) {
   EXPECT_DOUBLE_EQ(c.retry.sigma_m, 0.2);
   EXPECT_EQ(FlightConfigFromJson(ToJson(c), "t").retry.attempts, 3);
   EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.retry=sometimes"}, &c); }),
-              HasSubstr("flight.retry: expected \"paper\", \"off\" or an object"));
+              HasSubstr("flight.retry: expected \"paper\", \"reference\", \"off\" or an object"));
   EXPECT_THAT(ErrorOf([&] { ApplyOverrides({R"(flight.retry={"attempts": 0})"}, &c); }),
               HasSubstr("flight.retry.attempts: expected an integer >= 1"));
   EXPECT_THAT(ErrorOf([&] { ApplyOverrides({R"(flight.retry={"sigma": 1})"}, &c); }),

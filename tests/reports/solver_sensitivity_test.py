@@ -1,0 +1,282 @@
+#!/usr/bin/env python3
+"""Tests scripts/solver_sensitivity.py on synthetic solves records with known numbers: means and
+paired changes, stop-reason shares, the verdicts, that the bootstrap resamples source flights
+(not problems), and that bad input is an error naming its file.
+
+  solver_sensitivity_test.py [--source REPO] [--work DIR]
+"""
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+FAILURES = []
+
+
+def check(condition, message):
+    if not condition:
+        FAILURES.append(message)
+
+
+def close(a, b, tol=1e-9):
+    return a is not None and b is not None and math.isclose(a, b, rel_tol=tol, abs_tol=tol)
+
+
+def problem(index, iterations, accepted=True, stop="relative_cost", cost=40.0):
+    return {"index": index, "fingerprint": f"fp{index:02d}", "iterations": iterations,
+            "evaluations": 2 * iterations, "total_ms": 0.1 * iterations,
+            "total_cpu_ms": 0.09 * iterations, "opt_ms": 0.08 * iterations, "init_ms": 0.01,
+            "accepted": accepted, "status": "converged", "attempts": 1, "stop_reason": stop,
+            "cost": {"total": cost}}
+
+
+def record(label, scene, seed, problems, failure=""):
+    planner = label.split("|")[0]
+    r = {"schema": "warmstart.solves/1", "key": f"h|{scene}|{seed}|{seed + 100}|{label}",
+         "scene": scene, "world_seed": seed, "run_seed": seed + 100, "run_index": 0,
+         "planner": label, "initializer": planner.lower(), "success": not failure,
+         "failure_reason": failure,
+         "source_flight": {"planner": "Baseline", "initializer": "uniform", "success": True}}
+    if failure == "error":
+        r["error"] = "synthetic failure"
+    else:
+        r["problems"] = problems
+        r["problem_count"] = len(problems)
+    return r
+
+
+def write_sweep(directory, records, torn_tail=False):
+    os.makedirs(directory, exist_ok=True)
+    with open(os.path.join(directory, "runs.jsonl"), "w") as f:
+        for i, r in enumerate(records):
+            f.write(json.dumps(dict(r, sweep_index=i)) + "\n")
+        if torn_tail:
+            f.write(json.dumps(records[0])[:40])  # a sweep killed mid-append
+    with open(os.path.join(directory, "sweep.json"), "w") as f:
+        json.dump({"schema": "warmstart.sweep-run/1",
+                   "config": {"flight": {"retry": "paper"},
+                              "solves": {"max_problems_per_flight": 3}}}, f)
+
+
+def main_sweep(directory):
+    """2 scenes x 2 world seeds, 3 problems a flight, solvers default and tol-1e-2.
+
+    default: Baseline 7 iterations on poles, 9 on forest; NEO 0.7x on poles, 0.9x on forest;
+    Geo as Baseline but 12 iterations and not accepted on poles/1 problem 0; Baseline stops on
+    line_search_failed on each flight's problem 2. tol-1e-2: Baseline 12, NEO 1.1x, NEO's
+    poles/1 problem 0 not optimized (stop_reason null); Previous's only run threw."""
+    records = []
+    for scene, base in (("poles", 7.0), ("forest", 9.0)):
+        factor = 0.7 if scene == "poles" else 0.9
+        for seed in (1, 2):
+            records.append(record("Baseline|default", scene, seed, [
+                problem(i, base, stop="line_search_failed" if i == 2 else "relative_cost")
+                for i in range(3)]))
+            records.append(record("NEO|default", scene, seed, [
+                problem(i, base * factor, stop="gradient", cost=44.0) for i in range(3)]))
+            odd = scene == "poles" and seed == 1
+            records.append(record("Geo|default", scene, seed, [
+                problem(0, 12.0 if odd else base, accepted=not odd)]
+                + [problem(i, base) for i in (1, 2)]))
+            records.append(record("Baseline|tol-1e-2", scene, seed,
+                                  [problem(i, 12.0) for i in range(3)]))
+            records.append(record("NEO|tol-1e-2", scene, seed, [
+                problem(i, 13.2, stop=None if (odd and i == 0) else "gradient")
+                for i in range(3)]))
+    records.append(record("Previous|tol-1e-2", "poles", 1, [], failure="error"))
+    write_sweep(directory, records, torn_tail=True)
+
+
+def run(script, *args):
+    return subprocess.run([sys.executable, script] + list(args), capture_output=True, text=True)
+
+
+def solver(result, name):
+    return next(e for e in result["solvers"] if e["solver"] == name)
+
+
+def check_main(script, work):
+    sweep = os.path.join(work, "main")
+    main_sweep(sweep)
+    out = {k: os.path.join(work, "reports", f"main.{k}") for k in ("json", "md", "png")}
+    r = run(script, sweep, "--json", out["json"], "--md", out["md"], "--figure", out["png"])
+    check(r.returncode == 0, f"main: exited {r.returncode}: {r.stderr[-1500:]}")
+    if r.returncode != 0:
+        return
+    check("torn final line ignored" in r.stderr, "main: no notice of the torn final line")
+    with open(out["json"]) as f:
+        result = json.load(f)
+    check(result["schema"] == "warmstart.solver-sensitivity/1", "main: schema")
+    check([e["solver"] for e in result["solvers"]][:2] == ["default", "reference"],
+          "main: solvers not in solver_variants.VARIANTS order")
+    d, t = solver(result, "default"), solver(result, "tol-1e-2")
+    check(d["planners"]["Baseline"]["problems"] == 12, "main: Baseline|default problems")
+    check(close(d["planners"]["Baseline"]["iterations_mean"], 8.0), "main: Baseline mean")
+    check(close(d["planners"]["NEO"]["iterations_mean"], (4.9 + 8.1) / 2), "main: NEO mean")
+    check(close(d["planners"]["Geo"]["acceptance"], 11 / 12), "main: Geo acceptance")
+
+    neo = d["vs_baseline"]["NEO"]["iterations"]
+    # (6 x 4.9 + 6 x 8.1) / (6 x 7 + 6 x 9) - 1 = 13/16 - 1
+    check(close(neo["relative_change"], -0.1875), f"main: NEO change {neo['relative_change']}")
+    check(neo["pairs"] == 12, "main: NEO pairs")
+    lo, hi = neo["ci95"]
+    check(-0.3 - 1e-9 <= lo <= -0.1875 <= hi <= -0.1 + 1e-9,
+          f"main: NEO interval {neo['ci95']} outside the flights' own changes [-30%, -10%]")
+    check(close(d["vs_baseline"]["NEO"]["cost"]["relative_change"], 0.1), "main: NEO cost +10%")
+    check(close(d["vs_baseline"]["NEO"]["evaluations"]["relative_change"], -0.1875),
+          "main: NEO evaluations change")
+    geo = d["vs_baseline"]["Geo"]
+    check(geo["iterations"]["pairs"] == 11 and close(geo["iterations"]["relative_change"], 0.0),
+          f"main: Geo primary (both accepted) {geo['iterations']}")
+    check(close(geo["iterations_all_pairs"]["relative_change"], (12 - 7) / 96),
+          f"main: Geo over all pairs {geo['iterations_all_pairs']}")
+    check(close(geo["acceptance_difference"]["difference"], -1 / 12), "main: Geo acceptance diff")
+    check(d["vs_baseline"]["Previous"]["pairs_all"] == 0, "main: Previous|default has no pairs")
+
+    check(close(d["baseline_iterations"]["per_scene"]["poles"], 7.0) and
+          close(d["baseline_iterations"]["per_scene"]["forest"], 9.0), "main: per-scene Baseline")
+    check(close(d["baseline_iterations"]["distance_to_paper_range"], 9.81 - 8.0),
+          "main: default's distance to 9.81-11.5")
+    check(close(d["line_search_failed_share"]["Baseline"], 1 / 3) and
+          close(d["line_search_failed_share"]["all"], 4 / 36), "main: line_search_failed shares")
+    check(close(t["stop_reasons"]["none"]["share"], 1 / 24) and
+          t["stop_reasons"]["none"]["count"] == 1, "main: stop_reason null counted as none")
+    check(close(t["line_search_failed_share"]["Baseline"], 0.0), "main: tol-1e-2 line search")
+
+    v = result["verdicts"]
+    check(v["sign"]["per_solver"] == {"default": "fewer", "tol-1e-2": "more"},
+          f"main: sign per solver {v['sign']['per_solver']}")
+    check(v["sign"]["verdict"] == "does not hold", f"main: sign verdict {v['sign']['verdict']}")
+    check(v["size"]["per_solver"]["default"] == "holds" and
+          "smaller" in v["size"]["per_solver"]["tol-1e-2"], f"main: size {v['size']}")
+    check(v["closest"]["solvers"] == ["tol-1e-2"] and close(v["closest"]["value"], 12.0) and
+          close(v["closest"]["distance"], 0.5), f"main: closest {v['closest']}")
+    check("reference" in v["not_measured"], "main: unmeasured solvers not listed")
+    check(len(result["errors"]) == 1 and result["errors"][0]["planner"] == "Previous|tol-1e-2",
+          "main: the errored run is not reported")
+    cov = result["coverage"]
+    check(cov["scenes"] == ["poles", "forest"] and cov["world_seeds"] == [1, 2] and
+          cov["flights"] == 4 and cov["problems_per_flight"]["max"] == 3 and
+          cov["retry"] == "paper", f"main: coverage {cov}")
+
+    with open(out["md"]) as f:
+        md = f.read()
+    for text in ("## Verdicts", "Baseline iterations per problem, per scene", "Stop reasons",
+                 "-18.8% [", "flight.retry = \"paper\"", "reduced size (2 scenes x 2 world "
+                 "seeds", "does not hold"):
+        check(text in md, f"main: the Markdown lacks {text!r}")
+    check(os.path.getsize(out["png"]) > 1000, "main: no figure")
+
+    again = os.path.join(work, "reports", "again.json")
+    run(script, sweep, "--json", again)
+    with open(out["json"]) as a, open(again) as b:
+        check(a.read() == b.read(), "main: two runs gave different JSON (bootstrap not seeded)")
+
+
+def check_clusters(script, work):
+    """Two source flights of 5 problems: NEO halves Baseline's iterations on one, matches them on
+    the other. A resample of flights can only pool flight A, flight B or both, so the interval's
+    ends are the flights' own changes, -50% and 0%; resampling problems would rarely reach them."""
+    sweep = os.path.join(work, "clusters")
+    records = []
+    for seed, neo in ((1, 5.0), (2, 10.0)):
+        records.append(record("Baseline|default", "poles", seed,
+                              [problem(i, 10.0) for i in range(5)]))
+        records.append(record("NEO|default", "poles", seed, [problem(i, neo) for i in range(5)]))
+    write_sweep(sweep, records)
+    path = os.path.join(work, "reports", "clusters.json")
+    r = run(script, sweep, "--json", path)
+    check(r.returncode == 0, f"clusters: exited {r.returncode}: {r.stderr[-1500:]}")
+    if r.returncode != 0:
+        return
+    with open(path) as f:
+        neo = solver(json.load(f), "default")["vs_baseline"]["NEO"]["iterations"]
+    check(close(neo["relative_change"], -0.25), f"clusters: change {neo['relative_change']}")
+    check(close(neo["ci95"][0], -0.5) and close(neo["ci95"][1], 0.0),
+          f"clusters: interval {neo['ci95']}, expected [-0.5, 0.0]")
+
+
+def check_unpaired(script, work):
+    """A problem whose fingerprint differs from Baseline's at the same index pairs with nothing."""
+    sweep = os.path.join(work, "unpaired")
+    other = dict(problem(1, 8.0), fingerprint="different")
+    write_sweep(sweep, [
+        record("Baseline|default", "poles", 1, [problem(0, 10.0), problem(1, 10.0)]),
+        record("NEO|default", "poles", 1, [problem(0, 8.0), other])])
+    path, md = (os.path.join(work, "reports", "unpaired." + k) for k in ("json", "md"))
+    r = run(script, sweep, "--json", path, "--md", md)
+    check(r.returncode == 0, f"unpaired: exited {r.returncode}: {r.stderr[-1500:]}")
+    if r.returncode != 0:
+        return
+    with open(path) as f:
+        neo = solver(json.load(f), "default")["vs_baseline"]["NEO"]
+    check(neo["unpaired"] == 2 and neo["iterations"]["pairs"] == 1 and
+          close(neo["iterations"]["relative_change"], -0.2), f"unpaired: {neo}")
+    with open(md) as f:
+        check("NEO|default 2" in f.read(), "unpaired: the Markdown does not name them")
+
+
+def check_errors(script, work):
+    def expect_error(name, records, needle, directory=None):
+        sweep = directory or os.path.join(work, name)
+        if records is not None:
+            write_sweep(sweep, records)
+        r = run(script, sweep, "--json", os.path.join(work, "reports", name + ".json"))
+        runs = os.path.join(sweep, "runs.jsonl")
+        check(r.returncode != 0 and runs in r.stderr and needle in r.stderr,
+              f"{name}: exited {r.returncode}, stderr {r.stderr[-600:]!r}; expected {runs} and "
+              f"{needle!r}")
+
+    good = problem(0, 10.0)
+    expect_error("missing", None, "cannot open", os.path.join(work, "no-such-sweep"))
+    expect_error("empty", [], "no records")
+    lacking = dict(good)
+    del lacking["iterations"]
+    expect_error("no-iterations", [record("Baseline|default", "poles", 1, [lacking])],
+                 "'iterations'")
+    no_stop = dict(good)
+    del no_stop["stop_reason"]
+    expect_error("no-stop-reason", [record("Baseline|default", "poles", 1, [no_stop])],
+                 "stop_reason")
+    expect_error("bad-label", [record("Baseline", "poles", 1, [good])], "'Baseline'")
+    expect_error("bad-solver", [record("NEO|tol-1e-9", "poles", 1, [good])], "'NEO|tol-1e-9'")
+    flight = dict(record("Baseline|default", "poles", 1, [good]), schema="warmstart.flight/1")
+    expect_error("flight-records", [flight], "warmstart.flight/1")
+    twice = record("Baseline|default", "poles", 1, [good])
+    expect_error("twice", [twice, dict(twice, key="other")], "also recorded")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--source", default=os.path.join(os.path.dirname(
+        os.path.abspath(__file__)), "..", ".."), help="the repository (default: this one)")
+    parser.add_argument("--work", help="a directory to work in (emptied; default: a temporary "
+                        "one, removed)")
+    args = parser.parse_args()
+    script = os.path.join(args.source, "scripts", "solver_sensitivity.py")
+    work = args.work or tempfile.mkdtemp(prefix="solver-sensitivity-test.")
+    if args.work:
+        shutil.rmtree(work, ignore_errors=True)
+        os.makedirs(work)
+    try:
+        check_main(script, work)
+        check_clusters(script, work)
+        check_unpaired(script, work)
+        check_errors(script, work)
+    finally:
+        if not args.work:
+            shutil.rmtree(work, ignore_errors=True)
+    if FAILURES:
+        print("\n".join(f"FAILED: {m}" for m in FAILURES))
+        sys.exit(1)
+    print("solver_sensitivity: means, paired changes, cluster intervals, stop reasons, verdicts "
+          "and input errors as expected")
+
+
+if __name__ == "__main__":
+    main()
