@@ -39,11 +39,12 @@ std::map<std::string, int> SumStopReasons(const std::vector<const nlohmann::json
   return counts;
 }
 
-MetricSummary Summarise(const std::vector<const nlohmann::json*>& flights, const char* key,
-                        double scale = 1.0) {
+// A per-flight value summarised over the flights: `value` of a record, NaN when it has none.
+MetricSummary SummariseValue(const std::vector<const nlohmann::json*>& flights,
+                             const std::function<double(const nlohmann::json&)>& value) {
   std::vector<double> all, successful;
   for (const auto* r : flights) {
-    const double v = scale * NumberOrNaN(*r, key);
+    const double v = value(*r);
     if (!std::isfinite(v)) continue;
     all.push_back(v);
     if (Succeeded(*r)) successful.push_back(v);
@@ -58,6 +59,19 @@ MetricSummary Summarise(const std::vector<const nlohmann::json*>& flights, const
   s.bootstrap_all = BootstrapMeanInterval(all);
   s.count_all = static_cast<int>(all.size());
   return s;
+}
+
+MetricSummary Summarise(const std::vector<const nlohmann::json*>& flights, const char* key,
+                        double scale = 1.0) {
+  return SummariseValue(flights,
+                        [&](const nlohmann::json& r) { return scale * NumberOrNaN(r, key); });
+}
+
+// The reference implementation's average_iter_num: L-BFGS iterations per solve (every retry
+// attempt one solve), sum of iterations / sum of solves over the flight's replans.
+double IterationsPerSolve(const nlohmann::json& r) {
+  const double attempts = NumberOrNaN(r, "mean_attempts");
+  return attempts > 0 ? NumberOrNaN(r, "mean_iterations") / attempts : NAN;
 }
 
 // The reference's flights by pair key.
@@ -273,6 +287,8 @@ void WriteSummaryRows(const PlanningTable& table, const std::string& scene, std:
            {"Cost", &PlanningCell::cost, 1},
            {"Replanning time (ms)", &PlanningCell::replan_time_ms, 3},
            {"Iterations (chosen start, summed over attempts)", &PlanningCell::iterations, 2},
+           {"Iterations per solve (the reference's average_iter_num)",
+            &PlanningCell::iterations_per_solve, 2},
            {"Iterations (all starts and attempts)", &PlanningCell::total_iterations, 2},
            {"Cost evaluations per replan", &PlanningCell::evaluations, 2},
            {"Solves per replan (retry attempts)", &PlanningCell::attempts, 2},
@@ -400,6 +416,7 @@ PlanningTable BuildPlanningTable(const std::vector<nlohmann::json>& runs,
       cell.cost = Summarise(flights, cost_key);
       cell.replan_time_ms = Summarise(flights, "mean_replan_time_ms");
       cell.iterations = Summarise(flights, "mean_iterations");
+      cell.iterations_per_solve = SummariseValue(flights, IterationsPerSolve);
       cell.total_iterations = Summarise(flights, "mean_total_iterations");
       cell.evaluations = Summarise(flights, "mean_evaluations");
       cell.attempts = Summarise(flights, "mean_attempts");
@@ -512,6 +529,7 @@ nlohmann::json PlanningJson(const PlanningTable& table) {
                             {"trajectory_cost", metric(c.cost)},
                             {"replan_time_ms", metric(c.replan_time_ms)},
                             {"iterations", metric(c.iterations)},
+                            {"iterations_per_solve", metric(c.iterations_per_solve)},
                             {"total_iterations", metric(c.total_iterations)},
                             {"evaluations", metric(c.evaluations)},
                             {"attempts", metric(c.attempts)},

@@ -60,6 +60,9 @@ struct PlanningCell {
   Interval success_wilson;
   MetricSummary cost, replan_time_ms, iterations, total_iterations, evaluations, attempts,
       opt_us_per_iteration, opt_us_per_evaluation;
+  // Iterations per solve, each retry attempt a solve (the reference's average_iter_num, which
+  // the paper's iteration counts are): mean_iterations / mean_attempts of each flight.
+  MetricSummary iterations_per_solve;
   // Replans per stop reason of the kept solve (optimizer::StopReason names), summed over the
   // cell's flights (records' `stop_reasons`; records from before it have none).
   std::map<std::string, int> stop_reasons;

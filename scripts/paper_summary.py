@@ -4,6 +4,7 @@
   scripts/paper_summary.py --planning reports/paper/planning.json
       [--noretry reports/paper/planning-noretry.json] [--tracking reports/paper/tracking.json]
       [--solves reports/paper/neural-solves.json] [--timing reports/paper/timing.md]
+      [--solver-sensitivity reports/paper/solver-sensitivity.json]
       [--reference Baseline] [--candidate NEO] [--alpha 0.05] [--protocol TEXT]
       [-o reports/paper/summary.md]
 
@@ -37,6 +38,9 @@ either bare or wrapped as {"T": {...}}). Writes Markdown (stdout without -o):
     candidate's total time would equal the reference's, and the iteration reduction it would
     need at its measured initializer time); with --sizes, the network-size study on validation
     worlds as a table and (--tradeoff-figure) a figure;
+  * with --solver-sensitivity (scripts/solver_sensitivity.py --json): whether NEO's iteration
+    change keeps its sign and the paper's size under each solver, and which solver brings
+    Baseline's iterations closest to the paper's;
   * with --timing: the machine and the step times recorded by scripts/reproduce-paper.sh.
 
 Every table is followed by a paragraph that says which flights are paired, which are means and
@@ -958,6 +962,63 @@ def seeds_section(path, table, card_path):
     return "\n".join(out)
 
 
+def solver_sensitivity_section(path):
+    """The verdicts of scripts/solver_sensitivity.py (warmstart.solver-sensitivity/1): whether
+    NEO's iteration change against Baseline keeps its sign and the paper's size under every
+    solver, and which solver brings Baseline's iterations closest to the paper's."""
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"{path}: cannot read the solver-sensitivity JSON ({e})")
+    if not isinstance(data, dict) or data.get("schema") != "warmstart.solver-sensitivity/1":
+        sys.exit(f"{path}: expected schema 'warmstart.solver-sensitivity/1' "
+                 "(scripts/solver_sensitivity.py --json)")
+    verdicts = data.get("verdicts") or {}
+    out = ["## Solver sensitivity of the iteration claim\n"]
+    out += [f"- {verdicts[k]['sentence']}" for k in ("sign", "size")
+            if isinstance(verdicts.get(k), dict) and verdicts[k].get("sentence")]
+    closest = verdicts.get("closest") if isinstance(verdicts.get("closest"), dict) else {}
+    if closest.get("sentence"):
+        # Quotes the closest solver's Baseline iterations per solve (the reference's
+        # average_iter_num, the paper's "Avg. Opt. Iterations") and per problem; an older JSON
+        # ranked per problem only.
+        sentence = closest["sentence"]
+        if closest.get("metric") != "iterations_per_solve":
+            sentence += (" (This JSON ranks iterations per problem, not per solve as the paper "
+                         "counts them: re-run scripts/solver_sensitivity.py.)")
+        out.append(f"- {sentence}")
+    out.append("")
+    out.append("| solver | NEO iterations vs Baseline [95% CI] | sign | paper's size | Baseline "
+               "iterations per solve | Baseline iterations per problem |")
+    out.append("|---|---:|---|---|---:|---:|")
+    sign = (verdicts.get("sign") or {}).get("per_solver") or {}
+    size = (verdicts.get("size") or {}).get("per_solver") or {}
+    for entry in data.get("solvers") or []:
+        name = entry.get("solver")
+        it = ((entry.get("vs_baseline") or {}).get("NEO") or {}).get("iterations") or {}
+        if not it.get("pairs"):
+            continue
+        lo, hi = (it.get("ci95") or [None, None])[:2]
+        change = f"{pct(it.get('relative_change'))} [{pct(lo)}, {pct(hi)}] (n={it['pairs']})"
+        base = entry.get("baseline_iterations") or {}
+        solve = fmt((base.get("per_solve") or {}).get("overall"), 2)
+        out.append(f"| {md_cell(name)} | {change} | {sign.get(name, '-')} | "
+                   f"{size.get(name, '-')} | {solve} | {fmt(base.get('overall'), 2)} |")
+    out.append("")
+    out.append(f"Source: `{path}` ([`{os.path.splitext(os.path.basename(path))[0]}.md`]"
+               f"({os.path.splitext(os.path.basename(path))[0]}.md) has every metric and "
+               "planner): the replanning problems of Baseline source flights re-solved by each "
+               "planner under each solver of `scripts/solver_variants.py`; changes are paired "
+               "over the problems both planners' results were accepted in, with 95% cluster "
+               "bootstrap intervals over the source flights. Iterations per solve: per source "
+               "flight, the L-BFGS iterations over the solves made (every retry attempt one), "
+               "averaged over flights, as the reference implementation's `average_iter_num` "
+               "behind the paper's \"Avg. Opt. Iterations\"; per problem: per replan, summed "
+               "over its attempts.\n")
+    return "\n".join(out)
+
+
 def solves_cell(table, planner):
     """The pooled ("all") or only scene's cell of a planner in a solves report, or None."""
     cells = [c for c in table.get("cells", []) if isinstance(c, dict)
@@ -1193,6 +1254,9 @@ def main():
                         help="write the network-size / iterations / time figure here (PNG)")
     parser.add_argument("--shipped-card", default="models/neo-poles.json",
                         help="the shipped model's card (its training seed is marked)")
+    parser.add_argument("--solver-sensitivity",
+                        help="scripts/solver_sensitivity.py --json output (optional): adds "
+                             "'Solver sensitivity of the iteration claim'")
     parser.add_argument("--timing", help="timing.md written by scripts/reproduce-paper.sh")
     parser.add_argument("--reference", default="Baseline", help="reference planner label")
     parser.add_argument("--candidate", default="NEO", help="candidate planner label")
@@ -1268,6 +1332,12 @@ def main():
         else:
             parts.append(f"## Held-out spread over training seeds\n\n`{args.seeds}` not found: "
                          "not measured.\n")
+    if args.solver_sensitivity:
+        if os.path.exists(args.solver_sensitivity):
+            parts.append(solver_sensitivity_section(args.solver_sensitivity))
+        else:
+            parts.append(f"## Solver sensitivity of the iteration claim\n\n"
+                         f"`{args.solver_sensitivity}` not found: not measured.\n")
     if args.timing:
         parts.append(timing_section(args.timing))
     text = "\n".join(parts).rstrip() + "\n"

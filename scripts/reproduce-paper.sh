@@ -16,9 +16,13 @@
 #   solves    sweep benchmarks/configs/neural-solves.json -> out/paper/neural-solves; tables (the
 #             timing study: its timing protocol pins the runs to CPU 0, so it runs with --jobs 1)
 #   figures   scripts/plot_report.py on the planning sweep, plus one traced NEO flight per scene
+#   solvers   sweep benchmarks/configs/solver-sensitivity.json (Baseline, Geo, NEO, Previous
+#             re-solving Baseline flights' problems under each solver of scripts/solver_variants.py)
+#             -> out/paper/solver-sensitivity; scripts/solver_sensitivity.py writes
+#             solver-sensitivity.{json,md} and figures/solver-sensitivity.png
 #   summary   scripts/paper_summary.py: claim | paper | measured here | holds?; the time claim's
-#             break-even, and (from models/sizes/validation.json, scripts/train-neo.sh) the
-#             network-size trade-off figure figures/neo-tradeoff.png
+#             break-even, the solver-sensitivity verdicts, and (from models/sizes/validation.json,
+#             scripts/train-neo.sh) the network-size trade-off figure figures/neo-tradeoff.png
 #
 # Sweeps run with --resume: an interrupted run picks up where it stopped (and the step time then
 # counts only the flights flown this time; timing.md says how many were already recorded).
@@ -55,9 +59,9 @@ while [ $# -gt 0 ]; do
 done
 for step in $(echo "$SKIP" | tr ',' ' '); do
   case "$step" in
-    planning|noretry|tracking|cases|solves|seeds|figures|summary) ;;
+    planning|noretry|tracking|cases|solves|seeds|figures|solvers|summary) ;;
     *) echo "reproduce-paper: --skip: unknown step '$step' (planning, noretry, tracking, cases," \
-            "solves, seeds, figures, summary)" >&2; exit 2 ;;
+            "solves, seeds, figures, solvers, summary)" >&2; exit 2 ;;
   esac
 done
 if ! [[ "$JOBS" =~ ^[1-9][0-9]*$ ]]; then
@@ -85,6 +89,7 @@ SEEDS_CONFIG=benchmarks/configs/neural-seeds-test.json
 TRACKING_CONFIG=benchmarks/configs/paper-tracking.json
 CASES_CONFIG=benchmarks/configs/paper-cases.json
 SOLVES_CONFIG=benchmarks/configs/neural-solves.json
+SOLVER_SENSITIVITY_CONFIG=benchmarks/configs/solver-sensitivity.json
 if [ "$QUICK" = 1 ]; then
   OUT=out/paper-quick
   REPORTS="$(mktemp -d "${TMPDIR:-/tmp}/warmstart-paper-quick.XXXXXX")"
@@ -309,6 +314,18 @@ if ! skipped figures; then
     --formats png --traces "${TRACES[@]}"
 fi
 
+# ---- f'. solver sensitivity of the iteration claim (issue 28) ---------------------------------
+if ! skipped solvers; then
+  SOLVERS_RUN=$(config_for solvers "$SOLVER_SENSITIVITY_CONFIG")
+  run_step solvers-sweep "$BIN" sweep "$SOLVERS_RUN" --out "$OUT/solver-sensitivity" \
+    --jobs "$(sweep_jobs "$SOLVERS_RUN")" --resume
+  STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note solvers-sweep)"
+  write_timing
+  run_step solvers-report "$PYTHON" scripts/solver_sensitivity.py "$OUT/solver-sensitivity" \
+    --json "$REPORTS/solver-sensitivity.json" --md "$REPORTS/solver-sensitivity.md" \
+    --figure "$FIGURES/solver-sensitivity.png"
+fi
+
 # ---- g. summary --------------------------------------------------------------------------------
 write_timing
 if ! skipped summary; then
@@ -322,6 +339,9 @@ if ! skipped summary; then
   fi
   if [ -f "$REPORTS/neural-seeds.json" ]; then
     SUMMARY_ARGS+=(--seeds "$REPORTS/neural-seeds.json")
+  fi
+  if [ -f "$REPORTS/solver-sensitivity.json" ]; then
+    SUMMARY_ARGS+=(--solver-sensitivity "$REPORTS/solver-sensitivity.json")
   fi
   # The network-size study on validation worlds (scripts/train-neo.sh --from sizes).
   if [ -f models/sizes/validation.json ]; then

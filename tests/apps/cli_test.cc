@@ -50,6 +50,69 @@ TEST(CliSolveTest, SolvesAndPrintsTheSolveRecord) {
   EXPECT_LT(j["cost"]["total"].get<double>(), j["initial_cost"]["total"].get<double>());
 }
 
+TEST(CliSolveTest, TheReferencePresetReportsWhyItStoppedAndCountsAsSciPy) {
+  std::string text = kOnePoleProblem;
+  const std::string from = R"("target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]})";
+  text.replace(text.find(from), from.size(),
+               R"("target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]},
+  "optimizer": {"preset": "reference"})");
+  const std::string problem = WriteFile("reference.json", text);
+  // One solve from the uniform guess stops early inside the pole (the reference's early stops)
+  // and is rejected, as a flight's first attempt would be; the retry protocol recovers.
+  const RunResult r = RunCli("solve --problem " + problem + " --json");
+  ASSERT_NE(r.exit_code, 2) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_EQ(j["optimizer"]["preset"], "reference");
+  EXPECT_EQ(j["optimizer"]["algorithm"], "scipy_lbfgsb");
+  const std::string reason = j["stop_reason"];
+  EXPECT_TRUE(reason == "gradient" || reason == "relative_cost" || reason == "line_search_failed")
+      << reason;
+  EXPECT_EQ(j["candidates"][0]["stop_reason"], reason);
+  EXPECT_GE(j["iterations"].get<int>(), 0);
+  // Without --retry and without a "retry" key a solve is a single solve.
+  EXPECT_FALSE(j["retry"]["enabled"].get<bool>());
+  EXPECT_EQ(j["attempts"].size(), 1u);
+  EXPECT_EQ(j["attempts"][0]["stop_reason"], reason);
+  const RunResult retried = RunCli("solve --problem " + problem + " --retry reference --json");
+  ASSERT_EQ(retried.exit_code, 0) << retried.output;
+  const auto k = nlohmann::json::parse(retried.output);
+  EXPECT_EQ(k["retry"]["collision_cost_tol"], 5.0);
+  EXPECT_GE(k["attempts"].size(), 1u);
+  EXPECT_EQ(k["attempts"][k["kept_attempt"].get<int>()]["stop_reason"], k["stop_reason"]);
+}
+
+TEST(CliSolveTest, RetryPlansAsAFlightPlans) {
+  const std::string problem = WriteFile("good.json", kOnePoleProblem);
+  const RunResult paper = RunCli("solve --problem " + problem + " --retry paper --json");
+  ASSERT_EQ(paper.exit_code, 0) << paper.output;
+  const auto j = nlohmann::json::parse(paper.output);
+  EXPECT_TRUE(j["retry"]["enabled"].get<bool>());
+  EXPECT_EQ(j["retry"]["collision_cost_tol"], 10.0);
+  EXPECT_GE(j["attempts"].size(), 1u);
+  const RunResult reference = RunCli("solve --problem " + problem + " --retry reference --json");
+  ASSERT_EQ(reference.exit_code, 0) << reference.output;
+  EXPECT_EQ(nlohmann::json::parse(reference.output)["retry"]["collision_cost_tol"], 5.0);
+  // A problem file's "retry" key, overridden by --retry.
+  std::string text = kOnePoleProblem;
+  const std::string from = R"("schema": "warmstart.problem/1",)";
+  text.replace(text.find(from), from.size(), R"("schema": "warmstart.problem/1", "retry": "paper",)");
+  const std::string with_key = WriteFile("retry.json", text);
+  const auto keyed = nlohmann::json::parse(RunCli("solve --problem " + with_key + " --json").output);
+  EXPECT_TRUE(keyed["retry"]["enabled"].get<bool>());
+  const auto off =
+      nlohmann::json::parse(RunCli("solve --problem " + with_key + " --retry off --json").output);
+  EXPECT_FALSE(off["retry"]["enabled"].get<bool>());
+  // Bad values name the file (or flag) and the key.
+  text.replace(text.find(R"("retry": "paper")"), 16, R"("retry": "often")");
+  const RunResult bad = RunCli("solve --problem " + WriteFile("bad-retry.json", text));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("bad-retry.json"));
+  EXPECT_THAT(bad.output, HasSubstr("retry: expected \"paper\", \"reference\", \"off\""));
+  const RunResult flag = RunCli("solve --problem " + problem + " --retry sometimes");
+  EXPECT_NE(flag.exit_code, 0);
+  EXPECT_THAT(flag.output, HasSubstr("--retry"));
+}
+
 TEST(CliSolveTest, EveryInitializerSolvesTheExampleProblem) {
   for (const char* name : {"uniform", "astar", "ompl", "multistart", "previous"}) {
     const RunResult r = RunCli(std::string("solve --problem ") + EXAMPLES_DIR +

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Tests scripts/solver_sensitivity.py on synthetic solves records with known numbers: means and
-paired changes, stop-reason shares, the verdicts, that the bootstrap resamples source flights
-(not problems), and that bad input is an error naming its file.
+paired changes, stop-reason shares, the verdicts, iterations per solve (the reference's
+average_iter_num: per flight, iterations over attempts, then the mean over flights), that the
+bootstrap resamples source flights (not problems), and that bad input is an error naming its
+file.
 
   solver_sensitivity_test.py [--source REPO] [--work DIR]
 """
@@ -26,11 +28,11 @@ def close(a, b, tol=1e-9):
     return a is not None and b is not None and math.isclose(a, b, rel_tol=tol, abs_tol=tol)
 
 
-def problem(index, iterations, accepted=True, stop="relative_cost", cost=40.0):
+def problem(index, iterations, accepted=True, stop="relative_cost", cost=40.0, attempts=1):
     return {"index": index, "fingerprint": f"fp{index:02d}", "iterations": iterations,
             "evaluations": 2 * iterations, "total_ms": 0.1 * iterations,
             "total_cpu_ms": 0.09 * iterations, "opt_ms": 0.08 * iterations, "init_ms": 0.01,
-            "accepted": accepted, "status": "converged", "attempts": 1, "stop_reason": stop,
+            "accepted": accepted, "status": "converged", "attempts": attempts, "stop_reason": stop,
             "cost": {"total": cost}}
 
 
@@ -165,9 +167,13 @@ def check_main(script, work):
 
     with open(out["md"]) as f:
         md = f.read()
-    for text in ("## Verdicts", "Baseline iterations per problem, per scene", "Stop reasons",
-                 "-18.8% [", "flight.retry = \"paper\"", "reduced size (2 scenes x 2 world "
-                 "seeds", "does not hold"):
+    check(close(d["planners"]["Baseline"]["iterations_per_solve_mean"], 8.0) and
+          close(d["baseline_iterations"]["per_solve"]["overall"], 8.0),
+          "main: one attempt a problem, so iterations per solve = per problem")
+    for text in ("## Verdicts", "Baseline iterations per solve / per problem, per scene",
+                 "Stop reasons", "-18.8% [", "flight.retry = \"paper\"", "It covers 2 scenes x "
+                 "2 world seeds of the planning study's 9 x 20", "does not hold", "9.8-11.5",
+                 "average_iter_num"):
         check(text in md, f"main: the Markdown lacks {text!r}")
     check(os.path.getsize(out["png"]) > 1000, "main: no figure")
 
@@ -175,6 +181,73 @@ def check_main(script, work):
     run(script, sweep, "--json", again)
     with open(out["json"]) as a, open(again) as b:
         check(a.read() == b.read(), "main: two runs gave different JSON (bootstrap not seeded)")
+
+
+def check_per_solve(script, work):
+    """Iterations per solve, the reference's average_iter_num (iter_num / opt_running_times per
+    flight, every retry attempt a solve), averaged over flights; and the closest-solver verdict
+    ranks by it, not by iterations per problem.
+
+    default, Baseline: poles/1 has problems of 10 iterations in 1 attempt and 30 in 3 (10 per
+    solve; 20 per problem), poles/2 12 and 14 in 1 each (13), forest/1 8 in 2 attempts and one
+    not optimized, 0 in 0 (4). Per solve: (10 + 13 + 4) / 3 = 9 (pooling every problem would
+    give 74 / 7), poles 11.5, forest 4; per problem 74 / 6, poles 16.5, forest 4.
+    tol-1e-2, Baseline: 11 iterations in 2 attempts on every problem: 11 per problem, inside
+    9.81-11.5, but 5.5 per solve. So per solve default is the closest (0.81 below), per problem
+    tol-1e-2; default's poles, 11.5 per solve, is in the range (inclusive)."""
+    sweep = os.path.join(work, "per-solve")
+    flights = {("poles", 1): [(10.0, 1), (30.0, 3)], ("poles", 2): [(12.0, 1), (14.0, 1)],
+               ("forest", 1): [(8.0, 2), (0.0, 0)]}
+    records = []
+    for (scene, seed), ps in flights.items():
+        records.append(record("Baseline|default", scene, seed, [
+            problem(i, it, attempts=n, stop="relative_cost" if n else None)
+            for i, (it, n) in enumerate(ps)]))
+        records.append(record("Baseline|tol-1e-2", scene, seed, [
+            problem(i, 11.0, attempts=2) for i in range(len(ps))]))
+    write_sweep(sweep, records)
+    path, md = (os.path.join(work, "reports", "per-solve." + k) for k in ("json", "md"))
+    r = run(script, sweep, "--json", path, "--md", md)
+    check(r.returncode == 0, f"per-solve: exited {r.returncode}: {r.stderr[-1500:]}")
+    if r.returncode != 0:
+        return
+    with open(path) as f:
+        result = json.load(f)
+    d, t = solver(result, "default"), solver(result, "tol-1e-2")
+    base = d["planners"]["Baseline"]
+    check(close(base["iterations_mean"], 74 / 6), f"per-solve: per problem {base}")
+    check(close(base["iterations_per_solve_mean"], 9.0) and
+          base["iterations_per_solve_flights"] == 3, f"per-solve: per solve {base}")
+    check(close(base["iterations_per_solve_per_scene"]["poles"], 11.5) and
+          close(base["iterations_per_solve_per_scene"]["forest"], 4.0),
+          f"per-solve: per scene {base['iterations_per_solve_per_scene']}")
+    check(close(base["attempts_mean"], 8 / 6), "per-solve: attempts per problem")
+    b = d["baseline_iterations"]
+    check(close(b["per_solve"]["overall"], 9.0) and
+          close(b["per_solve"]["per_scene"]["poles"], 11.5) and
+          close(b["per_scene"]["poles"], 16.5) and close(b["overall"], 74 / 6),
+          f"per-solve: baseline_iterations {b}")
+    check(close(b["per_solve"]["distance_to_paper_range"], 9.81 - 9.0) and
+          b["per_solve"]["scenes_in_paper_range"] == 1 and b["scenes_in_paper_range"] == 0,
+          f"per-solve: distance / scenes in range {b['per_solve']}")
+    check(close(t["baseline_iterations"]["per_solve"]["overall"], 5.5) and
+          close(t["baseline_iterations"]["overall"], 11.0), "per-solve: tol-1e-2's Baseline")
+    c = result["verdicts"]["closest"]
+    check(c["metric"] == "iterations_per_solve" and c["solvers"] == ["default"] and
+          close(c["value"], 9.0) and close(c["distance"], 9.81 - 9.0) and
+          close(c["per_problem_value"], 74 / 6), f"per-solve: closest {c}")
+    check(c["per_problem"]["solvers"] == ["tol-1e-2"],
+          f"per-solve: closest per problem {c['per_problem']}")
+    for text in ("default (9.00 per solve, 12.33 per problem), 0.81 below it",
+                 "the paper's 9.8-11.5", "Per problem (per replan", "tol-1e-2 (11.00), inside"):
+        check(text in c["sentence"], f"per-solve: the closest sentence lacks {text!r}: "
+              f"{c['sentence']}")
+    with open(md) as f:
+        text = f.read()
+    for cell in ("| default | 11.50 / 16.50 | 4.00 / 4.00 | 9.00 / 12.33 |",
+                 "| tol-1e-2 | 5.50 / 11.00 | 5.50 / 11.00 | 5.50 / 11.00 |",
+                 "12.33 / 9.00 (1.00)"):
+        check(cell in text, f"per-solve: the Markdown lacks {cell!r}")
 
 
 def check_clusters(script, work):
@@ -238,6 +311,10 @@ def check_errors(script, work):
     del lacking["iterations"]
     expect_error("no-iterations", [record("Baseline|default", "poles", 1, [lacking])],
                  "'iterations'")
+    no_attempts = dict(good)
+    del no_attempts["attempts"]
+    expect_error("no-attempts", [record("Baseline|default", "poles", 1, [no_attempts])],
+                 "'attempts'")
     no_stop = dict(good)
     del no_stop["stop_reason"]
     expect_error("no-stop-reason", [record("Baseline|default", "poles", 1, [no_stop])],
@@ -265,6 +342,7 @@ def main():
         os.makedirs(work)
     try:
         check_main(script, work)
+        check_per_solve(script, work)
         check_clusters(script, work)
         check_unpaired(script, work)
         check_errors(script, work)
@@ -274,8 +352,8 @@ def main():
     if FAILURES:
         print("\n".join(f"FAILED: {m}" for m in FAILURES))
         sys.exit(1)
-    print("solver_sensitivity: means, paired changes, cluster intervals, stop reasons, verdicts "
-          "and input errors as expected")
+    print("solver_sensitivity: means, iterations per solve, paired changes, cluster intervals, "
+          "stop reasons, verdicts and input errors as expected")
 
 
 if __name__ == "__main__":
