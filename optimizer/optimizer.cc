@@ -417,8 +417,9 @@ AlignedBox ReferenceGridWindow(const PlanningProblem& problem, const InitialGues
 }
 
 // The default solver's stop reason, read off its result: LBFGSpp returns after the gradient
-// test, the relative cost test or the iteration limit, in that order, and says not which. At
-// the limit both tests are checked again here (the cost test cannot be, and the limit wins).
+// test, the relative cost test or the iteration limit, in that order, and says not which. The
+// gradient test is repeated here; the cost test cannot be (its history is LBFGSpp's), so at the
+// iteration limit the limit wins.
 StopReason LbfgsppStopReason(const SolverConfig& solver, int iterations, double gradient_norm) {
   if (gradient_norm <= solver.gradient_tolerance) return StopReason::kGradient;
   if (iterations >= solver.max_iterations) return StopReason::kMaxIterations;

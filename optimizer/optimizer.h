@@ -112,7 +112,8 @@ struct OptimizerConfig {
     a->Visit("penalty", &cost.penalty, PenaltyKindNames());
     a->Visit("smoothing", &cost.smoothing, Positive());
     // The reference's numerics, each its own option; written only when not the default, so that
-    // configs (and run keys) from before them are unchanged.
+    // configs (and run keys) from before them are unchanged, and always under a preset (a key set
+    // back to the default beside a preset must read back as written).
     VisitUnlessDefault(a, "sampling", &cost.sampling, SampleRule::kTrapezoid, SampleRuleNames());
     VisitUnlessDefault(a, "sample_step_s", &cost.sample_step_s, 0.1, Positive());
     VisitUnlessDefault(a, "distance", &cost.distance, DistanceSource::kMap, DistanceSourceNames());
@@ -142,9 +143,11 @@ struct OptimizerConfig {
 
  private:
   template <class Archive, class T, class... Rule>
-  static void VisitUnlessDefault(Archive* a, const char* key, T* value, const T& default_value,
-                                 const Rule&... rule) {
-    if (Archive::kReading || !(*value == default_value)) a->Visit(key, value, rule...);
+  void VisitUnlessDefault(Archive* a, const char* key, T* value, const T& default_value,
+                          const Rule&... rule) {
+    if (Archive::kReading || preset != OptimizerPreset::kDefault || !(*value == default_value)) {
+      a->Visit(key, value, rule...);
+    }
   }
 };
 

@@ -73,6 +73,7 @@ ReferenceDistanceGrid::ReferenceDistanceGrid(const MapView& source, double resol
   const Eigen::Vector3d origin = map_bounds_.min;
   map_cols_ = std::max(0, static_cast<int>(std::ceil((map_bounds_.max.x() - origin.x()) / resolution_m - 1e-9)));
   map_rows_ = std::max(0, static_cast<int>(std::ceil((map_bounds_.max.y() - origin.y()) / resolution_m - 1e-9)));
+  if (map_cols_ == 0 || map_rows_ == 0) return;
   auto cell_floor = [&](double value, double from, int count) {
     return std::clamp(static_cast<int>(std::floor((value - from) / resolution_m)), 0, count);
   };
@@ -80,7 +81,7 @@ ReferenceDistanceGrid::ReferenceDistanceGrid(const MapView& source, double resol
   first_row_ = cell_floor(window.min.y(), origin.y(), map_rows_);
   cols_ = cell_floor(window.max.x(), origin.x(), map_cols_ - 1) + 1 - first_col_;
   rows_ = cell_floor(window.max.y(), origin.y(), map_rows_ - 1) + 1 - first_row_;
-  if (map_cols_ == 0 || map_rows_ == 0 || cols_ <= 0 || rows_ <= 0) {
+  if (cols_ <= 0 || rows_ <= 0) {
     rows_ = cols_ = 0;
     return;
   }
@@ -94,7 +95,8 @@ ReferenceDistanceGrid::ReferenceDistanceGrid(const MapView& source, double resol
   }
   distance_m_ = SquaredDistanceTransform(occupied_, rows_, cols_);
   for (double& d : distance_m_) {
-    // No occupied cell at all: SciPy's transform has no nearest cell either; read as far away.
+    // No occupied cell in the window: read as far away. (SciPy's transform of a grid with no
+    // occupied cell measures to a phantom cell beyond its first row; not reproduced.)
     d = d == kInf ? kOutsideDistanceM : std::sqrt(d) * resolution_m;
   }
   gradient_x_.resize(distance_m_.size());

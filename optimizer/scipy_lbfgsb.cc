@@ -283,9 +283,10 @@ ScipyLbfgsbResult MinimizeScipyLbfgsb(const CostAndGradient& cost,
         trial_x = x + step * d;
         trial_f = cost(trial_x, trial_g);
         ++result.evaluations;
-        const double trial_slope = trial_g.allFinite() ? trial_g.dot(d) : trial_f;
-        if (search.Take(trial_f, std::isfinite(trial_f) ? trial_slope : trial_f) !=
-            MoreThuenteSearch::Outcome::kEvaluate) {
+        const double trial_slope = trial_g.allFinite()
+                                       ? trial_g.dot(d)
+                                       : std::numeric_limits<double>::quiet_NaN();
+        if (search.Take(trial_f, trial_slope) != MoreThuenteSearch::Outcome::kEvaluate) {
           accepted = true;
           break;
         }

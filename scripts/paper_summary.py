@@ -976,7 +976,10 @@ def solver_sensitivity_section(path):
                  "(scripts/solver_sensitivity.py --json)")
     verdicts = data.get("verdicts") or {}
     out = ["## Solver sensitivity of the iteration claim\n"]
-    out += [f"- {verdicts[k]['sentence']}" for k in ("sign", "size")
+    # Per solver (the table below) first; the sentences count them (no multiplicity
+    # adjustment), then name default and reference and the changes over all pairs (an older
+    # JSON has neither of the last two).
+    out += [f"- {verdicts[k]['sentence']}" for k in ("sign", "size", "key_solvers", "all_pairs")
             if isinstance(verdicts.get(k), dict) and verdicts[k].get("sentence")]
     closest = verdicts.get("closest") if isinstance(verdicts.get("closest"), dict) else {}
     if closest.get("sentence"):

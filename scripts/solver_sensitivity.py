@@ -17,7 +17,10 @@ acceptance share, stop-reason counts. Per solver, NEO, Geo and Previous
 against Baseline under that same solver: problems pair by source flight (scene, world seed, run
 seed), index and fingerprint; the change is the ratio of the paired means minus one over the
 pairs both planners' results were accepted in, with a 95% percentile cluster bootstrap interval
-that resamples source flights (the problems of one flight are correlated), not problems.
+that resamples source flights (the problems of one flight are correlated), not problems; a
+resample without a ratio (Baseline's sum zero) is left out and counted (bootstrap_dropped). The
+verdicts are per solver (NEO's interval against 0 and against the paper's change); the overall
+sentences count them, without a multiplicity adjustment.
 """
 import argparse
 import json
@@ -242,7 +245,8 @@ def paired_change(pairs, flight_index, weights, key, mask):
     """Ratio of the paired means minus one over the pairs in mask, with its cluster interval."""
     n = int(mask.sum())
     out = {"pairs": n, "planner_mean": NAN, "baseline_mean": NAN, "relative_change": NAN,
-           "ci95": [NAN, NAN]}
+           "ci95": [NAN, NAN], "bootstrap_resamples": int(weights.shape[0]),
+           "bootstrap_dropped": 0}
     if not n:
         return out
     cand = np.array([c[key] for c, _ in pairs])
@@ -254,7 +258,11 @@ def paired_change(pairs, flight_index, weights, key, mask):
                relative_change=ratio(sc.sum(), sr.sum()) - 1)
     with np.errstate(divide="ignore", invalid="ignore"):
         boot = (weights @ sc) / (weights @ sr) - 1
-    boot = boot[np.isfinite(boot)]
+    # A resample whose Baseline sum is zero has no ratio: it is left out of the percentiles and
+    # counted (bootstrap_dropped; the Markdown names comparisons with any).
+    kept = np.isfinite(boot)
+    out["bootstrap_dropped"] = int((~kept).sum())
+    boot = boot[kept]
     if boot.size:
         out["ci95"] = [float(x) for x in np.percentile(boot, [2.5, 97.5])]
     return out
@@ -423,24 +431,57 @@ def overall(labels, good, bad):
     return "does not hold" if any(x.startswith(bad) for x in labels) else "inconclusive"
 
 
+def interval_text(c):
+    """'-14.6% [-17.1%, -12.2%] (n=...)' of a paired change, or 'not measured'."""
+    if not c or not c.get("pairs"):
+        return "not measured"
+    lo, hi = c["ci95"]
+    return f"{pct(c['relative_change'])} [{pct(lo)}, {pct(hi)}] (n={c['pairs']})"
+
+
+def chance_misses(n, truth):
+    """The caveat for n unadjusted 95% intervals: `truth`, what the true change might be."""
+    return (f"no multiplicity adjustment: with {n} intervals, about {0.05 * n:.1f} may miss by "
+            f"chance even if the true change were {truth} under every solver")
+
+
+# The solvers the size verdict names on their own: this project's and the reference's.
+KEY_SOLVERS = {"default": "this project's solver",
+               "reference": "the reference implementation's optimizer preset and retry "
+                            "tolerance"}
+
+
 def verdicts(solvers):
+    """Per solver, whether NEO's 95% interval for its iteration change against Baseline lies
+    below 0 (sign) and contains the paper's value (size); the per-solver verdicts are primary,
+    the overall sentences count them (no multiplicity adjustment)."""
     measured = [(e["solver"], neo_iterations(e)) for e in solvers if neo_iterations(e)]
     missing = [e["solver"] for e in solvers if not neo_iterations(e)]
     not_measured = f" Not measured: {names(missing)}." if missing else ""
     paper = PAPER_NEO_ITERATION_CHANGE
+    n = len(measured)
+
+    def under(labels, test):
+        hit = [s for s in labels if test(labels[s])]
+        return f"{len(hit)} of {n} solvers" + (f" ({names(hit)})" if hit else "")
 
     sign = {}
     for s, (rc, lo, hi) in measured:
         sign[s] = "fewer" if hi < 0 else ("more" if lo > 0 else "inconclusive")
     sign_verdict = overall(list(sign.values()), "fewer", "more")
     negative = [s for s, (rc, _, _) in measured if rc < 0]
-    sign_sentence = (
-        f"Sign of NEO's iteration change against Baseline (negative: fewer iterations): "
-        f"**{sign_verdict}** across the {len(measured)} measured solvers. 95% interval below 0 "
-        f"under {names([s for s in sign if sign[s] == 'fewer'])}; above 0 under "
-        f"{names([s for s in sign if sign[s] == 'more'])}; containing 0 under "
-        f"{names([s for s in sign if sign[s] == 'inconclusive'])}. The point estimate is "
-        f"negative under {len(negative)} of {len(measured)}.{not_measured}")
+    head = "Sign of NEO's iteration change against Baseline (negative: fewer iterations): "
+    if sign_verdict == "holds":
+        sign_sentence = (f"{head}**holds under all {n}** measured solvers: NEO's 95% interval "
+                         "lies below 0 under each (per solver: the table below).")
+    else:
+        sign_sentence = (
+            f"{head}NEO's 95% interval lies below 0 under "
+            f"{under(sign, lambda x: x == 'fewer')}; above 0 (more iterations) under "
+            f"{under(sign, lambda x: x == 'more')}; it contains 0 under "
+            f"{under(sign, lambda x: x == 'inconclusive')} ({chance_misses(n, 'negative')}; "
+            "per solver: the table below).")
+    sign_sentence += f" The point estimate is negative under {len(negative)} of {n}.{not_measured}"
 
     size = {}
     for s, (rc, lo, hi) in measured:
@@ -450,22 +491,61 @@ def verdicts(solvers):
             size[s] = "does not hold (smaller reduction)"
         else:
             size[s] = "holds" if hi < 0 else "inconclusive"
-    size_verdict = overall(list(size.values()), "holds", "does not hold")
+    counts = {"measured": n,
+              "holds": sum(1 for x in size.values() if x == "holds"),
+              "smaller_reduction": sum(1 for x in size.values() if "smaller" in x),
+              "larger_reduction": sum(1 for x in size.values() if "larger" in x),
+              "inconclusive": sum(1 for x in size.values() if x == "inconclusive")}
+    outside = counts["smaller_reduction"] + counts["larger_reduction"]
     size_sentence = (
-        f"Size: the paper's NEO iteration change of {pct(paper)} (Table planning_results) "
-        f"**{size_verdict}** across the measured solvers. Inside NEO's 95% interval (which "
-        f"excludes 0) under {names([s for s in size if size[s] == 'holds'])}; the interval "
-        f"lies above it (a smaller reduction) under "
-        f"{names([s for s in size if 'smaller' in size[s]])}; below it (a larger reduction) "
-        f"under {names([s for s in size if 'larger' in size[s]])}; it contains both the "
-        f"paper's value and 0 under {names([s for s in size if size[s] == 'inconclusive'])}."
-        f"{not_measured}")
+        f"Size: the paper's NEO iteration change of {pct(paper)} (Table planning_results) lies "
+        f"inside NEO's 95% interval (which excludes 0) under "
+        f"{under(size, lambda x: x == 'holds')}; outside it under {outside} of {n}: the interval "
+        f"lies above it (a smaller reduction) under {under(size, lambda x: 'smaller' in x)}, "
+        f"below it (a larger reduction) under {under(size, lambda x: 'larger' in x)}; it "
+        f"contains both the paper's value and 0 under "
+        f"{under(size, lambda x: x == 'inconclusive')} ({chance_misses(n, pct(paper))}; per "
+        f"solver: the table below).{not_measured}")
+
+    by_name = {e["solver"]: e for e in solvers}
+    key, parts = {}, []
+    for s in KEY_SOLVERS:
+        e = by_name.get(s)
+        c = (e["vs_baseline"]["NEO"].get("iterations") if e else None) or {}
+        if s not in size:
+            key[s] = {"change": None, "size": "not measured"}
+            parts.append(f"not measured under {s}")
+            continue
+        rc, lo, hi = neo_iterations(e)
+        inside = lo <= paper <= hi
+        key[s] = {"relative_change": rc, "ci95": [lo, hi], "pairs": c["pairs"],
+                  "contains_paper": inside, "size": size[s]}
+        parts.append(f"{interval_text(c)} under {s} ({KEY_SOLVERS[s]}), whose interval "
+                     + ("contains" if inside else "excludes") + f" {pct(paper)}"
+                     + ("" if inside else
+                        f" (a {'smaller' if lo > paper else 'larger'} reduction)"))
+    key_sentence = ("Default and reference solvers: NEO's iteration change against Baseline is "
+                    + "; and ".join(parts) + ".")
+
+    all_pairs, parts = {}, []
+    for s in KEY_SOLVERS:
+        vs = (by_name[s]["vs_baseline"]["NEO"] if s in by_name else {})
+        accepted, everything = vs.get("iterations"), vs.get("iterations_all_pairs")
+        all_pairs[s] = {"accepted_pairs": accepted, "all_pairs": everything}
+        parts.append(f"{interval_text(everything)} under {s} (accepted pairs: "
+                     f"{interval_text(accepted)})")
+    all_pairs_sentence = (
+        "The changes above pair only the problems both planners' results were accepted in, which "
+        "conditions on the outcome; over all pairs, accepted or not (`<metric>_all_pairs` in "
+        "the JSON), NEO's iteration change is " + " and ".join(parts) + ".")
 
     closest, closest_sentence = closest_verdict(solvers)
     return {
         "sign": {"verdict": sign_verdict, "per_solver": sign, "sentence": sign_sentence},
-        "size": {"verdict": size_verdict, "paper_change": paper, "per_solver": size,
+        "size": {"paper_change": paper, "per_solver": size, "counts": counts,
                  "sentence": size_sentence},
+        "key_solvers": dict(key, sentence=key_sentence),
+        "all_pairs": dict(all_pairs, sentence=all_pairs_sentence),
         "closest": dict(closest, paper_range=list(PAPER_BASELINE_ITERATIONS),
                         sentence=closest_sentence),
         "not_measured": missing,
@@ -628,7 +708,19 @@ def markdown(result):
            f"Generated by `scripts/solver_sensitivity.py` from {', '.join(result['sources'])}; "
            "do not edit by hand.\n", coverage_sentence(result["coverage"]) + "\n",
            "## Verdicts\n", "- " + v["sign"]["sentence"], "- " + v["size"]["sentence"],
-           "- " + v["closest"]["sentence"] + "\n", PER_SOLVE_DEFINITION + "\n"]
+           "- " + v["key_solvers"]["sentence"], "- " + v["all_pairs"]["sentence"],
+           "- " + v["closest"]["sentence"] + "\n"]
+    paper = pct(PAPER_NEO_ITERATION_CHANGE)
+    out.append(f"Per solver (the primary verdicts; sign: NEO's 95% interval below 0, \"fewer\", "
+               f"or above, \"more\"; size: whether it contains the paper's {paper}, which "
+               "\"holds\" only where it also excludes 0):\n")
+    out.append(table(["solver", "NEO iterations vs Baseline [95% CI]", "sign",
+                      f"paper's {paper}"],
+                     [[e["solver"], change_cell(e["vs_baseline"]["NEO"].get("iterations")),
+                       v["sign"]["per_solver"].get(e["solver"], "not measured"),
+                       v["size"]["per_solver"].get(e["solver"], "not measured")]
+                      for e in solvers]))
+    out.append(PER_SOLVE_DEFINITION + "\n")
     if result["errors"]:
         out.append(f"Runs that threw, left out ({len(result['errors'])}): " + "; ".join(
             f"{e['planner']} ({e['key']}): {e['error'][:120]}" for e in result["errors"]) + "\n")
@@ -640,6 +732,15 @@ def markdown(result):
         out.append("Problems without a partner of the same flight, index and fingerprint (vs "
                    "Baseline; a source flight that differed between runs?): "
                    + ", ".join(unpaired) + ".\n")
+    dropped = [f"{c}|{e['solver']} {words}{' (all pairs)' if every else ''} "
+               f"{x['bootstrap_dropped']} of {x['bootstrap_resamples']}"
+               for e in solvers for c in CANDIDATES for metric, words in METRICS
+               for every in (False, True)
+               for x in [e["vs_baseline"][c].get(metric + ("_all_pairs" if every else ""))]
+               if x and x.get("bootstrap_dropped")]
+    if dropped:
+        out.append("Bootstrap resamples left out of an interval because Baseline's sum in them "
+                   "is zero (no ratio): " + ", ".join(dropped) + ".\n")
     out.append("## Mean iterations per problem / per solve (all problems), acceptance share\n")
     out.append(table(["solver"] + PLANNER_NAMES, [
         [e["solver"]] + [f"{num(e['planners'][p].get('iterations_mean'))} / "
@@ -804,7 +905,7 @@ def main():
         figure(result, args.figure)
     if not (args.json or args.md or args.figure):
         sys.stdout.write(text)
-    for name in ("sign", "size", "closest"):
+    for name in ("sign", "size", "key_solvers", "all_pairs", "closest"):
         print(result["verdicts"][name]["sentence"].replace("**", ""), file=sys.stderr)
 
 

@@ -4,6 +4,7 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <chrono>
 #include <deque>
 #include <functional>
 #include <future>
@@ -124,8 +125,8 @@ class SourceFlightCache {
         if (k == key) flown_or_flying = future;
       }
       if (!flown_or_flying.valid()) {
+        EvictFlown();
         entries_.emplace_back(key, promise.get_future().share());
-        if (entries_.size() > kCapacity) entries_.pop_front();
       }
     }
     if (flown_or_flying.valid()) return flown_or_flying.get();
@@ -134,12 +135,30 @@ class SourceFlightCache {
       promise.set_value(entry);
       return entry;
     } catch (...) {
+      // The runs waiting on it get the same error; later ones fly again.
       promise.set_exception(std::current_exception());
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+        if (it->first == key) {
+          entries_.erase(it);
+          break;
+        }
+      }
       throw;
     }
   }
 
  private:
+  // Drops the oldest flown cells beyond kCapacity; a cell still being flown stays (a sweep with
+  // more jobs than that holds more).
+  void EvictFlown() {
+    for (auto it = entries_.begin(); entries_.size() >= kCapacity && it != entries_.end();) {
+      const bool flown =
+          it->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+      it = flown ? entries_.erase(it) : std::next(it);
+    }
+  }
+
   static constexpr size_t kCapacity = 4;
   std::mutex mutex_;
   std::deque<std::pair<std::string, std::shared_future<std::shared_ptr<const Entry>>>> entries_;

@@ -44,6 +44,13 @@ TEST(OptimizerConfigJsonTest, TheReferencePresetSetsEachPartAndKeysBesideItOverr
   EXPECT_EQ(resolved.at("preset"), "reference");
   EXPECT_EQ(resolved.at("memory"), 7);
   EXPECT_EQ(ToJson(OptimizerConfigFromJson(JsonObjectReader(resolved, "r"), {})), resolved);
+  // A key set back to its default beside a preset is written, and reads back as written.
+  auto minus_one = nlohmann::json::parse(R"({"preset": "reference", "algorithm": "lbfgspp"})");
+  const OptimizerConfig m = OptimizerConfigFromJson(JsonObjectReader(minus_one, "m.json"), {});
+  EXPECT_EQ(m.solver.algorithm, SolverAlgorithm::kLbfgspp);
+  EXPECT_EQ(ToJson(m).at("algorithm"), "lbfgspp");
+  EXPECT_EQ(OptimizerConfigFromJson(JsonObjectReader(ToJson(m), "r"), {}).solver.algorithm,
+            SolverAlgorithm::kLbfgspp);
   // A preset read on top of another config replaces its fields; "default" restores them.
   auto back = nlohmann::json::parse(R"({"preset": "default"})");
   const OptimizerConfig d = OptimizerConfigFromJson(JsonObjectReader(back, "q.json"), c);

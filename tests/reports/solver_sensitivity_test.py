@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """Tests scripts/solver_sensitivity.py on synthetic solves records with known numbers: means and
-paired changes, stop-reason shares, the verdicts, iterations per solve (the reference's
-average_iter_num: per flight, iterations over attempts, then the mean over flights), that the
-bootstrap resamples source flights (not problems), and that bad input is an error naming its
-file.
+paired changes, stop-reason shares, the per-solver verdicts and the sentences counting them,
+the bootstrap resamples dropped for want of a ratio, the all-pairs changes, iterations per solve
+(the reference's average_iter_num: per flight, iterations over attempts, then the mean over
+flights), that the bootstrap resamples source flights (not problems), and that bad input is an
+error naming its file.
 
   solver_sensitivity_test.py [--source REPO] [--work DIR]
 """
 import argparse
+import importlib.util
 import json
 import math
 import os
@@ -155,6 +157,32 @@ def check_main(script, work):
     check(v["sign"]["verdict"] == "does not hold", f"main: sign verdict {v['sign']['verdict']}")
     check(v["size"]["per_solver"]["default"] == "holds" and
           "smaller" in v["size"]["per_solver"]["tol-1e-2"], f"main: size {v['size']}")
+    check("verdict" not in v["size"] and v["size"]["counts"] == {
+        "measured": 2, "holds": 1, "smaller_reduction": 1, "larger_reduction": 0,
+        "inconclusive": 0}, f"main: size counts {v['size']}")
+    for text in ("lies below 0 under 1 of 2 solvers (default)", "above 0 (more iterations) "
+                 "under 1 of 2 solvers (tol-1e-2)", "no multiplicity adjustment: with 2 "
+                 "intervals, about 0.1 may miss"):
+        check(text in v["sign"]["sentence"], f"main: the sign sentence lacks {text!r}: "
+              f"{v['sign']['sentence']}")
+    for text in ("-20.0% (Table planning_results) lies inside NEO's 95% interval (which "
+                 "excludes 0) under 1 of 2 solvers (default); outside it under 1 of 2",
+                 "a smaller reduction) under 1 of 2 solvers (tol-1e-2)",
+                 "even if the true change were -20.0% under every solver"):
+        check(text in v["size"]["sentence"], f"main: the size sentence lacks {text!r}: "
+              f"{v['size']['sentence']}")
+    key = v["key_solvers"]
+    check(key["default"]["contains_paper"] is True and
+          close(key["default"]["relative_change"], -0.1875) and
+          key["default"]["ci95"] == neo["ci95"] and key["reference"]["size"] == "not measured",
+          f"main: key solvers {key}")
+    check(f"-18.8% [{100 * lo:+.1f}%, {100 * hi:+.1f}%] (n=12) under default" in key["sentence"]
+          and "whose interval contains -20.0%" in key["sentence"] and
+          "not measured under reference" in key["sentence"], f"main: {key['sentence']}")
+    check(all(x["bootstrap_dropped"] == 0 and x["bootstrap_resamples"] == 2000
+              for e in result["solvers"] for c in e["vs_baseline"].values()
+              for x in c.values() if isinstance(x, dict) and "bootstrap_dropped" in x)
+          and "bootstrap_dropped" in neo, "main: resamples dropped where none should be")
     check(v["closest"]["solvers"] == ["tol-1e-2"] and close(v["closest"]["value"], 12.0) and
           close(v["closest"]["distance"], 0.5), f"main: closest {v['closest']}")
     check("reference" in v["not_measured"], "main: unmeasured solvers not listed")
@@ -172,9 +200,12 @@ def check_main(script, work):
           "main: one attempt a problem, so iterations per solve = per problem")
     for text in ("## Verdicts", "Baseline iterations per solve / per problem, per scene",
                  "Stop reasons", "-18.8% [", "flight.retry = \"paper\"", "It covers 2 scenes x "
-                 "2 world seeds of the planning study's 9 x 20", "does not hold", "9.8-11.5",
-                 "average_iter_num"):
+                 "2 world seeds of the planning study's 9 x 20", "9.8-11.5",
+                 "average_iter_num", "| default | -18.8% [", "(n=12) | fewer | holds |",
+                 "(n=12) | more | does not hold (smaller reduction) |",
+                 "Default and reference solvers:", "conditions on the outcome"):
         check(text in md, f"main: the Markdown lacks {text!r}")
+    check("left out of an interval" not in md, "main: the Markdown names dropped resamples")
     check(os.path.getsize(out["png"]) > 1000, "main: no figure")
 
     again = os.path.join(work, "reports", "again.json")
@@ -273,6 +304,65 @@ def check_clusters(script, work):
           f"clusters: interval {neo['ci95']}, expected [-0.5, 0.0]")
 
 
+def check_dropped(script, work):
+    """Flight poles/1: Baseline solves its 2 problems in 0 iterations, NEO in 4; poles/2: 10
+    against 8 (both accepted) and 10 against 20 (NEO's not accepted). A resample drawing poles/1
+    twice has a Baseline sum of 0: no ratio, dropped and counted. Accepted pairs: 16 / 10 - 1 =
+    +60%, its interval [-20%, +60%] (poles/2 alone: 8 / 10 - 1; both: 16 / 10 - 1); all pairs:
+    36 / 20 - 1 = +80%."""
+    sweep = os.path.join(work, "dropped")
+    records = [
+        record("Baseline|default", "poles", 1, [problem(i, 0.0, attempts=0, stop=None)
+                                                for i in range(2)]),
+        record("NEO|default", "poles", 1, [problem(i, 4.0) for i in range(2)]),
+        record("Baseline|default", "poles", 2, [problem(0, 10.0), problem(1, 10.0)]),
+        record("NEO|default", "poles", 2, [problem(0, 8.0), problem(1, 20.0, accepted=False)])]
+    write_sweep(sweep, records)
+    path, md = (os.path.join(work, "reports", "dropped." + k) for k in ("json", "md"))
+    r = run(script, sweep, "--json", path, "--md", md)
+    check(r.returncode == 0, f"dropped: exited {r.returncode}: {r.stderr[-1500:]}")
+    if r.returncode != 0:
+        return
+    # The resamples that draw poles/1 (flight 0 in sorted order) twice, from the script's own
+    # seeded weights.
+    spec = importlib.util.spec_from_file_location("solver_sensitivity", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    weights = module.bootstrap_weights([0, 1], 2000, 28, "default|NEO")
+    expected = int((weights[:, 0] == 2).sum())
+    check(300 < expected < 700, f"dropped: {expected} of 2000 resamples draw poles/1 twice")
+    with open(path) as f:
+        result = json.load(f)
+    neo = solver(result, "default")["vs_baseline"]["NEO"]
+    it, every = neo["iterations"], neo["iterations_all_pairs"]
+    check(close(it["relative_change"], 0.6) and it["pairs"] == 3 and
+          close(it["ci95"][0], -0.2) and close(it["ci95"][1], 0.6), f"dropped: accepted {it}")
+    check(close(every["relative_change"], 0.8) and every["pairs"] == 4, f"dropped: all {every}")
+    for name in ("iterations", "iterations_all_pairs", "evaluations", "evaluations_all_pairs"):
+        check(neo[name]["bootstrap_dropped"] == expected and
+              neo[name]["bootstrap_resamples"] == 2000,
+              f"dropped: {name} dropped {neo[name]['bootstrap_dropped']}, expected {expected}")
+    check(neo["cost"]["bootstrap_dropped"] == 0, "dropped: cost (Baseline's is 40) dropped some")
+    v = result["verdicts"]
+    check(v["sign"]["per_solver"] == {"default": "inconclusive"} and
+          v["size"]["per_solver"] == {"default": "does not hold (smaller reduction)"},
+          f"dropped: verdicts {v['sign']['per_solver']} {v['size']['per_solver']}")
+    check(v["key_solvers"]["default"]["contains_paper"] is False and
+          "whose interval excludes -20.0% (a smaller reduction)" in v["key_solvers"]["sentence"],
+          f"dropped: {v['key_solvers']}")
+    a = v["all_pairs"]
+    check(close(a["default"]["all_pairs"]["relative_change"], 0.8) and
+          close(a["default"]["accepted_pairs"]["relative_change"], 0.6) and
+          "+80.0% [" in a["sentence"] and "(n=4) under default (accepted pairs: +60.0% "
+          "[-20.0%, +60.0%] (n=3))" in a["sentence"], f"dropped: all pairs {a}")
+    with open(md) as f:
+        text = f.read()
+    for needle in (f"NEO|default iterations {expected} of 2000",
+                   f"NEO|default iterations (all pairs) {expected} of 2000", a["sentence"]):
+        check(needle in text, f"dropped: the Markdown lacks {needle!r}")
+    check("NEO|default final cost" not in text, "dropped: the Markdown names cost's 0 dropped")
+
+
 def check_unpaired(script, work):
     """A problem whose fingerprint differs from Baseline's at the same index pairs with nothing."""
     sweep = os.path.join(work, "unpaired")
@@ -344,6 +434,7 @@ def main():
         check_main(script, work)
         check_per_solve(script, work)
         check_clusters(script, work)
+        check_dropped(script, work)
         check_unpaired(script, work)
         check_errors(script, work)
     finally:
@@ -353,7 +444,7 @@ def main():
         print("\n".join(f"FAILED: {m}" for m in FAILURES))
         sys.exit(1)
     print("solver_sensitivity: means, iterations per solve, paired changes, cluster intervals, "
-          "stop reasons, verdicts and input errors as expected")
+          "dropped resamples, stop reasons, verdicts and input errors as expected")
 
 
 if __name__ == "__main__":
