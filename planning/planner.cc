@@ -73,13 +73,6 @@ int PlanResult::Evaluations() const {
   return n;
 }
 
-RetryPolicy ReferenceRetryPolicy() {
-  RetryPolicy policy;
-  policy.enabled = true;
-  policy.collision_cost_tol = 5;
-  return policy;
-}
-
 InitialGuess PerturbedUniformGuess(const Observation& obs, double sigma_m, int attempt) {
   InitialGuess guess = UniformGuess(obs);
   std::mt19937_64 rng(

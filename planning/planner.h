@@ -34,7 +34,13 @@ struct RetryPolicy {
 // The protocol as the reference's simulation runs used it: launch/config/planner_config.yaml,
 // which planner.launch loads into the planner node, sets collision_cost_tol 5; 10 is only the
 // nodes' and expert_planner.py's fallback default (this project's "paper" mode).
-RetryPolicy ReferenceRetryPolicy();
+// Inline: the config readers (and the flight-config fuzzer, which links no planner) use it.
+inline RetryPolicy ReferenceRetryPolicy() {
+  RetryPolicy policy;
+  policy.enabled = true;
+  policy.collision_cost_tol = 5;
+  return policy;
+}
 
 // What each solve of a replan did.
 struct AttemptStats {
