@@ -620,10 +620,7 @@ def num(x, digits=2):
 
 
 def change_cell(c):
-    if not c or not c.get("pairs"):
-        return "-"
-    lo, hi = c["ci95"]
-    return f"{pct(c['relative_change'])} [{pct(lo)}, {pct(hi)}] (n={c['pairs']})"
+    return interval_text(c) if c and c.get("pairs") else "-"
 
 
 def baseline_cell(b, scene):

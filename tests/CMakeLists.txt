@@ -13,6 +13,15 @@ function(warmstart_add_test name source)
   endif()
 endfunction()
 
+# The Python the script tests run in: Debian's (its python3-pandas, -scipy, -matplotlib; a python3
+# earlier on PATH, e.g. a pyenv one, may lack them).
+if(EXISTS /usr/bin/python3)
+  set(WARMSTART_TEST_PYTHON /usr/bin/python3)
+else()
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  set(WARMSTART_TEST_PYTHON ${Python3_EXECUTABLE})
+endif()
+
 foreach(module common mapping optimizer planning worlds sensors initializers learning sim reports sweep stress expert_data apps exports)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -1,18 +1,12 @@
 # The export formats of `warmstart report` end to end, in Debian's Python (python3-pandas: a
 # python3 earlier on PATH, e.g. a pyenv one, may lack it).
-if(EXISTS /usr/bin/python3)
-  set(exports_python /usr/bin/python3)
-else()
-  find_package(Python3 COMPONENTS Interpreter REQUIRED)
-  set(exports_python ${Python3_EXECUTABLE})
-endif()
 add_test(NAME exports.end_to_end
-         COMMAND ${exports_python} ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.py
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/exports_test.py
                  --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/exports-work)
 # The HTML report in headless Chromium (skipped, saying why, when no browser can start).
 add_test(NAME exports.html_in_chromium
-         COMMAND ${exports_python} ${CMAKE_CURRENT_SOURCE_DIR}/html_report_test.py
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/html_report_test.py
                  --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/html-work)
 set_tests_properties(exports.html_in_chromium PROPERTIES SKIP_RETURN_CODE 77)

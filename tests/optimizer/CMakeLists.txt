@@ -11,12 +11,6 @@ warmstart_add_test(reference_grid_test reference_grid_test.cc LIBS ${optimizer_t
 # a ctypes entry point to the cost, driven by Debian's python3-scipy.
 add_library(warmstart_scipy_bridge SHARED scipy_bridge.cc)
 target_link_libraries(warmstart_scipy_bridge PRIVATE warmstart_builtin_initializers warmstart_sim)
-if(EXISTS /usr/bin/python3)
-  set(scipy_python /usr/bin/python3)
-else()
-  find_package(Python3 COMPONENTS Interpreter REQUIRED)
-  set(scipy_python ${Python3_EXECUTABLE})
-endif()
 add_test(NAME optimizer.reference_matches_scipy
-         COMMAND ${scipy_python} ${CMAKE_CURRENT_SOURCE_DIR}/scipy_reference_test.py
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scipy_reference_test.py
                  --bridge $<TARGET_FILE:warmstart_scipy_bridge>)

@@ -6,13 +6,7 @@ warmstart_add_test(runs_csv_test runs_csv_test.cc LIBS warmstart_reports)
 
 # scripts/solver_sensitivity.py (the solver-sensitivity study's tables) on synthetic sweeps with
 # known answers, in Debian's Python (numpy, matplotlib).
-if(EXISTS /usr/bin/python3)
-  set(reports_python /usr/bin/python3)
-else()
-  find_package(Python3 COMPONENTS Interpreter REQUIRED)
-  set(reports_python ${Python3_EXECUTABLE})
-endif()
 add_test(NAME reports.solver_sensitivity
-         COMMAND ${reports_python} ${CMAKE_CURRENT_SOURCE_DIR}/solver_sensitivity_test.py
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solver_sensitivity_test.py
                  --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/solver-sensitivity-work)
