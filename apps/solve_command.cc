@@ -71,15 +71,11 @@ struct SolveOptions {
 // The retry protocol of a solve: --retry, else the problem file's "retry", else off.
 RetryPolicy RetryOf(const SolveOptions& opt, const worlds::ProblemFile& problem) {
   RetryPolicy retry;
-  if (!opt.retry.empty()) {
-    const nlohmann::json given = {{"retry", opt.retry}};
-    JsonObjectReader reader(given, "--retry", "");
-    sim::ReadRetry(&reader, &retry);
-  } else if (!problem.retry.is_null()) {
-    const nlohmann::json given = {{"retry", problem.retry}};
-    JsonObjectReader reader(given, problem.source, "");
-    sim::ReadRetry(&reader, &retry);
-  }
+  const bool from_flag = !opt.retry.empty();
+  if (!from_flag && problem.retry.is_null()) return retry;
+  const nlohmann::json given = {{"retry", from_flag ? nlohmann::json(opt.retry) : problem.retry}};
+  JsonObjectReader reader(given, from_flag ? "--retry" : problem.source, "");
+  sim::ReadRetry(&reader, &retry);
   return retry;
 }
 

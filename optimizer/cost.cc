@@ -1,5 +1,6 @@
 #include "optimizer/cost.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "common/trajectory.h"
@@ -170,7 +171,7 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
   const double a_max_sq = config_.max_acceleration_mps2 * config_.max_acceleration_mps2;
   const auto& coefficients = minco.coefficients();
 
-  for (int i = 0; i < m; ++i) {
+  auto plan_of = [&](int i) {
     PieceSampling plan;
     plan.duration = minco.durations_s()(i);
     plan.trapezoid = trapezoid;
@@ -183,9 +184,20 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
       plan.count = plan.intervals;
       plan.step = config_.sample_step_s;
     }
+    return plan;
+  };
+  // One set of buffers for the whole evaluation, large enough for every piece (fixed_step: the
+  // most samples any piece has; its fractions go unused).
+  int buffer_intervals = config_.samples_per_piece;
+  if (!trapezoid) {
+    buffer_intervals = 1;
+    for (int i = 0; i < m; ++i) buffer_intervals = std::max(buffer_intervals, plan_of(i).count);
+  }
+  SampleBuffers<kDim>& buffers = SampleBuffers<kDim>::ForThread(buffer_intervals);
+
+  for (int i = 0; i < m; ++i) {
+    PieceSampling plan = plan_of(i);
     if (plan.count == 0) continue;
-    SampleBuffers<kDim>& buffers =
-        SampleBuffers<kDim>::ForThread(trapezoid ? plan.intervals : std::max(plan.count, 1));
     plan.fractions = &buffers.fractions;
     const Eigen::Matrix<double, 6, kDim> piece = coefficients.middleRows(6 * i, 6);
     // The states at the piece's samples, then the map's distances there in one query.

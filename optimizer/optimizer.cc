@@ -342,21 +342,8 @@ int RunConfiguredLbfgs(const SolverConfig& solver, Objective& objective, Eigen::
                         ScaledFirstStep<LBFGSpp::LineSearchNocedalWright>::Search>(solver,
                                                                                   objective, x, fx);
   }
-  switch (solver.line_search) {
-    case LineSearchKind::kBacktrackingArmijo:
-      return RunLbfgs<LBFGSpp::LineSearchBacktracking>(
-          solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_ARMIJO, objective, x, fx);
-    case LineSearchKind::kBacktrackingWolfe:
-      return RunLbfgs<LBFGSpp::LineSearchBacktracking>(
-          solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE, objective, x, fx);
-    case LineSearchKind::kBracketing:
-      return RunLbfgs<LBFGSpp::LineSearchBracketing>(
-          solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_WOLFE, objective, x, fx);
-    case LineSearchKind::kNocedalWright:
-      return RunLbfgs<LBFGSpp::LineSearchNocedalWright>(
-          solver, LBFGSpp::LBFGS_LINESEARCH_BACKTRACKING_STRONG_WOLFE, objective, x, fx);
-  }
-  return 0;
+  return RunLbfgsWith<LBFGSpp::LineSearchBracketing, LBFGSpp::LineSearchBacktracking,
+                      LBFGSpp::LineSearchNocedalWright>(solver, objective, x, fx);
 }
 
 // Checks shape and finiteness; moves durations strictly inside the time bounds (when they are
@@ -416,6 +403,16 @@ AlignedBox ReferenceGridWindow(const PlanningProblem& problem, const InitialGues
   return box;
 }
 
+// Under `distance: reference_grid`, builds the grid the solve of `guess` reads into *grid and
+// points problem->map at it; otherwise leaves both alone.
+void UseReferenceGrid(const OptimizerConfig& config, const InitialGuess& guess,
+                      PlanningProblem* problem, std::optional<ReferenceDistanceGrid>* grid) {
+  if (config.cost.distance != DistanceSource::kReferenceGrid || problem->map == nullptr) return;
+  grid->emplace(*problem->map, config.cost.distance_grid_resolution_m,
+                problem->start.position.z(), ReferenceGridWindow(*problem, guess));
+  problem->map = &**grid;
+}
+
 // The default solver's stop reason, read off its result: LBFGSpp returns after the gradient
 // test, the relative cost test or the iteration limit, in that order, and says not which. The
 // gradient test is repeated here; the cost test cannot be (its history is LBFGSpp's), so at the
@@ -454,11 +451,7 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
 
   PlanningProblem problem = problem_in;
   std::optional<ReferenceDistanceGrid> grid;
-  if (config_.cost.distance == DistanceSource::kReferenceGrid && problem.map != nullptr) {
-    grid.emplace(*problem.map, config_.cost.distance_grid_resolution_m,
-                 problem.start.position.z(), ReferenceGridWindow(problem, guess));
-    problem.map = &*grid;
-  }
+  UseReferenceGrid(config_, guess, &problem, &grid);
 
   Objective objective(problem, config_, guess.durations_s);
   Eigen::VectorXd x = objective.Pack(guess);
@@ -469,7 +462,6 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
   }
 
   double fx = 0;
-  bool scipy_says_max_iterations = false;
   if (config_.solver.algorithm == SolverAlgorithm::kScipyLbfgsb) {
     ScipyLbfgsbSettings settings;
     settings.memory = config_.solver.memory;
@@ -487,8 +479,8 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
     stats.stop_reason = run.reason;
     stats.message = run.message;
     stats.status = run.reason == StopReason::kLineSearchFailed ? SolveStatus::kLineSearchFailed
+                   : run.reason == StopReason::kMaxIterations  ? SolveStatus::kMaxIterations
                                                                : SolveStatus::kConverged;
-    scipy_says_max_iterations = run.reason == StopReason::kMaxIterations;
     if (run.reason == StopReason::kNonFinite) {
       return fail(SolveStatus::kNonFiniteCost, StopReason::kNonFinite, run.message);
     }
@@ -522,9 +514,8 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
     return fail(SolveStatus::kNonFiniteCost, StopReason::kNonFinite,
                 "the final cost or its gradient is non-finite");
   }
-  if (config_.solver.algorithm == SolverAlgorithm::kScipyLbfgsb) {
-    if (scipy_says_max_iterations) stats.status = SolveStatus::kMaxIterations;
-  } else if (stats.status == SolveStatus::kConverged) {
+  if (config_.solver.algorithm == SolverAlgorithm::kLbfgspp &&
+      stats.status == SolveStatus::kConverged) {
     stats.stop_reason = LbfgsppStopReason(config_.solver, stats.iterations, grad.norm());
     if (stats.stop_reason == StopReason::kMaxIterations) stats.status = SolveStatus::kMaxIterations;
   }
@@ -566,11 +557,7 @@ CostTerms MincoOptimizer::Evaluate(const PlanningProblem& problem,
   }
   PlanningProblem problem_with_grid = problem;
   std::optional<ReferenceDistanceGrid> grid;
-  if (config_.cost.distance == DistanceSource::kReferenceGrid && problem.map != nullptr) {
-    grid.emplace(*problem.map, config_.cost.distance_grid_resolution_m,
-                 problem.start.position.z(), ReferenceGridWindow(problem, guess));
-    problem_with_grid.map = &*grid;
-  }
+  UseReferenceGrid(config_, guess, &problem_with_grid, &grid);
   Objective objective(problem_with_grid, config_, guess.durations_s);
   return objective.EvaluateAt(objective.Pack(guess), nullptr);
 }
@@ -592,11 +579,7 @@ PackedObjective::PackedObjective(const OptimizerConfig& config, const PlanningPr
   int clamped = 0;
   const std::string invalid = PrepareGuess(problem, config, &guess, &clamped);
   if (!invalid.empty()) throw std::invalid_argument(invalid);
-  if (config.cost.distance == DistanceSource::kReferenceGrid && problem.map != nullptr) {
-    impl_->grid.emplace(*problem.map, config.cost.distance_grid_resolution_m,
-                        problem.start.position.z(), ReferenceGridWindow(problem, guess));
-    impl_->problem.map = &*impl_->grid;
-  }
+  UseReferenceGrid(config, guess, &impl_->problem, &impl_->grid);
   impl_->objective.emplace(impl_->problem, impl_->config, guess.durations_s);
   impl_->x0 = impl_->objective->Pack(guess);
 }

@@ -55,6 +55,10 @@ void ApplyOptimizerSettings(const optimizer::OptimizerConfig& config, Observatio
   obs->max_piece_duration_s = config.time_map.max_s;
 }
 
+std::string PlanResult::KeptStopReason() const {
+  return attempts.empty() ? std::string() : attempts[kept_attempt].stop_reason;
+}
+
 int PlanResult::Iterations() const {
   int n = 0;
   for (const auto& a : attempts) n += a.iterations;

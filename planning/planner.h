@@ -73,6 +73,9 @@ struct PlanResult {
   int Iterations() const;
   int TotalIterations() const;
   int Evaluations() const;
+  // The kept attempt's stop reason (its chosen candidate's, else its first's); "" when nothing
+  // was optimized.
+  std::string KeptStopReason() const;
 };
 
 class Planner {

@@ -3,6 +3,7 @@
 // Number formatting shared by the report tables (text and JSON).
 
 #include <cmath>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -18,6 +19,17 @@ inline std::string Fixed(double value, int digits) {
   out.precision(digits);
   out << value;
   return out.str();
+}
+
+// Counts with their shares of `total`, in the order of the keys: "gradient 40 (77%),
+// relative_cost 12 (23%)".
+inline std::string CountsWithShares(const std::map<std::string, int>& counts, int total) {
+  std::string text;
+  for (const auto& [name, n] : counts) {
+    if (!text.empty()) text += ", ";
+    text += name + " " + std::to_string(n) + " (" + Fixed(100.0 * n / total, 0) + "%)";
+  }
+  return text;
 }
 
 // A relative change as a signed percentage with one decimal ("+12.5%"); "-" when not finite.

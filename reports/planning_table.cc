@@ -300,22 +300,16 @@ void WriteSummaryRows(const PlanningTable& table, const std::string& scene, std:
   }
 }
 
-// "gradient 40, relative_cost 12, ..." in the order of the names, with each one's share.
-std::string StopReasonsText(const std::map<std::string, int>& counts) {
-  int total = 0;
-  for (const auto& [reason, n] : counts) total += n;
-  std::string text;
-  for (const auto& [reason, n] : counts) {
-    if (!text.empty()) text += ", ";
-    text += reason + " " + std::to_string(n) + " (" + Fixed(100.0 * n / total, 0) + "%)";
-  }
-  return text;
-}
-
+// "gradient 40 (77%), relative_cost 12 (23%)": shares of the cell's replans with a reason.
 void WriteStopReasonRow(const PlanningTable& table, const std::string& scene, std::ostream& out) {
   WriteMarkdownRow(
       table, scene, "Stop reasons of the kept solves (replans)",
-      [](const PlanningCell& c) { return StopReasonsText(c.stop_reasons); }, out);
+      [](const PlanningCell& c) {
+        int total = 0;
+        for (const auto& [reason, n] : c.stop_reasons) total += n;
+        return CountsWithShares(c.stop_reasons, total);
+      },
+      out);
 }
 
 // The paired changes against the reference: the primary rows, then the secondary rows.

@@ -503,13 +503,8 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
   }
   s << "\n| Scene | Planner | Stop reasons of the kept solves |\n|---|---|---|\n";
   for (const auto& c : cells) {
-    std::string text;
-    for (const auto& [reason, n] : c.stop_reasons) {
-      if (!text.empty()) text += ", ";
-      text += reason + " " + std::to_string(n) + " (" +
-              Fixed(100.0 * n / std::max(1, c.problems), 0) + "%)";
-    }
-    s << "| " << c.scene << " | " << c.planner << " | " << text << " |\n";
+    s << "| " << c.scene << " | " << c.planner << " | "
+      << CountsWithShares(c.stop_reasons, std::max(1, c.problems)) << " |\n";
   }
   s << "\nTimes are wall-clock per replanning problem (total = initializer + optimizer, every "
        "retry attempt included); us / iteration and us / evaluation are the optimizer time over "

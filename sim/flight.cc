@@ -417,16 +417,12 @@ class FlightRunner {
     record->iterations = plan.Iterations();
     record->total_iterations = plan.TotalIterations();
     record->evaluations = plan.Evaluations();
+    record->stop_reason = plan.KeptStopReason();
     if (plan.optimization.ok()) {
       const auto& best = plan.optimization.best();
       record->cost = best.stats.final;
       record->status = optimizer::ToString(best.stats.status);
-      record->stop_reason = optimizer::ToString(best.stats.stop_reason);
     } else {
-      if (!plan.optimization.candidates.empty()) {
-        record->stop_reason =
-            optimizer::ToString(plan.optimization.candidates.front().stats.stop_reason);
-      }
       record->status =
           plan.optimization.candidates.empty() && plan.ok
               ? "not_optimized"

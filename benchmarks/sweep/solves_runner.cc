@@ -230,10 +230,11 @@ void PinThisThread(int cpu) {
 void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Observation& obs,
                       nlohmann::json* record) {
   nlohmann::json& out = *record;
+  const std::string stop_reason = plan.KeptStopReason();
+  out["stop_reason"] = stop_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(stop_reason);
   if (plan.optimization.ok()) {
     const auto& best = plan.optimization.best();
     out["status"] = optimizer::ToString(best.stats.status);
-    out["stop_reason"] = optimizer::ToString(best.stats.stop_reason);
     out["iterations"] = plan.Iterations();
     out["initial_gradient_norm"] = best.stats.initial_gradient_norm;
     out["first_line_search_evaluations"] = best.stats.first_line_search_evaluations;
@@ -244,10 +245,6 @@ void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Obse
                    {"dynamics", best.stats.final.dynamics}};
   } else {
     out["status"] = plan.ok ? "not_optimized" : "no_trajectory";
-    out["stop_reason"] = plan.optimization.candidates.empty()
-                             ? nlohmann::json(nullptr)
-                             : nlohmann::json(optimizer::ToString(
-                                   plan.optimization.candidates.front().stats.stop_reason));
     out["iterations"] = 0;
     if (plan.ok && !plan.guesses.empty()) {
       // A planner that does not optimize (NN-only): the cost of what it flies.

@@ -99,6 +99,20 @@ def run(script, *args):
     return subprocess.run([sys.executable, script] + list(args), capture_output=True, text=True)
 
 
+def analyse(script, work, name, records):
+    """Writes `records` as the sweep work/NAME and runs the script on it: returns its JSON result
+    and the path of its Markdown, or (None, None) after a failed check when it exits non-zero."""
+    sweep = os.path.join(work, name)
+    write_sweep(sweep, records)
+    path, md = (os.path.join(work, "reports", f"{name}.{k}") for k in ("json", "md"))
+    r = run(script, sweep, "--json", path, "--md", md)
+    check(r.returncode == 0, f"{name}: exited {r.returncode}: {r.stderr[-1500:]}")
+    if r.returncode != 0:
+        return None, None
+    with open(path) as f:
+        return json.load(f), md
+
+
 def solver(result, name):
     return next(e for e in result["solvers"] if e["solver"] == name)
 
@@ -226,7 +240,6 @@ def check_per_solve(script, work):
     tol-1e-2, Baseline: 11 iterations in 2 attempts on every problem: 11 per problem, inside
     9.81-11.5, but 5.5 per solve. So per solve default is the closest (0.81 below), per problem
     tol-1e-2; default's poles, 11.5 per solve, is in the range (inclusive)."""
-    sweep = os.path.join(work, "per-solve")
     flights = {("poles", 1): [(10.0, 1), (30.0, 3)], ("poles", 2): [(12.0, 1), (14.0, 1)],
                ("forest", 1): [(8.0, 2), (0.0, 0)]}
     records = []
@@ -236,14 +249,9 @@ def check_per_solve(script, work):
             for i, (it, n) in enumerate(ps)]))
         records.append(record("Baseline|tol-1e-2", scene, seed, [
             problem(i, 11.0, attempts=2) for i in range(len(ps))]))
-    write_sweep(sweep, records)
-    path, md = (os.path.join(work, "reports", "per-solve." + k) for k in ("json", "md"))
-    r = run(script, sweep, "--json", path, "--md", md)
-    check(r.returncode == 0, f"per-solve: exited {r.returncode}: {r.stderr[-1500:]}")
-    if r.returncode != 0:
+    result, md = analyse(script, work, "per-solve", records)
+    if result is None:
         return
-    with open(path) as f:
-        result = json.load(f)
     d, t = solver(result, "default"), solver(result, "tol-1e-2")
     base = d["planners"]["Baseline"]
     check(close(base["iterations_mean"], 74 / 6), f"per-solve: per problem {base}")
@@ -285,20 +293,15 @@ def check_clusters(script, work):
     """Two source flights of 5 problems: NEO halves Baseline's iterations on one, matches them on
     the other. A resample of flights can only pool flight A, flight B or both, so the interval's
     ends are the flights' own changes, -50% and 0%; resampling problems would rarely reach them."""
-    sweep = os.path.join(work, "clusters")
     records = []
     for seed, neo in ((1, 5.0), (2, 10.0)):
         records.append(record("Baseline|default", "poles", seed,
                               [problem(i, 10.0) for i in range(5)]))
         records.append(record("NEO|default", "poles", seed, [problem(i, neo) for i in range(5)]))
-    write_sweep(sweep, records)
-    path = os.path.join(work, "reports", "clusters.json")
-    r = run(script, sweep, "--json", path)
-    check(r.returncode == 0, f"clusters: exited {r.returncode}: {r.stderr[-1500:]}")
-    if r.returncode != 0:
+    result, _ = analyse(script, work, "clusters", records)
+    if result is None:
         return
-    with open(path) as f:
-        neo = solver(json.load(f), "default")["vs_baseline"]["NEO"]["iterations"]
+    neo = solver(result, "default")["vs_baseline"]["NEO"]["iterations"]
     check(close(neo["relative_change"], -0.25), f"clusters: change {neo['relative_change']}")
     check(close(neo["ci95"][0], -0.5) and close(neo["ci95"][1], 0.0),
           f"clusters: interval {neo['ci95']}, expected [-0.5, 0.0]")
@@ -310,18 +313,14 @@ def check_dropped(script, work):
     twice has a Baseline sum of 0: no ratio, dropped and counted. Accepted pairs: 16 / 10 - 1 =
     +60%, its interval [-20%, +60%] (poles/2 alone: 8 / 10 - 1; both: 16 / 10 - 1); all pairs:
     36 / 20 - 1 = +80%."""
-    sweep = os.path.join(work, "dropped")
     records = [
         record("Baseline|default", "poles", 1, [problem(i, 0.0, attempts=0, stop=None)
                                                 for i in range(2)]),
         record("NEO|default", "poles", 1, [problem(i, 4.0) for i in range(2)]),
         record("Baseline|default", "poles", 2, [problem(0, 10.0), problem(1, 10.0)]),
         record("NEO|default", "poles", 2, [problem(0, 8.0), problem(1, 20.0, accepted=False)])]
-    write_sweep(sweep, records)
-    path, md = (os.path.join(work, "reports", "dropped." + k) for k in ("json", "md"))
-    r = run(script, sweep, "--json", path, "--md", md)
-    check(r.returncode == 0, f"dropped: exited {r.returncode}: {r.stderr[-1500:]}")
-    if r.returncode != 0:
+    result, md = analyse(script, work, "dropped", records)
+    if result is None:
         return
     # The resamples that draw poles/1 (flight 0 in sorted order) twice, from the script's own
     # seeded weights.
@@ -331,8 +330,6 @@ def check_dropped(script, work):
     weights = module.bootstrap_weights([0, 1], 2000, 28, "default|NEO")
     expected = int((weights[:, 0] == 2).sum())
     check(300 < expected < 700, f"dropped: {expected} of 2000 resamples draw poles/1 twice")
-    with open(path) as f:
-        result = json.load(f)
     neo = solver(result, "default")["vs_baseline"]["NEO"]
     it, every = neo["iterations"], neo["iterations_all_pairs"]
     check(close(it["relative_change"], 0.6) and it["pairs"] == 3 and
@@ -365,18 +362,13 @@ def check_dropped(script, work):
 
 def check_unpaired(script, work):
     """A problem whose fingerprint differs from Baseline's at the same index pairs with nothing."""
-    sweep = os.path.join(work, "unpaired")
     other = dict(problem(1, 8.0), fingerprint="different")
-    write_sweep(sweep, [
+    result, md = analyse(script, work, "unpaired", [
         record("Baseline|default", "poles", 1, [problem(0, 10.0), problem(1, 10.0)]),
         record("NEO|default", "poles", 1, [problem(0, 8.0), other])])
-    path, md = (os.path.join(work, "reports", "unpaired." + k) for k in ("json", "md"))
-    r = run(script, sweep, "--json", path, "--md", md)
-    check(r.returncode == 0, f"unpaired: exited {r.returncode}: {r.stderr[-1500:]}")
-    if r.returncode != 0:
+    if result is None:
         return
-    with open(path) as f:
-        neo = solver(json.load(f), "default")["vs_baseline"]["NEO"]
+    neo = solver(result, "default")["vs_baseline"]["NEO"]
     check(neo["unpaired"] == 2 and neo["iterations"]["pairs"] == 1 and
           close(neo["iterations"]["relative_change"], -0.2), f"unpaired: {neo}")
     with open(md) as f:
