@@ -15,7 +15,7 @@ namespace warmstart::apps {
 void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
   struct Options {
     std::string scene, world_file, initializer = "uniform", params = "{}", config_file;
-    std::string trace_file, svg_file, output;
+    std::string trace_file, svg_file, output, profile;
     uint64_t seed = 0, run_seed = 0;
     std::vector<std::string> sets;
     bool json = false;
@@ -33,8 +33,11 @@ void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
   cmd->add_option("--run-seed", opt->run_seed,
                   "seed of the flight's random streams (initializers, noise)");
   cmd->add_option("--config", opt->config_file,
-                  "flight config JSON (sections flight, vehicle, controller, camera, map, "
-                  "optimizer)");
+                  "flight config JSON (sections flight, vehicle, controller, iris, px4, wind, "
+                  "camera, map, optimizer)");
+  cmd->add_option("--profile", opt->profile,
+                  "flight profile (none | paper-faithful), applied before --config and --set, "
+                  "whose keys override it");
   cmd->add_option("--set", opt->sets, "override a config key: section.key=value (repeatable)");
   cmd->add_option("--trace", opt->trace_file,
                   "write sampled states, planned trajectories and initial guesses here");
@@ -55,8 +58,11 @@ void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
       throw InputError("fly: give --scene NAME [--seed N] or --world FILE");
     }
     sim::FlightConfig config;
+    if (!opt->profile.empty()) {
+      config = sim::FlightConfigFromJson({{"flight", {{"profile", opt->profile}}}}, "--profile");
+    }
     if (!opt->config_file.empty()) {
-      config = sim::FlightConfigFromJson(ReadJsonFile(opt->config_file), opt->config_file);
+      config = sim::FlightConfigFromJson(ReadJsonFile(opt->config_file), opt->config_file, config);
     }
     sim::ApplyOverrides(opt->sets, &config);
     try {

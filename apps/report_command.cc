@@ -11,6 +11,7 @@
 
 #include "apps/commands.h"
 #include "common/error.h"
+#include "reports/calibration_table.h"
 #include "reports/ompl_benchmark.h"
 #include "reports/planning_table.h"
 #include "reports/run_records.h"
@@ -25,9 +26,12 @@ struct ReportOptions {
   std::vector<std::string> directories;
   std::string format = "markdown";
   std::string table = "planning";
-  std::string reference;  // default: the planner whose initializer is uniform
+  std::string reference;  // default: the uniform planner (calibration: Baseline)
+  std::string candidate = "NEO";               // calibration: compared with the reference
+  std::string tracking_without = "NEO dTf=0";  // calibration: latency sweep, dTf = 0 s
+  std::string tracking_with = "NEO dTf=1";     // calibration: latency sweep, dTf = 1 s
   std::string cost_reference;  // default: the multistart expert
-  std::string metric = "reference";  // trajectory-cost metric of the planning table
+  std::string metric = "reference";  // trajectory-cost metric (planning, calibration)
   std::vector<std::string> starts;  // default: multistart planners with one offset
   int cases = 3;
   std::string output;
@@ -47,7 +51,7 @@ std::vector<nlohmann::json> LoadSortedRuns(const std::vector<std::string>& direc
 void SolvesTables(const ReportOptions& opt, const std::vector<nlohmann::json>& runs,
                   const std::string& reference, std::string* text, nlohmann::json* json) {
   const std::string& t = opt.table;
-  if (t == "planning" || t == "tracking") {
+  if (t == "planning" || t == "tracking" || t == "calibration") {
     throw InputError(opt.directories.front() + ": --table " + t +
                      ": these are solves records; use --table solves or cases");
   }
@@ -73,6 +77,21 @@ void SolvesTables(const ReportOptions& opt, const std::vector<nlohmann::json>& r
   }
 }
 
+// The paper's numbers beside the records', per flight profile.
+void CalibrationReport(const ReportOptions& opt, const std::vector<nlohmann::json>& runs,
+                       std::string* text, nlohmann::json* json) {
+  reports::CalibrationOptions options;
+  if (!opt.reference.empty()) options.reference = opt.reference;
+  options.candidate = opt.candidate;
+  options.tracking_without = opt.tracking_without;
+  options.tracking_with = opt.tracking_with;
+  options.metric = opt.metric;
+  options.directories = opt.directories;
+  const auto table = reports::BuildCalibrationTable(runs, options);
+  if (opt.format == "markdown") *text += reports::CalibrationMarkdown(table);
+  (*json)["calibration"] = reports::CalibrationJson(table);
+}
+
 // The planning and tracking tables of a flight sweep.
 void FlightTables(const ReportOptions& opt, const std::vector<nlohmann::json>& runs,
                   const std::string& reference, std::string* text, nlohmann::json* json) {
@@ -81,6 +100,7 @@ void FlightTables(const ReportOptions& opt, const std::vector<nlohmann::json>& r
                      ": these are flight records; the table needs a sweep with experiment "
                      "\"solves\"");
   }
+  if (opt.table == "calibration") return CalibrationReport(opt, runs, text, json);
   const bool planning = opt.table == "planning" || opt.table == "all";
   const bool tracking = opt.table == "tracking" || opt.table == "all";
   if (planning) {
@@ -191,6 +211,10 @@ void WriteHtml(const ReportOptions& opt) {
 }
 
 void RunReport(const ReportOptions& opt) {
+  if (opt.table == "calibration" && opt.format != "markdown" && opt.format != "json") {
+    throw InputError("--format " + opt.format +
+                     ": the calibration table has a markdown and a json layout only");
+  }
   const auto runs = LoadSortedRuns(opt.directories);
   if (opt.format == "html") return WriteHtml(opt);
   if (opt.format == "csv") return WriteText(reports::RunsCsv(runs), opt.output);
@@ -226,14 +250,28 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
       ->check(
           CLI::IsMember({"markdown", "latex", "json", "csv", "planner-arena", "ompl-log", "html"}));
   cmd->add_option("--table", opt->table,
-                  "planning | tracking (flight sweeps), solves | cases (solves sweeps), all")
-      ->check(CLI::IsMember({"planning", "tracking", "solves", "cases", "all"}));
+                  "planning | tracking | calibration (flight sweeps; calibration: the paper's "
+                  "numbers beside these, per scene and flight profile, with bands and "
+                  "verdicts; markdown or json), solves | cases (solves sweeps), all (not "
+                  "calibration)")
+      ->check(CLI::IsMember({"planning", "tracking", "calibration", "solves", "cases", "all"}));
   cmd->add_option("--reference", opt->reference,
-                  "planner label the others are compared with (default: the uniform one)");
+                  "planner label the others are compared with (default: the uniform one; "
+                  "calibration: Baseline)");
+  cmd->add_option("--candidate", opt->candidate,
+                  "calibration: the planner label compared with --reference (the paper's NEO)")
+      ->capture_default_str();
+  cmd->add_option("--tracking-without", opt->tracking_without,
+                  "calibration: the latency sweep's planner label without the foreseeing "
+                  "horizon (dTf = 0 s)")
+      ->capture_default_str();
+  cmd->add_option("--tracking-with", opt->tracking_with,
+                  "calibration: the latency sweep's planner label with it (dTf = 1 s)")
+      ->capture_default_str();
   cmd->add_option("--metric", opt->metric,
-                  "planning: the trajectory-cost metric, reference (the reference code's "
-                  "analysis: every 0.1 s, clearance x100) | paper-text (every 0.5 s, equal "
-                  "weights)")
+                  "planning, calibration: the trajectory-cost metric, reference (the reference "
+                  "code's analysis: every 0.1 s, clearance x100) | paper-text (every 0.5 s, "
+                  "equal weights)")
       ->check(CLI::IsMember({"reference", "paper-text"}))
       ->capture_default_str();
   cmd->add_option("--cost-reference", opt->cost_reference,

@@ -1,4 +1,6 @@
 add_library(warmstart_reports
+  calibration_table.cc
+  paper_numbers.cc
   planning_table.cc
   solves_table.cc
   run_records.cc

@@ -1,11 +1,15 @@
 add_library(warmstart_sim
   controller.cc
+  dryden_wind.cc
   flight.cc
   flight_config.cc
   flight_record.cc
+  iris_plant.cc
   local_target.cc
+  px4_cascade.cc
   quadrotor.cc
   reference_buffer.cc
+  state_estimator.cc
 )
 target_include_directories(warmstart_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(warmstart_sim PUBLIC warmstart_planning warmstart_optimizer

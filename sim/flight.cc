@@ -17,8 +17,12 @@
 #include "sensors/depth_camera.h"
 #include "sensors/view_integration.h"
 #include "sim/controller.h"
+#include "sim/dryden_wind.h"
+#include "sim/iris_plant.h"
+#include "sim/px4_cascade.h"
 #include "sim/quadrotor.h"
 #include "sim/reference_buffer.h"
+#include "sim/state_estimator.h"
 #include "worlds/collision_world.h"
 
 namespace warmstart::sim {
@@ -28,7 +32,14 @@ namespace {
 uint64_t StreamSeed(uint64_t run_seed, uint64_t stream, uint64_t index = 0) {
   return SplitMix64(SplitMix64(run_seed ^ SplitMix64(stream)) ^ index);
 }
-enum Stream : uint64_t { kEstimateNoise = 1, kDepthNoise = 2, kInitializer = 3 };
+// Streams 4 and 5 draw only when their feature is on, so that other flights are unchanged.
+enum Stream : uint64_t {
+  kEstimateNoise = 1,
+  kDepthNoise = 2,
+  kInitializer = 3,
+  kGaussMarkovEstimate = 4,
+  kWind = 5
+};
 
 class Stopwatch {
  public:
@@ -123,6 +134,21 @@ class FlightRunner {
     const Eigen::Vector2d to_goal = (world_.goal - world_.start).head<2>();
     yaw_setpoint_rad_ = to_goal.norm() > 1e-9 ? std::atan2(to_goal.y(), to_goal.x()) : 0.0;
     vehicle_.ResetHover(world_.start, yaw_setpoint_rad_);
+    if (config_.vehicle.model == VehicleModel::kPx4Iris) {
+      iris_ = std::make_unique<IrisPlant>(config_.iris, config_.vehicle.gravity_mps2);
+      iris_->ResetHover(world_.start, yaw_setpoint_rad_);
+      px4_ = std::make_unique<Px4Cascade>(config_.px4, iris_->HoverOutput(),
+                                          config_.vehicle.gravity_mps2, config_.dynamics_step_s);
+      if (config_.wind.enabled) {
+        wind_ = std::make_unique<DrydenWind>(config_.wind, StreamSeed(run_seed_, kWind));
+      }
+    }
+    if (config_.estimate_model == EstimateModel::kGaussMarkov) {
+      estimator_ = std::make_unique<GaussMarkovEstimator>(
+          config_.gm_position_sigma_m, config_.gm_velocity_sigma_mps, config_.gm_time_constant_s,
+          config_.estimate_rate_hz, config_.estimate_delay_s,
+          StreamSeed(run_seed_, kGaussMarkovEstimate));
+    }
     result_.timing.setup_ms = watch.ElapsedMs();
   }
 
@@ -134,9 +160,12 @@ class FlightRunner {
     result_.message = std::move(message);
   }
 
-  // Estimated position and velocity (true values plus the configured noise).
+  // The true state of whichever vehicle flies.
+  const QuadrotorState& Truth() const { return iris_ ? iris_->state() : vehicle_.state(); }
+
+  // The white-noise estimate: true values plus the configured noise.
   void Estimate(Eigen::Vector3d* position, Eigen::Vector3d* velocity) {
-    const QuadrotorState& s = vehicle_.state();
+    const QuadrotorState& s = Truth();
     *position = s.position_m;
     *velocity = s.velocity_mps;
     if (config_.position_noise_stddev_m > 0) {
@@ -149,10 +178,33 @@ class FlightRunner {
     }
   }
 
+  // What the controller sees of the position and velocity.
+  void ControllerEstimate(Eigen::Vector3d* position, Eigen::Vector3d* velocity) {
+    if (!estimator_) return Estimate(position, velocity);
+    estimator_->ControllerEstimate(Truth().position_m, Truth().velocity_mps, position, velocity);
+  }
+  // What the planner node sees at t: the latest odometry sample it has received (the
+  // controller's estimate before the first).
+  void NodeEstimate(double t, Eigen::Vector3d* position, Eigen::Vector3d* velocity) {
+    EstimateSample sample;
+    if (!estimator_) return Estimate(position, velocity);
+    if (!estimator_->NodeEstimate(t, &sample)) return ControllerEstimate(position, velocity);
+    *position = sample.position_m;
+    *velocity = sample.velocity_mps;
+  }
+
+  // The time the reference trajectory is read at, at sim time t (ReferenceClock).
+  double ReferenceTime(double t) const {
+    if (config_.reference_clock == ReferenceClock::kSim) return t;
+    const double period = 1.0 / config_.control_rate_hz;
+    return std::floor(t / period + 1e-9) * period * (1.0 - config_.tick_drift);
+  }
+
   // The last set-point the controller took from the reference, and when.
   struct HeldSetpoint {
     State state;
     double time_s = 0;
+    bool taken = false;
   };
 
   void Loop() {
@@ -162,10 +214,10 @@ class FlightRunner {
     const double eps = 1e-9;
     double next_camera = 0, next_control = 0, next_replan = 0, next_sample = 0;
     int64_t step = 0;
-    HeldSetpoint held;
     while (!ended_) {
       const double t = step * dt;
       now_s_ = t;
+      if (estimator_) estimator_->Publish(t, Truth().position_m, Truth().velocity_mps);
       {
         Stopwatch watch;
         CheckEnd(t);
@@ -187,10 +239,11 @@ class FlightRunner {
       }
       Stopwatch dynamics_watch;
       if (t >= next_control - eps) {
-        TakeSetpoint(t, &held);
+        TakeSetpoint(t, &held_);
         next_control += control_period;
       }
-      StepVehicle(t, dt, held);
+      StepVehicle(t, dt, held_);
+      if (estimator_) estimator_->Advance(dt);
       result_.timing.dynamics_ms += dynamics_watch.ElapsedMs();
       ++step;
     }
@@ -199,7 +252,7 @@ class FlightRunner {
 
   // A camera frame at t into the map (and, without a separate map camera, the latest depth).
   void RenderAndMap(double t) {
-    const QuadrotorState& s = vehicle_.state();
+    const QuadrotorState& s = Truth();
     Stopwatch watch;
     const sensors::DepthCamera& camera = map_camera_ ? *map_camera_ : *camera_;
     // The map camera's images only feed the map, so it traces only what the map reads.
@@ -222,7 +275,7 @@ class FlightRunner {
     if (map_camera_ && (planner_.ReadsDepth() || on_replan_)) {
       // The Observation's full-resolution image, at t_x, for whoever reads it.
       Stopwatch watch;
-      latest_depth_ = camera_->Render(vehicle_.state().Pose(), t);
+      latest_depth_ = camera_->Render(Truth().Pose(), t);
       have_depth_ = true;
       result_.timing.rendering_ms += watch.ElapsedMs();
     }
@@ -232,20 +285,31 @@ class FlightRunner {
   }
 
   void TakeSetpoint(double t, HeldSetpoint* held) {
-    held->state = reference_.At(t);
+    const double t_ref = ReferenceTime(t);
+    const Eigen::Vector3d previous_position = held->state.position;
+    const bool had_setpoint = held->taken;
+    held->state = reference_.At(t_ref);
     held->time_s = t;
-    const Eigen::Vector2d v_h = held->state.velocity.head<2>();
-    if (v_h.norm() > config_.yaw_hold_speed_mps) {
-      yaw_setpoint_rad_ = std::atan2(v_h.y(), v_h.x());
+    held->taken = true;
+    if (config_.yaw_mode == YawMode::kVelocity) {
+      const Eigen::Vector2d v_h = held->state.velocity.head<2>();
+      if (v_h.norm() > config_.yaw_hold_speed_mps) {
+        yaw_setpoint_rad_ = std::atan2(v_h.y(), v_h.x());
+      }
+    } else if (had_setpoint) {
+      const Eigen::Vector2d step = (held->state.position - previous_position).head<2>();
+      if (step.norm() > config_.yaw_hold_speed_mps / config_.control_rate_hz) {
+        yaw_setpoint_rad_ = std::atan2(step.y(), step.x());
+      }
     }
-    reference_.Prune(t);
+    reference_.Prune(t_ref);
   }
 
   // One dynamics step of dt. Between set-points the controller extrapolates the last one with
   // its own derivatives.
   void StepVehicle(double t, double dt, const HeldSetpoint& held) {
-    const QuadrotorState& s = vehicle_.state();
-    const double age = t - held.time_s;
+    const QuadrotorState& s = Truth();
+    const double age = config_.setpoint_hold == SetpointHold::kZeroOrder ? 0.0 : t - held.time_s;
     Setpoint setpoint;
     setpoint.position_m = held.state.position + age * held.state.velocity +
                           0.5 * age * age * held.state.acceleration;
@@ -253,18 +317,24 @@ class FlightRunner {
     setpoint.acceleration_mps2 = held.state.acceleration;
     setpoint.yaw_rad = yaw_setpoint_rad_;
     ControllerInput input;
-    Estimate(&input.position_m, &input.velocity_mps);
+    ControllerEstimate(&input.position_m, &input.velocity_mps);
     input.attitude = s.attitude.toRotationMatrix();
     input.angular_velocity_radps = s.angular_velocity_radps;
-    const RotorThrusts command = controller_.Compute(setpoint, input);
-    vehicle_.Step(command, dt);
-    if (!vehicle_.state().position_m.allFinite()) {
+    if (iris_) {
+      const MotorOutputs outputs = px4_->StepPosition(t, setpoint, input);
+      const Eigen::Vector3d wind =
+          wind_ ? wind_->Step(dt, s.velocity_mps.norm()) : Eigen::Vector3d::Zero();
+      iris_->Step(outputs, dt, wind);
+    } else {
+      vehicle_.Step(controller_.Compute(setpoint, input), dt);
+    }
+    if (!Truth().position_m.allFinite()) {
       throw std::runtime_error("vehicle state became non-finite at t = " + std::to_string(t));
     }
   }
 
   void CheckEnd(double t) {
-    const Eigen::Vector3d& p = vehicle_.state().position_m;
+    const Eigen::Vector3d& p = Truth().position_m;
     const double radius = config_.vehicle_radius_m;
     // Exact clearance as a prefilter; FCL decides when the sphere is near an obstacle.
     const double clearance = collision_->Clearance(p);
@@ -289,8 +359,8 @@ class FlightRunner {
   }
 
   void SampleMetrics(double t) {
-    const QuadrotorState& s = vehicle_.state();
-    const State desired = reference_.At(t);
+    const QuadrotorState& s = Truth();
+    const State desired = reference_.At(ReferenceTime(t));
     const double v_max = planner_.optimizer().config().cost.max_speed_mps;
     const double clearance = collision_->Clearance(s.position_m);
     if (have_sample_) path_length_m_ += (s.position_m - last_sample_position_).norm();
@@ -312,8 +382,7 @@ class FlightRunner {
       paper_text_cost_ += speed_excess * speed_excess * speed_excess + gap * gap * gap;
       next_paper_sample_s_ += kPaperTextSampleIntervalS;
     }
-    position_sq_error_ += (desired.position - s.position_m).squaredNorm();
-    velocity_sq_error_ += (desired.velocity - s.velocity_mps).squaredNorm();
+    SampleTracking(t, s, desired);
     ++samples_;
     if (trace_) {
       FlightTrace::Sample sample;
@@ -325,6 +394,23 @@ class FlightRunner {
       sample.yaw_rad = s.Yaw();
       trace_->samples.push_back(sample);
     }
+  }
+
+  // The tracking error: the truth against the reference now, in 3-D; or what the reference node
+  // records: its latest estimate against the set-point being sent, in x and y.
+  void SampleTracking(double t, const QuadrotorState& s, const State& desired) {
+    if (config_.tracking_metric == TrackingMetric::kTruth) {
+      position_sq_error_ += (desired.position - s.position_m).squaredNorm();
+      velocity_sq_error_ += (desired.velocity - s.velocity_mps).squaredNorm();
+      ++tracking_samples_;
+      return;
+    }
+    if (!held_.taken) return;
+    Eigen::Vector3d position, velocity;
+    NodeEstimate(t, &position, &velocity);
+    position_sq_error_ += (held_.state.position - position).head<2>().squaredNorm();
+    velocity_sq_error_ += (held_.state.velocity - velocity).head<2>().squaredNorm();
+    ++tracking_samples_;
   }
 
   double Latency(const PlanResult& plan) const {
@@ -340,7 +426,7 @@ class FlightRunner {
     record.index = static_cast<int>(result_.replan_log.size());
     record.sim_time_s = t_x;
     record.initializer = planner_.name();
-    const double t_start = t_x + config_.foresight_s;
+    const double t_start = ReferenceTime(t_x) + config_.foresight_s;
     const std::shared_ptr<const mapping::EsdfSnapshot> snapshot = map_->Snapshot();
     const Observation obs = Observe(t_start, *snapshot, &record);
     const PlanResult plan = PlanFrom(obs);
@@ -368,9 +454,12 @@ class FlightRunner {
   Observation Observe(double t_start, const mapping::EsdfSnapshot& snapshot,
                       ReplanRecord* record) {
     record->start = reference_.At(t_start);
+    if (config_.start_acceleration == StartAcceleration::kZero) {
+      record->start.acceleration.setZero();
+    }
     Eigen::Vector3d position, velocity;
-    Estimate(&position, &velocity);
-    const Eigen::Matrix3d R = vehicle_.state().attitude.toRotationMatrix();
+    NodeEstimate(now_s_, &position, &velocity);
+    const Eigen::Matrix3d R = Truth().attitude.toRotationMatrix();
     const double altitude = config_.dimension == 2 ? record->start.position.z() : world_.goal.z();
     const double v_max = planner_.optimizer().config().cost.max_speed_mps;
     record->target =
@@ -446,7 +535,8 @@ class FlightRunner {
   void Splice(const PlanResult& plan, double t_x, double t_start, ReplanRecord* record) {
     auto trajectory = std::make_shared<const Trajectory>(plan.trajectory);
     const SpliceOutcome splice =
-        reference_.SpliceWhenAvailable(trajectory, t_start, t_x + record->latency_s, record->index);
+        reference_.SpliceWhenAvailable(trajectory, t_start, ReferenceTime(t_x + record->latency_s),
+                                       record->index);
     record->activation_s = splice.activation_s;
     record->late_splice = splice.late;
     record->jump_position_m = splice.jump_position_m.norm();
@@ -488,7 +578,7 @@ class FlightRunner {
   }
 
   void Finish() {
-    result_.final_position_m = vehicle_.state().position_m;
+    result_.final_position_m = Truth().position_m;
     result_.replans = static_cast<int>(result_.replan_log.size());
     result_.path_length_m = path_length_m_;
     result_.cost_speed_penalty = speed_penalty_;
@@ -496,9 +586,9 @@ class FlightRunner {
     result_.trajectory_cost = path_length_m_ + speed_penalty_ + clearance_penalty_;
     result_.trajectory_cost_paper_text = paper_text_cost_;
     result_.min_clearance_m = samples_ > 0 ? min_clearance_m_ : 0.0;
-    if (samples_ > 0) {
-      result_.tracking_rmse_position_m = std::sqrt(position_sq_error_ / samples_);
-      result_.tracking_rmse_velocity_mps = std::sqrt(velocity_sq_error_ / samples_);
+    if (tracking_samples_ > 0) {
+      result_.tracking_rmse_position_m = std::sqrt(position_sq_error_ / tracking_samples_);
+      result_.tracking_rmse_velocity_mps = std::sqrt(velocity_sq_error_ / tracking_samples_);
     }
     std::vector<double> wall, cpu, iterations, total_iterations, evaluations, attempts, init_ms,
         opt_ms;
@@ -543,8 +633,13 @@ class FlightRunner {
   FlightTrace* trace_;
   const ReplanCallback& on_replan_;
 
-  Quadrotor vehicle_;
+  Quadrotor vehicle_;  // the ideal vehicle
   TrackingController controller_;
+  std::unique_ptr<IrisPlant> iris_;  // the px4-iris vehicle (with px4_, and wind_ when on)
+  std::unique_ptr<Px4Cascade> px4_;
+  std::unique_ptr<DrydenWind> wind_;
+  std::unique_ptr<GaussMarkovEstimator> estimator_;  // estimate_model gauss-markov
+  HeldSetpoint held_;
   ReferenceBuffer reference_;
   std::mt19937_64 noise_rng_;
   std::unique_ptr<worlds::CollisionWorld> collision_;
@@ -573,6 +668,7 @@ class FlightRunner {
   double min_clearance_m_ = std::numeric_limits<double>::infinity();
   double position_sq_error_ = 0, velocity_sq_error_ = 0;
   int samples_ = 0;
+  int tracking_samples_ = 0;
 
   FlightResult result_;
 };

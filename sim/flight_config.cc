@@ -22,6 +22,55 @@ const EnumNames<LatencyClock>& LatencyClockNames() {
   return names;
 }
 
+const EnumNames<FlightProfile>& FlightProfileNames() {
+  static const EnumNames<FlightProfile> names = {{FlightProfile::kNone, "none"},
+                                                 {FlightProfile::kPaperFaithful, "paper-faithful"}};
+  return names;
+}
+const EnumNames<EstimateModel>& EstimateModelNames() {
+  static const EnumNames<EstimateModel> names = {{EstimateModel::kWhite, "white"},
+                                                 {EstimateModel::kGaussMarkov, "gauss-markov"}};
+  return names;
+}
+const EnumNames<ReferenceClock>& ReferenceClockNames() {
+  static const EnumNames<ReferenceClock> names = {{ReferenceClock::kSim, "sim"},
+                                                  {ReferenceClock::kTicks, "ticks"}};
+  return names;
+}
+const EnumNames<SetpointHold>& SetpointHoldNames() {
+  static const EnumNames<SetpointHold> names = {{SetpointHold::kExtrapolate, "extrapolate"},
+                                                {SetpointHold::kZeroOrder, "zoh"}};
+  return names;
+}
+const EnumNames<StartAcceleration>& StartAccelerationNames() {
+  static const EnumNames<StartAcceleration> names = {{StartAcceleration::kReference, "reference"},
+                                                     {StartAcceleration::kZero, "zero"}};
+  return names;
+}
+const EnumNames<YawMode>& YawModeNames() {
+  static const EnumNames<YawMode> names = {{YawMode::kVelocity, "velocity"},
+                                           {YawMode::kTangent, "tangent"}};
+  return names;
+}
+const EnumNames<TrackingMetric>& TrackingMetricNames() {
+  static const EnumNames<TrackingMetric> names = {{TrackingMetric::kTruth, "truth"},
+                                                  {TrackingMetric::kNode, "node"}};
+  return names;
+}
+
+void ApplyProfile(FlightProfile profile, FlightConfig* config) {
+  config->profile = profile;
+  if (profile != FlightProfile::kPaperFaithful) return;
+  config->vehicle.model = VehicleModel::kPx4Iris;
+  config->estimate_model = EstimateModel::kGaussMarkov;
+  config->reference_clock = ReferenceClock::kTicks;
+  config->setpoint_hold = SetpointHold::kZeroOrder;
+  config->start_acceleration = StartAcceleration::kZero;
+  config->yaw_mode = YawMode::kTangent;
+  config->tracking_metric = TrackingMetric::kNode;
+  optimizer::ApplyPreset(optimizer::OptimizerPreset::kReference, &config->optimizer);
+}
+
 const char* ToString(LatencyModel model) { return LatencyModelNames().Name(model); }
 const char* ToString(MapRender mode) { return MapRenderNames().Name(mode); }
 const char* ToString(LatencyClock clock) { return LatencyClockNames().Name(clock); }
@@ -72,6 +121,14 @@ void FlightConfig::Validate() const {
     fail("vehicle.max_rotor_thrust_n", "enough thrust to hover (4 x max > m g)",
          vehicle.max_rotor_thrust_n);
   }
+  if (tick_drift > 0.5) fail("flight.tick_drift", "a fraction in [0, 0.5]", tick_drift);
+  if (vehicle.model == VehicleModel::kPx4Iris) {
+    iris.Validate();
+    px4.Validate(dynamics_step_s);
+  } else if (wind.enabled) {
+    fail("wind.enabled", "false with vehicle.model \"ideal\" (wind acts on the px4-iris vehicle)",
+         true);
+  }
   if (camera.width_px < 1) fail("camera.width_px", "an integer >= 1", camera.width_px);
   if (camera.height_px < 1) fail("camera.height_px", "an integer >= 1", camera.height_px);
   if (camera.num_threads < 1) fail("camera.num_threads", "an integer >= 1", camera.num_threads);
@@ -92,7 +149,7 @@ void ApplyOverrides(const std::vector<std::string>& overrides, FlightConfig* con
     std::string key;
     const nlohmann::json patch =
         KeyValuePatch(item, "--set", 2, "section.key",
-                      " (sections: flight, vehicle, controller, camera, map, optimizer)", &key);
+                      " (sections: flight, vehicle, controller, iris, px4, wind, camera, map, optimizer)", &key);
     *config = FlightConfigFromJson(patch, "--set " + key, *config);
   }
 }

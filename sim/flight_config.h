@@ -19,7 +19,10 @@
 #include "planning/planner.h"
 #include "sensors/depth_camera.h"
 #include "sim/controller.h"
+#include "sim/dryden_wind.h"
+#include "sim/iris_plant.h"
 #include "sim/local_target.h"
+#include "sim/px4_cascade.h"
 #include "sim/quadrotor.h"
 
 namespace warmstart::sim {
@@ -41,6 +44,54 @@ enum class MapRender {
              // is rendered at each replan for the Observation. Same ray density, ~s^2 fewer
              // rays traced.
 };
+// Named bundles of settings across sections: "flight": {"profile": "paper-faithful"} sets every
+// field the profile names, and keys given next to it (or after it) override it.
+enum class FlightProfile {
+  kNone,           // "none": each key at its own default
+  kPaperFaithful,  // "paper-faithful": the paper's simulation as far as it is modelled: the
+                   // px4-iris vehicle, the Gauss-Markov estimator at 30 Hz, the reference node's
+                   // habits (60 Hz tick clock, held set-points, tangent yaw, zero start
+                   // acceleration, its tracking metric) and the optimizer preset "reference"
+};
+// What the controller and planner see of the vehicle's position and velocity.
+enum class EstimateModel {
+  kWhite,        // "white": truth plus white noise (position/velocity_noise_stddev_*), no lag
+  kGaussMarkov,  // "gauss-markov": sim/state_estimator.h (gm_* keys, estimate_rate_hz, delay)
+};
+// The clock the reference trajectory is read on.
+enum class ReferenceClock {
+  kSim,    // "sim": sim time
+  kTicks,  // "ticks": the node's tick counter: n / control_rate_hz after n set-points, each tick
+           // advancing (1 - tick_drift) of a period (late or lost ticks, on average)
+};
+enum class SetpointHold {
+  kExtrapolate,  // "extrapolate": between set-points the controller extrapolates the last one
+  kZeroOrder,    // "zoh": it holds it (PX4 offboard)
+};
+enum class StartAcceleration {
+  kReference,  // "reference": a replan starts from the reference's full state (a C2 splice)
+  kZero,       // "zero": from its position and velocity with zero acceleration (the node's)
+};
+enum class YawMode {
+  kVelocity,  // "velocity": along the reference velocity (held below yaw_hold_speed_mps)
+  kTangent,   // "tangent": along the step between consecutive set-points (the node's)
+};
+enum class TrackingMetric {
+  kTruth,  // "truth": 3-D error of the true state against the reference at sim time
+  kNode,   // "node": x-y error of the node's latest estimate against the set-point being sent
+};
+const EnumNames<FlightProfile>& FlightProfileNames();
+const EnumNames<EstimateModel>& EstimateModelNames();
+const EnumNames<ReferenceClock>& ReferenceClockNames();
+const EnumNames<SetpointHold>& SetpointHoldNames();
+const EnumNames<StartAcceleration>& StartAccelerationNames();
+const EnumNames<YawMode>& YawModeNames();
+const EnumNames<TrackingMetric>& TrackingMetricNames();
+
+struct FlightConfig;
+// Sets every field `profile` covers, over what `config` holds.
+void ApplyProfile(FlightProfile profile, FlightConfig* config);
+
 const char* ToString(MapRender mode);
 const char* ToString(LatencyModel model);
 const char* ToString(LatencyClock clock);
@@ -92,10 +143,28 @@ struct FlightConfig {
   // "paper" turns it on with the paper's values (5 attempts, sigma 0.5 m, tolerance 10), "off"
   // turns it off, an object sets {"enabled", "attempts", "sigma_m", "collision_cost_tol"}.
   RetryPolicy retry;
+  // Key "profile": see FlightProfile; read first, so that the keys beside it override it.
+  FlightProfile profile = FlightProfile::kNone;
+  // The estimator and the reference node's habits (FlightProfile::kPaperFaithful sets them).
+  EstimateModel estimate_model = EstimateModel::kWhite;
+  double gm_position_sigma_m = 0.01;    // gauss-markov: stationary position error per axis
+  double gm_velocity_sigma_mps = 0.02;  // gauss-markov: stationary velocity error per axis
+  double gm_time_constant_s = 1.0;      // gauss-markov: correlation time of both errors
+  double estimate_rate_hz = 30.0;       // gauss-markov: the node's odometry rate
+  double estimate_delay_s = 0.0;        // gauss-markov: the node's odometry delay
+  ReferenceClock reference_clock = ReferenceClock::kSim;
+  double tick_drift = 0.0;  // ticks clock: fraction of a period lost per tick, in [0, 0.5]
+  SetpointHold setpoint_hold = SetpointHold::kExtrapolate;
+  StartAcceleration start_acceleration = StartAcceleration::kReference;
+  YawMode yaw_mode = YawMode::kVelocity;
+  TrackingMetric tracking_metric = TrackingMetric::kTruth;
 
   // --- other sections ---
   VehicleParams vehicle;                                 // "vehicle"
-  ControllerGains controller;                            // "controller"
+  ControllerGains controller;                            // "controller" (ideal vehicle)
+  IrisParams iris;                                       // "iris" (px4-iris vehicle)
+  Px4Params px4;                                         // "px4" (px4-iris vehicle)
+  WindConfig wind;                                       // "wind" (px4-iris vehicle)
   sensors::CameraConfig camera = DefaultFlightCamera();  // "camera" (mount: body x, fixed)
   mapping::MappingConfig map;                            // "map"
   optimizer::OptimizerConfig optimizer;                  // "optimizer"
@@ -106,6 +175,13 @@ struct FlightConfig {
     a->Visit("flight", &flight);
     a->Visit("vehicle", &vehicle);
     a->Visit("controller", &controller);
+    // Written only for the vehicle that reads them (and wind only when on), so that configs
+    // (and run keys) of ideal flights are unchanged.
+    if (Archive::kReading || vehicle.model == VehicleModel::kPx4Iris) {
+      a->Visit("iris", &iris);
+      a->Visit("px4", &px4);
+    }
+    if (Archive::kReading || wind.enabled) a->Visit("wind", &wind);
     a->Visit("camera", &camera);
     a->Visit("map", &map);
     a->Visit("optimizer", &optimizer);
@@ -122,6 +198,10 @@ struct FlightConfig {
 template <class Archive>
 void FlightConfig::SerializeFlightSection(Archive* a) {
   if constexpr (Archive::kReading) {
+    if (a->Has("profile")) {
+      a->Visit("profile", &profile, FlightProfileNames());
+      ApplyProfile(profile, this);
+    }
     if (a->Has("retry")) ReadRetry(a->reader(), &retry);
   }
   a->Visit("replan_interval_s", &replan_interval_s, Positive());
@@ -159,6 +239,27 @@ void FlightConfig::SerializeFlightSection(Archive* a) {
   a->Visit("quality_safe_distance_m", &quality_safe_distance_m, NonNegative());
   a->Visit("quality_obstacle_weight", &quality_obstacle_weight, NonNegative());
   if constexpr (!Archive::kReading) a->Visit("retry", &retry);
+  // The keys below are written only when not at their default (configs and run keys from
+  // before them are unchanged), and always under a profile (a key set back to its default
+  // beside a profile must read back as written).
+  const bool all = profile != FlightProfile::kNone;
+  auto visit = [&](const char* key, auto* value, auto default_value, const auto&... rule) {
+    if (Archive::kReading || all || !(*value == default_value)) a->Visit(key, value, rule...);
+  };
+  if constexpr (!Archive::kReading) visit("profile", &profile, FlightProfile::kNone, FlightProfileNames());
+  visit("estimate_model", &estimate_model, EstimateModel::kWhite, EstimateModelNames());
+  visit("gm_position_sigma_m", &gm_position_sigma_m, 0.01, NonNegative());
+  visit("gm_velocity_sigma_mps", &gm_velocity_sigma_mps, 0.02, NonNegative());
+  visit("gm_time_constant_s", &gm_time_constant_s, 1.0, Positive());
+  visit("estimate_rate_hz", &estimate_rate_hz, 30.0, Positive());
+  visit("estimate_delay_s", &estimate_delay_s, 0.0, NonNegative());
+  visit("reference_clock", &reference_clock, ReferenceClock::kSim, ReferenceClockNames());
+  visit("tick_drift", &tick_drift, 0.0, NonNegative());
+  visit("setpoint_hold", &setpoint_hold, SetpointHold::kExtrapolate, SetpointHoldNames());
+  visit("start_acceleration", &start_acceleration, StartAcceleration::kReference,
+        StartAccelerationNames());
+  visit("yaw_mode", &yaw_mode, YawMode::kVelocity, YawModeNames());
+  visit("tracking_metric", &tracking_metric, TrackingMetric::kTruth, TrackingMetricNames());
 }
 
 // Reads `json` (an object of sections) on top of `base`; `source` names the file or flag.

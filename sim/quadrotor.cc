@@ -5,6 +5,12 @@
 
 namespace warmstart::sim {
 
+const EnumNames<VehicleModel>& VehicleModelNames() {
+  static const EnumNames<VehicleModel> names = {{VehicleModel::kIdeal, "ideal"},
+                                                {VehicleModel::kPx4Iris, "px4-iris"}};
+  return names;
+}
+
 Mixer::Mixer(const VehicleParams& params)
     : min_n_(params.min_rotor_thrust_n), max_n_(params.max_rotor_thrust_n) {
   const double a = params.arm_length_m / std::sqrt(2.0);

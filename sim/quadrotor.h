@@ -13,8 +13,17 @@
 
 namespace warmstart::sim {
 
-// Physical parameters; the defaults describe a 1.5 kg Iris-class vehicle.
+// Which vehicle a flight flies (key vehicle.model).
+enum class VehicleModel {
+  kIdeal,    // "ideal": this file's Quadrotor with sim/controller.h's geometric tracker
+  kPx4Iris,  // "px4-iris": sim/iris_plant.h with sim/px4_cascade.h (sections "iris", "px4")
+};
+const EnumNames<VehicleModel>& VehicleModelNames();
+
+// Physical parameters of the ideal vehicle; the defaults describe a 1.5 kg Iris-class vehicle.
+// `model` and `gravity_mps2` apply to both vehicles.
 struct VehicleParams {
+  VehicleModel model = VehicleModel::kIdeal;
   double mass_kg = 1.5;                                        // total mass
   Eigen::Vector3d inertia_kgm2{0.029125, 0.029125, 0.055225};  // principal moments, body axes
   double arm_length_m = 0.25;                                  // centre to each rotor
@@ -27,6 +36,11 @@ struct VehicleParams {
 
   template <class Archive>
   void Serialize(Archive* a) {
+    // Written only when not the default, so that configs (and run keys) from before it are
+    // unchanged.
+    if (Archive::kReading || model != VehicleModel::kIdeal) {
+      a->Visit("model", &model, VehicleModelNames());
+    }
     a->Visit("mass_kg", &mass_kg, Positive());
     a->Visit("inertia_kgm2", &inertia_kgm2, Positive());
     a->Visit("arm_length_m", &arm_length_m, Positive());

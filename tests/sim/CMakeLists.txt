@@ -7,3 +7,7 @@ warmstart_add_test(flight_config_test flight_config_test.cc LIBS ${sim_test_libs
 warmstart_add_test(flight_test flight_test.cc LIBS ${sim_test_libs})
 warmstart_add_test(flight_record_test flight_record_test.cc LIBS ${sim_test_libs})
 warmstart_add_test(config_round_trip_test config_round_trip_test.cc LIBS ${sim_test_libs} warmstart_learning)
+warmstart_add_test(px4_iris_test px4_iris_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(dryden_wind_test dryden_wind_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(state_estimator_test state_estimator_test.cc LIBS ${sim_test_libs})
+warmstart_add_test(flight_habits_test flight_habits_test.cc LIBS ${sim_test_libs})

@@ -73,7 +73,8 @@ class ConfigRoundTripTest : public ::testing::Test {};
 
 using ConfigTypes =
     ::testing::Types<optimizer::OptimizerConfig, mapping::MappingConfig, sim::FlightConfig,
-                     sim::VehicleParams, sim::ControllerGains, sensors::CameraConfig, RetryPolicy,
+                     sim::VehicleParams, sim::ControllerGains, sim::IrisParams, sim::Px4Params,
+                     sim::WindConfig, sensors::CameraConfig, RetryPolicy,
                      AstarConfig, OmplConfig, MultistartConfig, PreviousConfig, UniformConfig,
                      NeuralConfig, learning::ModelConfig, learning::InputNormalization,
                      learning::DepthInputConfig, learning::TrainConfig>;

@@ -135,5 +135,78 @@ TEST(FlightConfigTest, FileLevelUnknownSectionIsAnError) {
   EXPECT_DOUBLE_EQ(ok.timeout_s, 10.0);
 }
 
+TEST(FlightConfigTest, IdealConfigsWriteNoneOfThePx4IrisKeys) {
+  // Records and run keys of flights from before the px4-iris vehicle stay the same.
+  const nlohmann::json json = ToJson(FlightConfig{});
+  EXPECT_FALSE(json.contains("iris"));
+  EXPECT_FALSE(json.contains("px4"));
+  EXPECT_FALSE(json.contains("wind"));
+  EXPECT_FALSE(json["vehicle"].contains("model"));
+  for (const char* key : {"profile", "estimate_model", "reference_clock", "setpoint_hold",
+                          "start_acceleration", "yaw_mode", "tracking_metric", "tick_drift"}) {
+    EXPECT_FALSE(json["flight"].contains(key)) << key;
+  }
+}
+
+TEST(FlightConfigTest, VehicleModelIsSettableAndWritesItsSections) {
+  FlightConfig c;
+  ApplyOverrides({"vehicle.model=px4-iris", "px4.mpc_xy_p=0.8", "iris.mass_kg=1.6"}, &c);
+  EXPECT_EQ(c.vehicle.model, VehicleModel::kPx4Iris);
+  EXPECT_DOUBLE_EQ(c.px4.mpc_xy_p, 0.8);
+  const nlohmann::json json = ToJson(c);
+  EXPECT_EQ(json["vehicle"]["model"], "px4-iris");
+  EXPECT_DOUBLE_EQ(json["px4"]["mpc_xy_p"].get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(json["iris"]["mass_kg"].get<double>(), 1.6);
+  EXPECT_EQ(ToJson(FlightConfigFromJson(json, "t")), json);
+  EXPECT_NO_THROW(c.Validate());
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"vehicle.model=px4"}, &c); }),
+              HasSubstr("vehicle.model: expected one of \"ideal\", \"px4-iris\""));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"px4.mpc_xy_gain=1"}, &c); }),
+              HasSubstr("px4.mpc_xy_gain: unknown key"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"px4.mpc_thr_min=1.5"}, &c); }),
+              HasSubstr("px4.mpc_thr_min: expected a number < mpc_thr_max"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"iris.max_rotor_speed_radps=400"}, &c); }),
+              HasSubstr("iris.max_rotor_speed_radps: expected enough thrust to hover"));
+  FlightConfig ideal;
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"wind.enabled=true"}, &ideal); }),
+              HasSubstr("wind.enabled: expected false with vehicle.model \"ideal\""));
+}
+
+TEST(FlightConfigTest, PaperFaithfulProfileSetsItsFieldsAndKeysBesideItOverride) {
+  FlightConfig c;
+  ApplyOverrides({"flight.profile=paper-faithful"}, &c);
+  EXPECT_EQ(c.profile, FlightProfile::kPaperFaithful);
+  EXPECT_EQ(c.vehicle.model, VehicleModel::kPx4Iris);
+  EXPECT_EQ(c.estimate_model, EstimateModel::kGaussMarkov);
+  EXPECT_EQ(c.reference_clock, ReferenceClock::kTicks);
+  EXPECT_EQ(c.setpoint_hold, SetpointHold::kZeroOrder);
+  EXPECT_EQ(c.start_acceleration, StartAcceleration::kZero);
+  EXPECT_EQ(c.yaw_mode, YawMode::kTangent);
+  EXPECT_EQ(c.tracking_metric, TrackingMetric::kNode);
+  EXPECT_EQ(c.optimizer.preset, optimizer::OptimizerPreset::kReference);
+  EXPECT_EQ(c.optimizer.solver.algorithm, optimizer::SolverAlgorithm::kScipyLbfgsb);
+  EXPECT_NO_THROW(c.Validate());
+
+  // Keys beside the profile override it, in a file as in a sweep's flight object, and a key
+  // set back to its default beside a profile reads back as written.
+  const nlohmann::json file = {
+      {"flight", {{"profile", "paper-faithful"}, {"setpoint_hold", "extrapolate"},
+                  {"gm_position_sigma_m", 0.05}}},
+      {"vehicle", {{"model", "ideal"}}},
+      {"optimizer", {{"max_iterations", 77}}}};
+  const FlightConfig mixed = FlightConfigFromJson(file, "f.json");
+  EXPECT_EQ(mixed.setpoint_hold, SetpointHold::kExtrapolate);
+  EXPECT_DOUBLE_EQ(mixed.gm_position_sigma_m, 0.05);
+  EXPECT_EQ(mixed.vehicle.model, VehicleModel::kIdeal);
+  EXPECT_EQ(mixed.optimizer.solver.max_iterations, 77);
+  EXPECT_EQ(mixed.tracking_metric, TrackingMetric::kNode);
+  const nlohmann::json written = ToJson(mixed);
+  EXPECT_EQ(written["flight"]["profile"], "paper-faithful");
+  EXPECT_EQ(written["flight"]["setpoint_hold"], "extrapolate");
+  EXPECT_EQ(ToJson(FlightConfigFromJson(written, "t")), written);
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.profile=faithful"}, &c); }),
+              HasSubstr("flight.profile: expected one of \"none\", \"paper-faithful\""));
+}
+
 }  // namespace
 }  // namespace warmstart::sim

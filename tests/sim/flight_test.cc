@@ -10,10 +10,10 @@
 namespace warmstart::sim {
 namespace {
 
-// A cheaper map input for the tests that are not about the default pipeline.
-FlightConfig FastConfig() {
+// The flight contract holds for both vehicles: every test runs once per vehicle.model.
+FlightConfig VehicleConfig(const std::string& model) {
   FlightConfig config;
-  ApplyOverrides({"map.pixel_stride=4"}, &config);
+  ApplyOverrides({"vehicle.model=" + model}, &config);
   return config;
 }
 
@@ -26,15 +26,22 @@ FlightInfo Info(const std::string& planner, uint64_t run_seed = 7) {
   return info;
 }
 
-class FlightTest : public ::testing::Test {
+class FlightTest : public ::testing::TestWithParam<std::string> {
  protected:
   FlightTest() { RegisterBuiltinInitializers(&registry_); }
+  // A cheaper map input for the tests that are not about the default pipeline.
+  FlightConfig FastConfig() const {
+    FlightConfig config = VehicleConfig(GetParam());
+    ApplyOverrides({"map.pixel_stride=4"}, &config);
+    return config;
+  }
   InitializerRegistry registry_;
   const worlds::World poles_ = worlds::GenerateScene("poles", 1);
 };
 
-TEST_F(FlightTest, UniformFliesPolesToTheGoal) {
-  const FlightConfig config;  // the defaults: 640x480 at 15 Hz, full map updates
+TEST_P(FlightTest, UniformFliesPolesToTheGoal) {
+  // The defaults: 640x480 at 15 Hz, full map updates.
+  const FlightConfig config = VehicleConfig(GetParam());
   const FlightResult r = Fly(poles_, registry_, Info("uniform"), config);
   EXPECT_TRUE(r.success) << r.message;
   EXPECT_EQ(r.failure, FailureReason::kNone);
@@ -56,7 +63,7 @@ TEST_F(FlightTest, UniformFliesPolesToTheGoal) {
   }
 }
 
-TEST_F(FlightTest, SameSeedsGiveIdenticalRecordsApartFromWallClock) {
+TEST_P(FlightTest, SameSeedsGiveIdenticalRecordsApartFromWallClock) {
   const FlightConfig config = FastConfig();
   const FlightInfo info = Info("multistart");
   const nlohmann::json a = FlightRecordToJson(Fly(poles_, registry_, info, config), info, config);
@@ -65,7 +72,7 @@ TEST_F(FlightTest, SameSeedsGiveIdenticalRecordsApartFromWallClock) {
   EXPECT_TRUE(a["success"].get<bool>());
 }
 
-TEST_F(FlightTest, FixedLatencyGivesIdenticalRecordsEvenWithLateSplices) {
+TEST_P(FlightTest, FixedLatencyGivesIdenticalRecordsEvenWithLateSplices) {
   FlightConfig config = FastConfig();
   ApplyOverrides({"flight.latency_model=fixed", "flight.fixed_latency_s=1.2",
                   "flight.position_noise_stddev_m=0.01", "camera.noise_stddev_per_m2=0.002"},
@@ -84,7 +91,7 @@ TEST_F(FlightTest, FixedLatencyGivesIdenticalRecordsEvenWithLateSplices) {
   EXPECT_NE(WithoutWallClockFields(c)["tracking_rmse_position_m"], sa["tracking_rmse_position_m"]);
 }
 
-TEST_F(FlightTest, ZeroLatencySplicesAreC2) {
+TEST_P(FlightTest, ZeroLatencySplicesAreC2) {
   FlightConfig config = FastConfig();
   ApplyOverrides({"flight.latency_model=fixed", "flight.fixed_latency_s=0"}, &config);
   const FlightResult r = Fly(poles_, registry_, Info("uniform"), config);
@@ -102,7 +109,7 @@ TEST_F(FlightTest, ZeroLatencySplicesAreC2) {
   EXPECT_GT(accepted, 20);
 }
 
-TEST_F(FlightTest, LatencyBeyondForesightSplicesLateAndIsRecorded) {
+TEST_P(FlightTest, LatencyBeyondForesightSplicesLateAndIsRecorded) {
   FlightConfig config = FastConfig();
   ApplyOverrides({"flight.injected_delay_s=1.4", "flight.latency_scale=0"}, &config);
   const FlightResult r = Fly(poles_, registry_, Info("uniform"), config);
@@ -127,7 +134,7 @@ TEST_F(FlightTest, LatencyBeyondForesightSplicesLateAndIsRecorded) {
   EXPECT_GT(r.late_splices.front().jump_position_m, 0.0);
 }
 
-TEST_F(FlightTest, ClosedBoxEndsAsPlannerFailureOrTimeout) {
+TEST_P(FlightTest, ClosedBoxEndsAsPlannerFailureOrTimeout) {
   worlds::World box;
   box.name = "closed-box";
   box.start = Eigen::Vector3d(0, 0, 2);
@@ -160,7 +167,7 @@ class ThrowingInitializer : public Initializer {
   }
 };
 
-TEST_F(FlightTest, ExceptionsBecomeRecordedFailures) {
+TEST_P(FlightTest, ExceptionsBecomeRecordedFailures) {
   FlightConfig config = FastConfig();
   config.timeout_s = 3;
   const Planner throwing("throwing", std::make_unique<ThrowingInitializer>(),
@@ -179,7 +186,7 @@ TEST_F(FlightTest, ExceptionsBecomeRecordedFailures) {
   EXPECT_THAT(failed.message, ::testing::HasSubstr("resolution"));
 }
 
-TEST_F(FlightTest, PlannerFailureAfterTheConfiguredNumberOfRejectedPlans) {
+TEST_P(FlightTest, PlannerFailureAfterTheConfiguredNumberOfRejectedPlans) {
   FlightConfig config = FastConfig();
   config.accept_min_clearance_m = 100.0;  // nothing is acceptable
   config.planner_failure_limit = 3;
@@ -192,7 +199,7 @@ TEST_F(FlightTest, PlannerFailureAfterTheConfiguredNumberOfRejectedPlans) {
   EXPECT_LT((r.final_position_m - poles_.start).norm(), 0.05);
 }
 
-TEST_F(FlightTest, CollisionWithTheTrueWorldEndsTheFlight) {
+TEST_P(FlightTest, CollisionWithTheTrueWorldEndsTheFlight) {
   // A pole the planner cannot know about in time: with no map (range 0.1 m) it flies straight.
   worlds::World world = poles_;
   world.obstacles.clear();
@@ -208,6 +215,12 @@ TEST_F(FlightTest, CollisionWithTheTrueWorldEndsTheFlight) {
   EXPECT_EQ(r.failure, FailureReason::kCollision) << r.message;
   EXPECT_NEAR(r.final_position_m.x(), 4 - 0.5 - config.vehicle_radius_m, 0.05);
 }
+
+INSTANTIATE_TEST_SUITE_P(Vehicles, FlightTest, ::testing::Values("ideal", "px4-iris"),
+                         [](const auto& info) {
+                           return info.param == "ideal" ? std::string("Ideal")
+                                                        : std::string("Px4Iris");
+                         });
 
 }  // namespace
 }  // namespace warmstart::sim

@@ -10,3 +10,7 @@ warmstart_add_test(world_stats_test world_stats_test.cc LIBS warmstart_worlds GT
 warmstart_add_test(tilted_obstacle_test tilted_obstacle_test.cc LIBS warmstart_worlds GTest::gmock)
 warmstart_add_test(mesh_obstacle_test mesh_obstacle_test.cc LIBS warmstart_worlds GTest::gmock)
 warmstart_add_test(triangle_mesh_test triangle_mesh_test.cc LIBS warmstart_worlds)
+add_test(NAME worlds.scene_difficulty
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scene_difficulty_test.py
+                 --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/scene-difficulty-work)
