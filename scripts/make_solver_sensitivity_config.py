@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Writes benchmarks/configs/solver-sensitivity.json from scripts/solver_variants.py (the
-solvers) and benchmarks/configs/paper-planning.json (the scenes, world seeds and retry protocol).
+solvers) and benchmarks/configs/paper-planning.json (the scenes, world seeds and retry protocol;
+not its flight.profile: the study flies the default, ideal vehicle).
 
     scripts/make_solver_sensitivity_config.py [OUT]
 """
@@ -26,10 +27,11 @@ def config():
     # The planning study's flights (benchmarks/configs/paper-planning.json, retry "paper"): all
     # its 9 scenes and half its 20 world seeds (1-10), to fit the time budget of
     # scripts/reproduce-paper.sh (every planner re-solves every flight's problems under every
-    # solver).
+    # solver). Its flight.profile is not taken: the study stays on the default, ideal vehicle.
     with open(PLANNING) as f:
         planning = json.load(f)
     seeds = planning["world_seeds"]
+    flight = {k: v for k, v in planning["flight"].items() if k != "profile"}
     return {
         "schema": "warmstart.sweep/1",
         "name": "solver-sensitivity",
@@ -37,7 +39,7 @@ def config():
         "scenes": list(planning["scenes"]),
         "world_seeds": seeds[:len(seeds) // 2],
         "runs_per_cell": 1,
-        "flight": dict(planning["flight"]),
+        "flight": flight,
         "solves": {
             "source_planner": {"initializer": "uniform", "label": "Baseline"},
             "max_problems_per_flight": 25,

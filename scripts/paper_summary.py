@@ -5,6 +5,8 @@
       [--noretry reports/paper/planning-noretry.json] [--tracking reports/paper/tracking.json]
       [--solves reports/paper/neural-solves.json] [--timing reports/paper/timing.md]
       [--solver-sensitivity reports/paper/solver-sensitivity.json]
+      [--calibration reports/paper/calibration.json]
+      [--scene-difficulty reports/paper/scene-difficulty.json]
       [--reference Baseline] [--candidate NEO] [--alpha 0.05] [--protocol TEXT]
       [-o reports/paper/summary.md]
 
@@ -41,6 +43,12 @@ either bare or wrapped as {"T": {...}}). Writes Markdown (stdout without -o):
   * with --solver-sensitivity (scripts/solver_sensitivity.py --json): whether NEO's iteration
     change keeps its sign and the paper's size under each solver, and which solver brings
     Baseline's iterations closest to the paper's;
+  * with --calibration (`warmstart report DIR... --table calibration --format json`): per flight
+    profile, how many cells fall inside their band, and per tracking scene (poles: the scene the
+    px4-iris knobs were fitted on; forest, bricks: the validation) the position RMSE with the
+    foreseeing horizon beside the paper's;
+  * with --scene-difficulty (scripts/scene_difficulty.py --out-json): a few sentences on how the
+    scenes' geometry compares with the paper's worlds;
   * with --timing: the machine and the step times recorded by scripts/reproduce-paper.sh.
 
 Every table is followed by a paragraph that says which flights are paired, which are means and
@@ -1215,6 +1223,187 @@ def sizes_subsection(path, table, config_path, figure_path, figure_link):
     return "\n".join(out)
 
 
+# ---------------------------------------------------------------------------------------------
+# Calibration (`warmstart report DIR... --table calibration --format json`,
+# reports/calibration_table.cc) and scene difficulty (scripts/scene_difficulty.py --out-json)
+
+# The paper's tracking scenes: poles is the one the px4-iris vehicle's free knobs were fitted on
+# (scripts/calibrate_px4_iris.py), forest and bricks are the validation.
+CALIBRATION_FIT_SCENE = "poles"
+CALIBRATION_TRACKING_SCENES = ["poles", "forest", "bricks"]
+
+
+def profile_text(name, flights):
+    """'paper-faithful (vehicle px4-iris; 360 planning, 60 tracking flights)'."""
+    f = flights.get(name) if isinstance(flights.get(name), dict) else {}
+    facts = ["no flight.profile"] if name == "default" else []
+    facts.append("vehicle " + (", ".join(map(str, f.get("vehicle_models") or [])) or "unknown"))
+    counts = [f"{f[k]:.0f} {k}" for k in ("planning", "tracking") if is_number(f.get(k))]
+    if counts:
+        facts.append(", ".join(counts) + " flights")
+    return f"{name} ({'; '.join(facts)})"
+
+
+def calibration_section(path, table):
+    out = ["## Calibration against the paper's absolute numbers\n"]
+    cells = [c for c in table.get("cells") or [] if isinstance(c, dict)]
+    profiles = [p for p in table.get("profiles") or [] if isinstance(p, str)]
+    in_band = table.get("in_band") if isinstance(table.get("in_band"), dict) else {}
+    flights = table.get("flights") if isinstance(table.get("flights"), dict) else {}
+    if not cells or not profiles:
+        out.append(f"`{path}` has no calibration cells or profiles: not measured.\n")
+        return "\n".join(out)
+    for p in profiles:
+        counts = in_band.get(p) if isinstance(in_band.get(p), dict) else {}
+        inside, judged = counts.get("inside"), counts.get("cells")
+        share = (f"{inside:.0f} of {judged:.0f} cells inside their band"
+                 if is_number(inside) and is_number(judged) else "not counted")
+        out.append(f"- {profile_text(p, flights)}: {share}")
+    out.append("")
+
+    def cell(scene, quantity):
+        for c in cells:
+            if c.get("scene") == scene and c.get("quantity") == quantity:
+                return c
+        return None
+
+    out.append("| scene | role | paper: position RMSE with dTf (m) | band | " +
+               " | ".join(md_cell(p) for p in profiles) + " |")
+    out.append("|---|---|---:|---|" + "---:|" * len(profiles))
+    inside_by_profile = {p: {"fit": [], "validation": []} for p in profiles}
+    for s in CALIBRATION_TRACKING_SCENES:
+        role = "fit" if s == CALIBRATION_FIT_SCENE else "validation"
+        c = cell(s, "position_rmse_with_m")
+        paper = c.get("paper") if c else PAPER_TRACKING[s]["with"][0]
+        band = (c or {}).get("band") or {}
+        band_text = (f"[{fmt(band.get('low'))}, {fmt(band.get('high'))}]"
+                     if is_number(band.get("low")) and is_number(band.get("high")) else "-")
+        row = [s, role, fmt(num(paper)), band_text]
+        for p in profiles:
+            v = ((c or {}).get("values") or {}).get(p) or {}
+            verdict = v.get("verdict") or "n/a"
+            if is_number(v.get("value")):
+                row.append(f"{fmt(v['value'])} ({verdict})")
+                inside_by_profile[p][role].append(verdict == "in band")
+            else:
+                row.append("not measured" if c is None else "n/a")
+        out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
+    out.append("")
+    verdicts = []
+    validation_scenes = [s for s in CALIBRATION_TRACKING_SCENES if s != CALIBRATION_FIT_SCENE]
+    for p in profiles:
+        fit, val = inside_by_profile[p]["fit"], inside_by_profile[p]["validation"]
+        if not fit and not val:
+            continue
+        verdicts.append(
+            f"{p}: {CALIBRATION_FIT_SCENE} (fit) " +
+            (("inside" if fit[0] else "outside") if fit else "not measured") +
+            f", {' and '.join(validation_scenes)} (validation) " +
+            (f"{sum(val)} of {len(val)} inside" if val else "not measured"))
+    if verdicts:
+        out.append("Position RMSE with the foreseeing horizon against its band: " +
+                   "; ".join(verdicts) + ".\n")
+    bands = table.get("bands") if isinstance(table.get("bands"), dict) else {}
+    rule = (bands.get("rmse") or {}).get("rule") if isinstance(bands.get("rmse"), dict) else None
+    labels = table.get("labels") if isinstance(table.get("labels"), dict) else {}
+    with_label = labels.get("tracking_with", "NEO dTf=1")
+    out.append(
+        f"Source: `{path}` ([`{os.path.splitext(os.path.basename(path))[0]}.md`]"
+        f"({os.path.splitext(os.path.basename(path))[0]}.md) has every quantity and scene: "
+        "success, iterations, NEO's changes and cost on the nine planning scenes, position and "
+        "velocity RMSE with and without the horizon and their ratios on the three tracking "
+        "scenes). A profile is a record's config.flight.profile (\"default\": none, the ideal "
+        "vehicle); a cell is inside when this project's value lies in its band (edges "
+        "included; n/a cells are not counted). The RMSE here is the tracking table's: the mean "
+        f"over the scene's flights (label {with_label!r}, dTf = 1 s, 0.8 s injected delay) of "
+        "each flight's position RMSE, measured with the profile's tracking metric "
+        "(paper-faithful: flight.tracking_metric = node, the x-y error of the node's estimate "
+        "against the set-point sent; no profile: truth, the 3-D error of the true state), "
+        f"against the paper's Table tracking_err; band: {rule or 'see the calibration table'}. "
+        f"{CALIBRATION_FIT_SCENE.capitalize()} is the scene the px4-iris vehicle's free knobs "
+        "(actuator delay, estimator noise, tick drift) were fitted on "
+        "(`scripts/calibrate_px4_iris.py`, docs/sim.md), so its cell is not a test; forest and "
+        "bricks were not flown by the fit and are the validation.\n")
+    return "\n".join(out)
+
+
+def scene_difficulty_section(path):
+    """Two to four sentences from scripts/scene_difficulty.py's JSON
+    (warmstart.scene-difficulty/1): on how many measures the paper's worlds are harder or
+    easier than all of this project's seeds, per scene, and the most consistent difference."""
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"{path}: cannot read the scene-difficulty JSON ({e})")
+    if not isinstance(data, dict) or data.get("schema") != "warmstart.scene-difficulty/1":
+        sys.exit(f"{path}: expected schema 'warmstart.scene-difficulty/1' "
+                 "(scripts/scene_difficulty.py --out-json)")
+    out = ["## Scene difficulty: this project's scenes vs the paper's worlds\n"]
+    measures = {m.get("key"): m for m in data.get("measures") or [] if isinstance(m, dict)}
+    directed = {k for k, m in measures.items() if m.get("harder_when") in (1, -1)}
+    scenes = data.get("scenes") if isinstance(data.get("scenes"), dict) else {}
+    seeds = data.get("seeds") if isinstance(data.get("seeds"), list) else []
+    per_scene, harder_in = [], {}
+    total = {"paper harder": 0, "paper easier": 0, "in range": 0}
+    for name, s in scenes.items():
+        comparison = (s or {}).get("comparison") or {}
+        n = {"paper harder": 0, "paper easier": 0, "in range": 0}
+        for key, c in comparison.items():
+            if key in directed and isinstance(c, dict) and c.get("verdict") in n:
+                n[c["verdict"]] += 1
+                if c["verdict"] == "paper harder":
+                    harder_in.setdefault(key, []).append(c)
+        if sum(n.values()):
+            per_scene.append((name, n))
+            for k in total:
+                total[k] += n[k]
+    if not per_scene:
+        out.append(f"`{path}` compares no scene with a measured paper world: not measured.\n")
+        return "\n".join(out)
+    compared = sum(total.values())
+
+    def plural(n, word):
+        return f"{n} {word}" + ("" if n == 1 else "s")
+
+    text = [
+        f"At the flight plane, over {plural(len(per_scene), 'scene')} "
+        f"({plural(len(seeds), 'world seed')} each) and {compared} scene-measure comparisons "
+        f"with a difficulty direction, the paper's world is harder than every one of this "
+        f"project's seeds in {total['paper harder']}, easier than every seed in "
+        f"{total['paper easier']} and within the seeds' range in {total['in range']}."]
+    harder_more = sum(1 for _, n in per_scene if n["paper harder"] > n["paper easier"])
+    easier_more = sum(1 for _, n in per_scene if n["paper easier"] > n["paper harder"])
+    text.append(
+        "Per scene, measures on which it is harder / easier than every seed: " +
+        ", ".join(f"{s} {n['paper harder']}/{n['paper easier']}" for s, n in per_scene) +
+        f"; harder on more in {harder_more} of {plural(len(per_scene), 'scene')}, easier on "
+        f"more in {easier_more}.")
+    if harder_in:
+        key = max(harder_in, key=lambda k: (len(harder_in[k]), -list(measures).index(k)))
+        rel = [c["paper"] / c["ours_mean"] - 1 for c in harder_in[key]
+               if is_number(c.get("paper")) and is_number(c.get("ours_mean")) and c["ours_mean"]]
+        label = measures[key].get("label", key)
+        text.append(
+            f"The most frequent such difference is the {label}: the paper's world lies beyond "
+            f"all the seeds, on the harder side, in "
+            f"{len(harder_in[key])} of {plural(len(per_scene), 'scene')}"
+            + (f", its value {pct(mean(rel))} against the seeds' mean on average (mean over "
+               "those scenes)" if rel else "") + ".")
+    text.append("These are geometric measures only; they do not by themselves say how much of a "
+                "success-rate gap the geometry explains.")
+    out.append(" ".join(text))
+    out.append("")
+    base = os.path.splitext(os.path.basename(path))[0]
+    out.append(f"Source: `{path}` ([`{base}.md`]({base}.md) has every measure, scene and seed, "
+               "and what the paper's text and the reference implementation's generator say): "
+               "each scene's worlds generated here for every seed, measured beside the "
+               "reference repository's world file of the same scene; \"harder than every "
+               "seed\" means beyond the seeds' whole range in the direction that makes "
+               "planning from the straight line harder.\n")
+    return "\n".join(out)
+
+
 def timing_section(path):
     out = ["## Timing\n"]
     try:
@@ -1260,6 +1449,12 @@ def main():
     parser.add_argument("--solver-sensitivity",
                         help="scripts/solver_sensitivity.py --json output (optional): adds "
                              "'Solver sensitivity of the iteration claim'")
+    parser.add_argument("--calibration",
+                        help="report --table calibration --format json (optional): adds "
+                             "'Calibration against the paper's absolute numbers'")
+    parser.add_argument("--scene-difficulty",
+                        help="scripts/scene_difficulty.py --out-json output (optional): adds "
+                             "'Scene difficulty: this project's scenes vs the paper's worlds'")
     parser.add_argument("--timing", help="timing.md written by scripts/reproduce-paper.sh")
     parser.add_argument("--reference", default="Baseline", help="reference planner label")
     parser.add_argument("--candidate", default="NEO", help="candidate planner label")
@@ -1341,6 +1536,19 @@ def main():
         else:
             parts.append(f"## Solver sensitivity of the iteration claim\n\n"
                          f"`{args.solver_sensitivity}` not found: not measured.\n")
+    if args.calibration:
+        if os.path.exists(args.calibration):
+            parts.append(calibration_section(args.calibration,
+                                             load_table(args.calibration, "calibration")))
+        else:
+            parts.append(f"## Calibration against the paper's absolute numbers\n\n"
+                         f"`{args.calibration}` not found: not measured.\n")
+    if args.scene_difficulty:
+        if os.path.exists(args.scene_difficulty):
+            parts.append(scene_difficulty_section(args.scene_difficulty))
+        else:
+            parts.append(f"## Scene difficulty: this project's scenes vs the paper's worlds\n\n"
+                         f"`{args.scene_difficulty}` not found: not measured.\n")
     if args.timing:
         parts.append(timing_section(args.timing))
     text = "\n".join(parts).rstrip() + "\n"

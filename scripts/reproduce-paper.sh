@@ -12,6 +12,13 @@
 #   seeds     sweep benchmarks/configs/neural-seeds-test.json (the three training seeds' models
 #             on the held-out test problems) -> out/paper/neural-seeds; tables neural-seeds.*
 #   tracking  sweep benchmarks/configs/paper-tracking.json -> out/paper/tracking; tables
+#   calibration  the paper's absolute numbers beside this project's, per flight profile: sweeps
+#             paper-planning.json (Baseline and NEO only) and paper-tracking.json with
+#             flight.profile "none" (the default, ideal vehicle) -> out/paper/calibration-ideal-
+#             {planning,tracking}; report --table calibration over those and the paper-faithful
+#             out/paper/planning and out/paper/tracking (so it needs the planning and tracking
+#             sweeps) -> calibration.{md,json}; scripts/scene_difficulty.py (the scenes' geometry
+#             beside the paper's worlds) -> scene-difficulty.{md,json}
 #   cases     sweep benchmarks/configs/paper-cases.json -> out/paper/cases; tables
 #   solves    sweep benchmarks/configs/neural-solves.json -> out/paper/neural-solves; tables (the
 #             timing study: its timing protocol pins the runs to CPU 0, so it runs with --jobs 1)
@@ -21,8 +28,9 @@
 #             -> out/paper/solver-sensitivity; scripts/solver_sensitivity.py writes
 #             solver-sensitivity.{json,md} and figures/solver-sensitivity.png
 #   summary   scripts/paper_summary.py: claim | paper | measured here | holds?; the time claim's
-#             break-even, the solver-sensitivity verdicts, and (from models/sizes/validation.json,
-#             scripts/train-neo.sh) the network-size trade-off figure figures/neo-tradeoff.png
+#             break-even, the solver-sensitivity verdicts, the calibration and scene-difficulty
+#             summaries, and (from models/sizes/validation.json, scripts/train-neo.sh) the
+#             network-size trade-off figure figures/neo-tradeoff.png
 #
 # Sweeps run with --resume: an interrupted run picks up where it stopped (and the step time then
 # counts only the flights flown this time; timing.md says how many were already recorded).
@@ -59,9 +67,9 @@ while [ $# -gt 0 ]; do
 done
 for step in $(echo "$SKIP" | tr ',' ' '); do
   case "$step" in
-    planning|noretry|tracking|cases|solves|seeds|figures|solvers|summary) ;;
-    *) echo "reproduce-paper: --skip: unknown step '$step' (planning, noretry, tracking, cases," \
-            "solves, seeds, figures, solvers, summary)" >&2; exit 2 ;;
+    planning|noretry|tracking|calibration|cases|solves|seeds|figures|solvers|summary) ;;
+    *) echo "reproduce-paper: --skip: unknown step '$step' (planning, noretry, tracking," \
+            "calibration, cases, solves, seeds, figures, solvers, summary)" >&2; exit 2 ;;
   esac
 done
 if ! [[ "$JOBS" =~ ^[1-9][0-9]*$ ]]; then
@@ -100,6 +108,24 @@ else
 fi
 FIGURES="$REPORTS/figures"
 LOGS="$OUT/logs"
+# calibration_input_missing [now]: the first paper-faithful sweep the calibration step reads
+# ($OUT/planning, $OUT/tracking) without a runs.jsonl; without "now", only among the skipped steps
+# (a step that runs writes it).
+calibration_input_missing() {
+  local step
+  for step in planning tracking; do
+    if { skipped "$step" || [ "${1:-}" = now ]; } && [ ! -f "$OUT/$step/runs.jsonl" ]; then
+      echo "$step"; return
+    fi
+  done
+}
+if ! skipped calibration && [ -n "$(calibration_input_missing)" ]; then
+  MISSING=$(calibration_input_missing)
+  echo "reproduce-paper: the calibration step reads the paper-faithful $MISSING sweep," \
+       "$OUT/$MISSING/runs.jsonl, which does not exist, and --skip leaves out the $MISSING" \
+       "step: run it, or --skip calibration too" >&2
+  exit 2
+fi
 TIMING="$REPORTS/timing.md"
 mkdir -p "$REPORTS" "$LOGS" "$OUT/configs"
 
@@ -187,6 +213,27 @@ with open(dst, "w") as f:
 EOF
 }
 
+# ideal_config SRC DST [LABEL...]: SRC with flight.profile "none" (the default, ideal vehicle) and
+# its name suffixed "-calibration-ideal"; with LABELs, only the planners of those labels.
+ideal_config() {
+  "$PYTHON" - "$@" <<'EOF'
+import json, sys
+src, dst, labels = sys.argv[1], sys.argv[2], sys.argv[3:]
+with open(src) as f:
+    c = json.load(f)
+c["name"] = c.get("name", "sweep") + "-calibration-ideal"
+flight = c.get("flight") if isinstance(c.get("flight"), dict) else {}
+c["flight"] = dict({"profile": "none"}, **{k: v for k, v in flight.items() if k != "profile"})
+if labels:
+    c["planners"] = [p for p in c.get("planners", []) if p.get("label") in labels]
+    missing = [l for l in labels if l not in [p.get("label") for p in c["planners"]]]
+    if missing:
+        sys.exit(f"reproduce-paper: {src} has no planner labelled {', '.join(missing)}")
+with open(dst, "w") as f:
+    json.dump(c, f, indent=2)
+EOF
+}
+
 # config_for NAME SRC: the config a sweep step runs (SRC, or its quick cut).
 config_for() {
   if [ ! -f "$2" ]; then
@@ -238,14 +285,14 @@ sweep_and_report() {
 }
 
 # fly_traces DIR SCENE...: one traced NEO flight per scene (world seed 1, fly's default run seed,
-# the paper presets' retry protocol).
+# the paper presets' profile and retry protocol).
 fly_traces() {
   local dir="$1" scene; shift
   mkdir -p "$dir"
   for scene in "$@"; do
     # A failed flight exits non-zero but still writes its trace, which the figure shows.
-    "$BIN" fly --scene "$scene" --seed 1 --initializer neural --set flight.retry=paper \
-      --trace "$dir/$scene.json" || echo "fly_traces: the $scene flight failed; its trace is kept"
+    "$BIN" fly --scene "$scene" --seed 1 --initializer neural --profile paper-faithful \
+      --set flight.retry=paper --trace "$dir/$scene.json" || echo "fly_traces: the $scene flight failed; its trace is kept"
     [ -s "$dir/$scene.json" ] || { echo "fly_traces: no trace for $scene" >&2; return 1; }
   done
 }
@@ -275,6 +322,47 @@ fi
 if ! skipped tracking; then
   TRACKING_RUN=$(config_for tracking "$TRACKING_CONFIG")
   sweep_and_report tracking "$TRACKING_RUN" "$OUT/tracking" tracking tracking
+fi
+
+# ---- c'. calibration against the paper's absolute numbers -------------------------------------
+if ! skipped calibration; then
+  MISSING=$(calibration_input_missing now)
+  if [ -n "$MISSING" ]; then
+    echo "reproduce-paper: calibration needs $OUT/$MISSING/runs.jsonl (the paper-faithful" \
+         "$MISSING sweep: run the $MISSING step, or --skip calibration)" >&2
+    exit 1
+  fi
+  IDEAL_PLANNING_RUN="$OUT/configs/$(basename "$PLANNING_CONFIG" .json)-calibration-ideal.json"
+  IDEAL_TRACKING_RUN="$OUT/configs/$(basename "$TRACKING_CONFIG" .json)-calibration-ideal.json"
+  IDEAL_SOURCE=$(config_for calibration "$PLANNING_CONFIG")
+  ideal_config "$IDEAL_SOURCE" "$IDEAL_PLANNING_RUN" Baseline NEO
+  IDEAL_SOURCE=$(config_for calibration "$TRACKING_CONFIG")
+  ideal_config "$IDEAL_SOURCE" "$IDEAL_TRACKING_RUN"
+  run_step calibration-planning-sweep "$BIN" sweep "$IDEAL_PLANNING_RUN" \
+    --out "$OUT/calibration-ideal-planning" --jobs "$JOBS" --resume
+  STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note calibration-planning-sweep)"
+  run_step calibration-tracking-sweep "$BIN" sweep "$IDEAL_TRACKING_RUN" \
+    --out "$OUT/calibration-ideal-tracking" --jobs "$JOBS" --resume
+  STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note calibration-tracking-sweep)"
+  write_timing
+  run_step calibration-report report_tables \
+    "$OUT/planning $OUT/tracking $OUT/calibration-ideal-planning $OUT/calibration-ideal-tracking" \
+    calibration calibration
+  # The scenes' geometry beside the paper's worlds (--quick: the quick planning config's scenes
+  # and world seeds; else the script's defaults, the paper's 9 scenes x world seeds 1-20).
+  SCENE_DIFFICULTY_ARGS=()
+  if [ "$QUICK" = 1 ]; then
+    read -r -a SCENE_DIFFICULTY_ARGS <<< "$("$PYTHON" -c 'import json, sys
+c = json.load(open(sys.argv[1]))
+print("--scenes", ",".join(c["scenes"]), "--seeds", ",".join(map(str, c["world_seeds"])))' \
+      "$IDEAL_PLANNING_RUN")"
+  fi
+  run_step scene-difficulty "$PYTHON" scripts/scene_difficulty.py --bin "$BIN" \
+    "${SCENE_DIFFICULTY_ARGS[@]}" --out-md "$REPORTS/scene-difficulty.md" \
+    --out-json "$REPORTS/scene-difficulty.json"
+  STEP_NOTES[${#STEP_NOTES[@]}-1]="$(grep -E '^scene_difficulty.py: .* in ' \
+    "$LOGS/scene-difficulty.log" | tail -n1 || true)"
+  write_timing
 fi
 
 # ---- d. cases ----------------------------------------------------------------------------------
@@ -342,6 +430,12 @@ if ! skipped summary; then
   fi
   if [ -f "$REPORTS/solver-sensitivity.json" ]; then
     SUMMARY_ARGS+=(--solver-sensitivity "$REPORTS/solver-sensitivity.json")
+  fi
+  if [ -f "$REPORTS/calibration.json" ]; then
+    SUMMARY_ARGS+=(--calibration "$REPORTS/calibration.json")
+  fi
+  if [ -f "$REPORTS/scene-difficulty.json" ]; then
+    SUMMARY_ARGS+=(--scene-difficulty "$REPORTS/scene-difficulty.json")
   fi
   # The network-size study on validation worlds (scripts/train-neo.sh --from sizes).
   if [ -f models/sizes/validation.json ]; then

@@ -63,6 +63,11 @@ void ApplyProfile(FlightProfile profile, FlightConfig* config) {
   if (profile != FlightProfile::kPaperFaithful) return;
   config->vehicle.model = VehicleModel::kPx4Iris;
   config->estimate_model = EstimateModel::kGaussMarkov;
+  // Fitted on poles (scripts/calibrate_px4_iris.py, benchmarks/paper/px4-iris-calibration.md):
+  // three times the assumed defaults. The other free knobs kept their defaults (no actuator
+  // delay, no tick drift).
+  config->gm_position_sigma_m = 0.03;
+  config->gm_velocity_sigma_mps = 0.06;
   config->reference_clock = ReferenceClock::kTicks;
   config->setpoint_hold = SetpointHold::kZeroOrder;
   config->start_acceleration = StartAcceleration::kZero;

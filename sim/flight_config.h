@@ -49,8 +49,8 @@ enum class MapRender {
 enum class FlightProfile {
   kNone,           // "none": each key at its own default
   kPaperFaithful,  // "paper-faithful": the paper's simulation as far as it is modelled: the
-                   // px4-iris vehicle, the Gauss-Markov estimator at 30 Hz, the reference node's
-                   // habits (60 Hz tick clock, held set-points, tangent yaw, zero start
+                   // px4-iris vehicle, the Gauss-Markov estimator at 30 Hz (its noise fitted on
+                   // poles: 3 cm, 6 cm/s; docs/sim.md), the reference node's habits (60 Hz tick clock, held set-points, tangent yaw, zero start
                    // acceleration, its tracking metric) and the optimizer preset "reference"
 };
 // What the controller and planner see of the vehicle's position and velocity.
@@ -173,11 +173,22 @@ struct FlightConfig {
   void Serialize(Archive* a) {
     auto flight = FieldGroup([this](auto* f) { SerializeFlightSection(f); });
     a->Visit("flight", &flight);
-    a->Visit("vehicle", &vehicle);
+    // Under a profile the model is written even at its default (the profile may set another).
+    auto vehicle_section = FieldGroup([this](auto* v) {
+      using Section = std::remove_pointer_t<decltype(v)>;
+      if constexpr (!Section::kReading) {
+        if (profile != FlightProfile::kNone && vehicle.model == VehicleModel::kIdeal) {
+          v->Visit("model", &vehicle.model, VehicleModelNames());
+        }
+      }
+      vehicle.Serialize(v);
+    });
+    a->Visit("vehicle", &vehicle_section);
     a->Visit("controller", &controller);
     // Written only for the vehicle that reads them (and wind only when on), so that configs
-    // (and run keys) of ideal flights are unchanged.
-    if (Archive::kReading || vehicle.model == VehicleModel::kPx4Iris) {
+    // (and run keys) of ideal flights are unchanged; always under a profile.
+    if (Archive::kReading || vehicle.model == VehicleModel::kPx4Iris ||
+        profile != FlightProfile::kNone) {
       a->Visit("iris", &iris);
       a->Visit("px4", &px4);
     }

@@ -19,3 +19,5 @@ if(TARGET warmstart_learning_torch)
   warmstart_add_benchmark(neural_benchmark neural_benchmark.cc
                           LIBS warmstart_initializers warmstart_learning_torch)
 endif()
+warmstart_add_benchmark(flight_benchmark flight_benchmark.cc
+                        LIBS warmstart_sim warmstart_builtin_initializers)
