@@ -217,10 +217,14 @@ const nlohmann::json* ConfigOf(const nlohmann::json& record) {
   return it != record.end() && it->is_object() ? &*it : nullptr;
 }
 
-// config.flight.profile, kDefaultProfile without one; "" for a record without its config.
+// config.flight.profile, kDefaultProfile without one ("default/<model>" when the vehicle is not
+// the ideal one, so that vehicles are never pooled); "" for a record without its config.
 std::string StatedProfile(const nlohmann::json& record) {
   const nlohmann::json* config = ConfigOf(record);
-  return config != nullptr ? ConfigString(*config, "flight", "profile", kDefaultProfile) : "";
+  if (config == nullptr) return "";
+  const std::string profile = ConfigString(*config, "flight", "profile", kDefaultProfile);
+  const std::string model = ConfigString(*config, "vehicle", "model", "ideal");
+  return profile == kDefaultProfile && model != "ideal" ? profile + "/" + model : profile;
 }
 
 // The profile of each record. A record without its config takes the profile of the records of

@@ -352,10 +352,12 @@ if ! skipped calibration; then
   # and world seeds; else the script's defaults, the paper's 9 scenes x world seeds 1-20).
   SCENE_DIFFICULTY_ARGS=()
   if [ "$QUICK" = 1 ]; then
-    read -r -a SCENE_DIFFICULTY_ARGS <<< "$("$PYTHON" -c 'import json, sys
+    # Assigned first, so that a failure of the Python stops the script (set -e).
+    QUICK_SCENE_ARGS="$("$PYTHON" -c 'import json, sys
 c = json.load(open(sys.argv[1]))
 print("--scenes", ",".join(c["scenes"]), "--seeds", ",".join(map(str, c["world_seeds"])))' \
       "$IDEAL_PLANNING_RUN")"
+    read -r -a SCENE_DIFFICULTY_ARGS <<< "$QUICK_SCENE_ARGS"
   fi
   run_step scene-difficulty "$PYTHON" scripts/scene_difficulty.py --bin "$BIN" \
     "${SCENE_DIFFICULTY_ARGS[@]}" --out-md "$REPORTS/scene-difficulty.md" \

@@ -193,11 +193,14 @@ class FlightRunner {
     *velocity = sample.velocity_mps;
   }
 
-  // The time the reference trajectory is read at, at sim time t (ReferenceClock).
-  double ReferenceTime(double t) const {
+  // The time the reference trajectory is read at, at sim time t (ReferenceClock): the last tick
+  // at or before t; with `not_before`, the first tick at or after t (when a plan that becomes
+  // available at t is first read).
+  double ReferenceTime(double t, bool not_before = false) const {
     if (config_.reference_clock == ReferenceClock::kSim) return t;
     const double period = 1.0 / config_.control_rate_hz;
-    return std::floor(t / period + 1e-9) * period * (1.0 - config_.tick_drift);
+    const double ticks = not_before ? std::ceil(t / period - 1e-9) : std::floor(t / period + 1e-9);
+    return ticks * period * (1.0 - config_.tick_drift);
   }
 
   // The last set-point the controller took from the reference, and when.
@@ -323,7 +326,8 @@ class FlightRunner {
     if (iris_) {
       const MotorOutputs outputs = px4_->StepPosition(t, setpoint, input);
       const Eigen::Vector3d wind =
-          wind_ ? wind_->Step(dt, s.velocity_mps.norm()) : Eigen::Vector3d::Zero();
+          wind_ ? wind_->Step(dt, (s.velocity_mps - wind_->mean_mps()).norm())
+                : Eigen::Vector3d::Zero();
       iris_->Step(outputs, dt, wind);
     } else {
       vehicle_.Step(controller_.Compute(setpoint, input), dt);
@@ -535,8 +539,9 @@ class FlightRunner {
   void Splice(const PlanResult& plan, double t_x, double t_start, ReplanRecord* record) {
     auto trajectory = std::make_shared<const Trajectory>(plan.trajectory);
     const SpliceOutcome splice =
-        reference_.SpliceWhenAvailable(trajectory, t_start, ReferenceTime(t_x + record->latency_s),
-                                       record->index);
+        reference_.SpliceWhenAvailable(
+        trajectory, t_start, ReferenceTime(t_x + record->latency_s, /*not_before=*/true),
+        record->index);
     record->activation_s = splice.activation_s;
     record->late_splice = splice.late;
     record->jump_position_m = splice.jump_position_m.norm();

@@ -63,11 +63,12 @@ void ApplyProfile(FlightProfile profile, FlightConfig* config) {
   if (profile != FlightProfile::kPaperFaithful) return;
   config->vehicle.model = VehicleModel::kPx4Iris;
   config->estimate_model = EstimateModel::kGaussMarkov;
-  // Fitted on poles (scripts/calibrate_px4_iris.py, benchmarks/paper/px4-iris-calibration.md):
-  // three times the assumed defaults. The other free knobs kept their defaults (no actuator
-  // delay, no tick drift).
+  // The free knobs as fitted on poles (scripts/calibrate_px4_iris.py,
+  // benchmarks/paper/px4-iris-calibration.md): the estimator noise three times the assumed
+  // defaults, a 30 ms actuator delay, no tick drift.
   config->gm_position_sigma_m = 0.03;
   config->gm_velocity_sigma_mps = 0.06;
+  config->px4.actuator_delay_s = 0.03;
   config->reference_clock = ReferenceClock::kTicks;
   config->setpoint_hold = SetpointHold::kZeroOrder;
   config->start_acceleration = StartAcceleration::kZero;

@@ -49,8 +49,8 @@ enum class MapRender {
 enum class FlightProfile {
   kNone,           // "none": each key at its own default
   kPaperFaithful,  // "paper-faithful": the paper's simulation as far as it is modelled: the
-                   // px4-iris vehicle, the Gauss-Markov estimator at 30 Hz (its noise fitted on
-                   // poles: 3 cm, 6 cm/s; docs/sim.md), the reference node's habits (60 Hz tick clock, held set-points, tangent yaw, zero start
+                   // px4-iris vehicle, the Gauss-Markov estimator at 30 Hz (its noise and the
+                   // actuator delay fitted on poles: 3 cm, 6 cm/s, 30 ms; docs/sim.md), the reference node's habits (60 Hz tick clock, held set-points, tangent yaw, zero start
                    // acceleration, its tracking metric) and the optimizer preset "reference"
 };
 // What the controller and planner see of the vehicle's position and velocity.
@@ -87,6 +87,12 @@ const EnumNames<SetpointHold>& SetpointHoldNames();
 const EnumNames<StartAcceleration>& StartAccelerationNames();
 const EnumNames<YawMode>& YawModeNames();
 const EnumNames<TrackingMetric>& TrackingMetricNames();
+
+// True when `config` writes as a default-constructed T does.
+template <class T>
+bool IsDefault(const T& config) {
+  return WriteJson(config) == WriteJson(T{});
+}
 
 struct FlightConfig;
 // Sets every field `profile` covers, over what `config` holds.
@@ -185,17 +191,26 @@ struct FlightConfig {
     });
     a->Visit("vehicle", &vehicle_section);
     a->Visit("controller", &controller);
-    // Written only for the vehicle that reads them (and wind only when on), so that configs
-    // (and run keys) of ideal flights are unchanged; always under a profile.
-    if (Archive::kReading || vehicle.model == VehicleModel::kPx4Iris ||
-        profile != FlightProfile::kNone) {
-      a->Visit("iris", &iris);
-      a->Visit("px4", &px4);
-    }
-    if (Archive::kReading || wind.enabled) a->Visit("wind", &wind);
+    // Written only for the vehicle that reads them, under a profile, or when set away from their
+    // defaults, so that configs (and run keys) of ideal flights are unchanged.
+    const bool px4_iris = vehicle.model == VehicleModel::kPx4Iris || profile != FlightProfile::kNone;
+    if (Archive::kReading || px4_iris || !IsDefault(iris)) a->Visit("iris", &iris);
+    if (Archive::kReading || px4_iris || !IsDefault(px4)) a->Visit("px4", &px4);
+    if (Archive::kReading || wind.enabled || !IsDefault(wind)) a->Visit("wind", &wind);
     a->Visit("camera", &camera);
     a->Visit("map", &map);
-    a->Visit("optimizer", &optimizer);
+    // Under a profile the preset is written even at its default (the profile sets another).
+    auto optimizer_section = FieldGroup([this](auto* o) {
+      using Section = std::remove_pointer_t<decltype(o)>;
+      if constexpr (!Section::kReading) {
+        if (profile != FlightProfile::kNone &&
+            optimizer.preset == optimizer::OptimizerPreset::kDefault) {
+          o->Visit("preset", &optimizer.preset, optimizer::OptimizerPresetNames());
+        }
+      }
+      optimizer.Serialize(o);
+    });
+    a->Visit("optimizer", &optimizer_section);
   }
   template <class Archive>
   void SerializeFlightSection(Archive* a);

@@ -30,8 +30,13 @@ double DesaturationGain(const Eigen::Vector4d& direction, const Eigen::Vector4d&
   return k_min + k_max;
 }
 
-void Desaturate(const Eigen::Vector4d& direction, double low, double high, Eigen::Vector4d* u) {
-  *u += DesaturationGain(direction, *u, low, high) * direction;
+// Shifts `u` along `direction` into [low, high] as far as one shift can; with `only_down`, only a
+// shift that lowers the outputs along a positive direction (a thrust reduction) is made.
+void Desaturate(const Eigen::Vector4d& direction, double low, double high, Eigen::Vector4d* u,
+                bool only_down = false) {
+  const double gain = DesaturationGain(direction, *u, low, high);
+  if (only_down && gain > 0) return;
+  *u += gain * direction;
   // A second, halved shift balances the two sides when both saturate.
   *u += 0.5 * DesaturationGain(direction, *u, low, high) * direction;
 }
@@ -264,11 +269,13 @@ void Px4Cascade::AttitudeLoop(const ControllerInput& in) {
 }
 
 void Px4Cascade::FilterRates(const ControllerInput& in) {
-  const Eigen::Vector3d filtered = gyro_filter_.Apply(in.angular_velocity_radps);
+  // The derivative is taken of the raw rates and low-passed on its own (vehicle_angular_velocity).
   const Eigen::Vector3d raw_derivative =
-      have_rates_ ? Eigen::Vector3d((filtered - filtered_rates_) / dt_s_) : Eigen::Vector3d::Zero();
+      have_rates_ ? Eigen::Vector3d((in.angular_velocity_radps - last_rates_) / dt_s_)
+                  : Eigen::Vector3d::Zero();
   rate_derivative_ = gyro_derivative_filter_.Apply(raw_derivative);
-  filtered_rates_ = filtered;
+  filtered_rates_ = gyro_filter_.Apply(in.angular_velocity_radps);
+  last_rates_ = in.angular_velocity_radps;
   have_rates_ = true;
 }
 
@@ -289,15 +296,19 @@ void Px4Cascade::RateLoop(const ControllerInput&) {
 MotorOutputs Px4Cascade::Mix(const Eigen::Vector3d& torque_flu, double thrust) const {
   // FLU torques to PX4's FRD; the thrust column points along -z (FRD), so it is negated.
   const Eigen::Vector4d thrust_direction = -mix_.col(3);
-  Eigen::Vector4d u = mix_.col(0) * torque_flu.x() - mix_.col(1) * torque_flu.y() +
-                      thrust_direction * thrust;
-  Desaturate(thrust_direction, 0, 1, &u);  // roll and pitch kept, the collective shifted
+  const Eigen::Vector4d roll_direction = mix_.col(0), pitch_direction = -mix_.col(1);
+  Eigen::Vector4d u =
+      roll_direction * torque_flu.x() + pitch_direction * torque_flu.y() + thrust_direction * thrust;
+  // MC_AIRMODE 0: the collective may only be lowered, then roll and pitch give way.
+  Desaturate(thrust_direction, 0, 1, &u, /*only_down=*/true);
+  Desaturate(roll_direction, 0, 1, &u);
+  Desaturate(pitch_direction, 0, 1, &u);
+  // Yaw last: reduced first (with 15% headroom above full output), then only a lower
+  // collective may help.
   const Eigen::Vector4d yaw_direction = mix_.col(2);
   u += yaw_direction * -torque_flu.z();
-  // Yaw is reduced first (allowed 15% headroom), then only a lower collective may help.
   Desaturate(yaw_direction, 0, 1.15, &u);
-  const double gain = DesaturationGain(thrust_direction, u, 0, 1);
-  if (gain < 0) u += gain * thrust_direction;
+  Desaturate(thrust_direction, 0, 1, &u, /*only_down=*/true);
   MotorOutputs outputs;
   for (int i = 0; i < 4; ++i) outputs[i] = std::clamp(u(i), 0.0, 1.0);
   return outputs;

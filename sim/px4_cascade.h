@@ -12,12 +12,13 @@
 //              limits; horizontal: tracking anti-windup);
 //   attitude:  the quaternion P law with a reduced-attitude split that weighs yaw by
 //              MC_YAW_WEIGHT; rate set-points limited to MC_*RATE_MAX;
-//   rates:     PID on normalised torque, on the gyro low-passed (IMU_GYRO_CUTOFF), D on its
-//              derivative low-passed (IMU_DGYRO_CUTOFF), the integral faded at large errors and
+//   rates:     PID on normalised torque, on the gyro low-passed (IMU_GYRO_CUTOFF), D on the raw
+//              gyro's derivative low-passed (IMU_DGYRO_CUTOFF), the integral faded at large errors and
 //              limited (MC_*R_INT_LIM);
 //   mixing:    the pseudo-inverse of PX4's own model of the Iris geometry (CA_ROTORn_*, which
-//              differs from the simulated one), normalised as PX4 does; roll and pitch first with
-//              a collective shift, yaw last and reduced first. PX4 assumes thrust linear in the
+//              differs from the simulated one), normalised as PX4 does; desaturated as with
+//              MC_AIRMODE 0: the collective only lowered, then roll and pitch reduced; yaw last
+//              and reduced first. PX4 assumes thrust linear in the
 //              output (THR_MDL_FAC 0); the plant's thrust is quadratic in rotor speed.
 // Each loop runs at its own rate on the simulation clock and holds its output in between.
 // Frames: world z up, body x forward, y left, z up (PX4's NED / FRD conventions are converted
@@ -41,7 +42,9 @@ struct Px4Params {
   double mpc_xy_vel_p_acc = 1.8, mpc_xy_vel_i_acc = 0.4, mpc_xy_vel_d_acc = 0.2;
   double mpc_z_vel_p_acc = 4.0, mpc_z_vel_i_acc = 2.0, mpc_z_vel_d_acc = 0.0;
   double mpc_veld_lp_hz = 5.0;       // low-pass of the velocity derivative (the D term)
-  double mpc_tiltmax_air_deg = 45;   // tilt limit
+  double mpc_tiltmax_air_deg = 45;   // tilt limit (the velocity limits MPC_XY_VEL_MAX 12 m/s and
+                                     // MPC_Z_VEL_MAX_UP/DN 3 / 1.5 m/s are not modelled: flights
+                                     // plan at 1 m/s)
   double mpc_thr_min = 0.12, mpc_thr_max = 1.0;  // collective thrust limits (normalised)
   double mpc_thr_xy_marg = 0.3;      // horizontal thrust kept when the vertical saturates
   double mpc_thr_hover = 0;          // 0: the vehicle's true hover output
@@ -125,6 +128,7 @@ class Px4Cascade {
   Eigen::Vector3d rate_integral_ = Eigen::Vector3d::Zero();
   LowPass2 gyro_filter_, gyro_derivative_filter_;
   Eigen::Vector3d filtered_rates_ = Eigen::Vector3d::Zero(), rate_derivative_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_rates_ = Eigen::Vector3d::Zero();
   bool have_rates_ = false;
   std::vector<MotorOutputs> delay_line_;  // ring of actuator_delay_s / dt steps
   size_t delay_index_ = 0;

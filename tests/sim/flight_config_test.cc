@@ -204,6 +204,19 @@ TEST(FlightConfigTest, PaperFaithfulProfileSetsItsFieldsAndKeysBesideItOverride)
   EXPECT_EQ(written["flight"]["profile"], "paper-faithful");
   EXPECT_EQ(written["flight"]["setpoint_hold"], "extrapolate");
   EXPECT_EQ(ToJson(FlightConfigFromJson(written, "t")), written);
+  // The optimizer's preset set back to the default beside the profile reads back as written.
+  FlightConfig default_solver = c;
+  ApplyOverrides({"optimizer.preset=default"}, &default_solver);
+  EXPECT_EQ(default_solver.optimizer.solver.algorithm, optimizer::SolverAlgorithm::kLbfgspp);
+  const nlohmann::json default_solver_json = ToJson(default_solver);
+  EXPECT_EQ(default_solver_json["optimizer"]["preset"], "default");
+  EXPECT_EQ(ToJson(FlightConfigFromJson(default_solver_json, "t")), default_solver_json);
+  // Settings of the px4-iris sections survive a write on the ideal vehicle too.
+  FlightConfig ideal;
+  ApplyOverrides({"iris.mass_kg=2", "px4.mpc_xy_p=0.5"}, &ideal);
+  const nlohmann::json ideal_json = ToJson(ideal);
+  EXPECT_DOUBLE_EQ(ideal_json["iris"]["mass_kg"].get<double>(), 2.0);
+  EXPECT_EQ(ToJson(FlightConfigFromJson(ideal_json, "t")), ideal_json);
   EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.profile=faithful"}, &c); }),
               HasSubstr("flight.profile: expected one of \"none\", \"paper-faithful\""));
 }

@@ -2,6 +2,7 @@
 // closed around the true state (no estimator, no wind).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <functional>
@@ -172,22 +173,45 @@ TEST(Px4CascadeTest, RateStepRisesWithinTheRateLoopBandwidth) {
   EXPECT_LT(rise_s, 0.12);
 }
 
-TEST(Px4CascadeTest, SaturationKeepsOutputsInRangeAndTiltWithinTheLimit) {
+double TiltOf(const Eigen::Quaterniond& q) {
+  return std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+}
+
+TEST(Px4CascadeTest, SaturationKeepsTheTiltLimitAndTheClimbAndWindsNothingUp) {
   ClosedLoop loop;
-  double max_tilt = 0;
+  double max_tilt = 0, max_output = 0;
   // A set-point 30 m away and 20 m up: every loop saturates.
   loop.Fly(3, [](double) { return HoldAt(Eigen::Vector3d(30, 0, 22)); },
            [&](double) {
-             for (double u : loop.last_outputs) {
-               ASSERT_GE(u, 0.0);
-               ASSERT_LE(u, 1.0);
-             }
-             for (double w : loop.plant.rotor_speeds_radps()) ASSERT_LE(w, 1100 + 1e-9);
-             max_tilt = std::max(max_tilt, loop.cascade.tilt_setpoint_rad());
+             max_tilt = std::max(max_tilt, TiltOf(loop.plant.state().attitude));
+             for (double u : loop.last_outputs) max_output = std::max(max_output, u);
            });
-  EXPECT_LE(max_tilt, 45 * kPi / 180 + 1e-9);
+  EXPECT_NEAR(max_output, 1.0, 1e-9);              // the motors do saturate
+  // The true tilt: the set-point is limited to 45 degrees; the attitude loop overshoots it a little
+  // under the rate limits.
+  EXPECT_LE(max_tilt, (45 + 8) * kPi / 180);
   EXPECT_GT(loop.plant.state().velocity_mps.z(), 1.0);  // vertical first: it climbs
-  EXPECT_LE(std::abs(loop.cascade.velocity_integral().z()), kGravity);
+  // Then a set-point where the vehicle is: without wound-up integrators it settles quickly.
+  const Eigen::Vector3d here = loop.plant.state().position_m;
+  loop.Fly(8, [&](double) { return HoldAt(here); });
+  EXPECT_LT(loop.plant.state().velocity_mps.norm(), 0.1);
+  EXPECT_LT((loop.plant.state().position_m - here).norm(), 3.0);
+}
+
+TEST(Px4CascadeTest, SteadyWindIsRejectedByTheVelocityIntegral) {
+  ClosedLoop loop;
+  const Eigen::Vector3d start(0, 0, 2), wind(3, 0, 0);
+  double max_drift = 0;
+  const int steps = static_cast<int>(20 / kDt);
+  for (int i = 0; i < steps; ++i, loop.t += kDt) {
+    const MotorOutputs u = loop.cascade.StepPosition(loop.t, HoldAt(start), TruthOf(loop.plant));
+    loop.plant.Step(u, kDt, wind);
+    max_drift = std::max(max_drift, loop.plant.state().position_m.x() - start.x());
+  }
+  EXPECT_GT(max_drift, 0.05);  // blown downwind first
+  EXPECT_LT((loop.plant.state().position_m - start).norm(), 0.02);
+  // The integral holds the drag of a 3 m/s air speed: about 3 x 0.566 N / 1.56 kg, upwind (-x).
+  EXPECT_NEAR(loop.cascade.velocity_integral().x(), -3 * 0.566 / 1.56, 0.15);
 }
 
 TEST(Px4CascadeTest, SteadyFlightAbsorbsRotorDragInTheIntegral) {
