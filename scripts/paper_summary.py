@@ -140,6 +140,18 @@ def md_cell(text):
     return str(text).replace("|", "\\|")
 
 
+def load_script_json(path, what, schema, producer):
+    """A script's JSON output with its schema; exits naming the file and what was expected."""
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        sys.exit(f"{path}: cannot read the {what} JSON ({e})")
+    if not isinstance(data, dict) or data.get("schema") != schema:
+        sys.exit(f"{path}: expected schema '{schema}' ({producer})")
+    return data
+
+
 def load_table(path, name, strict=True):
     """The warmstart.report/1 object of table `name` in `path` (bare or wrapped); a different
     "table" name is an error when strict, else a warning."""
@@ -974,14 +986,8 @@ def solver_sensitivity_section(path):
     """The verdicts of scripts/solver_sensitivity.py (warmstart.solver-sensitivity/1): whether
     NEO's iteration change against Baseline keeps its sign and the paper's size under every
     solver, and which solver brings Baseline's iterations closest to the paper's."""
-    try:
-        with open(path) as f:
-            data = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        sys.exit(f"{path}: cannot read the solver-sensitivity JSON ({e})")
-    if not isinstance(data, dict) or data.get("schema") != "warmstart.solver-sensitivity/1":
-        sys.exit(f"{path}: expected schema 'warmstart.solver-sensitivity/1' "
-                 "(scripts/solver_sensitivity.py --json)")
+    data = load_script_json(path, "solver-sensitivity", "warmstart.solver-sensitivity/1",
+                            "scripts/solver_sensitivity.py --json")
     verdicts = data.get("verdicts") or {}
     out = ["## Solver sensitivity of the iteration claim\n"]
     # Per solver (the table below) first; the sentences count them (no multiplicity
@@ -1331,14 +1337,8 @@ def scene_difficulty_section(path):
     """Two to four sentences from scripts/scene_difficulty.py's JSON
     (warmstart.scene-difficulty/1): on how many measures the paper's worlds are harder or
     easier than all of this project's seeds, per scene, and the most consistent difference."""
-    try:
-        with open(path) as f:
-            data = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        sys.exit(f"{path}: cannot read the scene-difficulty JSON ({e})")
-    if not isinstance(data, dict) or data.get("schema") != "warmstart.scene-difficulty/1":
-        sys.exit(f"{path}: expected schema 'warmstart.scene-difficulty/1' "
-                 "(scripts/scene_difficulty.py --out-json)")
+    data = load_script_json(path, "scene-difficulty", "warmstart.scene-difficulty/1",
+                            "scripts/scene_difficulty.py --out-json")
     out = ["## Scene difficulty: this project's scenes vs the paper's worlds\n"]
     measures = {m.get("key"): m for m in data.get("measures") or [] if isinstance(m, dict)}
     directed = {k for k, m in measures.items() if m.get("harder_when") in (1, -1)}

@@ -137,28 +137,32 @@ bool Px4Cascade::Due(double t_s, double* next_s, double rate_hz) const {
 
 MotorOutputs Px4Cascade::StepPosition(double t_s, const Setpoint& setpoint,
                                       const ControllerInput& input) {
-  FilterRates(input);
-  if (Due(t_s, &next_position_s_, params_.position_loop_rate_hz)) PositionLoop(setpoint, input);
-  if (Due(t_s, &next_attitude_s_, params_.attitude_loop_rate_hz)) AttitudeLoop(input);
-  if (Due(t_s, &next_rate_s_, params_.rate_loop_rate_hz)) RateLoop(input);
-  return Delayed(Mix(torque_setpoint_, thrust_setpoint_));
+  return RunLoops(t_s, Entry::kPosition, &setpoint, input);
 }
 
 MotorOutputs Px4Cascade::StepAttitude(double t_s, const Eigen::Quaterniond& attitude_setpoint,
                                       double thrust, const ControllerInput& input) {
   attitude_setpoint_ = attitude_setpoint;
   thrust_setpoint_ = thrust;
-  FilterRates(input);
-  if (Due(t_s, &next_attitude_s_, params_.attitude_loop_rate_hz)) AttitudeLoop(input);
-  if (Due(t_s, &next_rate_s_, params_.rate_loop_rate_hz)) RateLoop(input);
-  return Delayed(Mix(torque_setpoint_, thrust_setpoint_));
+  return RunLoops(t_s, Entry::kAttitude, nullptr, input);
 }
 
 MotorOutputs Px4Cascade::StepRates(double t_s, const Eigen::Vector3d& rate_setpoint_radps,
                                    double thrust, const ControllerInput& input) {
   rate_setpoint_ = rate_setpoint_radps;
   thrust_setpoint_ = thrust;
+  return RunLoops(t_s, Entry::kRates, nullptr, input);
+}
+
+MotorOutputs Px4Cascade::RunLoops(double t_s, Entry entry, const Setpoint* setpoint,
+                                  const ControllerInput& input) {
   FilterRates(input);
+  if (entry == Entry::kPosition && Due(t_s, &next_position_s_, params_.position_loop_rate_hz)) {
+    PositionLoop(*setpoint, input);
+  }
+  if (entry != Entry::kRates && Due(t_s, &next_attitude_s_, params_.attitude_loop_rate_hz)) {
+    AttitudeLoop(input);
+  }
   if (Due(t_s, &next_rate_s_, params_.rate_loop_rate_hz)) RateLoop(input);
   return Delayed(Mix(torque_setpoint_, thrust_setpoint_));
 }

@@ -104,6 +104,10 @@ class Px4Cascade {
     double b0_ = 1, b1_ = 0, b2_ = 0, a1_ = 0, a2_ = 0;
     Eigen::Vector3d d1_ = Eigen::Vector3d::Zero(), d2_ = Eigen::Vector3d::Zero();
   };
+  // The loop a Step* call enters at; every loop below it runs too.
+  enum class Entry { kPosition, kAttitude, kRates };
+  MotorOutputs RunLoops(double t_s, Entry entry, const Setpoint* setpoint,
+                        const ControllerInput& input);
   bool Due(double t_s, double* next_s, double rate_hz) const;
   void PositionLoop(const Setpoint& setpoint, const ControllerInput& input);
   void AttitudeLoop(const ControllerInput& input);

@@ -310,7 +310,11 @@ TEST_F(SweepCliTest, HundredKillsAtRandomInstantsLoseAndRepeatNothing) {
   EXPECT_GE(cut_before_append, 1) << "no aimed kill followed another's torn line";
   ASSERT_EQ(RunCli("sweep " + kDir + "/sweep.json --out " + out + " --resume"), 0);
   EXPECT_EQ(Records(out), whole);
-  EXPECT_GE(completions, wanted_kills / 25);
+  // A resume is left to finish after every 25 kills without a completion, so at least one
+  // completion per 25 kills before the last kill (3 for 100: at kills 25, 50, 75); more by luck,
+  // fewer never. (The bound was wanted_kills / 25 = 4, which failed on a loaded machine, where no
+  // kill instant falls after a resume's last run.)
+  EXPECT_GE(completions, (wanted_kills - 1) / 25);
 }
 
 // A sweep killed while it appends a record leaves a torn final line; `report` reads the whole
