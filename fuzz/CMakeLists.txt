@@ -16,9 +16,15 @@ endfunction()
 warmstart_add_fuzzer(world_json_fuzzer LIBS warmstart_worlds)
 warmstart_add_fuzzer(problem_json_fuzzer LIBS warmstart_worlds warmstart_optimizer)
 warmstart_add_fuzzer(sweep_config_fuzzer LIBS warmstart_sweep warmstart_worlds)
-# The flight config reader alone (sim/flight_config.cc), without the simulator library and the
-# planners (OMPL, libtorch) it links; the camera defaults come from warmstart_sensors.
-warmstart_add_fuzzer(flight_config_fuzzer SOURCES ${PROJECT_SOURCE_DIR}/sim/flight_config.cc
+# The flight config reader alone (sim/flight_config.cc and the vehicle files whose parameters
+# and validators it reads), without the simulator library and the planners (OMPL, libtorch) it
+# links; the camera defaults come from warmstart_sensors.
+warmstart_add_fuzzer(flight_config_fuzzer
+                     SOURCES ${PROJECT_SOURCE_DIR}/sim/flight_config.cc
+                             ${PROJECT_SOURCE_DIR}/sim/quadrotor.cc
+                             ${PROJECT_SOURCE_DIR}/sim/iris_plant.cc
+                             ${PROJECT_SOURCE_DIR}/sim/px4_cascade.cc
+                             ${PROJECT_SOURCE_DIR}/sim/dryden_wind.cc
                      LIBS warmstart_sensors warmstart_mapping warmstart_optimizer)
 warmstart_add_fuzzer(optimizer_config_fuzzer LIBS warmstart_optimizer)
 warmstart_add_fuzzer(sdf_import_fuzzer LIBS warmstart_worlds)
