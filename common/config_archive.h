@@ -373,6 +373,22 @@ nlohmann::json WriteJson(const T& config) {
   return std::move(archive.json());
 }
 
+// True when `config` writes as a default-constructed T does.
+template <class T>
+bool IsDefault(const T& config) {
+  return WriteJson(config) == WriteJson(T{});
+}
+
+// Visits `key` when reading; when writing, only when `always` or the value is not
+// `default_value`. For keys added after configs were recorded: configs (and run keys) that leave
+// them at their default stay as they were. `always` is true under a preset or profile, so that a
+// key set back to its default beside it reads back as written.
+template <class Archive, class T, class... Rule>
+void VisitUnlessDefault(Archive* a, bool always, const char* key, T* value,
+                        const T& default_value, const Rule&... rule) {
+  if (Archive::kReading || always || !(*value == default_value)) a->Visit(key, value, rule...);
+}
+
 // One `--set`-style override, `a.b=value`, as the patch {"a": {"b": value}}: the value is JSON
 // when it parses as JSON and a string otherwise (`occupied`). The key must have `parts`
 // dot-separated names; `form` spells that form in errors ("section.key"), `help` is appended to

@@ -145,9 +145,8 @@ struct OptimizerConfig {
   template <class Archive, class T, class... Rule>
   void VisitUnlessDefault(Archive* a, const char* key, T* value, const T& default_value,
                           const Rule&... rule) {
-    if (Archive::kReading || preset != OptimizerPreset::kDefault || !(*value == default_value)) {
-      a->Visit(key, value, rule...);
-    }
+    warmstart::VisitUnlessDefault(a, preset != OptimizerPreset::kDefault, key, value,
+                                  default_value, rule...);
   }
 };
 

@@ -262,10 +262,6 @@ Part PartOf(const nlohmann::json& record, const CalibrationOptions& o) {
   return Part::kNone;
 }
 
-void AddOnce(std::vector<std::string>* list, const std::string& value) {
-  if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
-}
-
 std::string Quoted(const std::vector<std::string>& names, const std::string& conjunction) {
   std::string text;
   for (size_t i = 0; i < names.size(); ++i) {

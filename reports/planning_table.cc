@@ -16,10 +16,6 @@ namespace {
 
 constexpr char kAllScenes[] = "all";
 
-void AddOnce(std::vector<std::string>* list, const std::string& value) {
-  if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
-}
-
 bool Succeeded(const nlohmann::json& r) { return r.value("success", false); }
 
 std::string PairKey(const nlohmann::json& r) {

@@ -101,6 +101,10 @@ void ValidateRecord(const nlohmann::json& r, const std::string& schema, const st
 
 }  // namespace
 
+void AddOnce(std::vector<std::string>* list, const std::string& value) {
+  if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
+}
+
 double NumberOrNaN(const nlohmann::json& record, const char* key) {
   auto it = record.find(key);
   if (it == record.end() || !it->is_number()) return std::numeric_limits<double>::quiet_NaN();

@@ -42,4 +42,7 @@ MultistartRoles MultistartRolesOf(const std::vector<nlohmann::json>& runs);
 // A numeric field, NaN when absent or not a number.
 double NumberOrNaN(const nlohmann::json& record, const char* key);
 
+// Appends `value` to `list` unless it is there already (first-seen order of scenes, planners).
+void AddOnce(std::vector<std::string>* list, const std::string& value);
+
 }  // namespace warmstart::reports

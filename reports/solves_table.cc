@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "common/summary_statistics.h"
 #include "reports/number_format.h"
+#include "reports/run_records.h"
 #include "reports/statistics.h"
 
 namespace warmstart::reports {
@@ -20,10 +21,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double NumberAt(const nlohmann::json& object, const char* key) {
   auto it = object.find(key);
   return it != object.end() && it->is_number() ? it->get<double>() : kNaN;
-}
-
-void AddOnce(std::vector<std::string>* list, const std::string& value) {
-  if (std::find(list->begin(), list->end(), value) == list->end()) list->push_back(value);
 }
 
 // " (p=0.012)" / " (p<0.001)"; empty when not finite.

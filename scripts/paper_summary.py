@@ -140,6 +140,13 @@ def md_cell(text):
     return str(text).replace("|", "\\|")
 
 
+def optional_section(path, title, build):
+    """build() when the file `path` exists, else a section `title` saying it was not measured."""
+    if os.path.exists(path):
+        return build()
+    return f"## {title}\n\n`{path}` not found: not measured.\n"
+
+
 def load_script_json(path, what, schema, producer):
     """A script's JSON output with its schema; exits naming the file and what was expected."""
     try:
@@ -1493,18 +1500,13 @@ def main():
     parts.append(per_scene_section(pl, args.reference, args.candidate, protocol))
     parts.append(planners_section(pl, protocol))
     if args.noretry:
-        if os.path.exists(args.noretry):
-            nr = Planning(load_table(args.noretry, "planning"), args.noretry)
-            parts.append(protocol_section(pl, nr, args.reference, args.candidate, protocol))
-        else:
-            parts.append(f"## Protocol: retry on vs off\n\n`{args.noretry}` not found: not "
-                         "measured.\n")
+        parts.append(optional_section(args.noretry, "Protocol: retry on vs off", lambda: (
+            protocol_section(pl, Planning(load_table(args.noretry, "planning"), args.noretry),
+                             args.reference, args.candidate, protocol))))
     if args.tracking:
-        if os.path.exists(args.tracking):
-            parts.append(tracking_section(load_table(args.tracking, "tracking"), args.tracking,
-                                          args.tracking_without, args.tracking_with, protocol))
-        else:
-            parts.append(f"## Tracking\n\n`{args.tracking}` not found: not measured.\n")
+        parts.append(optional_section(args.tracking, "Tracking", lambda: tracking_section(
+            load_table(args.tracking, "tracking"), args.tracking, args.tracking_without,
+            args.tracking_with, protocol)))
     solves = None
     if args.solves:
         if os.path.exists(args.solves):
@@ -1524,31 +1526,23 @@ def main():
         parts.append(break_even_section(args.solves, solves, args.reference, args.candidate,
                                         sizes))
     if args.seeds:
-        if os.path.exists(args.seeds):
-            seeds = load_table(args.seeds, "solves", strict=False)
-            parts.append(seeds_section(args.seeds, seeds, args.shipped_card))
-        else:
-            parts.append(f"## Held-out spread over training seeds\n\n`{args.seeds}` not found: "
-                         "not measured.\n")
+        parts.append(optional_section(args.seeds, "Held-out spread over training seeds",
+                                      lambda: seeds_section(args.seeds, load_table(
+                                          args.seeds, "solves", strict=False), args.shipped_card)))
     if args.solver_sensitivity:
-        if os.path.exists(args.solver_sensitivity):
-            parts.append(solver_sensitivity_section(args.solver_sensitivity))
-        else:
-            parts.append(f"## Solver sensitivity of the iteration claim\n\n"
-                         f"`{args.solver_sensitivity}` not found: not measured.\n")
+        parts.append(optional_section(args.solver_sensitivity,
+                                      "Solver sensitivity of the iteration claim",
+                                      lambda: solver_sensitivity_section(args.solver_sensitivity)))
     if args.calibration:
-        if os.path.exists(args.calibration):
-            parts.append(calibration_section(args.calibration,
-                                             load_table(args.calibration, "calibration")))
-        else:
-            parts.append(f"## Calibration against the paper's absolute numbers\n\n"
-                         f"`{args.calibration}` not found: not measured.\n")
+        parts.append(optional_section(args.calibration,
+                                      "Calibration against the paper's absolute numbers",
+                                      lambda: calibration_section(args.calibration, load_table(
+                                          args.calibration, "calibration"))))
     if args.scene_difficulty:
-        if os.path.exists(args.scene_difficulty):
-            parts.append(scene_difficulty_section(args.scene_difficulty))
-        else:
-            parts.append(f"## Scene difficulty: this project's scenes vs the paper's worlds\n\n"
-                         f"`{args.scene_difficulty}` not found: not measured.\n")
+        parts.append(optional_section(args.scene_difficulty,
+                                      "Scene difficulty: this project's scenes vs the paper's "
+                                      "worlds",
+                                      lambda: scene_difficulty_section(args.scene_difficulty)))
     if args.timing:
         parts.append(timing_section(args.timing))
     text = "\n".join(parts).rstrip() + "\n"

@@ -186,8 +186,8 @@ class FlightRunner {
   // What the planner node sees at t: the latest odometry sample it has received (the
   // controller's estimate before the first).
   void NodeEstimate(double t, Eigen::Vector3d* position, Eigen::Vector3d* velocity) {
-    EstimateSample sample;
     if (!estimator_) return Estimate(position, velocity);
+    EstimateSample sample;
     if (!estimator_->NodeEstimate(t, &sample)) return ControllerEstimate(position, velocity);
     *position = sample.position_m;
     *velocity = sample.velocity_mps;
@@ -538,8 +538,7 @@ class FlightRunner {
   // An accepted plan joins the reference when it becomes available (t_x + latency).
   void Splice(const PlanResult& plan, double t_x, double t_start, ReplanRecord* record) {
     auto trajectory = std::make_shared<const Trajectory>(plan.trajectory);
-    const SpliceOutcome splice =
-        reference_.SpliceWhenAvailable(
+    const SpliceOutcome splice = reference_.SpliceWhenAvailable(
         trajectory, t_start, ReferenceTime(t_x + record->latency_s, /*not_before=*/true),
         record->index);
     record->activation_s = splice.activation_s;

@@ -155,7 +155,9 @@ void ApplyOverrides(const std::vector<std::string>& overrides, FlightConfig* con
     std::string key;
     const nlohmann::json patch =
         KeyValuePatch(item, "--set", 2, "section.key",
-                      " (sections: flight, vehicle, controller, iris, px4, wind, camera, map, optimizer)", &key);
+                      " (sections: flight, vehicle, controller, iris, px4, wind, camera, map, "
+                      "optimizer)",
+                      &key);
     *config = FlightConfigFromJson(patch, "--set " + key, *config);
   }
 }

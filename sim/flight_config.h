@@ -50,8 +50,10 @@ enum class FlightProfile {
   kNone,           // "none": each key at its own default
   kPaperFaithful,  // "paper-faithful": the paper's simulation as far as it is modelled: the
                    // px4-iris vehicle, the Gauss-Markov estimator at 30 Hz (its noise and the
-                   // actuator delay fitted on poles: 3 cm, 6 cm/s, 30 ms; docs/sim.md), the reference node's habits (60 Hz tick clock, held set-points, tangent yaw, zero start
-                   // acceleration, its tracking metric) and the optimizer preset "reference"
+                   // actuator delay fitted on poles: 3 cm, 6 cm/s, 30 ms; docs/sim.md), the
+                   // reference node's habits (60 Hz tick clock, held set-points, tangent yaw,
+                   // zero start acceleration, its tracking metric) and the optimizer preset
+                   // "reference"
 };
 // What the controller and planner see of the vehicle's position and velocity.
 enum class EstimateModel {
@@ -88,10 +90,19 @@ const EnumNames<StartAcceleration>& StartAccelerationNames();
 const EnumNames<YawMode>& YawModeNames();
 const EnumNames<TrackingMetric>& TrackingMetricNames();
 
-// True when `config` writes as a default-constructed T does.
-template <class T>
-bool IsDefault(const T& config) {
-  return WriteJson(config) == WriteJson(T{});
+// `section` as it serializes itself, except that its enum key `key`, which it writes only away
+// from `default_value`, is also written at the default when `always`: under a profile, which may
+// set another value, the key must read back as written.
+template <class Section, class E>
+auto WithKeyWrittenWhen(bool always, const char* key, E* value, E default_value,
+                        const EnumNames<E>& names, Section* section) {
+  return FieldGroup([always, key, value, default_value, &names, section](auto* a) {
+    using Archive = std::remove_pointer_t<decltype(a)>;
+    if constexpr (!Archive::kReading) {
+      if (always && *value == default_value) a->Visit(key, value, names);
+    }
+    section->Serialize(a);
+  });
 }
 
 struct FlightConfig;
@@ -179,37 +190,22 @@ struct FlightConfig {
   void Serialize(Archive* a) {
     auto flight = FieldGroup([this](auto* f) { SerializeFlightSection(f); });
     a->Visit("flight", &flight);
-    // Under a profile the model is written even at its default (the profile may set another).
-    auto vehicle_section = FieldGroup([this](auto* v) {
-      using Section = std::remove_pointer_t<decltype(v)>;
-      if constexpr (!Section::kReading) {
-        if (profile != FlightProfile::kNone && vehicle.model == VehicleModel::kIdeal) {
-          v->Visit("model", &vehicle.model, VehicleModelNames());
-        }
-      }
-      vehicle.Serialize(v);
-    });
+    const bool under_profile = profile != FlightProfile::kNone;
+    auto vehicle_section = WithKeyWrittenWhen(under_profile, "model", &vehicle.model,
+                                              VehicleModel::kIdeal, VehicleModelNames(), &vehicle);
     a->Visit("vehicle", &vehicle_section);
     a->Visit("controller", &controller);
     // Written only for the vehicle that reads them, under a profile, or when set away from their
     // defaults, so that configs (and run keys) of ideal flights are unchanged.
-    const bool px4_iris = vehicle.model == VehicleModel::kPx4Iris || profile != FlightProfile::kNone;
+    const bool px4_iris = vehicle.model == VehicleModel::kPx4Iris || under_profile;
     if (Archive::kReading || px4_iris || !IsDefault(iris)) a->Visit("iris", &iris);
     if (Archive::kReading || px4_iris || !IsDefault(px4)) a->Visit("px4", &px4);
     if (Archive::kReading || wind.enabled || !IsDefault(wind)) a->Visit("wind", &wind);
     a->Visit("camera", &camera);
     a->Visit("map", &map);
-    // Under a profile the preset is written even at its default (the profile sets another).
-    auto optimizer_section = FieldGroup([this](auto* o) {
-      using Section = std::remove_pointer_t<decltype(o)>;
-      if constexpr (!Section::kReading) {
-        if (profile != FlightProfile::kNone &&
-            optimizer.preset == optimizer::OptimizerPreset::kDefault) {
-          o->Visit("preset", &optimizer.preset, optimizer::OptimizerPresetNames());
-        }
-      }
-      optimizer.Serialize(o);
-    });
+    auto optimizer_section = WithKeyWrittenWhen(
+        under_profile, "preset", &optimizer.preset, optimizer::OptimizerPreset::kDefault,
+        optimizer::OptimizerPresetNames(), &optimizer);
     a->Visit("optimizer", &optimizer_section);
   }
   template <class Archive>
@@ -265,27 +261,30 @@ void FlightConfig::SerializeFlightSection(Archive* a) {
   a->Visit("quality_safe_distance_m", &quality_safe_distance_m, NonNegative());
   a->Visit("quality_obstacle_weight", &quality_obstacle_weight, NonNegative());
   if constexpr (!Archive::kReading) a->Visit("retry", &retry);
-  // The keys below are written only when not at their default (configs and run keys from
-  // before them are unchanged), and always under a profile (a key set back to its default
-  // beside a profile must read back as written).
+  // The keys below: VisitUnlessDefault, always written under a profile. The profile itself was
+  // read first, above.
   const bool all = profile != FlightProfile::kNone;
-  auto visit = [&](const char* key, auto* value, auto default_value, const auto&... rule) {
-    if (Archive::kReading || all || !(*value == default_value)) a->Visit(key, value, rule...);
-  };
-  if constexpr (!Archive::kReading) visit("profile", &profile, FlightProfile::kNone, FlightProfileNames());
-  visit("estimate_model", &estimate_model, EstimateModel::kWhite, EstimateModelNames());
-  visit("gm_position_sigma_m", &gm_position_sigma_m, 0.01, NonNegative());
-  visit("gm_velocity_sigma_mps", &gm_velocity_sigma_mps, 0.02, NonNegative());
-  visit("gm_time_constant_s", &gm_time_constant_s, 1.0, Positive());
-  visit("estimate_rate_hz", &estimate_rate_hz, 30.0, Positive());
-  visit("estimate_delay_s", &estimate_delay_s, 0.0, NonNegative());
-  visit("reference_clock", &reference_clock, ReferenceClock::kSim, ReferenceClockNames());
-  visit("tick_drift", &tick_drift, 0.0, NonNegative());
-  visit("setpoint_hold", &setpoint_hold, SetpointHold::kExtrapolate, SetpointHoldNames());
-  visit("start_acceleration", &start_acceleration, StartAcceleration::kReference,
-        StartAccelerationNames());
-  visit("yaw_mode", &yaw_mode, YawMode::kVelocity, YawModeNames());
-  visit("tracking_metric", &tracking_metric, TrackingMetric::kTruth, TrackingMetricNames());
+  if constexpr (!Archive::kReading) {
+    VisitUnlessDefault(a, all, "profile", &profile, FlightProfile::kNone, FlightProfileNames());
+  }
+  VisitUnlessDefault(a, all, "estimate_model", &estimate_model, EstimateModel::kWhite,
+                     EstimateModelNames());
+  VisitUnlessDefault(a, all, "gm_position_sigma_m", &gm_position_sigma_m, 0.01, NonNegative());
+  VisitUnlessDefault(a, all, "gm_velocity_sigma_mps", &gm_velocity_sigma_mps, 0.02,
+                     NonNegative());
+  VisitUnlessDefault(a, all, "gm_time_constant_s", &gm_time_constant_s, 1.0, Positive());
+  VisitUnlessDefault(a, all, "estimate_rate_hz", &estimate_rate_hz, 30.0, Positive());
+  VisitUnlessDefault(a, all, "estimate_delay_s", &estimate_delay_s, 0.0, NonNegative());
+  VisitUnlessDefault(a, all, "reference_clock", &reference_clock, ReferenceClock::kSim,
+                     ReferenceClockNames());
+  VisitUnlessDefault(a, all, "tick_drift", &tick_drift, 0.0, NonNegative());
+  VisitUnlessDefault(a, all, "setpoint_hold", &setpoint_hold, SetpointHold::kExtrapolate,
+                     SetpointHoldNames());
+  VisitUnlessDefault(a, all, "start_acceleration", &start_acceleration,
+                     StartAcceleration::kReference, StartAccelerationNames());
+  VisitUnlessDefault(a, all, "yaw_mode", &yaw_mode, YawMode::kVelocity, YawModeNames());
+  VisitUnlessDefault(a, all, "tracking_metric", &tracking_metric, TrackingMetric::kTruth,
+                     TrackingMetricNames());
 }
 
 // Reads `json` (an object of sections) on top of `base`; `source` names the file or flag.

@@ -36,11 +36,8 @@ struct VehicleParams {
 
   template <class Archive>
   void Serialize(Archive* a) {
-    // Written only when not the default, so that configs (and run keys) from before it are
-    // unchanged.
-    if (Archive::kReading || model != VehicleModel::kIdeal) {
-      a->Visit("model", &model, VehicleModelNames());
-    }
+    VisitUnlessDefault(a, /*always=*/false, "model", &model, VehicleModel::kIdeal,
+                       VehicleModelNames());
     a->Visit("mass_kg", &mass_kg, Positive());
     a->Visit("inertia_kgm2", &inertia_kgm2, Positive());
     a->Visit("arm_length_m", &arm_length_m, Positive());
