@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "reports/statistics.h"
+
 namespace warmstart::reports {
 
 // `value` with `digits` decimals; "-" when not finite.
@@ -59,9 +61,33 @@ inline std::string PEquals(double p, const std::string& name = "p") {
   return name + (value[0] == '<' ? "" : "=") + value;
 }
 
+// "20 clusters, deff 1.35": the independent units of a comparison and its design effect
+// (RatioDesignEffect); "deff -" when it is undefined.
+inline std::string ClustersText(int clusters, double design_effect) {
+  return std::to_string(clusters) + " clusters, deff " + Fixed(design_effect, 2);
+}
+
 // A JSON number, or null when not finite (JSON has no NaN or infinity).
 inline nlohmann::json JsonNumber(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
+
+// A paired comparison's fields: pairs, clusters, the change, its 95% interval, the permutation p
+// (primary), the Wilcoxon p (robustness), the design effect, and the margin test when there is one.
+inline nlohmann::json PairedChangeJson(const PairedChange& c) {
+  nlohmann::json j = {{"pairs", c.pairs},
+                      {"clusters", c.clusters},
+                      {"relative_change", JsonNumber(c.relative_change)},
+                      {"bootstrap95", {JsonNumber(c.bootstrap.low), JsonNumber(c.bootstrap.high)}},
+                      {"permutation_p", JsonNumber(c.permutation_p)},
+                      {"wilcoxon_p", JsonNumber(c.wilcoxon_p)},
+                      {"design_effect", JsonNumber(c.design_effect)}};
+  if (std::isfinite(c.margin_test.p)) {
+    j["margin_test"] = {{"upper_margin", JsonNumber(c.margin_test.upper_margin)},
+                        {"p", JsonNumber(c.margin_test.p)},
+                        {"shown", c.margin_test.Shown()}};
+  }
+  return j;
 }
 
 }  // namespace warmstart::reports

@@ -23,6 +23,13 @@ std::string PairKey(const nlohmann::json& r) {
          std::to_string(r.value("run_seed", 0ull));
 }
 
+// The flights' cluster labels.
+ClusterLabels ClustersOf(const std::vector<const nlohmann::json*>& flights) {
+  ClusterLabels out;
+  for (const auto* r : flights) out.push_back(FlightCluster(*r));
+  return out;
+}
+
 std::map<std::string, int> SumStopReasons(const std::vector<const nlohmann::json*>& flights) {
   std::map<std::string, int> counts;
   for (const nlohmann::json* r : flights) {
@@ -39,20 +46,25 @@ std::map<std::string, int> SumStopReasons(const std::vector<const nlohmann::json
 MetricSummary SummariseValue(const std::vector<const nlohmann::json*>& flights,
                              const std::function<double(const nlohmann::json&)>& value) {
   std::vector<double> all, successful;
+  ClusterLabels all_clusters, successful_clusters;
   for (const auto* r : flights) {
     const double v = value(*r);
     if (!std::isfinite(v)) continue;
     all.push_back(v);
-    if (Succeeded(*r)) successful.push_back(v);
+    all_clusters.push_back(FlightCluster(*r));
+    if (Succeeded(*r)) {
+      successful.push_back(v);
+      successful_clusters.push_back(all_clusters.back());
+    }
   }
   MetricSummary s;
   s.mean_successful = Mean(successful);
   s.median_successful = Median(successful);
-  s.bootstrap_successful = BootstrapMeanInterval(successful);
+  s.bootstrap_successful = ClusterBootstrapMeanInterval(successful, successful_clusters);
   s.count_successful = static_cast<int>(successful.size());
   s.mean_all = Mean(all);
   s.median_all = Median(all);
-  s.bootstrap_all = BootstrapMeanInterval(all);
+  s.bootstrap_all = ClusterBootstrapMeanInterval(all, all_clusters);
   s.count_all = static_cast<int>(all.size());
   return s;
 }
@@ -78,16 +90,19 @@ std::map<std::string, const nlohmann::json*> ByPair(
   return out;
 }
 
-PairedComparison ComparePairs(const std::vector<double>& mine, const std::vector<double>& theirs) {
+PairedComparison ComparePairs(const std::vector<double>& mine, const std::vector<double>& theirs,
+                              const ClusterLabels& clusters, double upper_margin) {
   PairedComparison c;
-  static_cast<PairedChange&>(c) = ComparePaired(mine, theirs);
+  static_cast<PairedChange&>(c) = ComparePaired(mine, theirs, clusters, upper_margin);
   return c;
 }
 
+// `upper_margin`: the non-inferiority margin to test (NaN: none).
 MetricComparison Compare(const std::vector<const nlohmann::json*>& flights,
                          const std::map<std::string, const nlohmann::json*>& reference,
-                         const char* key) {
+                         const char* key, double upper_margin = NAN) {
   std::vector<double> mine_all, theirs_all, mine_done, theirs_done;
+  ClusterLabels clusters_all, clusters_done;
   for (const auto* r : flights) {
     auto it = reference.find(PairKey(*r));
     if (it == reference.end()) continue;
@@ -95,32 +110,51 @@ MetricComparison Compare(const std::vector<const nlohmann::json*>& flights,
     if (!std::isfinite(v) || !std::isfinite(w)) continue;
     mine_all.push_back(v);
     theirs_all.push_back(w);
+    clusters_all.push_back(FlightCluster(*r));
     if (Succeeded(*r) && Succeeded(*it->second)) {
       mine_done.push_back(v);
       theirs_done.push_back(w);
+      clusters_done.push_back(clusters_all.back());
     }
   }
-  return {ComparePairs(mine_done, theirs_done), ComparePairs(mine_all, theirs_all)};
+  return {ComparePairs(mine_done, theirs_done, clusters_done, upper_margin),
+          ComparePairs(mine_all, theirs_all, clusters_all, upper_margin)};
 }
 
 SuccessComparison CompareSuccess(const std::vector<const nlohmann::json*>& flights,
                                  const std::map<std::string, const nlohmann::json*>& reference) {
   SuccessComparison c;
+  std::vector<double> differences;
+  ClusterLabels clusters;
   for (const auto* r : flights) {
     auto it = reference.find(PairKey(*r));
     if (it == reference.end()) continue;
     ++c.pairs;
     const bool mine = Succeeded(*r), theirs = Succeeded(*it->second);
+    c.both += mine && theirs;
+    c.neither += !mine && !theirs;
     c.only_planner += mine && !theirs;
     c.only_reference += theirs && !mine;
+    differences.push_back(static_cast<double>(mine) - static_cast<double>(theirs));
+    clusters.push_back(FlightCluster(*r));
   }
   c.mcnemar_p = McNemarExactP(c.only_planner, c.only_reference);
   c.mcnemar_p_holm = std::numeric_limits<double>::quiet_NaN();
+  if (c.pairs == 0) return c;
+  c.clusters = CountClusters(clusters);
+  c.difference = Mean(differences);
+  c.design_effect = MeanDesignEffect(differences, clusters);
+  // NaN (no variation, or one cluster) and values below 1 leave the counts as they are.
+  const double shrink = std::isfinite(c.design_effect) ? std::max(1.0, c.design_effect) : 1.0;
+  c.newcombe90 = NewcombePairedDifference(c.both / shrink, c.only_planner / shrink,
+                                          c.only_reference / shrink, c.neither / shrink, 1.644854);
+  c.equivalent = c.newcombe90.low > -kSuccessMarginPoints &&
+                 c.newcombe90.high < kSuccessMarginPoints;
   return c;
 }
 
 // Holm over the scene-level cells of each planner, for each test: success (McNemar) and the
-// primary and secondary Wilcoxon tests of every compared metric.
+// primary and secondary permutation and Wilcoxon tests of every compared metric.
 void AdjustAcrossScenes(PlanningTable* table) {
   for (const auto& planner : table->planners) {
     std::vector<PlanningCell*> family;
@@ -140,6 +174,8 @@ void AdjustAcrossScenes(PlanningTable* table) {
       for (auto metric :
            {&PlanningCell::iterations_vs_reference, &PlanningCell::replan_time_vs_reference,
             &PlanningCell::cost_vs_reference}) {
+        adjust([&](PlanningCell& c) { return &(c.*metric.*which).permutation_p; },
+               [&](PlanningCell& c) { return &(c.*metric.*which).permutation_p_holm; });
         adjust([&](PlanningCell& c) { return &(c.*metric.*which).wilcoxon_p; },
                [&](PlanningCell& c) { return &(c.*metric.*which).wilcoxon_p_holm; });
       }
@@ -205,9 +241,11 @@ std::string MeanCiMedian(const MetricSummary& m, int digits) {
 std::string ChangeText(const PairedComparison& c, bool scene_level) {
   if (c.pairs == 0) return "- (n=0)";
   std::string text = Percent(c.relative_change) + " [" + Percent(c.bootstrap.low) + ", " +
-                     Percent(c.bootstrap.high) + "] " + PEquals(c.wilcoxon_p);
-  if (scene_level) text += ", " + PEquals(c.wilcoxon_p_holm, "Holm p");
-  return text + " (n=" + std::to_string(c.pairs) + ")";
+                     Percent(c.bootstrap.high) + "] " + PEquals(c.permutation_p);
+  if (scene_level) text += ", " + PEquals(c.permutation_p_holm, "Holm p");
+  text += "; Wilcoxon " + PEquals(c.wilcoxon_p);
+  return text + " (n=" + std::to_string(c.pairs) + ", " + ClustersText(c.clusters, c.design_effect) +
+         ")";
 }
 
 void WriteMarkdownHeader(const PlanningTable& table, std::ostream& out) {
@@ -269,6 +307,18 @@ void WriteSuccessRows(const PlanningTable& table, const std::string& scene, bool
                            std::to_string(s.only_reference) + " " + PEquals(s.mcnemar_p);
         if (scene_level) text += ", " + PEquals(s.mcnemar_p_holm, "Holm p");
         return text;
+      },
+      out);
+  WriteMarkdownRow(
+      table, scene,
+      "Success difference vs " + table.reference + " [Newcombe 90%], within +-" +
+          Fixed(100 * kSuccessMarginPoints, 0) + " points?",
+      [&](const PlanningCell& c) {
+        if (!c.has_comparison || c.success_vs_reference.pairs == 0) return std::string();
+        const auto& s = c.success_vs_reference;
+        return Fixed(100 * s.difference, 1) + " [" + Fixed(100 * s.newcombe90.low, 1) + ", " +
+               Fixed(100 * s.newcombe90.high, 1) + "] " + (s.equivalent ? "yes" : "not shown") +
+               " (" + ClustersText(s.clusters, s.design_effect) + ")";
       },
       out);
 }
@@ -342,16 +392,31 @@ void WriteMarkdownNotes(const PlanningTable& table, std::ostream& out) {
          "multi-start planner. Changes are against "
       << ref
       << " over paired flights (same scene, world seed, run seed): relative change of the mean, "
-         "paired bootstrap 95% interval, Wilcoxon signed-rank p. The primary rows pair only "
+         "cluster bootstrap 95% interval and sign-flip permutation p of the clusters (the "
+         "flights of one scene and world seed, every run seed, are one cluster: they are "
+         "resampled and permuted together), Wilcoxon signed-rank p over the pairs as a "
+         "robustness check that ignores the clusters, n pairs, the number of clusters and the "
+         "design effect (deff: the variance of the change with clusters as the units over the "
+         "same with pairs as the units). The primary rows pair only "
          "flights both planners completed; the secondary rows pair all flights, failures "
          "included. Success is compared by McNemar's exact test on the paired outcomes (+k/-l: "
          "pairs only this planner / only "
       << ref
-      << " completed). Holm p adjusts each planner's scene-level tests of one quantity across "
-         "the scenes; the pooled row \"all\" is a single test.\n";
+      << " completed); the success difference's Newcombe 90% interval uses the pairs over the "
+         "design effect, and equivalence within +-"
+      << Fixed(100 * kSuccessMarginPoints, 0)
+      << " points is shown when it lies inside the margins (TOST at 5%); the cost rows' JSON "
+         "carries the non-inferiority test at +"
+      << Fixed(100 * kCostUpperMargin, 0)
+      << "% (`margin_test`). Holm p adjusts each planner's scene-level tests of one quantity "
+         "across the scenes; the pooled row \"all\" is a single test.\n";
 }
 
 }  // namespace
+
+std::string FlightCluster(const nlohmann::json& record) {
+  return record.value("scene", "") + "|" + std::to_string(record.value("world_seed", 0ull));
+}
 
 const char* CostKeyOfMetric(const std::string& metric) {
   if (metric == "reference") return "trajectory_cost";
@@ -420,7 +485,7 @@ PlanningTable BuildPlanningTable(const std::vector<nlohmann::json>& runs,
         cell.success_vs_reference = CompareSuccess(flights, by_pair);
         cell.iterations_vs_reference = Compare(flights, by_pair, "mean_iterations");
         cell.replan_time_vs_reference = Compare(flights, by_pair, "mean_replan_time_ms");
-        cell.cost_vs_reference = Compare(flights, by_pair, cost_key);
+        cell.cost_vs_reference = Compare(flights, by_pair, cost_key, kCostUpperMargin);
       }
       table.cells.push_back(cell);
     }
@@ -499,11 +564,10 @@ nlohmann::json PlanningJson(const PlanningTable& table) {
                           {"count_all", m.count_all}};
   };
   auto paired = [&](const PairedComparison& c) {
-    return nlohmann::json{{"pairs", c.pairs},
-                          {"relative_change", JsonNumber(c.relative_change)},
-                          {"bootstrap95", interval(c.bootstrap)},
-                          {"wilcoxon_p", JsonNumber(c.wilcoxon_p)},
-                          {"wilcoxon_p_holm", JsonNumber(c.wilcoxon_p_holm)}};
+    nlohmann::json j = PairedChangeJson(c);
+    j["permutation_p_holm"] = JsonNumber(c.permutation_p_holm);
+    j["wilcoxon_p_holm"] = JsonNumber(c.wilcoxon_p_holm);
+    return j;
   };
   auto compared = [&](const MetricComparison& c) {
     return nlohmann::json{{"completed", paired(c.completed)}, {"all", paired(c.all)}};
@@ -529,10 +593,16 @@ nlohmann::json PlanningJson(const PlanningTable& table) {
     if (c.has_comparison) {
       const auto& s = c.success_vs_reference;
       entry["success_vs_reference"] = {{"pairs", s.pairs},
+                                       {"clusters", s.clusters},
                                        {"only_planner", s.only_planner},
                                        {"only_reference", s.only_reference},
                                        {"mcnemar_p", JsonNumber(s.mcnemar_p)},
-                                       {"mcnemar_p_holm", JsonNumber(s.mcnemar_p_holm)}};
+                                       {"mcnemar_p_holm", JsonNumber(s.mcnemar_p_holm)},
+                                       {"difference", JsonNumber(s.difference)},
+                                       {"design_effect", JsonNumber(s.design_effect)},
+                                       {"newcombe90", interval(s.newcombe90)},
+                                       {"margin_points", kSuccessMarginPoints},
+                                       {"equivalent", s.equivalent}};
       entry["iterations_vs_reference"] = compared(c.iterations_vs_reference);
       entry["replan_time_vs_reference"] = compared(c.replan_time_vs_reference);
       entry["cost_vs_reference"] = compared(c.cost_vs_reference);
@@ -544,6 +614,7 @@ nlohmann::json PlanningJson(const PlanningTable& table) {
           {"reference", table.reference},
           {"metric", table.metric},
           {"metric_description", DescribeMetric(table.metric)},
+          {"margins", {{"success_points", kSuccessMarginPoints}, {"cost_upper", kCostUpperMargin}}},
           {"scenes", table.scenes},
           {"planners", table.planners},
           {"cells", cells}};

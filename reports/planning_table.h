@@ -19,8 +19,18 @@ namespace warmstart::reports {
 const char* CostKeyOfMetric(const std::string& metric);
 std::string DescribeMetric(const std::string& metric);  // one sentence, for captions
 
+// The margins of the equivalence tests (TOST) the tables carry: a planner's success within
+// +-5 points of the reference's, its trajectory cost at most 3% above (a one-sided,
+// non-inferiority margin: lower cost is never a concern).
+constexpr double kSuccessMarginPoints = 0.05;
+constexpr double kCostUpperMargin = 0.03;
+
+// A flight's cluster: the flights of one scene and world seed (all its run seeds) were drawn
+// together. Resampling and permutation use these, not the flights.
+std::string FlightCluster(const nlohmann::json& record);
+
 // A per-flight metric summarised over a cell's flights: over the successful ones (as the paper)
-// and over all of them; means with a bootstrap 95% interval, and medians.
+// and over all of them; means with a cluster bootstrap 95% interval, and medians.
 struct MetricSummary {
   double mean_successful = 0, median_successful = 0;
   Interval bootstrap_successful;  // 95% interval of mean_successful
@@ -31,11 +41,14 @@ struct MetricSummary {
 };
 
 // Paired comparison of a planner against the reference planner over pairs of flights (same
-// scene, world seed and run seed): relative change of the mean, mean(planner) / mean(reference)
-// - 1, its paired bootstrap 95% interval, and the Wilcoxon signed-rank p of the differences
-// (ComparePaired).
+// scene, world seed and run seed), clustered by FlightCluster: relative change of the mean,
+// mean(planner) / mean(reference) - 1, its cluster bootstrap 95% interval, the sign-flip
+// permutation p of the clusters, the Wilcoxon signed-rank p of the differences (robustness),
+// clusters and design effect (ComparePaired); cost comparisons also carry the non-inferiority
+// test at kCostUpperMargin.
 struct PairedComparison : PairedChange {
   // Holm-adjusted across the scenes (NaN for the pooled row).
+  double permutation_p_holm = std::numeric_limits<double>::quiet_NaN();
   double wilcoxon_p_holm = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -45,12 +58,22 @@ struct MetricComparison {
   PairedComparison completed, all;
 };
 
-// Success against the reference over paired flights: the McNemar exact test.
+// Success against the reference over paired flights: the McNemar exact test (which treats the
+// pairs as independent), and the equivalence test: the difference of the rates (planner -
+// reference) with Newcombe's 90% interval on the effective number of pairs (the 2x2 counts over
+// max(1, design effect of the paired differences)); equivalence within kSuccessMarginPoints is
+// shown when that interval lies inside (-margin, +margin) (TOST at 5%).
 struct SuccessComparison {
-  int pairs = 0;
+  int pairs = 0, clusters = 0;
+  int both = 0, neither = 0;
   int only_planner = 0, only_reference = 0;  // the discordant pairs
   double mcnemar_p = 1;
   double mcnemar_p_holm = 0;  // Holm-adjusted across the scenes (NaN for the pooled row)
+  double difference = std::numeric_limits<double>::quiet_NaN();
+  double design_effect = std::numeric_limits<double>::quiet_NaN();
+  Interval newcombe90{std::numeric_limits<double>::quiet_NaN(),
+                      std::numeric_limits<double>::quiet_NaN()};
+  bool equivalent = false;
 };
 
 struct PlanningCell {

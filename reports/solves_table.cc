@@ -23,12 +23,6 @@ double NumberAt(const nlohmann::json& object, const char* key) {
   return it != object.end() && it->is_number() ? it->get<double>() : kNaN;
 }
 
-// " (p=0.012)" / " (p<0.001)"; empty when not finite.
-std::string PSuffix(double p) {
-  if (!std::isfinite(p)) return "";
-  return p < 0.001 ? " (p<0.001)" : " (p=" + PValue(p) + ")";
-}
-
 using Paired = PairedChange;
 
 // Pairs `mine` with `theirs` by pair key over the values `get` returns finite for both; with
@@ -42,6 +36,7 @@ Paired Compare(const std::vector<const SolvedProblem*>& mine,
     if (std::isfinite(get(*p))) reference[p->pair_key] = p;
   }
   std::vector<double> a, b;
+  ClusterLabels clusters;
   for (const auto* p : mine) {
     const double v = get(*p);
     auto found = reference.find(p->pair_key);
@@ -49,8 +44,9 @@ Paired Compare(const std::vector<const SolvedProblem*>& mine,
     if (accepted_only && !(p->accepted && found->second->accepted)) continue;
     a.push_back(v);
     b.push_back(get(*found->second));
+    clusters.push_back(p->source_flight);
   }
-  return ComparePaired(a, b);
+  return ComparePaired(a, b, clusters);
 }
 
 struct SolvesCell {
@@ -61,7 +57,9 @@ struct SolvesCell {
   double total_iterations_mean = kNaN, evaluations_mean = kNaN, attempts_mean = kNaN;
   double opt_ms_mean = kNaN, opt_us_per_iteration = kNaN, opt_us_per_evaluation = kNaN;
   double total_ms_median = kNaN, cost_median = kNaN;
-  // Bootstrap 95% intervals of the means.
+  double initial_gradient_norm_median = kNaN, first_line_search_evaluations_mean = kNaN;
+  int source_flights = 0;
+  // Cluster (source flight) bootstrap 95% intervals of the means.
   Interval iterations_ci{kNaN, kNaN}, evaluations_ci{kNaN, kNaN}, total_ms_ci{kNaN, kNaN},
       init_ms_ci{kNaN, kNaN}, opt_ms_ci{kNaN, kNaN}, cost_ci{kNaN, kNaN};
   // Primary (problems both solved acceptably) and secondary (all problems) paired changes.
@@ -86,9 +84,15 @@ std::vector<const SolvedProblem*> ProblemsOf(const std::vector<SolvedProblem>& p
 void SummariseProblems(const std::vector<const SolvedProblem*>& mine, SolvesCell* cell) {
   SolvesCell& c = *cell;
   std::vector<double> iterations, total, cpu, init, cost, total_iterations, evaluations, attempts,
-      opt;
+      opt, gradient_norm, first_search;
+  ClusterLabels clusters, cost_clusters;
   for (const auto* p : mine) {
     ++c.problems;
+    clusters.push_back(p->source_flight);
+    if (std::isfinite(p->initial_gradient_norm)) gradient_norm.push_back(p->initial_gradient_norm);
+    if (std::isfinite(p->first_line_search_evaluations)) {
+      first_search.push_back(p->first_line_search_evaluations);
+    }
     c.accepted += p->accepted ? 1 : 0;
     if (!p->stop_reason.empty()) ++c.stop_reasons[p->stop_reason];
     iterations.push_back(p->iterations);
@@ -99,8 +103,14 @@ void SummariseProblems(const std::vector<const SolvedProblem*>& mine, SolvesCell
     total.push_back(p->total_ms);
     cpu.push_back(p->total_cpu_ms);
     init.push_back(p->init_ms);
-    if (std::isfinite(p->cost)) cost.push_back(p->cost);
+    if (std::isfinite(p->cost)) {
+      cost.push_back(p->cost);
+      cost_clusters.push_back(p->source_flight);
+    }
   }
+  c.source_flights = CountClusters(clusters);
+  c.initial_gradient_norm_median = Median(gradient_norm);
+  c.first_line_search_evaluations_mean = Mean(first_search);
   c.iterations_mean = Mean(iterations);
   c.iterations_median = Median(iterations);
   c.total_ms_mean = Mean(total);
@@ -113,12 +123,12 @@ void SummariseProblems(const std::vector<const SolvedProblem*>& mine, SolvesCell
   c.opt_ms_mean = Mean(opt);
   c.total_ms_median = Median(total);
   c.cost_median = Median(cost);
-  c.iterations_ci = BootstrapMeanInterval(iterations);
-  c.evaluations_ci = BootstrapMeanInterval(evaluations);
-  c.total_ms_ci = BootstrapMeanInterval(total);
-  c.init_ms_ci = BootstrapMeanInterval(init);
-  c.opt_ms_ci = BootstrapMeanInterval(opt);
-  c.cost_ci = BootstrapMeanInterval(cost);
+  c.iterations_ci = ClusterBootstrapMeanInterval(iterations, clusters);
+  c.evaluations_ci = ClusterBootstrapMeanInterval(evaluations, clusters);
+  c.total_ms_ci = ClusterBootstrapMeanInterval(total, clusters);
+  c.init_ms_ci = ClusterBootstrapMeanInterval(init, clusters);
+  c.opt_ms_ci = ClusterBootstrapMeanInterval(opt, clusters);
+  c.cost_ci = ClusterBootstrapMeanInterval(cost, cost_clusters);
   // Pooled ratios: optimizer time over all problems / all iterations (evaluations).
   if (c.total_iterations_mean > 0)
     c.opt_us_per_iteration = 1000 * c.opt_ms_mean / c.total_iterations_mean;
@@ -181,18 +191,14 @@ nlohmann::json IntervalJson(const Interval& i) {
   return nlohmann::json::array({JsonNumber(i.low), JsonNumber(i.high)});
 }
 
-nlohmann::json PairedJson(const Paired& p) {
-  return {{"pairs", p.pairs},
-          {"relative_change", JsonNumber(p.relative_change)},
-          {"bootstrap95", {JsonNumber(p.bootstrap.low), JsonNumber(p.bootstrap.high)}},
-          {"wilcoxon_p", JsonNumber(p.wilcoxon_p)}};
-}
+nlohmann::json PairedJson(const Paired& p) { return PairedChangeJson(p); }
 
-// "-23.6% [-27.0%, -20.1%] (p<0.001)"
+// "-23.6% [-27.0%, -20.1%] (p=0.004; Wilcoxon p<0.001; 40 clusters, deff 2.10)"
 std::string ChangeText(const Paired& p) {
   if (p.pairs == 0) return "-";
   return Percent(p.relative_change) + " [" + Percent(p.bootstrap.low) + ", " +
-         Percent(p.bootstrap.high) + "]" + PSuffix(p.wilcoxon_p);
+         Percent(p.bootstrap.high) + "] (" + PEquals(p.permutation_p) + "; Wilcoxon " +
+         PEquals(p.wilcoxon_p) + "; " + ClustersText(p.clusters, p.design_effect) + ")";
 }
 
 // Distances between corresponding samples of two paths; empty when they do not match.
@@ -374,13 +380,15 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
     const std::string scene = r.value("scene", "");
     const std::string run = scene + "|" + std::to_string(r.value("world_seed", 0ull)) + "|" +
                             std::to_string(r.value("run_seed", 0ull));
+    const std::string config_hash = r.value("config_hash", "");
     if (!r.contains("problems") || !r["problems"].is_array()) continue;  // an errored run
     for (const auto& p : r["problems"]) {
       SolvedProblem s;
       s.scene = scene;
       s.planner = r.value("planner", "");
       s.initializer = r.value("initializer", "");
-      s.pair_key = run + "|" + std::to_string(p.value("index", 0));
+      s.source_flight = run;
+      s.pair_key = config_hash + "|" + run + "|" + std::to_string(p.value("index", 0));
       s.label = scene + " seed " + std::to_string(r.value("world_seed", 0ull)) + ", replan " +
                 std::to_string(p.value("index", 0)) + " at t = " + Fixed(NumberAt(p, "sim_time_s"), 1) +
                 " s";
@@ -397,6 +405,8 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
       s.cost = p.contains("cost") ? NumberAt(p["cost"], "total") : kNaN;
       s.lateral_offset_m = NumberAt(p, "lateral_offset_m");
       s.guess_lateral_offset_m = NumberAt(p, "guess_lateral_offset_m");
+      s.initial_gradient_norm = NumberAt(p, "initial_gradient_norm");
+      s.first_line_search_evaluations = NumberAt(p, "first_line_search_evaluations");
       if (p.contains("stop_reason") && p["stop_reason"].is_string()) {
         s.stop_reason = p["stop_reason"].get<std::string>();
       }
@@ -469,13 +479,14 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
   auto ci = [](double mean, const Interval& i, int digits) {
     return Fixed(mean, digits) + " [" + Fixed(i.low, digits) + ", " + Fixed(i.high, digits) + "]";
   };
-  s << "| Scene | Planner | Problems | Accepted | Iterations [95% CI] (median) | Evaluations | "
+  s << "| Scene | Planner | Problems (source flights) | Accepted | Iterations [95% CI] (median) | Evaluations | "
        "Solves | Total time (ms) [95% CI] (median) | Initializer (ms) | Optimizer (ms) | "
        "us / iteration | us / evaluation | Cost [95% CI] (median) | vs "
     << options.cost_reference << " |\n";
   s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : cells) {
-    s << "| " << c.scene << " | " << c.planner << " | " << c.problems << " | "
+    s << "| " << c.scene << " | " << c.planner << " | " << c.problems << " ("
+      << c.source_flights << ") | "
       << Fixed(static_cast<double>(c.accepted) / std::max(1, c.problems), 3) << " | "
       << ci(c.iterations_mean, c.iterations_ci, 2) << " (" << Fixed(c.iterations_median, 1)
       << ") | " << ci(c.evaluations_mean, c.evaluations_ci, 2) << " | " << Fixed(c.attempts_mean, 2)
@@ -508,9 +519,13 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
        "all problems divided by all L-BFGS iterations (every start and attempt) and all cost "
        "evaluations. Iterations are the chosen start's, summed over retry attempts. Costs are "
        "the optimizer's final cost (for a planner that does not optimize, its guess's cost). "
-       "Changes are paired over the same problems: mean(planner) / mean(reference) - 1, paired "
-       "bootstrap 95% interval, Wilcoxon signed-rank p; the primary rows pair the problems "
-       "both planners solved acceptably, the secondary rows all problems.\n";
+       "Changes are paired over the same problems: mean(planner) / mean(reference) - 1, with "
+       "the problems of one source flight as one cluster (resampled and permuted together): "
+       "cluster bootstrap 95% interval, sign-flip permutation p of the clusters, Wilcoxon "
+       "signed-rank p over the problems (a robustness check that ignores the clusters), the "
+       "number of clusters and the design effect (deff); the primary rows pair the problems "
+       "both planners solved acceptably, the secondary rows all problems. Intervals of the "
+       "means also resample source flights.\n";
   s << TimingSpreadMarkdown(problems);
   return s.str();
 }
@@ -521,7 +536,11 @@ nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const Solv
     cells.push_back({{"scene", c.scene},
                      {"planner", c.planner},
                      {"problems", c.problems},
+                     {"source_flights", c.source_flights},
                      {"accepted", c.accepted},
+                     {"initial_gradient_norm_median", JsonNumber(c.initial_gradient_norm_median)},
+                     {"first_line_search_evaluations_mean",
+                      JsonNumber(c.first_line_search_evaluations_mean)},
                      {"stop_reasons", c.stop_reasons},
                      {"iterations_mean", JsonNumber(c.iterations_mean)},
                      {"iterations_median", JsonNumber(c.iterations_median)},

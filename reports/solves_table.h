@@ -13,11 +13,18 @@ namespace warmstart::reports {
 // One problem as solved by one planner, flattened out of the records.
 struct SolvedProblem {
   std::string scene, planner, initializer, pair_key, fingerprint;
+  // The source flight the problem came from (scene, world seed, run seed): its problems were
+  // drawn together, so they are one cluster. pair_key adds the record's config hash (independent
+  // runs of one study, as separate sweeps, pool without pairing across runs) and the index.
+  std::string source_flight;
   std::string label;  // "poles seed 3, replan 7 at t = 7.0 s"
   bool accepted = false;
   double iterations = 0, total_ms = 0, total_cpu_ms = 0, init_ms = 0, cost = 0;  // cost: NaN if none
   double total_iterations = 0, evaluations = 0, attempts = 0, opt_ms = 0;
   double lateral_offset_m = 0, guess_lateral_offset_m = 0;
+  // The kept solve's gradient norm at its initial guess and its first line search's trial
+  // points (cost evaluations); NaN when it did not optimize (or older records).
+  double initial_gradient_norm = 0, first_line_search_evaluations = 0;
   std::string stop_reason;  // optimizer::StopReason of the kept solve; "" when none (or older)
   std::vector<std::vector<double>> path;  // the result sampled at evenly spaced times
   // Under the timing protocol (solves.timing): timed repeats, and the least and greatest total
@@ -39,8 +46,8 @@ struct TimingSpread {
 std::vector<TimingSpread> TimingSpreads(const std::vector<SolvedProblem>& problems);
 
 // Every problem of every record. A problem solved by two planners under the same pair key
-// (scene, seeds, index) must have the same fingerprint: else an InputError (not the same
-// problem: the source flights differed).
+// (config hash, scene, seeds, index) must have the same fingerprint: else an InputError (not
+// the same problem: the source flights differed).
 std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs);
 
 // Per scene (and "all") and planner: problems, accepted share, mean and median iterations,
@@ -49,8 +56,11 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
 // cost, the cost gap to `cost_reference` over the problems both solved (mean of ours / mean of
 // theirs - 1), and the paired change of iterations, total time and optimizer time against
 // `reference`: primary over the problems both planners solved acceptably, secondary over all,
-// each with a paired bootstrap 95% interval and a Wilcoxon signed-rank p-value. Empty reference
-// names skip those columns.
+// each clustered by source flight (ComparePaired: cluster bootstrap 95% interval, sign-flip
+// permutation p, Wilcoxon p as a robustness check, clusters, design effect). Empty reference
+// names skip those columns. The JSON also carries, per cell, the median gradient norm at the
+// guess and the mean trial points of the first line search, and `records`: the number of
+// records (one per planner, source flight and run) the problems came from.
 struct SolvesOptions {
   std::string reference;       // e.g. the uniform planner's label
   std::string cost_reference;  // e.g. the multistart expert's label

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <random>
 
@@ -11,9 +12,9 @@
 namespace warmstart::reports {
 namespace {
 
-// The 2.5% and 97.5% percentiles (linear interpolation) of non-empty bootstrap statistics,
-// sorted in place.
-Interval CentralInterval95(std::vector<double>* statistics) {
+// The central `level` percentiles (linear interpolation) of non-empty bootstrap statistics,
+// sorted in place: the 2.5% and 97.5% ones for 0.95.
+Interval CentralInterval(std::vector<double>* statistics, double level) {
   std::vector<double>& v = *statistics;
   std::sort(v.begin(), v.end());
   auto at = [&](double q) {
@@ -22,7 +23,76 @@ Interval CentralInterval95(std::vector<double>* statistics) {
     const size_t hi = std::min(lo + 1, v.size() - 1);
     return v[lo] + (position - lo) * (v[hi] - v[lo]);
   };
-  return {at(0.025), at(0.975)};
+  const double tail = (1 - level) / 2;
+  return {at(tail), at(1 - tail)};
+}
+
+Interval CentralInterval95(std::vector<double>* statistics) {
+  return CentralInterval(statistics, 0.95);
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Each label's index in first-seen order; empty labels: every value its own cluster.
+std::vector<int> ClusterIndex(const ClusterLabels& clusters, size_t n, int* count) {
+  std::vector<int> index(n);
+  if (clusters.empty()) {
+    std::iota(index.begin(), index.end(), 0);
+    *count = static_cast<int>(n);
+    return index;
+  }
+  std::map<std::string, int> seen;
+  for (size_t i = 0; i < n; ++i) {
+    index[i] = seen.emplace(clusters.at(i), static_cast<int>(seen.size())).first->second;
+  }
+  *count = static_cast<int>(seen.size());
+  return index;
+}
+
+// Per-cluster sums of a and b (and sizes), clusters in first-seen order.
+struct ClusterTotals {
+  std::vector<double> a, b, size;
+};
+ClusterTotals SumByCluster(const std::vector<double>& a, const std::vector<double>& b,
+                           const ClusterLabels& clusters) {
+  int count = 0;
+  const std::vector<int> index = ClusterIndex(clusters, a.size(), &count);
+  ClusterTotals t{std::vector<double>(count, 0.0), std::vector<double>(count, 0.0),
+                  std::vector<double>(count, 0.0)};
+  for (size_t i = 0; i < a.size(); ++i) {
+    t.a[index[i]] += a[i];
+    t.b[index[i]] += b.empty() ? 1.0 : b[i];
+    t.size[index[i]] += 1;
+  }
+  return t;
+}
+
+// Linearised variance ratio of sum(a)/sum(b) (b empty: the mean): clustered over per pair.
+double DesignEffectOf(const std::vector<double>& a, const std::vector<double>& b,
+                      const ClusterLabels& clusters) {
+  const size_t n = a.size();
+  int count = 0;
+  const std::vector<int> index = ClusterIndex(clusters, n, &count);
+  if (count < 2 || n < 2) return kNaN;
+  double sum_a = 0, sum_b = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sum_a += a[i];
+    sum_b += b.empty() ? 1.0 : b[i];
+  }
+  if (sum_b == 0) return kNaN;
+  const double ratio = sum_a / sum_b;
+  std::vector<double> cluster_residual(count, 0.0);
+  double pair_squares = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double e = a[i] - ratio * (b.empty() ? 1.0 : b[i]);
+    pair_squares += e * e;
+    cluster_residual[index[i]] += e;
+  }
+  double cluster_squares = 0;
+  for (double e : cluster_residual) cluster_squares += e * e;
+  const double per_pair = n / (n - 1.0) * pair_squares;
+  if (!(per_pair > 1e-300)) return kNaN;
+  return count / (count - 1.0) * cluster_squares / per_pair;
 }
 
 }  // namespace
@@ -129,6 +199,154 @@ Interval PairedBootstrapRelativeChange(const std::vector<double>& a, const std::
   return CentralInterval95(&changes);
 }
 
+int CountClusters(const ClusterLabels& clusters) {
+  int count = 0;
+  ClusterIndex(clusters, clusters.size(), &count);
+  return count;
+}
+
+Interval ClusterBootstrapMeanInterval(const std::vector<double>& values,
+                                      const ClusterLabels& clusters, double level, int resamples,
+                                      uint64_t seed) {
+  if (values.empty()) return {kNaN, kNaN};
+  const ClusterTotals t = SumByCluster(values, {}, clusters);
+  const size_t count = t.a.size();
+  std::mt19937_64 rng(seed);
+  std::vector<double> means;
+  means.reserve(resamples);
+  for (int r = 0; r < resamples; ++r) {
+    double sum = 0, size = 0;
+    for (size_t i = 0; i < count; ++i) {
+      const size_t k = rng() % count;
+      sum += t.a[k];
+      size += t.size[k];
+    }
+    means.push_back(sum / size);
+  }
+  return CentralInterval(&means, level);
+}
+
+Interval ClusterBootstrapRelativeChange(const std::vector<double>& a, const std::vector<double>& b,
+                                        const ClusterLabels& clusters, double level,
+                                        int resamples, uint64_t seed) {
+  if (a.empty() || a.size() != b.size()) return {kNaN, kNaN};
+  const ClusterTotals t = SumByCluster(a, b, clusters);
+  const size_t count = t.a.size();
+  std::mt19937_64 rng(seed);
+  std::vector<double> changes;
+  changes.reserve(resamples);
+  for (int r = 0; r < resamples; ++r) {
+    double sum_a = 0, sum_b = 0;
+    for (size_t i = 0; i < count; ++i) {
+      const size_t k = rng() % count;
+      sum_a += t.a[k];
+      sum_b += t.b[k];
+    }
+    if (sum_b != 0) changes.push_back(sum_a / sum_b - 1);
+  }
+  if (changes.empty()) return {kNaN, kNaN};
+  return CentralInterval(&changes, level);
+}
+
+double SignFlipPermutationP(const std::vector<double>& a, const std::vector<double>& b,
+                            const ClusterLabels& clusters, Alternative alternative, double ratio,
+                            int draws, uint64_t seed) {
+  if (a.empty() || a.size() != b.size()) return 1.0;
+  const ClusterTotals t = SumByCluster(a, b, clusters);
+  std::vector<double> d(t.a.size());
+  double observed = 0;
+  bool any = false;
+  for (size_t c = 0; c < d.size(); ++c) {
+    d[c] = t.a[c] - ratio * t.b[c];
+    observed += d[c];
+    any = any || d[c] != 0;
+  }
+  if (!any) return 1.0;
+  double scale = 0;
+  for (double x : d) scale = std::max(scale, std::abs(x));
+  const double tolerance = 1e-9 * scale * d.size();  // sums equal up to rounding count as ties
+  auto at_least_as_extreme = [&](double flipped) {
+    switch (alternative) {
+      case Alternative::kBelow: return flipped <= observed + tolerance;
+      case Alternative::kAbove: return flipped >= observed - tolerance;
+      default: return std::abs(flipped) >= std::abs(observed) - tolerance;
+    }
+  };
+  const size_t count = d.size();
+  if (count <= 16) {
+    const uint32_t patterns = 1u << count;
+    uint32_t extreme = 0;
+    for (uint32_t mask = 0; mask < patterns; ++mask) {
+      double sum = 0;
+      for (size_t c = 0; c < count; ++c) sum += (mask >> c & 1u) ? -d[c] : d[c];
+      extreme += at_least_as_extreme(sum) ? 1 : 0;
+    }
+    return static_cast<double>(extreme) / patterns;
+  }
+  std::mt19937_64 rng(seed);
+  int extreme = 0;
+  for (int r = 0; r < draws; ++r) {
+    double sum = 0;
+    for (size_t c = 0; c < count; ++c) sum += (rng() & 1u) ? -d[c] : d[c];
+    extreme += at_least_as_extreme(sum) ? 1 : 0;
+  }
+  return (1.0 + extreme) / (1.0 + draws);
+}
+
+double RatioDesignEffect(const std::vector<double>& a, const std::vector<double>& b,
+                         const ClusterLabels& clusters) {
+  if (a.size() != b.size()) return kNaN;
+  return DesignEffectOf(a, b, clusters);
+}
+
+double MeanDesignEffect(const std::vector<double>& values, const ClusterLabels& clusters) {
+  return DesignEffectOf(values, {}, clusters);
+}
+
+EquivalenceTest RatioEquivalenceTest(const std::vector<double>& a, const std::vector<double>& b,
+                                     const ClusterLabels& clusters, double lower_margin,
+                                     double upper_margin) {
+  EquivalenceTest test;
+  test.lower_margin = lower_margin;
+  test.upper_margin = upper_margin;
+  if (a.empty() || a.size() != b.size()) return test;
+  test.p_lower = std::isfinite(lower_margin)
+                     ? SignFlipPermutationP(a, b, clusters, Alternative::kAbove, 1 + lower_margin)
+                     : 0.0;
+  test.p_upper = std::isfinite(upper_margin)
+                     ? SignFlipPermutationP(a, b, clusters, Alternative::kBelow, 1 + upper_margin)
+                     : 0.0;
+  test.p = std::max(test.p_lower, test.p_upper);
+  return test;
+}
+
+Interval NewcombePairedDifference(double both, double only_first, double only_second,
+                                  double neither, double z) {
+  const double n = both + only_first + only_second + neither;
+  if (!(n > 0)) return {kNaN, kNaN};
+  // Wilson's interval with fractional counts.
+  auto wilson = [&](double successes) {
+    const double p = successes / n, z2 = z * z;
+    const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+    const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
+    return Interval{std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  };
+  const double p1 = (both + only_first) / n, p2 = (both + only_second) / n;
+  const Interval w1 = wilson(both + only_first), w2 = wilson(both + only_second);
+  const double denominator = (both + only_first) * (only_second + neither) *
+                             (both + only_second) * (only_first + neither);
+  const double phi =
+      denominator > 0 ? (both * neither - only_first * only_second) / std::sqrt(denominator) : 0;
+  const double lower_1 = p1 - w1.low, upper_1 = w1.high - p1;
+  const double lower_2 = p2 - w2.low, upper_2 = w2.high - p2;
+  const double delta =
+      std::sqrt(std::max(0.0, lower_1 * lower_1 - 2 * phi * lower_1 * upper_2 + upper_2 * upper_2));
+  const double epsilon =
+      std::sqrt(std::max(0.0, upper_1 * upper_1 - 2 * phi * upper_1 * lower_2 + lower_2 * lower_2));
+  const double difference = p1 - p2;
+  return {std::max(-1.0, difference - delta), std::min(1.0, difference + epsilon)};
+}
+
 double McNemarExactP(int only_first, int only_second) {
   const int n = only_first + only_second;
   if (n == 0) return 1.0;
@@ -160,15 +378,23 @@ std::vector<double> HolmAdjust(const std::vector<double>& p_values) {
   return adjusted;
 }
 
-PairedChange ComparePaired(const std::vector<double>& a, const std::vector<double>& b) {
+PairedChange ComparePaired(const std::vector<double>& a, const std::vector<double>& b,
+                           const ClusterLabels& clusters, double upper_margin) {
   PairedChange c;
   c.pairs = static_cast<int>(a.size());
   if (c.pairs == 0) return c;  // nothing paired: no change and no test (NaN), in every table
+  c.clusters = clusters.empty() ? c.pairs : CountClusters(clusters);
   if (Mean(b) != 0) c.relative_change = Mean(a) / Mean(b) - 1;
-  c.bootstrap = PairedBootstrapRelativeChange(a, b);
+  c.bootstrap = ClusterBootstrapRelativeChange(a, b, clusters);
+  c.permutation_p = SignFlipPermutationP(a, b, clusters);
   std::vector<double> differences;
   for (size_t i = 0; i < a.size() && i < b.size(); ++i) differences.push_back(a[i] - b[i]);
   c.wilcoxon_p = WilcoxonSignedRankP(differences);
+  c.design_effect = RatioDesignEffect(a, b, clusters);
+  if (std::isfinite(upper_margin)) {
+    c.margin_test = RatioEquivalenceTest(a, b, clusters,
+                                         -std::numeric_limits<double>::infinity(), upper_margin);
+  }
   return c;
 }
 

@@ -125,10 +125,20 @@ TEST(PlanningTableTest, MarkdownHasPairedChangesAndJsonHasEveryCell) {
   const PlanningTable table = BuildPlanningTable(FixedRuns(), "uniform");
   const std::string md = PlanningMarkdown(table);
   EXPECT_THAT(md, HasSubstr("| poles | Success Rate | 0.75 | **1.00** |"));
+  // Every flight of a scene shares world seed 1: one cluster, whose 2 sign patterns give the
+  // permutation p = 1, while the Wilcoxon test over the 4 (3) pairs, which ignores the
+  // clusters, gives 0.125 (0.250). Pooled: 2 clusters (the scenes), p = 2/4.
   EXPECT_THAT(md, HasSubstr("| poles | Iterations vs uniform, all flights (secondary) | | "
-                            "-25.0% [-25.0%, -25.0%] p=0.125, Holm p=0.250 (n=4) |"));
+                            "-25.0% [-25.0%, -25.0%] p=1.000, Holm p=1.000; Wilcoxon p=0.125 "
+                            "(n=4, 1 clusters, deff -) |"));
   EXPECT_THAT(md, HasSubstr("| poles | Iterations vs uniform, both completed (primary) | | "
-                            "-25.0% [-25.0%, -25.0%] p=0.250, Holm p=0.500 (n=3) |"));
+                            "-25.0% [-25.0%, -25.0%] p=1.000, Holm p=1.000; Wilcoxon p=0.250 "
+                            "(n=3, 1 clusters, deff -) |"));
+  EXPECT_THAT(md, HasSubstr("| all | Iterations vs uniform, all flights (secondary) | | "
+                            "-25.0% [-25.0%, -25.0%] p=0.500; Wilcoxon p=0.014 (n=8, 2 clusters"));
+  // Success 4/4 vs 3/4 in one cluster: Newcombe's 90% interval of +25 points is wide.
+  EXPECT_THAT(md, HasSubstr("| poles | Success difference vs uniform [Newcombe 90%], within +-5 "
+                            "points? | | 25.0 [-19.7, 64.4] not shown (1 clusters, deff -) |"));
   EXPECT_THAT(md, HasSubstr("| poles | Success vs uniform (McNemar exact) | | +1/-0 p=1.000, "
                             "Holm p=1.000 |"));
   EXPECT_THAT(md, HasSubstr("| poles | Success [Wilson 95%] | 3/4 ["));
@@ -136,6 +146,12 @@ TEST(PlanningTableTest, MarkdownHasPairedChangesAndJsonHasEveryCell) {
   const auto j = PlanningJson(table);
   EXPECT_EQ(j["schema"], "warmstart.report/1");
   EXPECT_EQ(j["cells"].size(), 6u);
+  EXPECT_DOUBLE_EQ(j["margins"]["success_points"], kSuccessMarginPoints);
+  const auto& neural = j["cells"][1];
+  EXPECT_EQ(neural["iterations_vs_reference"]["all"]["clusters"], 1);
+  EXPECT_FALSE(neural["success_vs_reference"]["equivalent"].get<bool>());
+  // Cost 38.5 vs 39: a non-inferiority test at +3% over one cluster cannot reach 5%.
+  EXPECT_DOUBLE_EQ(neural["cost_vs_reference"]["all"]["margin_test"]["p"], 0.5);
 }
 
 TEST(PlanningTableTest, MetricChoosesTheCostKeyAndIsNamed) {

@@ -68,10 +68,15 @@ TEST(SolvesTableTest, MeansAndPairedChangesByHand) {
   EXPECT_NEAR(n["opt_us_per_evaluation"], 6.0, 1e-9);
   EXPECT_DOUBLE_EQ(n["evaluations_mean"], 25.0);
   const std::string md = SolvesMarkdown(problems, {"U", "E"});
-  EXPECT_THAT(md, HasSubstr("| poles | N | 2 | 0.500 | 12.50 [10.00, 15.00] (12.5) | "
-                            "25.00 [20.00, 30.00] | 1.00 | 0.150 [0.100, 0.200] (0.150) |"));
-  EXPECT_DOUBLE_EQ(n["iterations_bootstrap95"][0], 10.0);  // resamples of {10, 15}
-  EXPECT_DOUBLE_EQ(n["iterations_bootstrap95"][1], 15.0);
+  // Both problems come from one source flight: one cluster, so the resamples of the mean all
+  // draw {10, 15} together (the interval is the point); problem by problem it would be [10, 15].
+  EXPECT_THAT(md, HasSubstr("| poles | N | 2 (1) | 0.500 | 12.50 [12.50, 12.50] (12.5) | "
+                            "25.00 [25.00, 25.00] | 1.00 | 0.150 [0.150, 0.150] (0.150) |"));
+  EXPECT_DOUBLE_EQ(n["iterations_bootstrap95"][0], 12.5);
+  EXPECT_DOUBLE_EQ(n["iterations_bootstrap95"][1], 12.5);
+  EXPECT_EQ(n["source_flights"], 1);
+  EXPECT_EQ(n["iterations_vs_reference_all"]["clusters"], 1);
+  EXPECT_DOUBLE_EQ(n["iterations_vs_reference_all"]["permutation_p"], 1.0);
   EXPECT_THAT(md, HasSubstr("| poles | N (both accepted, primary) | -50.0% [-50.0%, -50.0%]"));
   EXPECT_THAT(md, HasSubstr("| poles | N (all problems, secondary) | -50.0%"));
 }

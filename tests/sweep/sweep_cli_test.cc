@@ -512,7 +512,7 @@ TEST(SolvesSweepCliTest, PlannersSolveTheSameProblemsAndJobsDoNotMatter) {
   EXPECT_NE(RunCli("report " + kDir + "/solves1 --table planning"), 0);
   std::ifstream md(kDir + "/solves.md");
   const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("| short.world | astar | 8 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| short.world | astar | 8 (2) |"), std::string::npos) << text;
 }
 
 // The timing protocol (solves.timing): warm-up and repeated solves on one pinned CPU give the
