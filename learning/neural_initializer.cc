@@ -72,10 +72,15 @@ InitResult NeuralInitializer::Initialize(const Observation& obs, const Deadline&
   const size_t count = config_.max_candidates > 0
                            ? std::min<size_t>(config_.max_candidates, predictions.size())
                            : predictions.size();
+  const InitialGuess uniform = UniformGuess(obs);
   for (size_t k = 0; k < count; ++k) {
     InitialGuess guess;
-    guess.waypoints = learning::WaypointsToWorld(obs, predictions[k].waypoints);
-    guess.durations_s = ClampDurations(obs, predictions[k].durations_s);
+    guess.waypoints = config_.use == "durations"
+                          ? uniform.waypoints
+                          : learning::WaypointsToWorld(obs, predictions[k].waypoints);
+    guess.durations_s = config_.use == "waypoints"
+                            ? uniform.durations_s
+                            : ClampDurations(obs, predictions[k].durations_s);
     if (!guess.waypoints.allFinite() || !guess.durations_s.allFinite()) continue;
     result.candidates.push_back(std::move(guess));
   }

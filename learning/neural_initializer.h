@@ -30,6 +30,11 @@ struct NeuralConfig {
   // (learning::ConfigureTorchThreads). 1 for timing.
   int threads = 1;
   int max_candidates = 0;  // with k hypotheses: return at most this many (0: all k)
+  // Which part of the prediction the guess takes, the rest from the uniform (Baseline) guess:
+  // "both" (NEO), "waypoints" (space-only: the network's waypoints, uniform durations) or
+  // "durations" (time-only: uniform waypoints, the network's durations). The ablations run the
+  // same network, so their initializer time is NEO's.
+  std::string use = "both";
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -37,6 +42,10 @@ struct NeuralConfig {
     a->Check(!model_path.empty(), "model_path", "a file path", model_path);
     a->Visit("threads", &threads, AtLeast{1});
     a->Visit("max_candidates", &max_candidates, AtLeast{0});
+    // Written only when set: configs recorded before the ablations keep their hashes.
+    if (Archive::kReading || use != "both") {
+      a->Visit("use", &use, OneOf{{"both", "waypoints", "durations"}});
+    }
   }
 };
 

@@ -58,6 +58,7 @@ struct SolvesCell {
   double opt_ms_mean = kNaN, opt_us_per_iteration = kNaN, opt_us_per_evaluation = kNaN;
   double total_ms_median = kNaN, cost_median = kNaN;
   double initial_gradient_norm_median = kNaN, first_line_search_evaluations_mean = kNaN;
+  double minor_faults_mean = kNaN, involuntary_switches_mean = kNaN;  // timing protocol only
   int source_flights = 0;
   // Cluster (source flight) bootstrap 95% intervals of the means.
   Interval iterations_ci{kNaN, kNaN}, evaluations_ci{kNaN, kNaN}, total_ms_ci{kNaN, kNaN},
@@ -66,6 +67,11 @@ struct SolvesCell {
   Paired iterations_vs_reference, time_vs_reference, opt_time_vs_reference;
   Paired iterations_vs_reference_all, time_vs_reference_all, opt_time_vs_reference_all;
   Paired cost_vs_cost_reference;
+  // The break-even initializer budget against the reference: per problem both solved, the
+  // reference's total time minus this planner's optimizer time (ms), its mean with a cluster
+  // (source flight) bootstrap 95% interval: an initializer faster than that would break even.
+  double break_even_ms = kNaN;
+  Interval break_even_ci{kNaN, kNaN};
   std::map<std::string, int> stop_reasons;  // problems per stop reason of the kept solve
   bool is_reference = false, is_cost_reference = false;
 };
@@ -84,11 +90,13 @@ std::vector<const SolvedProblem*> ProblemsOf(const std::vector<SolvedProblem>& p
 void SummariseProblems(const std::vector<const SolvedProblem*>& mine, SolvesCell* cell) {
   SolvesCell& c = *cell;
   std::vector<double> iterations, total, cpu, init, cost, total_iterations, evaluations, attempts,
-      opt, gradient_norm, first_search;
+      opt, gradient_norm, first_search, faults, switches;
   ClusterLabels clusters, cost_clusters;
   for (const auto* p : mine) {
     ++c.problems;
     clusters.push_back(p->source_flight);
+    if (std::isfinite(p->minor_faults)) faults.push_back(p->minor_faults);
+    if (std::isfinite(p->involuntary_switches)) switches.push_back(p->involuntary_switches);
     if (std::isfinite(p->initial_gradient_norm)) gradient_norm.push_back(p->initial_gradient_norm);
     if (std::isfinite(p->first_line_search_evaluations)) {
       first_search.push_back(p->first_line_search_evaluations);
@@ -111,6 +119,8 @@ void SummariseProblems(const std::vector<const SolvedProblem*>& mine, SolvesCell
   c.source_flights = CountClusters(clusters);
   c.initial_gradient_norm_median = Median(gradient_norm);
   c.first_line_search_evaluations_mean = Mean(first_search);
+  c.minor_faults_mean = Mean(faults);
+  c.involuntary_switches_mean = Mean(switches);
   c.iterations_mean = Mean(iterations);
   c.iterations_median = Median(iterations);
   c.total_ms_mean = Mean(total);
@@ -152,6 +162,20 @@ void CompareWithReferences(const std::vector<const SolvedProblem*>& mine,
     c.iterations_vs_reference_all = Compare(mine, reference, iterations_of);
     c.time_vs_reference_all = Compare(mine, reference, total_of);
     c.opt_time_vs_reference_all = Compare(mine, reference, opt_of);
+    std::map<std::string, const SolvedProblem*> by_key;
+    for (const auto* p : reference) by_key[p->pair_key] = p;
+    std::vector<double> budgets;
+    ClusterLabels clusters;
+    for (const auto* p : mine) {
+      const auto found = by_key.find(p->pair_key);
+      if (found == by_key.end()) continue;
+      const double budget = found->second->total_ms - p->opt_ms;
+      if (!std::isfinite(budget)) continue;
+      budgets.push_back(budget);
+      clusters.push_back(p->source_flight);
+    }
+    c.break_even_ms = Mean(budgets);
+    c.break_even_ci = ClusterBootstrapMeanInterval(budgets, clusters);
   }
   if (!c.is_cost_reference && !cost_reference.empty()) {
     c.cost_vs_cost_reference =
@@ -415,6 +439,8 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
         s.repeats = p.value("repeats", 1);
         s.total_min_ms = NumberAt(p, "total_min_ms");
         s.total_max_ms = NumberAt(p, "total_max_ms");
+        s.minor_faults = NumberAt(p, "minor_faults");
+        s.involuntary_switches = NumberAt(p, "involuntary_switches");
       }
       auto [it, inserted] = fingerprints.emplace(s.pair_key, s.fingerprint);
       if (!inserted && it->second != s.fingerprint) {
@@ -541,6 +567,8 @@ nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const Solv
                      {"initial_gradient_norm_median", JsonNumber(c.initial_gradient_norm_median)},
                      {"first_line_search_evaluations_mean",
                       JsonNumber(c.first_line_search_evaluations_mean)},
+                     {"minor_faults_mean", JsonNumber(c.minor_faults_mean)},
+                     {"involuntary_switches_mean", JsonNumber(c.involuntary_switches_mean)},
                      {"stop_reasons", c.stop_reasons},
                      {"iterations_mean", JsonNumber(c.iterations_mean)},
                      {"iterations_median", JsonNumber(c.iterations_median)},
@@ -568,7 +596,9 @@ nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const Solv
                      {"iterations_vs_reference_all", PairedJson(c.iterations_vs_reference_all)},
                      {"time_vs_reference_all", PairedJson(c.time_vs_reference_all)},
                      {"opt_time_vs_reference_all", PairedJson(c.opt_time_vs_reference_all)},
-                     {"cost_vs_cost_reference", PairedJson(c.cost_vs_cost_reference)}});
+                     {"cost_vs_cost_reference", PairedJson(c.cost_vs_cost_reference)},
+                     {"break_even_ms", JsonNumber(c.break_even_ms)},
+                     {"break_even_bootstrap95", IntervalJson(c.break_even_ci)}});
   }
   nlohmann::json out = {{"reference", options.reference},
                         {"cost_reference", options.cost_reference},

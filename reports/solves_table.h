@@ -30,6 +30,10 @@ struct SolvedProblem {
   // Under the timing protocol (solves.timing): timed repeats, and the least and greatest total
   // wall time among them (total_ms is then their median). 1 and NaN without it.
   int repeats = 1;
+  // Under the timing protocol: the thread's minor page faults and involuntary context switches
+  // per timed solve (getrusage); NaN without it.
+  double minor_faults = std::numeric_limits<double>::quiet_NaN();
+  double involuntary_switches = std::numeric_limits<double>::quiet_NaN();
   double total_min_ms = std::numeric_limits<double>::quiet_NaN();
   double total_max_ms = std::numeric_limits<double>::quiet_NaN();
 };

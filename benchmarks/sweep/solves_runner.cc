@@ -1,5 +1,7 @@
 #include "benchmarks/sweep/solves_runner.h"
 
+#include <sys/resource.h>
+
 #include <pthread.h>
 #include <sched.h>
 
@@ -175,20 +177,65 @@ bool SameOutcome(const PlanResult& a, const PlanResult& b) {
          a.optimization.best().stats.final.total == b.optimization.best().stats.final.total;
 }
 
-// The spread of the timed repeats of one problem.
+// The spread of the timed repeats of one problem, and what the thread's resource counters
+// (getrusage) moved by per timed solve, on average.
 struct RepeatSpread {
   int repeats = 1;
   bool identical = true;  // every repeat gave the same outcome
   double total_min_ms = 0, total_max_ms = 0, total_cpu_min_ms = 0, total_cpu_max_ms = 0;
+  double minor_faults = 0, major_faults = 0, voluntary_switches = 0, involuntary_switches = 0;
 };
 
-// `timing.warmup` untimed solves, then `timing.repeats` timed ones. The first timed solve's
-// result, with each time the median over the repeats.
+// Reads and writes `kib` KiB (a buffer per thread), so that the caches hold it instead of the
+// planner's data. The sum is returned so the reads cannot be dropped.
+uint64_t EvictCaches(int kib) {
+  thread_local std::vector<uint64_t> buffer;
+  const size_t words = static_cast<size_t>(kib) * 1024 / sizeof(uint64_t);
+  if (buffer.size() != words) buffer.assign(words, 1);
+  uint64_t sum = 0;
+  for (uint64_t& word : buffer) {
+    word = word * 6364136223846793005ull + 1;
+    sum += word;
+  }
+  return sum;
+}
+
+struct ThreadCounters {
+  double minor_faults, major_faults, voluntary_switches, involuntary_switches;
+};
+ThreadCounters ReadThreadCounters() {
+  rusage usage{};
+  getrusage(RUSAGE_THREAD, &usage);
+  return {static_cast<double>(usage.ru_minflt), static_cast<double>(usage.ru_majflt),
+          static_cast<double>(usage.ru_nvcsw), static_cast<double>(usage.ru_nivcsw)};
+}
+
+// `timing.warmup` untimed solves, then `timing.repeats` timed ones, each after the cache
+// eviction when asked for. The first timed solve's result, with each time the median over the
+// repeats.
 PlanResult TimedPlan(const Planner& planner, const Observation& obs, const SolveTiming& timing,
                      RepeatSpread* spread) {
-  for (int w = 0; w < timing.warmup; ++w) planner.Plan(obs, Deadline::Never());
+  volatile uint64_t sink = 0;
+  for (int w = 0; w < timing.warmup; ++w) {
+    if (timing.evict_cache_kib > 0) sink = sink + EvictCaches(timing.evict_cache_kib);
+    planner.Plan(obs, Deadline::Never());
+  }
   std::vector<PlanResult> timed;
-  for (int r = 0; r < timing.repeats; ++r) timed.push_back(planner.Plan(obs, Deadline::Never()));
+  ThreadCounters moved{0, 0, 0, 0};
+  for (int r = 0; r < timing.repeats; ++r) {
+    if (timing.evict_cache_kib > 0) sink = sink + EvictCaches(timing.evict_cache_kib);
+    const ThreadCounters before = ReadThreadCounters();
+    timed.push_back(planner.Plan(obs, Deadline::Never()));
+    const ThreadCounters after = ReadThreadCounters();
+    moved.minor_faults += after.minor_faults - before.minor_faults;
+    moved.major_faults += after.major_faults - before.major_faults;
+    moved.voluntary_switches += after.voluntary_switches - before.voluntary_switches;
+    moved.involuntary_switches += after.involuntary_switches - before.involuntary_switches;
+  }
+  spread->minor_faults = moved.minor_faults / timing.repeats;
+  spread->major_faults = moved.major_faults / timing.repeats;
+  spread->voluntary_switches = moved.voluntary_switches / timing.repeats;
+  spread->involuntary_switches = moved.involuntary_switches / timing.repeats;
   auto values = [&](double PlanResult::*time_ms) {
     std::vector<double> v;
     for (const PlanResult& p : timed) v.push_back(p.*time_ms);
@@ -291,6 +338,10 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
     out["total_max_ms"] = spread.total_max_ms;
     out["total_cpu_min_ms"] = spread.total_cpu_min_ms;
     out["total_cpu_max_ms"] = spread.total_cpu_max_ms;
+    out["minor_faults"] = spread.minor_faults;
+    out["major_faults"] = spread.major_faults;
+    out["voluntary_switches"] = spread.voluntary_switches;
+    out["involuntary_switches"] = spread.involuntary_switches;
   }
   AddOutcomeFields(plan, planner, obs, &out);
   if (!plan.guesses.empty()) {
@@ -385,7 +436,9 @@ nlohmann::json SolvesWithoutTimings(const nlohmann::json& record) {
   auto strip = [](nlohmann::json& object) {
     for (auto it = object.begin(); it != object.end();) {
       const std::string& key = it.key();
-      if (key.size() >= 3 && key.compare(key.size() - 3, 3, "_ms") == 0) {
+      const bool counter = key == "minor_faults" || key == "major_faults" ||
+                           key == "voluntary_switches" || key == "involuntary_switches";
+      if (counter || (key.size() >= 3 && key.compare(key.size() - 3, 3, "_ms") == 0)) {
         it = object.erase(it);
       } else {
         ++it;

@@ -26,8 +26,9 @@ inline constexpr char kSolvesSchema[] = "warmstart.solves/1";
 // Checks the planners and config sections up front, like MakeFlightRunFunction.
 RunFunction MakeSolvesRunFunction(const SweepConfig& config, const InitializerRegistry& registry);
 
-// A copy of `record` without the fields that depend on the wall clock (every "*_ms" field):
-// what must match between two runs of the same solves sweep.
+// A copy of `record` without the fields that depend on the wall clock or the machine (every
+// "*_ms" field, and the timing protocol's fault and context-switch counts): what must match
+// between two runs of the same solves sweep.
 nlohmann::json SolvesWithoutTimings(const nlohmann::json& record);
 
 }  // namespace warmstart::sweep

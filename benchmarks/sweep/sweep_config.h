@@ -73,13 +73,23 @@ struct SolveTiming {
   int repeats = 1;   // timed solves of each problem; the record holds their median times
   int warmup = 0;    // untimed solves of each problem before the timed ones
   int pin_cpu = -1;  // >= 0: the run's thread runs on this CPU only (needs --jobs 1)
+  // > 0: before every solve (warm-up or timed), read and write a buffer of this many KiB, so
+  // that the caches hold other data, as after the simulation, rendering and mapping a flight
+  // runs between two replans (the cold regime); 0: nothing in between (the hot regime).
+  int evict_cache_kib = 0;
 
-  bool is_default() const { return repeats == 1 && warmup == 0 && pin_cpu == -1; }
+  bool is_default() const {
+    return repeats == 1 && warmup == 0 && pin_cpu == -1 && evict_cache_kib == 0;
+  }
   template <class Archive>
   void Serialize(Archive* a) {
     a->Visit("repeats", &repeats, AtLeast{1});
     a->Visit("warmup", &warmup, AtLeast{0});
     a->Visit("pin_cpu", &pin_cpu, AtLeast{-1});
+    // Written only when set: timing sections recorded before it keep their hash.
+    if (Archive::kReading || evict_cache_kib != 0) {
+      a->Visit("evict_cache_kib", &evict_cache_kib, AtLeast{0});
+    }
   }
 };
 

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "learning/dataset.h"
 #include "learning/model.h"
+#include "planning/guess_shapes.h"
 #include "planning/planner.h"
 #include "tests/support/error_of.h"
 #include "tests/support/tiny_model.h"
@@ -93,6 +94,34 @@ TEST(NeuralInitializerTest, ThePredictionIsTheModelsBodyFramePredictionMovedToTh
   EXPECT_FALSE(init.Initialize(obs_near, Deadline::Never())
                    .candidates[0]
                    .waypoints.isApprox(result.candidates[0].waypoints));
+}
+
+// The ablations take one part of the prediction and the other from the uniform guess.
+TEST(NeuralInitializerTest, SpaceOnlyAndTimeOnlyTakeOnePartOfThePrediction) {
+  DepthImage depth;
+  depth.depth_m.assign(640 * 480, 3.0f);
+  const Observation obs = YawedObservation(&depth);
+  NeuralConfig config;
+  config.model_path = testing::TinyModelPath();
+  const InitialGuess both = NeuralInitializer(config).Initialize(obs, Deadline::Never()).candidates[0];
+  const InitialGuess uniform = UniformGuess(obs);
+  config.use = "waypoints";
+  const InitialGuess space =
+      NeuralInitializer(config).Initialize(obs, Deadline::Never()).candidates[0];
+  EXPECT_TRUE(space.waypoints.isApprox(both.waypoints, 1e-12));
+  EXPECT_TRUE(space.durations_s.isApprox(uniform.durations_s, 1e-12));
+  config.use = "durations";
+  const InitialGuess time =
+      NeuralInitializer(config).Initialize(obs, Deadline::Never()).candidates[0];
+  EXPECT_TRUE(time.waypoints.isApprox(uniform.waypoints, 1e-12));
+  EXPECT_TRUE(time.durations_s.isApprox(both.durations_s, 1e-12));
+  EXPECT_FALSE(both.durations_s.isApprox(uniform.durations_s, 1e-6));  // the test can fail
+  // Written only when set; another value names the key and the choices.
+  EXPECT_FALSE(WriteJson(NeuralConfig{}).contains("use"));
+  EXPECT_EQ(WriteJson(config)["use"], "durations");
+  NeuralConfig bad;
+  EXPECT_THAT(ErrorOf([&] { ApplyJson({{"use", "space"}}, "p.json", &bad); }),
+              HasSubstr("use"));
 }
 
 TEST(NeuralInitializerTest, AProblemOfAnotherShapeFailsWithAReason) {

@@ -12,3 +12,10 @@ add_test(NAME reports.solver_sensitivity
          COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solver_sensitivity_test.py
                  --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/solver-sensitivity-work)
+
+# scripts/headline_table.py (the main job's headline table) on hand-written planning reports:
+# rows, change text, the 12-row limit, input errors. Standard library only.
+add_test(NAME reports.headline_table
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/headline_table_test.py
+                 --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/headline-table-work)
