@@ -642,6 +642,7 @@ nlohmann::json TrackingJson(const std::vector<nlohmann::json>& runs) {
           {{"scene", s},
            {"planner", p},
            {"flights", it->second.size()},
+           {"clusters", CountClusters(ClustersOf(it->second))},
            {"successes", successes},
            {"tracking_rmse_position_m", JsonNumber(position.mean_all)},
            {"tracking_rmse_velocity_mps", JsonNumber(velocity.mean_all)},
@@ -663,8 +664,8 @@ nlohmann::json TrackingJson(const std::vector<nlohmann::json>& runs) {
 std::string TrackingMarkdown(const std::vector<nlohmann::json>& runs) {
   const nlohmann::json j = TrackingJson(runs);
   std::ostringstream out;
-  out << "| Scene | Planner | Flights | Success | Position RMSE (m) | Velocity RMSE (m/s) | "
-         "Late splices |\n|---|---|---:|---:|---:|---:|---:|\n";
+  out << "| Scene | Planner | Flights (clusters) | Success | Position RMSE (m) | Velocity RMSE "
+         "(m/s) | Late splices |\n|---|---|---:|---:|---:|---:|---:|\n";
   auto num = [](const nlohmann::json& v, int digits) {
     return v.is_number() ? Fixed(v.get<double>(), digits) : std::string("-");
   };
@@ -675,13 +676,14 @@ std::string TrackingMarkdown(const std::vector<nlohmann::json>& runs) {
   };
   for (const auto& c : j["cells"]) {
     out << "| " << c["scene"].get<std::string>() << " | " << c["planner"].get<std::string>()
-        << " | " << c["flights"] << " | " << c["successes"] << " | "
+        << " | " << c["flights"] << " (" << c["clusters"] << ") | " << c["successes"] << " | "
         << cell(c, "tracking_rmse_position_m", 3) << " | "
         << cell(c, "tracking_rmse_velocity_mps", 3) << " | " << cell(c, "late_splices", 1)
         << " |\n";
   }
   out << "\nMeans over all flights of each flight's RMSE (desired vs actual, every 0.1 s), with "
-         "bootstrap 95% intervals and medians.\n";
+         "cluster bootstrap 95% intervals (a cluster: the flights of one world seed, all its run "
+         "seeds) and medians; nothing is paired.\n";
   return out.str();
 }
 

@@ -412,7 +412,8 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
       s.planner = r.value("planner", "");
       s.initializer = r.value("initializer", "");
       s.source_flight = run;
-      s.pair_key = config_hash + "|" + run + "|" + std::to_string(p.value("index", 0));
+      s.pair_key = (config_hash.empty() ? "" : config_hash + "|") + run + "|" +
+                   std::to_string(p.value("index", 0));
       s.label = scene + " seed " + std::to_string(r.value("world_seed", 0ull)) + ", replan " +
                 std::to_string(p.value("index", 0)) + " at t = " + Fixed(NumberAt(p, "sim_time_s"), 1) +
                 " s";

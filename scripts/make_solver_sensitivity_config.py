@@ -24,10 +24,10 @@ def config():
             if overrides:
                 entry["overrides"] = overrides
             planners.append(entry)
-    # The planning study's flights (benchmarks/configs/paper-planning.json, retry "paper"): all
-    # its 9 scenes and half its 20 world seeds (1-10), to fit the time budget of
-    # scripts/reproduce-paper.sh (every planner re-solves every flight's problems under every
-    # solver). Its flight.profile is not taken: the study stays on the default, ideal vehicle.
+    # The planning study's flights (benchmarks/configs/paper-planning.json, retry "paper"): its 9
+    # scenes and 10 world seeds, one run seed, at most 5 problems a flight (90 source flights:
+    # the clusters of the study's intervals, at least 40, none dominating). Its flight.profile is
+    # not taken: the study stays on the default, ideal vehicle.
     with open(PLANNING) as f:
         planning = json.load(f)
     seeds = planning["world_seeds"]
@@ -37,12 +37,12 @@ def config():
         "name": "solver-sensitivity",
         "experiment": "solves",
         "scenes": list(planning["scenes"]),
-        "world_seeds": seeds[:len(seeds) // 2],
+        "world_seeds": list(seeds),
         "runs_per_cell": 1,
         "flight": flight,
         "solves": {
             "source_planner": {"initializer": "uniform", "label": "Baseline"},
-            "max_problems_per_flight": 25,
+            "max_problems_per_flight": 5,
         },
         "planners": planners,
     }

@@ -21,7 +21,8 @@ either bare or wrapped as {"T": {...}}). Writes Markdown (stdout without -o):
     one flight in twenty (and whether any drop is significant, McNemar exact with Holm).
   * iteration, replanning-time and cost claims use the report's PRIMARY paired comparisons of
     the "all" row (`<quantity>_vs_reference.completed`: flights both planners completed; ratio
-    of the paired means minus one, paired bootstrap 95% interval, Wilcoxon signed-rank p); the
+    of the paired means minus one, cluster bootstrap 95% interval, sign-flip permutation p of the
+    clusters, with the Wilcoxon signed-rank p as a robustness check); the
     SECONDARY comparison (`.all`: all paired flights, failures included) is shown beside it. A
     change that meets its bar with p >= --alpha is reported as "not shown", not as holding;
   * success claims use McNemar's exact test on the paired outcomes (`success_vs_reference`),
@@ -191,21 +192,29 @@ def load_table(path, name, strict=True):
 # ---------------------------------------------------------------------------------------------
 # Paired comparisons
 
-# One paired comparison: relative change of the paired means, bootstrap 95% interval, Wilcoxon p,
-# its Holm adjustment across scenes (NaN where there is none) and the number of pairs.
-Paired = collections.namedtuple("Paired", "rc lo hi p p_holm pairs")
-NO_PAIRS = Paired(NAN, NAN, NAN, NAN, NAN, 0)
+# One paired comparison: relative change of the paired means, its cluster bootstrap 95%
+# interval, the sign-flip permutation p of the clusters (the primary test) and its Holm
+# adjustment across scenes (NaN where there is none), the number of pairs, the Wilcoxon p and its
+# Holm adjustment (a robustness check that ignores the clusters), the number of clusters, the
+# design effect and (cost comparisons) the non-inferiority test's p at the report's margin.
+Paired = collections.namedtuple("Paired", "rc lo hi p p_holm pairs w w_holm clusters deff margin_p")
+NO_PAIRS = Paired(NAN, NAN, NAN, NAN, NAN, 0, NAN, NAN, 0, NAN, NAN)
 
 
 def paired_of(v):
-    """Paired from one {"pairs", "relative_change", "bootstrap95", "wilcoxon_p"[, ..._holm]}."""
+    """Paired from one {"pairs", "clusters", "relative_change", "bootstrap95", "permutation_p",
+    "wilcoxon_p", "design_effect"[, ..._holm][, "margin_test"]} (reports/number_format.h)."""
     if not isinstance(v, dict):
         return NO_PAIRS
     ci = v.get("bootstrap95")
     lo, hi = (ci[0], ci[1]) if isinstance(ci, list) and len(ci) == 2 else (NAN, NAN)
-    pairs = v.get("pairs")
-    return Paired(num(v.get("relative_change")), num(lo), num(hi), num(v.get("wilcoxon_p")),
-                  num(v.get("wilcoxon_p_holm")), int(pairs) if is_number(pairs) else 0)
+    pairs, clusters = v.get("pairs"), v.get("clusters")
+    margin = v.get("margin_test") if isinstance(v.get("margin_test"), dict) else {}
+    return Paired(num(v.get("relative_change")), num(lo), num(hi), num(v.get("permutation_p")),
+                  num(v.get("permutation_p_holm")), int(pairs) if is_number(pairs) else 0,
+                  num(v.get("wilcoxon_p")), num(v.get("wilcoxon_p_holm")),
+                  int(clusters) if is_number(clusters) else 0, num(v.get("design_effect")),
+                  num(margin.get("p")))
 
 
 def paired(cell, key, which="completed"):
@@ -222,14 +231,19 @@ def ci_text(c):
     return f"[{pct(c.lo)}, {pct(c.hi)}]"
 
 
+def clusters_text(c):
+    return f"{c.clusters} clusters, deff {fmt(c.deff, 2)}"
+
+
 def change_text(c, holm=False):
-    """'-27.4% [-33.4%, -21.0%] p=5.0e-28, Holm p=... (n=171)' for a table cell."""
+    """'-27.4% [-33.4%, -21.0%] p=5.0e-05, Holm p=...; Wilcoxon p=... (n=171, 90 clusters, deff
+    1.21)' for a table cell: permutation p first, the Wilcoxon robustness check after."""
     if c.pairs == 0:
         return "- (n=0)"
     text = f"{pct(c.rc)} {ci_text(c)} p={fmt_p(c.p)}"
     if holm:
         text += f", Holm p={fmt_p(c.p_holm)}"
-    return text + f" (n={c.pairs})"
+    return text + f"; Wilcoxon p={fmt_p(c.w)} (n={c.pairs}, {clusters_text(c)})"
 
 
 def success_pairs(cell):
@@ -284,6 +298,7 @@ class Planning:
             if c["planner"] not in self.planners:
                 self.planners.append(c["planner"])
         self.validate()
+        self.margins = table.get("margins") if isinstance(table.get("margins"), dict) else {}
         self.metric = table.get("metric")
         self.metric_description = table.get("metric_description")
         if not isinstance(self.metric_description, str) or not self.metric_description:
@@ -316,7 +331,8 @@ class Planning:
             if not isinstance(s, dict):
                 self.missing(where, "success_vs_reference")
             for field in ("pairs", "only_planner", "only_reference", "mcnemar_p",
-                          "mcnemar_p_holm"):
+                          "mcnemar_p_holm", "difference", "newcombe90", "equivalent",
+                          "design_effect", "clusters"):
                 if field not in s:
                     self.missing(where, f"success_vs_reference.{field}")
             for key in COMPARISONS_REQUIRED:
@@ -326,8 +342,9 @@ class Planning:
                 for which in ("completed", "all"):
                     if not isinstance(v.get(which), dict):
                         self.missing(where, f"{key}.{which}")
-                    for field in ("pairs", "relative_change", "bootstrap95", "wilcoxon_p",
-                                  "wilcoxon_p_holm"):
+                    for field in ("pairs", "clusters", "relative_change", "bootstrap95",
+                                  "permutation_p", "permutation_p_holm", "wilcoxon_p",
+                                  "wilcoxon_p_holm", "design_effect"):
                         if field not in v[which]:
                             self.missing(where, f"{key}.{which}.{field}")
 
@@ -381,20 +398,77 @@ def success_text(cell, digits=2):
     return f"{fmt(rate, digits)} ({k}/{n}) [{fmt(lo, 2)}, {fmt(hi, 2)}]"
 
 
-def change_verdict(c, bar, alpha, bar_text):
-    """Verdict for a primary change that must be <= bar (bar < 0: a reduction of at least -bar)."""
-    if not is_number(c.rc):
-        return "not measured (no paired comparison in the report)"
-    if c.rc > bar:
-        return f"**does not hold**: {pct(c.rc)} (needs {bar_text})"
-    if not is_number(c.p):
-        return f"not shown: {pct(c.rc)} but no p value"
-    if c.p >= alpha:
-        return f"not shown: {pct(c.rc)} meets {bar_text} but p = {fmt_p(c.p)} >= {alpha}"
-    if is_number(c.hi) and c.hi > bar:
-        return (f"holds (point estimate, p < {alpha}; the 95% interval reaches {pct(c.hi)}, "
-                f"short of {bar_text})")
-    return "holds"
+# Three-valued verdicts, from intervals (issue 30): a claim is "consistent with the paper" when
+# the 95% interval contains the paper's value or lies beyond it in the claimed direction, it
+# "contradicts" the paper when the interval excludes the value on the wrong side, and it is
+# "inconclusive" otherwise (no interval; or, for a claimed effect, an interval that holds both
+# the paper's value and no change at all).
+CONSISTENT = "consistent with the paper"
+CONTRADICTS = "**contradicts the paper**"
+INCONCLUSIVE = "inconclusive"
+
+
+def has_interval(c):
+    return c.pairs > 0 and is_number(c.lo) and is_number(c.hi)
+
+
+def value_verdict(c, paper_value, effect=True):
+    """The interval of a change claimed to be at most `paper_value` (a reduction, or a cost
+    'only slightly higher') against the paper's value. `effect`: the claim is that there is a
+    change (the paper's value is not 'no change'), so an interval that contains both the paper's
+    value and 0 cannot tell them apart."""
+    if not has_interval(c):
+        return f"{INCONCLUSIVE} (no interval)"
+    ci = ci_text(c)
+    if c.lo > paper_value:
+        return f"{CONTRADICTS}: the 95% interval {ci} lies above the paper's {pct(paper_value, 0)}"
+    if c.hi < paper_value:
+        return f"{CONSISTENT}: the 95% interval {ci} lies beyond the paper's {pct(paper_value, 0)}"
+    if effect and c.lo <= 0 <= c.hi:
+        return (f"{INCONCLUSIVE}: the 95% interval {ci} holds both the paper's "
+                f"{pct(paper_value, 0)} and no change")
+    return f"{CONSISTENT}: the 95% interval {ci} contains the paper's {pct(paper_value, 0)}"
+
+
+def bar_verdict(c, bar, bar_text):
+    """A project bar: the change must be below `bar` (e.g. -0.35 for 35% fewer). Met when the
+    whole 95% interval is below it, missed when the whole interval is above it."""
+    if not has_interval(c):
+        return f"{INCONCLUSIVE} (no interval)"
+    if c.hi < bar:
+        return f"meets the bar: the 95% interval {ci_text(c)} lies below {bar_text}"
+    if c.lo > bar:
+        return f"**misses the bar**: the 95% interval {ci_text(c)} lies above {bar_text}"
+    return f"{INCONCLUSIVE}: the 95% interval {ci_text(c)} straddles {bar_text}"
+
+
+def success_equivalence(cell):
+    """(difference, (lo, hi) Newcombe 90%, equivalent, margin, clusters, design effect) of a
+    planning cell's success_vs_reference, or None."""
+    v = (cell or {}).get("success_vs_reference")
+    if not isinstance(v, dict):
+        return None
+    ci = v.get("newcombe90")
+    lo, hi = (num(ci[0]), num(ci[1])) if isinstance(ci, list) and len(ci) == 2 else (NAN, NAN)
+    return (num(v.get("difference")), (lo, hi), bool(v.get("equivalent")),
+            num(v.get("margin_points")), v.get("clusters"), num(v.get("design_effect")))
+
+
+def success_verdict_of(cell):
+    """'Same success' by TOST: equivalent within the margin (Newcombe's 90% interval inside it)
+    is consistent; an interval wholly outside the margin contradicts; else inconclusive."""
+    e = success_equivalence(cell)
+    if e is None or not is_number(e[1][0]):
+        return f"{INCONCLUSIVE} (no interval)"
+    d, (lo, hi), equivalent, margin, _, _ = e
+    band = f"+-{100 * margin:.0f} points"
+    ci = f"[{100 * lo:+.1f}, {100 * hi:+.1f}] points"
+    if equivalent:
+        return f"{CONSISTENT}: equivalent within {band} (90% interval {ci}, TOST at 5%)"
+    if lo >= margin or hi <= -margin:
+        return f"{CONTRADICTS}: the 90% interval {ci} lies outside {band}"
+    return (f"{INCONCLUSIVE}: the 90% interval {ci} reaches beyond {band}, so equivalence is not "
+            "shown (and no difference is shown either)")
 
 
 def scene_success(pl, ref, cand, alpha):
@@ -454,18 +528,27 @@ def definitions(pl, protocol, full=False, pairing=True):
             "flights both planners completed (both successful), secondary changes all paired "
             "flights, failures included. " if pairing else "")
     if full:
-        text += ("A change is the ratio of the paired means minus one, with a paired bootstrap "
-                 "95% interval and a Wilcoxon signed-rank p (testing no change). Success is "
-                 "compared by McNemar's exact test on the paired outcomes (+k/-l: pairs only "
-                 "the planner / only the reference completed); Holm p adjusts one planner's "
-                 "tests of one quantity across the scenes (the pooled row \"all\" is a single "
-                 "test, without Holm). Replanning time: the planner's whole wall time per "
-                 "replan (initializer, network inference included, plus optimizer), on the "
-                 "machine of the run (see Timing). ")
+        text += ("A change is the ratio of the paired means minus one, with a cluster "
+                 "bootstrap 95% interval and a paired sign-flip permutation p of the same ratio "
+                 "(testing no change): the flights of one scene and world seed, all its run "
+                 "seeds, are one cluster, resampled and permuted together; n pairs, clusters and "
+                 "the design effect (deff, the variance with clusters as units over the same "
+                 "with pairs as units) are given, and the Wilcoxon signed-rank p over the pairs "
+                 "is a robustness check that ignores the clusters. Success is compared by "
+                 "McNemar's exact test on the paired outcomes (+k/-l: pairs only the planner / "
+                 "only the reference completed); Holm p adjusts one planner's tests of one "
+                 "quantity across the scenes (the pooled row \"all\" is a single test, without "
+                 "Holm). Replanning time: the planner's whole wall time per replan "
+                 "(initializer, network inference included, plus optimizer), on the machine of "
+                 "the run (see Timing). ")
     return text + f"Protocol: {protocol}. " + sentence(pl.metric_description)
 
 
-def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
+def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol, timing=None,
+                     rival=None):
+    """The claims table. `timing`: (cold, hot) Paired changes of the candidate's total time per
+    problem from the pooled timing regimes, the time claim judged on cold; `rival`: (label,
+    Planning of a report against the rival) for the candidate-vs-rival row."""
     out = []
     ref_all, cand_all = pl.cell("all", ref), pl.cell("all", cand)
     if ref_all is None or cand_all is None:
@@ -480,8 +563,9 @@ def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
     def measured(key, unit, digits):
         """Primary change with interval and p; the secondary beside it; means (medians)."""
         p, s = paired(cand_all, key, "completed"), paired(cand_all, key, "all")
-        primary = (f"primary (both completed, {p.pairs} paired flights): {pct(p.rc)} "
-                   f"{ci_text(p)}, Wilcoxon p = {fmt_p(p.p)}")
+        primary = (f"primary (both completed, {p.pairs} paired flights in {p.clusters} "
+                   f"clusters, deff {fmt(p.deff, 2)}): {pct(p.rc)} {ci_text(p)}, permutation "
+                   f"p = {fmt_p(p.p)} (Wilcoxon p = {fmt_p(p.w)})")
         secondary = (f"secondary (all {s.pairs} paired flights, failures included): "
                      f"{pct(s.rc)} {ci_text(s)}, p = {fmt_p(s.p)}")
         metric_key = {"iterations_vs_reference": "iterations",
@@ -494,13 +578,12 @@ def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
 
     it, it_primary, it_measured = measured("iterations_vs_reference", "", 2)
     t, t_primary, t_measured = measured("replan_time_vs_reference", " ms", 3)
-    cost, _, cost_measured = measured("cost_vs_reference", "", 2)
+    cost, cost_primary, cost_measured = measured("cost_vs_reference", "", 2)
 
-    # Same success rate: McNemar on the pooled paired outcomes, and the tolerance on the rates.
-    rk, rn, rrate = success_of(ref_all)
-    ck, cn, crate = success_of(cand_all)
+    # Success: the rates, McNemar (pairs as independent), the TOST interval (clusters counted).
     sp = success_pairs(cand_all)
     pairs, plus, minus, mc_p, _ = sp if sp else (0, 0, 0, NAN, NAN)
+    eq = success_equivalence(cand_all)
     per_scene = scene_success(pl, ref, cand, alpha)
     n_scenes = len(pl.real_scenes()) - len(per_scene["missing"])
     scene_counts = (f"per scene: higher on {len(per_scene['higher'])}, lower on "
@@ -508,37 +591,25 @@ def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
                     f"{n_scenes}; significantly higher on {len(per_scene['sig_higher'])} and "
                     f"significantly lower on {len(per_scene['sig_lower'])} of {n_scenes} scenes "
                     f"(McNemar exact, Holm-adjusted p < {alpha})")
+    eq_text = ("" if eq is None else
+               f"; difference {100 * eq[0]:+.1f} points, Newcombe 90% [{100 * eq[1][0]:+.1f}, "
+               f"{100 * eq[1][1]:+.1f}] over {eq[4]} clusters (deff {fmt(eq[5], 2)})")
     success_measured = (f"{cand} {success_text(cand_all, 3)} vs {ref} "
                         f"{success_text(ref_all, 3)} (rate, flights, Wilson 95%); paired over "
                         f"{pairs} flights: +{plus}/-{minus} discordant pairs, McNemar exact p = "
-                        f"{fmt_p(mc_p)}; {scene_counts}")
-    diff = crate - rrate if is_number(crate) and is_number(rrate) else NAN
-    significant = is_number(mc_p) and mc_p < alpha
-    if not is_number(diff):
-        success_verdict = "not measured"
-    elif significant and diff < 0:
-        success_verdict = (f"**does not hold**: {cand} significantly lower, {100 * diff:+.1f} "
-                           f"points (McNemar p = {fmt_p(mc_p)})")
-    elif diff < -tolerance - 1e-9:
-        success_verdict = (f"**does not hold** (point estimate): {cand} {100 * diff:+.1f} points "
-                           f"below {ref} (tolerance {100 * tolerance:.0f}); not significant "
-                           f"(McNemar p = {fmt_p(mc_p)})")
-    elif significant and diff > 0:
-        success_verdict = (f"holds, and better: {cand} significantly higher, "
-                           f"{100 * diff:+.1f} points (McNemar p = {fmt_p(mc_p)})")
-    else:
-        success_verdict = (f"holds (difference {100 * diff:+.1f} points, McNemar p = "
-                           f"{fmt_p(mc_p)})")
+                        f"{fmt_p(mc_p)}{eq_text}; {scene_counts}")
+    margin_points = eq[3] if eq is not None and is_number(eq[3]) else tolerance
+    tost_success = success_verdict_of(cand_all)
 
-    if not is_number(cost.rc):
-        cost_verdict = "not measured (no paired comparison in the report)"
-    elif cost.rc <= cost_bar + 1e-12:
-        cost_verdict = "holds" + (
-            f" (lower: {pct(cost.rc)}, p = {fmt_p(cost.p)})" if cost.rc < 0 else "")
+    cost_margin = pl.margins.get("cost_upper", NAN)
+    if not is_number(cost.margin_p):
+        tost_cost = f"{INCONCLUSIVE} (no non-inferiority test in the report)"
+    elif cost.margin_p < alpha:
+        tost_cost = (f"shown: the change is below +{100 * cost_margin:.0f}% (one-sided "
+                     f"permutation p = {fmt_p(cost.margin_p)})")
     else:
-        cost_verdict = (f"**does not hold**: {pct(cost.rc)} (paper: at most {pct(cost_bar, 0)}; "
-                        + ("significant" if is_number(cost.p) and cost.p < alpha
-                           else "not significant") + f", p = {fmt_p(cost.p)})")
+        tost_cost = (f"{INCONCLUSIVE}: not shown below +{100 * cost_margin:.0f}% (one-sided "
+                     f"permutation p = {fmt_p(cost.margin_p)})")
 
     # Project bar: per-scene success within the tolerance; and whether a drop is significant.
     per_scene_fail = []
@@ -560,13 +631,16 @@ def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
     sig_text = (f"significantly lower after Holm on {len(sig_lower)} scene(s): "
                 + ", ".join(sig_lower) if sig_lower
                 else f"no drop significant after Holm (McNemar exact, p < {alpha})")
-    if per_scene_fail:
-        scene_verdict = (f"**does not hold** on {len(per_scene_fail)} scene(s): "
-                         + ", ".join(per_scene_fail) + f"; {sig_text}")
-    elif n_scenes == 0:
-        scene_verdict = "not measured"
+    if n_scenes == 0:
+        scene_verdict = f"{INCONCLUSIVE} (not measured)"
+    elif sig_lower:
+        scene_verdict = f"**misses the bar**: {sig_text}"
+    elif per_scene_fail:
+        scene_verdict = (f"{INCONCLUSIVE}: below by more than the tolerance on "
+                         f"{len(per_scene_fail)} scene(s) ({', '.join(per_scene_fail)}); "
+                         f"{sig_text}")
     else:
-        scene_verdict = f"holds; {sig_text}"
+        scene_verdict = f"meets the bar (point estimates); {sig_text}"
     if per_scene["missing"]:
         scene_verdict += " (no cell for " + ", ".join(per_scene["missing"]) + ")"
     if per_scene["no_holm"]:
@@ -576,54 +650,88 @@ def planning_section(pl, ref, cand, alpha, tolerance, cost_bar, protocol):
     scene_measured = (f"{n_scenes} scenes, {'/'.join(map(str, cells_n)) or '?'} flights per "
                       f"cell; worst {worst_scene(pl, ref, cand)}; {scene_counts}")
 
-    if is_number(t.rc) and t.rc < 0 and is_number(t.p) and t.p < alpha:
-        time_bar = "holds"
-    elif is_number(t.rc) and t.rc >= 0:
-        time_bar = f"**does not hold**: {pct(t.rc)} ({cand} is slower)"
-    else:
-        time_bar = change_verdict(t, -1e-12, alpha, "any reduction")
-
-    tol_flights = f"one flight in {round(1 / tolerance)}" if tolerance > 0 else "zero flights"
+    # The time claim: judged on the cold regime (single shots with a flight's cache state) when
+    # the timing study is given, else on the flights' own replanning time.
+    time_judged, time_measured, time_source = t, t_measured, "the flights' replanning time"
+    if timing is not None:
+        cold, hot = timing
+        time_judged, time_source = cold, "the cold timing regime"
+        time_measured = (f"cold regime (single shots, caches evicted, 3 runs pooled): "
+                         f"{change_text(cold)}; hot regime (warm, pinned, median of repeats, 3 "
+                         f"runs pooled): {change_text(hot)}; in the flights: {t_primary}")
     rows = [
         ("Paper: fewer L-BFGS iterations than Baseline", f"{pct(paper_change('iterations'), 0)}",
-         it_measured, change_verdict(it, -0.20, alpha, "<= -20%")),
+         it_measured, value_verdict(it, paper_change("iterations"))),
         ("Paper: less replanning time than Baseline", f"{pct(paper_change('replan_time_s'), 0)}",
-         t_measured, change_verdict(t, -0.26, alpha, "<= -26%")),
+         time_measured, value_verdict(time_judged, paper_change("replan_time_s"))
+         + f" (judged on {time_source})"),
         ("Paper: same success rate as Baseline",
          f"same ({mean(PAPER['NEO']['success']):.2f} vs {mean(PAPER['Baseline']['success']):.2f})",
-         success_measured, success_verdict),
+         success_measured, tost_success),
         ("Paper: trajectory cost only slightly higher", f"{pct(paper_change('cost'), 0)}",
-         cost_measured, cost_verdict),
-        ("Project: >= 35% fewer iterations", f"{pct(paper_change('iterations'), 0)} (misses it)",
-         it_primary, change_verdict(it, -0.35, alpha, "<= -35%")),
+         cost_measured, value_verdict(cost, paper_change("cost"), effect=False)),
+        (f"Equivalence (TOST): success within +-{100 * margin_points:.0f} points of Baseline",
+         "-", success_measured.split("; per scene")[0], tost_success),
+        (f"Non-inferiority (TOST): cost at most +{100 * cost_margin:.0f}% above Baseline", "-",
+         cost_primary, tost_cost),
+    ]
+    if rival is not None:
+        rival_label, rival_pl = rival
+        rc = rival_pl.cell("all", cand)
+        ri, rt = paired(rc, "iterations_vs_reference"), paired(rc, "replan_time_vs_reference")
+        rows.append((f"Rival: {cand} vs {rival_label} (the previous solution, no inference)", "-",
+                     f"iterations {change_text(ri)}; replanning time {change_text(rt)}",
+                     "iterations: " + rival_verdict(ri) + "; time: " + rival_verdict(rt)))
+    rows += [
+        ("Project: >= 35% fewer iterations", f"{pct(paper_change('iterations'), 0)}",
+         it_primary, bar_verdict(it, -0.35, "-35%")),
         ("Project: lower total replanning time, inference included",
-         f"{pct(paper_change('replan_time_s'), 0)}", t_primary, time_bar),
-        (f"Project: success not below Baseline by more than {tol_flights} on any scene",
-         "misses it on " + (", ".join(paper_fail) if paper_fail else "none"),
+         f"{pct(paper_change('replan_time_s'), 0)}",
+         time_measured if timing is not None else t_primary,
+         bar_verdict(time_judged, 0.0, "0%") + f" (judged on {time_source})"),
+        (f"Project: success not below Baseline by more than {tolerance * 100:.0f} points on any "
+         "scene", "misses it on " + (", ".join(paper_fail) if paper_fail else "none"),
          scene_measured, scene_verdict),
     ]
     out.append(f"## Claims: {cand} vs {ref}\n")
-    out.append("| claim | paper | measured here | holds? |")
+    out.append("| claim | paper | measured here | verdict |")
     out.append("|---|---|---|---|")
     for r in rows:
         out.append("| " + " | ".join(md_cell(x) for x in r) + " |")
     out.append("")
     out.append(
-        f"Source: `{pl.path}`, row \"all\" (every scene pooled). Iteration, replanning-time and "
-        "cost claims are judged on the primary change (flights both planners completed); the "
-        "secondary change (all paired flights, failures included: a failed flight's means cover "
-        "only the replans before it failed) is shown beside it and judged on nothing. \"not "
-        f"shown\": the point estimate meets the bar but the Wilcoxon p >= {alpha}. Means and "
-        "medians are over the successful flights of each planner (the paper's definition), of "
-        "each flight's mean per replan; iterations are the chosen start's L-BFGS iterations, "
-        "summed over the retry attempts of a replan. Success: rate over all flights with its "
-        "Wilson 95% interval; the same-rate claim fails on a significant drop (McNemar exact) "
-        f"or on a drop of more than {100 * tolerance:.0f} points; a scene counts as "
-        f"significantly higher or lower only with a Holm-adjusted McNemar p < {alpha}. The "
+        f"Source: `{pl.path}`, row \"all\" (every scene pooled). Verdicts come from intervals: "
+        f"\"{CONSISTENT}\" when the 95% interval contains the paper's value or lies beyond it in "
+        f"the claimed direction, \"contradicts\" when it excludes the value on the wrong side, "
+        f"\"{INCONCLUSIVE}\" otherwise (for a claimed reduction, also when the interval holds "
+        "both the paper's value and no change). The project's own bars are met when the whole "
+        "interval is on the right side of the bar, missed when it is wholly on the wrong side. "
+        f"Equivalence tests (TOST at {alpha}): success within +-{100 * margin_points:.0f} "
+        "points (the difference's Newcombe 90% interval on the pairs over the design effect "
+        f"inside the margins), cost at most +{100 * cost_margin:.0f}% (one-sided sign-flip "
+        "permutation test of the clusters); the same-success claim is judged by that "
+        "equivalence, and a McNemar test that is not significant is not taken as equality. "
+        "Iteration, replanning-time and cost claims use the primary change (flights both "
+        "planners completed); the secondary change (all paired flights, failures included: a "
+        "failed flight's means cover only the replans before it failed) is shown beside it "
+        "and judged on nothing. Means and medians are over the successful flights of each "
+        "planner (the paper's definition), of each flight's mean per replan; iterations are the "
+        "chosen start's L-BFGS iterations, summed over the retry attempts of a replan. The "
         "paper's times are seconds on its own ROS/Python stack, so only the relative changes "
         "compare. " + definitions(pl, protocol, full=True))
     out.append("")
     return "\n".join(out)
+
+
+def rival_verdict(c):
+    """A comparison with a rival that makes no claim of its own: which way the interval lies."""
+    if not has_interval(c):
+        return f"{INCONCLUSIVE} (no interval)"
+    if c.hi < 0:
+        return f"lower ({pct(c.rc)} {ci_text(c)})"
+    if c.lo > 0:
+        return f"**higher** ({pct(c.rc)} {ci_text(c)})"
+    return f"{INCONCLUSIVE} ({pct(c.rc)} {ci_text(c)})"
 
 
 def per_scene_section(pl, ref, cand, protocol):
@@ -653,8 +761,9 @@ def per_scene_section(pl, ref, cand, protocol):
         f"Source: `{pl.path}`. Success: rate (successes/flights) [Wilson 95% interval] over all "
         f"flights of the scene; +k/-l: paired flights only {cand} / only {ref} completed, "
         "McNemar exact p. Changes: primary only (flights both planners completed, n pairs), "
-        f"{cand} against {ref}: ratio of the paired means minus one [paired bootstrap 95% "
-        "interval], Wilcoxon signed-rank p; the secondary changes (all paired flights) are in "
+        f"{cand} against {ref}: ratio of the paired means minus one [cluster bootstrap 95% "
+        "interval], sign-flip permutation p of the clusters (world seeds), Wilcoxon p as a "
+        "robustness check, pairs, clusters and design effect; the secondary changes (all paired flights) are in "
         "the report's own table. Holm p adjusts each quantity's tests across the scenes (the "
         "pooled row \"all\" is a single test, without Holm). "
         + definitions(pl, protocol))
@@ -686,7 +795,8 @@ def planners_section(pl, protocol):
     out.append(
         f"Source: `{pl.path}`, row \"all\". Cost and replanning time: mean (median) over "
         "successful flights of each flight's mean per replan. Changes against "
-        f"{ref}: primary (flights both completed), [95% CI] and Wilcoxon p, n pairs. "
+        f"{ref}: primary (flights both completed), [cluster bootstrap 95% CI], permutation p, "
+        "Wilcoxon p (robustness), n pairs, clusters, design effect. "
         + definitions(pl, protocol))
     out.append("")
     out.append("### Optimizer work per replan\n")
@@ -768,7 +878,8 @@ def protocol_section(pl, nr, ref, cand, protocol):
         "L-BFGS iterations per replan (summed over attempts under retry), mean (median) over "
         "successful flights; solves per replan: mean over successful flights. Within each "
         f"protocol the change against {vs_ref} is primary (flights both planners completed, "
-        "[95% CI], Wilcoxon p, n pairs) and McNemar compares paired outcomes (+k/-l); across "
+        "[cluster bootstrap 95% CI], permutation p, Wilcoxon p, n pairs, clusters) and McNemar "
+        "compares paired outcomes (+k/-l); across "
         "the protocols nothing is paired or tested. " + sentence(pl.metric_description)
         + (" Note: " + "; ".join(notes) + "." if notes else ""))
     out.append("")
@@ -907,7 +1018,8 @@ def solves_section(path, table, protocol):
         "per evaluation: all optimizer time over all iterations (all starts) / evaluations. "
         "Cost: the optimizer's final cost (a planner that does not optimize: its guess's cost), "
         f"compared with {cost_reference} paired over all problems both solved (accepted or "
-        f"not; [95% CI], Wilcoxon p, n pairs). Protocol: {protocol} (the summary's --protocol; "
+        f"not; [95% CI], permutation p, Wilcoxon p, n pairs, clusters). Protocol: {protocol} "
+        "(the summary's --protocol; "
         "the solves report does not record it). \"-\": not in the report, or no pairs.")
     out.append("")
     out.append(lead + f"| planner | iterations vs {reference}, primary | secondary | total time "
@@ -926,8 +1038,10 @@ def solves_section(path, table, protocol):
     out.append("")
     out.append(
         f"Changes against {reference} are paired over the same replanning problems (solved "
-        "from the same observation): the ratio of the paired means minus one, paired bootstrap "
-        "95% interval, Wilcoxon signed-rank p, n pairs. Primary: the problems both planners "
+        "from the same observation): the ratio of the paired means minus one, with the problems "
+        "of one source flight as one cluster: cluster bootstrap 95% interval, sign-flip "
+        "permutation p of the clusters, Wilcoxon signed-rank p over the problems as a "
+        "robustness check, n pairs, clusters, design effect. Primary: the problems both planners "
         "solved acceptably; secondary: all problems. No multiple-test adjustment. Protocol: "
         f"{protocol}.\n")
     return "\n".join(out)
@@ -937,7 +1051,7 @@ def solves_section(path, table, protocol):
 # Timing
 
 
-def seeds_section(path, table, card_path):
+def seeds_section(path, table, card_path, validation_path="models/seeds/validation.json"):
     """The held-out spread over the training seeds' models (benchmarks/configs/
     neural-seeds-test.json): each NEO-seedK planner's primary iteration change against the
     reference on the test problems, their mean and range, and which one is shipped."""
@@ -975,18 +1089,47 @@ def seeds_section(path, table, card_path):
                    f"{fmt(num(c.get('iterations_mean')), 2)} | {share} | {mark} |")
     finite = [x for x in changes if is_number(x)]
     if finite:
-        out.append("")
-        out.append(f"Iteration change over the {len(finite)} seeds: mean {pct(mean(finite))}, "
-                   f"range {pct(min(finite))} to {pct(max(finite))}.")
+        out.insert(1, f"**Headline: the mean over the {len(finite)} training seeds, "
+                      f"{pct(mean(finite))} iterations against the reference (range "
+                      f"{pct(min(finite))} to {pct(max(finite))})**, not the shipped model's "
+                      "own number, because the shipped model was not chosen blind (below).\n")
+    validation = validation_ranking(validation_path)
     out.append("")
-    out.append(f"Source: `{path}`. The same held-out test problems (poles world seeds 2-9, the "
-               "first 25 replanning problems of each expert flight) solved by the model of each "
-               "training seed; changes are paired against the reference over the problems both "
-               "solved acceptably (primary), with paired bootstrap 95% intervals and Wilcoxon p. "
-               "The shipped model is the one with the median iteration change on the validation "
-               "worlds (181-188, `models/seeds/validation.md`), chosen before these test "
-               "problems were solved, so its rank among the three here was not chosen.\n")
+    out.append(f"Source: `{path}`. The same held-out test problems (poles world seeds 1-20 and "
+               "201-220, at most 5 replanning problems of each expert flight) solved by the "
+               "model of each training seed; changes are paired against the reference over the "
+               "problems both solved acceptably (primary), with cluster (source flight) "
+               "bootstrap 95% intervals, permutation p and Wilcoxon p. How the shipped model was "
+               "chosen, told truthfully: the rule is the median iteration change on the "
+               "validation worlds (181-188, `models/seeds/validation.md`), but the re-selection "
+               "under world generator 2 was made after test results for all three seeds had "
+               "been committed, so it was not blind to these test problems. "
+               + (f"On validation the seeds rank {validation}; a median-of-three rule decided by "
+                  "a gap that small picks noise, which is why the headline is the mean over the "
+                  "seeds." if validation else "") + "\n")
     return "\n".join(out)
+
+
+def validation_ranking(path):
+    """'seed1 -24.1%, seed3 -23.9%, seed2 -18.3% (a 0.2-point gap between the two best)' from
+    the seeds' validation solves report, or '' when it cannot be read."""
+    try:
+        table = load_table(path, "solves", strict=False)
+    except SystemExit:
+        return ""
+    changes = []
+    for c in table.get("cells", []):
+        label = str(c.get("planner", "")) if isinstance(c, dict) else ""
+        if label.startswith("NEO-seed"):
+            rc = paired(c, "iterations_vs_reference").rc
+            if is_number(rc):
+                changes.append((rc, label[len("NEO-"):]))
+    if len(changes) < 2:
+        return ""
+    changes.sort()
+    text = ", ".join(f"{label} {pct(rc)}" for rc, label in changes)
+    gap = 100 * abs(changes[1][0] - changes[0][0])
+    return f"{text} (a {gap:.1f}-point gap between the two best)"
 
 
 def solver_sensitivity_section(path):
@@ -1159,6 +1302,9 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
     total = paired(cand, "time_vs_reference")
     opt = paired(cand, "opt_time_vs_reference")
     b = break_even(ref, cand)
+    be = cand.get("break_even_bootstrap95")
+    be_text = (f"{fmt(num(cand.get('break_even_ms')), 4)} [{fmt(num(be[0]), 4)}, "
+               f"{fmt(num(be[1]), 4)}]" if isinstance(be, list) and len(be) == 2 else "-")
     wins = is_number(total.rc) and total.rc < 0 and is_number(total.p) and total.p < 0.05
     verdict = (f"**{candidate} is faster**" if wins else f"**{candidate} is not faster**")
     out.append("| quantity | value |")
@@ -1171,6 +1317,7 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
         (f"{candidate} optimizer time per problem (ms, mean)", fmt(b["opt_ms"], 4)),
         ("break-even initializer budget (ms): reference total - candidate optimizer",
          fmt(b["budget_ms"], 4)),
+        ("the same, per problem paired, mean [cluster bootstrap 95%] (ms)", be_text),
         ("iterations saved, measured (all problems)", share(b["measured_reduction"])),
         (f"iterations saved needed at today's initializer time, at {candidate}'s cost per "
          "iteration", share(b["needed_reduction"])),
@@ -1187,14 +1334,17 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
         f"{verdict} than {reference} on the timing study ({change_text(total)}). " + (
             "" if wins else
             f"It would break even with an initializer of {fmt(budget * 1e3, 1)} us per problem "
-            f"(today {fmt(b['init_ms'] * 1e3, 1)} us), or, at today's initializer time, with "
+            f"(95% interval of the paired budget: {be_text} ms; "
+            f"today {fmt(b['init_ms'] * 1e3, 1)} us), or, at today's initializer time, with "
             f"{share(b['needed_reduction'])} fewer iterations than {reference} (measured: "
             f"{share(b['measured_reduction'])})."))
     out.append("")
     out.append(
         f"Source: `{solves_path}`, the timing study (each problem solved after a warm-up, the "
-        "median of its timed repeats, one pinned CPU, `--jobs 1`). Changes: paired over the "
-        "problems both planners solved acceptably, [95% CI], Wilcoxon p, n pairs. Break-even "
+        "median of its timed repeats, one pinned CPU, `--jobs 1`: the hot regime, one run; the "
+        "cold regime and the pooled runs are the section above). Changes: paired over the "
+        "problems both planners solved acceptably, [95% CI], permutation p, Wilcoxon p, n "
+        "pairs, clusters. Break-even "
         "quantities use means over all problems: budget = reference total time - candidate "
         "optimizer time; the iteration reduction needed = 1 - (reference total - candidate "
         "initializer) / (cost per iteration x reference iterations, all starts).\n")
@@ -1203,8 +1353,148 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
     return "\n".join(out)
 
 
+def regime_runs(pooled_path, regime):
+    """The per-run solves reports beside a pooled one: for hot, neural-solves.json (run 1) and
+    neural-solves-hot-K.json; for cold, neural-solves-cold-K.json. [(name, table)]."""
+    directory = os.path.dirname(os.path.abspath(pooled_path))
+    names = (["neural-solves.json"] if regime == "hot" else []) + sorted(
+        f for f in os.listdir(directory) if re.fullmatch(rf"neural-solves-{regime}-[0-9]+\.json", f))
+    runs = []
+    for name in names:
+        path = os.path.join(directory, name)
+        if os.path.exists(path):
+            runs.append((name, load_table(path, "solves", strict=False)))
+    return runs
+
+
+def timing_regimes_section(hot_path, hot, cold_path, cold, pl, reference, candidates):
+    """Both timing regimes: per candidate, the pooled change of total time against the
+    reference with its interval, each run's point estimate, the initializer and optimizer times,
+    the optimizer's cost per iteration, the page faults and involuntary context switches per
+    solve, and the break-even initializer budget with its interval; the flights' own
+    replanning-time change beside them."""
+    out = ["## Replanning time in two regimes: hot and cold\n"]
+    regimes = [("hot", hot_path, hot), ("cold", cold_path, cold)]
+    out.append(f"| regime | planner | total time vs {reference} (pooled runs) | per run | "
+               "initializer (us) | optimizer (us) | optimizer us / iteration | minor faults / "
+               "solve | involuntary switches / solve | break-even budget (us) [95%] |")
+    out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    results = {}
+    for regime, path, table in regimes:
+        runs = regime_runs(path, regime)
+        for planner in [reference] + candidates:
+            c = solves_cell(table, planner)
+            if c is None:
+                continue
+            total = paired(c, "time_vs_reference")
+            results[(regime, planner)] = total
+            per_run = []
+            for _, run in runs:
+                rc = paired(solves_cell(run, planner), "time_vs_reference").rc
+                if is_number(rc):
+                    per_run.append(pct(rc))
+            be = c.get("break_even_bootstrap95")
+            be_lo, be_hi = (num(be[0]), num(be[1])) if isinstance(be, list) and len(be) == 2 \
+                else (NAN, NAN)
+            budget = (f"{fmt(1e3 * num(c.get('break_even_ms')), 1)} [{fmt(1e3 * be_lo, 1)}, "
+                      f"{fmt(1e3 * be_hi, 1)}]" if planner != reference else "-")
+            row = [regime, planner, "reference" if planner == reference else change_text(total),
+                   ", ".join(per_run) if planner != reference else "-",
+                   fmt(1e3 * num(c.get("init_ms_mean")), 1), fmt(1e3 * num(c.get("opt_ms_mean")), 1),
+                   fmt(num(c.get("opt_us_per_iteration")), 2),
+                   fmt(num(c.get("minor_faults_mean")), 2),
+                   fmt(num(c.get("involuntary_switches_mean")), 2), budget]
+            out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
+    out.append("")
+    flights = {p: paired(pl.cell("all", p), "replan_time_vs_reference") for p in candidates
+               if pl.cell("all", p) is not None}
+    lines = []
+    for planner in candidates:
+        h, c = results.get(("hot", planner)), results.get(("cold", planner))
+        f = flights.get(planner)
+        if h is None or c is None:
+            continue
+        lines.append(f"- {planner}: hot {pct(h.rc)} {ci_text(h)}, cold {pct(c.rc)} {ci_text(c)}"
+                     + (f", in the flights {pct(f.rc)} {ci_text(f)}" if f is not None else ""))
+    out.append(f"Total time per replanning problem against {reference}:\n")
+    out.extend(lines)
+    out.append("")
+    out.append(
+        f"Sources: hot `{hot_path}` (the solves study's protocol: a warm-up solve, the median of "
+        "5 timed repeats, one pinned CPU, `--jobs 1`), cold `{cold_path}` (one single-shot "
+        "solve, unpinned, two sweeps' runs in parallel like the flights, 16 MiB of other data "
+        "read and written before every solve so the caches hold what a flight's simulation, "
+        "rendering and mapping leave there). Each regime pools 3 independent runs (separate "
+        "sweeps, separate processes) of the same 200 problems (40 source flights, at most 5 "
+        "problems each); problems pair within a run, and the cluster bootstrap resamples source "
+        "flights with all their runs; \"per run\" gives each run's own point estimate. Minor "
+        "page faults and involuntary context switches per timed solve come from the solving "
+        "thread's getrusage counters; hardware counters (cache misses, cycles) are not "
+        "available on this virtual machine (`perf stat` reports them as not supported), so the "
+        "cache's share is measured by the eviction itself, not counted. Break-even budget: per "
+        f"problem, {reference}'s total time minus the planner's optimizer time, mean with a "
+        "cluster bootstrap 95% interval: an initializer faster than that would make the planner "
+        "as fast as the reference. The flights' change is the planning study's (each replan a "
+        "single shot inside a flight).\n")
+    return "\n".join(out)
+
+
+def ablation_section(pl, vs_neo_path, vs_neo, ref, cand, ablations):
+    """Space-only and time-only NEO against the reference and against NEO."""
+    out = [f"## Ablations: which half of {cand}'s guess does the work\n"]
+    out.append(f"| planner | flights | success [Wilson 95%] | iterations vs {ref}, primary | "
+               f"replanning time vs {ref}, primary | iterations vs {cand}, primary | replanning "
+               f"time vs {cand}, primary | cost vs {cand}, primary |")
+    out.append("|---|---:|---:|---:|---:|---:|---:|---:|")
+    for label in [cand] + ablations:
+        c, n = pl.cell("all", label), vs_neo.cell("all", label) if vs_neo else None
+        if c is None:
+            continue
+        vs_cand = (["reference"] * 3 if label == cand else
+                   [change_text(paired(n, key)) for key in COMPARISONS_REQUIRED])
+        row = [label, str(success_of(c)[1]), success_text(c),
+               change_text(paired(c, "iterations_vs_reference")),
+               change_text(paired(c, "replan_time_vs_reference"))] + vs_cand
+        out.append("| " + " | ".join(md_cell(x) for x in row) + " |")
+    out.append("")
+    out.append(
+        f"Sources: `{pl.path}` (against {ref}) and `{vs_neo_path}` (the same flights against "
+        f"{cand}). Space-only: {cand}'s waypoints with the uniform guess's durations; time-only: "
+        f"the uniform waypoints with {cand}'s durations (`neural` with params `use`: "
+        "\"waypoints\" / \"durations\"); both run the same network, so their initializer time is "
+        f"{cand}'s. They fly 1 run seed per world (the planning-extra sweep), so they pair with "
+        f"{ref}'s and {cand}'s flights of that run seed only. Changes: primary, cluster bootstrap "
+        "95% interval, permutation p, Wilcoxon p, pairs, clusters.\n")
+    return "\n".join(out)
+
+
+def variance_section(path):
+    data = load_script_json(path, "variance-components", "warmstart.variance-components/1",
+                            "scripts/variance_components.py --json")
+    shares = data.get("mean_within_share_of_paired") or {}
+    material = data.get("material") or []
+    out = ["## Variance between and within worlds\n"]
+    text = ", ".join(f"{name} {share(v, 0)}" for name, v in shares.items())
+    out.append(
+        f"Share of the variance of the paired {data.get('candidate')} - {data.get('reference')} "
+        f"differences that lies within worlds (between run seeds of the same world), mean over "
+        f"the scenes: {text}. " + (
+            f"**Material** (at least {share(data.get('material_share'), 0)} for "
+            f"{', '.join(material)}): one run seed does not stand for a world, so the paper "
+            "presets fly 3 run seeds per world (paper-planning.json: Baseline, NEO, Previous; "
+            "20 world seeds became 10 x 3 run seeds to stay within the time budget) and the "
+            "cluster statistics treat a world's flights as one unit."
+            if material else "Not material: the paper presets keep one run seed per world.")
+        + f" Per scene and quantity: [`{os.path.basename(path).replace('.json', '.md')}`]"
+          f"({os.path.basename(path).replace('.json', '.md')}).\n")
+    return "\n".join(out)
+
+
 def sizes_subsection(path, table, config_path, figure_path, figure_link):
-    out = ["### Network size vs iterations saved vs total time (validation worlds)\n"]
+    out = ["### Network size vs iterations saved vs total time (validation worlds; exploratory)\n",
+           "**Exploratory**: one training seed per size, while the spread between training "
+           "seeds (the section above) is as large as the differences between the sizes; no "
+           "size is claimed better than another from it.\n"]
     reference = table.get("reference") or "Baseline"
     rows = sizes_rows(table, config_path, reference)
     ref = solves_cell(table, reference)
@@ -1463,6 +1753,19 @@ def main():
                         help="scripts/scene_difficulty.py --out-json output (optional): adds "
                              "'Scene difficulty: this project's scenes vs the paper's worlds'")
     parser.add_argument("--timing", help="timing.md written by scripts/reproduce-paper.sh")
+    parser.add_argument("--versus-previous",
+                        help="report --table planning --reference Previous --format json of the "
+                             "same flights (optional): adds the candidate-vs-Previous claim row")
+    parser.add_argument("--versus-neo",
+                        help="report --table planning --reference NEO --format json of the same "
+                             "flights (optional): adds the ablations section")
+    parser.add_argument("--ablations", default="NEO space-only,NEO time-only",
+                        help="comma-separated labels of the ablation planners")
+    parser.add_argument("--solves-hot", help="report --table solves --format json of the hot "
+                        "timing runs pooled (needs --solves-cold): the time claim is then judged "
+                        "on the cold regime")
+    parser.add_argument("--solves-cold", help="the same of the cold timing runs pooled")
+    parser.add_argument("--variance", help="scripts/variance_components.py --json output")
     parser.add_argument("--reference", default="Baseline", help="reference planner label")
     parser.add_argument("--candidate", default="NEO", help="candidate planner label")
     parser.add_argument("--tracking-without", default="NEO dTf=0",
@@ -1495,8 +1798,19 @@ def main():
     parts = ["# Paper claims, measured\n",
              "Generated by `scripts/paper_summary.py` from the `warmstart report` JSON files of "
              "`scripts/reproduce-paper.sh`; do not edit by hand.\n"]
+    timing = None
+    hot = cold = None
+    if args.solves_hot and args.solves_cold:
+        hot = load_table(args.solves_hot, "solves", strict=False)
+        cold = load_table(args.solves_cold, "solves", strict=False)
+        timing = (paired(solves_cell(cold, args.candidate), "time_vs_reference"),
+                  paired(solves_cell(hot, args.candidate), "time_vs_reference"))
+    rival = None
+    if args.versus_previous:
+        rival_pl = Planning(load_table(args.versus_previous, "planning"), args.versus_previous)
+        rival = (rival_pl.reference, rival_pl)
     parts.append(planning_section(pl, args.reference, args.candidate, args.alpha,
-                                  args.success_tolerance, args.cost_bar, protocol))
+                                  args.success_tolerance, args.cost_bar, protocol, timing, rival))
     parts.append(per_scene_section(pl, args.reference, args.candidate, protocol))
     parts.append(planners_section(pl, protocol))
     if args.noretry:
@@ -1525,6 +1839,18 @@ def main():
                      args.sizes_config, args.tradeoff_figure, link)
         parts.append(break_even_section(args.solves, solves, args.reference, args.candidate,
                                         sizes))
+    if hot is not None:
+        parts.append(timing_regimes_section(
+            args.solves_hot, hot, args.solves_cold, cold, pl, args.reference,
+            [p for p in (args.candidate, "Previous") if solves_cell(hot, p) is not None]))
+    ablations = [a for a in args.ablations.split(",") if a and a in pl.planners]
+    if args.versus_neo and ablations:
+        parts.append(ablation_section(
+            pl, args.versus_neo, Planning(load_table(args.versus_neo, "planning"), args.versus_neo),
+            args.reference, args.candidate, ablations))
+    if args.variance:
+        parts.append(optional_section(args.variance, "Variance between and within worlds",
+                                      lambda: variance_section(args.variance)))
     if args.seeds:
         parts.append(optional_section(args.seeds, "Held-out spread over training seeds",
                                       lambda: seeds_section(args.seeds, load_table(

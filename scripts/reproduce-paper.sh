@@ -21,7 +21,14 @@
 #             beside the paper's worlds) -> scene-difficulty.{md,json}
 #   cases     sweep benchmarks/configs/paper-cases.json -> out/paper/cases; tables
 #   solves    sweep benchmarks/configs/neural-solves.json -> out/paper/neural-solves; tables (the
-#             timing study: its timing protocol pins the runs to CPU 0, so it runs with --jobs 1)
+#             timing study, hot regime: its timing protocol pins the runs to CPU 0, so it runs
+#             with --jobs 1); two more hot runs (Baseline, NEO, Previous) and three cold runs
+#             (single shots, unpinned, --jobs N, 16 MiB of cache eviction before every solve),
+#             each its own sweep -> out/paper/neural-solves-{hot-2,hot-3,cold-1,cold-2,cold-3};
+#             pooled tables neural-solves-hot.* (runs 1-3) and neural-solves-cold.*
+#   variance  sweep benchmarks/configs/variance-components.json (3 scenes x 10 worlds x 5 run
+#             seeds, Baseline and NEO) -> out/paper/variance-components;
+#             scripts/variance_components.py -> variance-components.{md,json}
 #   figures   scripts/plot_report.py on the planning sweep, plus one traced NEO flight per scene
 #   solvers   sweep benchmarks/configs/solver-sensitivity.json (Baseline, Geo, NEO, Previous
 #             re-solving Baseline flights' problems under each solver of scripts/solver_variants.py)
@@ -67,9 +74,9 @@ while [ $# -gt 0 ]; do
 done
 for step in $(echo "$SKIP" | tr ',' ' '); do
   case "$step" in
-    planning|noretry|tracking|calibration|cases|solves|seeds|figures|solvers|summary) ;;
+    planning|noretry|tracking|calibration|cases|solves|variance|seeds|figures|solvers|summary) ;;
     *) echo "reproduce-paper: --skip: unknown step '$step' (planning, noretry, tracking," \
-            "calibration, cases, solves, seeds, figures, solvers, summary)" >&2; exit 2 ;;
+            "calibration, cases, solves, variance, seeds, figures, solvers, summary)" >&2; exit 2 ;;
   esac
 done
 if ! [[ "$JOBS" =~ ^[1-9][0-9]*$ ]]; then
@@ -98,6 +105,7 @@ TRACKING_CONFIG=benchmarks/configs/paper-tracking.json
 CASES_CONFIG=benchmarks/configs/paper-cases.json
 SOLVES_CONFIG=benchmarks/configs/neural-solves.json
 SOLVER_SENSITIVITY_CONFIG=benchmarks/configs/solver-sensitivity.json
+VARIANCE_CONFIG=benchmarks/configs/variance-components.json
 if [ "$QUICK" = 1 ]; then
   OUT=out/paper-quick
   REPORTS="$(mktemp -d "${TMPDIR:-/tmp}/warmstart-paper-quick.XXXXXX")"
@@ -213,8 +221,9 @@ with open(dst, "w") as f:
 EOF
 }
 
-# ideal_config SRC DST [LABEL...]: SRC with flight.profile "none" (the default, ideal vehicle) and
-# its name suffixed "-calibration-ideal"; with LABELs, only the planners of those labels.
+# ideal_config SRC DST [LABEL...]: SRC with flight.profile "none" (the default, ideal vehicle),
+# one run seed a world and its name suffixed "-calibration-ideal"; with LABELs, only the planners
+# of those labels.
 ideal_config() {
   "$PYTHON" - "$@" <<'EOF'
 import json, sys
@@ -224,11 +233,31 @@ with open(src) as f:
 c["name"] = c.get("name", "sweep") + "-calibration-ideal"
 flight = c.get("flight") if isinstance(c.get("flight"), dict) else {}
 c["flight"] = dict({"profile": "none"}, **{k: v for k, v in flight.items() if k != "profile"})
+c["runs_per_cell"] = 1  # one run seed a world: the calibration compares cell means only
 if labels:
     c["planners"] = [p for p in c.get("planners", []) if p.get("label") in labels]
     missing = [l for l in labels if l not in [p.get("label") for p in c["planners"]]]
     if missing:
         sys.exit(f"reproduce-paper: {src} has no planner labelled {', '.join(missing)}")
+with open(dst, "w") as f:
+    json.dump(c, f, indent=2)
+EOF
+}
+
+# timing_config SRC DST SUFFIX hot|cold: the solves study SRC as one more independent run of a
+# timing regime, named SRC's name + "-" SUFFIX, with Baseline, NEO and Previous only; hot keeps
+# SRC's timing protocol, cold is single shots, unpinned, caches evicted before every solve.
+timing_config() {
+  "$PYTHON" - "$@" <<'EOF'
+import json, sys
+src, dst, suffix, regime = sys.argv[1:5]
+with open(src) as f:
+    c = json.load(f)
+c["name"] = c.get("name", "sweep") + "-" + suffix
+c["planners"] = [p for p in c.get("planners", []) if p.get("label") in ("Baseline", "NEO", "Previous")]
+if regime == "cold":
+    c.setdefault("solves", {})["timing"] = {"repeats": 1, "warmup": 0, "pin_cpu": -1,
+                                             "evict_cache_kib": 16384}
 with open(dst, "w") as f:
     json.dump(c, f, indent=2)
 EOF
@@ -308,6 +337,11 @@ if ! skipped planning; then
   STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note planning-extra-sweep)"
   write_timing
   run_step planning-report report_tables "$OUT/planning $OUT/planning-extra" planning planning latex
+  # The same flights against NEO's cheapest rival (Previous) and against NEO (its ablations).
+  run_step planning-vs-previous-report "$BIN" report "$OUT/planning" "$OUT/planning-extra" \
+    --table planning --reference Previous --format json -o "$REPORTS/planning-vs-previous.json"
+  run_step planning-vs-neo-report "$BIN" report "$OUT/planning" "$OUT/planning-extra" \
+    --table planning --reference NEO --format json -o "$REPORTS/planning-vs-neo.json"
   run_step planning-paper-text-report "$BIN" report "$OUT/planning" "$OUT/planning-extra" \
     --table planning --metric paper-text -o "$REPORTS/planning-paper-text.md"
 fi
@@ -373,10 +407,42 @@ if ! skipped cases; then
   sweep_and_report cases "$CASES_RUN" "$OUT/cases" cases cases
 fi
 
-# ---- e. solves ---------------------------------------------------------------------------------
+# ---- e. solves, and the timing study in both regimes -----------------------------------------
+# Hot: the solves study's own protocol (warm-up, median of repeats, one pinned CPU, --jobs 1),
+# three independent runs (the study itself, then two more with Baseline, NEO and Previous).
+# Cold: single shots, unpinned, --jobs $JOBS like the flights, the caches filled with 16 MiB of
+# other data before every solve (solves.timing.evict_cache_kib), three runs. Each run is its own
+# sweep (its own config hash), and the pooled reports pair problems within a run only.
 if ! skipped solves; then
   SOLVES_RUN=$(config_for solves "$SOLVES_CONFIG")
   sweep_and_report solves "$SOLVES_RUN" "$OUT/neural-solves" solves neural-solves
+  HOT_DIRS="$OUT/neural-solves"
+  COLD_DIRS=""
+  for k in 2 3; do
+    timing_config "$SOLVES_RUN" "$OUT/configs/neural-solves-hot-$k.json" "hot-$k" hot
+    sweep_and_report "solves-hot-$k" "$OUT/configs/neural-solves-hot-$k.json" \
+      "$OUT/neural-solves-hot-$k" solves "neural-solves-hot-$k"
+    HOT_DIRS="$HOT_DIRS $OUT/neural-solves-hot-$k"
+  done
+  for k in 1 2 3; do
+    timing_config "$SOLVES_RUN" "$OUT/configs/neural-solves-cold-$k.json" "cold-$k" cold
+    sweep_and_report "solves-cold-$k" "$OUT/configs/neural-solves-cold-$k.json" \
+      "$OUT/neural-solves-cold-$k" solves "neural-solves-cold-$k"
+    COLD_DIRS="$COLD_DIRS $OUT/neural-solves-cold-$k"
+  done
+  run_step solves-hot-report report_tables "$HOT_DIRS" solves neural-solves-hot
+  run_step solves-cold-report report_tables "$COLD_DIRS" solves neural-solves-cold
+fi
+
+# ---- e''. variance between and within worlds -------------------------------------------------
+if ! skipped variance; then
+  VARIANCE_RUN=$(config_for variance "$VARIANCE_CONFIG")
+  run_step variance-sweep "$BIN" sweep "$VARIANCE_RUN" --out "$OUT/variance-components" \
+    --jobs "$JOBS" --resume
+  STEP_NOTES[${#STEP_NOTES[@]}-1]="$(sweep_note variance-sweep)"
+  write_timing
+  run_step variance-report "$PYTHON" scripts/variance_components.py "$OUT/variance-components" \
+    --json "$REPORTS/variance-components.json" --md "$REPORTS/variance-components.md"
 fi
 
 # ---- e'. the held-out spread over the three training seeds' models ---------------------------
@@ -423,6 +489,19 @@ if ! skipped summary; then
   if [ -f "$REPORTS/tracking.json" ]; then SUMMARY_ARGS+=(--tracking "$REPORTS/tracking.json"); fi
   if [ -f "$REPORTS/neural-solves.json" ]; then
     SUMMARY_ARGS+=(--solves "$REPORTS/neural-solves.json")
+  fi
+  if [ -f "$REPORTS/planning-vs-previous.json" ]; then
+    SUMMARY_ARGS+=(--versus-previous "$REPORTS/planning-vs-previous.json")
+  fi
+  if [ -f "$REPORTS/planning-vs-neo.json" ]; then
+    SUMMARY_ARGS+=(--versus-neo "$REPORTS/planning-vs-neo.json")
+  fi
+  if [ -f "$REPORTS/neural-solves-hot.json" ] && [ -f "$REPORTS/neural-solves-cold.json" ]; then
+    SUMMARY_ARGS+=(--solves-hot "$REPORTS/neural-solves-hot.json"
+                   --solves-cold "$REPORTS/neural-solves-cold.json")
+  fi
+  if [ -f "$REPORTS/variance-components.json" ]; then
+    SUMMARY_ARGS+=(--variance "$REPORTS/variance-components.json")
   fi
   if [ -f "$REPORTS/planning-noretry.json" ]; then
     SUMMARY_ARGS+=(--noretry "$REPORTS/planning-noretry.json")

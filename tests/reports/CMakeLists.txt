@@ -19,3 +19,10 @@ add_test(NAME reports.headline_table
          COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/headline_table_test.py
                  --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/headline-table-work)
+
+# scripts/paper_summary.py's three-valued verdicts and TOST reading, and
+# scripts/variance_components.py's analysis of variance, on hand-computed cases.
+add_test(NAME reports.paper_summary
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper_summary_test.py
+                 --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/paper-summary-work)

@@ -214,7 +214,7 @@ def check_main(script, work):
           "main: one attempt a problem, so iterations per solve = per problem")
     for text in ("## Verdicts", "Baseline iterations per solve / per problem, per scene",
                  "Stop reasons", "-18.8% [", "flight.retry = \"paper\"", "It covers 2 scenes x "
-                 "2 world seeds of the planning study's 9 x 20", "9.8-11.5",
+                 "2 world seeds of the planning study's 9 x 10", "9.8-11.5",
                  "average_iter_num", "| default | -18.8% [", "(n=12) | fewer | holds |",
                  "(n=12) | more | does not hold (smaller reduction) |",
                  "Default and reference solvers:", "conditions on the outcome"):

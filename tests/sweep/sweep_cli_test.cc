@@ -559,4 +559,67 @@ TEST(SolvesSweepCliTest, RepeatedPinnedTimingKeepsTheResults) {
   EXPECT_EQ(load(kDir + "/timed", true), untimed);
 }
 
+// The cold regime (solves.timing.evict_cache_kib): the caches are filled with other data before
+// every solve, which changes no result; the records carry each solve's fault and context-switch
+// counts; the pooled report of two such runs (two sweeps) pairs problems within each run and
+// counts the source flights, not the runs, as clusters. A negative size is refused by name.
+TEST(SolvesSweepCliTest, ColdTimingEvictsCachesAndKeepsTheResults) {
+  WriteInputs();
+  nlohmann::json config = nlohmann::json::parse(std::ifstream(kDir + "/solves.json"));
+  config["planners"] = {"uniform", "astar"};
+  std::ofstream(kDir + "/warm.json") << config.dump();
+  config["solves"]["timing"] = {
+      {"repeats", 1}, {"warmup", 0}, {"pin_cpu", -1}, {"evict_cache_kib", 1024}};
+  std::ofstream(kDir + "/cold1.json") << config.dump();
+  config["name"] = config.value("name", "solves") + "-again";
+  std::ofstream(kDir + "/cold2.json") << config.dump();
+  for (const char* dir : {"/warm", "/cold1", "/cold2"}) std::filesystem::remove_all(kDir + dir);
+  ASSERT_EQ(RunCli("sweep " + kDir + "/warm.json --out " + kDir + "/warm"), 0);
+  ASSERT_EQ(RunCli("sweep " + kDir + "/cold1.json --out " + kDir + "/cold1 --jobs 2"), 0);
+  ASSERT_EQ(RunCli("sweep " + kDir + "/cold2.json --out " + kDir + "/cold2 --jobs 2"), 0);
+  auto load = [](const std::string& dir, bool cold) {
+    std::map<std::string, nlohmann::json> out;
+    std::ifstream in(dir + "/runs.jsonl");
+    std::string line;
+    while (std::getline(in, line)) {
+      nlohmann::json record = nlohmann::json::parse(line);
+      for (auto& p : record["problems"]) {
+        EXPECT_EQ(p.contains("minor_faults"), cold);
+        EXPECT_EQ(p.contains("involuntary_switches"), cold);
+        if (cold) p.erase("repeats"), p.erase("repeats_identical");
+      }
+      nlohmann::json results = warmstart::sweep::SolvesWithoutTimings(record);
+      for (const char* key : {"key", "config_hash", "config", "sweep"}) results.erase(key);
+      out.emplace(std::to_string(record["world_seed"].get<int>()) + "|" +
+                      record["planner"].get<std::string>(),
+                  results);
+    }
+    return out;
+  };
+  const auto warm = load(kDir + "/warm", false);
+  ASSERT_EQ(warm.size(), 4u);
+  EXPECT_EQ(load(kDir + "/cold1", true), warm);
+  const std::string pooled = kDir + "/cold-pooled.json";
+  ASSERT_EQ(RunCli("report " + kDir + "/cold1 " + kDir + "/cold2 --table solves --format json -o " +
+                   pooled),
+            0);
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(pooled))["solves"];
+  for (const auto& c : report["cells"]) {
+    if (c["planner"] != "astar") continue;
+    EXPECT_EQ(c["problems"], 16);       // 2 runs x 2 flights x 4 problems
+    EXPECT_EQ(c["source_flights"], 2);  // the runs share their source flights
+    EXPECT_EQ(c["iterations_vs_reference"]["pairs"], 16);
+    EXPECT_EQ(c["iterations_vs_reference"]["clusters"], 2);
+    EXPECT_TRUE(c["minor_faults_mean"].is_number());
+    EXPECT_TRUE(c["break_even_ms"].is_number());
+  }
+  config["solves"]["timing"]["evict_cache_kib"] = -1;
+  std::ofstream(kDir + "/bad-cold.json") << config.dump();
+  EXPECT_NE(RunCliKeepingStderr("sweep " + kDir + "/bad-cold.json --out " + kDir + "/bad-cold",
+                                kDir + "/bad-cold.err"),
+            0);
+  const std::string err = TextOf(kDir + "/bad-cold.err");
+  EXPECT_NE(err.find("evict_cache_kib"), std::string::npos) << err;
+}
+
 }  // namespace
