@@ -49,22 +49,42 @@ std::vector<int> ClusterIndex(const ClusterLabels& clusters, size_t n, int* coun
   return index;
 }
 
-// Per-cluster sums of a and b (and sizes), clusters in first-seen order.
+// Per-cluster sums of a and of b (b empty: 1 per value, the cluster's size), clusters in
+// first-seen order.
 struct ClusterTotals {
-  std::vector<double> a, b, size;
+  std::vector<double> a, b;
 };
 ClusterTotals SumByCluster(const std::vector<double>& a, const std::vector<double>& b,
                            const ClusterLabels& clusters) {
   int count = 0;
   const std::vector<int> index = ClusterIndex(clusters, a.size(), &count);
-  ClusterTotals t{std::vector<double>(count, 0.0), std::vector<double>(count, 0.0),
-                  std::vector<double>(count, 0.0)};
+  ClusterTotals t{std::vector<double>(count, 0.0), std::vector<double>(count, 0.0)};
   for (size_t i = 0; i < a.size(); ++i) {
     t.a[index[i]] += a[i];
     t.b[index[i]] += b.empty() ? 1.0 : b[i];
-    t.size[index[i]] += 1;
   }
   return t;
+}
+
+// Percentile interval of sum(a) / sum(b) - `offset` over resamples of whole clusters (as many as
+// there are, with replacement); resamples whose b sums to 0 are left out.
+Interval ClusterRatioInterval(const ClusterTotals& t, double offset, double level, int resamples,
+                              uint64_t seed) {
+  const size_t count = t.a.size();
+  std::mt19937_64 rng(seed);
+  std::vector<double> ratios;
+  ratios.reserve(resamples);
+  for (int r = 0; r < resamples; ++r) {
+    double sum_a = 0, sum_b = 0;
+    for (size_t i = 0; i < count; ++i) {
+      const size_t k = rng() % count;
+      sum_a += t.a[k];
+      sum_b += t.b[k];
+    }
+    if (sum_b != 0) ratios.push_back(sum_a / sum_b - offset);
+  }
+  if (ratios.empty()) return {kNaN, kNaN};
+  return CentralInterval(&ratios, level);
 }
 
 // Linearised variance ratio of sum(a)/sum(b) (b empty: the mean): clustered over per pair.
@@ -209,43 +229,15 @@ Interval ClusterBootstrapMeanInterval(const std::vector<double>& values,
                                       const ClusterLabels& clusters, double level, int resamples,
                                       uint64_t seed) {
   if (values.empty()) return {kNaN, kNaN};
-  const ClusterTotals t = SumByCluster(values, {}, clusters);
-  const size_t count = t.a.size();
-  std::mt19937_64 rng(seed);
-  std::vector<double> means;
-  means.reserve(resamples);
-  for (int r = 0; r < resamples; ++r) {
-    double sum = 0, size = 0;
-    for (size_t i = 0; i < count; ++i) {
-      const size_t k = rng() % count;
-      sum += t.a[k];
-      size += t.size[k];
-    }
-    means.push_back(sum / size);
-  }
-  return CentralInterval(&means, level);
+  // The mean is the ratio of the values' sum to the count (SumByCluster's b: 1 per value).
+  return ClusterRatioInterval(SumByCluster(values, {}, clusters), 0.0, level, resamples, seed);
 }
 
 Interval ClusterBootstrapRelativeChange(const std::vector<double>& a, const std::vector<double>& b,
                                         const ClusterLabels& clusters, double level,
                                         int resamples, uint64_t seed) {
   if (a.empty() || a.size() != b.size()) return {kNaN, kNaN};
-  const ClusterTotals t = SumByCluster(a, b, clusters);
-  const size_t count = t.a.size();
-  std::mt19937_64 rng(seed);
-  std::vector<double> changes;
-  changes.reserve(resamples);
-  for (int r = 0; r < resamples; ++r) {
-    double sum_a = 0, sum_b = 0;
-    for (size_t i = 0; i < count; ++i) {
-      const size_t k = rng() % count;
-      sum_a += t.a[k];
-      sum_b += t.b[k];
-    }
-    if (sum_b != 0) changes.push_back(sum_a / sum_b - 1);
-  }
-  if (changes.empty()) return {kNaN, kNaN};
-  return CentralInterval(&changes, level);
+  return ClusterRatioInterval(SumByCluster(a, b, clusters), 1.0, level, resamples, seed);
 }
 
 double SignFlipPermutationP(const std::vector<double>& a, const std::vector<double>& b,

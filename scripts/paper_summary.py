@@ -240,6 +240,9 @@ def change_text(c, holm=False):
     1.21)' for a table cell: permutation p first, the Wilcoxon robustness check after."""
     if c.pairs == 0:
         return "- (n=0)"
+    if c.clusters == 0 and not is_number(c.p):
+        # A report from before the clustered statistics: paired bootstrap over the rows.
+        return f"{pct(c.rc)} {ci_text(c)} Wilcoxon p={fmt_p(c.w)} (n={c.pairs}; older report, unclustered)"
     text = f"{pct(c.rc)} {ci_text(c)} p={fmt_p(c.p)}"
     if holm:
         text += f", Holm p={fmt_p(c.p_holm)}"
@@ -1021,6 +1024,18 @@ def solves_section(path, table, protocol):
         f"not; [95% CI], permutation p, Wilcoxon p, n pairs, clusters). Protocol: {protocol} "
         "(the summary's --protocol; "
         "the solves report does not record it). \"-\": not in the report, or no pairs.")
+    first_search = []
+    for c in rows:
+        g, t = num(c.get("initial_gradient_norm_median")), num(
+            c.get("first_line_search_evaluations_mean"))
+        if is_number(g) or is_number(t):
+            first_search.append(f"{c['planner']} {fmt(g, 3)} / {fmt(t, 2)}")
+    if first_search:
+        out.append("")
+        out.append("Where the optimizer starts, per planner: median gradient norm at the guess / "
+                   "mean trial points (cost evaluations) of the first line search, of the kept "
+                   "solve (`initial_gradient_norm_median`, `first_line_search_evaluations_mean` "
+                   "in the JSON): " + "; ".join(first_search) + ".")
     out.append("")
     out.append(lead + f"| planner | iterations vs {reference}, primary | secondary | total time "
                f"vs {reference}, primary | secondary | optimizer time vs {reference}, primary | "
@@ -1303,8 +1318,8 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
     opt = paired(cand, "opt_time_vs_reference")
     b = break_even(ref, cand)
     be = cand.get("break_even_bootstrap95")
-    be_text = (f"{fmt(num(cand.get('break_even_ms')), 4)} [{fmt(num(be[0]), 4)}, "
-               f"{fmt(num(be[1]), 4)}]" if isinstance(be, list) and len(be) == 2 else "-")
+    be_text = (f"{fmt(1e3 * num(cand.get('break_even_ms')), 1)} [{fmt(1e3 * num(be[0]), 1)}, "
+               f"{fmt(1e3 * num(be[1]), 1)}]" if isinstance(be, list) and len(be) == 2 else "-")
     wins = is_number(total.rc) and total.rc < 0 and is_number(total.p) and total.p < 0.05
     verdict = (f"**{candidate} is faster**" if wins else f"**{candidate} is not faster**")
     out.append("| quantity | value |")
@@ -1317,7 +1332,7 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
         (f"{candidate} optimizer time per problem (ms, mean)", fmt(b["opt_ms"], 4)),
         ("break-even initializer budget (ms): reference total - candidate optimizer",
          fmt(b["budget_ms"], 4)),
-        ("the same, per problem paired, mean [cluster bootstrap 95%] (ms)", be_text),
+        ("the same, per problem paired, mean [cluster bootstrap 95%] (us)", be_text),
         ("iterations saved, measured (all problems)", share(b["measured_reduction"])),
         (f"iterations saved needed at today's initializer time, at {candidate}'s cost per "
          "iteration", share(b["needed_reduction"])),
@@ -1334,7 +1349,7 @@ def break_even_section(solves_path, table, reference, candidate, sizes=None):
         f"{verdict} than {reference} on the timing study ({change_text(total)}). " + (
             "" if wins else
             f"It would break even with an initializer of {fmt(budget * 1e3, 1)} us per problem "
-            f"(95% interval of the paired budget: {be_text} ms; "
+            f"(the paired budget's mean and 95% interval: {be_text} us; "
             f"today {fmt(b['init_ms'] * 1e3, 1)} us), or, at today's initializer time, with "
             f"{share(b['needed_reduction'])} fewer iterations than {reference} (measured: "
             f"{share(b['measured_reduction'])})."))
@@ -1367,7 +1382,8 @@ def regime_runs(pooled_path, regime):
     return runs
 
 
-def timing_regimes_section(hot_path, hot, cold_path, cold, pl, reference, candidates):
+def timing_regimes_section(hot_path, hot, cold_path, cold, pl, reference, candidates,
+                           cache_benchmark=None):
     """Both timing regimes: per candidate, the pooled change of total time against the
     reference with its interval, each run's point estimate, the initializer and optimizer times,
     the optimizer's cost per iteration, the page faults and involuntary context switches per
@@ -1421,7 +1437,7 @@ def timing_regimes_section(hot_path, hot, cold_path, cold, pl, reference, candid
     out.append("")
     out.append(
         f"Sources: hot `{hot_path}` (the solves study's protocol: a warm-up solve, the median of "
-        "5 timed repeats, one pinned CPU, `--jobs 1`), cold `{cold_path}` (one single-shot "
+        f"5 timed repeats, one pinned CPU, `--jobs 1`), cold `{cold_path}` (one single-shot "
         "solve, unpinned, two sweeps' runs in parallel like the flights, 16 MiB of other data "
         "read and written before every solve so the caches hold what a flight's simulation, "
         "rendering and mapping leave there). Each regime pools 3 independent runs (separate "
@@ -1436,7 +1452,41 @@ def timing_regimes_section(hot_path, hot, cold_path, cold, pl, reference, candid
         "cluster bootstrap 95% interval: an initializer faster than that would make the planner "
         "as fast as the reference. The flights' change is the planning study's (each replan a "
         "single shot inside a flight).\n")
+    if cache_benchmark:
+        out.append(cache_benchmark_text(cache_benchmark))
     return "\n".join(out)
+
+
+def cache_benchmark_text(path):
+    """What the cache eviction alone does to the neural initializer, pinned, in one process
+    (neural_benchmark's BM_NeuralInitialize/0 and /16384 medians), and the clock's cost."""
+    try:
+        with open(path) as f:
+            runs = json.load(f).get("benchmarks", [])
+    except (OSError, ValueError) as e:
+        return f"`{path}`: not readable ({e}): the cache's share is not measured.\n"
+
+    def median(name, field="real_time"):
+        for b in runs:
+            if b.get("run_name") == name and b.get("aggregate_name") == "median":
+                return num(b.get(field))
+        return NAN
+    warm, cold = median("BM_NeuralInitialize/0"), median("BM_NeuralInitialize/16384")
+    warm_net = median("BM_NeuralInitialize/0", "inference_us")
+    cold_net = median("BM_NeuralInitialize/16384", "inference_us")
+    clock = median("BM_SteadyClockNow")
+    return (f"Where the gap comes from, measured apart (`{path}`: `taskset -c 1 "
+            "build/benchmarks/micro/neural_benchmark --benchmark_filter='BM_NeuralInitialize|"
+            "BM_SteadyClockNow|BM_DownsampleDepth' --benchmark_repetitions=5 "
+            "--benchmark_enable_random_interleaving=true`, medians): on one pinned core and in "
+            f"one process, the whole `neural` initializer takes {fmt(warm, 1)} us warm and "
+            f"{fmt(cold, 1)} us after 16 MiB of other data went through the caches (its network "
+            f"alone {fmt(warm_net, 1)} -> {fmt(cold_net, 1)} us): the weights and buffers falling "
+            "out of cache account for that much of the cold regime's initializer time; the rest "
+            "of it comes with the unpinned, parallel runs (the involuntary context switches "
+            "above: the solving thread preempted). Page faults are not it (the counts above). "
+            f"One reading of the clock costs {fmt(clock, 1)} ns, two per timed interval: not it "
+            "either.\n")
 
 
 def ablation_section(pl, vs_neo_path, vs_neo, ref, cand, ablations):
@@ -1766,6 +1816,9 @@ def main():
                         "on the cold regime")
     parser.add_argument("--solves-cold", help="the same of the cold timing runs pooled")
     parser.add_argument("--variance", help="scripts/variance_components.py --json output")
+    parser.add_argument("--cache-benchmark", default="benchmarks/paper/neural-cold-cache.json",
+                        help="neural_benchmark --benchmark_out JSON with BM_NeuralInitialize/0 "
+                             "and /16384 and BM_SteadyClockNow (the cache's share of the gap)")
     parser.add_argument("--reference", default="Baseline", help="reference planner label")
     parser.add_argument("--candidate", default="NEO", help="candidate planner label")
     parser.add_argument("--tracking-without", default="NEO dTf=0",
@@ -1842,7 +1895,8 @@ def main():
     if hot is not None:
         parts.append(timing_regimes_section(
             args.solves_hot, hot, args.solves_cold, cold, pl, args.reference,
-            [p for p in (args.candidate, "Previous") if solves_cell(hot, p) is not None]))
+            [p for p in (args.candidate, "Previous") if solves_cell(hot, p) is not None],
+            args.cache_benchmark if os.path.exists(args.cache_benchmark) else None))
     ablations = [a for a in args.ablations.split(",") if a and a in pl.planners]
     if args.versus_neo and ablations:
         parts.append(ablation_section(

@@ -45,7 +45,8 @@
 # --quick  smoke test: the same steps on configs cut to 2 scenes x 2 world seeds (solves: at most
 #          3 problems a flight), into out/paper-quick (wiped first) with the reports in a fresh
 #          temporary directory (printed at the end), never into reports/paper/.
-# --skip   leave steps out, e.g. --skip cases,solves
+# --skip   leave steps out, e.g. --skip cases,solves; the step times of such a partial run go to
+#          out/paper/logs/timing-partial.md, and reports/paper/timing.md keeps the last full run's
 # --jobs   flights in parallel (default: $JOBS, else 2)
 #
 # Builds ./build (Release, target warmstart) when ./build/apps/warmstart is missing.
@@ -135,6 +136,11 @@ if ! skipped calibration && [ -n "$(calibration_input_missing)" ]; then
   exit 2
 fi
 TIMING="$REPORTS/timing.md"
+if [ "$SKIP" != "," ]; then
+  TIMING="$LOGS/timing-partial.md"  # a partial run: the full run's timing.md stays as it is
+fi
+SUMMARY_TIMING="$REPORTS/timing.md"
+[ -f "$SUMMARY_TIMING" ] || SUMMARY_TIMING="$TIMING"
 mkdir -p "$REPORTS" "$LOGS" "$OUT/configs"
 
 # ---- bookkeeping: step times, written to timing.md after every step --------------------------
@@ -485,7 +491,8 @@ fi
 # ---- g. summary --------------------------------------------------------------------------------
 write_timing
 if ! skipped summary; then
-  SUMMARY_ARGS=(--planning "$REPORTS/planning.json" --timing "$TIMING" -o "$REPORTS/summary.md")
+  SUMMARY_ARGS=(--planning "$REPORTS/planning.json" --timing "$SUMMARY_TIMING"
+                -o "$REPORTS/summary.md")
   if [ -f "$REPORTS/tracking.json" ]; then SUMMARY_ARGS+=(--tracking "$REPORTS/tracking.json"); fi
   if [ -f "$REPORTS/neural-solves.json" ]; then
     SUMMARY_ARGS+=(--solves "$REPORTS/neural-solves.json")

@@ -1,12 +1,14 @@
 // Micro-benchmarks of the learned initializer: one forward pass of the NEO network on one thread
 // (target <= 0.2 ms for the default small_resnet at 64 x 48; random weights time the same as
 // trained ones), the whole `neural` Initialize (640 x 480 downsampling, inertial vector,
-// forward pass, world transform), and training throughput.
+// forward pass, world transform) warm and after a cache eviction, one clock reading, and training
+// throughput.
 //   build/benchmarks/micro/neural_benchmark --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true   (median over repetitions)
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <random>
 
@@ -64,7 +66,19 @@ void BM_NeoPredictResNet18(benchmark::State& state) {
 }
 BENCHMARK(BM_NeoPredictResNet18)->Unit(benchmark::kMicrosecond);
 
+// Reads and writes `kib` KiB, so that the caches hold that instead of the network's weights and
+// buffers (as solves.timing.evict_cache_kib does before a cold solve).
+void EvictCaches(std::vector<uint64_t>* buffer) {
+  for (uint64_t& word : *buffer) word = word * 6364136223846793005ull + 1;
+  benchmark::DoNotOptimize(buffer->data());
+}
+
+// The whole `neural` Initialize; with a non-zero argument, after evicting that many KiB from the
+// caches before each call (the eviction itself untimed): the warm and the cold cost of the same
+// call, to measure what the weights falling out of cache cost.
 void BM_NeuralInitialize(benchmark::State& state) {
+  const int evict_kib = static_cast<int>(state.range(0));
+  std::vector<uint64_t> buffer(static_cast<size_t>(evict_kib) * 1024 / sizeof(uint64_t), 1);
   const auto path = std::filesystem::temp_directory_path() /
                     ("warmstart-neural-benchmark-" + std::to_string(::getpid()) + ".pt");
   learning::NeoModel(learning::ModelConfig{}, 1).Save(path.string());
@@ -80,6 +94,11 @@ void BM_NeuralInitialize(benchmark::State& state) {
   obs.target.position = Eigen::Vector3d(5, 0.5, 2);
   double inference_ms = 0;
   for (auto _ : state) {
+    if (evict_kib > 0) {
+      state.PauseTiming();
+      EvictCaches(&buffer);
+      state.ResumeTiming();
+    }
     const InitResult result = init.Initialize(obs, Deadline::Never());
     inference_ms += result.metrics.at("inference_ms");
     benchmark::DoNotOptimize(result.candidates.data());
@@ -87,7 +106,13 @@ void BM_NeuralInitialize(benchmark::State& state) {
   state.counters["inference_us"] =
       benchmark::Counter(inference_ms * 1e3, benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_NeuralInitialize)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NeuralInitialize)->Arg(0)->Arg(16384)->Unit(benchmark::kMicrosecond);
+
+// What one reading of the clock the planner's timings use costs (two per timed interval).
+void BM_SteadyClockNow(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(std::chrono::steady_clock::now());
+}
+BENCHMARK(BM_SteadyClockNow)->Unit(benchmark::kNanosecond);
 
 void BM_DownsampleDepth640x480(benchmark::State& state) {
   DepthImage depth;
