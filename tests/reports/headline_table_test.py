@@ -7,20 +7,14 @@ JSON, no "planning" key) is a one-line error naming the file, exit status 2.
 
   headline_table_test.py [--source REPO] [--work DIR]
 """
-import argparse
 import json
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
-FAILURES = []
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from script_test import check, close, run_checks  # noqa: E402,F401
 
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
 
 
 def summary(mean, lo, hi, count=10):
@@ -197,32 +191,10 @@ def check_errors(script, work):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--source", default=os.path.join(os.path.dirname(
-        os.path.abspath(__file__)), "..", ".."), help="the repository (default: this one)")
-    parser.add_argument("--work", help="a directory to work in (emptied; default: a temporary "
-                        "one, removed)")
-    args = parser.parse_args()
-    script = os.path.join(args.source, "scripts", "headline_table.py")
-    work = args.work or tempfile.mkdtemp(prefix="headline-table-test.")
-    if args.work:
-        shutil.rmtree(work, ignore_errors=True)
-        os.makedirs(work)
-    try:
-        check_main(script, work)
-        check_old_report(script, work)
-        check_limit(script, work)
-        check_no_reference(script, work)
-        check_errors(script, work)
-    finally:
-        if not args.work:
-            shutil.rmtree(work, ignore_errors=True)
-    if FAILURES:
-        print("\n".join(f"FAILED: {m}" for m in FAILURES))
-        sys.exit(1)
-    print("headline_table: pooled rows, change text, older reports, the 12-row limit, a missing "
-          "reference and input errors as expected")
+    run_checks(__doc__, "headline_table.py",
+               [check_main, check_old_report, check_limit, check_no_reference, check_errors],
+               "headline_table: pooled rows, change text, older reports, the 12-row limit, a "
+               "missing reference and input errors as expected")
 
 
 if __name__ == "__main__":

@@ -7,29 +7,18 @@ computed by hand.
 
   paper_summary_test.py [--source REPO] [--work DIR]
 """
-import argparse
 import json
 import os
 import subprocess
 import sys
-import tempfile
 
-FAILURES = []
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from script_test import check, run_checks  # noqa: E402
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--source", default=os.path.join(os.path.dirname(__file__), "..", ".."))
-    parser.add_argument("--work", default=None)
-    args = parser.parse_args()
-    sys.path.insert(0, os.path.join(os.path.abspath(args.source), "scripts"))
+def check_verdicts(script, work):
+    sys.path.insert(0, os.path.dirname(script))
     import paper_summary as ps
-    import variance_components as vc
 
     def change(lo, hi, rc=None):
         rc = (lo + hi) / 2 if rc is None else rc
@@ -71,6 +60,12 @@ def main():
           "wholly below the margin")
     check(ps.success_verdict_of({}).startswith(ps.INCONCLUSIVE), "no comparison")
 
+
+
+def check_variance_components(script, work):
+    sys.path.insert(0, os.path.dirname(script))
+    import variance_components as vc
+    vc_script = os.path.join(os.path.dirname(script), "variance_components.py")
     # Variance components, balanced: worlds A {1, 3}, B {5, 7}: world means 2 and 6, grand mean
     # 4, MSB = 2 x (4 + 4) / 1 = 16, MSW = (1 + 1 + 1 + 1) / 2 = 2, n0 = 2: between
     # (16 - 2) / 2 = 7, within 2, share within 2 / 9.
@@ -83,8 +78,6 @@ def main():
     check(comp["between"] == 0 and comp["share_within"] == 1, f"within only {comp}")
     check(vc.components({"A": [1.0, 2.0]})["share_within"] is None, "one world: undefined")
     # The script end to end: a sweep directory of hand-made records, the material rule.
-    work = args.work or tempfile.mkdtemp()
-    os.makedirs(work, exist_ok=True)
     with open(os.path.join(work, "runs.jsonl"), "w") as f:
         for world in (1, 2):
             for run, noise in ((1, 0.0), (2, 4.0)):
@@ -97,25 +90,24 @@ def main():
                                         "mean_replan_time_ms": 0.5, "trajectory_cost": 40.0})
                             + "\n")
     out = os.path.join(work, "vc.json")
-    result = subprocess.run([sys.executable, os.path.join(os.path.abspath(args.source), "scripts",
-                                                          "variance_components.py"), work,
-                             "--json", out], capture_output=True, text=True)
+    result = subprocess.run([sys.executable, vc_script, work, "--json", out], capture_output=True,
+                            text=True)
     check(result.returncode == 0, f"variance_components.py failed: {result.stderr}")
     if result.returncode == 0:
         data = json.load(open(out))
         # NEO - Baseline iterations: -2 or +2 in each world, the same in both: all within.
         check(abs(data["mean_within_share_of_paired"]["iterations"] - 1) < 1e-12, str(data))
         check(data["material"] == ["iterations"], f"material {data['material']}")
-    bad = subprocess.run([sys.executable, os.path.join(os.path.abspath(args.source), "scripts",
-                                                       "variance_components.py"),
-                          os.path.join(work, "missing")], capture_output=True, text=True)
+    bad = subprocess.run([sys.executable, vc_script, os.path.join(work, "missing")],
+                         capture_output=True, text=True)
     check(bad.returncode == 2 and "runs.jsonl" in bad.stderr, f"missing dir: {bad.stderr}")
 
-    if FAILURES:
-        for f in FAILURES:
-            print("FAIL:", f)
-        sys.exit(1)
-    print("paper_summary_test: all checks passed")
+
+
+def main():
+    run_checks(__doc__, "paper_summary.py", [check_verdicts, check_variance_components],
+               "paper_summary: verdicts, bars, success equivalence and variance components as "
+               "computed by hand")
 
 
 if __name__ == "__main__":

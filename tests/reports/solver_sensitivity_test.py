@@ -8,26 +8,16 @@ error naming its file.
 
   solver_sensitivity_test.py [--source REPO] [--work DIR]
 """
-import argparse
 import importlib.util
 import json
-import math
 import os
-import shutil
 import subprocess
 import sys
-import tempfile
 
-FAILURES = []
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from script_test import check, close, run_checks  # noqa: E402,F401
 
 
-def close(a, b, tol=1e-9):
-    return a is not None and b is not None and math.isclose(a, b, rel_tol=tol, abs_tol=tol)
 
 
 def problem(index, iterations, accepted=True, stop="relative_cost", cost=40.0, attempts=1):
@@ -410,33 +400,11 @@ def check_errors(script, work):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--source", default=os.path.join(os.path.dirname(
-        os.path.abspath(__file__)), "..", ".."), help="the repository (default: this one)")
-    parser.add_argument("--work", help="a directory to work in (emptied; default: a temporary "
-                        "one, removed)")
-    args = parser.parse_args()
-    script = os.path.join(args.source, "scripts", "solver_sensitivity.py")
-    work = args.work or tempfile.mkdtemp(prefix="solver-sensitivity-test.")
-    if args.work:
-        shutil.rmtree(work, ignore_errors=True)
-        os.makedirs(work)
-    try:
-        check_main(script, work)
-        check_per_solve(script, work)
-        check_clusters(script, work)
-        check_dropped(script, work)
-        check_unpaired(script, work)
-        check_errors(script, work)
-    finally:
-        if not args.work:
-            shutil.rmtree(work, ignore_errors=True)
-    if FAILURES:
-        print("\n".join(f"FAILED: {m}" for m in FAILURES))
-        sys.exit(1)
-    print("solver_sensitivity: means, iterations per solve, paired changes, cluster intervals, "
-          "dropped resamples, stop reasons, verdicts and input errors as expected")
+    run_checks(__doc__, "solver_sensitivity.py",
+               [check_main, check_per_solve, check_clusters, check_dropped, check_unpaired,
+                check_errors],
+               "solver_sensitivity: means, iterations per solve, paired changes, cluster "
+               "intervals, dropped resamples, stop reasons, verdicts and input errors as expected")
 
 
 if __name__ == "__main__":

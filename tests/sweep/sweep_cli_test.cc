@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -70,6 +71,26 @@ std::map<std::string, nlohmann::json> Records(const std::string& dir) {
 int RunCliKeepingStderr(const std::string& args, const std::string& stderr_path) {
   return std::system((std::string(WARMSTART_BINARY) + " " + args + " >/dev/null 2>" +
                       stderr_path).c_str());
+}
+
+// A solves sweep's records by "world seed|planner", without timings, run keys, config and sweep
+// name (what two runs of the same problems must share); `each_problem` sees (and may edit) every
+// problem first.
+std::map<std::string, nlohmann::json> SolvesResultsBySeedAndPlanner(
+    const std::string& dir, const std::function<void(nlohmann::json&)>& each_problem) {
+  std::map<std::string, nlohmann::json> out;
+  std::ifstream in(dir + "/runs.jsonl");
+  std::string line;
+  while (std::getline(in, line)) {
+    nlohmann::json record = nlohmann::json::parse(line);
+    for (auto& p : record["problems"]) each_problem(p);
+    nlohmann::json results = warmstart::sweep::SolvesWithoutTimings(record);
+    for (const char* key : {"key", "config_hash", "config", "sweep"}) results.erase(key);
+    out.emplace(std::to_string(record["world_seed"].get<int>()) + "|" +
+                    record["planner"].get<std::string>(),
+                results);
+  }
+  return out;
 }
 
 std::string TextOf(const std::string& path) {
@@ -530,29 +551,17 @@ TEST(SolvesSweepCliTest, RepeatedPinnedTimingKeepsTheResults) {
   ASSERT_EQ(RunCli("sweep " + kDir + "/timed.json --out " + kDir + "/timed --jobs 1"), 0);
   // Results by (world seed, planner): the timed sweep has its own config hash and run keys.
   auto load = [](const std::string& dir, bool timed) {
-    std::map<std::string, nlohmann::json> out;
-    std::ifstream in(dir + "/runs.jsonl");
-    std::string line;
-    while (std::getline(in, line)) {
-      nlohmann::json record = nlohmann::json::parse(line);
-      for (auto& p : record["problems"]) {
-        if (timed) {
-          EXPECT_EQ(p["repeats"], 3);
-          EXPECT_EQ(p["repeats_identical"], true);
-          EXPECT_LE(p["total_min_ms"].get<double>(), p["total_ms"].get<double>());
-          EXPECT_LE(p["total_ms"].get<double>(), p["total_max_ms"].get<double>());
-          for (const char* key : {"repeats", "repeats_identical"}) p.erase(key);
-        } else {
-          EXPECT_FALSE(p.contains("repeats"));
-        }
+    return SolvesResultsBySeedAndPlanner(dir, [&](nlohmann::json& p) {
+      if (timed) {
+        EXPECT_EQ(p["repeats"], 3);
+        EXPECT_EQ(p["repeats_identical"], true);
+        EXPECT_LE(p["total_min_ms"].get<double>(), p["total_ms"].get<double>());
+        EXPECT_LE(p["total_ms"].get<double>(), p["total_max_ms"].get<double>());
+        for (const char* key : {"repeats", "repeats_identical"}) p.erase(key);
+      } else {
+        EXPECT_FALSE(p.contains("repeats"));
       }
-      const std::string id = std::to_string(record["world_seed"].get<int>()) + "|" +
-                             record["planner"].get<std::string>();
-      nlohmann::json results = warmstart::sweep::SolvesWithoutTimings(record);
-      for (const char* key : {"key", "config_hash", "config"}) results.erase(key);
-      out.emplace(id, results);
-    }
-    return out;
+    });
   };
   const auto untimed = load(kDir + "/untimed", false);
   ASSERT_EQ(untimed.size(), 4u);  // 2 worlds x 2 planners
@@ -578,23 +587,11 @@ TEST(SolvesSweepCliTest, ColdTimingEvictsCachesAndKeepsTheResults) {
   ASSERT_EQ(RunCli("sweep " + kDir + "/cold1.json --out " + kDir + "/cold1 --jobs 2"), 0);
   ASSERT_EQ(RunCli("sweep " + kDir + "/cold2.json --out " + kDir + "/cold2 --jobs 2"), 0);
   auto load = [](const std::string& dir, bool cold) {
-    std::map<std::string, nlohmann::json> out;
-    std::ifstream in(dir + "/runs.jsonl");
-    std::string line;
-    while (std::getline(in, line)) {
-      nlohmann::json record = nlohmann::json::parse(line);
-      for (auto& p : record["problems"]) {
-        EXPECT_EQ(p.contains("minor_faults"), cold);
-        EXPECT_EQ(p.contains("involuntary_switches"), cold);
-        if (cold) p.erase("repeats"), p.erase("repeats_identical");
-      }
-      nlohmann::json results = warmstart::sweep::SolvesWithoutTimings(record);
-      for (const char* key : {"key", "config_hash", "config", "sweep"}) results.erase(key);
-      out.emplace(std::to_string(record["world_seed"].get<int>()) + "|" +
-                      record["planner"].get<std::string>(),
-                  results);
-    }
-    return out;
+    return SolvesResultsBySeedAndPlanner(dir, [&](nlohmann::json& p) {
+      EXPECT_EQ(p.contains("minor_faults"), cold);
+      EXPECT_EQ(p.contains("involuntary_switches"), cold);
+      if (cold) p.erase("repeats"), p.erase("repeats_identical");
+    });
   };
   const auto warm = load(kDir + "/warm", false);
   ASSERT_EQ(warm.size(), 4u);
