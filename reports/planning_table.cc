@@ -148,7 +148,8 @@ SuccessComparison CompareSuccess(const std::vector<const nlohmann::json*>& fligh
   const double shrink = std::isfinite(c.design_effect) ? std::max(1.0, c.design_effect) : 1.0;
   c.newcombe90 = NewcombePairedDifference(c.both / shrink, c.only_planner / shrink,
                                           c.only_reference / shrink, c.neither / shrink, 1.644854);
-  c.equivalent = c.newcombe90.low > -kSuccessMarginPoints &&
+  // One cluster is one unit whatever its size: no equivalence can be shown from it.
+  c.equivalent = c.clusters >= 2 && c.newcombe90.low > -kSuccessMarginPoints &&
                  c.newcombe90.high < kSuccessMarginPoints;
   return c;
 }

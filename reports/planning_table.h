@@ -62,7 +62,8 @@ struct MetricComparison {
 // pairs as independent), and the equivalence test: the difference of the rates (planner -
 // reference) with Newcombe's 90% interval on the effective number of pairs (the 2x2 counts over
 // max(1, design effect of the paired differences)); equivalence within kSuccessMarginPoints is
-// shown when that interval lies inside (-margin, +margin) (TOST at 5%).
+// shown when that interval lies inside (-margin, +margin) (TOST at 5%) and there are at least 2
+// clusters.
 struct SuccessComparison {
   int pairs = 0, clusters = 0;
   int both = 0, neither = 0;

@@ -67,9 +67,10 @@ struct SolvesCell {
   Paired iterations_vs_reference, time_vs_reference, opt_time_vs_reference;
   Paired iterations_vs_reference_all, time_vs_reference_all, opt_time_vs_reference_all;
   Paired cost_vs_cost_reference;
-  // The break-even initializer budget against the reference: per problem both solved, the
-  // reference's total time minus this planner's optimizer time (ms), its mean with a cluster
-  // (source flight) bootstrap 95% interval: an initializer faster than that would break even.
+  // The break-even initializer budget against the reference: per problem both have (accepted
+  // or not), the reference's total time minus this planner's optimizer time (ms), its mean
+  // with a cluster (source flight) bootstrap 95% interval: an initializer faster than that
+  // would break even.
   double break_even_ms = kNaN;
   Interval break_even_ci{kNaN, kNaN};
   std::map<std::string, int> stop_reasons;  // problems per stop reason of the kept solve

@@ -63,8 +63,8 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
 // each clustered by source flight (ComparePaired: cluster bootstrap 95% interval, sign-flip
 // permutation p, Wilcoxon p as a robustness check, clusters, design effect). Empty reference
 // names skip those columns. The JSON also carries, per cell, the median gradient norm at the
-// guess and the mean trial points of the first line search, and `records`: the number of
-// records (one per planner, source flight and run) the problems came from.
+// guess and the mean trial points of the first line search, the source flights (clusters),
+// the timing protocol's fault and switch counts, and the break-even initializer budget.
 struct SolvesOptions {
   std::string reference;       // e.g. the uniform planner's label
   std::string cost_reference;  // e.g. the multistart expert's label

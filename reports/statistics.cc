@@ -325,10 +325,15 @@ Interval NewcombePairedDifference(double both, double only_first, double only_se
   };
   const double p1 = (both + only_first) / n, p2 = (both + only_second) / n;
   const Interval w1 = wilson(both + only_first), w2 = wilson(both + only_second);
+  // With no discordant pair the correlation estimate is 1 whenever both other cells are
+  // filled, and the interval would shrink to the Wilson intervals' asymmetry (about +-4 points
+  // from 4 + 6 pairs); so phi is 0 then, as when a margin is empty.
   const double denominator = (both + only_first) * (only_second + neither) *
                              (both + only_second) * (only_first + neither);
-  const double phi =
-      denominator > 0 ? (both * neither - only_first * only_second) / std::sqrt(denominator) : 0;
+  const bool discordant = only_first + only_second > 0;
+  const double phi = denominator > 0 && discordant
+                         ? (both * neither - only_first * only_second) / std::sqrt(denominator)
+                         : 0;
   const double lower_1 = p1 - w1.low, upper_1 = w1.high - p1;
   const double lower_2 = p2 - w2.low, upper_2 = w2.high - p2;
   const double delta =

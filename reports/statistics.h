@@ -58,12 +58,14 @@ Interval ClusterBootstrapRelativeChange(const std::vector<double>& a, const std:
                                         int resamples = 2000, uint64_t seed = 1);
 
 // Paired sign-flip permutation test of the ratio of means, on the clusters: under the null, a
-// and b are exchangeable within each cluster, so each cluster's totals (its pairs' sums, the
-// cluster mean times its size) may swap. The statistic is the reported one, mean(a) / mean(b):
-// since sum(a) + sum(b) is the same under every swap, it is equivalent to D = sum(a) - sum(b).
+// and `ratio` x b are exchangeable within each cluster, so each cluster's totals (its pairs'
+// sums, the cluster mean times its size) of a and ratio x b may swap. The statistic is the
+// reported one, mean(a) / (ratio x mean(b)): since sum(a) + ratio x sum(b) is the same under
+// every swap, it is monotone in D = sum(a) - ratio x sum(b) (for positive totals, as times,
+// iterations and costs are). The two-sided test is symmetric in log(mean(a) / mean(b)).
 //   two-sided:        p = P(|D*| >= |D|)           (H0: the ratio is 1)
-//   below `ratio`:    p = P(D* <= D) with b scaled by `ratio`  (H0: mean(a)/mean(b) >= ratio)
-//   above `ratio`:    p = P(D* >= D) with b scaled by `ratio`  (H0: mean(a)/mean(b) <= ratio)
+//   below `ratio`:    p = P(D* <= D)               (H0: mean(a)/mean(b) >= ratio)
+//   above `ratio`:    p = P(D* >= D)               (H0: mean(a)/mean(b) <= ratio)
 // Exact over all 2^C sign patterns for C <= 16 clusters, else `draws` random patterns with the
 // observed one counted in (p = (1 + k) / (1 + draws)), deterministic for a seed. 1 without pairs
 // or when every cluster's difference is 0.
@@ -101,7 +103,9 @@ EquivalenceTest RatioEquivalenceTest(const std::vector<double>& a, const std::ve
 // Newcombe's hybrid score interval (his method 10, 1998) of the difference of two paired
 // proportions, p1 - p2, from the 2x2 counts: both succeeded, only the first, only the second,
 // neither. Counts may be fractional (an effective sample: counts / design effect). `z` 1.645
-// gives the 90% interval whose inclusion in (-m, +m) is TOST at 5%. NaN without pairs.
+// gives the 90% interval whose inclusion in (-m, +m) is TOST at 5%. The correlation phi is taken
+// as 0 when a margin is empty or no pair is discordant (method 10's phi of 1 there would shrink
+// the interval to nothing). NaN without pairs.
 Interval NewcombePairedDifference(double both, double only_first, double only_second,
                                   double neither, double z = 1.96);
 

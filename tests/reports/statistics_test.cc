@@ -241,6 +241,14 @@ TEST(StatisticsTest, NewcombeIntervalOfPairedProportions) {
   EXPECT_LT(halved.low, mixed.low);
   EXPECT_GT(halved.high, mixed.high);
   EXPECT_TRUE(std::isnan(NewcombePairedDifference(0, 0, 0, 0).low));
+  // 4 both, 6 neither, no discordant pair (n 10): method 10's phi would be 1 and the interval
+  // +-0.043, "equivalent" from 10 flights; with phi 0 it is +-sqrt((0.4 - l)^2 + (u - 0.4)^2)
+  // with Wilson's 90% interval of 4/10, [l, u] = [0.194227, 0.648361]: +-0.3225.
+  const Interval ties = NewcombePairedDifference(4, 0, 0, 6, z90);
+  const double width = std::sqrt(std::pow(0.4 - 0.194227, 2) + std::pow(0.648361 - 0.4, 2));
+  EXPECT_NEAR(ties.high, width, 1e-4);
+  EXPECT_NEAR(ties.low, -width, 1e-4);
+  EXPECT_GT(ties.high, 0.3);
 }
 
 }  // namespace
