@@ -120,7 +120,7 @@ def analyse(runs, reference, candidate):
     return scenes, rows
 
 
-def verdict(scenes, rows):
+def verdict(rows):
     shares = {}
     for name in CLAIMED:
         values = [r["share_within"] for r in rows
@@ -173,7 +173,7 @@ def main():
     if not runs:
         fail(f"{path}: no runs recorded")
     scenes, rows = analyse(runs, args.reference, args.candidate)
-    shares, material = verdict(scenes, rows)
+    shares, material = verdict(rows)
     result = {"schema": "warmstart.variance-components/1", "source": path,
               "reference": args.reference, "candidate": args.candidate,
               "material_share": MATERIAL_SHARE, "rows": rows,

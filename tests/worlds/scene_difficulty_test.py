@@ -18,16 +18,8 @@ import subprocess
 import sys
 import tempfile
 
-FAILURES = []
-
-
-def check(condition, message):
-    if not condition:
-        FAILURES.append(message)
-
-
-def close(a, b, tol=1e-9):
-    return a is not None and b is not None and math.isclose(a, b, rel_tol=tol, abs_tol=tol)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from script_test import FAILURES, check, close  # noqa: E402
 
 
 # Seed 1: two cylinders r 0.5 at (10, 0) (on the straight segment) and (10, 3): gap 2.0.
