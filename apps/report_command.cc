@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "apps/commands.h"
 #include "common/error.h"
 #include "reports/calibration_table.h"
 #include "reports/ompl_benchmark.h"
 #include "reports/planning_table.h"
+#include "reports/protocol_check.h"
 #include "reports/run_records.h"
 #include "reports/runs_csv.h"
 #include "reports/solves_table.h"
@@ -35,16 +37,45 @@ struct ReportOptions {
   std::vector<std::string> starts;  // default: multistart planners with one offset
   int cases = 3;
   std::string output;
+  bool allow_mixed = false;
 };
 
 // The records of every directory, in the sweep's order; a torn final line is named on stderr.
-std::vector<nlohmann::json> LoadSortedRuns(const std::vector<std::string>& directories) {
+// Directories run under different rules are refused (InputError) unless `allow_mixed`; then
+// `mixed` gets the differing keys for the caption. The calibration table is not checked: it
+// sets flight profiles side by side on purpose, each in its own column.
+struct LoadedRuns {
+  std::vector<nlohmann::json> runs;
+  std::vector<reports::DirectoryRules> rules;
+  std::vector<reports::RuleDifference> mixed;  // empty: one set of rules
+};
+LoadedRuns LoadSortedRuns(const ReportOptions& opt) {
+  const std::vector<std::string>& directories = opt.directories;
   std::vector<std::string> notices;
-  auto runs = reports::LoadRuns(directories, &notices);
+  std::vector<size_t> directory_of_run;
+  LoadedRuns loaded;
+  loaded.runs = reports::LoadRuns(directories, &notices, &directory_of_run);
   for (const auto& notice : notices) std::cerr << notice << "\n";
-  reports::SortBySweepIndex(&runs);
-  if (runs.empty()) throw InputError(directories.front() + "/runs.jsonl: no runs recorded");
-  return runs;
+  if (loaded.runs.empty()) throw InputError(directories.front() + "/runs.jsonl: no runs recorded");
+  if (directories.size() > 1 && opt.table != "calibration") {
+    for (size_t d = 0; d < directories.size(); ++d) {
+      std::vector<const nlohmann::json*> runs;
+      for (size_t i = 0; i < loaded.runs.size(); ++i) {
+        if (directory_of_run[i] == d) runs.push_back(&loaded.runs[i]);
+      }
+      loaded.rules.push_back(reports::RulesOfDirectory(directories[d], runs));
+    }
+    loaded.mixed = reports::DifferingRules(loaded.rules);
+    if (!loaded.mixed.empty() && !opt.allow_mixed) {
+      throw InputError("report: " + reports::MixedRulesMessage(loaded.mixed));
+    }
+    if (!loaded.mixed.empty()) {
+      std::cerr << "report: --allow-mixed: comparing records run under different rules ("
+                << loaded.mixed.size() << " keys differ)\n";
+    }
+  }
+  reports::SortBySweepIndex(&loaded.runs);
+  return loaded;
 }
 
 // The solves and cases tables of a solves sweep: appends the text, sets the JSON entries.
@@ -127,6 +158,7 @@ void WriteText(const std::string& text, const std::string& output) {
   }
   std::ofstream out(output);
   if (!(out << text)) throw InputError(output + ": cannot write");
+  std::cerr << "wrote " << output << "\n";
 }
 
 // Runs a program (argv[0] looked up on PATH) and waits: its exit status, 127 when it cannot
@@ -168,7 +200,6 @@ void WriteOmplBenchmark(const ReportOptions& opt, const std::vector<nlohmann::js
     const std::filesystem::path file =
         out.parent_path() / (out.stem().string() + "-" + scene + out.extension().string());
     WriteText(text, file.string());
-    std::cerr << "wrote " << file.string() << "\n";
   }
 }
 
@@ -203,6 +234,7 @@ void WriteHtml(const ReportOptions& opt) {
   args.insert(args.end(), opt.directories.begin(), opt.directories.end());
   args.insert(args.end(), {"-o", opt.output});
   if (!ec) args.insert(args.end(), {"--warmstart", self.string()});
+  if (opt.allow_mixed) args.push_back("--allow-mixed");
   const int status = RunProgram(args);
   if (status != 0) {
     throw std::runtime_error("--format html: " + script + " exited with status " +
@@ -215,7 +247,8 @@ void RunReport(const ReportOptions& opt) {
     throw InputError("--format " + opt.format +
                      ": the calibration table has a markdown and a json layout only");
   }
-  const auto runs = LoadSortedRuns(opt.directories);
+  const LoadedRuns loaded = LoadSortedRuns(opt);
+  const auto& runs = loaded.runs;
   if (opt.format == "html") return WriteHtml(opt);
   if (opt.format == "csv") return WriteText(reports::RunsCsv(runs), opt.output);
   if (opt.format == "planner-arena" || opt.format == "ompl-log") {
@@ -229,6 +262,17 @@ void RunReport(const ReportOptions& opt) {
     SolvesTables(opt, runs, reference, &text, &json);
   } else {
     FlightTables(opt, runs, reference, &text, &json);
+  }
+  if (!loaded.mixed.empty()) {
+    const std::string caption = reports::MixedRulesCaption(loaded.rules, loaded.mixed);
+    if (opt.format == "markdown") text = caption + text;
+    if (opt.format == "latex") {
+      std::string commented;
+      std::istringstream lines(caption);
+      for (std::string line; std::getline(lines, line);) commented += "% " + line + "\n";
+      text = commented + text;
+    }
+    json["mixed_rules"] = reports::MixedRulesJson(loaded.rules, loaded.mixed);
   }
   if (opt.format == "json") text = json.dump(2) + "\n";
   WriteText(text, opt.output);
@@ -282,6 +326,11 @@ void AddReportCommand(CLI::App* app, int* exit_code) {
       ->delimiter(',');
   cmd->add_option("--cases", opt->cases, "cases: how many cases to show")->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "write here instead of stdout");
+  cmd->add_flag("--allow-mixed", opt->allow_mixed,
+                "compare directories run under different rules (flight, vehicle, controller, "
+                "camera, map, optimizer, profile, preset, world generator, solves settings); "
+                "refused by default, and the report then lists the differing keys per planner. "
+                "The calibration table sets profiles side by side and is never refused");
   cmd->callback([opt, exit_code] {
     RunReport(*opt);
     *exit_code = 0;

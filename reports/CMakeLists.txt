@@ -2,6 +2,7 @@ add_library(warmstart_reports
   calibration_table.cc
   paper_numbers.cc
   planning_table.cc
+  protocol_check.cc
   solves_table.cc
   run_records.cc
   ompl_benchmark.cc

@@ -116,11 +116,14 @@ std::string TornFinalLineNotice(const std::string& runs_path) {
 }
 
 std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories,
-                                     std::vector<std::string>* notices) {
+                                     std::vector<std::string>* notices,
+                                     std::vector<size_t>* directory_of_run) {
   std::vector<nlohmann::json> runs;
   std::map<std::string, std::string> seen;  // key -> where
   std::string schema;
-  for (const auto& directory : directories) {
+  if (directory_of_run) directory_of_run->clear();
+  for (size_t d = 0; d < directories.size(); ++d) {
+    const std::string& directory = directories[d];
     const std::string path = directory + "/runs.jsonl";
     std::ifstream in(path);
     if (!in) throw InputError(path + ": cannot open (is " + directory + " a sweep directory?)");
@@ -170,6 +173,7 @@ std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories
       }
       ValidateRecord(record, record_schema, where);
       runs.push_back(std::move(record));
+      if (directory_of_run) directory_of_run->push_back(d);
     }
   }
   return runs;

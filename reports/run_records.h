@@ -16,8 +16,10 @@ namespace warmstart::reports {
 // (failure_reason "error") needs only its identity and the error. A torn final line (text
 // after the last newline: a sweep still running, or killed mid-append) is skipped, and
 // `notices` gets TornFinalLineNotice(path) for it; a torn line elsewhere is a malformed line.
+// `directory_of_run`, when given, gets each record's index into `directories`.
 std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories,
-                                     std::vector<std::string>* notices = nullptr);
+                                     std::vector<std::string>* notices = nullptr,
+                                     std::vector<size_t>* directory_of_run = nullptr);
 
 // "PATH: 1 torn final line ignored (the run will be redone by --resume)".
 std::string TornFinalLineNotice(const std::string& runs_path);

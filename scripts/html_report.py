@@ -229,8 +229,8 @@ table{border-collapse:collapse;margin:0.5em 0 1em}td,th{border:1px solid #ccc;pa
 th{background:#eee}td:not(:first-child){text-align:right}h2{border-bottom:1px solid #ccc}"""
 
 
-def build(directories, binary, trace_paths):
-    records = read_records(directories)
+def build(directories, binary, trace_paths, allow_mixed=False):
+    records = read_records(directories, allow_mixed)
     if not records:
         sys.exit(f"html_report: no records in {', '.join(directories)}")
     df = frame_of(records)
@@ -290,8 +290,10 @@ def main():
     parser.add_argument("--warmstart", help="the warmstart binary (regenerates the worlds for "
                         "the top views; without it they show no obstacles)")
     parser.add_argument("--traces", nargs="*", default=[])
+    parser.add_argument("--allow-mixed", action="store_true",
+                        help="merge directories run under different rules anyway")
     args = parser.parse_args()
-    text = build(args.directories, args.warmstart, args.traces)
+    text = build(args.directories, args.warmstart, args.traces, args.allow_mixed)
     with open(args.output, "w") as f:
         f.write(text)
     print(f"wrote {args.output} ({len(text) / 1e6:.1f} MB)", file=sys.stderr)

@@ -16,12 +16,17 @@ import json
 import os
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from debian_python import require  # noqa: E402
+
+if __name__ == "__main__":
+    require(("matplotlib", "python3-matplotlib"), ("pandas", "python3-pandas"))
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from load_runs import load_runs  # noqa: E402
 from report_helpers import box_corners, ordered, wilson  # noqa: E402
 

@@ -10,3 +10,10 @@ add_test(NAME exports.html_in_chromium
                  --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/html-work)
 set_tests_properties(exports.html_in_chromium PROPERTIES SKIP_RETURN_CODE 77)
+
+# Merged sweeps under different rules: refused by report, every export and load_runs; compared
+# with the differing keys listed under --allow-mixed (three real one-flight sweeps).
+add_test(NAME exports.mixed_rules
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mixed_rules_test.py
+                 --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/mixed-rules-work)

@@ -5,6 +5,7 @@ warmstart_add_test(calibration_table_test calibration_table_test.cc LIBS warmsta
                    GTest::gmock)
 warmstart_add_test(solves_table_test solves_table_test.cc LIBS warmstart_reports GTest::gmock)
 warmstart_add_test(runs_csv_test runs_csv_test.cc LIBS warmstart_reports)
+warmstart_add_test(protocol_check_test protocol_check_test.cc LIBS warmstart_reports GTest::gmock)
 
 # scripts/solver_sensitivity.py (the solver-sensitivity study's tables) on synthetic sweeps with
 # known answers, in Debian's Python (numpy, matplotlib).
