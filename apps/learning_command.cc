@@ -135,10 +135,11 @@ void RunTrain(const TrainOptions& opt, const std::string& command_line) {
                                     opt.val_data, val_data ? val_data->index_hash() : std::string()));
   std::printf(
       "best epoch %d (val %.5f); %lld train / %lld val samples, %.0f samples/s; "
-      "wrote %s and %s\n",
+      "the model and its card\n",
       result.best_epoch, result.best_val_loss, static_cast<long long>(result.train_samples),
-      static_cast<long long>(result.val_samples), result.train_samples_per_s, opt.out.c_str(),
-      card_path.c_str());
+      static_cast<long long>(result.val_samples), result.train_samples_per_s);
+  std::fflush(stdout);
+  std::fprintf(stderr, "wrote %s\nwrote %s\n", opt.out.c_str(), card_path.c_str());
 }
 #endif
 
@@ -176,6 +177,7 @@ void AddDatasetCommand(CLI::App* app, AppContext* context, int* exit_code) {
               << summary.flights << " expert flights (" << summary.successful_flights
               << " reached the goal), " << summary.dropped << " dropped, " << summary.wall_s
               << " s\n";
+    std::cerr << "wrote " << opt->out << "/ (the shards and their index)\n";
     *exit_code = 0;
   });
 }

@@ -135,9 +135,8 @@ void RunMap(const MapOptions& opt) {
             << " m, unknown " << snapshot.unknown_policy_name() << "): occupied "
             << counts.occupied << ", free " << counts.free << ", unknown " << counts.unknown
             << "; render " << built.render_ms << " ms, integrate " << built.integrate_ms << " ms ("
-            << built.integrate_ms / static_cast<double>(poses.size()) << " ms/frame), wrote";
-  for (const auto& path : written) std::cout << " " << path;
-  std::cout << "\n";
+            << built.integrate_ms / static_cast<double>(poses.size()) << " ms/frame)\n";
+  for (const auto& path : written) std::cerr << "wrote " << path << "\n";
 }
 
 }  // namespace

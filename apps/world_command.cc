@@ -25,6 +25,7 @@ void WriteWorld(const worlds::World& world, const std::string& output) {
     std::cout << worlds::WorldToJson(world).dump(2) << "\n";
   } else {
     worlds::SaveWorld(world, output);
+    std::cerr << "wrote " << output << "\n";
   }
 }
 
@@ -280,7 +281,7 @@ void AddShowCommand(CLI::App* world, int* exit_code) {
     std::vector<std::string> warnings;
     worlds::World w = LoadWorldArgument(show_opt->input, show_opt->model_paths, &warnings);
     worlds::SaveTopViewSvg(w, show_opt->output);
-    std::cout << "wrote " << show_opt->output << " (" << w.obstacles.size() << " obstacles)\n";
+    std::cerr << "wrote " << show_opt->output << " (" << w.obstacles.size() << " obstacles)\n";
     *exit_code = 0;
   });
 }

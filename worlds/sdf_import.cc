@@ -198,7 +198,9 @@ std::string ResolveMeshUri(const std::string& world_path, const std::string& uri
   std::vector<std::string> candidates;
   if (uri.rfind(kModelScheme, 0) == 0) {
     const std::string rest = uri.substr(std::string(kModelScheme).size());
-    for (const auto& d : search) candidates.push_back((fs::path(d.directory) / rest).string());
+    for (const auto& d : search) {
+      candidates.push_back(fs::absolute(fs::path(d.directory) / rest).lexically_normal().string());
+    }
   } else if (uri.find("://") != std::string::npos && uri.rfind("file://", 0) != 0) {
     throw InputError(world_path + ": mesh <uri> " + uri +
                      ": expected model://, file:// or a file path (nothing is downloaded)");
@@ -208,7 +210,8 @@ std::string ResolveMeshUri(const std::string& world_path, const std::string& uri
       const fs::path base = fs::path(declared_in.empty() ? world_path : declared_in).parent_path();
       file = base / file;
     }
-    candidates.push_back(file.string());
+    // Absolute, so that the message says which file was looked for, whatever the current folder.
+    candidates.push_back(fs::absolute(file).lexically_normal().string());
   }
   for (const auto& c : candidates) {
     if (fs::is_regular_file(c)) return fs::path(c).lexically_normal().string();

@@ -149,7 +149,16 @@ nlohmann::json WorldToJson(const World& world) {
 World LoadWorld(const std::string& path) { return WorldFromJson(ReadJsonFile(path), path); }
 
 void SaveWorld(const World& world, const std::string& path) {
-  WriteJsonFile(path, WorldToJson(world));
+  // A world file reads its meshes relative to its own folder: point at the files that were read.
+  namespace fs = std::filesystem;
+  World saved = world;
+  const fs::path folder = fs::absolute(path).parent_path();
+  for (auto& obstacle : saved.obstacles) {
+    auto* mesh = std::get_if<MeshObstacle>(&obstacle);
+    if (mesh == nullptr || mesh->resolved_path.empty()) continue;
+    mesh->file = fs::absolute(mesh->resolved_path).lexically_normal().lexically_relative(folder).string();
+  }
+  WriteJsonFile(path, WorldToJson(saved));
 }
 
 }  // namespace warmstart::worlds

@@ -36,6 +36,8 @@ nlohmann::json WorldToJson(const World& world);
 nlohmann::json ObstacleToJson(const Obstacle& obstacle);
 
 World LoadWorld(const std::string& path);
+// Mesh obstacles that were read from a file are written with that file's path relative to
+// `path`'s folder, so the saved world loads from wherever it is saved.
 void SaveWorld(const World& world, const std::string& path);
 
 }  // namespace warmstart::worlds

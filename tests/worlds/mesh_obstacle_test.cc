@@ -239,7 +239,9 @@ TEST(SdfMeshImportTest, AMissingMeshIsAnErrorNamingTheUriAndThePathsTried) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("meshes.world: mesh <uri> model://crate/meshes/gone.dae"));
-    EXPECT_THAT(e.what(), HasSubstr(dir + "/models/crate/meshes/gone.dae"));
+    EXPECT_THAT(e.what(), HasSubstr(std::filesystem::path(dir + "/models/crate/meshes/gone.dae")
+                                        .lexically_normal()
+                                        .string()));
   }
   try {
     ImportSdfWorld(WriteSdfWorld(dir, "<mesh><uri>https://example.com/x.dae</uri></mesh>"));
@@ -247,6 +249,20 @@ TEST(SdfMeshImportTest, AMissingMeshIsAnErrorNamingTheUriAndThePathsTried) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("nothing is downloaded"));
   }
+}
+
+TEST(SdfMeshImportTest, AMissingRelativeMeshNamesTheAbsolutePathTried) {
+  const std::filesystem::path dir = std::filesystem::path(TestDir()).lexically_normal();
+  WriteSdfWorld(dir.string(), "<mesh><uri>meshes/statue.obj</uri></mesh>");
+  const std::filesystem::path before = std::filesystem::current_path();
+  std::filesystem::current_path(dir.parent_path());
+  try {
+    ImportSdfWorld((dir.filename() / "meshes.world").string());  // a relative world path
+    ADD_FAILURE() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("looked for " + (dir / "meshes/statue.obj").string()));
+  }
+  std::filesystem::current_path(before);
 }
 
 }  // namespace

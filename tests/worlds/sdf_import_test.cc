@@ -635,11 +635,18 @@ TEST(SdfImportTest, TiltedPrimitivesAndMeshesSurviveAJsonRoundTrip) {
   const std::string world_file = WriteFile("test.world", kWorld);
   testing::WriteUnitCubeObj(TestDir() + "/meshes/statue.obj");
   const SdfImportResult r = ImportSdfWorld(world_file);
-  const std::string path = TestDir() + "/elsewhere/test.world.json";  // mesh paths are absolute
+  const std::string path = TestDir() + "/elsewhere/test.world.json";
   std::filesystem::create_directories(TestDir() + "/elsewhere");
   SaveWorld(r.world, path);
   const World back = LoadWorld(path);
-  EXPECT_EQ(WorldToJson(back).dump(), WorldToJson(r.world).dump());
+  // The saved file names the mesh relative to its own folder, and it is the same file.
+  nlohmann::json back_json = WorldToJson(back), imported_json = WorldToJson(r.world);
+  EXPECT_EQ(back_json["obstacles"][5]["file"], "../meshes/statue.obj");
+  back_json["obstacles"][5].erase("file");
+  imported_json["obstacles"][5].erase("file");
+  EXPECT_EQ(back_json.dump(), imported_json.dump());
+  EXPECT_EQ(std::get<MeshObstacle>(back.obstacles[5]).resolved_path,
+            std::get<MeshObstacle>(r.world.obstacles[5]).resolved_path);
   ASSERT_EQ(back.obstacles.size(), r.world.obstacles.size());
   for (size_t i = 0; i < back.obstacles.size(); ++i) {
     for (const Eigen::Vector3d& p : {Eigen::Vector3d(12, 3, 0.5), Eigen::Vector3d(1, 1, 2),
