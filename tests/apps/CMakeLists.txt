@@ -9,3 +9,11 @@ if(TARGET warmstart_learning_torch)
   add_dependencies(learning_cli_test warmstart)
   target_compile_definitions(learning_cli_test PRIVATE WARMSTART_BINARY="$<TARGET_FILE:warmstart>")
 endif()
+
+# Every command of the README's Usage block, from a clean directory with the shipped example files
+# (the long ones cut down, each with its reason), in Debian's Python.
+add_test(NAME apps.usage_block
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/usage_block_test.py
+                 --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/usage-block-work)
+set_tests_properties(apps.usage_block PROPERTIES TIMEOUT 1200)
