@@ -78,12 +78,20 @@ void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
     const sim::FlightResult result =
         sim::Fly(world, context->registry, info, config, want_trace ? &trace : nullptr);
     const nlohmann::json record = sim::FlightRecordToJson(result, info, config);
-    if (!opt->output.empty()) WriteJsonFile(opt->output, record);
-    if (!opt->trace_file.empty()) WriteJsonFile(opt->trace_file, sim::TraceToJson(trace, world));
+    if (!opt->output.empty()) {
+      WriteJsonFile(opt->output, record);
+      std::cerr << "wrote " << opt->output << "\n";
+    }
+    if (!opt->trace_file.empty()) {
+      WriteJsonFile(opt->trace_file, sim::TraceToJson(trace, world));
+      std::cerr << "wrote " << opt->trace_file << "\n";
+    }
     if (!opt->svg_file.empty()) {
       std::ofstream out(opt->svg_file);
-      out << sim::FlightSvg(world, trace);
+      out << sim::FlightSvg(world, trace, info);
+      out.close();
       if (!out) throw InputError(opt->svg_file + ": cannot write file");
+      std::cerr << "wrote " << opt->svg_file << "\n";
     }
     if (opt->json) {
       std::cout << record.dump() << "\n";

@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "sensors/depth_camera.h"
 #include "sensors/depth_png.h"
+#include "sensors/depth_preview.h"
 #include "worlds/scene_generator.h"
 #include "worlds/world_json.h"
 
@@ -17,7 +18,7 @@ namespace warmstart::apps {
 
 void AddRenderCommand(CLI::App* app, int* exit_code) {
   struct Options {
-    std::string world_file, scene, output;
+    std::string world_file, scene, output, preview;
     uint64_t seed = 0;
     std::vector<double> pose;
     bool json = false;
@@ -35,6 +36,9 @@ void AddRenderCommand(CLI::App* app, int* exit_code) {
       ->expected(4)
       ->required();
   cmd->add_option("-o,--output", opt->output, "16-bit PNG to write (millimetres, 0 = no return)");
+  cmd->add_option("--preview", opt->preview,
+                  "also write an 8-bit colour PNG to look at: depth colour-mapped from 0 m "
+                  "(yellow) to the camera's max range (purple), no return grey, with a scale bar");
   cmd->add_flag("--json", opt->json, "print the statistics as JSON");
   cmd->add_option("--threads", opt->threads, "ray-tracing threads");
   cmd->add_option("--width", opt->width, "image width (px)");
@@ -54,7 +58,15 @@ void AddRenderCommand(CLI::App* app, int* exit_code) {
         Eigen::Vector3d(opt->pose[0], opt->pose[1], opt->pose[2]), opt->pose[3]);
     DepthImage image = camera.Render(pose, 0.0);
     auto t2 = std::chrono::steady_clock::now();
-    if (!opt->output.empty()) sensors::WriteDepthPng(opt->output, image);
+    if (!opt->output.empty()) {
+      sensors::WriteDepthPng(opt->output, image);
+      std::cerr << "wrote " << opt->output << "\n";
+    }
+    if (!opt->preview.empty()) {
+      sensors::WriteDepthPreviewPng(opt->preview,
+                                    sensors::MakeDepthPreview(image, 0.0, config.max_range_m));
+      std::cerr << "wrote " << opt->preview << " (depth 0 to " << config.max_range_m << " m)\n";
+    }
     const double build_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     const double render_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
     const double hit_fraction = sensors::HitFraction(image);
@@ -67,11 +79,11 @@ void AddRenderCommand(CLI::App* app, int* exit_code) {
                           {"render_time_ms", render_ms},
                           {"hit_fraction", hit_fraction}};
       if (!opt->output.empty()) j["output"] = opt->output;
+      if (!opt->preview.empty()) j["preview"] = opt->preview;
       std::cout << j.dump() << "\n";
     } else {
       std::cout << "rendered " << image.width() << "x" << image.height() << " in " << render_ms
-                << " ms (scene build " << build_ms << " ms), hit fraction " << hit_fraction
-                << (opt->output.empty() ? std::string() : ", wrote " + opt->output) << "\n";
+                << " ms (scene build " << build_ms << " ms), hit fraction " << hit_fraction << "\n";
     }
     *exit_code = 0;
   });

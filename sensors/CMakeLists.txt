@@ -4,6 +4,7 @@ find_package(PNG REQUIRED)
 add_library(warmstart_sensors
   depth_camera.cc
   depth_png.cc
+  depth_preview.cc
   view_integration.cc
 )
 target_include_directories(warmstart_sensors PUBLIC ${PROJECT_SOURCE_DIR})

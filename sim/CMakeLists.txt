@@ -4,6 +4,7 @@ add_library(warmstart_sim
   flight.cc
   flight_config.cc
   flight_record.cc
+  flight_svg.cc
   iris_plant.cc
   local_target.cc
   px4_cascade.cc

@@ -205,7 +205,12 @@ std::string FlightSummary(const FlightResult& result, const FlightInfo& info);
 
 // warmstart.flight_trace/1 (samples, plans, guesses).
 nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world);
-// Top view: obstacles, flown path, each planned trajectory, initial guesses dashed.
-std::string FlightSvg(const worlds::World& world, const FlightTrace& trace);
+// Top view, a standalone SVG: obstacles, start and goal, the flown path, the desired (reference)
+// path, each planned trajectory (accepted blue, rejected red), initial guesses dashed; framed by a
+// title naming scene, seed, planner and run seed (id "title"), axes with ticks in metres (id
+// "axes"), a legend (id "legend", one entry id "legend-<class>" per drawn class) and a scale bar
+// (id "scale-bar").
+std::string FlightSvg(const worlds::World& world, const FlightTrace& trace,
+                      const FlightInfo& info);
 
 }  // namespace warmstart::sim

@@ -1,4 +1,4 @@
-// The warmstart.flight/1 record, the trace and the SVG top view of a flight.
+// The warmstart.flight/1 record and the trace of a flight (the SVG top view: flight_svg.cc).
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -6,7 +6,6 @@
 #include "common/json_reader.h"
 #include "optimizer/config_json.h"
 #include "sim/flight.h"
-#include "worlds/top_view_svg.h"
 #include "worlds/world_json.h"
 
 namespace warmstart::sim {
@@ -199,38 +198,6 @@ nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world)
           {"world", worlds::WorldToJson(world)},
           {"samples", samples},
           {"plans", plans}};
-}
-
-std::string FlightSvg(const worlds::World& world, const FlightTrace& trace) {
-  std::string svg = worlds::TopViewSvg(world);
-  std::ostringstream extra;
-  extra.precision(6);
-  auto polyline = [&extra](const std::vector<Eigen::Vector3d>& points, const char* cls,
-                           const char* style) {
-    if (points.size() < 2) return;
-    extra << "<polyline class=\"" << cls << "\" fill=\"none\" " << style << " points=\"";
-    for (const auto& p : points) extra << p.x() << "," << p.y() << " ";
-    extra << "\"/>\n";
-  };
-  for (const auto& plan : trace.plans) {
-    for (const auto& guess : plan.guesses) {
-      polyline(guess, "guess",
-               "stroke=\"#999999\" stroke-width=\"0.03\" stroke-dasharray=\"0.15,0.1\"");
-    }
-  }
-  for (const auto& plan : trace.plans) {
-    polyline(plan.trajectory, plan.accepted ? "plan" : "rejected-plan",
-             plan.accepted ? "stroke=\"#1f77b4\" stroke-width=\"0.04\" stroke-opacity=\"0.7\""
-                           : "stroke=\"#d62728\" stroke-width=\"0.04\" stroke-opacity=\"0.7\"");
-  }
-  std::vector<Eigen::Vector3d> flown;
-  for (const auto& s : trace.samples) flown.push_back(s.position_m);
-  polyline(flown, "flown", "stroke=\"black\" stroke-width=\"0.08\"");
-  const std::string anchor = "</g>\n</svg>";
-  const size_t at = svg.rfind(anchor);
-  if (at == std::string::npos) return svg + extra.str();
-  svg.insert(at, extra.str());
-  return svg;
 }
 
 }  // namespace warmstart::sim

@@ -346,7 +346,9 @@ TEST(CliFlyTest, FliesAndWritesRecordTraceAndSvg) {
   const RunResult r = RunCli("fly --world " + world + " --initializer uniform --run-seed 3 --json" +
                              " --set map.pixel_stride=4 --trace " + trace + " --svg " + svg);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto j = nlohmann::json::parse(r.output);
+  EXPECT_THAT(r.output, HasSubstr("wrote " + trace + "\n"));
+  EXPECT_THAT(r.output, HasSubstr("wrote " + svg + "\n"));
+  const auto j = nlohmann::json::parse(r.output.substr(r.output.find('{')));
   EXPECT_EQ(j["schema"], "warmstart.flight/1");
   EXPECT_TRUE(j["success"].get<bool>());
   EXPECT_EQ(j["run_seed"], 3);
@@ -357,6 +359,8 @@ TEST(CliFlyTest, FliesAndWritesRecordTraceAndSvg) {
   std::ifstream svg_in(svg);
   const std::string svg_text((std::istreambuf_iterator<char>(svg_in)), std::istreambuf_iterator<char>());
   EXPECT_THAT(svg_text, HasSubstr("class=\"flown\""));
+  EXPECT_THAT(svg_text, HasSubstr("<text id=\"title\""));
+  EXPECT_THAT(svg_text, HasSubstr("planner uniform | run seed 3"));
 
   const RunResult line = RunCli("fly --world " + world + " --set map.pixel_stride=4");
   EXPECT_EQ(line.exit_code, 0) << line.output;

@@ -1,2 +1,3 @@
 warmstart_add_test(depth_camera_test depth_camera_test.cc LIBS warmstart_sensors)
 warmstart_add_test(depth_png_test depth_png_test.cc LIBS warmstart_sensors)
+warmstart_add_test(depth_preview_test depth_preview_test.cc LIBS warmstart_sensors)

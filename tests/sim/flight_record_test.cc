@@ -128,11 +128,60 @@ TEST_F(FlightRecordTest, TraceAndSvgHoldPlansAndGuesses) {
   const nlohmann::json trace = TraceToJson(*trace_, *world_);
   EXPECT_EQ(trace["schema"], "warmstart.flight_trace/1");
   EXPECT_EQ(trace["plans"].size(), trace_->plans.size());
-  const std::string svg = FlightSvg(*world_, *trace_);
+  const std::string svg = FlightSvg(*world_, *trace_, *info_);
   EXPECT_THAT(svg, HasSubstr("class=\"flown\""));
+  EXPECT_THAT(svg, HasSubstr("class=\"desired\""));
   EXPECT_THAT(svg, HasSubstr("class=\"plan\""));
+  EXPECT_THAT(svg, HasSubstr("class=\"guess\""));
   EXPECT_THAT(svg, HasSubstr("stroke-dasharray"));
-  EXPECT_THAT(svg, HasSubstr("</svg>"));
+}
+
+// The text between `<tag ... id="id" ...>` and the tag's closing `</tag>` (no nesting of `tag`).
+std::string Element(const std::string& svg, const std::string& tag, const std::string& id) {
+  const size_t at = svg.find("id=\"" + id + "\"");
+  if (at == std::string::npos) return "";
+  const size_t open = svg.rfind("<" + tag, at);
+  const size_t close = svg.find("</" + tag + ">", at);
+  if (open == std::string::npos || close == std::string::npos) return "";
+  return svg.substr(open, close - open);
+}
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t i = text.find(what); i != std::string::npos; i = text.find(what, i + 1)) ++n;
+  return n;
+}
+
+TEST_F(FlightRecordTest, SvgExplainsItselfWithTitleAxesLegendAndScale) {
+  const std::string svg = FlightSvg(*world_, *trace_, *info_);
+  ASSERT_EQ(svg.rfind("</svg>\n"), svg.size() - 7);
+  EXPECT_EQ(Count(svg, "<svg"), Count(svg, "</svg>"));  // the top view nested in the page
+  EXPECT_THAT(Element(svg, "text", "title"),
+              HasSubstr("scene poles, seed 2 | planner multistart | run seed 5"));
+
+  // Every class drawn has its legend entry; the plan counts match the trace.
+  const std::string legend = svg.substr(svg.find("<g id=\"legend\""));
+  for (const char* id : {"flown", "desired", "plan", "rejected-plan", "guess", "obstacle",
+                         "start", "goal"}) {
+    EXPECT_THAT(legend, HasSubstr(std::string("id=\"legend-") + id + "\"")) << id;
+  }
+  int accepted = 0;
+  for (const auto& plan : trace_->plans) accepted += plan.accepted;
+  EXPECT_THAT(Element(svg, "g", "legend-plan"),
+              HasSubstr("accepted plans (" + std::to_string(accepted) + ")"));
+  EXPECT_EQ(Count(svg, "class=\"plan\""), accepted);
+
+  // Axes with a tick label every 5 m (34 x 14 m of world: about 7 ticks) and a 5 m scale bar.
+  const std::string axes = Element(svg, "g", "axes");
+  const AlignedBox& b = world_->bounds;
+  const int x_ticks = static_cast<int>(std::floor(b.max.x() / 5) - std::ceil(b.min.x() / 5)) + 1;
+  const int y_ticks = static_cast<int>(std::floor(b.max.y() / 5) - std::ceil(b.min.y() / 5)) + 1;
+  EXPECT_EQ(Count(axes, "class=\"tick-label x-tick-label\""), x_ticks);
+  EXPECT_EQ(Count(axes, "class=\"tick-label y-tick-label\""), y_ticks);
+  EXPECT_THAT(axes, HasSubstr(">x (m)</text>"));
+  EXPECT_THAT(axes, HasSubstr(">y (m)</text>"));
+  EXPECT_THAT(axes, HasSubstr(">30</text>"));
+  EXPECT_THAT(Element(svg, "g", "scale-bar"), HasSubstr(">5 m</text>"));
 }
 
 TEST_F(FlightRecordTest, SummaryIsOneLine) {
