@@ -83,7 +83,7 @@ void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
       std::cerr << "wrote " << opt->output << "\n";
     }
     if (!opt->trace_file.empty()) {
-      WriteJsonFile(opt->trace_file, sim::TraceToJson(trace, world));
+      WriteJsonFile(opt->trace_file, sim::TraceToJson(trace, world, info));
       std::cerr << "wrote " << opt->trace_file << "\n";
     }
     if (!opt->svg_file.empty()) {

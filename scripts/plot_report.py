@@ -9,7 +9,8 @@ Records are loaded by scripts/load_runs.py (a pandas DataFrame). Writes, as PNG 
   replan_time.*     box plots of mean replanning time (ms) per flight, per scene and planner
   success.*         success rate per scene and planner, with Wilson 95% intervals
   flight-<name>.*   for each --traces file (from `warmstart fly --trace`): top view with the
-                    initial guesses dashed and the optimized trajectories solid
+                    initial guesses dashed and the optimized trajectories solid, titled with the
+                    trace's scene, seed, planner and run seed, the legend right of the axes
 """
 import argparse
 import json
@@ -125,10 +126,24 @@ def flight_figure(trace_path, out_dir):
                 color="black", linewidth=1.5, label="flown")
     ax.plot([], [], "--", color="tab:blue", label="initial guesses")
     ax.plot([], [], "-", color="tab:green", label="optimized")
+    world = trace.get("world", {})
+    for key, colour in (("start", "green"), ("goal", "red")):
+        if key in world:
+            ax.plot(world[key][0], world[key][1], "o", color=colour, label=key)
+    ax.add_patch(plt.Rectangle((0, 0), 0, 0, color="0.45", label="obstacle"))
     ax.set_aspect("equal")
-    ax.legend(fontsize="small", loc="upper left")
-    ax.set_title(os.path.splitext(os.path.basename(trace_path))[0])
-    save(fig, out_dir, "flight-" + os.path.splitext(os.path.basename(trace_path))[0])
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    # Outside the axes, so that it covers no obstacle or path (save() crops to include it).
+    ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    name = os.path.splitext(os.path.basename(trace_path))[0]
+    flight = trace.get("flight")  # traces before it was recorded: the world's name
+    if flight:
+        ax.set_title(f"scene {flight.get('scene')}, seed {flight.get('world_seed')} | "
+                     f"planner {flight.get('planner')} | run seed {flight.get('run_seed')}")
+    else:
+        ax.set_title(world.get("name", name))
+    save(fig, out_dir, "flight-" + name)
 
 
 def main():

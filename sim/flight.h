@@ -203,8 +203,10 @@ nlohmann::json WithoutWallClockFields(const nlohmann::json& record);
 // One line: success or failure reason, time, length, cost, replans, mean time and iterations.
 std::string FlightSummary(const FlightResult& result, const FlightInfo& info);
 
-// warmstart.flight_trace/1 (samples, plans, guesses).
-nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world);
+// warmstart.flight_trace/1 (which flight: scene, world seed, planner, run seed; the world; samples,
+// plans, guesses).
+nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world,
+                           const FlightInfo& info);
 // Top view, a standalone SVG: obstacles, start and goal, the flown path, the desired (reference)
 // path, each planned trajectory (accepted blue, rejected red), initial guesses dashed; framed by a
 // title naming scene, seed, planner and run seed (id "title"), axes with ticks in metres (id

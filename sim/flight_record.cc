@@ -173,7 +173,8 @@ std::string FlightSummary(const FlightResult& r, const FlightInfo& info) {
   return s.str();
 }
 
-nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world) {
+nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world,
+                           const FlightInfo& info) {
   nlohmann::json samples = nlohmann::json::array();
   for (const auto& s : trace.samples) {
     samples.push_back({{"t_s", s.t_s},
@@ -195,6 +196,11 @@ nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world)
                      {"guesses", guesses}});
   }
   return {{"schema", "warmstart.flight_trace/1"},
+          {"flight",
+           {{"scene", info.scene},
+            {"world_seed", info.world_seed},
+            {"planner", info.planner},
+            {"run_seed", info.run_seed}}},
           {"world", worlds::WorldToJson(world)},
           {"samples", samples},
           {"plans", plans}};

@@ -125,8 +125,10 @@ TEST_F(FlightRecordTest, WallClockFieldsAreRemoved) {
 TEST_F(FlightRecordTest, TraceAndSvgHoldPlansAndGuesses) {
   ASSERT_EQ(trace_->plans.size(), result_->replan_log.size());
   EXPECT_EQ(trace_->plans[0].guesses.size(), 3u);
-  const nlohmann::json trace = TraceToJson(*trace_, *world_);
+  const nlohmann::json trace = TraceToJson(*trace_, *world_, *info_);
   EXPECT_EQ(trace["schema"], "warmstart.flight_trace/1");
+  EXPECT_EQ(trace["flight"], (nlohmann::json{{"scene", "poles"}, {"world_seed", 2},
+                                             {"planner", "multistart"}, {"run_seed", 5}}));
   EXPECT_EQ(trace["plans"].size(), trace_->plans.size());
   const std::string svg = FlightSvg(*world_, *trace_, *info_);
   EXPECT_THAT(svg, HasSubstr("class=\"flown\""));
