@@ -13,7 +13,11 @@ python3-plotly; its JavaScript bundle is inlined, so the page needs no network. 
     regenerated with `warmstart world generate`), each flight's path through its replanning
     starts and the local targets it planned to; with --traces (`warmstart fly --trace`), those
     flights' initial guesses and optimized trajectories too. Records keep replan starts and
-    targets, not guesses.
+    targets, not guesses. Each planner has a colour and a dash pattern; clicking its legend
+    entry hides or shows all its paths. Paths are decimated for display (points at least
+    MIN_STEP_M = 5 cm apart, at most MAX_POINTS = 300 per path, rounded to 1 cm).
+The page holds one copy of plotly.js (Debian's unminified bundle, about 8.7 MB) in its head;
+the figures add about 4 KB per flight.
 Hovering a flight (a point or a path) shows its scene, planner, seeds and record fields.
 Solves sweeps get the table and box plots per problem instead.
 """
@@ -39,6 +43,8 @@ except ImportError:
 
 COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
            "#7f7f7f", "#bcbd22", "#17becf"]
+DASHES = ["solid", "dash", "dot", "dashdot", "longdash", "longdashdot"]
+SYMBOLS = ["circle", "square", "diamond", "triangle-up", "triangle-down", "pentagon"]
 
 
 def number(x, digits=3):
@@ -53,9 +59,33 @@ def hover_of(record, fields):
     lines = [f"<b>{html.escape(str(record.get('planner')))}</b> on {record.get('scene')}",
              f"world seed {record.get('world_seed')}, run seed {record.get('run_seed')}"]
     for key in fields:
-        if key in record and not isinstance(record[key], (dict, list)):
-            lines.append(f"{key}: {html.escape(str(record[key]))}")
+        value = record.get(key)
+        if key in record and not isinstance(value, (dict, list)):
+            shown = number(value) if isinstance(value, float) else str(value)
+            lines.append(f"{key}: {html.escape(shown)}")
     return "<br>".join(lines)
+
+
+# Top views are drawn from points at least MIN_STEP_M apart and at most MAX_POINTS per path,
+# rounded to the centimetre: what a screen shows, at a fraction of the page size.
+MIN_STEP_M = 0.05
+MAX_POINTS = 300
+
+
+def decimated(points):
+    """x and y lists of `points` (each [x, y, ...]) for display: a point is kept when it lies at
+    least MIN_STEP_M from the last kept one (the last point replaces the last kept), then at most MAX_POINTS
+    evenly spaced ones (both ends kept); coordinates rounded to 0.01 m."""
+    kept = []
+    for p in points:
+        if not kept or math.hypot(p[0] - kept[-1][0], p[1] - kept[-1][1]) >= MIN_STEP_M:
+            kept.append(p)
+    if len(kept) > 1 and kept[-1] is not points[-1]:  # the end, in place of a point too near it
+        kept[-1] = points[-1]
+    if len(kept) > MAX_POINTS:
+        step = (len(kept) - 1) / (MAX_POINTS - 1)
+        kept = [kept[round(i * step)] for i in range(MAX_POINTS)]
+    return [round(p[0], 2) for p in kept], [round(p[1], 2) for p in kept]
 
 
 FLIGHT_FIELDS = ["success", "failure_reason", "mean_iterations", "mean_replan_time_ms",
@@ -166,39 +196,50 @@ def generate_world(binary, scene, seed, directory):
 
 
 def flights_figure(records, scene, binary, traces, directory):
-    """Every flight of a scene, one world seed at a time (a menu), planners in colour."""
+    """Every flight of a scene, one world seed at a time (a menu). Each planner has its own colour,
+    dash pattern, marker and line width (near-identical paths stay apart) and one legend entry per
+    world seed: a
+    click on it hides or shows all that planner's paths (one plotly legend group)."""
     flights = [r for r in records if r.get("scene") == scene]
     seeds = ordered(r.get("world_seed") for r in flights)
     planners = ordered(r.get("planner") for r in flights)
     fig = go.Figure()
     owner = []  # the world seed of each trace
+    in_legend = set()  # (planner, world seed) with a legend entry
     for r in flights:
         log = r.get("replan_log") or []
-        xs = [e["start"]["position"][0] for e in log if "start" in e]
-        ys = [e["start"]["position"][1] for e in log if "start" in e]
-        colour = COLOURS[planners.index(r.get("planner")) % len(COLOURS)]
+        planner, seed = str(r.get("planner")), r.get("world_seed")
+        xs, ys = decimated([e["start"]["position"] for e in log if "start" in e])
+        j = planners.index(r.get("planner"))
+        colour = COLOURS[j % len(COLOURS)]
+        dash = DASHES[j % len(DASHES)]
         text = hover_of(r, FLIGHT_FIELDS)
-        fig.add_trace(go.Scatter(x=xs, y=ys, mode="lines+markers", name=str(r.get("planner")),
-                                 legendgroup=str(r.get("planner")), line=dict(color=colour),
-                                 marker=dict(size=4), hovertext=text, hoverinfo="text",
-                                 visible=r.get("world_seed") == seeds[0]))
-        owner.append(r.get("world_seed"))
-        tx = [e["target"]["position"][0] for e in log if "target" in e]
-        ty = [e["target"]["position"][1] for e in log if "target" in e]
-        fig.add_trace(go.Scatter(x=tx, y=ty, mode="markers", name="local targets",
-                                 legendgroup=str(r.get("planner")), showlegend=False,
-                                 marker=dict(symbol="x", size=6, color=colour),
+        fig.add_trace(go.Scatter(x=xs, y=ys, mode="lines+markers", name=planner,
+                                 legendgroup=planner, showlegend=(planner, seed) not in in_legend,
+                                 # Later planners narrower: one drawn over another leaves
+                                 # the earlier one's edges showing.
+                                 line=dict(color=colour, dash=dash, width=max(1.0, 3.0 - 0.7 * j)),
+                                 marker=dict(size=5, symbol=SYMBOLS[j % len(SYMBOLS)]),
                                  hovertext=text, hoverinfo="text",
-                                 visible=r.get("world_seed") == seeds[0]))
-        owner.append(r.get("world_seed"))
+                                 visible=seed == seeds[0]))
+        in_legend.add((planner, seed))
+        owner.append(seed)
+        tx, ty = decimated([e["target"]["position"] for e in log if "target" in e])
+        fig.add_trace(go.Scatter(x=tx, y=ty, mode="markers", name="local targets",
+                                 legendgroup=planner, showlegend=False,
+                                 marker=dict(symbol="x", size=6, color=colour),
+                                 hovertext=f"<b>{html.escape(planner)}</b>: local targets of the "
+                                           f"flight with run seed {r.get('run_seed')}",
+                                 hoverinfo="text", visible=seed == seeds[0]))
+        owner.append(seed)
     for trace in traces:
         world = trace.get("world", {})
         if world.get("name", "").split("-")[0] != str(scene).split("-")[0]:
             continue
         for plan in trace.get("plans", []):
             for guess in plan.get("guesses", []):
-                fig.add_trace(go.Scatter(x=[p[0] for p in guess], y=[p[1] for p in guess],
-                                         mode="lines", line=dict(dash="dash", width=1),
+                gx, gy = decimated(guess)
+                fig.add_trace(go.Scatter(x=gx, y=gy, mode="lines", line=dict(dash="dash", width=1),
                                          name="initial guess (trace)", showlegend=False))
                 owner.append(None)
     shapes = {}
@@ -211,7 +252,9 @@ def flights_figure(records, scene, binary, traces, directory):
     fig.update_layout(title=f"{scene}: every flight, top view (replanning starts, local "
                             "targets; obstacles regenerated from the scene and world seed)",
                       shapes=shapes[seeds[0]] if seeds else [], height=480,
-                      yaxis=dict(scaleanchor="x", scaleratio=1), xaxis=dict(title="x (m)"),
+                      yaxis=dict(scaleanchor="x", scaleratio=1, title="y (m)"),
+                      xaxis=dict(title="x (m)"),
+                      legend=dict(title=dict(text="planner (click: hide/show)")),
                       updatemenus=[dict(buttons=buttons, x=1.0, y=1.15, xanchor="right")]
                       if len(seeds) > 1 else [])
     return fig

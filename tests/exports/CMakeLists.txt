@@ -10,3 +10,9 @@ add_test(NAME exports.html_in_chromium
                  --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/html-work)
 set_tests_properties(exports.html_in_chromium PROPERTIES SKIP_RETURN_CODE 77)
+# The HTML report's size (one plotly.js per page, bytes per flight) and its top views' planner
+# styles, legend groups and path decimation (python3-plotly).
+add_test(NAME exports.html_size
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/html_size_test.py
+                 --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/html-size-work)
