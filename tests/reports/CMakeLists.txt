@@ -26,3 +26,10 @@ add_test(NAME reports.paper_summary
          COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paper_summary_test.py
                  --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/paper-summary-work)
+
+# scripts/plot_report.py's flight figure on a hand-written trace: title from the trace's flight,
+# axes in metres, the legend outside the axes (matplotlib).
+add_test(NAME reports.plot_report_flight
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plot_report_flight_test.py
+                 --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/plot-report-flight-work)
