@@ -17,3 +17,9 @@ add_test(NAME exports.mixed_rules
          COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mixed_rules_test.py
                  --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/mixed-rules-work)
+# The HTML report's size (one plotly.js per page, bytes per flight) and its top views' planner
+# styles, legend groups and path decimation (python3-plotly).
+add_test(NAME exports.html_size
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/html_size_test.py
+                 --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/html-size-work)
