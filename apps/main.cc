@@ -12,7 +12,8 @@
 
 namespace {
 
-// Plugins must be loaded before the subcommands run, so --plugin is read ahead of CLI11.
+// Plugins must be loaded before the subcommands run (and before CLI11 parses their options), so
+// --plugin is read ahead of CLI11, wherever it stands: before or after the subcommand.
 std::vector<std::string> PluginPaths(int argc, char** argv) {
   std::vector<std::string> paths;
   for (int i = 1; i < argc; ++i) {
@@ -72,6 +73,15 @@ int main(int argc, char** argv) {
   warmstart::apps::AddSweepCommand(&app, &context, &exit_code);
   warmstart::apps::AddStressCommand(&app, &context, &exit_code);
   warmstart::apps::AddLearningCommands(&app, &context, &exit_code);
+  // The subcommands that make initializers take --plugin after their name too (`warmstart list
+  // --plugin LIB`); PluginPaths has loaded the libraries already, so CLI11 only accepts it here.
+  std::vector<std::string> subcommand_plugin_paths;
+  for (const char* name : {"solve", "fly", "list", "sweep", "stress", "dataset"}) {
+    app.get_subcommand(name)->add_option(
+        "--plugin", subcommand_plugin_paths,
+        "shared library defining warmstart_register_initializers (repeatable; also accepted "
+        "before the subcommand)");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

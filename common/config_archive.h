@@ -12,7 +12,8 @@
 //   }
 //
 // JsonReadArchive applies a JSON object to the struct through JsonObjectReader (so every error
-// names the source, the key path and what was expected, and unknown keys are rejected). Keys
+// names the source, the key path and what was expected, and unknown keys are rejected, listing
+// every key the struct visits or asks about with Has(), and the near misses). Keys
 // that are absent keep the struct's current values, so the same code reads a whole file, a
 // sweep section, a problem's overrides or one `--set`. JsonWriteArchive writes every field.
 // Checks that need the whole struct stay in the struct's Validate().
@@ -262,7 +263,9 @@ class JsonReadArchive {
   }
   // The key must be present (an error naming it otherwise); its Visit follows.
   void Require(const char* key) { r_->Raw(key); }
-  bool Has(const char* key) const { return r_->Has(key); }
+  // Whether `key` is given; a key asked about is accepted (listed among the known keys), so a
+  // key read only under a condition ("solves", "profile", "retry") still counts as known.
+  bool Has(const char* key) { return r_->Has(key); }
   JsonObjectReader* reader() { return r_; }
 
  private:
@@ -323,7 +326,7 @@ class JsonWriteArchive {
   void Check(bool, const char*, const std::string&, const Value&) {}
   void Require(const char*) {}
   void CheckObject(bool, const std::string&) {}
-  bool Has(const char*) const { return true; }
+  bool Has(const char*) { return true; }
 
   nlohmann::json& json() { return json_; }
 
@@ -343,23 +346,25 @@ void ApplyJson(JsonObjectReader reader, T* config) {
   *config = std::move(result);
 }
 
-// The same for `patch`, a JSON object from `source`.
+// The same for `patch`, a JSON object from `source` at key path `path` ("" at its top level).
 template <class T>
-void ApplyJson(const nlohmann::json& patch, const std::string& source, T* config) {
-  JsonObjectReader reader(patch, source);
+void ApplyJson(const nlohmann::json& patch, const std::string& source, T* config,
+               const std::string& path = "") {
+  JsonObjectReader reader(patch, source, path);
   ApplyJson(std::move(reader), config);
 }
 
 // `patch` applied over `config` (as ApplyJson), then the whole-config checks of its
-// `Validate()`, whose InputError is prefixed with `source`.
+// `Validate()`, whose InputError is prefixed with `source` (and `path`).
 template <class T>
-void ApplyJsonAndValidate(const nlohmann::json& patch, const std::string& source, T* config) {
+void ApplyJsonAndValidate(const nlohmann::json& patch, const std::string& source, T* config,
+                          const std::string& path = "") {
   T result = *config;
-  ApplyJson(patch, source, &result);
+  ApplyJson(patch, source, &result, path);
   try {
     result.Validate();
   } catch (const InputError& e) {
-    throw InputError(source + ": " + e.what());
+    throw InputError(source + ": " + (path.empty() ? "" : path + ": ") + e.what());
   }
   *config = std::move(result);
 }

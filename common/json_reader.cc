@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cmath>
@@ -45,7 +46,10 @@ void JsonObjectReader::Fail(const std::string& key, const std::string& expected,
                    Describe(got));
 }
 
-bool JsonObjectReader::Has(const std::string& key) const { return value_.contains(key); }
+bool JsonObjectReader::Has(const std::string& key) {
+  known_keys_.insert(key);
+  return value_.contains(key);
+}
 
 const nlohmann::json& JsonObjectReader::Required(const std::string& key) {
   known_keys_.insert(key);
@@ -197,12 +201,61 @@ void JsonObjectReader::ExpectSchema(const std::string& expected) {
 void JsonObjectReader::ExpectNoUnknownKeys() const {
   for (auto it = value_.begin(); it != value_.end(); ++it) {
     if (!known_keys_.count(it.key())) {
-      std::string known;
-      for (const auto& k : known_keys_) known += (known.empty() ? "" : ", ") + k;
-      throw InputError(source_ + ": " + KeyPath(it.key()) + ": unknown key (known keys: " +
-                       known + ")");
+      const std::vector<std::string> known(known_keys_.begin(), known_keys_.end());
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw InputError(source_ + ": " + KeyPath(it.key()) + ": unknown key" +
+                       DidYouMean(it.key(), known) + " (known keys: " + list + ")");
     }
   }
+}
+
+namespace {
+
+// Optimal string alignment distance: insertions, deletions, substitutions and swaps of two
+// adjacent characters, each 1.
+int EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<int>> d(a.size() + 1, std::vector<int>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = static_cast<int>(i);
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = static_cast<int>(j);
+  for (size_t i = 1; i <= a.size(); ++i) {
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+}  // namespace
+
+std::vector<std::string> NearMisses(const std::string& word,
+                                    const std::vector<std::string>& candidates) {
+  constexpr int kMaxDistance = 2;
+  std::vector<std::pair<int, std::string>> scored;
+  for (const auto& candidate : candidates) {
+    const int distance = EditDistance(word, candidate);
+    if (distance > 0 && distance <= kMaxDistance) scored.emplace_back(distance, candidate);
+  }
+  std::sort(scored.begin(), scored.end());
+  scored.erase(std::unique(scored.begin(), scored.end()), scored.end());
+  std::vector<std::string> near;
+  for (auto& entry : scored) near.push_back(std::move(entry.second));
+  return near;
+}
+
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::vector<std::string> near = NearMisses(word, candidates);
+  if (near.empty()) return "";
+  if (near.size() > 3) near.resize(3);  // the closest few
+  std::string text = ", did you mean ";
+  for (size_t i = 0; i < near.size(); ++i) {
+    text += (i == 0 ? "" : i + 1 == near.size() ? " or " : ", ") + ("\"" + near[i] + "\"");
+  }
+  return text + "?";
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) {

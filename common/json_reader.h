@@ -12,15 +12,16 @@
 
 namespace warmstart {
 
-// Strict reader of one JSON object. Every accessor marks its key as known; ExpectNoUnknownKeys()
-// then rejects any key nobody asked for. Every error is an InputError of the form
-// "<source>: <key path>: expected <what>, got <value>".
+// Strict reader of one JSON object. Every accessor, and Has(), marks its key as known (a key the
+// reader asks about is a key it accepts, present or not); ExpectNoUnknownKeys() then rejects any
+// key nobody asked for, listing every known key and the near misses. Every error is an
+// InputError of the form "<source>: <key path>: expected <what>, got <value>".
 class JsonObjectReader {
  public:
   // `source` names the file (or flag) the JSON came from; `path` is this object's key path.
   JsonObjectReader(const nlohmann::json& value, std::string source, std::string path = "");
 
-  bool Has(const std::string& key) const;
+  bool Has(const std::string& key);  // marks `key` as known
 
   double Number(const std::string& key);  // required finite number
   double Number(const std::string& key, double default_value);
@@ -66,6 +67,14 @@ class JsonObjectReader {
   std::string path_;
   std::set<std::string> known_keys_;
 };
+
+// The entries of `candidates` within Damerau-Levenshtein distance 2 of `word` (an adjacent swap
+// counts 1), closest first, ties by name; `word` itself is never one.
+std::vector<std::string> NearMisses(const std::string& word,
+                                    const std::vector<std::string>& candidates);
+// ", did you mean \"a\"?" (or \"a\" or \"b\", at most three) for the near misses of `word`;
+// "" when there are none.
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& candidates);
 
 // Parses a JSON file; a missing file or a syntax error is an InputError naming the file.
 nlohmann::json ReadJsonFile(const std::string& path);

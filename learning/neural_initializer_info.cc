@@ -21,10 +21,9 @@ InitializerInfo NeuralInfo(std::string name, std::string summary, bool optimize)
   info.available = false;
   info.unavailable_reason = "warmstart was built without libtorch";
 #endif
-  info.factory = [](const nlohmann::json& params,
-                    const std::string& source) -> std::unique_ptr<Initializer> {
+  info.factory = [](JsonObjectReader params) -> std::unique_ptr<Initializer> {
     NeuralConfig config;
-    ApplyJson(params, source, &config);
+    ApplyJson(std::move(params), &config);
     return std::unique_ptr<Initializer>(
         learning::LoadTorchLibrary().make_neural_initializer(config));
   };

@@ -27,15 +27,13 @@ InitializerInfo MakeInitializerInfo(std::string name, std::string summary) {
   } else {
     info.default_config = Config{}.ToJson();
   }
-  info.factory = [](const nlohmann::json& params,
-                    const std::string& source) -> std::unique_ptr<Initializer> {
+  info.factory = [](JsonObjectReader params) -> std::unique_ptr<Initializer> {
     Config config;
     if constexpr (HasSerialize<Config>::value) {
-      ApplyJson(params, source, &config);
+      ApplyJson(std::move(params), &config);
     } else {
-      JsonObjectReader reader(params, source);
-      config.Read(&reader);
-      reader.ExpectNoUnknownKeys();
+      config.Read(&params);
+      params.ExpectNoUnknownKeys();
     }
     return std::make_unique<Impl>(config);
   };

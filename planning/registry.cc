@@ -36,21 +36,28 @@ const InitializerInfo& InitializerRegistry::Info(std::string_view name) const {
   for (const auto& info : infos_) {
     if (info.name == name) return info;
   }
+  throw InputError(UnknownName(name));
+}
+
+std::string InitializerRegistry::UnknownName(std::string_view name) const {
   std::string known;
   for (const auto& n : Names()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown initializer \"" + std::string(name) + "\" (known: " + known + ")");
+  return "unknown initializer \"" + std::string(name) + "\"" +
+         DidYouMean(std::string(name), Names()) + " (known: " + known +
+         "); is it from a plugin? pass --plugin LIB";
 }
 
 std::unique_ptr<Initializer> InitializerRegistry::Make(std::string_view name,
                                                        const nlohmann::json& params,
-                                                       const std::string& source) const {
+                                                       const std::string& source,
+                                                       const std::string& params_path) const {
   const InitializerInfo& info = Info(name);
   if (!info.available) {
     throw InputError("initializer \"" + info.name + "\" is not available: " +
                      info.unavailable_reason);
   }
   const nlohmann::json object = params.is_null() ? nlohmann::json::object() : params;
-  return info.factory(object, source);
+  return info.factory(JsonObjectReader(object, source, params_path));
 }
 
 std::vector<std::string> InitializerRegistry::Names() const {

@@ -8,13 +8,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/json_reader.h"
 #include "planning/initializer.h"
 
 namespace warmstart {
 
 // One registered initializer. `factory` receives the user's params (an object, possibly empty)
-// and must reject unknown keys (JsonObjectReader::ExpectNoUnknownKeys) with an InputError that
-// names `source`.
+// in a reader that knows where they came from (the file or flag, and their key path in it, as
+// "planners[1].params"), and must reject unknown keys (ExpectNoUnknownKeys), so that every error
+// names that source and path.
 struct InitializerInfo {
   std::string name;
   std::string summary;                  // one line
@@ -24,20 +26,24 @@ struct InitializerInfo {
   // (e.g. `neural-raw`, the NN-only planner). Every Planner construction site honours it.
   bool optimize_candidates = true;
   std::string unavailable_reason;
-  std::function<std::unique_ptr<Initializer>(const nlohmann::json& params,
-                                             const std::string& source)>
-      factory;
+  std::function<std::unique_ptr<Initializer>(JsonObjectReader params)> factory;
 };
 
 // The set of initializers a program knows; built in main(), no global state.
 class InitializerRegistry {
  public:
   void Add(InitializerInfo info);  // throws std::invalid_argument on a duplicate name
-  // Throws InputError for an unknown name (listing the known ones), an unavailable initializer
-  // (with the reason), or bad params. `source` names where the params came from.
+  // Throws InputError for an unknown name (UnknownName), an unavailable initializer (with the
+  // reason), or bad params. `source` names where the params came from (a file or flag) and
+  // `params_path` their key path in it ("planners[1].params"; "" at its top level, as --params).
   std::unique_ptr<Initializer> Make(std::string_view name, const nlohmann::json& params = {},
-                                    const std::string& source = "params") const;
+                                    const std::string& source = "params",
+                                    const std::string& params_path = "") const;
+  // Throws InputError(UnknownName(name)) for a name not registered.
   const InitializerInfo& Info(std::string_view name) const;
+  // The error for an unregistered `name`: the known names, the near misses, and the hint that a
+  // plugin may provide it.
+  std::string UnknownName(std::string_view name) const;
   bool Contains(std::string_view name) const;
   std::vector<std::string> Names() const;  // sorted
 

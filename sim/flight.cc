@@ -736,8 +736,9 @@ PlanVerdict JudgePlan(const PlanResult& plan, const MapView& map, const FlightCo
 }
 
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,
-                          const nlohmann::json& params, const FlightConfig& config) {
-  return Planner(initializer, registry.Make(initializer, params, "--params"),
+                          const nlohmann::json& params, const FlightConfig& config,
+                          const std::string& source, const std::string& params_path) {
+  return Planner(initializer, registry.Make(initializer, params, source, params_path),
                  optimizer::MincoOptimizer(config.optimizer),
                  registry.Info(initializer).optimize_candidates, config.retry);
 }

@@ -182,9 +182,12 @@ struct PlanVerdict {
 };
 PlanVerdict JudgePlan(const PlanResult& plan, const MapView& map, const FlightConfig& config);
 
-// The planner a flight uses: the named initializer with `params`, and config.optimizer.
+// The planner a flight uses: the named initializer with `params`, and config.optimizer. Errors
+// in `params` name `source` and `params_path` (InitializerRegistry::Make).
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,
-                          const nlohmann::json& params, const FlightConfig& config);
+                          const nlohmann::json& params, const FlightConfig& config,
+                          const std::string& source = "--params",
+                          const std::string& params_path = "");
 
 // Builds the planner and flies; an error building the planner (bad params) is an InputError,
 // thrown before the flight.

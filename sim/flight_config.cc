@@ -142,9 +142,9 @@ void FlightConfig::Validate() const {
 }
 
 FlightConfig FlightConfigFromJson(const nlohmann::json& json, const std::string& source,
-                                  const FlightConfig& base) {
+                                  const FlightConfig& base, const std::string& path) {
   FlightConfig c = base;
-  ApplyJsonAndValidate(json, source, &c);
+  ApplyJsonAndValidate(json, source, &c, path);
   return c;
 }
 

@@ -287,9 +287,10 @@ void FlightConfig::SerializeFlightSection(Archive* a) {
                      TrackingMetricNames());
 }
 
-// Reads `json` (an object of sections) on top of `base`; `source` names the file or flag.
+// Reads `json` (an object of sections) on top of `base`; `source` names the file or flag and
+// `path` the key path of `json` in it ("planners[1].overrides"; "" at its top level).
 FlightConfig FlightConfigFromJson(const nlohmann::json& json, const std::string& source,
-                                  const FlightConfig& base = {});
+                                  const FlightConfig& base = {}, const std::string& path = "");
 // The resolved configuration, every key present.
 nlohmann::json ToJson(const FlightConfig& config);
 // Applies "section.key=value" overrides in order; InputError naming a malformed or unknown key.

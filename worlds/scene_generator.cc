@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/fnv1a.h"
+#include "common/json_reader.h"
 #include "common/random.h"
 
 namespace warmstart::worlds {
@@ -222,8 +223,13 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
     }
     if (!found) {
       std::string names;
-      for (const auto& s : SceneNames()) names += (names.empty() ? "" : ", ") + s.name;
-      throw InputError("unknown scene \"" + scene_name + "\" (known scenes: " + names + ")");
+      std::vector<std::string> known;
+      for (const auto& s : SceneNames()) {
+        names += (names.empty() ? "" : ", ") + s.name;
+        known.push_back(s.name);
+      }
+      throw InputError("unknown scene \"" + scene_name + "\"" + DidYouMean(scene_name, known) +
+                       " (known scenes: " + names + ")");
     }
   }
   const std::string where = "scene \"" + scene_name + "\": ";

@@ -10,13 +10,33 @@
 
 namespace warmstart::sweep {
 
+namespace {
+
+// The key path of `key` in the planner entry (the entry's own path is empty for a PlannerSpec
+// not read by SweepConfigFromJson).
+std::string EntryKey(const PlannerSpec& planner, const std::string& key) {
+  return planner.path.empty() ? key : planner.path + "." + key;
+}
+
+}  // namespace
+
 sim::FlightConfig FlightConfigOfRun(const SweepConfig& config, const PlannerSpec& planner) {
   const nlohmann::json sweep_sections = {
       {"flight", config.flight}, {"optimizer", config.optimizer}, {"map", config.map}};
   const sim::FlightConfig base = sim::FlightConfigFromJson(sweep_sections, config.source);
-  return sim::FlightConfigFromJson(planner.overrides,
-                                   config.source + " (planner \"" + planner.label + "\" overrides)",
-                                   base);
+  return sim::FlightConfigFromJson(planner.overrides, config.source, base,
+                                   EntryKey(planner, "overrides"));
+}
+
+void CheckPlanner(const SweepConfig& config, const InitializerRegistry& registry,
+                  const PlannerSpec& planner) {
+  if (!registry.Contains(planner.initializer)) {
+    throw InputError(config.source + ": " + EntryKey(planner, "initializer") + ": " +
+                     registry.UnknownName(planner.initializer));
+  }
+  const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
+  sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight, config.source,
+                         EntryKey(planner, "params"));
 }
 
 worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
@@ -81,10 +101,7 @@ RunFunction MakeFlightRunFunction(const SweepConfig& config, const InitializerRe
   }
   // Validate everything once: worlds of the first seed, configs and planners of every entry.
   const std::shared_ptr<const SceneWorlds> loaded = CheckSceneWorlds(config);
-  for (const auto& planner : config.planners) {
-    const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
-    sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight);
-  }
+  for (const auto& planner : config.planners) CheckPlanner(config, registry, planner);
   return [&config, &registry, loaded](const RunSpec& spec) {
     const worlds::World world = WorldOfRun(spec, config.source, *loaded);
     const sim::FlightConfig flight = FlightConfigOfRun(config, spec.planner);

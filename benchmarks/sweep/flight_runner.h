@@ -40,6 +40,11 @@ worlds::World WorldOfRun(const RunSpec& spec, const std::string& source, const S
 // The flight config of a run: the sweep's config sections, then the planner's overrides.
 sim::FlightConfig FlightConfigOfRun(const SweepConfig& config, const PlannerSpec& planner);
 
+// Checks one planner entry: its initializer is registered, its overrides and params are valid.
+// Errors name the sweep file and the entry's key path ("planners[1].params.resolution").
+void CheckPlanner(const SweepConfig& config, const InitializerRegistry& registry,
+                  const PlannerSpec& planner);
+
 // Checks every scene, planner and config section of the sweep up front (so that a typo fails
 // before hours of flights, not in the middle), then returns the function that flies one run
 // with sim::Fly and returns its warmstart.flight/1 record. The registry must outlive it.

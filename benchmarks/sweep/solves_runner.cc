@@ -383,10 +383,7 @@ RunFunction MakeSolvesRunFunction(const SweepConfig& config, const InitializerRe
   const std::shared_ptr<const SceneWorlds> loaded = CheckSceneWorlds(config);
   std::vector<PlannerSpec> all = config.planners;
   all.push_back(config.solves.source_planner);
-  for (const auto& planner : all) {
-    const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
-    sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight);
-  }
+  for (const auto& planner : all) CheckPlanner(config, registry, planner);
   auto cache = std::make_shared<SourceFlightCache>();
   return [&config, &registry, loaded, cache](const RunSpec& spec) {
     const SolveTiming& timing = config.solves.timing;

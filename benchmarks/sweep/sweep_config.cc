@@ -66,6 +66,7 @@ SweepConfig SweepConfigFromJson(const nlohmann::json& json, const std::string& s
   std::set<std::string> labels;
   for (size_t i = 0; i < config.planners.size(); ++i) {
     PlannerSpec& planner = config.planners[i];
+    planner.path = "planners[" + std::to_string(i) + "]";
     if (planner.label.empty()) planner.label = planner.initializer;
     if (!labels.insert(planner.label).second) {
       throw InputError(source + ": planners[" + std::to_string(i) +
@@ -73,6 +74,7 @@ SweepConfig SweepConfigFromJson(const nlohmann::json& json, const std::string& s
                        "\" twice");
     }
   }
+  config.solves.source_planner.path = "solves.source_planner";
   if (config.solves.source_planner.label.empty()) {
     config.solves.source_planner.label = config.solves.source_planner.initializer;
   }

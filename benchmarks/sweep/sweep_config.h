@@ -55,6 +55,9 @@ struct PlannerSpec {
   nlohmann::json params = nlohmann::json::object();
   // Per-planner config sections on top of the sweep's: {"flight": {...}, "optimizer": {...}}.
   nlohmann::json overrides = nlohmann::json::object();
+  // Where the entry is in the sweep file ("planners[1]", "solves.source_planner"), for errors;
+  // set by SweepConfigFromJson, not part of the config.
+  std::string path;
 
   template <class Archive>
   void Serialize(Archive* a) {
@@ -98,7 +101,7 @@ struct SolveTiming {
 // the solves are timed.
 struct SolvesSpec {
   PlannerSpec source_planner{"multistart", "multistart", nlohmann::json::object(),
-                             nlohmann::json::object()};
+                             nlohmann::json::object(), "solves.source_planner"};
   int max_problems_per_flight = 0;  // 0: all; else the first this many
   SolveTiming timing;  // written only when not the default, so older sweeps keep their hash
 

@@ -333,6 +333,47 @@ TEST(CliPluginTest, PluginInitializersAppearAndRun) {
   EXPECT_THAT(bad.output, HasSubstr("/nonexistent/libp.so: cannot load plugin"));
 }
 
+// --plugin after the subcommand means the same: the library is loaded before the command runs.
+TEST(CliPluginTest, PluginAfterTheSubcommandIsLoadedToo) {
+  const RunResult listed = RunCli(std::string("list --plugin ") + GOOD_PLUGIN_PATH);
+  ASSERT_EQ(listed.exit_code, 0) << listed.output;
+  EXPECT_THAT(listed.output, HasSubstr("plugin-uniform"));
+  const std::string problem = WriteFile("good.json", kOnePoleProblem);
+  const RunResult solved = RunCli("solve --problem " + problem +
+                                  " --initializer plugin-uniform --plugin=" + GOOD_PLUGIN_PATH);
+  EXPECT_EQ(solved.exit_code, 0) << solved.output;
+  const RunResult bad = RunCli("list --plugin /nonexistent/libp.so");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("/nonexistent/libp.so: cannot load plugin"));
+}
+
+// A sweep naming an initializer no loaded library provides: the file, the entry, the hint.
+TEST(CliPluginTest, AnInitializerFromNoLoadedPluginSaysToPassIt) {
+  const std::string sweep = WriteFile(
+      "sweep.json", R"({"schema": "warmstart.sweep/1", "name": "p", "scenes": ["poles"],
+                        "planners": ["uniform", {"initializer": "plugin-uniform"}]})");
+  const std::string out = TestPath("out");
+  const RunResult without = RunCli("sweep " + sweep + " --out " + out);
+  EXPECT_EQ(without.exit_code, 2);
+  EXPECT_THAT(without.output, HasSubstr(sweep + ": planners[1].initializer: unknown initializer "
+                                        "\"plugin-uniform\" (known: astar,"));
+  EXPECT_THAT(without.output, HasSubstr("is it from a plugin? pass --plugin LIB"));
+  // With --plugin after the subcommand, planners[1] passes the up-front check; a bad key of the
+  // next entry's params is then named by file and key path (and nothing runs).
+  const std::string bad_params = WriteFile(
+      "bad-params.json", R"({"schema": "warmstart.sweep/1", "name": "p", "scenes": ["poles"],
+                             "planners": ["uniform", "plugin-uniform",
+                                          {"initializer": "astar", "params": {"resolution": 1}}]})");
+  const RunResult with = RunCli("sweep " + bad_params + " --out " + out + " --plugin " +
+                                GOOD_PLUGIN_PATH);
+  EXPECT_EQ(with.exit_code, 2);
+  EXPECT_THAT(with.output, HasSubstr(bad_params + ": planners[2].params.resolution: unknown key, "
+                                     "did you mean \"resolution_m\"?"));
+  const RunResult fly = RunCli("fly --scene poles --initializer plugin-uniform");
+  EXPECT_EQ(fly.exit_code, 2);
+  EXPECT_THAT(fly.output, HasSubstr("is it from a plugin? pass --plugin LIB"));
+}
+
 }  // namespace
 
 const char* kShortWorld = R"({"schema": "warmstart.world/1", "name": "short", "start": [0, 0, 2],

@@ -1,2 +1,3 @@
 warmstart_add_test(json_reader_test json_reader_test.cc LIBS warmstart_common)
 warmstart_add_test(trajectory_test trajectory_test.cc LIBS warmstart_common)
+warmstart_add_test(config_archive_test config_archive_test.cc LIBS warmstart_common)

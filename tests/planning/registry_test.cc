@@ -43,6 +43,15 @@ TEST(RegistryTest, UnknownNameListsTheKnownOnes) {
               HasSubstr("unknown initializer \"nope\" (known: astar, multistart"));
 }
 
+TEST(RegistryTest, UnknownNameOffersTheNearMissAndHintsAtPlugins) {
+  InitializerRegistry registry;
+  RegisterBuiltinInitializers(&registry);
+  const std::string error = ErrorOf<std::exception>([&] { registry.Make("unifrom"); });
+  EXPECT_THAT(error, HasSubstr("unknown initializer \"unifrom\", did you mean \"uniform\"? "
+                               "(known: astar,"));
+  EXPECT_THAT(error, HasSubstr("); is it from a plugin? pass --plugin LIB"));
+}
+
 TEST(RegistryTest, MalformedConfigNamesSourceAndKey) {
   InitializerRegistry registry;
   RegisterBuiltinInitializers(&registry);
@@ -52,6 +61,12 @@ TEST(RegistryTest, MalformedConfigNamesSourceAndKey) {
               HasSubstr("sweep.json: speed: unknown key"));
   EXPECT_THAT(ErrorOf<std::exception>([&] { registry.Make("multistart", {{"offsets_m", "wide"}}, "x"); }),
               HasSubstr("x: offsets_m: expected an array"));
+  // Params read from inside a file name their key path there.
+  EXPECT_THAT(ErrorOf<std::exception>([&] {
+                registry.Make("astar", {{"resolution", 1}}, "sweep.json", "planners[1].params");
+              }),
+              HasSubstr("sweep.json: planners[1].params.resolution: unknown key, did you mean "
+                        "\"resolution_m\"?"));
 }
 
 TEST(RegistryTest, UnavailableInitializerSaysWhy) {

@@ -72,6 +72,23 @@ TEST(FlightConfigTest, OverridesUseDottedKeysAndJsonValues) {
   EXPECT_EQ(c.map.pixel_stride, 2);
 }
 
+// The known keys of --set's error are every key of the section, also those read only when given
+// ("retry", "profile", the optimizer's "preset"), and the near miss leads.
+TEST(FlightConfigTest, UnknownKeyListsEveryKeyOfTheSectionAndTheNearMiss) {
+  FlightConfig c;
+  const std::string flight = ErrorOf([&] { ApplyOverrides({"flight.retri=paper"}, &c); });
+  EXPECT_THAT(flight, HasSubstr("--set flight.retri: flight.retri: unknown key, did you mean "
+                                "\"retry\"? (known keys: accept_max_speed_ratio,"));
+  EXPECT_THAT(flight, HasSubstr(" profile,"));
+  EXPECT_THAT(flight, HasSubstr(" retry,"));
+  const std::string optimizer = ErrorOf([&] { ApplyOverrides({"optimizer.prest=fast"}, &c); });
+  EXPECT_THAT(optimizer,
+              HasSubstr("optimizer.prest: unknown key, did you mean \"preset\" or \"past\"?"));
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"vehicel.mass_kg=1"}, &c); }),
+              HasSubstr("vehicel: unknown key, did you mean \"vehicle\"? (known keys: camera, "
+                        "controller, flight, iris, map, optimizer, px4, vehicle, wind)"));
+}
+
 TEST(FlightConfigTest, UnknownAndMalformedKeysNameTheKey) {
   FlightConfig c;
   EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"flight.replan_intervall_s=1"}, &c); }),

@@ -5,7 +5,8 @@ warmstart_add_test(sweep_runner_test sweep_runner_test.cc LIBS warmstart_sweep G
 warmstart_add_test(sweep_cli_test sweep_cli_test.cc LIBS warmstart_sweep_flights)
 add_dependencies(sweep_cli_test warmstart)
 target_compile_definitions(sweep_cli_test PRIVATE WARMSTART_BINARY="$<TARGET_FILE:warmstart>")
-warmstart_add_test(flight_runner_test flight_runner_test.cc LIBS warmstart_sweep_flights GTest::gmock)
+warmstart_add_test(flight_runner_test flight_runner_test.cc LIBS warmstart_sweep_flights
+  warmstart_builtin_initializers GTest::gmock)
 
 # Deliberately broken initializers: a misbehaving plugin never takes a sweep down.
 add_library(test_broken_plugin MODULE test_broken_plugin.cc)

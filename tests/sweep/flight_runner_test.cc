@@ -1,5 +1,6 @@
 // World files in sweeps: warmstart.world/1 JSON and Gazebo .world files (with includes found
-// through the scene's model_path) load through WorldOfRun and CheckSceneWorlds.
+// through the scene's model_path) load through WorldOfRun and CheckSceneWorlds. The up-front
+// checks of the planner entries name the sweep file and the entry's key path.
 #include "benchmarks/sweep/flight_runner.h"
 
 #include <gmock/gmock.h>
@@ -12,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "apps/builtin_initializers.h"
+#include "benchmarks/sweep/solves_runner.h"
 #include "common/error.h"
 #include "tests/support/cube_mesh.h"
 #include "tests/support/error_of.h"
@@ -107,6 +110,69 @@ TEST(SweepWorldFileTest, AModelPathThatLacksTheModelFailsBeforeAnyRun) {
   EXPECT_THAT(testing::ErrorOf([&] { CheckSceneWorlds(config); }),
               HasSubstr("saved.world: <include> model://my_box: model not found; searched " +
                         config.scenes[0].model_path[0] + " [model path]"));
+}
+
+// The error of checking a sweep over "poles" with `planners` (and the keys of `extra`), or "".
+std::string PlannerCheckError(const nlohmann::json& planners,
+                              const nlohmann::json& extra = nlohmann::json::object()) {
+  nlohmann::json j = {{"schema", "warmstart.sweep/1"},
+                      {"name", "t"},
+                      {"scenes", {"poles"}},
+                      {"planners", planners}};
+  j.update(extra);
+  const SweepConfig config = SweepConfigFromJson(j, "s.json");
+  InitializerRegistry registry;
+  RegisterBuiltinInitializers(&registry);
+  return testing::ErrorOf([&] {
+    if (config.experiment == "solves") {
+      MakeSolvesRunFunction(config, registry);
+    } else {
+      MakeFlightRunFunction(config, registry);
+    }
+  });
+}
+
+TEST(SweepPlannerCheckTest, BadParamsNameTheSweepFileAndTheKeyPath) {
+  const nlohmann::json bad_astar = {{"initializer", "astar"}, {"params", {{"resolution", 1}}}};
+  EXPECT_THAT(PlannerCheckError({"uniform", bad_astar}),
+              HasSubstr("s.json: planners[1].params.resolution: unknown key, did you mean "
+                        "\"resolution_m\"? (known keys: clearance_m, margin_m, max_expansions, "
+                        "resolution_m, shortcut)"));
+  const nlohmann::json solves = {{"experiment", "solves"},
+                                 {"solves", {{"source_planner", bad_astar}}}};
+  EXPECT_THAT(PlannerCheckError({"uniform"}, solves),
+              HasSubstr("s.json: solves.source_planner.params.resolution: unknown key"));
+  const nlohmann::json bad_value = {{"initializer", "astar"}, {"params", {{"margin_m", "x"}}}};
+  EXPECT_THAT(PlannerCheckError(nlohmann::json::array({bad_value})),
+              HasSubstr("s.json: planners[0].params.margin_m: expected"));
+  EXPECT_EQ(PlannerCheckError({"uniform", "astar"}), "");
+}
+
+TEST(SweepPlannerCheckTest, BadOverridesNameTheSweepFileAndTheKeyPath) {
+  const nlohmann::json typo = {{"initializer", "astar"},
+                               {"overrides", {{"flight", {{"retri", "paper"}}}}}};
+  const std::string error = PlannerCheckError({"uniform", typo});
+  EXPECT_THAT(error, HasSubstr("s.json: planners[1].overrides.flight.retri: unknown key, did you "
+                               "mean \"retry\"?"));
+  // Every accepted key of the flight section, also those read only when given.
+  for (const char* key : {" profile,", " retry,", " replan_interval_s,"}) {
+    EXPECT_THAT(error, HasSubstr(key));
+  }
+  const nlohmann::json section = {{"initializer", "astar"}, {"overrides", {{"optimiser", nlohmann::json::object()}}}};
+  EXPECT_THAT(PlannerCheckError(nlohmann::json::array({section})),
+              HasSubstr("s.json: planners[0].overrides.optimiser: unknown key, did you mean "
+                        "\"optimizer\"? (known keys: camera, controller, flight, iris, map, "
+                        "optimizer, px4, vehicle, wind)"));
+}
+
+TEST(SweepPlannerCheckTest, UnknownInitializerNamesTheEntryAndHintsAtPlugins) {
+  const std::string error = PlannerCheckError({"uniform", "clearance-bulge"});
+  EXPECT_THAT(error, HasSubstr("s.json: planners[1].initializer: unknown initializer "
+                               "\"clearance-bulge\" (known: astar, multistart,"));
+  EXPECT_THAT(error, HasSubstr("; is it from a plugin? pass --plugin LIB"));
+  EXPECT_THAT(PlannerCheckError(nlohmann::json::array({{{"initializer", "astr"}}})),
+              HasSubstr("s.json: planners[0].initializer: unknown initializer \"astr\", did you "
+                        "mean \"astar\"? (known: astar,"));
 }
 
 }  // namespace

@@ -91,6 +91,32 @@ TEST(SweepConfigTest, BadConfigsNameFileAndKey) {
               HasSubstr("planners: required key is missing"));
 }
 
+// An unknown key lists every key a sweep accepts, also those it reads only when given (absent
+// sections, "solves"), and the near miss.
+TEST(SweepConfigTest, UnknownKeyListsEveryAcceptedKeyAndTheNearMiss) {
+  nlohmann::json j = Config();
+  j.erase("optimizer");
+  j.erase("world_seeds");
+  j["world_seed"] = {1, 2};
+  std::string error;
+  try {
+    SweepConfigFromJson(j, "s.json");
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  EXPECT_THAT(error, HasSubstr("s.json: world_seed: unknown key, did you mean \"world_seeds\"? "
+                               "(known keys: experiment, flight, map, name, optimizer, planners, "
+                               "runs_per_cell, scenes, schema, solves, world_seeds)"));
+  j = Config();
+  j["scenes"][1]["overides"] = nlohmann::json::object();
+  try {
+    SweepConfigFromJson(j, "s.json");
+  } catch (const InputError& e) {
+    error = e.what();
+  }
+  EXPECT_THAT(error, HasSubstr("scenes[1].overides: unknown key, did you mean \"overrides\"?"));
+}
+
 TEST(SweepConfigTest, SolvesSectionOnlyForSolvesSweeps) {
   nlohmann::json j = Config();
   j["experiment"] = "solves";

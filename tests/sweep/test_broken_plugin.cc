@@ -70,8 +70,7 @@ void Add(warmstart::InitializerRegistry* registry, const std::string& name, Faul
   info.summary = "deliberately broken (tests)";
   info.default_config = {{"sleep_s", 30.0}};
   info.optimize_candidates = optimize;
-  info.factory = [fault, name](const nlohmann::json& params, const std::string& source) {
-    warmstart::JsonObjectReader r(params, source);  // the registry passes an object
+  info.factory = [fault](warmstart::JsonObjectReader r) {
     const double sleep_s = r.NonNegativeNumber("sleep_s", 30.0);
     r.ExpectNoUnknownKeys();
     return std::make_unique<BrokenInitializer>(fault, sleep_s);
