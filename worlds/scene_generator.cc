@@ -188,6 +188,24 @@ std::vector<SceneInfo> SceneNames() {
   return out;
 }
 
+bool IsSceneName(const std::string& scene_name) {
+  for (const auto& s : SceneNames()) {
+    if (s.name == scene_name) return true;
+  }
+  return false;
+}
+
+std::string UnknownScene(const std::string& scene_name) {
+  std::string names;
+  std::vector<std::string> known;
+  for (const auto& s : SceneNames()) {
+    names += (names.empty() ? "" : ", ") + s.name;
+    known.push_back(s.name);
+  }
+  return "unknown scene \"" + scene_name + "\"" + DidYouMean(scene_name, known) +
+         " (known scenes: " + names + ")";
+}
+
 SceneParameters ResolveSceneParameters(const std::string& scene_name,
                                        const SceneOverrides& overrides) {
   SceneParameters p;
@@ -222,14 +240,7 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
       p.min_spacing_m = 1.8;
     }
     if (!found) {
-      std::string names;
-      std::vector<std::string> known;
-      for (const auto& s : SceneNames()) {
-        names += (names.empty() ? "" : ", ") + s.name;
-        known.push_back(s.name);
-      }
-      throw InputError("unknown scene \"" + scene_name + "\"" + DidYouMean(scene_name, known) +
-                       " (known scenes: " + names + ")");
+      throw InputError(UnknownScene(scene_name));
     }
   }
   const std::string where = "scene \"" + scene_name + "\": ";

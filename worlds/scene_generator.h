@@ -44,6 +44,9 @@ struct SceneInfo {
 
 // All scene names, in order, with a one-line description each.
 std::vector<SceneInfo> SceneNames();
+bool IsSceneName(const std::string& scene_name);
+// The error for a scene name no generator has: the near misses and the known names.
+std::string UnknownScene(const std::string& scene_name);
 
 // Defaults of a family with `overrides` applied; InputError for an unknown scene or an invalid
 // override (count < 0, width <= 0 or min > max, empty region, spacing < 0).

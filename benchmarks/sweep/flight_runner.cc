@@ -65,9 +65,15 @@ worlds::World WorldOfRun(const RunSpec& spec, const std::string& source,
     options.model_paths = spec.scene.model_path;
     return worlds::LoadWorldFile(spec.scene.world_file, options, warnings);
   }
+  const std::string& path = spec.scene.path;
+  if (!worlds::IsSceneName(spec.scene.generator)) {
+    throw InputError(source + ": " + (path.empty() ? "" : path + ".scene: ") +
+                     worlds::UnknownScene(spec.scene.generator));
+  }
   return worlds::GenerateScene(
       spec.scene.generator, spec.world_seed,
-      SceneOverridesFromJson(spec.scene.overrides, source, "scenes." + spec.scene.label + ".overrides"));
+      SceneOverridesFromJson(spec.scene.overrides, source,
+                             (path.empty() ? "scenes." + spec.scene.label : path) + ".overrides"));
 }
 
 std::shared_ptr<const SceneWorlds> CheckSceneWorlds(const SweepConfig& config) {

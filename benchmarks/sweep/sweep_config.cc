@@ -50,6 +50,7 @@ SweepConfig SweepConfigFromJson(const nlohmann::json& json, const std::string& s
   std::set<std::string> scene_labels;
   for (size_t i = 0; i < config.scenes.size(); ++i) {
     SceneSpec& scene = config.scenes[i];
+    scene.path = "scenes[" + std::to_string(i) + "]";
     if (scene.generator.empty()) {
       if (scene.label.empty()) scene.label = std::filesystem::path(scene.world_file).stem();
       scene.world_file = Resolved(scene.world_file, base);

@@ -21,6 +21,9 @@ struct SceneSpec {
   // World files only: directories for the `<include> model://NAME` of a .world / .sdf file
   // (worlds::SdfImportOptions::model_paths), made absolute relative to the sweep file.
   std::vector<std::string> model_path;
+  // Where the entry is in the sweep file ("scenes[1]"), for errors; set by SweepConfigFromJson,
+  // not part of the config.
+  std::string path;
 
   // Read as written; SweepConfigFromJson then resolves the paths and defaults the label.
   template <class Archive>

@@ -175,5 +175,23 @@ TEST(SweepPlannerCheckTest, UnknownInitializerNamesTheEntryAndHintsAtPlugins) {
                         "mean \"astar\"? (known: astar,"));
 }
 
+TEST(SweepPlannerCheckTest, BadScenesNameTheSweepFileAndTheEntry) {
+  const auto error_of = [](const nlohmann::json& scenes) {
+    const nlohmann::json j = {{"schema", "warmstart.sweep/1"},
+                              {"name", "t"},
+                              {"scenes", scenes},
+                              {"planners", {"uniform"}}};
+    const SweepConfig config = SweepConfigFromJson(j, "s.json");
+    return testing::ErrorOf([&] { CheckSceneWorlds(config); });
+  };
+  EXPECT_THAT(error_of({"poles", "frest"}),
+              HasSubstr("s.json: scenes[1].scene: unknown scene \"frest\", did you mean "
+                        "\"forest\"? (known scenes: poles,"));
+  const nlohmann::json overrides = {{"scene", "poles"}, {"overrides", {{"cont", 3}}}};
+  EXPECT_THAT(error_of({"forest", overrides}),
+              HasSubstr("s.json: scenes[1].overrides.cont: unknown key, did you mean "
+                        "\"count\"?"));
+}
+
 }  // namespace
 }  // namespace warmstart::sweep
