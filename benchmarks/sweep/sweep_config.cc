@@ -50,6 +50,7 @@ SweepConfig SweepConfigFromJson(const nlohmann::json& json, const std::string& s
   std::set<std::string> scene_labels;
   for (size_t i = 0; i < config.scenes.size(); ++i) {
     SceneSpec& scene = config.scenes[i];
+    scene.path = "scenes[" + std::to_string(i) + "]";
     if (scene.generator.empty()) {
       if (scene.label.empty()) scene.label = std::filesystem::path(scene.world_file).stem();
       scene.world_file = Resolved(scene.world_file, base);
@@ -66,6 +67,7 @@ SweepConfig SweepConfigFromJson(const nlohmann::json& json, const std::string& s
   std::set<std::string> labels;
   for (size_t i = 0; i < config.planners.size(); ++i) {
     PlannerSpec& planner = config.planners[i];
+    planner.path = "planners[" + std::to_string(i) + "]";
     if (planner.label.empty()) planner.label = planner.initializer;
     if (!labels.insert(planner.label).second) {
       throw InputError(source + ": planners[" + std::to_string(i) +
@@ -73,6 +75,7 @@ SweepConfig SweepConfigFromJson(const nlohmann::json& json, const std::string& s
                        "\" twice");
     }
   }
+  config.solves.source_planner.path = "solves.source_planner";
   if (config.solves.source_planner.label.empty()) {
     config.solves.source_planner.label = config.solves.source_planner.initializer;
   }
