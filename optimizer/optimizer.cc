@@ -195,7 +195,16 @@ class Objective {
       best_x_ = x;
       ++improvements_;
     }
+    if (evaluations_ == 1) RecordIterate(terms.total, grad);  // both solvers evaluate x0 first
     return terms.total;
+  }
+
+  // The history the iterates go into (null: none recorded).
+  void RecordInto(IterationHistory* history) { history_ = history; }
+  void RecordIterate(double cost, const Eigen::VectorXd& grad) {
+    if (history_ == nullptr) return;
+    history_->cost.push_back(cost);
+    history_->gradient_norm.push_back(grad.norm());
   }
 
   CostTerms EvaluateAt(const Eigen::VectorXd& x, Eigen::VectorXd* grad) {
@@ -276,6 +285,25 @@ class Objective {
   double previous_step_ = 0, previous_slope_ = 0;
   double best_cost_ = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_x_;
+  IterationHistory* history_ = nullptr;
+};
+
+// An LBFGSpp line search that hands each iterate it accepts to the objective's history (a no-op
+// unless one is recorded). LBFGSpp's solver has no callback; every iteration is one line search.
+template <template <class> class Inner>
+struct Traced {
+  template <class Scalar>
+  class Search {
+   public:
+    using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+    template <class Foo>
+    static void LineSearch(Foo& f, Scalar& fx, Vector& x, Vector& grad, Scalar& step,
+                           const Vector& drt, const Vector& xp,
+                           const LBFGSpp::LBFGSParam<Scalar>& param) {
+      Inner<Scalar>::LineSearch(f, fx, x, grad, step, drt, xp, param);
+      f.RecordIterate(fx, grad);
+    }
+  };
 };
 
 // An LBFGSpp line search whose first trial step is scaled (FirstStep::kScaled).
@@ -337,13 +365,14 @@ int RunLbfgsWith(const SolverConfig& solver, Objective& objective, Eigen::Vector
 int RunConfiguredLbfgs(const SolverConfig& solver, Objective& objective, Eigen::VectorXd& x,
                        double& fx) {
   if (solver.first_step == FirstStep::kScaled) {
-    return RunLbfgsWith<ScaledFirstStep<LBFGSpp::LineSearchBracketing>::Search,
-                        ScaledFirstStep<LBFGSpp::LineSearchBacktracking>::Search,
-                        ScaledFirstStep<LBFGSpp::LineSearchNocedalWright>::Search>(solver,
-                                                                                  objective, x, fx);
+    return RunLbfgsWith<Traced<ScaledFirstStep<LBFGSpp::LineSearchBracketing>::Search>::Search,
+                        Traced<ScaledFirstStep<LBFGSpp::LineSearchBacktracking>::Search>::Search,
+                        Traced<ScaledFirstStep<LBFGSpp::LineSearchNocedalWright>::Search>::Search>(
+        solver, objective, x, fx);
   }
-  return RunLbfgsWith<LBFGSpp::LineSearchBracketing, LBFGSpp::LineSearchBacktracking,
-                      LBFGSpp::LineSearchNocedalWright>(solver, objective, x, fx);
+  return RunLbfgsWith<Traced<LBFGSpp::LineSearchBracketing>::Search,
+                      Traced<LBFGSpp::LineSearchBacktracking>::Search,
+                      Traced<LBFGSpp::LineSearchNocedalWright>::Search>(solver, objective, x, fx);
 }
 
 // Checks shape and finiteness; moves durations strictly inside the time bounds (when they are
@@ -454,6 +483,7 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
   UseReferenceGrid(config_, guess, &problem, &grid);
 
   Objective objective(problem, config_, guess.durations_s);
+  if (record_history_) objective.RecordInto(&stats.history);
   Eigen::VectorXd x = objective.Pack(guess);
   stats.initial = objective.EvaluateAt(x, nullptr);
   if (!std::isfinite(stats.initial.total)) {
@@ -462,6 +492,7 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
   }
 
   double fx = 0;
+  bool returned_best_seen = false;  // x is not the last iterate (LBFGSpp threw)
   if (config_.solver.algorithm == SolverAlgorithm::kScipyLbfgsb) {
     ScipyLbfgsbSettings settings;
     settings.memory = config_.solver.memory;
@@ -470,11 +501,15 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
     settings.pgtol = config_.solver.gradient_tolerance;
     settings.max_line_search = config_.solver.max_line_search;
     settings.scaled_first_step = config_.solver.first_step == FirstStep::kScaled;
+    IterateCallback on_iterate;
+    if (record_history_) {
+      on_iterate = [&objective](double f, const Eigen::VectorXd& g) { objective.RecordIterate(f, g); };
+    }
     const ScipyLbfgsbResult run = MinimizeScipyLbfgsb(
         [&objective](const Eigen::VectorXd& at, Eigen::VectorXd& grad) {
           return objective(at, grad);
         },
-        settings, &x, &fx);
+        settings, &x, &fx, on_iterate);
     stats.iterations = run.iterations;
     stats.stop_reason = run.reason;
     stats.message = run.message;
@@ -497,6 +532,7 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
       stats.message = e.what();
       stats.iterations = std::max(0, objective.improvements() - 1);
       x = objective.best_x();
+      returned_best_seen = true;
     }
   }
   stats.evaluations = objective.evaluations();
@@ -513,6 +549,10 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
   if (!std::isfinite(stats.final.total) || !grad.allFinite()) {
     return fail(SolveStatus::kNonFiniteCost, StopReason::kNonFinite,
                 "the final cost or its gradient is non-finite");
+  }
+  // The history ends at the returned point (also for an empty x, which is never evaluated).
+  if (returned_best_seen || (record_history_ && stats.history.empty())) {
+    objective.RecordIterate(stats.final.total, grad);
   }
   if (config_.solver.algorithm == SolverAlgorithm::kLbfgspp &&
       stats.status == SolveStatus::kConverged) {

@@ -170,6 +170,16 @@ const char* ToString(SolveStatus status);
 
 const char* ToString(LineSearchKind kind);
 
+// One solve's iterates: the cost and the cost gradient's 2-norm at the guess (entry 0), after
+// every accepted step (an iteration), and, after an LBFGSpp line search failure, at the point the
+// solve returns (the best one seen). The last entry is the returned point's: its cost is
+// SolveStats::final.total. Recorded only under MincoOptimizer::RecordHistory (docs/solver.md).
+struct IterationHistory {
+  std::vector<double> cost;
+  std::vector<double> gradient_norm;  // 2-norm for both algorithms (scipy_lbfgsb tests the max norm)
+  bool empty() const { return cost.empty(); }
+};
+
 struct SolveStats {
   SolveStatus status = SolveStatus::kInvalidInput;
   StopReason stop_reason = StopReason::kInvalidInput;
@@ -185,6 +195,7 @@ struct SolveStats {
   int first_line_search_evaluations = 0;  // trial points of the first line search
   CostTerms initial;
   CostTerms final;
+  IterationHistory history;  // empty unless the optimizer records it
   bool ok() const {
     return status == SolveStatus::kConverged || status == SolveStatus::kMaxIterations ||
            status == SolveStatus::kLineSearchFailed;
@@ -220,9 +231,14 @@ class MincoOptimizer {
   CostTerms Evaluate(const PlanningProblem& problem, const InitialGuess& guess) const;
 
   const OptimizerConfig& config() const { return config_; }
+  // Whether every solve fills SolveStats::history (off: nothing is recorded). The results are
+  // the same either way.
+  void RecordHistory(bool on) { record_history_ = on; }
+  bool records_history() const { return record_history_; }
 
  private:
   OptimizerConfig config_;
+  bool record_history_ = false;
 };
 
 // Builds the 3D trajectory of a solution (D = 2: z fixed at altitude_m).

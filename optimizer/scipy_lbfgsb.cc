@@ -242,7 +242,7 @@ class CorrectionPairs {
 
 ScipyLbfgsbResult MinimizeScipyLbfgsb(const CostAndGradient& cost,
                                       const ScipyLbfgsbSettings& settings, Eigen::VectorXd* x_io,
-                                      double* fx_out) {
+                                      double* fx_out, const IterateCallback& on_iterate) {
   ScipyLbfgsbResult result;
   Eigen::VectorXd& x = *x_io;
   Eigen::VectorXd g(x.size());
@@ -309,6 +309,7 @@ ScipyLbfgsbResult MinimizeScipyLbfgsb(const CostAndGradient& cost,
     f = trial_f;
     *fx_out = f;
     ++result.iterations;
+    if (on_iterate) on_iterate(f, g);
     if (result.iterations >= settings.max_iterations) {
       result.reason = StopReason::kMaxIterations;
       result.message = "STOP: TOTAL NO. of ITERATIONS REACHED LIMIT";

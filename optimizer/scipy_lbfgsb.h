@@ -48,9 +48,13 @@ struct ScipyLbfgsbResult {
 // Cost at x; writes the gradient into grad (resized to x.size()).
 using CostAndGradient = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd& grad)>;
 
+// Called after every accepted step (iteration) with the new iterate's cost and gradient.
+using IterateCallback = std::function<void(double f, const Eigen::VectorXd& grad)>;
+
 // Minimises from *x; on return *x and *fx hold the last accepted iterate (x0 when none was).
+// `on_iterate`, when set, sees every iterate after x0; it changes nothing.
 ScipyLbfgsbResult MinimizeScipyLbfgsb(const CostAndGradient& cost,
                                       const ScipyLbfgsbSettings& settings, Eigen::VectorXd* x,
-                                      double* fx);
+                                      double* fx, const IterateCallback& on_iterate = {});
 
 }  // namespace warmstart::optimizer

@@ -177,6 +177,45 @@ TEST(OptimizerTest, TheReferenceSolverCountsIterationsAsSciPyDoes) {
   EXPECT_LT(again.stats.iterations, result.stats.iterations);
 }
 
+TEST(OptimizerTest, TheHistoryRecordsEveryIterateAndChangesNothing) {
+  testing::DiscMap map({{2.5, 0.3, 0.4}});
+  const PlanningProblem problem = StraightProblem(&map);
+  OptimizerConfig lbfgspp, scipy, scaled;
+  ApplyPreset(OptimizerPreset::kReference, &scipy);
+  scaled.solver.first_step = FirstStep::kScaled;
+  for (const OptimizerConfig& config : {lbfgspp, scipy, scaled}) {
+    MincoOptimizer plain(config), recording(config);
+    recording.RecordHistory(true);
+    const CandidateResult a = plain.Solve(problem, UniformGuess(problem, 1.0));
+    const CandidateResult b = recording.Solve(problem, UniformGuess(problem, 1.0));
+    ASSERT_TRUE(a.stats.ok() && b.stats.ok()) << b.stats.message;
+    EXPECT_TRUE(a.stats.history.empty());
+    // Bit for bit the same solve.
+    EXPECT_EQ(a.stats.iterations, b.stats.iterations);
+    EXPECT_EQ(a.stats.evaluations, b.stats.evaluations);
+    EXPECT_EQ(a.stats.final.total, b.stats.final.total);
+    EXPECT_EQ(a.solution.waypoints, b.solution.waypoints);
+    EXPECT_EQ(a.solution.durations_s, b.solution.durations_s);
+    // x0 and one entry per iteration, ending at the reported cost.
+    const IterationHistory& h = b.stats.history;
+    ASSERT_EQ(h.cost.size(), static_cast<size_t>(b.stats.iterations) + 1);
+    ASSERT_EQ(h.gradient_norm.size(), h.cost.size());
+    EXPECT_EQ(h.cost.front(), b.stats.initial.total);
+    EXPECT_EQ(h.gradient_norm.front(), b.stats.initial_gradient_norm);
+    EXPECT_EQ(h.cost.back(), b.stats.final.total);
+    EXPECT_LT(h.cost.back(), h.cost.front());
+  }
+  // At the iteration limit too.
+  OptimizerConfig limited;
+  limited.solver.max_iterations = 3;
+  MincoOptimizer recording(limited);
+  recording.RecordHistory(true);
+  const CandidateResult c = recording.Solve(problem, UniformGuess(problem, 1.0));
+  EXPECT_EQ(c.stats.stop_reason, StopReason::kMaxIterations);
+  EXPECT_EQ(c.stats.history.cost.size(), 4u);
+  EXPECT_EQ(c.stats.history.cost.back(), c.stats.final.total);
+}
+
 TEST(OptimizerTest, AScaledFirstStepChangesTheTrialsNotTheOptimum) {
   testing::DiscMap map({{2.5, 0.3, 0.4}});
   const PlanningProblem problem = StraightProblem(&map);
