@@ -2,6 +2,7 @@
 """Figures from warmstart sweep directories (Debian's python3-matplotlib).
 
   scripts/plot_report.py DIR [DIR ...] -o FIG_DIR [--traces TRACE.json ...] [--formats png,pdf]
+  scripts/plot_report.py -o FIG_DIR --solves SOLVE.json ...   (from `warmstart solve --history`)
 
 Records are loaded by scripts/load_runs.py (a pandas DataFrame). Writes, as PNG and PDF (or the
 --formats given):
@@ -10,6 +11,9 @@ Records are loaded by scripts/load_runs.py (a pandas DataFrame). Writes, as PNG 
   success.*         success rate per scene and planner, with Wilson 95% intervals
   flight-<name>.*   for each --traces file (from `warmstart fly --trace`): top view with the
                     initial guesses dashed and the optimized trajectories solid
+  convergence-<name>.*  for each --solves file (`warmstart solve ... --history -o FILE`, one
+                    initializer or several): cost (log scale) and gradient norm against
+                    iteration, one line per initializer
 """
 import argparse
 import json
@@ -131,12 +135,53 @@ def flight_figure(trace_path, out_dir):
     save(fig, out_dir, "flight-" + os.path.splitext(os.path.basename(trace_path))[0])
 
 
+def history_series(record):
+    """[(initializer, history)] of a warmstart.solve/1 or warmstart.solve-comparison/1 record:
+    each optimized solve's "history" ({"iteration", "cost", "gradient_norm"}), in order."""
+    schema = record.get("schema")
+    if schema == "warmstart.solve-comparison/1":
+        solves = record.get("solves", [])
+    elif schema == "warmstart.solve/1":
+        solves = [record]
+    else:
+        raise ValueError(f"expected a warmstart.solve/1 or warmstart.solve-comparison/1 record, "
+                         f"got schema {schema!r}")
+    return [(s["initializer"], s["history"]) for s in solves if "history" in s]
+
+
+def convergence_figure(solve_path, out_dir):
+    with open(solve_path) as f:
+        record = json.load(f)
+    try:
+        series = history_series(record)
+    except ValueError as e:
+        sys.exit(f"{solve_path}: {e}")
+    if not series:
+        sys.exit(f"{solve_path}: no solve carries a history; run `warmstart solve ... --history`")
+    fig, (cost_ax, grad_ax) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    for name, history in series:
+        line, = cost_ax.plot(history["iteration"], history["cost"], "-", linewidth=1.2, label=name)
+        grad_ax.plot(history["iteration"], history["gradient_norm"], "-", linewidth=1.0,
+                     color=line.get_color())
+    cost_ax.set_yscale("log")
+    grad_ax.set_yscale("log")
+    cost_ax.set_ylabel("cost")
+    grad_ax.set_ylabel("gradient 2-norm")
+    grad_ax.set_xlabel("iteration (0: the initial guess)")
+    cost_ax.legend(fontsize="small", loc="upper right")
+    name = os.path.splitext(os.path.basename(solve_path))[0]
+    cost_ax.set_title(f"{record.get('problem_file', name)}: cost per iteration")
+    save(fig, out_dir, "convergence-" + name)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("directories", nargs="*")
     parser.add_argument("-o", "--out", required=True)
     parser.add_argument("--traces", nargs="*", default=[])
+    parser.add_argument("--solves", nargs="*", default=[],
+                        help="solve JSON files written with `warmstart solve --history -o FILE`")
     parser.add_argument("--formats", default="png,pdf",
                         help="comma-separated file types to write (default png,pdf)")
     args = parser.parse_args()
@@ -155,6 +200,8 @@ def main():
         success_bars(runs, args.out)
     for trace in args.traces:
         flight_figure(trace, args.out)
+    for solve in args.solves:
+        convergence_figure(solve, args.out)
 
 
 if __name__ == "__main__":

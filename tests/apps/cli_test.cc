@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -122,6 +125,207 @@ TEST(CliSolveTest, EveryInitializerSolvesTheExampleProblem) {
   }
 }
 
+// The reported case: the straight line meets a cylinder almost head-on and the optimizer
+// "converges" through it on the depth map. The flights' check must reject it.
+constexpr char kHeadOnProblem[] = R"({"schema": "warmstart.problem/1",
+ "world": {"schema": "warmstart.world/1", "name": "one-pole", "start": [0, 0, 2], "goal": [10, 0, 2],
+   "bounds": {"min": [-1, -5, 0], "max": [11, 5, 5]},
+   "obstacles": [{"type": "cylinder", "center": [4, 0.05, 2], "radius": 0.5, "height": 4}]},
+ "map_source": "depth", "pose": {"position": [0, 0, 2], "yaw_rad": 0},
+ "start": {"position": [0, 0, 2], "velocity": [0.5, 0, 0]},
+ "target": {"position": [8, 0, 2], "velocity": [0, 0, 0]}})";
+
+// The rows of a `solve` table (after its title and header line), split on whitespace.
+std::vector<std::vector<std::string>> TableRows(const std::string& output) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(output);
+  std::string line;
+  bool in_table = false;
+  while (std::getline(lines, line)) {
+    if (line.rfind("initializer ", 0) == 0) {
+      in_table = true;
+      continue;
+    }
+    if (!in_table || line.rfind("skipped ", 0) == 0 || line.rfind("wrote ", 0) == 0) continue;
+    std::istringstream words(line);
+    std::vector<std::string> row;
+    for (std::string w; words >> w;) row.push_back(w);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(CliSolveTest, SeveralInitializersGiveOneTableAndOneJsonEntryEach) {
+  const std::string problem = std::string(EXAMPLES_DIR) + "/problems/poles.json";
+  const std::vector<std::string> names = {"uniform", "astar", "multistart"};
+  const RunResult text = RunCli("solve --problem " + problem + " --initializer uniform,astar,multistart");
+  ASSERT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_THAT(text.output, HasSubstr("with 3 initializers: 3 accepted"));
+  EXPECT_THAT(text.output, HasSubstr("initializer  iterations  evaluations  stop"));
+  const RunResult json = RunCli("solve --problem " + problem + " --initializer uniform,astar,multistart --json");
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  const auto j = nlohmann::json::parse(json.output);
+  EXPECT_EQ(j["schema"], "warmstart.solve-comparison/1");
+  EXPECT_EQ(j["accepted_count"], 3);
+  EXPECT_TRUE(j["skipped"].empty());
+  ASSERT_EQ(j["solves"].size(), 3u);
+  const auto rows = TableRows(text.output);
+  ASSERT_EQ(rows.size(), 3u) << text.output;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const auto& entry = j["solves"][i];
+    EXPECT_EQ(entry["schema"], "warmstart.solve/1");
+    EXPECT_EQ(entry["initializer"], names[i]);
+    EXPECT_EQ(j["initializers"][i], names[i]);
+    EXPECT_FALSE(entry.contains("history"));  // only under --history
+    // These initializers are deterministic: the table shows the record's numbers.
+    ASSERT_EQ(rows[i].size(), 9u) << text.output;
+    EXPECT_EQ(rows[i][0], names[i]);
+    EXPECT_EQ(rows[i][1], std::to_string(entry["iterations"].get<int>()));
+    EXPECT_EQ(rows[i][2], std::to_string(entry["evaluations"].get<int>()));
+    EXPECT_EQ(rows[i][3], entry["stop_reason"]);
+    EXPECT_NEAR(std::stod(rows[i][7]), entry["cost"]["total"].get<double>(),
+                1e-5 * entry["cost"]["total"].get<double>());
+    EXPECT_EQ(rows[i][8], "yes");
+  }
+  // One initializer keeps the one-line summary and the plain warmstart.solve/1 record.
+  const RunResult one = RunCli("solve --problem " + problem + " --initializer astar");
+  EXPECT_THAT(one.output, ::testing::StartsWith("solve " + problem + " with astar: converged"));
+}
+
+TEST(CliSolveTest, ARejectedPlanAmongSeveralIsARowNotAFailure) {
+  const std::string problem = WriteFile("head-on.json", kHeadOnProblem);
+  const RunResult r = RunCli("solve --problem " + problem + " --initializer uniform,astar");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = TableRows(r.output);
+  ASSERT_EQ(rows.size(), 2u) << r.output;
+  EXPECT_EQ(rows[0].back(), "(map_clearance)");  // "no (map_clearance)"
+  EXPECT_EQ(rows[1].back(), "yes");
+  EXPECT_THAT(r.output, HasSubstr("with 2 initializers: 1 accepted"));
+}
+
+TEST(CliSolveTest, AllSolvesEveryRegisteredInitializerAndSaysWhatItSkipped) {
+  const std::string problem = WriteFile("good.json", kOnePoleProblem);
+  // A model file that is missing makes the neural initializers unable to run: skipped, saying why.
+  const RunResult r =
+      RunCli(std::string("--plugin ") + GOOD_PLUGIN_PATH + " solve --problem " + problem +
+             " --all --json --params '{\"neural\": {\"model_path\": \"/nonexistent/m.pt\"}}'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
+  std::vector<std::string> solved, skipped;
+  for (const auto& name : j["initializers"]) solved.push_back(name);
+  for (const auto& s : j["skipped"]) {
+    skipped.push_back(s["initializer"]);
+    EXPECT_FALSE(s["reason"].get<std::string>().empty());
+  }
+  EXPECT_THAT(solved, ::testing::IsSupersetOf({"astar", "multistart", "ompl", "plugin-uniform",
+                                               "previous", "uniform"}));
+  EXPECT_THAT(skipped, ::testing::Contains("neural"));
+  EXPECT_EQ(solved.size() + skipped.size(), nlohmann::json::parse(RunCli(std::string("--plugin ") +
+                                                GOOD_PLUGIN_PATH + " list --json").output).size());
+  EXPECT_TRUE(std::is_sorted(solved.begin(), solved.end()));  // `list` order
+  const RunResult text =
+      RunCli("solve --problem " + problem +
+             " --all --params '{\"neural\": {\"model_path\": \"/nonexistent/m.pt\"}}'");
+  EXPECT_THAT(text.output, HasSubstr("skipped neural: "));
+}
+
+TEST(CliSolveTest, BadListsOfInitializersAreInputErrors) {
+  const std::string problem = WriteFile("good.json", kOnePoleProblem);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--initializer uniform,uniform", "--initializer: \"uniform\" is listed twice"},
+      {"--initializer uniform,,astar", "--initializer: expected names separated by commas"},
+      {"--initializer uniform,nope", "unknown initializer \"nope\""},
+      {"--all --initializer uniform", "--all: give either --all or --initializer, not both"},
+      {"--initializer uniform,astar --params '{\"ompl\": {}}'",
+       "--params: \"ompl\" is not one of the initializers solved"},
+      {"--initializer uniform,astar --params '{\"astar\": {\"colour\": 1}}'",
+       "--params.astar: colour: unknown key"},
+  };
+  for (const auto& [args, message] : cases) {
+    const RunResult r = RunCli("solve --problem " + problem + " " + args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message)) << args;
+  }
+}
+
+TEST(CliSolveTest, TheSvgDrawsEachGuessAndSolutionWithALegend) {
+  const std::string problem = std::string(EXAMPLES_DIR) + "/problems/poles.json";
+  const std::string svg_path = TestPath("solves.svg");
+  const RunResult r =
+      RunCli("solve --problem " + problem + " --initializer uniform,astar,multistart --svg " + svg_path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("wrote " + svg_path));
+  std::ifstream in(svg_path);
+  ASSERT_TRUE(in) << svg_path;
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto count = [&svg](const std::string& what) {
+    int n = 0;
+    for (size_t at = svg.find(what); at != std::string::npos; at = svg.find(what, at + 1)) ++n;
+    return n;
+  };
+  for (const char* name : {"uniform", "astar", "multistart"}) {
+    EXPECT_EQ(count(std::string("<g class=\"legend-entry\" data-initializer=\"") + name + "\">"), 1)
+        << name;
+    EXPECT_EQ(count(std::string("<g class=\"solve\" data-initializer=\"") + name + "\">"), 1) << name;
+  }
+  EXPECT_EQ(count("<polyline class=\"solution\""), 3);
+  EXPECT_EQ(count("<polyline class=\"guess\""), 5);  // multistart optimizes three starts
+  for (const char* part : {"class=\"problem-start\"", "class=\"problem-target\"", "class=\"axes\"",
+                           ">x (m)</text>", ">y (m)</text>", "class=\"cylinder\"",
+                           "initial guess (dashed)", "solution (solid)"}) {
+    EXPECT_THAT(svg, HasSubstr(part));
+  }
+  // One initializer draws the same picture of its one solve; its output is unchanged.
+  const RunResult one = RunCli("solve --problem " + problem + " --svg " + svg_path);
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_THAT(one.output, HasSubstr("with uniform: converged"));
+  EXPECT_THAT(one.output, HasSubstr("wrote " + svg_path));
+  const RunResult bad = RunCli("solve --problem " + problem + " --svg /nonexistent/dir/x.svg");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output, HasSubstr("--svg: /nonexistent/dir/x.svg: cannot write file"));
+}
+
+TEST(CliSolveTest, TheHistoryHasOneEntryPerIterationAndEndsAtTheReportedCost) {
+  std::string reference = kOnePoleProblem;
+  const std::string from = R"("target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]})";
+  reference.replace(reference.find(from), from.size(),
+                    std::string(from) + R"(, "optimizer": {"preset": "reference"})");
+  for (const std::string& problem :
+       {WriteFile("good.json", kOnePoleProblem), WriteFile("reference.json", reference)}) {
+    const RunResult r = RunCli("solve --problem " + problem +
+                               " --initializer uniform,astar,multistart --history --json");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const auto& entry : nlohmann::json::parse(r.output)["solves"]) {
+      ASSERT_TRUE(entry.contains("history")) << entry["initializer"];
+      const auto& h = entry["history"];
+      const size_t n = entry["iterations"].get<size_t>() + 1;  // the guess, then each iteration
+      EXPECT_EQ(h["iteration"].size(), n) << entry["initializer"];
+      EXPECT_EQ(h["cost"].size(), n);
+      EXPECT_EQ(h["gradient_norm"].size(), n);
+      EXPECT_EQ(h["iteration"][0], 0);
+      EXPECT_EQ(h["cost"].front().get<double>(), entry["initial_cost"]["total"].get<double>());
+      EXPECT_EQ(h["cost"].back().get<double>(), entry["cost"]["total"].get<double>());
+      for (const auto& c : entry["candidates"]) EXPECT_TRUE(c.contains("history"));
+    }
+  }
+  // One initializer: the same record plus "history", and the same solve.
+  const std::string problem = WriteFile("good.json", kOnePoleProblem);
+  auto plain = nlohmann::json::parse(RunCli("solve --problem " + problem + " --json").output);
+  auto traced =
+      nlohmann::json::parse(RunCli("solve --problem " + problem + " --json --history").output);
+  ASSERT_TRUE(traced.contains("history"));
+  EXPECT_EQ(traced["history"]["cost"].size(), traced["iterations"].get<size_t>() + 1);
+  traced.erase("history");
+  traced["candidates"][0].erase("history");
+  for (auto* j : {&plain, &traced}) {  // timings differ from run to run
+    for (const char* key : {"init_time_ms", "opt_time_ms", "total_time_ms", "init_cpu_ms",
+                            "opt_cpu_ms", "candidates"}) {
+      j->erase(key);
+    }
+  }
+  EXPECT_EQ(plain, traced);
+}
+
 TEST(CliSolveTest, BadProblemFilesNameFileKeyAndExpectation) {
   struct Case {
     std::string edit_from, edit_to, message;
@@ -195,15 +399,6 @@ TEST(CliSolveTest, DepthMapSolveUsesOneRenderedViewAndRecordsThePolicy) {
   EXPECT_FALSE(nlohmann::json::parse(known.output).contains("depth_map"));
 }
 
-// The reported case: the straight line meets a cylinder almost head-on and the optimizer
-// "converges" through it on the depth map. The flights' check must reject it.
-constexpr char kHeadOnProblem[] = R"({"schema": "warmstart.problem/1",
- "world": {"schema": "warmstart.world/1", "name": "one-pole", "start": [0, 0, 2], "goal": [10, 0, 2],
-   "bounds": {"min": [-1, -5, 0], "max": [11, 5, 5]},
-   "obstacles": [{"type": "cylinder", "center": [4, 0.05, 2], "radius": 0.5, "height": 4}]},
- "map_source": "depth", "pose": {"position": [0, 0, 2], "yaw_rad": 0},
- "start": {"position": [0, 0, 2], "velocity": [0.5, 0, 0]},
- "target": {"position": [8, 0, 2], "velocity": [0, 0, 0]}})";
 
 TEST(CliSolveTest, ACollidingSolutionIsRejectedNeverOk) {
   const std::string problem = WriteFile("head-on.json", kHeadOnProblem);
