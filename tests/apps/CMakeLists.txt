@@ -9,3 +9,8 @@ if(TARGET warmstart_learning_torch)
   add_dependencies(learning_cli_test warmstart)
   target_compile_definitions(learning_cli_test PRIVATE WARMSTART_BINARY="$<TARGET_FILE:warmstart>")
 endif()
+# `solve --history` drawn by scripts/plot_report.py --solves, in Debian's Python (matplotlib).
+add_test(NAME apps.solve_history_plot
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solve_history_plot_test.py
+                 --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/solve-history-work)
