@@ -323,9 +323,8 @@ struct SolveRun {
 nlohmann::json HistoryToJson(const optimizer::IterationHistory& history) {
   std::vector<int> iteration(history.cost.size());
   for (size_t i = 0; i < iteration.size(); ++i) iteration[i] = static_cast<int>(i);
-  return {{"iteration", iteration},
-          {"cost", history.cost},
-          {"gradient_norm", history.gradient_norm}};
+  return {
+      {"iteration", iteration}, {"cost", history.cost}, {"gradient_norm", history.gradient_norm}};
 }
 
 SolveRun SolveWith(const SolveOptions& opt, const SolveSetup& s, ChosenInitializer chosen) {
@@ -386,11 +385,13 @@ double TickStep(double span_m, int target) {
 std::string EscapeXml(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
   }
   return out;
 }
@@ -405,8 +406,10 @@ std::string SolveSvg(const SolveSetup& s, const std::vector<SolveRun>& runs) {
     std::vector<Eigen::Vector3d> solution;
   };
   std::vector<Curves> curves;
-  Eigen::Vector2d lo = s.problem.start.position.head<2>().cwiseMin(s.problem.target.position.head<2>());
-  Eigen::Vector2d hi = s.problem.start.position.head<2>().cwiseMax(s.problem.target.position.head<2>());
+  Eigen::Vector2d lo =
+      s.problem.start.position.head<2>().cwiseMin(s.problem.target.position.head<2>());
+  Eigen::Vector2d hi =
+      s.problem.start.position.head<2>().cwiseMax(s.problem.target.position.head<2>());
   auto grow = [&](const std::vector<Eigen::Vector3d>& points) {
     for (const auto& p : points) {
       lo = lo.cwiseMin(p.head<2>());
@@ -433,7 +436,8 @@ std::string SolveSvg(const SolveSetup& s, const std::vector<SolveRun>& runs) {
   const double plot_w = width_m * px_per_m, plot_h = height_m * px_per_m;
   size_t longest_label = 36;  // characters, the longest fixed legend label
   for (const SolveRun& run : runs) {
-    longest_label = std::max(longest_label, run.name.size() + run.verdict.reject_reason.size() + 13);
+    longest_label =
+        std::max(longest_label, run.name.size() + run.verdict.reject_reason.size() + 13);
   }
   const double left = 60, top = 40, legend_w = 50 + 7.5 * longest_label, bottom = 50;
   const double figure_w = left + plot_w + 20 + legend_w;
@@ -527,8 +531,8 @@ std::string SolveSvg(const SolveSetup& s, const std::vector<SolveRun>& runs) {
         << "\" text-anchor=\"end\" stroke=\"none\">" << (std::abs(y) < 1e-9 ? 0.0 : y)
         << "</text>\n";
   }
-  svg << "<text class=\"axis-label\" x=\"" << left + 0.5 * plot_w << "\" y=\""
-      << top + plot_h + 38 << "\" text-anchor=\"middle\" stroke=\"none\">x (m)</text>\n";
+  svg << "<text class=\"axis-label\" x=\"" << left + 0.5 * plot_w << "\" y=\"" << top + plot_h + 38
+      << "\" text-anchor=\"middle\" stroke=\"none\">x (m)</text>\n";
   svg << "<text class=\"axis-label\" transform=\"translate(16," << top + 0.5 * plot_h
       << ") rotate(-90)\" text-anchor=\"middle\" stroke=\"none\">y (m)</text>\n";
   svg << "</g>\n";
@@ -541,14 +545,14 @@ std::string SolveSvg(const SolveSetup& s, const std::vector<SolveRun>& runs) {
         runs[i].verdict.accepted() ? "accepted" : "rejected: " + runs[i].verdict.reject_reason;
     svg << "<g class=\"legend-entry\" data-initializer=\"" << EscapeXml(runs[i].name)
         << "\"><line x1=\"" << lx << "\" y1=\"" << ly << "\" x2=\"" << lx + 30 << "\" y2=\"" << ly
-        << "\" stroke=\"" << InitializerColour(i) << "\" stroke-width=\"4\"/><text x=\""
-        << lx + 38 << "\" y=\"" << ly + 4 << "\">" << EscapeXml(runs[i].name) << " ("
-        << EscapeXml(verdict) << ")</text></g>\n";
+        << "\" stroke=\"" << InitializerColour(i) << "\" stroke-width=\"4\"/><text x=\"" << lx + 38
+        << "\" y=\"" << ly + 4 << "\">" << EscapeXml(runs[i].name) << " (" << EscapeXml(verdict)
+        << ")</text></g>\n";
   }
   ly += 8;
   auto key = [&](const std::string& cls, const std::string& mark, const std::string& label) {
-    svg << "<g class=\"legend-key " << cls << "\">" << mark << "<text x=\"" << lx + 38
-        << "\" y=\"" << ly + 4 << "\">" << label << "</text></g>\n";
+    svg << "<g class=\"legend-key " << cls << "\">" << mark << "<text x=\"" << lx + 38 << "\" y=\""
+        << ly + 4 << "\">" << label << "</text></g>\n";
     ly += 22;
   };
   key("guess",
@@ -587,7 +591,8 @@ std::string SolveSvg(const SolveSetup& s, const std::vector<SolveRun>& runs) {
   return svg.str();
 }
 
-void WriteSolveSvg(const std::string& path, const SolveSetup& s, const std::vector<SolveRun>& runs) {
+void WriteSolveSvg(const std::string& path, const SolveSetup& s,
+                   const std::vector<SolveRun>& runs) {
   std::ofstream out(path);
   if (!out) throw InputError("--svg: " + path + ": cannot write file");
   out << SolveSvg(s, runs);
@@ -598,11 +603,13 @@ void WriteSolveSvg(const std::string& path, const SolveSetup& s, const std::vect
 // --- Several initializers -------------------------------------------------------------------
 
 std::vector<std::string> SplitNames(const std::string& list) {
+  if (list.empty() || list.front() == ',' || list.back() == ',' ||
+      list.find(",,") != std::string::npos) {
+    throw InputError("--initializer: expected names separated by commas, got \"" + list + "\"");
+  }
   std::vector<std::string> names;
   std::stringstream in(list);
-  std::string name;
-  while (std::getline(in, name, ',')) {
-    if (name.empty()) throw InputError("--initializer: expected names separated by commas, got \"" + list + "\"");
+  for (std::string name; std::getline(in, name, ',');) {
     if (std::find(names.begin(), names.end(), name) != names.end()) {
       throw InputError("--initializer: \"" + name + "\" is listed twice");
     }
@@ -623,13 +630,17 @@ std::vector<ChosenInitializer> ChooseSeveral(const SolveOptions& opt,
                                              std::vector<Skipped>* skipped) {
   std::vector<std::string> names;
   if (opt.all) {
-    if (problem.initial_guess && !registry.Contains("initial_guess")) names.push_back("initial_guess");
+    if (problem.initial_guess && !registry.Contains("initial_guess")) {
+      names.push_back("initial_guess");
+    }
     for (const std::string& name : registry.Names()) names.push_back(name);
   } else {
     names = SplitNames(opt.initializer);
   }
   const nlohmann::json params = ParseParams(opt);
-  if (!params.is_object()) throw InputError("--params: expected a JSON object keyed by initializer name");
+  if (!params.is_object()) {
+    throw InputError("--params: expected a JSON object keyed by initializer name");
+  }
   for (const auto& [key, value] : params.items()) {
     if (std::find(names.begin(), names.end(), key) == names.end()) {
       throw InputError("--params: \"" + key +
@@ -640,7 +651,7 @@ std::vector<ChosenInitializer> ChooseSeveral(const SolveOptions& opt,
   std::vector<ChosenInitializer> chosen;
   for (const std::string& name : names) {
     const nlohmann::json own = params.contains(name) ? params[name] : nlohmann::json::object();
-    if (opt.all && !registry.Info(name).available) {
+    if (opt.all && registry.Contains(name) && !registry.Info(name).available) {
       skipped->push_back({name, registry.Info(name).unavailable_reason});
       continue;
     }
@@ -664,22 +675,24 @@ std::string FormatNumber(const char* format, double value) {
 // the wall times, the final cost, the flights' verdict. "-" where nothing was optimized.
 void PrintSolveTable(const std::string& problem_file, const std::vector<SolveRun>& runs,
                      const std::vector<Skipped>& skipped) {
-  const std::vector<std::string> header = {"initializer", "iterations", "evaluations", "stop",
-                                           "init_ms", "opt_ms", "total_ms", "cost", "accepted"};
+  const std::vector<std::string> header = {"initializer", "iterations", "evaluations",
+                                           "stop",        "init_ms",    "opt_ms",
+                                           "total_ms",    "cost",       "accepted"};
   std::vector<std::vector<std::string>> rows;
   int accepted = 0;
   for (const SolveRun& run : runs) {
     const nlohmann::json& r = run.record;
     const bool optimized = run.result.optimization.ok();
     accepted += run.verdict.accepted() ? 1 : 0;
-    rows.push_back({run.name, optimized ? std::to_string(r["iterations"].get<int>()) : "-",
-                    optimized ? std::to_string(r["evaluations"].get<int>()) : "-",
-                    optimized ? r["stop_reason"].get<std::string>() : r["status"].get<std::string>(),
-                    FormatNumber("%.3f", run.result.init_wall_ms),
-                    FormatNumber("%.3f", run.result.opt_wall_ms),
-                    FormatNumber("%.3f", run.result.total_wall_ms),
-                    optimized ? FormatNumber("%.6g", r["cost"]["total"].get<double>()) : "-",
-                    run.verdict.accepted() ? "yes" : "no (" + run.verdict.reject_reason + ")"});
+    rows.push_back(
+        {run.name, optimized ? std::to_string(r["iterations"].get<int>()) : "-",
+         optimized ? std::to_string(r["evaluations"].get<int>()) : "-",
+         optimized ? r["stop_reason"].get<std::string>() : r["status"].get<std::string>(),
+         FormatNumber("%.3f", run.result.init_wall_ms),
+         FormatNumber("%.3f", run.result.opt_wall_ms),
+         FormatNumber("%.3f", run.result.total_wall_ms),
+         optimized ? FormatNumber("%.6g", r["cost"]["total"].get<double>()) : "-",
+         run.verdict.accepted() ? "yes" : "no (" + run.verdict.reject_reason + ")"});
   }
   std::vector<size_t> width(header.size());
   for (size_t c = 0; c < header.size(); ++c) {
@@ -691,8 +704,8 @@ void PrintSolveTable(const std::string& problem_file, const std::vector<SolveRun
     for (size_t c = 0; c < row.size(); ++c) {
       const bool left_aligned = c == 0 || c == 3 || c + 1 == row.size();
       const std::string pad(width[c] - row[c].size(), ' ');
-      line += (c ? "  " : "") + (left_aligned ? row[c] + (c + 1 == row.size() ? "" : pad)
-                                              : pad + row[c]);
+      line += (c ? "  " : "") +
+              (left_aligned ? row[c] + (c + 1 == row.size() ? "" : pad) : pad + row[c]);
     }
     std::cout << line << "\n";
   };
@@ -740,7 +753,8 @@ int RunSolve(const SolveOptions& opt, const InitializerRegistry& registry) {
   }
   out["accepted_count"] = accepted;
   out["skipped"] = nlohmann::json::array();
-  for (const Skipped& s : skipped) out["skipped"].push_back({{"initializer", s.name}, {"reason", s.reason}});
+  for (const Skipped& s : skipped)
+    out["skipped"].push_back({{"initializer", s.name}, {"reason", s.reason}});
   if (!opt.output.empty()) WriteJsonFile(opt.output, out);
   if (!opt.svg.empty()) WriteSolveSvg(opt.svg, setup, runs);
   if (opt.json) {

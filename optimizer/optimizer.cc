@@ -503,7 +503,9 @@ CandidateResult MincoOptimizer::Solve(const PlanningProblem& problem_in,
     settings.scaled_first_step = config_.solver.first_step == FirstStep::kScaled;
     IterateCallback on_iterate;
     if (record_history_) {
-      on_iterate = [&objective](double f, const Eigen::VectorXd& g) { objective.RecordIterate(f, g); };
+      on_iterate = [&objective](double f, const Eigen::VectorXd& g) {
+        objective.RecordIterate(f, g);
+      };
     }
     const ScipyLbfgsbResult run = MinimizeScipyLbfgsb(
         [&objective](const Eigen::VectorXd& at, Eigen::VectorXd& grad) {

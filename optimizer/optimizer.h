@@ -176,7 +176,7 @@ const char* ToString(LineSearchKind kind);
 // SolveStats::final.total. Recorded only under MincoOptimizer::RecordHistory (docs/solver.md).
 struct IterationHistory {
   std::vector<double> cost;
-  std::vector<double> gradient_norm;  // 2-norm for both algorithms (scipy_lbfgsb tests the max norm)
+  std::vector<double> gradient_norm;  // 2-norm for both algorithms (scipy_lbfgsb's test: max)
   bool empty() const { return cost.empty(); }
 };
 

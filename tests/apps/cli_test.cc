@@ -158,11 +158,13 @@ std::vector<std::vector<std::string>> TableRows(const std::string& output) {
 TEST(CliSolveTest, SeveralInitializersGiveOneTableAndOneJsonEntryEach) {
   const std::string problem = std::string(EXAMPLES_DIR) + "/problems/poles.json";
   const std::vector<std::string> names = {"uniform", "astar", "multistart"};
-  const RunResult text = RunCli("solve --problem " + problem + " --initializer uniform,astar,multistart");
+  const RunResult text =
+      RunCli("solve --problem " + problem + " --initializer uniform,astar,multistart");
   ASSERT_EQ(text.exit_code, 0) << text.output;
   EXPECT_THAT(text.output, HasSubstr("with 3 initializers: 3 accepted"));
   EXPECT_THAT(text.output, HasSubstr("initializer  iterations  evaluations  stop"));
-  const RunResult json = RunCli("solve --problem " + problem + " --initializer uniform,astar,multistart --json");
+  const RunResult json =
+      RunCli("solve --problem " + problem + " --initializer uniform,astar,multistart --json");
   ASSERT_EQ(json.exit_code, 0) << json.output;
   const auto j = nlohmann::json::parse(json.output);
   EXPECT_EQ(j["schema"], "warmstart.solve-comparison/1");
@@ -220,8 +222,10 @@ TEST(CliSolveTest, AllSolvesEveryRegisteredInitializerAndSaysWhatItSkipped) {
   EXPECT_THAT(solved, ::testing::IsSupersetOf({"astar", "multistart", "ompl", "plugin-uniform",
                                                "previous", "uniform"}));
   EXPECT_THAT(skipped, ::testing::Contains("neural"));
-  EXPECT_EQ(solved.size() + skipped.size(), nlohmann::json::parse(RunCli(std::string("--plugin ") +
-                                                GOOD_PLUGIN_PATH + " list --json").output).size());
+  EXPECT_EQ(solved.size() + skipped.size(),
+            nlohmann::json::parse(
+                RunCli(std::string("--plugin ") + GOOD_PLUGIN_PATH + " list --json").output)
+                .size());
   EXPECT_TRUE(std::is_sorted(solved.begin(), solved.end()));  // `list` order
   const RunResult text =
       RunCli("solve --problem " + problem +
@@ -234,6 +238,7 @@ TEST(CliSolveTest, BadListsOfInitializersAreInputErrors) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--initializer uniform,uniform", "--initializer: \"uniform\" is listed twice"},
       {"--initializer uniform,,astar", "--initializer: expected names separated by commas"},
+      {"--initializer uniform,astar,", "--initializer: expected names separated by commas"},
       {"--initializer uniform,nope", "unknown initializer \"nope\""},
       {"--all --initializer uniform", "--all: give either --all or --initializer, not both"},
       {"--initializer uniform,astar --params '{\"ompl\": {}}'",
@@ -248,11 +253,27 @@ TEST(CliSolveTest, BadListsOfInitializersAreInputErrors) {
   }
 }
 
+TEST(CliSolveTest, TheProblemsOwnGuessIsOneOfTheInitializers) {
+  std::string text = kOnePoleProblem;
+  const std::string from = R"("target": {"position": [5, 0, 2], "velocity": [0.8, 0, 0]})";
+  text.replace(text.find(from), from.size(),
+               std::string(from) +
+                   R"(, "initial_guess": {"waypoints": [[2, 1], [3, 1]], "durations_s": [2, 1, 1]})");
+  const std::string problem = WriteFile("guess.json", text);
+  const auto all = nlohmann::json::parse(RunCli("solve --problem " + problem + " --all --json").output);
+  ASSERT_GE(all["initializers"].size(), 2u);
+  EXPECT_EQ(all["initializers"][0], "initial_guess");
+  const RunResult listed =
+      RunCli("solve --problem " + problem + " --initializer initial_guess,uniform");
+  EXPECT_EQ(listed.exit_code, 0) << listed.output;
+  EXPECT_EQ(TableRows(listed.output).size(), 2u) << listed.output;
+}
+
 TEST(CliSolveTest, TheSvgDrawsEachGuessAndSolutionWithALegend) {
   const std::string problem = std::string(EXAMPLES_DIR) + "/problems/poles.json";
   const std::string svg_path = TestPath("solves.svg");
-  const RunResult r =
-      RunCli("solve --problem " + problem + " --initializer uniform,astar,multistart --svg " + svg_path);
+  const RunResult r = RunCli("solve --problem " + problem +
+                             " --initializer uniform,astar,multistart --svg " + svg_path);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("wrote " + svg_path));
   std::ifstream in(svg_path);
@@ -266,13 +287,14 @@ TEST(CliSolveTest, TheSvgDrawsEachGuessAndSolutionWithALegend) {
   for (const char* name : {"uniform", "astar", "multistart"}) {
     EXPECT_EQ(count(std::string("<g class=\"legend-entry\" data-initializer=\"") + name + "\">"), 1)
         << name;
-    EXPECT_EQ(count(std::string("<g class=\"solve\" data-initializer=\"") + name + "\">"), 1) << name;
+    EXPECT_EQ(count(std::string("<g class=\"solve\" data-initializer=\"") + name + "\">"), 1)
+        << name;
   }
   EXPECT_EQ(count("<polyline class=\"solution\""), 3);
   EXPECT_EQ(count("<polyline class=\"guess\""), 5);  // multistart optimizes three starts
-  for (const char* part : {"class=\"problem-start\"", "class=\"problem-target\"", "class=\"axes\"",
-                           ">x (m)</text>", ">y (m)</text>", "class=\"cylinder\"",
-                           "initial guess (dashed)", "solution (solid)"}) {
+  for (const char* part :
+       {"class=\"problem-start\"", "class=\"problem-target\"", "class=\"axes\"", ">x (m)</text>",
+        ">y (m)</text>", "class=\"cylinder\"", "initial guess (dashed)", "solution (solid)"}) {
     EXPECT_THAT(svg, HasSubstr(part));
   }
   // One initializer draws the same picture of its one solve; its output is unchanged.
@@ -398,7 +420,6 @@ TEST(CliSolveTest, DepthMapSolveUsesOneRenderedViewAndRecordsThePolicy) {
   EXPECT_EQ(nlohmann::json::parse(known.output)["map_policy"], "known");
   EXPECT_FALSE(nlohmann::json::parse(known.output).contains("depth_map"));
 }
-
 
 TEST(CliSolveTest, ACollidingSolutionIsRejectedNeverOk) {
   const std::string problem = WriteFile("head-on.json", kHeadOnProblem);
