@@ -793,7 +793,9 @@ void AddSolveCommand(CLI::App* app, AppContext* context, int* exit_code) {
                   "the flights' retry protocol: paper, reference or off (default: the problem "
                   "file's \"retry\", else off)")
       ->check(CLI::IsMember({"paper", "reference", "off"}));
-  cmd->add_flag("--json", opt->json, "print the warmstart.solve/1 JSON object");
+  cmd->add_flag("--json", opt->json,
+                "print the warmstart.solve/1 JSON object (several initializers: one "
+                "warmstart.solve-comparison/1 object)");
   cmd->add_option("-o,--output", opt->output, "also write the JSON object to this file");
   cmd->add_option("--svg", opt->svg,
                   "write a top view: the map, each initial guess (dashed) and solution (solid)");
