@@ -17,3 +17,9 @@ add_test(NAME apps.usage_block
                  --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/usage-block-work)
 set_tests_properties(apps.usage_block PROPERTIES TIMEOUT 1200)
+
+# `solve --history` drawn by scripts/plot_report.py --solves, in Debian's Python (matplotlib).
+add_test(NAME apps.solve_history_plot
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/solve_history_plot_test.py
+                 --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/solve-history-work)
