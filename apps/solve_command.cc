@@ -726,7 +726,10 @@ int RunSolve(const SolveOptions& opt, const InitializerRegistry& registry) {
   const SolveSetup setup = PrepareSolve(opt);
   if (!several) {
     const SolveRun run = SolveWith(opt, setup, ChooseInitializer(opt, setup.problem, registry));
-    if (!opt.output.empty()) WriteJsonFile(opt.output, run.record);
+    if (!opt.output.empty()) {
+      WriteJsonFile(opt.output, run.record);
+      std::cerr << "wrote " << opt.output << "\n";
+    }
     if (!opt.svg.empty()) WriteSolveSvg(opt.svg, setup, {run});
     if (opt.json) {
       std::cout << run.record.dump(2) << "\n";
@@ -755,7 +758,10 @@ int RunSolve(const SolveOptions& opt, const InitializerRegistry& registry) {
   out["skipped"] = nlohmann::json::array();
   for (const Skipped& s : skipped)
     out["skipped"].push_back({{"initializer", s.name}, {"reason", s.reason}});
-  if (!opt.output.empty()) WriteJsonFile(opt.output, out);
+  if (!opt.output.empty()) {
+    WriteJsonFile(opt.output, out);
+    std::cerr << "wrote " << opt.output << "\n";
+  }
   if (!opt.svg.empty()) WriteSolveSvg(opt.svg, setup, runs);
   if (opt.json) {
     std::cout << out.dump(2) << "\n";

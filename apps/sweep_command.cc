@@ -51,8 +51,8 @@ void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code) {
     const sweep::SweepSummary summary = sweep::RunSweep(config, options, run, std::cerr);
     std::cerr << "sweep " << config.name << ": " << summary.ran << " runs in " << summary.wall_s
               << " s (" << summary.skipped << " already recorded), " << summary.failed
-              << " unsuccessful, " << summary.errors << " errors; wrote " << opt->out_dir
-              << "/runs.jsonl\n";
+              << " unsuccessful, " << summary.errors << " errors\n"
+              << "wrote " << opt->out_dir << "/runs.jsonl\n";
     *exit_code = 0;
   });
 }

@@ -41,7 +41,9 @@ FORMATS = ("png", "pdf")
 
 def save(fig, out_dir, name):
     for ext in FORMATS:
-        fig.savefig(os.path.join(out_dir, f"{name}.{ext}"), dpi=150, bbox_inches="tight")
+        path = os.path.join(out_dir, f"{name}.{ext}")
+        fig.savefig(path, dpi=150, bbox_inches="tight")
+        print(f"wrote {path}", file=sys.stderr)
     plt.close(fig)
 
 

@@ -202,7 +202,7 @@ run_step() {
 }
 
 # The sweep's own last line, e.g. "sweep paper-planning: 720 runs in 812 s (0 already recorded),
-# 41 unsuccessful, 0 errors; wrote out/paper/planning/runs.jsonl".
+# 41 unsuccessful, 0 errors".
 sweep_note() { grep -E '^sweep .*runs in' "$LOGS/$1.log" | tail -n1 | sed 's/|/\\|/g' || true; }
 
 # quick_config SRC DST: SRC cut to 2 scenes and 2 world seeds (solves: at most 3 problems a flight).

@@ -95,6 +95,17 @@ def with_options(command):
     return re.sub(r"\s*\[([^\]]*)\]", part, command).strip()
 
 
+OUTPUT_FLAGS = ("-o", "--out", "--svg", "--trace", "--preview", "--csv")
+
+
+def written_paths(command):
+    """The files (or folders) a command is told to write: every command says `wrote PATH` on
+    stderr for each (a multi-file output, such as one OMPL log per scene, names its stem)."""
+    words = command.split()
+    return [words[i + 1] for i, w in enumerate(words[:-1])
+            if w in OUTPUT_FLAGS and not words[i + 1].startswith("-")]
+
+
 def clean_directory(source, build, work):
     for part in SHIPPED:
         shutil.copytree(os.path.join(source, part), os.path.join(work, part),
@@ -147,6 +158,10 @@ def main():
                                     capture_output=True, text=True, timeout=600)
             if result.returncode != 0:
                 failures.append(f"{one}: exit {result.returncode}\n{result.stderr[-1500:]}")
+            for path in written_paths(one):
+                if not any(l.startswith("wrote ") and os.path.splitext(path)[0] in l
+                           for l in result.stderr.splitlines()):
+                    failures.append(f"{one}: no 'wrote {path}' on stderr")
     for stale in (set(CUT_DOWN) | set(NOT_RUN)) - used:
         failures.append(f"the table names a command the README's Usage block no longer has: "
                         f"{stale}")
