@@ -7,6 +7,8 @@
 #include "common/error.h"
 #include "common/json_reader.h"
 #include "sim/flight.h"
+#include "sim/flight_record.h"
+#include "sim/flight_svg.h"
 #include "worlds/scene_generator.h"
 #include "worlds/world_json.h"
 

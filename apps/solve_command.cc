@@ -17,6 +17,7 @@
 #include "sensors/depth_camera.h"
 #include "sensors/view_integration.h"
 #include "sim/flight.h"
+#include "sim/plan_verdict.h"
 #include "worlds/known_map.h"
 #include "worlds/problem_file.h"
 #include "worlds/top_view_svg.h"

@@ -5,24 +5,19 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
-#include <random>
 #include <sstream>
 
 #include "common/error.h"
 #include "common/random.h"
-#include "common/summary_statistics.h"
 #include "mapping/occupancy_map.h"
 #include "optimizer/config_json.h"
 #include "sensors/depth_camera.h"
 #include "sensors/view_integration.h"
-#include "sim/controller.h"
-#include "sim/dryden_wind.h"
-#include "sim/iris_plant.h"
-#include "sim/px4_cascade.h"
-#include "sim/quadrotor.h"
+#include "sim/flight_metrics.h"
+#include "sim/flight_vehicle.h"
+#include "sim/plan_verdict.h"
 #include "sim/reference_buffer.h"
-#include "sim/state_estimator.h"
+#include "sim/replan_record.h"
 #include "worlds/collision_world.h"
 
 namespace warmstart::sim {
@@ -53,34 +48,6 @@ class Stopwatch {
   std::chrono::steady_clock::time_point start_;
 };
 
-// Of no replans: 0 in the record.
-double Median(const std::vector<double>& values) { return MedianOr(values, 0.0); }
-double Mean(const std::vector<double>& values) { return MeanOr(values, 0.0); }
-
-std::vector<Eigen::Vector3d> Sample(const Trajectory& trajectory, double step_s) {
-  std::vector<Eigen::Vector3d> points;
-  if (trajectory.empty()) return points;
-  const int count = static_cast<int>(std::floor(trajectory.duration_s() / step_s + 1e-9));
-  for (int k = 0; k <= count; ++k) points.push_back(trajectory.Evaluate(k * step_s, 0));
-  if (count * step_s < trajectory.duration_s() - 1e-9) {
-    points.push_back(trajectory.Evaluate(trajectory.duration_s(), 0));
-  }
-  return points;
-}
-
-bool AllFinite(const Trajectory& trajectory) {
-  for (const auto& piece : trajectory.pieces()) {
-    if (!std::isfinite(piece.duration_s) || !piece.coefficients.allFinite()) return false;
-  }
-  return !trajectory.empty() && trajectory.duration_s() > 0;
-}
-
-double MinMapClearance(const Trajectory& trajectory, const MapView& map) {
-  double min_d = std::numeric_limits<double>::infinity();
-  for (const auto& p : Sample(trajectory, 0.05)) min_d = std::min(min_d, map.Distance(p, nullptr));
-  return min_d;
-}
-
 // The whole state of one flight while it runs.
 class FlightRunner {
  public:
@@ -92,10 +59,9 @@ class FlightRunner {
         run_seed_(run_seed),
         trace_(trace),
         on_replan_(on_replan),
-        vehicle_(config.vehicle),
-        controller_(config.controller, config.vehicle),
+        vehicle_(config, StreamSeed(run_seed, kEstimateNoise)),
         reference_(world.start),
-        noise_rng_(StreamSeed(run_seed, kEstimateNoise)) {}
+        metrics_(config.quality_safe_distance_m, config.quality_obstacle_weight) {}
 
   FlightResult Run() {
     Stopwatch total;
@@ -133,22 +99,8 @@ class FlightRunner {
     map_region_ = sensors::MapTraceRegion(*map_);
     const Eigen::Vector2d to_goal = (world_.goal - world_.start).head<2>();
     yaw_setpoint_rad_ = to_goal.norm() > 1e-9 ? std::atan2(to_goal.y(), to_goal.x()) : 0.0;
-    vehicle_.ResetHover(world_.start, yaw_setpoint_rad_);
-    if (config_.vehicle.model == VehicleModel::kPx4Iris) {
-      iris_ = std::make_unique<IrisPlant>(config_.iris, config_.vehicle.gravity_mps2);
-      iris_->ResetHover(world_.start, yaw_setpoint_rad_);
-      px4_ = std::make_unique<Px4Cascade>(config_.px4, iris_->HoverOutput(),
-                                          config_.vehicle.gravity_mps2, config_.dynamics_step_s);
-      if (config_.wind.enabled) {
-        wind_ = std::make_unique<DrydenWind>(config_.wind, StreamSeed(run_seed_, kWind));
-      }
-    }
-    if (config_.estimate_model == EstimateModel::kGaussMarkov) {
-      estimator_ = std::make_unique<GaussMarkovEstimator>(
-          config_.gm_position_sigma_m, config_.gm_velocity_sigma_mps, config_.gm_time_constant_s,
-          config_.estimate_rate_hz, config_.estimate_delay_s,
-          StreamSeed(run_seed_, kGaussMarkovEstimate));
-    }
+    vehicle_.Reset(world_.start, yaw_setpoint_rad_, StreamSeed(run_seed_, kWind),
+                   StreamSeed(run_seed_, kGaussMarkovEstimate));
     result_.timing.setup_ms = watch.ElapsedMs();
   }
 
@@ -160,38 +112,8 @@ class FlightRunner {
     result_.message = std::move(message);
   }
 
-  // The true state of whichever vehicle flies.
-  const QuadrotorState& Truth() const { return iris_ ? iris_->state() : vehicle_.state(); }
-
-  // The white-noise estimate: true values plus the configured noise.
-  void Estimate(Eigen::Vector3d* position, Eigen::Vector3d* velocity) {
-    const QuadrotorState& s = Truth();
-    *position = s.position_m;
-    *velocity = s.velocity_mps;
-    if (config_.position_noise_stddev_m > 0) {
-      for (int i = 0; i < 3; ++i)
-        (*position)(i) += config_.position_noise_stddev_m * StandardNormal(noise_rng_);
-    }
-    if (config_.velocity_noise_stddev_mps > 0) {
-      for (int i = 0; i < 3; ++i)
-        (*velocity)(i) += config_.velocity_noise_stddev_mps * StandardNormal(noise_rng_);
-    }
-  }
-
-  // What the controller sees of the position and velocity.
-  void ControllerEstimate(Eigen::Vector3d* position, Eigen::Vector3d* velocity) {
-    if (!estimator_) return Estimate(position, velocity);
-    estimator_->ControllerEstimate(Truth().position_m, Truth().velocity_mps, position, velocity);
-  }
-  // What the planner node sees at t: the latest odometry sample it has received (the
-  // controller's estimate before the first).
-  void NodeEstimate(double t, Eigen::Vector3d* position, Eigen::Vector3d* velocity) {
-    if (!estimator_) return Estimate(position, velocity);
-    EstimateSample sample;
-    if (!estimator_->NodeEstimate(t, &sample)) return ControllerEstimate(position, velocity);
-    *position = sample.position_m;
-    *velocity = sample.velocity_mps;
-  }
+  // The true state of the vehicle.
+  const QuadrotorState& Truth() const { return vehicle_.Truth(); }
 
   // The time the reference trajectory is read at, at sim time t (ReferenceClock): the last tick
   // at or before t; with `not_before`, the first tick at or after t (when a plan that becomes
@@ -220,7 +142,7 @@ class FlightRunner {
     while (!ended_) {
       const double t = step * dt;
       now_s_ = t;
-      if (estimator_) estimator_->Publish(t, Truth().position_m, Truth().velocity_mps);
+      vehicle_.PublishTruth(t);
       {
         Stopwatch watch;
         CheckEnd(t);
@@ -246,7 +168,6 @@ class FlightRunner {
         next_control += control_period;
       }
       StepVehicle(t, dt, held_);
-      if (estimator_) estimator_->Advance(dt);
       result_.timing.dynamics_ms += dynamics_watch.ElapsedMs();
       ++step;
     }
@@ -311,7 +232,6 @@ class FlightRunner {
   // One dynamics step of dt. Between set-points the controller extrapolates the last one with
   // its own derivatives.
   void StepVehicle(double t, double dt, const HeldSetpoint& held) {
-    const QuadrotorState& s = Truth();
     const double age = config_.setpoint_hold == SetpointHold::kZeroOrder ? 0.0 : t - held.time_s;
     Setpoint setpoint;
     setpoint.position_m = held.state.position + age * held.state.velocity +
@@ -319,22 +239,7 @@ class FlightRunner {
     setpoint.velocity_mps = held.state.velocity + age * held.state.acceleration;
     setpoint.acceleration_mps2 = held.state.acceleration;
     setpoint.yaw_rad = yaw_setpoint_rad_;
-    ControllerInput input;
-    ControllerEstimate(&input.position_m, &input.velocity_mps);
-    input.attitude = s.attitude.toRotationMatrix();
-    input.angular_velocity_radps = s.angular_velocity_radps;
-    if (iris_) {
-      const MotorOutputs outputs = px4_->StepPosition(t, setpoint, input);
-      const Eigen::Vector3d wind =
-          wind_ ? wind_->Step(dt, (s.velocity_mps - wind_->mean_mps()).norm())
-                : Eigen::Vector3d::Zero();
-      iris_->Step(outputs, dt, wind);
-    } else {
-      vehicle_.Step(controller_.Compute(setpoint, input), dt);
-    }
-    if (!Truth().position_m.allFinite()) {
-      throw std::runtime_error("vehicle state became non-finite at t = " + std::to_string(t));
-    }
+    vehicle_.Step(t, dt, setpoint);
   }
 
   void CheckEnd(double t) {
@@ -367,27 +272,8 @@ class FlightRunner {
     const State desired = reference_.At(ReferenceTime(t));
     const double v_max = planner_.optimizer().config().cost.max_speed_mps;
     const double clearance = collision_->Clearance(s.position_m);
-    if (have_sample_) path_length_m_ += (s.position_m - last_sample_position_).norm();
-    last_sample_position_ = s.position_m;
-    have_sample_ = true;
-    const double speed_excess = std::max(0.0, s.velocity_mps.squaredNorm() - v_max * v_max);
-    speed_penalty_ += speed_excess * speed_excess * speed_excess;
-    const double gap = std::max(0.0, config_.quality_safe_distance_m - clearance);
-    clearance_penalty_ += config_.quality_obstacle_weight * gap * gap * gap;
-    min_clearance_m_ = std::min(min_clearance_m_, clearance);
-    // The paper text's metric: the state every 0.5 s, length + speed + clearance penalties with
-    // equal weights (the reference code's analysis weighs clearance by 100, every 0.1 s).
-    if (t >= next_paper_sample_s_ - 1e-9) {
-      if (have_paper_sample_) {
-        paper_text_cost_ += (s.position_m - last_paper_sample_position_).norm();
-      }
-      last_paper_sample_position_ = s.position_m;
-      have_paper_sample_ = true;
-      paper_text_cost_ += speed_excess * speed_excess * speed_excess + gap * gap * gap;
-      next_paper_sample_s_ += kPaperTextSampleIntervalS;
-    }
+    metrics_.Add(t, s.position_m, s.velocity_mps, clearance, v_max);
     SampleTracking(t, s, desired);
-    ++samples_;
     if (trace_) {
       FlightTrace::Sample sample;
       sample.t_s = t;
@@ -404,17 +290,15 @@ class FlightRunner {
   // records: its latest estimate against the set-point being sent, in x and y.
   void SampleTracking(double t, const QuadrotorState& s, const State& desired) {
     if (config_.tracking_metric == TrackingMetric::kTruth) {
-      position_sq_error_ += (desired.position - s.position_m).squaredNorm();
-      velocity_sq_error_ += (desired.velocity - s.velocity_mps).squaredNorm();
-      ++tracking_samples_;
+      metrics_.AddTracking((desired.position - s.position_m).squaredNorm(),
+                           (desired.velocity - s.velocity_mps).squaredNorm());
       return;
     }
     if (!held_.taken) return;
     Eigen::Vector3d position, velocity;
-    NodeEstimate(t, &position, &velocity);
-    position_sq_error_ += (held_.state.position - position).head<2>().squaredNorm();
-    velocity_sq_error_ += (held_.state.velocity - velocity).head<2>().squaredNorm();
-    ++tracking_samples_;
+    vehicle_.NodeEstimate(t, &position, &velocity);
+    metrics_.AddTracking((held_.state.position - position).head<2>().squaredNorm(),
+                         (held_.state.velocity - velocity).head<2>().squaredNorm());
   }
 
   double Latency(const PlanResult& plan) const {
@@ -434,7 +318,8 @@ class FlightRunner {
     const std::shared_ptr<const mapping::EsdfSnapshot> snapshot = map_->Snapshot();
     const Observation obs = Observe(t_start, *snapshot, &record);
     const PlanResult plan = PlanFrom(obs);
-    RecordPlan(plan, &record);
+    RecordPlanResult(plan, &record);
+    record.latency_s = Latency(plan);
     JudgeOnMap(plan, *snapshot, &record);
     // The planner is busy until its result is available; the next replan waits for it.
     planner_busy_until_s_ = t_x + record.latency_s;
@@ -444,7 +329,10 @@ class FlightRunner {
       ++consecutive_failures_;
       ++result_.failed_replans;
     }
-    if (trace_) TracePlan(obs, plan, t_x, t_start, record);
+    if (trace_) {
+      trace_->plans.push_back(
+          TracedPlan(obs, plan, record, t_x, t_start, config_.sample_interval_s));
+    }
     result_.replan_log.push_back(std::move(record));
     if (consecutive_failures_ >= config_.planner_failure_limit) {
       End(FailureReason::kPlannerFailure, std::to_string(consecutive_failures_) +
@@ -462,7 +350,7 @@ class FlightRunner {
       record->start.acceleration.setZero();
     }
     Eigen::Vector3d position, velocity;
-    NodeEstimate(now_s_, &position, &velocity);
+    vehicle_.NodeEstimate(now_s_, &position, &velocity);
     const Eigen::Matrix3d R = Truth().attitude.toRotationMatrix();
     const double altitude = config_.dimension == 2 ? record->start.position.z() : world_.goal.z();
     const double v_max = planner_.optimizer().config().cost.max_speed_mps;
@@ -492,38 +380,6 @@ class FlightRunner {
     PlanResult plan = planner_.Plan(obs, deadline);
     if (on_replan_) on_replan_(obs, plan);
     return plan;
-  }
-
-  // What the planner did: initializer, timings, iterations, status, cost, latency.
-  void RecordPlan(const PlanResult& plan, ReplanRecord* record) const {
-    record->init_status = ToString(plan.init.status);
-    record->init_message = plan.init.message;
-    record->candidates = static_cast<int>(plan.guesses.size());
-    record->fell_back = plan.used_fallback;
-    record->init_wall_ms = plan.init_wall_ms;
-    record->init_cpu_ms = plan.init_cpu_ms;
-    record->opt_wall_ms = plan.opt_wall_ms;
-    record->opt_cpu_ms = plan.opt_cpu_ms;
-    record->total_wall_ms = plan.total_wall_ms;
-    record->total_cpu_ms = plan.total_cpu_ms;
-    record->attempts = static_cast<int>(plan.attempts.size());
-    record->iterations = plan.Iterations();
-    record->total_iterations = plan.TotalIterations();
-    record->evaluations = plan.Evaluations();
-    record->stop_reason = plan.KeptStopReason();
-    if (plan.optimization.ok()) {
-      const auto& best = plan.optimization.best();
-      record->cost = best.stats.final;
-      record->status = optimizer::ToString(best.stats.status);
-    } else {
-      record->status =
-          plan.optimization.candidates.empty() && plan.ok
-              ? "not_optimized"
-              : (plan.optimization.candidates.empty()
-                     ? "no_trajectory"
-                     : optimizer::ToString(plan.optimization.candidates.front().stats.status));
-    }
-    record->latency_s = Latency(plan);
   }
 
   // The acceptance check on the map the plan was made on.
@@ -561,72 +417,10 @@ class FlightRunner {
     consecutive_failures_ = 0;
   }
 
-  // The plan and its guesses, sampled, for `fly --trace`.
-  void TracePlan(const Observation& obs, const PlanResult& plan, double t_x, double t_start,
-                 const ReplanRecord& record) {
-    FlightTrace::Plan traced;
-    traced.replan_index = record.index;
-    traced.sim_time_s = t_x;
-    traced.origin_s = t_start;
-    traced.accepted = record.accepted;
-    traced.trajectory = Sample(plan.trajectory, config_.sample_interval_s);
-    const optimizer::PlanningProblem problem = ProblemFromObservation(obs);
-    for (const auto& guess : plan.guesses) {
-      if (guess.waypoints.allFinite() && guess.durations_s.allFinite() &&
-          (guess.durations_s.array() > 0).all()) {
-        traced.guesses.push_back(
-            Sample(optimizer::MakeTrajectory(problem, guess), config_.sample_interval_s));
-      }
-    }
-    trace_->plans.push_back(std::move(traced));
-  }
-
   void Finish() {
     result_.final_position_m = Truth().position_m;
-    result_.replans = static_cast<int>(result_.replan_log.size());
-    result_.path_length_m = path_length_m_;
-    result_.cost_speed_penalty = speed_penalty_;
-    result_.cost_clearance_penalty = clearance_penalty_;
-    result_.trajectory_cost = path_length_m_ + speed_penalty_ + clearance_penalty_;
-    result_.trajectory_cost_paper_text = paper_text_cost_;
-    result_.min_clearance_m = samples_ > 0 ? min_clearance_m_ : 0.0;
-    if (tracking_samples_ > 0) {
-      result_.tracking_rmse_position_m = std::sqrt(position_sq_error_ / tracking_samples_);
-      result_.tracking_rmse_velocity_mps = std::sqrt(velocity_sq_error_ / tracking_samples_);
-    }
-    std::vector<double> wall, cpu, iterations, total_iterations, evaluations, attempts, init_ms,
-        opt_ms;
-    double opt_ms_sum = 0, total_iterations_sum = 0, evaluations_sum = 0;
-    for (const auto& r : result_.replan_log) {
-      wall.push_back(r.total_wall_ms);
-      cpu.push_back(r.total_cpu_ms);
-      iterations.push_back(r.iterations);
-      total_iterations.push_back(r.total_iterations);
-      evaluations.push_back(r.evaluations);
-      attempts.push_back(r.attempts);
-      init_ms.push_back(r.init_wall_ms);
-      opt_ms.push_back(r.opt_wall_ms);
-      if (r.attempts > 1) ++result_.retried_replans;
-      if (!r.stop_reason.empty()) ++result_.stop_reasons[r.stop_reason];
-      opt_ms_sum += r.opt_wall_ms;
-      total_iterations_sum += r.total_iterations;
-      evaluations_sum += r.evaluations;
-    }
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    result_.mean_evaluations = Mean(evaluations);
-    result_.mean_attempts = Mean(attempts);
-    result_.mean_init_time_ms = Mean(init_ms);
-    result_.mean_opt_time_ms = Mean(opt_ms);
-    result_.opt_time_per_iteration_ms =
-        total_iterations_sum > 0 ? opt_ms_sum / total_iterations_sum : nan;
-    result_.opt_time_per_evaluation_ms = evaluations_sum > 0 ? opt_ms_sum / evaluations_sum : nan;
-    result_.mean_replan_time_ms = Mean(wall);
-    result_.median_replan_time_ms = Median(wall);
-    result_.mean_replan_cpu_ms = Mean(cpu);
-    result_.median_replan_cpu_ms = Median(cpu);
-    result_.mean_iterations = Mean(iterations);
-    result_.median_iterations = Median(iterations);
-    result_.mean_total_iterations = Mean(total_iterations);
+    metrics_.WriteTo(&result_);
+    SummarizeReplans(&result_);
     if (!ended_) End(FailureReason::kError, "flight loop ended without an outcome");
   }
 
@@ -637,15 +431,9 @@ class FlightRunner {
   FlightTrace* trace_;
   const ReplanCallback& on_replan_;
 
-  Quadrotor vehicle_;  // the ideal vehicle
-  TrackingController controller_;
-  std::unique_ptr<IrisPlant> iris_;  // the px4-iris vehicle (with px4_, and wind_ when on)
-  std::unique_ptr<Px4Cascade> px4_;
-  std::unique_ptr<DrydenWind> wind_;
-  std::unique_ptr<GaussMarkovEstimator> estimator_;  // estimate_model gauss-markov
+  FlightVehicle vehicle_;
   HeldSetpoint held_;
   ReferenceBuffer reference_;
-  std::mt19937_64 noise_rng_;
   std::unique_ptr<worlds::CollisionWorld> collision_;
   std::unique_ptr<sensors::DepthCamera> camera_;
   std::unique_ptr<sensors::DepthCamera> map_camera_;  // MapRender::kStrided only
@@ -661,19 +449,7 @@ class FlightRunner {
   int consecutive_failures_ = 0;
   bool ended_ = false;
 
-  // Metric accumulators.
-  bool have_sample_ = false;
-  Eigen::Vector3d last_sample_position_ = Eigen::Vector3d::Zero();
-  double path_length_m_ = 0, speed_penalty_ = 0, clearance_penalty_ = 0;
-  static constexpr double kPaperTextSampleIntervalS = 0.5;
-  double next_paper_sample_s_ = 0, paper_text_cost_ = 0;
-  bool have_paper_sample_ = false;
-  Eigen::Vector3d last_paper_sample_position_ = Eigen::Vector3d::Zero();
-  double min_clearance_m_ = std::numeric_limits<double>::infinity();
-  double position_sq_error_ = 0, velocity_sq_error_ = 0;
-  int samples_ = 0;
-  int tracking_samples_ = 0;
-
+  FlightMetrics metrics_;
   FlightResult result_;
 };
 
@@ -693,46 +469,6 @@ FlightResult RunFlight(const worlds::World& world, const Planner& planner,
                        const FlightConfig& config, uint64_t run_seed, FlightTrace* trace,
                        const ReplanCallback& on_replan) {
   return FlightRunner(world, planner, config, run_seed, trace, on_replan).Run();
-}
-
-PlanVerdict JudgePlan(const PlanResult& plan, const MapView& map, const FlightConfig& config) {
-  PlanVerdict verdict;
-  if (!plan.ok) {
-    verdict.reject_reason = "planner_failed";
-    return verdict;
-  }
-  if (!AllFinite(plan.trajectory)) {
-    verdict.reject_reason = "non_finite";
-    return verdict;
-  }
-  verdict.min_map_clearance_m = MinMapClearance(plan.trajectory, map);
-  if (std::isnan(verdict.min_map_clearance_m)) {
-    verdict.reject_reason = "non_finite";
-    return verdict;
-  }
-  if (verdict.min_map_clearance_m < config.accept_min_clearance_m) {
-    verdict.reject_reason = "map_clearance";
-    return verdict;
-  }
-  if (config.accept_max_speed_ratio > 0) {
-    const optimizer::CostConfig& limits = config.optimizer.cost;
-    const double duration_s = plan.trajectory.duration_s();
-    const int steps = static_cast<int>(std::ceil(duration_s / 0.05));
-    for (int k = 0; k <= steps; ++k) {
-      const double t = std::min(duration_s, k * 0.05);
-      verdict.max_speed_mps =
-          std::max(verdict.max_speed_mps, plan.trajectory.Evaluate(t, 1).norm());
-      verdict.max_acceleration_mps2 =
-          std::max(verdict.max_acceleration_mps2, plan.trajectory.Evaluate(t, 2).norm());
-    }
-    const double ratio = config.accept_max_speed_ratio;
-    if (verdict.max_speed_mps > ratio * limits.max_speed_mps ||
-        (limits.max_acceleration_mps2 > 0 &&
-         verdict.max_acceleration_mps2 > ratio * limits.max_acceleration_mps2)) {
-      verdict.reject_reason = "limits";
-    }
-  }
-  return verdict;
 }
 
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,

@@ -17,6 +17,9 @@
 // collision (sphere of vehicle_radius_m against the true world, every step, or below the
 // ground plane), timeout, planner_failure (planner_failure_limit consecutive failed replans),
 // error (an exception inside the flight; its message is recorded).
+//
+// The plan acceptance rule: sim/plan_verdict.h. What a flight leaves behind: sim/flight_record.h
+// (record, summary, trace) and sim/flight_svg.h (top view).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -165,23 +168,6 @@ FlightResult RunFlight(const worlds::World& world, const Planner& planner,
                        const FlightConfig& config, uint64_t run_seed, FlightTrace* trace = nullptr,
                        const ReplanCallback& on_replan = {});
 
-// How a flight (and `warmstart solve`, and the solves sweep) judges a plan before using it:
-// rejected as "planner_failed" (no trajectory), "non_finite" (a non-finite coefficient or
-// duration, or no duration), "map_clearance" when its clearance in `map` (sampled every 0.05 s,
-// end point included) is below config.accept_min_clearance_m, or "limits" when
-// config.accept_max_speed_ratio > 0 and its peak speed (same samples) exceeds that ratio times
-// the optimizer's max_speed_mps (the acceleration likewise, when max_acceleration_mps2 > 0);
-// accepted otherwise. min_map_clearance_m is that clearance (0 when the plan did not get that
-// far), max_speed_mps and max_acceleration_mps2 the peaks (0 likewise).
-struct PlanVerdict {
-  std::string reject_reason;  // "" when accepted
-  double min_map_clearance_m = 0;
-  double max_speed_mps = 0;
-  double max_acceleration_mps2 = 0;
-  bool accepted() const { return reject_reason.empty(); }
-};
-PlanVerdict JudgePlan(const PlanResult& plan, const MapView& map, const FlightConfig& config);
-
 // The planner a flight uses: the named initializer with `params`, and config.optimizer. Errors
 // in `params` name `source` and `params_path` (InitializerRegistry::Make).
 Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string& initializer,
@@ -194,28 +180,5 @@ Planner MakeFlightPlanner(const InitializerRegistry& registry, const std::string
 FlightResult Fly(const worlds::World& world, const InitializerRegistry& registry,
                  const FlightInfo& info, const FlightConfig& config, FlightTrace* trace = nullptr,
                  const ReplanCallback& on_replan = {});
-
-inline constexpr char kFlightSchema[] = "warmstart.flight/1";
-
-// The warmstart.flight/1 record.
-nlohmann::json FlightRecordToJson(const FlightResult& result, const FlightInfo& info,
-                                  const FlightConfig& config);
-// A record with every wall-clock-dependent field removed (and latency fields too unless the
-// latency model is fixed): what must match between two runs with the same seeds.
-nlohmann::json WithoutWallClockFields(const nlohmann::json& record);
-// One line: success or failure reason, time, length, cost, replans, mean time and iterations.
-std::string FlightSummary(const FlightResult& result, const FlightInfo& info);
-
-// warmstart.flight_trace/1 (which flight: scene, world seed, planner, run seed; the world; samples,
-// plans, guesses).
-nlohmann::json TraceToJson(const FlightTrace& trace, const worlds::World& world,
-                           const FlightInfo& info);
-// Top view, a standalone SVG: obstacles, start and goal, the flown path, the desired (reference)
-// path, each planned trajectory (accepted blue, rejected red), initial guesses dashed; framed by a
-// title naming scene, seed, planner and run seed (id "title"), axes with ticks in metres (id
-// "axes"), a legend (id "legend", one entry id "legend-<class>" per drawn class) and a scale bar
-// (id "scale-bar").
-std::string FlightSvg(const worlds::World& world, const FlightTrace& trace,
-                      const FlightInfo& info);
 
 }  // namespace warmstart::sim

@@ -210,6 +210,13 @@ struct FlightConfig {
   }
   template <class Archive>
   void SerializeFlightSection(Archive* a);
+  // The two runs of "flight" keys SerializeFlightSection visits, in its order: the keys of the
+  // loop, planning and metrics, and then the estimator and habit keys (written only away from
+  // their defaults, or under a profile).
+  template <class Archive>
+  void SerializeFlightLoopKeys(Archive* a);
+  template <class Archive>
+  void SerializeFlightHabitKeys(Archive* a);
 
   // The paper's camera with one render thread (sweeps run flights in parallel).
   static sensors::CameraConfig DefaultFlightCamera();
@@ -226,6 +233,12 @@ void FlightConfig::SerializeFlightSection(Archive* a) {
     }
     if (a->Has("retry")) ReadRetry(a->reader(), &retry);
   }
+  SerializeFlightLoopKeys(a);
+  SerializeFlightHabitKeys(a);
+}
+
+template <class Archive>
+void FlightConfig::SerializeFlightLoopKeys(Archive* a) {
   a->Visit("replan_interval_s", &replan_interval_s, Positive());
   a->Visit("foresight_s", &foresight_s, NonNegative());
   a->Visit("camera_rate_hz", &camera_rate_hz, Positive());
@@ -261,6 +274,10 @@ void FlightConfig::SerializeFlightSection(Archive* a) {
   a->Visit("quality_safe_distance_m", &quality_safe_distance_m, NonNegative());
   a->Visit("quality_obstacle_weight", &quality_obstacle_weight, NonNegative());
   if constexpr (!Archive::kReading) a->Visit("retry", &retry);
+}
+
+template <class Archive>
+void FlightConfig::SerializeFlightHabitKeys(Archive* a) {
   // The keys below: VisitUnlessDefault, always written under a profile. The profile itself was
   // read first, above.
   const bool all = profile != FlightProfile::kNone;

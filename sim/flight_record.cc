@@ -5,7 +5,7 @@
 
 #include "common/json_reader.h"
 #include "optimizer/config_json.h"
-#include "sim/flight.h"
+#include "sim/flight_record.h"
 #include "worlds/world_json.h"
 
 namespace warmstart::sim {
@@ -66,6 +66,54 @@ nlohmann::json ReplanToJson(const ReplanRecord& r) {
   };
 }
 
+nlohmann::json LateSplicesToJson(const std::vector<LateSplice>& late_splices) {
+  nlohmann::json late = nlohmann::json::array();
+  for (const auto& l : late_splices) {
+    late.push_back({{"replan_index", l.replan_index},
+                    {"sim_time_s", l.sim_time_s},
+                    {"latency_s", l.latency_s},
+                    {"activation_s", l.activation_s},
+                    {"jump_position_m", l.jump_position_m},
+                    {"jump_velocity_mps", l.jump_velocity_mps}});
+  }
+  return late;
+}
+
+nlohmann::json TimingToJson(const TimingBreakdown& timing) {
+  return {{"setup", timing.setup_ms},
+          {"dynamics", timing.dynamics_ms},
+          {"rendering", timing.rendering_ms},
+          {"mapping", timing.mapping_ms},
+          {"mapping_raycast", timing.mapping_raycast_ms},
+          {"mapping_esdf", timing.mapping_esdf_ms},
+          {"mapping_publish", timing.mapping_publish_ms},
+          {"planning", timing.planning_ms},
+          {"checks", timing.checks_ms},
+          {"total", timing.total_ms}};
+}
+
+// The record's summary of the replans (SummarizeReplans).
+void WriteReplanSummary(const FlightResult& r, nlohmann::json* out) {
+  nlohmann::json& o = *out;
+  o["replans"] = r.replans;
+  o["failed_replans"] = r.failed_replans;
+  o["mean_replan_time_ms"] = r.mean_replan_time_ms;
+  o["median_replan_time_ms"] = r.median_replan_time_ms;
+  o["mean_replan_cpu_ms"] = r.mean_replan_cpu_ms;
+  o["median_replan_cpu_ms"] = r.median_replan_cpu_ms;
+  o["mean_iterations"] = r.mean_iterations;
+  o["median_iterations"] = r.median_iterations;
+  o["mean_total_iterations"] = r.mean_total_iterations;
+  o["mean_evaluations"] = r.mean_evaluations;
+  o["mean_attempts"] = r.mean_attempts;
+  o["retried_replans"] = r.retried_replans;
+  o["stop_reasons"] = r.stop_reasons;
+  o["mean_init_time_ms"] = r.mean_init_time_ms;
+  o["mean_opt_time_ms"] = r.mean_opt_time_ms;
+  o["opt_time_per_iteration_ms"] = Number(r.opt_time_per_iteration_ms);
+  o["opt_time_per_evaluation_ms"] = Number(r.opt_time_per_evaluation_ms);
+}
+
 const char* const kWallClockKeys[] = {
     "mean_replan_time_ms",       "median_replan_time_ms",      "mean_replan_cpu_ms",
     "median_replan_cpu_ms",      "mean_init_time_ms",          "mean_opt_time_ms",
@@ -77,15 +125,6 @@ const char* const kReplanWallClockKeys[] = {"init_wall_ms", "init_cpu_ms",   "op
 
 nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
                                   const FlightConfig& config) {
-  nlohmann::json late = nlohmann::json::array();
-  for (const auto& l : r.late_splices) {
-    late.push_back({{"replan_index", l.replan_index},
-                    {"sim_time_s", l.sim_time_s},
-                    {"latency_s", l.latency_s},
-                    {"activation_s", l.activation_s},
-                    {"jump_position_m", l.jump_position_m},
-                    {"jump_velocity_mps", l.jump_velocity_mps}});
-  }
   nlohmann::json log = nlohmann::json::array();
   for (const auto& replan : r.replan_log) log.push_back(ReplanToJson(replan));
   nlohmann::json out;
@@ -100,27 +139,11 @@ nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
   out["cost_speed_penalty"] = r.cost_speed_penalty;
   out["cost_clearance_penalty"] = r.cost_clearance_penalty;
   out["min_clearance_m"] = Number(r.min_clearance_m);
-  out["replans"] = r.replans;
-  out["failed_replans"] = r.failed_replans;
-  out["mean_replan_time_ms"] = r.mean_replan_time_ms;
-  out["median_replan_time_ms"] = r.median_replan_time_ms;
-  out["mean_replan_cpu_ms"] = r.mean_replan_cpu_ms;
-  out["median_replan_cpu_ms"] = r.median_replan_cpu_ms;
-  out["mean_iterations"] = r.mean_iterations;
-  out["median_iterations"] = r.median_iterations;
-  out["mean_total_iterations"] = r.mean_total_iterations;
-  out["mean_evaluations"] = r.mean_evaluations;
-  out["mean_attempts"] = r.mean_attempts;
-  out["retried_replans"] = r.retried_replans;
-  out["stop_reasons"] = r.stop_reasons;
-  out["mean_init_time_ms"] = r.mean_init_time_ms;
-  out["mean_opt_time_ms"] = r.mean_opt_time_ms;
-  out["opt_time_per_iteration_ms"] = Number(r.opt_time_per_iteration_ms);
-  out["opt_time_per_evaluation_ms"] = Number(r.opt_time_per_evaluation_ms);
+  WriteReplanSummary(r, &out);
   out["tracking_rmse_position_m"] = r.tracking_rmse_position_m;
   out["tracking_rmse_velocity_mps"] = r.tracking_rmse_velocity_mps;
   out["late_splices"] = static_cast<int>(r.late_splices.size());
-  out["late_splice_log"] = late;
+  out["late_splice_log"] = LateSplicesToJson(r.late_splices);
   out["final_position"] = warmstart::ToJson(r.final_position_m);
   out["scene"] = info.scene;
   out["world_seed"] = info.world_seed;
@@ -128,16 +151,7 @@ nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
   out["planner"] = info.planner;
   out["planner_params"] = info.planner_params;
   out["config"] = ToJson(config);
-  out["timing_breakdown_ms"] = {{"setup", r.timing.setup_ms},
-                                {"dynamics", r.timing.dynamics_ms},
-                                {"rendering", r.timing.rendering_ms},
-                                {"mapping", r.timing.mapping_ms},
-                                {"mapping_raycast", r.timing.mapping_raycast_ms},
-                                {"mapping_esdf", r.timing.mapping_esdf_ms},
-                                {"mapping_publish", r.timing.mapping_publish_ms},
-                                {"planning", r.timing.planning_ms},
-                                {"checks", r.timing.checks_ms},
-                                {"total", r.timing.total_ms}};
+  out["timing_breakdown_ms"] = TimingToJson(r.timing);
   out["replan_log"] = log;
   return out;
 }

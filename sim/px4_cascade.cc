@@ -41,6 +41,43 @@ void Desaturate(const Eigen::Vector4d& direction, double low, double high, Eigen
   *u += 0.5 * DesaturationGain(direction, *u, low, high) * direction;
 }
 
+// The thrust direction from the horizontal acceleration and gravity g, tilted at most
+// `max_tilt_rad` from the vertical.
+Eigen::Vector3d TiltLimitedDirection(const Eigen::Vector3d& acceleration, double g,
+                                     double max_tilt_rad) {
+  Eigen::Vector3d direction = Eigen::Vector3d(acceleration.x(), acceleration.y(), g).normalized();
+  if (std::acos(std::clamp(direction.z(), -1.0, 1.0)) > max_tilt_rad) {
+    const Eigen::Vector2d horizontal = direction.head<2>().normalized();
+    direction << std::sin(max_tilt_rad) * horizontal, std::cos(max_tilt_rad);
+  }
+  return direction;
+}
+
+// Saturates `thrust` to mpc_thr_max, vertical before horizontal, keeping a horizontal margin of
+// mpc_thr_xy_marg.
+void LimitThrust(const Px4Params& k, Eigen::Vector3d* thrust) {
+  const double kept_horizontal = std::min(thrust->head<2>().norm(), k.mpc_thr_xy_marg);
+  const double max_vertical =
+      std::sqrt(std::max(0.0, k.mpc_thr_max * k.mpc_thr_max - kept_horizontal * kept_horizontal));
+  thrust->z() = std::min(thrust->z(), max_vertical);
+  const double max_horizontal =
+      std::sqrt(std::max(0.0, k.mpc_thr_max * k.mpc_thr_max - thrust->z() * thrust->z()));
+  const double horizontal = thrust->head<2>().norm();
+  if (horizontal > max_horizontal) thrust->head<2>() *= max_horizontal / horizontal;
+}
+
+// The attitude set-point: body z along the thrust, body x toward the yaw set-point.
+Eigen::Quaterniond AttitudeFromThrust(const Eigen::Vector3d& thrust, double yaw_rad) {
+  const Eigen::Vector3d z_body = thrust.norm() > 1e-9 ? thrust.normalized() : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d y_course(-std::sin(yaw_rad), std::cos(yaw_rad), 0);
+  Eigen::Vector3d x_body = y_course.cross(z_body);
+  if (x_body.norm() < 1e-6) x_body = Eigen::Vector3d::UnitX();
+  x_body.normalize();
+  Eigen::Matrix3d R;
+  R << x_body, z_body.cross(x_body), z_body;
+  return Eigen::Quaterniond(R);
+}
+
 }  // namespace
 
 void Px4Params::Validate(double dynamics_step_s) const {
@@ -192,12 +229,8 @@ void Px4Cascade::PositionLoop(const Setpoint& sp, const ControllerInput& in) {
 
   // Thrust direction from the horizontal acceleration and gravity, tilt-limited; the collective
   // from the vertical acceleration, scaled so that the hover thrust gives 1 g.
-  Eigen::Vector3d direction = Eigen::Vector3d(acceleration.x(), acceleration.y(), g).normalized();
-  const double max_tilt = k.mpc_tiltmax_air_deg * kDegToRad;
-  if (std::acos(std::clamp(direction.z(), -1.0, 1.0)) > max_tilt) {
-    const Eigen::Vector2d horizontal = direction.head<2>().normalized();
-    direction << std::sin(max_tilt) * horizontal, std::cos(max_tilt);
-  }
+  const Eigen::Vector3d direction =
+      TiltLimitedDirection(acceleration, g, k.mpc_tiltmax_air_deg * kDegToRad);
   const double collective =
       std::max((acceleration.z() + g) * (hover_ / g) / direction.z(), k.mpc_thr_min);
   Eigen::Vector3d thrust = direction * collective;
@@ -207,15 +240,7 @@ void Px4Cascade::PositionLoop(const Setpoint& sp, const ControllerInput& in) {
       (thrust.z() >= k.mpc_thr_max && velocity_error.z() >= 0)) {
     velocity_error.z() = 0;
   }
-  // Vertical before horizontal, keeping a horizontal margin.
-  const double kept_horizontal = std::min(thrust.head<2>().norm(), k.mpc_thr_xy_marg);
-  const double max_vertical =
-      std::sqrt(std::max(0.0, k.mpc_thr_max * k.mpc_thr_max - kept_horizontal * kept_horizontal));
-  thrust.z() = std::min(thrust.z(), max_vertical);
-  const double max_horizontal =
-      std::sqrt(std::max(0.0, k.mpc_thr_max * k.mpc_thr_max - thrust.z() * thrust.z()));
-  const double horizontal = thrust.head<2>().norm();
-  if (horizontal > max_horizontal) thrust.head<2>() *= max_horizontal / horizontal;
+  LimitThrust(k, &thrust);
   // Horizontal tracking anti-windup: what the limited thrust cannot produce is taken off the
   // error the integral sees.
   const Eigen::Vector2d produced = thrust.head<2>() * (g / hover_);
@@ -225,15 +250,7 @@ void Px4Cascade::PositionLoop(const Setpoint& sp, const ControllerInput& in) {
   velocity_integral_ += vel_i.cwiseProduct(velocity_error) * dt;
   velocity_integral_.z() = std::clamp(velocity_integral_.z(), -g, g);
 
-  // Attitude set-point: body z along the thrust, body x toward the yaw set-point.
-  const Eigen::Vector3d z_body = thrust.norm() > 1e-9 ? thrust.normalized() : Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d y_course(-std::sin(sp.yaw_rad), std::cos(sp.yaw_rad), 0);
-  Eigen::Vector3d x_body = y_course.cross(z_body);
-  if (x_body.norm() < 1e-6) x_body = Eigen::Vector3d::UnitX();
-  x_body.normalize();
-  Eigen::Matrix3d R;
-  R << x_body, z_body.cross(x_body), z_body;
-  attitude_setpoint_ = Eigen::Quaterniond(R);
+  attitude_setpoint_ = AttitudeFromThrust(thrust, sp.yaw_rad);
   thrust_setpoint_ = thrust.norm();
 }
 

@@ -15,6 +15,7 @@
 #include "planning/planner.h"
 #include "sensors/depth_camera.h"
 #include "sim/flight.h"
+#include "sim/plan_verdict.h"
 #include "worlds/known_map.h"
 #include "worlds/scene_generator.h"
 

@@ -6,6 +6,7 @@
 #include "common/json_reader.h"
 #include "sim/flight.h"
 #include "sim/flight_config.h"
+#include "sim/flight_record.h"
 #include "worlds/world_file.h"
 
 namespace warmstart::sweep {

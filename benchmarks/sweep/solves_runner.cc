@@ -22,6 +22,7 @@
 #include "common/summary_statistics.h"
 #include "mapping/occupancy_map.h"
 #include "sim/flight.h"
+#include "sim/plan_verdict.h"
 
 namespace warmstart::sweep {
 namespace {

@@ -4,6 +4,7 @@
 #include "apps/builtin_initializers.h"
 #include "planning/registry.h"
 #include "sim/flight.h"
+#include "sim/flight_record.h"
 #include "worlds/scene_generator.h"
 
 namespace warmstart::sim {

@@ -1,5 +1,6 @@
 #include "apps/builtin_initializers.h"
 #include "sim/flight.h"
+#include "sim/flight_record.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

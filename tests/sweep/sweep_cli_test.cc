@@ -24,6 +24,7 @@
 #include "benchmarks/sweep/solves_runner.h"
 #include "common/fnv1a.h"
 #include "sim/flight.h"
+#include "sim/flight_record.h"
 
 namespace {
 
