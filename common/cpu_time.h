@@ -1,5 +1,7 @@
 #pragma once
 
+// Per-thread CPU time, for timings that runs in parallel can compare.
+
 #include <time.h>
 
 namespace warmstart {

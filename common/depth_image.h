@@ -1,5 +1,8 @@
 #pragma once
 
+// A depth image and its pinhole intrinsics: what the depth camera renders and the online map
+// integrates.
+
 #include <cmath>
 #include <limits>
 #include <vector>

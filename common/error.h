@@ -1,5 +1,7 @@
 #pragma once
 
+// InputError, the one exception type for bad user input (exit 2 at the command line).
+
 #include <stdexcept>
 #include <string>
 

@@ -1,5 +1,7 @@
 #pragma once
 
+// An initial guess for the MINCO optimizer: what every initializer produces.
+
 #include <Eigen/Core>
 
 namespace warmstart {

@@ -1,5 +1,8 @@
 #pragma once
 
+// Strict reading of JSON objects: every error names the source, the key path and what was
+// expected, and unknown keys are rejected (the base of common/config_archive.h).
+
 #include <optional>
 #include <set>
 #include <string>

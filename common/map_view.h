@@ -1,5 +1,8 @@
 #pragma once
 
+// MapView, the map interface the optimizer and the initializers query (distance, gradient,
+// occupancy), with the Occupancy states.
+
 #include <Eigen/Core>
 
 #include "common/state.h"

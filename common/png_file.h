@@ -1,5 +1,7 @@
 #pragma once
 
+// Writing PNG files (16-bit grey or 8-bit RGB) from raw pixel bytes.
+
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <random>
 
+#include "common/math_constants.h"
+
 namespace warmstart {
 
 inline constexpr uint64_t kSplitMix64Increment = 0x9E3779B97F4A7C15ull;  // 2^64 / golden ratio
@@ -29,7 +31,7 @@ inline double StandardNormal(std::mt19937_64& rng) {
   };
   const double u = unit();
   const double v = unit();
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * 3.14159265358979323846 * v);
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * kPi * v);
 }
 
 }  // namespace warmstart

@@ -1,5 +1,7 @@
 #pragma once
 
+// Basic geometric value types: the vehicle's kinematic state and an axis-aligned box.
+
 #include <Eigen/Core>
 
 namespace warmstart {

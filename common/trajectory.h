@@ -1,5 +1,7 @@
 #pragma once
 
+// Piecewise polynomial trajectories: what the optimizer produces and the controller tracks.
+
 #include <vector>
 
 #include <Eigen/Core>

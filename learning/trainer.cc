@@ -7,12 +7,11 @@
 #include <tuple>
 
 #include "common/error.h"
+#include "common/math_constants.h"
 #include "learning/model_impl.h"
 
 namespace warmstart::learning {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Fisher-Yates with our own index draw, so the order does not depend on the standard library.
 void Shuffle(std::vector<size_t>* v, std::mt19937_64* rng) {

@@ -3,6 +3,7 @@ add_library(warmstart_mapping
   map_io.cc
   mapping_config.cc
   occupancy_map.cc
+  occupancy_ray_casting.cc
   row_ray_ends.cc
 )
 target_include_directories(warmstart_mapping PUBLIC ${PROJECT_SOURCE_DIR})

@@ -72,6 +72,23 @@ void EnvelopeTransform(const int32_t* f, int n, int32_t* d, int* v, int64_t* num
   }
 }
 
+// SquaredEdt's pass over a line with few non-sites: per non-site of f (the line's values, n
+// entries), a direct search outward (the answer is 0 at sites, and the search stops once the
+// offset alone exceeds the best value found), written to line[q * stride].
+void SearchOutward(const int32_t* f, int n, int32_t* line, int64_t stride) {
+  for (int q = 0; q < n; ++q) {
+    if (f[q] == 0) continue;
+    int64_t best = f[q];  // kNoSite is larger than any reachable value
+    for (int o = 1; int64_t{o} * o < best; ++o) {
+      const int64_t o2 = int64_t{o} * o;
+      if (q - o >= 0 && f[q - o] != kNoSite) best = std::min(best, o2 + f[q - o]);
+      if (q + o < n && f[q + o] != kNoSite) best = std::min(best, o2 + f[q + o]);
+      if (q - o < 0 && q + o >= n) break;
+    }
+    line[q * stride] = static_cast<int32_t>(best);
+  }
+}
+
 // Squared distances (in cells) to the nearest site of `window`, valid for the cells of `write`
 // (the passes after the first skip the lines the later passes and `write` do not need);
 // `out` is indexed in window-local order.
@@ -110,17 +127,7 @@ void SquaredEdt(const GridGeometry& g, const std::vector<uint8_t>& obstacle, con
     }
     if (non_sites == 0 || no_site) return;
     if (non_sites * 8 <= n) {
-      for (int q = 0; q < n; ++q) {
-        if (f[q] == 0) continue;
-        int64_t best = f[q];  // kNoSite is larger than any reachable value
-        for (int o = 1; int64_t{o} * o < best; ++o) {
-          const int64_t o2 = int64_t{o} * o;
-          if (q - o >= 0 && f[q - o] != kNoSite) best = std::min(best, o2 + f[q - o]);
-          if (q + o < n && f[q + o] != kNoSite) best = std::min(best, o2 + f[q + o]);
-          if (q - o < 0 && q + o >= n) break;
-        }
-        line[q * stride] = static_cast<int32_t>(best);
-      }
+      SearchOutward(f.data(), n, line, stride);
       return;
     }
     EnvelopeTransform(f.data(), n, d.data(), v.data(), num.data(), den.data());

@@ -1,5 +1,8 @@
 #pragma once
 
+// MappingConfig, the online map's parameters (grid, ray casting, log-odds, unknown-space
+// policy, ESDF), read and written through common/config_archive.h.
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <string>

@@ -24,6 +24,8 @@
 
 namespace warmstart::mapping {
 
+struct RowRayInputs;  // mapping/row_ray_ends.h
+
 // One complete, immutable map state: occupancy states, the EDT's obstacle mask (which applies
 // the unknown-space policy) and signed distances, plus what produced them.
 class EsdfSnapshot : public EsdfMap {
@@ -110,7 +112,16 @@ class OccupancyMap : public MapView {
   void PrepareFrame(const DepthImage& depth, const Eigen::Isometry3d& T_world_camera);
   // Camera-frame ray directions of the integrated pixels, cached while the intrinsics hold.
   void PrepareRayTable(const CameraIntrinsics& intrinsics);
+  // Casts the rays of the integrated pixels (occupancy_ray_casting.cc), a row at a time: from
+  // the centre when the camera is inside the ray box, else each ray clipped to the box first.
   void CastRays(const DepthImage& depth, IntegrationStats* stats);
+  struct FrameRays;
+  RowRayInputs RowInputsOf(const FrameRays& frame) const;
+  void CastRowFromCentre(const FrameRays& frame, const RowRayInputs& row_inputs, int row,
+                         const Eigen::Vector3d& row_dir, const float* depth_row,
+                         IntegrationStats* stats);
+  void CastRowClipped(const FrameRays& frame, int row, const Eigen::Vector3d& row_dir,
+                      const float* depth_row, IntegrationStats* stats);
   // Marks the cells from start_cells to `end` (from_camera: and `end` as traced this frame).
   void Trace(const Eigen::Vector3d& start_cells, const Eigen::Vector3i& end, bool hit,
              bool from_camera);
@@ -118,6 +129,11 @@ class OccupancyMap : public MapView {
   void ApplyUpdates(IntegrationStats* stats);
   void UpdateViewDependentCells(IntegrationStats* stats);
   CellBox ViewBox() const;
+
+  // flags_ bits. kTraced: a ray from the camera centre to this end cell was traced.
+  static constexpr uint8_t kTraced = 1;
+  static constexpr uint8_t kHit = 2;
+  static constexpr uint8_t kMiss = 4;
 
   MappingConfig config_;
   GridGeometry geometry_;

@@ -1,10 +1,11 @@
 #pragma once
 
-// A pinhole depth camera that ray-casts the exact geometry of a World with Embree 3. Obstacles
-// are Embree user geometries with analytic ray-box, ray-cylinder, ray-cone and ray-sphere
-// intersection, so the depth is exact up to float ray storage (~1e-6 m at 10 m); meshes are
-// Embree's native triangle geometry (vertices stored in float). Embree types stay inside
-// depth_camera.cc.
+// A pinhole depth camera that ray-casts the exact geometry of a World with Embree 3, and its
+// config. Obstacles are Embree user geometries with analytic ray-box, ray-cylinder, ray-cone and
+// ray-sphere intersection (sensors/ray_primitives.h), so the depth is exact up to float ray
+// storage (~1e-6 m at 10 m); meshes are Embree's native triangle geometry (vertices stored in
+// float). Worlds without meshes may be traced without Embree (sensors/direct_row_tracer.h).
+// Embree types stay inside depth_camera.cc.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -41,15 +42,18 @@ struct CameraConfig {
   // embree_always.
   template <class Archive>
   void Serialize(Archive* a) {
-    a->Visit("width_px", &width_px);
-    a->Visit("height_px", &height_px);
+    a->Visit("width_px", &width_px, AtLeast{1});
+    a->Visit("height_px", &height_px, AtLeast{1});
     a->Visit("horizontal_fov_deg", &horizontal_fov_deg, Positive());
     a->Visit("vertical_fov_deg", &vertical_fov_deg, Positive());
     a->Visit("min_range_m", &min_range_m, NonNegative());
     a->Visit("max_range_m", &max_range_m, Positive());
     a->Visit("noise_stddev_per_m2", &noise_stddev_per_m2, NonNegative());
-    a->Visit("num_threads", &num_threads);
+    a->Visit("num_threads", &num_threads, AtLeast{1});
   }
+  // The camera's rules: InputError "camera config: <key>: expected ..., got ..." for sizes <= 0,
+  // FOV outside (0, 180), ranges not 0 <= min < max (max finite), noise < 0, threads < 1.
+  void Validate() const;
 };
 
 // The part of each pixel's ray that a consumer of the image uses: from the camera centre until
@@ -69,8 +73,8 @@ CameraIntrinsics IntrinsicsOf(const CameraConfig& config);
 
 class DepthCamera {
  public:
-  // Builds the ray-tracing scene of `world` once. InputError for an invalid config (sizes <= 0,
-  // FOV outside (0, 180), ranges not 0 <= min < max, noise < 0, threads < 1).
+  // Builds the ray-tracing scene of `world` once. InputError for an invalid config (see
+  // CameraConfig::Validate).
   DepthCamera(const worlds::World& world, CameraConfig config = {});
   ~DepthCamera();
   DepthCamera(DepthCamera&&) noexcept;

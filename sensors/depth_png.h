@@ -1,5 +1,7 @@
 #pragma once
 
+// Depth images as 16-bit greyscale PNG files in millimetres (writing and reading back).
+
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,5 +1,7 @@
 #pragma once
 
+// A human-readable colour picture of a depth image, with a scale bar, as an 8-bit PNG.
+
 #include <array>
 #include <cstdint>
 #include <string>

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/math_constants.h"
 #include "common/random.h"
 
 // Discretisation. A linear filter dx = A x dt + B dW has, over a step dt, the exact transition
@@ -25,7 +26,6 @@ namespace {
 
 constexpr double kMetresPerFoot = 0.3048;
 constexpr double kMpsPerKnot = 1852.0 / 3600.0;
-constexpr double kPi = 3.14159265358979323846;
 // The standard gives the low-altitude model for 10 ft <= h <= 1000 ft; a drone at 2 m (6.6 ft)
 // gets the 10 ft values rather than ever shorter scale lengths (L_w = h tends to zero).
 constexpr double kMinAltitudeFt = 10.0;

@@ -135,9 +135,7 @@ void FlightConfig::Validate() const {
     fail("wind.enabled", "false with vehicle.model \"ideal\" (wind acts on the px4-iris vehicle)",
          true);
   }
-  if (camera.width_px < 1) fail("camera.width_px", "an integer >= 1", camera.width_px);
-  if (camera.height_px < 1) fail("camera.height_px", "an integer >= 1", camera.height_px);
-  if (camera.num_threads < 1) fail("camera.num_threads", "an integer >= 1", camera.num_threads);
+  camera.Validate();
   map.Validate();
 }
 

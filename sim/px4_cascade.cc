@@ -4,11 +4,11 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/math_constants.h"
 
 namespace warmstart::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 // The rate integral fades out as the rate error approaches this (RateControl's i_factor).
 constexpr double kIntegralFadeRateRadps = 400 * kDegToRad;

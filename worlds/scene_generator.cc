@@ -6,12 +6,12 @@
 #include "common/error.h"
 #include "common/fnv1a.h"
 #include "common/json_reader.h"
+#include "common/math_constants.h"
 #include "common/random.h"
 
 namespace warmstart::worlds {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kTriesPerObstacle = 2000;
 constexpr int kLayoutAttempts = 20;
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/math_constants.h"
 
 namespace warmstart::worlds {
 
@@ -36,7 +37,7 @@ std::string TopViewSvg(const World& world, double pixels_per_m) {
       svg << "<rect class=\"box\" x=\"" << -0.5 * box->size.x() << "\" y=\"" << -0.5 * box->size.y()
           << "\" width=\"" << box->size.x() << "\" height=\"" << box->size.y()
           << "\" transform=\"translate(" << box->center.x() << "," << box->center.y() << ") rotate("
-          << box->yaw_rad * 180.0 / 3.14159265358979323846
+          << box->yaw_rad * 180.0 / kPi
           << ")\" fill=\"#8c6d46\" stroke=\"black\"/>\n";
     } else if (const auto* tree = std::get_if<TreeObstacle>(&obstacle)) {
       svg << "<circle class=\"tree\" cx=\"" << tree->base.x() << "\" cy=\"" << tree->base.y()

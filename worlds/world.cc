@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/math_constants.h"
 #include "worlds/triangle_mesh.h"
 
 namespace warmstart::worlds {
@@ -164,7 +165,6 @@ Eigen::Vector3d CylinderHalfExtent(const CylinderObstacle& c) {
 // and 256 points on the lateral surface, as a convex polygon (inscribed in the true section).
 std::vector<Eigen::Vector2d> TiltedCylinderSection(const CylinderObstacle& c, double z) {
   constexpr int kLateralPoints = 256;
-  constexpr double kPi = 3.14159265358979323846;
   const Eigen::Matrix3d R = c.rotation();
   const double half_height = 0.5 * c.height;
   // A surface point at angle phi and axial offset s has altitude
@@ -341,7 +341,6 @@ std::vector<Eigen::Vector2d> TopOutline(const Obstacle& obstacle) {
     for (const auto& corner : BoxCorners(*b)) points.push_back(corner.head<2>());
   } else if (const auto* c = std::get_if<CylinderObstacle>(&obstacle); c && !c->upright()) {
     constexpr int kPointsPerCap = 64;
-    constexpr double kPi = 3.14159265358979323846;
     const Eigen::Matrix3d R = c->rotation();
     for (double s : {-0.5 * c->height, 0.5 * c->height}) {
       for (int i = 0; i < kPointsPerCap; ++i) {

@@ -6,11 +6,12 @@
 #include <tuple>
 #include <variant>
 
+#include "common/math_constants.h"
+
 namespace warmstart::worlds {
 namespace {
 
 constexpr double kSizeTolerance = 1e-9;  // m
-constexpr double kPi = 3.14159265358979323846;
 
 // Cells of at most `step` over [lo, hi]: at least one.
 int CellCount(double lo, double hi, double step) {

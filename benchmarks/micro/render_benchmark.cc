@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "common/math_constants.h"
 #include "sensors/depth_camera.h"
 #include "sensors/view_integration.h"
 #include "worlds/scene_generator.h"
@@ -12,7 +13,7 @@
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using warmstart::kPi;
 
 // A closed UV sphere of radius r at c: `slices` around, `stacks` from pole to pole,
 // 2 * slices * (stacks - 1) triangles.

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/math_constants.h"
 #include "common/random.h"
 #include "planning/guess_shapes.h"
 #include "planning/planner.h"
@@ -21,7 +22,6 @@
 namespace warmstart::stress {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kAltitudeM = 2.0;  // the 2-D problems' plane
 
 std::mt19937_64 StreamFor(uint64_t seed, uint64_t salt, uint64_t index) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "common/math_constants.h"
 #include "mapping/esdf.h"
 #include "mapping/mapping_config.h"
 #include "mapping/occupancy_map.h"
@@ -22,8 +23,6 @@
 
 namespace warmstart::mapping {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // One wall 0.2 m thick whose camera-facing side is x = 4.05 (mid-cell), y in [-2, 2], z [0, 4].
 worlds::World WallWorld() {

@@ -1,3 +1,4 @@
 warmstart_add_test(depth_camera_test depth_camera_test.cc LIBS warmstart_sensors)
 warmstart_add_test(depth_png_test depth_png_test.cc LIBS warmstart_sensors)
 warmstart_add_test(depth_preview_test depth_preview_test.cc LIBS warmstart_sensors)
+warmstart_add_test(ray_primitives_test ray_primitives_test.cc LIBS warmstart_sensors)

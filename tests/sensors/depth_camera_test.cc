@@ -9,8 +9,10 @@
 #include <random>
 
 #include "common/error.h"
+#include "common/math_constants.h"
 #include "sensors/view_integration.h"
 #include "tests/support/cube_mesh.h"
+#include "tests/support/error_of.h"
 #include "worlds/scene_generator.h"
 #include "worlds/triangle_mesh.h"
 
@@ -18,7 +20,6 @@ namespace warmstart::sensors {
 namespace {
 
 using ::testing::HasSubstr;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTol = 1e-4;
 
 worlds::World WallAt(double x_m) {
@@ -436,6 +437,34 @@ TEST(DepthCameraTest, InvalidConfigIsInputError) {
   EXPECT_THAT(error_of([](CameraConfig& c) { c.num_threads = 0; }), HasSubstr("num_threads"));
   EXPECT_THAT(error_of([](CameraConfig& c) { c.noise_stddev_per_m2 = -1; }),
               HasSubstr("noise_stddev_per_m2"));
+}
+
+TEST(CameraConfigTest, ValidateHoldsTheCamerasRules) {
+  using testing::ErrorOf;
+  EXPECT_EQ(ErrorOf([] { CameraConfig().Validate(); }), "");
+  CameraConfig c;
+  c.width_px = 0;
+  EXPECT_EQ(ErrorOf([&] { c.Validate(); }),
+            "camera config: width_px: expected an integer > 0, got 0.000000");
+  c = CameraConfig();
+  c.vertical_fov_deg = 200;
+  EXPECT_EQ(ErrorOf([&] { c.Validate(); }),
+            "camera config: vertical_fov_deg: expected a number in (0, 180), got 200.000000");
+}
+
+TEST(CameraConfigTest, JsonRejectsSizesAndThreadsBelowOne) {
+  using testing::ErrorOf;
+  for (const char* key : {"width_px", "height_px", "num_threads"}) {
+    CameraConfig c;
+    EXPECT_EQ(ErrorOf([&] {
+                ApplyJson(nlohmann::json{{key, 0}}, "camera.json", &c);
+              }),
+              std::string("camera.json: ") + key + ": expected an integer >= 1, got 0");
+  }
+  CameraConfig c;
+  ApplyJson(nlohmann::json{{"width_px", 1}, {"height_px", 1}}, "camera.json", &c);
+  EXPECT_EQ(c.width_px, 1);
+  EXPECT_EQ(c.height_px, 1);
 }
 
 }  // namespace

@@ -238,5 +238,15 @@ TEST(FlightConfigTest, PaperFaithfulProfileSetsItsFieldsAndKeysBesideItOverride)
               HasSubstr("flight.profile: expected one of \"none\", \"paper-faithful\""));
 }
 
+TEST(FlightConfigTest, CameraRulesAreTheCamerasOwn) {
+  FlightConfig c;
+  c.camera.horizontal_fov_deg = 180;  // Serialize accepts any number > 0; the camera does not
+  EXPECT_THAT(ErrorOf([&] { c.Validate(); }),
+              HasSubstr("camera config: horizontal_fov_deg: expected a number in (0, 180)"));
+  FlightConfig d;
+  EXPECT_THAT(ErrorOf([&] { ApplyOverrides({"camera.width_px=0"}, &d); }),
+              HasSubstr("camera.width_px: expected an integer >= 1, got 0"));
+}
+
 }  // namespace
 }  // namespace warmstart::sim

@@ -7,6 +7,7 @@
 #include <complex>
 #include <functional>
 
+#include "common/math_constants.h"
 #include "sim/iris_plant.h"
 #include "sim/px4_cascade.h"
 
@@ -15,7 +16,6 @@ namespace {
 
 constexpr double kDt = 0.002;
 constexpr double kGravity = 9.81;
-constexpr double kPi = 3.14159265358979323846;
 
 ControllerInput TruthOf(const IrisPlant& plant) {
   ControllerInput input;

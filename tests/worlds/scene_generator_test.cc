@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "common/error.h"
+#include "common/math_constants.h"
 #include "worlds/world_json.h"
 #include "tests/support/error_of.h"
 
@@ -89,7 +90,7 @@ TEST(SceneGeneratorTest, FamiliesUseTheirShapes) {
   for (const auto& o : GenerateScene("forest", 1).obstacles) {
     EXPECT_TRUE(std::holds_alternative<TreeObstacle>(o));
   }
-  const double kDeg = 3.14159265358979323846 / 180;
+  const double kDeg = kPi / 180;
   for (const auto& o : GenerateScene("bricks", 1).obstacles) {
     const auto& b = std::get<BoxObstacle>(o);
     EXPECT_EQ(b.size, Eigen::Vector3d(3, 1, 3));

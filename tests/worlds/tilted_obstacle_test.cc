@@ -9,6 +9,7 @@
 #include <random>
 
 #include "common/error.h"
+#include "common/math_constants.h"
 #include "worlds/collision_world.h"
 #include "worlds/known_map.h"
 #include "worlds/scene_generator.h"
@@ -17,8 +18,6 @@
 
 namespace warmstart::worlds {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 BoxObstacle TiltedBox() {
   BoxObstacle b;

@@ -4,10 +4,10 @@
 
 #include <cmath>
 
+#include "common/math_constants.h"
+
 namespace warmstart::worlds {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(SignedDistanceTest, YawedBox) {
   BoxObstacle b;
