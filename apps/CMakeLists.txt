@@ -5,9 +5,9 @@ add_library(warmstart_builtin_initializers builtin_initializers.cc)
 target_link_libraries(warmstart_builtin_initializers PUBLIC warmstart_initializers
                       warmstart_learning)
 
-# The CLI: main.cc plus one <name>_command.cc per subcommand group.
+# The CLI: main.cc plus one <name>_command.cc per subcommand group, and the parts of `solve`.
 file(GLOB warmstart_app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_command.cc)
-add_executable(warmstart main.cc ${warmstart_app_sources})
+add_executable(warmstart main.cc ${warmstart_app_sources} solve_comparison.cc solve_svg.cc)
 target_link_libraries(warmstart PRIVATE CLI11::CLI11 ${CMAKE_DL_LIBS})
 # `warmstart --version`: the project version and the git revision, regenerated at every build.
 set(version_header ${CMAKE_CURRENT_BINARY_DIR}/generated/warmstart_version.h)

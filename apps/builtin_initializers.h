@@ -1,5 +1,7 @@
 #pragma once
 
+// The catalogue of built-in initializers, a library of its own so that the tests can use it too.
+
 #include "planning/registry.h"
 
 namespace warmstart {

@@ -1,5 +1,8 @@
 #pragma once
 
+// The CLI's subcommands: what every command may use (AppContext) and the function by which each
+// subcommand group adds itself to the app (one <name>_command.cc each).
+
 #include <string>
 #include <vector>
 

@@ -12,15 +12,89 @@
 
 namespace warmstart::apps {
 
+namespace {
+
+struct FlyOptions {
+  std::string scene, world_file, initializer = "uniform", params = "{}", config_file;
+  std::string trace_file, svg_file, output, profile;
+  uint64_t seed = 0, run_seed = 0;
+  std::vector<std::string> sets;
+  bool json = false;
+};
+
+// The world of --world or --scene, named in `info`.
+worlds::World FlightWorld(const FlyOptions& opt, sim::FlightInfo* info) {
+  if (!opt.world_file.empty()) {
+    info->scene = opt.world_file;
+    return LoadWorldFileWithWarnings(opt.world_file);
+  }
+  if (!opt.scene.empty()) {
+    info->scene = opt.scene;
+    info->world_seed = opt.seed;
+    return worlds::GenerateScene(opt.scene, opt.seed);
+  }
+  throw InputError("fly: give --scene NAME [--seed N] or --world FILE");
+}
+
+// --profile, then --config, then the --set overrides.
+sim::FlightConfig FlightConfigOf(const FlyOptions& opt) {
+  sim::FlightConfig config;
+  if (!opt.profile.empty()) {
+    config = sim::FlightConfigFromJson({{"flight", {{"profile", opt.profile}}}}, "--profile");
+  }
+  if (!opt.config_file.empty()) {
+    config = sim::FlightConfigFromJson(ReadJsonFile(opt.config_file), opt.config_file, config);
+  }
+  sim::ApplyOverrides(opt.sets, &config);
+  return config;
+}
+
+// Flies once, writes --output, --trace and --svg, prints the record (--json) or a summary; the
+// exit code is 0 for a successful flight.
+int RunFly(const FlyOptions& opt, const InitializerRegistry& registry) {
+  sim::FlightInfo info;
+  const worlds::World world = FlightWorld(opt, &info);
+  const sim::FlightConfig config = FlightConfigOf(opt);
+  try {
+    info.planner_params = nlohmann::json::parse(opt.params);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(std::string("--params: expected a JSON object: ") + e.what());
+  }
+  info.planner = opt.initializer;
+  info.run_seed = opt.run_seed;
+
+  const bool want_trace = !opt.trace_file.empty() || !opt.svg_file.empty();
+  sim::FlightTrace trace;
+  const sim::FlightResult result =
+      sim::Fly(world, registry, info, config, want_trace ? &trace : nullptr);
+  const nlohmann::json record = sim::FlightRecordToJson(result, info, config);
+  if (!opt.output.empty()) {
+    WriteJsonFile(opt.output, record);
+    std::cerr << "wrote " << opt.output << "\n";
+  }
+  if (!opt.trace_file.empty()) {
+    WriteJsonFile(opt.trace_file, sim::TraceToJson(trace, world, info));
+    std::cerr << "wrote " << opt.trace_file << "\n";
+  }
+  if (!opt.svg_file.empty()) {
+    std::ofstream out(opt.svg_file);
+    out << sim::FlightSvg(world, trace, info);
+    out.close();
+    if (!out) throw InputError(opt.svg_file + ": cannot write file");
+    std::cerr << "wrote " << opt.svg_file << "\n";
+  }
+  if (opt.json) {
+    std::cout << record.dump() << "\n";
+  } else {
+    std::cout << sim::FlightSummary(result, info) << "\n";
+  }
+  return result.success ? 0 : 1;
+}
+
+}  // namespace
+
 void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
-  struct Options {
-    std::string scene, world_file, initializer = "uniform", params = "{}", config_file;
-    std::string trace_file, svg_file, output, profile;
-    uint64_t seed = 0, run_seed = 0;
-    std::vector<std::string> sets;
-    bool json = false;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<FlyOptions>();
   auto* cmd = app->add_subcommand(
       "fly", "Fly once through a world with online replanning; prints the flight record");
   auto* scene_opt =
@@ -44,62 +118,8 @@ void AddFlyCommand(CLI::App* app, AppContext* context, int* exit_code) {
   cmd->add_option("--svg", opt->svg_file, "write a top view of the flight here");
   cmd->add_option("-o,--output", opt->output, "also write the flight record to this file");
   cmd->add_flag("--json", opt->json, "print the warmstart.flight/1 record");
-  cmd->callback([opt, context, exit_code] {
-    worlds::World world;
-    sim::FlightInfo info;
-    if (!opt->world_file.empty()) {
-      world = LoadWorldFileWithWarnings(opt->world_file);
-      info.scene = opt->world_file;
-    } else if (!opt->scene.empty()) {
-      world = worlds::GenerateScene(opt->scene, opt->seed);
-      info.scene = opt->scene;
-      info.world_seed = opt->seed;
-    } else {
-      throw InputError("fly: give --scene NAME [--seed N] or --world FILE");
-    }
-    sim::FlightConfig config;
-    if (!opt->profile.empty()) {
-      config = sim::FlightConfigFromJson({{"flight", {{"profile", opt->profile}}}}, "--profile");
-    }
-    if (!opt->config_file.empty()) {
-      config = sim::FlightConfigFromJson(ReadJsonFile(opt->config_file), opt->config_file, config);
-    }
-    sim::ApplyOverrides(opt->sets, &config);
-    try {
-      info.planner_params = nlohmann::json::parse(opt->params);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(std::string("--params: expected a JSON object: ") + e.what());
-    }
-    info.planner = opt->initializer;
-    info.run_seed = opt->run_seed;
-
-    const bool want_trace = !opt->trace_file.empty() || !opt->svg_file.empty();
-    sim::FlightTrace trace;
-    const sim::FlightResult result =
-        sim::Fly(world, context->registry, info, config, want_trace ? &trace : nullptr);
-    const nlohmann::json record = sim::FlightRecordToJson(result, info, config);
-    if (!opt->output.empty()) {
-      WriteJsonFile(opt->output, record);
-      std::cerr << "wrote " << opt->output << "\n";
-    }
-    if (!opt->trace_file.empty()) {
-      WriteJsonFile(opt->trace_file, sim::TraceToJson(trace, world, info));
-      std::cerr << "wrote " << opt->trace_file << "\n";
-    }
-    if (!opt->svg_file.empty()) {
-      std::ofstream out(opt->svg_file);
-      out << sim::FlightSvg(world, trace, info);
-      out.close();
-      if (!out) throw InputError(opt->svg_file + ": cannot write file");
-      std::cerr << "wrote " << opt->svg_file << "\n";
-    }
-    if (opt->json) {
-      std::cout << record.dump() << "\n";
-    } else {
-      std::cout << sim::FlightSummary(result, info) << "\n";
-    }
-    *exit_code = result.success ? 0 : 1;
-  });
+  cmd->callback(
+      [opt, context, exit_code] { *exit_code = RunFly(*opt, context->registry); });
 }
 
 }  // namespace warmstart::apps

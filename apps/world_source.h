@@ -1,5 +1,7 @@
 #pragma once
 
+// How the commands that take a world (`--world FILE` or `--scene NAME --seed N`) load it.
+
 #include <cstdint>
 #include <iostream>
 #include <string>

@@ -313,6 +313,31 @@ int StressReport::unexplained() const {
   return n;
 }
 
+namespace {
+
+// Draws problem `index` in the world of `context` and has every planner solve it.
+void SolveWithEach(const std::vector<PlannerSlot>& planners, const WorldContext& context,
+                   uint64_t seed, int index, const optimizer::OptimizerConfig& config,
+                   const sim::FlightConfig& acceptance,
+                   std::map<std::string, InitializerCounts>* counts,
+                   std::vector<std::string>* crashes) {
+  const StressProblem problem = DrawProblem(seed, index, context.world, config.cost.max_speed_mps,
+                                            config.cost.safe_distance_m);
+  const Eigen::Isometry3d pose = sensors::PoseFromYaw(problem.start.position, problem.yaw_rad);
+  const DepthImage depth = context.camera->Render(pose, 0.0);
+  Observation obs = ObservationOf(problem, context, index, config, depth, pose);
+  Trajectory previous;
+  if (problem.with_previous) {
+    previous = optimizer::MakeTrajectory(ProblemFromObservation(obs), UniformGuess(obs));
+    obs.previous = &previous;
+  }
+  for (const auto& slot : planners) {
+    SolveAndCount(slot, obs, problem, index, acceptance, &(*counts)[slot.name], crashes);
+  }
+}
+
+}  // namespace
+
 StressReport RunStress(const InitializerRegistry& registry, const StressOptions& options) {
   std::vector<std::string> names = options.initializers;
   if (names.empty()) {
@@ -345,20 +370,7 @@ StressReport RunStress(const InitializerRegistry& registry, const StressOptions&
       const int first = w * kProblemsPerWorld;
       const int last = std::min(options.problems, first + kProblemsPerWorld);
       for (int i = first; i < last; ++i) {
-        const StressProblem problem = DrawProblem(options.seed, i, context.world,
-                                                  config.cost.max_speed_mps,
-                                                  config.cost.safe_distance_m);
-        const Eigen::Isometry3d pose = sensors::PoseFromYaw(problem.start.position, problem.yaw_rad);
-        const DepthImage depth = context.camera->Render(pose, 0.0);
-        Observation obs = ObservationOf(problem, context, i, config, depth, pose);
-        Trajectory previous;
-        if (problem.with_previous) {
-          previous = optimizer::MakeTrajectory(ProblemFromObservation(obs), UniformGuess(obs));
-          obs.previous = &previous;
-        }
-        for (const auto& slot : planners) {
-          SolveAndCount(slot, obs, problem, i, acceptance, &counts[slot.name], &crashes);
-        }
+        SolveWithEach(planners, context, options.seed, i, config, acceptance, &counts, &crashes);
       }
     }
     std::lock_guard<std::mutex> lock(merge_mutex);

@@ -1,6 +1,8 @@
 add_library(warmstart_sweep
   sweep_config.cc
   sweep_runner.cc
+  isolated_run.cc
+  runs_log.cc
 )
 target_link_libraries(warmstart_sweep PUBLIC warmstart_common Threads::Threads)
 

@@ -1,5 +1,8 @@
 #pragma once
 
+// The "flights" experiment of a sweep: the world and flight config of each run, the up-front
+// checks of every scene and planner, and the run function that flies one run with sim::Fly.
+
 #include <map>
 #include <memory>
 #include <string>

@@ -306,6 +306,52 @@ void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Obse
   }
 }
 
+// How the repeated timed solves of a timing study spread.
+void AddRepeatFields(const RepeatSpread& spread, nlohmann::json* out) {
+  nlohmann::json& o = *out;
+  o["repeats"] = spread.repeats;
+  o["repeats_identical"] = spread.identical;
+  o["total_min_ms"] = spread.total_min_ms;
+  o["total_max_ms"] = spread.total_max_ms;
+  o["total_cpu_min_ms"] = spread.total_cpu_min_ms;
+  o["total_cpu_max_ms"] = spread.total_cpu_max_ms;
+  o["minor_faults"] = spread.minor_faults;
+  o["major_faults"] = spread.major_faults;
+  o["voluntary_switches"] = spread.voluntary_switches;
+  o["involuntary_switches"] = spread.involuntary_switches;
+}
+
+// Where the guess and the trajectory go (mean lateral offsets, a sampled path) and `verdict`,
+// the flight's own check of the plan.
+void AddPathFields(const PlanResult& plan, const Observation& obs, const sim::PlanVerdict& verdict,
+                   nlohmann::json* out) {
+  nlohmann::json& o = *out;
+  if (!plan.guesses.empty()) {
+    const Eigen::MatrixXd& w = plan.guesses.front().waypoints;
+    std::vector<Eigen::Vector3d> points;
+    for (int j = 0; j < w.cols(); ++j) {
+      points.emplace_back(w(0, j), w(1, j), w.rows() > 2 ? w(2, j) : obs.start.position.z());
+    }
+    o["guess_lateral_offset_m"] = MeanLateralOffset(obs, points);
+  }
+  if (plan.ok && !plan.trajectory.empty()) {
+    std::vector<Eigen::Vector3d> samples;
+    nlohmann::json path = nlohmann::json::array();
+    constexpr int kSamples = 11;
+    for (int i = 0; i < kSamples; ++i) {
+      const Eigen::Vector3d p =
+          plan.trajectory.Evaluate(plan.trajectory.duration_s() * i / (kSamples - 1), 0);
+      samples.push_back(p);
+      path.push_back({p.x(), p.y(), p.z()});
+    }
+    o["duration_s"] = plan.trajectory.duration_s();
+    o["lateral_offset_m"] = MeanLateralOffset(obs, samples);
+    o["path"] = path;
+    o["min_map_clearance_m"] = verdict.min_map_clearance_m;
+  }
+  o["accepted"] = verdict.accepted();
+}
+
 nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
                         const SolveTiming& timing, const RecordedProblem& problem, int index) {
   Observation obs = problem.obs;
@@ -331,45 +377,10 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
                         {"opt_cpu_ms", plan.opt_cpu_ms},
                         {"total_ms", plan.total_wall_ms},
                         {"total_cpu_ms", plan.total_cpu_ms}};
-  if (!timing.is_default()) {
-    out["repeats"] = spread.repeats;
-    out["repeats_identical"] = spread.identical;
-    out["total_min_ms"] = spread.total_min_ms;
-    out["total_max_ms"] = spread.total_max_ms;
-    out["total_cpu_min_ms"] = spread.total_cpu_min_ms;
-    out["total_cpu_max_ms"] = spread.total_cpu_max_ms;
-    out["minor_faults"] = spread.minor_faults;
-    out["major_faults"] = spread.major_faults;
-    out["voluntary_switches"] = spread.voluntary_switches;
-    out["involuntary_switches"] = spread.involuntary_switches;
-  }
+  if (!timing.is_default()) AddRepeatFields(spread, &out);
   AddOutcomeFields(plan, planner, obs, &out);
-  if (!plan.guesses.empty()) {
-    const Eigen::MatrixXd& w = plan.guesses.front().waypoints;
-    std::vector<Eigen::Vector3d> points;
-    for (int j = 0; j < w.cols(); ++j) {
-      points.emplace_back(w(0, j), w(1, j), w.rows() > 2 ? w(2, j) : obs.start.position.z());
-    }
-    out["guess_lateral_offset_m"] = MeanLateralOffset(obs, points);
-  }
   // What the flight would have done with it (the flight's own check).
-  const sim::PlanVerdict verdict = sim::JudgePlan(plan, *obs.map, flight);
-  if (plan.ok && !plan.trajectory.empty()) {
-    std::vector<Eigen::Vector3d> samples;
-    nlohmann::json path = nlohmann::json::array();
-    constexpr int kSamples = 11;
-    for (int i = 0; i < kSamples; ++i) {
-      const Eigen::Vector3d p =
-          plan.trajectory.Evaluate(plan.trajectory.duration_s() * i / (kSamples - 1), 0);
-      samples.push_back(p);
-      path.push_back({p.x(), p.y(), p.z()});
-    }
-    out["duration_s"] = plan.trajectory.duration_s();
-    out["lateral_offset_m"] = MeanLateralOffset(obs, samples);
-    out["path"] = path;
-    out["min_map_clearance_m"] = verdict.min_map_clearance_m;
-  }
-  out["accepted"] = verdict.accepted();
+  AddPathFields(plan, obs, sim::JudgePlan(plan, *obs.map, flight), &out);
   return out;
 }
 

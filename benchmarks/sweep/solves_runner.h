@@ -1,5 +1,8 @@
 #pragma once
 
+// The "solves" experiment of a sweep: every planner solves the replanning problems recorded
+// from one source flight (details below).
+
 #include "benchmarks/sweep/sweep_config.h"
 #include "benchmarks/sweep/sweep_runner.h"
 #include "planning/registry.h"

@@ -1,5 +1,9 @@
 #pragma once
 
+// `warmstart.sweep/1`, the sweep config file: scenes, world seeds, runs per cell, planners and
+// config sections; how it is read (strict, errors naming file and key), hashed (the config hash
+// in every run key) and expanded into its runs.
+
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -1,5 +1,9 @@
 #pragma once
 
+// Running a sweep: the runs of one shard not yet recorded, `jobs` at a time on a pool of worker
+// threads (each run in a child process of its own with --isolate, see isolated_run.h), every
+// record appended to the durable out_dir/runs.jsonl (runs_log.h), with a progress display.
+
 #include <functional>
 #include <ostream>
 #include <string>
@@ -7,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "benchmarks/sweep/isolated_run.h"
+#include "benchmarks/sweep/runs_log.h"
 #include "benchmarks/sweep/sweep_config.h"
 
 namespace warmstart::sweep {
@@ -23,16 +29,12 @@ struct SweepOptions {
   // run_timeout_s (wall seconds, > 0) is killed and recorded as "timeout"; the sweep goes on.
   // The child is a fresh process (posix_spawn of this executable with child_command as its
   // argv, so nothing of this process's threads or locks is inherited) that re-runs the same
-  // command; RunSweep in the child finds one run through the environment (IsIsolatedRunChild)
-  // and sends its record back through a pipe.
+  // command; RunSweep in the child finds one run through the environment (IsIsolatedRunChild,
+  // isolated_run.h) and sends its record back through a pipe.
   bool isolate = false;
   double run_timeout_s = 600;
   std::vector<std::string> child_command;  // with isolate: this process's argv
 };
-
-// True in a child started by an isolated sweep: RunSweep runs that one run and exits, so a
-// command that does other work before RunSweep (`stress`) skips it when this is true.
-bool IsIsolatedRunChild();
 
 // Flies (or solves) one run and returns its record; may throw: the runner records the error
 // as a failed run and goes on.
@@ -55,14 +57,6 @@ struct SweepSummary {
 // ran. Without `resume`, an existing runs.jsonl is an error (nothing is overwritten).
 SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
                       const RunFunction& run, std::ostream& progress);
-
-// The keys recorded in a runs.jsonl; a torn last line (a killed writer: text after the last
-// newline) is cut off the file, so that appends start clean, and *cut_torn_line says so. A malformed complete line is an InputError naming file and line, and so is, when
-// `expected_config_hash` is given, a record made with another config hash (another config, or
-// an older world generator): resuming would silently mix two experiments.
-std::vector<std::string> RecordedKeys(const std::string& runs_path,
-                                      const std::string* expected_config_hash = nullptr,
-                                      bool* cut_torn_line = nullptr);
 
 // Where the sweep ran: git revision, build type, host, CPU.
 nlohmann::json RunEnvironment();
