@@ -28,8 +28,8 @@ sim::FlightConfig FlightConfigOfRun(const SweepConfig& config, const PlannerSpec
                                    EntryKey(planner, "overrides"));
 }
 
-void CheckPlanner(const SweepConfig& config, const InitializerRegistry& registry,
-                  const PlannerSpec& planner) {
+sim::FlightConfig CheckPlanner(const SweepConfig& config, const InitializerRegistry& registry,
+                               const PlannerSpec& planner) {
   if (!registry.Contains(planner.initializer)) {
     throw InputError(config.source + ": " + EntryKey(planner, "initializer") + ": " +
                      registry.UnknownName(planner.initializer));
@@ -37,6 +37,16 @@ void CheckPlanner(const SweepConfig& config, const InitializerRegistry& registry
   const sim::FlightConfig flight = FlightConfigOfRun(config, planner);
   sim::MakeFlightPlanner(registry, planner.initializer, planner.params, flight, config.source,
                          EntryKey(planner, "params"));
+  return flight;
+}
+
+std::shared_ptr<const PlannerFlightConfigs> CheckPlanners(const SweepConfig& config,
+                                                          const InitializerRegistry& registry) {
+  auto flights = std::make_shared<PlannerFlightConfigs>();
+  for (const auto& planner : config.planners) {
+    flights->emplace(planner.label, CheckPlanner(config, registry, planner));
+  }
+  return flights;
 }
 
 worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
@@ -58,8 +68,8 @@ worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
   return overrides;
 }
 
-worlds::World WorldOfRun(const RunSpec& spec, const std::string& source,
-                         std::vector<std::string>* warnings) {
+worlds::World GenerateOrLoadWorld(const RunSpec& spec, const std::string& source,
+                                  std::vector<std::string>* warnings) {
   if (!spec.scene.world_file.empty()) {
     worlds::SdfImportOptions options;
     options.model_paths = spec.scene.model_path;
@@ -83,7 +93,7 @@ std::shared_ptr<const SceneWorlds> CheckSceneWorlds(const SweepConfig& config) {
     probe.scene = scene;
     probe.world_seed = config.world_seeds.front();
     std::vector<std::string> warnings;
-    worlds::World world = WorldOfRun(probe, config.source, &warnings);
+    worlds::World world = GenerateOrLoadWorld(probe, config.source, &warnings);
     for (const auto& w : warnings) {
       std::cerr << "warning: " << scene.world_file << ": " << w << "\n";
     }
@@ -92,13 +102,13 @@ std::shared_ptr<const SceneWorlds> CheckSceneWorlds(const SweepConfig& config) {
   return loaded;
 }
 
-worlds::World WorldOfRun(const RunSpec& spec, const std::string& source,
-                         const SceneWorlds& loaded) {
+worlds::World LoadedOrGeneratedWorld(const RunSpec& spec, const std::string& source,
+                                     const SceneWorlds& loaded) {
   if (!spec.scene.world_file.empty()) {
     auto it = loaded.find(spec.scene.label);
     if (it != loaded.end()) return it->second;
   }
-  return WorldOfRun(spec, source);
+  return GenerateOrLoadWorld(spec, source);
 }
 
 RunFunction MakeFlightRunFunction(const SweepConfig& config, const InitializerRegistry& registry) {
@@ -107,10 +117,10 @@ RunFunction MakeFlightRunFunction(const SweepConfig& config, const InitializerRe
   }
   // Validate everything once: worlds of the first seed, configs and planners of every entry.
   const std::shared_ptr<const SceneWorlds> loaded = CheckSceneWorlds(config);
-  for (const auto& planner : config.planners) CheckPlanner(config, registry, planner);
-  return [&config, &registry, loaded](const RunSpec& spec) {
-    const worlds::World world = WorldOfRun(spec, config.source, *loaded);
-    const sim::FlightConfig flight = FlightConfigOfRun(config, spec.planner);
+  const std::shared_ptr<const PlannerFlightConfigs> flights = CheckPlanners(config, registry);
+  return [&config, &registry, loaded, flights](const RunSpec& spec) {
+    const worlds::World world = LoadedOrGeneratedWorld(spec, config.source, *loaded);
+    const sim::FlightConfig& flight = flights->at(spec.planner.label);
     sim::FlightInfo info;
     info.scene = spec.scene.label;
     info.world_seed = spec.world_seed;

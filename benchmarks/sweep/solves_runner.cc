@@ -65,12 +65,13 @@ double MeanLateralOffset(const Observation& obs, const std::vector<Eigen::Vector
   return sum / static_cast<double>(points.size());
 }
 
+// `flight`: the source planner's flight config (CheckPlanner's).
 std::vector<RecordedProblem> RecordSourceFlight(const SweepConfig& config,
                                                 const InitializerRegistry& registry,
+                                                const sim::FlightConfig& flight,
                                                 const RunSpec& spec, const worlds::World& world,
                                                 nlohmann::json* source_summary) {
   const PlannerSpec& source = config.solves.source_planner;
-  const sim::FlightConfig flight = FlightConfigOfRun(config, source);
   sim::FlightInfo info;
   info.scene = spec.scene.label;
   info.world_seed = spec.world_seed;
@@ -273,16 +274,19 @@ void PinThisThread(int cpu) {
 }
 
 // The solver's outcome: status, iterations, the kept solve's line-search figures and the final
-// cost (for a planner that does not optimize, the cost of what it flies).
-void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Observation& obs,
-                      nlohmann::json* record) {
+// cost (for a planner that does not optimize, the cost of what it flies). Returns the
+// iterations recorded.
+int AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Observation& obs,
+                     nlohmann::json* record) {
   nlohmann::json& out = *record;
   const std::string stop_reason = plan.KeptStopReason();
   out["stop_reason"] = stop_reason.empty() ? nlohmann::json(nullptr) : nlohmann::json(stop_reason);
+  int iterations = 0;
   if (plan.optimization.ok()) {
+    iterations = plan.Iterations();
     const auto& best = plan.optimization.best();
     out["status"] = optimizer::ToString(best.stats.status);
-    out["iterations"] = plan.Iterations();
+    out["iterations"] = iterations;
     out["initial_gradient_norm"] = best.stats.initial_gradient_norm;
     out["first_line_search_evaluations"] = best.stats.first_line_search_evaluations;
     out["cost"] = {{"total", best.stats.final.total},
@@ -292,7 +296,7 @@ void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Obse
                    {"dynamics", best.stats.final.dynamics}};
   } else {
     out["status"] = plan.ok ? "not_optimized" : "no_trajectory";
-    out["iterations"] = 0;
+    out["iterations"] = iterations;
     if (plan.ok && !plan.guesses.empty()) {
       // A planner that does not optimize (NN-only): the cost of what it flies.
       const optimizer::CostTerms c =
@@ -304,6 +308,7 @@ void AddOutcomeFields(const PlanResult& plan, const Planner& planner, const Obse
                      {"dynamics", c.dynamics}};
     }
   }
+  return iterations;
 }
 
 // How the repeated timed solves of a timing study spread.
@@ -352,8 +357,16 @@ void AddPathFields(const PlanResult& plan, const Observation& obs, const sim::Pl
   o["accepted"] = verdict.accepted();
 }
 
-nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
-                        const SolveTiming& timing, const RecordedProblem& problem, int index) {
+// One problem solved: its record, and the figures of it that the run's record sums up.
+struct SolvedProblem {
+  nlohmann::json record;
+  bool accepted = false;
+  int iterations = 0;
+  double total_ms = 0, total_cpu_ms = 0;
+};
+
+SolvedProblem SolveOne(const Planner& planner, const sim::FlightConfig& flight,
+                       const SolveTiming& timing, const RecordedProblem& problem, int index) {
   Observation obs = problem.obs;
   obs.depth = problem.depth.get();
   obs.map = problem.map.get();
@@ -378,10 +391,16 @@ nlohmann::json SolveOne(const Planner& planner, const sim::FlightConfig& flight,
                         {"total_ms", plan.total_wall_ms},
                         {"total_cpu_ms", plan.total_cpu_ms}};
   if (!timing.is_default()) AddRepeatFields(spread, &out);
-  AddOutcomeFields(plan, planner, obs, &out);
+  SolvedProblem solved;
+  solved.iterations = AddOutcomeFields(plan, planner, obs, &out);
   // What the flight would have done with it (the flight's own check).
-  AddPathFields(plan, obs, sim::JudgePlan(plan, *obs.map, flight), &out);
-  return out;
+  const sim::PlanVerdict verdict = sim::JudgePlan(plan, *obs.map, flight);
+  AddPathFields(plan, obs, verdict, &out);
+  solved.accepted = verdict.accepted();
+  solved.total_ms = plan.total_wall_ms;
+  solved.total_cpu_ms = plan.total_cpu_ms;
+  solved.record = std::move(out);
+  return solved;
 }
 
 }  // namespace
@@ -392,36 +411,37 @@ RunFunction MakeSolvesRunFunction(const SweepConfig& config, const InitializerRe
                      config.experiment + "\"");
   }
   const std::shared_ptr<const SceneWorlds> loaded = CheckSceneWorlds(config);
-  std::vector<PlannerSpec> all = config.planners;
-  all.push_back(config.solves.source_planner);
-  for (const auto& planner : all) CheckPlanner(config, registry, planner);
+  const std::shared_ptr<const PlannerFlightConfigs> flights = CheckPlanners(config, registry);
+  const sim::FlightConfig source_flight =
+      CheckPlanner(config, registry, config.solves.source_planner);
   auto cache = std::make_shared<SourceFlightCache>();
-  return [&config, &registry, loaded, cache](const RunSpec& spec) {
+  return [&config, &registry, loaded, flights, source_flight, cache](const RunSpec& spec) {
     const SolveTiming& timing = config.solves.timing;
     if (timing.pin_cpu >= 0) PinThisThread(timing.pin_cpu);
     const std::string cell = spec.scene.label + "|" + std::to_string(spec.world_seed) + "|" +
                              std::to_string(spec.run_seed);
     const auto recorded = cache->Get(cell, [&] {
       SourceFlightCache::Entry entry;
-      const worlds::World world = WorldOfRun(spec, config.source, *loaded);
-      entry.problems = RecordSourceFlight(config, registry, spec, world, &entry.summary);
+      const worlds::World world = LoadedOrGeneratedWorld(spec, config.source, *loaded);
+      entry.problems =
+          RecordSourceFlight(config, registry, source_flight, spec, world, &entry.summary);
       return entry;
     });
     const std::vector<RecordedProblem>& problems = recorded->problems;
     const nlohmann::json& source = recorded->summary;
-    const sim::FlightConfig flight = FlightConfigOfRun(config, spec.planner);
+    const sim::FlightConfig& flight = flights->at(spec.planner.label);
     const Planner planner =
         sim::MakeFlightPlanner(registry, spec.planner.initializer, spec.planner.params, flight);
     nlohmann::json solved = nlohmann::json::array();
     int accepted = 0;
     double iterations = 0, total_ms = 0, total_cpu_ms = 0;
     for (size_t i = 0; i < problems.size(); ++i) {
-      nlohmann::json one = SolveOne(planner, flight, timing, problems[i], static_cast<int>(i));
-      accepted += one["accepted"].get<bool>() ? 1 : 0;
-      iterations += one["iterations"].get<double>();
-      total_ms += one["total_ms"].get<double>();
-      total_cpu_ms += one["total_cpu_ms"].get<double>();
-      solved.push_back(std::move(one));
+      SolvedProblem one = SolveOne(planner, flight, timing, problems[i], static_cast<int>(i));
+      accepted += one.accepted ? 1 : 0;
+      iterations += one.iterations;
+      total_ms += one.total_ms;
+      total_cpu_ms += one.total_cpu_ms;
+      solved.push_back(std::move(one.record));
     }
     const double n = std::max<double>(1.0, static_cast<double>(problems.size()));
     nlohmann::json record = {{"schema", kSolvesSchema},

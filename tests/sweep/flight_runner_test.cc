@@ -1,5 +1,5 @@
 // World files in sweeps: warmstart.world/1 JSON and Gazebo .world files (with includes found
-// through the scene's model_path) load through WorldOfRun and CheckSceneWorlds. The up-front
+// through the scene's model_path) load through GenerateOrLoadWorld and CheckSceneWorlds. The up-front
 // checks of the planner entries name the sweep file and the entry's key path.
 #include "benchmarks/sweep/flight_runner.h"
 
@@ -75,7 +75,7 @@ TEST(SweepWorldFileTest, ASweepOverASavedGazeboWorldLoadsAndExpands) {
   EXPECT_EQ(runs[0].scene.label, "saved");
 
   std::vector<std::string> warnings;
-  const worlds::World world = WorldOfRun(runs[3], config.source, &warnings);
+  const worlds::World world = GenerateOrLoadWorld(runs[3], config.source, &warnings);
   ASSERT_EQ(world.obstacles.size(), 3u);
   EXPECT_EQ(worlds::TypeName(world.obstacles[2]), "mesh");
   EXPECT_NEAR(
@@ -96,7 +96,7 @@ TEST(SweepWorldFileTest, ASweepOverASavedGazeboWorldLoadsAndExpands) {
   EXPECT_EQ(printed.find("warning:"), printed.rfind("warning:"));
   // The runs take the loaded world.
   ASSERT_EQ(loaded->count("saved"), 1u);
-  EXPECT_EQ(WorldOfRun(runs[1], config.source, *loaded).obstacles.size(), 3u);
+  EXPECT_EQ(LoadedOrGeneratedWorld(runs[1], config.source, *loaded).obstacles.size(), 3u);
 }
 
 TEST(SweepWorldFileTest, AModelPathThatLacksTheModelFailsBeforeAnyRun) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <set>
 
 #include <gmock/gmock.h>
@@ -59,6 +60,37 @@ TEST(SweepConfigTest, EveryShippedSweepRoundTrips) {
     ++read;
   }
   EXPECT_GE(read, 5);
+}
+
+// The config hash of every shipped sweep, as recorded in the sweep.json of a sweep run by the
+// binary before the typed flight configs (issue 32): reading a sweep must keep every hash, and
+// so every run key, or --resume and report pairing would part old runs from new. (A new world
+// generator version changes them all, by design: then re-record them.) The shipped sweeps name
+// no world file, whose absolute path would be part of the hash.
+TEST(SweepConfigTest, ShippedSweepsKeepTheirConfigHashes) {
+  const std::map<std::string, std::string> recorded = {
+      {"neural-eval.json", "e35ccdeefb067b48"},
+      {"neural-seeds-test.json", "13eb8c6b049a3fdd"},
+      {"neural-seeds-val.json", "24ec88118718eefe"},
+      {"neural-sizes-val.json", "7237a65e69e0d957"},
+      {"neural-solves.json", "3098de1ff0bc0a60"},
+      {"paper-cases.json", "f9fb8e4b877622f4"},
+      {"paper-planning-extra.json", "b464f2367c37bbde"},
+      {"paper-planning-noretry.json", "410b5b722558acc7"},
+      {"paper-planning.json", "338d56beeda65517"},
+      {"paper-tracking.json", "bf14e27ef271c0cf"},
+      {"quick.json", "808ba184109d3a71"},
+      {"solver-sensitivity.json", "c8da736cea2b6370"},
+      {"variance-components.json", "138e8af6ededcb12"}};
+  const std::filesystem::path dir =
+      std::filesystem::path(WARMSTART_SOURCE_DIR_FOR_TESTS) / "benchmarks/configs";
+  for (const auto& [name, hash] : recorded) {
+    const SweepConfig config = LoadSweepConfig((dir / name).string());
+    EXPECT_EQ(ConfigHash(config), hash) << name;
+    const std::vector<RunSpec> runs = ExpandRuns(config);
+    ASSERT_FALSE(runs.empty()) << name;
+    EXPECT_EQ(runs.front().key.substr(0, hash.size() + 1), hash + "|") << name;
+  }
 }
 
 TEST(SweepConfigTest, HashChangesWithTheConfig) {
