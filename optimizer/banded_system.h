@@ -1,5 +1,7 @@
 #pragma once
 
+// The banded linear system (LU without pivoting) that MINCO's coefficients are solved from.
+
 #include <vector>
 
 #include <Eigen/Core>

@@ -1,5 +1,7 @@
 #pragma once
 
+// Reading optimizer overrides from JSON and writing configs, cost terms and solve stats as JSON.
+
 #include <nlohmann/json.hpp>
 
 #include "common/json_reader.h"

@@ -7,16 +7,25 @@
 
 namespace warmstart::optimizer {
 
-double CostEvaluator::Penalty(double x, double* derivative) const {
+CostTerms CostEvaluator::Evaluate(const Minco& minco, Eigen::MatrixXd* grad_coefficients,
+                                  Eigen::VectorXd* grad_durations) const {
+  return minco.dimension() == 2 ? EvaluateFixed<2>(minco, grad_coefficients, grad_durations)
+                                : EvaluateFixed<3>(minco, grad_coefficients, grad_durations);
+}
+
+namespace {
+
+// Penalty value and derivative for a violation x.
+double Penalty(const CostConfig& config, double x, double* derivative) {
   if (x <= 0) {
     *derivative = 0;
     return 0;
   }
-  if (config_.penalty == PenaltyKind::kCubic) {
+  if (config.penalty == PenaltyKind::kCubic) {
     *derivative = 3 * x * x;
     return x * x * x;
   }
-  const double mu = config_.smoothing;
+  const double mu = config.smoothing;
   if (x < mu) {
     const double r = x / mu;
     *derivative = r * r * (3 * mu - 2 * x) / mu;  // d/dx of (mu - x/2) r^3
@@ -25,14 +34,6 @@ double CostEvaluator::Penalty(double x, double* derivative) const {
   *derivative = 1;
   return x - 0.5 * mu;
 }
-
-CostTerms CostEvaluator::Evaluate(const Minco& minco, Eigen::MatrixXd* grad_coefficients,
-                                  Eigen::VectorXd* grad_durations) const {
-  return minco.dimension() == 2 ? EvaluateFixed<2>(minco, grad_coefficients, grad_durations)
-                                : EvaluateFixed<3>(minco, grad_coefficients, grad_durations);
-}
-
-namespace {
 
 // Adds the gradients of the weighted effort and total-time terms. The energy gradient goes
 // through per-thread buffers, so that an evaluation allocates nothing once they have grown.
@@ -156,61 +157,131 @@ struct PieceSampling {
   }
 };
 
+// The samples of a piece of `duration` s (their fractions are the caller's to set).
+PieceSampling SamplingOfPiece(const CostConfig& config, double duration) {
+  const bool trapezoid = config.sampling == SampleRule::kTrapezoid;
+  PieceSampling plan;
+  plan.duration = duration;
+  plan.trapezoid = trapezoid;
+  if (trapezoid) {
+    plan.intervals = config.samples_per_piece;
+    plan.count = plan.intervals + 1;
+    plan.step = plan.duration / plan.intervals;
+  } else {
+    plan.intervals = static_cast<int>(plan.duration / config.sample_step_s);
+    plan.count = plan.intervals;
+    plan.step = config.sample_step_s;
+  }
+  return plan;
+}
+
+// The sub-intervals of one set of buffers for the whole evaluation, large enough for every piece
+// (fixed_step: the most samples any piece has; its fractions go unused).
+int BufferIntervals(const CostConfig& config, const Minco& minco) {
+  int buffer_intervals = config.samples_per_piece;
+  if (config.sampling != SampleRule::kTrapezoid) {
+    buffer_intervals = 1;
+    for (int i = 0; i < minco.piece_count(); ++i) {
+      buffer_intervals =
+          std::max(buffer_intervals, SamplingOfPiece(config, minco.durations_s()(i)).count);
+    }
+  }
+  return buffer_intervals;
+}
+
+// The states at the samples of one piece (coefficients `piece`): bases, velocities and
+// accelerations into buffers->samples, positions (z = altitude_m in 2D) into buffers->points.
+template <int kDim>
+void SamplePiece(const Eigen::Matrix<double, 6, kDim>& piece, const PieceSampling& plan,
+                 double altitude_m, SampleBuffers<kDim>* buffers) {
+  for (int j = 0; j < plan.count; ++j) {
+    const double t = plan.Time(j);
+    PieceSample<kDim>& sample = buffers->samples[j];
+    MonomialBases012(t, &sample.b0, &sample.b1, &sample.b2);
+    Eigen::Vector3d& point = buffers->points[j];
+    point = Eigen::Vector3d::Constant(altitude_m);
+    point.head<kDim>() = PieceValue<kDim>(piece, sample.b0);
+    sample.vel = PieceValue<kDim>(piece, sample.b1);
+    sample.acc = PieceValue<kDim>(piece, sample.b2);
+  }
+}
+
+// The penalties at one sample and their derivatives with respect to the violations.
+struct SamplePenalties {
+  double obstacle = 0, d_obstacle = 0;
+  double speed = 0, d_speed = 0;
+  double accel = 0, d_accel = 0;  // 0 unless an acceleration limit is set
+};
+
+SamplePenalties PenaltiesAt(const CostConfig& config, double obstacle_violation,
+                            double speed_violation, double accel_violation) {
+  SamplePenalties p;
+  p.obstacle = Penalty(config, obstacle_violation, &p.d_obstacle);
+  p.speed = Penalty(config, speed_violation, &p.d_speed);
+  if (config.max_acceleration_mps2 > 0) p.accel = Penalty(config, accel_violation, &p.d_accel);
+  return p;
+}
+
+// Adds sample j's share of the gradient (weighted integrand `integrand`, map distance gradient
+// `distance_gradient`) to the piece's coefficient rows and, unless the sample times are fixed
+// (fixed_step with the exact time gradient), to dK/dT_i.
+template <int kDim>
+void AddSampleGradient(const CostConfig& config, const Eigen::Matrix<double, 6, kDim>& piece,
+                       const PieceSampling& plan, int j, const PieceSample<kDim>& sample,
+                       const SamplePenalties& p, const Eigen::Vector3d& distance_gradient,
+                       double integrand, Eigen::Matrix<double, 6, kDim>* piece_gradient,
+                       double* grad_duration) {
+  using Vec = Eigen::Matrix<double, kDim, 1>;
+  const Vec& vel = sample.vel;
+  const Vec& acc = sample.acc;
+  const double weight = plan.Weight(j);
+  // The integrand's derivatives with respect to position, velocity and acceleration.
+  const Vec grad_pos = -config.weight_obstacle * p.d_obstacle * distance_gradient.head<kDim>();
+  const Vec grad_vel = config.weight_dynamics * p.d_speed * 2.0 * vel;
+  const Vec grad_acc = config.weight_dynamics * p.d_accel * 2.0 * acc;
+  *piece_gradient +=
+      weight * (sample.b0 * grad_pos.transpose() + sample.b1 * grad_vel.transpose() +
+                sample.b2 * grad_acc.transpose());
+  const bool reference_time_gradient = config.time_gradient == TimeGradient::kReference;
+  if (!plan.trapezoid && !reference_time_gradient) return;  // fixed times: no explicit term
+  // The rate of change of the integrand along the trajectory at the sample.
+  double time_derivative = grad_pos.dot(vel) + grad_vel.dot(acc);
+  if (p.d_accel != 0) {
+    const Vec jerk = PieceValue<kDim>(piece, MonomialBasis(plan.Time(j), 3));
+    time_derivative += grad_acc.dot(jerk);
+  }
+  if (plan.trapezoid) {
+    // The sample time t = s T_i moves with T_i, and so does the trapezoid weight.
+    const double s = (*plan.fractions)[j];
+    *grad_duration += integrand * weight / plan.duration + weight * s * time_derivative;
+  } else {
+    // The reference's formula: the trapezoid's, with dt in place of T_i / N_i.
+    const double omega = weight / plan.step;
+    const double n = plan.intervals;
+    *grad_duration += integrand * omega / n + weight * (j / n) * time_derivative;
+  }
+}
+
 }  // namespace
 
 template <int kDim>
 void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
                                     Eigen::MatrixXd* grad_coefficients,
                                     Eigen::VectorXd* grad_durations) const {
-  using Vec = Eigen::Matrix<double, kDim, 1>;
   const int m = minco.piece_count();
   const bool want_gradient = grad_coefficients != nullptr;
-  const bool trapezoid = config_.sampling == SampleRule::kTrapezoid;
-  const bool reference_time_gradient = config_.time_gradient == TimeGradient::kReference;
   const double v_max_sq = config_.max_speed_mps * config_.max_speed_mps;
   const double a_max_sq = config_.max_acceleration_mps2 * config_.max_acceleration_mps2;
   const auto& coefficients = minco.coefficients();
-
-  auto plan_of = [&](int i) {
-    PieceSampling plan;
-    plan.duration = minco.durations_s()(i);
-    plan.trapezoid = trapezoid;
-    if (trapezoid) {
-      plan.intervals = config_.samples_per_piece;
-      plan.count = plan.intervals + 1;
-      plan.step = plan.duration / plan.intervals;
-    } else {
-      plan.intervals = static_cast<int>(plan.duration / config_.sample_step_s);
-      plan.count = plan.intervals;
-      plan.step = config_.sample_step_s;
-    }
-    return plan;
-  };
-  // One set of buffers for the whole evaluation, large enough for every piece (fixed_step: the
-  // most samples any piece has; its fractions go unused).
-  int buffer_intervals = config_.samples_per_piece;
-  if (!trapezoid) {
-    buffer_intervals = 1;
-    for (int i = 0; i < m; ++i) buffer_intervals = std::max(buffer_intervals, plan_of(i).count);
-  }
-  SampleBuffers<kDim>& buffers = SampleBuffers<kDim>::ForThread(buffer_intervals);
+  SampleBuffers<kDim>& buffers = SampleBuffers<kDim>::ForThread(BufferIntervals(config_, minco));
 
   for (int i = 0; i < m; ++i) {
-    PieceSampling plan = plan_of(i);
+    PieceSampling plan = SamplingOfPiece(config_, minco.durations_s()(i));
     if (plan.count == 0) continue;
     plan.fractions = &buffers.fractions;
     const Eigen::Matrix<double, 6, kDim> piece = coefficients.middleRows(6 * i, 6);
     // The states at the piece's samples, then the map's distances there in one query.
-    for (int j = 0; j < plan.count; ++j) {
-      const double t = plan.Time(j);
-      PieceSample<kDim>& sample = buffers.samples[j];
-      MonomialBases012(t, &sample.b0, &sample.b1, &sample.b2);
-      Eigen::Vector3d& point = buffers.points[j];
-      point = Eigen::Vector3d::Constant(altitude_m_);
-      point.head<kDim>() = PieceValue<kDim>(piece, sample.b0);
-      sample.vel = PieceValue<kDim>(piece, sample.b1);
-      sample.acc = PieceValue<kDim>(piece, sample.b2);
-    }
+    SamplePiece<kDim>(piece, plan, altitude_m_, &buffers);
     map_->Distances(buffers.points.data(), plan.count, buffers.distances.data(),
                     want_gradient ? buffers.gradients.data() : nullptr);
     // The piece's rows of the coefficient gradient: only its own samples add to them, so they
@@ -219,52 +290,20 @@ void CostEvaluator::AddSampledTerms(const Minco& minco, CostTerms* terms,
     bool piece_gradient_used = false;
     for (int j = 0; j < plan.count; ++j) {
       const PieceSample<kDim>& sample = buffers.samples[j];
-      const Vec& vel = sample.vel;
-      const Vec& acc = sample.acc;
-      const double t = plan.Time(j);
       const double weight = plan.Weight(j);
-      double d_obstacle;
-      const double obstacle = Penalty(config_.safe_distance_m - buffers.distances[j], &d_obstacle);
-      double d_speed;
-      const double speed = Penalty(vel.squaredNorm() - v_max_sq, &d_speed);
-      double d_accel = 0, accel = 0;
-      if (config_.max_acceleration_mps2 > 0) accel = Penalty(acc.squaredNorm() - a_max_sq, &d_accel);
-
-      const double dynamics = speed + accel;
-      terms->obstacle += weight * obstacle;
+      const SamplePenalties p =
+          PenaltiesAt(config_, config_.safe_distance_m - buffers.distances[j],
+                      sample.vel.squaredNorm() - v_max_sq, sample.acc.squaredNorm() - a_max_sq);
+      const double dynamics = p.speed + p.accel;
+      terms->obstacle += weight * p.obstacle;
       terms->dynamics += weight * dynamics;
       if (!want_gradient) continue;
-
-      // Weighted integrand and its derivatives with respect to position, velocity and
-      // acceleration at the sample.
       const double integrand =
-          config_.weight_obstacle * obstacle + config_.weight_dynamics * dynamics;
+          config_.weight_obstacle * p.obstacle + config_.weight_dynamics * dynamics;
       if (integrand == 0) continue;
-      const Vec grad_pos =
-          -config_.weight_obstacle * d_obstacle * buffers.gradients[j].template head<kDim>();
-      const Vec grad_vel = config_.weight_dynamics * d_speed * 2.0 * vel;
-      const Vec grad_acc = config_.weight_dynamics * d_accel * 2.0 * acc;
-      piece_gradient +=
-          weight * (sample.b0 * grad_pos.transpose() + sample.b1 * grad_vel.transpose() +
-                    sample.b2 * grad_acc.transpose());
+      AddSampleGradient<kDim>(config_, piece, plan, j, sample, p, buffers.gradients[j], integrand,
+                              &piece_gradient, &(*grad_durations)(i));
       piece_gradient_used = true;
-      if (!trapezoid && !reference_time_gradient) continue;  // fixed times: no explicit term
-      // The rate of change of the integrand along the trajectory at the sample.
-      double time_derivative = grad_pos.dot(vel) + grad_vel.dot(acc);
-      if (d_accel != 0) {
-        const Vec jerk = PieceValue<kDim>(piece, MonomialBasis(t, 3));
-        time_derivative += grad_acc.dot(jerk);
-      }
-      if (trapezoid) {
-        // The sample time t = s T_i moves with T_i, and so does the trapezoid weight.
-        const double s = (*plan.fractions)[j];
-        (*grad_durations)(i) += integrand * weight / plan.duration + weight * s * time_derivative;
-      } else {
-        // The reference's formula: the trapezoid's, with dt in place of T_i / N_i.
-        const double omega = weight / plan.step;
-        const double n = plan.intervals;
-        (*grad_durations)(i) += integrand * omega / n + weight * (j / n) * time_derivative;
-      }
     }
     if (piece_gradient_used) grad_coefficients->middleRows(6 * i, 6) = piece_gradient;
   }

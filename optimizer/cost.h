@@ -1,5 +1,8 @@
 #pragma once
 
+// The paper's cost K (effort, time, obstacle and dynamics terms), its sampling options and its
+// evaluation with gradients on a MINCO trajectory (CostEvaluator).
+
 #include <Eigen/Core>
 
 #include "common/map_view.h"
@@ -87,9 +90,6 @@ class CostEvaluator {
   template <int kDim>
   void AddSampledTerms(const Minco& minco, CostTerms* terms, Eigen::MatrixXd* grad_coefficients,
                        Eigen::VectorXd* grad_durations) const;
-  // Penalty value and derivative for a violation x.
-  double Penalty(double x, double* derivative) const;
-
   CostConfig config_;
   const MapView* map_;
   double altitude_m_;

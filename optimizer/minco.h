@@ -1,5 +1,8 @@
 #pragma once
 
+// MINCO (minimum-jerk piecewise polynomials through waypoints) and the gradient propagation from
+// coefficients back to waypoints and durations.
+
 #include <Eigen/Core>
 
 #include "optimizer/banded_system.h"

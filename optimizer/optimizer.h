@@ -1,5 +1,9 @@
 #pragma once
 
+// The spatial-temporal optimizer every initializer feeds (MincoOptimizer): its configuration
+// (cost, time bounds, L-BFGS settings, presets), the planning problem, and the results and stats of
+// a solve.
+
 #include <string>
 #include <vector>
 

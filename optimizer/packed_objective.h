@@ -1,5 +1,7 @@
 #pragma once
 
+// The cost of one guess in the solver's packed variables, for external solvers and tests.
+
 #include <memory>
 
 #include <Eigen/Core>

@@ -1,5 +1,8 @@
 #pragma once
 
+// The reference implementation's distance grid (unsigned nearest-cell ESDF with unscaled central
+// differences), for `"distance": "reference_grid"`.
+
 #include <vector>
 
 #include <Eigen/Core>

@@ -30,72 +30,81 @@ double CubicMinimizerTerm(double theta, double a, double b) {
   return s * std::sqrt(std::max(0.0, (theta / s) * (theta / s) - (a / s) * (b / s)));
 }
 
-double SafeguardedStep(StepInterval* in, double stp, double fp, double dp, double step_min,
-                       double step_max) {
-  StepInterval& v = *in;
-  const double sign = dp * (v.dx / std::abs(v.dx));
-  double next = 0;
-  if (fp > v.fx) {
-    // Higher value: the minimum is bracketed; the cubic step, or halfway to the quadratic one.
-    const double theta = 3 * (v.fx - fp) / (stp - v.stx) + v.dx + dp;
-    double gamma = CubicMinimizerTerm(theta, v.dx, dp);
-    if (stp < v.stx) gamma = -gamma;
-    const double p = (gamma - v.dx) + theta;
-    const double q = ((gamma - v.dx) + gamma) + dp;
-    const double cubic = v.stx + (p / q) * (stp - v.stx);
-    const double quadratic =
-        v.stx + ((v.dx / ((v.fx - fp) / (stp - v.stx) + v.dx)) / 2) * (stp - v.stx);
-    next = std::abs(cubic - v.stx) < std::abs(quadratic - v.stx)
-               ? cubic
-               : cubic + (quadratic - cubic) / 2;
-    v.bracketed = true;
-  } else if (sign < 0) {
-    // Lower value, derivatives of opposite sign: bracketed; the step farther from stp.
-    const double theta = 3 * (v.fx - fp) / (stp - v.stx) + v.dx + dp;
-    double gamma = CubicMinimizerTerm(theta, v.dx, dp);
-    if (stp > v.stx) gamma = -gamma;
-    const double p = (gamma - dp) + theta;
-    const double q = ((gamma - dp) + gamma) + v.dx;
-    const double cubic = stp + (p / q) * (v.stx - stp);
-    const double secant = stp + (dp / (dp - v.dx)) * (v.stx - stp);
-    next = std::abs(cubic - stp) > std::abs(secant - stp) ? cubic : secant;
-    v.bracketed = true;
-  } else if (std::abs(dp) < std::abs(v.dx)) {
-    // Lower value, same sign, smaller derivative: the cubic step if it goes the right way.
-    const double theta = 3 * (v.fx - fp) / (stp - v.stx) + v.dx + dp;
-    double gamma = CubicMinimizerTerm(theta, v.dx, dp);
-    if (stp > v.stx) gamma = -gamma;
-    const double p = (gamma - dp) + theta;
-    const double q = (gamma + (v.dx - dp)) + gamma;
-    const double r = p / q;
-    double cubic;
-    if (r < 0 && gamma != 0) {
-      cubic = stp + r * (v.stx - stp);
-    } else {
-      cubic = stp > v.stx ? step_max : step_min;
-    }
-    const double secant = stp + (dp / (dp - v.dx)) * (v.stx - stp);
-    if (v.bracketed) {
-      next = std::abs(cubic - stp) < std::abs(secant - stp) ? cubic : secant;
-      next = stp > v.stx ? std::min(stp + 0.66 * (v.sty - stp), next)
-                         : std::max(stp + 0.66 * (v.sty - stp), next);
-    } else {
-      next = std::abs(cubic - stp) > std::abs(secant - stp) ? cubic : secant;
-      next = std::max(step_min, std::min(step_max, next));
-    }
+// The four cases of the step, Moré and Thuente's, from the interval v and the trial (stp, fp, dp).
+// Case 1, fp > fx: a higher value, so the minimum is bracketed: the cubic step, or halfway to the
+// quadratic one.
+double HigherValueStep(const StepInterval& v, double stp, double fp, double dp) {
+  const double theta = 3 * (v.fx - fp) / (stp - v.stx) + v.dx + dp;
+  double gamma = CubicMinimizerTerm(theta, v.dx, dp);
+  if (stp < v.stx) gamma = -gamma;
+  const double p = (gamma - v.dx) + theta;
+  const double q = ((gamma - v.dx) + gamma) + dp;
+  const double cubic = v.stx + (p / q) * (stp - v.stx);
+  const double quadratic =
+      v.stx + ((v.dx / ((v.fx - fp) / (stp - v.stx) + v.dx)) / 2) * (stp - v.stx);
+  return std::abs(cubic - v.stx) < std::abs(quadratic - v.stx)
+             ? cubic
+             : cubic + (quadratic - cubic) / 2;
+}
+
+// Case 2: a lower value, derivatives of opposite sign: bracketed; the step farther from stp.
+double OppositeSignStep(const StepInterval& v, double stp, double fp, double dp) {
+  const double theta = 3 * (v.fx - fp) / (stp - v.stx) + v.dx + dp;
+  double gamma = CubicMinimizerTerm(theta, v.dx, dp);
+  if (stp > v.stx) gamma = -gamma;
+  const double p = (gamma - dp) + theta;
+  const double q = ((gamma - dp) + gamma) + v.dx;
+  const double cubic = stp + (p / q) * (v.stx - stp);
+  const double secant = stp + (dp / (dp - v.dx)) * (v.stx - stp);
+  return std::abs(cubic - stp) > std::abs(secant - stp) ? cubic : secant;
+}
+
+// Case 3: a lower value, same sign, smaller derivative: the cubic step if it goes the right way.
+double SmallerDerivativeStep(const StepInterval& v, double stp, double fp, double dp,
+                             double step_min, double step_max) {
+  const double theta = 3 * (v.fx - fp) / (stp - v.stx) + v.dx + dp;
+  double gamma = CubicMinimizerTerm(theta, v.dx, dp);
+  if (stp > v.stx) gamma = -gamma;
+  const double p = (gamma - dp) + theta;
+  const double q = (gamma + (v.dx - dp)) + gamma;
+  const double r = p / q;
+  double cubic;
+  if (r < 0 && gamma != 0) {
+    cubic = stp + r * (v.stx - stp);
   } else {
-    // Lower value, same sign, derivative not smaller: the cubic through stp and sty, or a limit.
-    if (v.bracketed) {
-      const double theta = 3 * (fp - v.fy) / (v.sty - stp) + v.dy + dp;
-      double gamma = CubicMinimizerTerm(theta, v.dy, dp);
-      if (stp > v.sty) gamma = -gamma;
-      const double p = (gamma - dp) + theta;
-      const double q = ((gamma - dp) + gamma) + v.dy;
-      next = stp + (p / q) * (v.sty - stp);
-    } else {
-      next = stp > v.stx ? step_max : step_min;
-    }
+    cubic = stp > v.stx ? step_max : step_min;
   }
+  const double secant = stp + (dp / (dp - v.dx)) * (v.stx - stp);
+  double next;
+  if (v.bracketed) {
+    next = std::abs(cubic - stp) < std::abs(secant - stp) ? cubic : secant;
+    next = stp > v.stx ? std::min(stp + 0.66 * (v.sty - stp), next)
+                       : std::max(stp + 0.66 * (v.sty - stp), next);
+  } else {
+    next = std::abs(cubic - stp) > std::abs(secant - stp) ? cubic : secant;
+    next = std::max(step_min, std::min(step_max, next));
+  }
+  return next;
+}
+
+// Case 4: a lower value, same sign, derivative not smaller: the cubic through stp and sty, or a
+// limit.
+double LargerDerivativeStep(const StepInterval& v, double stp, double fp, double dp,
+                            double step_min, double step_max) {
+  if (v.bracketed) {
+    const double theta = 3 * (fp - v.fy) / (v.sty - stp) + v.dy + dp;
+    double gamma = CubicMinimizerTerm(theta, v.dy, dp);
+    if (stp > v.sty) gamma = -gamma;
+    const double p = (gamma - dp) + theta;
+    const double q = ((gamma - dp) + gamma) + v.dy;
+    return stp + (p / q) * (v.sty - stp);
+  }
+  return stp > v.stx ? step_max : step_min;
+}
+
+// The new interval: the trial replaces the end it improves on.
+void UpdateInterval(StepInterval* in, double stp, double fp, double dp, double sign) {
+  StepInterval& v = *in;
   if (fp > v.fx) {
     v.sty = stp;
     v.fy = fp;
@@ -110,6 +119,25 @@ double SafeguardedStep(StepInterval* in, double stp, double fp, double dp, doubl
     v.fx = fp;
     v.dx = dp;
   }
+}
+
+double SafeguardedStep(StepInterval* in, double stp, double fp, double dp, double step_min,
+                       double step_max) {
+  StepInterval& v = *in;
+  const double sign = dp * (v.dx / std::abs(v.dx));
+  double next = 0;
+  if (fp > v.fx) {
+    next = HigherValueStep(v, stp, fp, dp);
+    v.bracketed = true;
+  } else if (sign < 0) {
+    next = OppositeSignStep(v, stp, fp, dp);
+    v.bracketed = true;
+  } else if (std::abs(dp) < std::abs(v.dx)) {
+    next = SmallerDerivativeStep(v, stp, fp, dp, step_min, step_max);
+  } else {
+    next = LargerDerivativeStep(v, stp, fp, dp, step_min, step_max);
+  }
+  UpdateInterval(&v, stp, fp, dp, sign);
   return next;
 }
 
@@ -238,6 +266,67 @@ class CorrectionPairs {
   std::deque<Eigen::VectorXd> s_, y_;
 };
 
+// The first trial step of a line search: 1 / |d| for the first, 1 for later ones, or the scaled
+// step (the previous accepted step times previous_slope / slope) when asked for.
+double FirstTrialStep(const ScipyLbfgsbSettings& settings, int iterations, const Eigen::VectorXd& d,
+                      double slope, double previous_step, double previous_slope) {
+  double first_step = 1.0;
+  if (iterations == 0) {
+    first_step = std::min(1.0 / d.norm(), kStepMax);
+  } else if (settings.scaled_first_step && previous_slope < 0 && slope < 0) {
+    first_step = std::min(previous_step * previous_slope / slope, kStepMax);
+  }
+  return first_step;
+}
+
+// A line search's trial point: x + step d, its cost and gradient.
+struct Trial {
+  Eigen::VectorXd x, g;
+  double f = 0;
+  double step = 0;
+};
+
+// The search: trial points x + step d until dcsrch converges or warns, at most max_line_search.
+// Returns whether it accepted one, left in *trial; counts the evaluations into *evaluations.
+bool SearchLine(const CostAndGradient& cost, int max_line_search, const Eigen::VectorXd& x,
+                double f, const Eigen::VectorXd& d, double slope, double first_step, Trial* trial,
+                int* evaluations) {
+  MoreThuenteSearch search(f, slope, first_step);
+  for (int trials = 0; trials < max_line_search; ++trials) {
+    trial->step = search.step();
+    trial->x = x + trial->step * d;
+    trial->f = cost(trial->x, trial->g);
+    ++*evaluations;
+    const double trial_slope = trial->g.allFinite() ? trial->g.dot(d)
+                                                    : std::numeric_limits<double>::quiet_NaN();
+    if (search.Take(trial->f, trial_slope) != MoreThuenteSearch::Outcome::kEvaluate) return true;
+  }
+  return false;
+}
+
+bool Stop(ScipyLbfgsbResult* result, StopReason reason, const char* message) {
+  result->reason = reason;
+  result->message = message;
+  return true;
+}
+
+// The tests after an accepted step (f_old to f, gradient g), in SciPy's order; true when one
+// ends the solve, with its reason in *result.
+bool StopsAfterStep(const ScipyLbfgsbSettings& settings, double f_old, double f,
+                    const Eigen::VectorXd& g, ScipyLbfgsbResult* result) {
+  if (result->iterations >= settings.max_iterations) {
+    return Stop(result, StopReason::kMaxIterations, "STOP: TOTAL NO. of ITERATIONS REACHED LIMIT");
+  }
+  if (g.lpNorm<Eigen::Infinity>() <= settings.pgtol) {
+    return Stop(result, StopReason::kGradient, "CONVERGENCE: NORM_OF_PROJECTED_GRADIENT_<=_PGTOL");
+  }
+  if (f_old - f <= settings.ftol * std::max({std::abs(f_old), std::abs(f), 1.0})) {
+    return Stop(result, StopReason::kRelativeCost,
+                "CONVERGENCE: REL_REDUCTION_OF_F_<=_FACTR*EPSMCH");
+  }
+  return false;
+}
+
 }  // namespace
 
 ScipyLbfgsbResult MinimizeScipyLbfgsb(const CostAndGradient& cost,
@@ -250,84 +339,47 @@ ScipyLbfgsbResult MinimizeScipyLbfgsb(const CostAndGradient& cost,
   ++result.evaluations;
   *fx_out = f;
   if (!std::isfinite(f) || !g.allFinite()) {
-    result.reason = StopReason::kNonFinite;
-    result.message = "the cost or its gradient is not finite at x0";
+    Stop(&result, StopReason::kNonFinite, "the cost or its gradient is not finite at x0");
     return result;
   }
   if (x.size() == 0 || g.lpNorm<Eigen::Infinity>() <= settings.pgtol) {
-    result.reason = StopReason::kGradient;
-    result.message = "CONVERGENCE: NORM_OF_PROJECTED_GRADIENT_<=_PGTOL";
+    Stop(&result, StopReason::kGradient, "CONVERGENCE: NORM_OF_PROJECTED_GRADIENT_<=_PGTOL");
     return result;
   }
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   CorrectionPairs pairs(settings.memory);
-  Eigen::VectorXd trial_x(x.size()), trial_g(x.size());
+  Trial trial;
+  trial.x.resize(x.size());
+  trial.g.resize(x.size());
   double previous_step = 0, previous_slope = 0;  // of the last accepted search
   for (;;) {
     const Eigen::VectorXd d = pairs.empty() ? Eigen::VectorXd(-g) : pairs.Direction(g);
     const double slope = g.dot(d);
-    double first_step = 1.0;
-    if (result.iterations == 0) {
-      first_step = std::min(1.0 / d.norm(), kStepMax);
-    } else if (settings.scaled_first_step && previous_slope < 0 && slope < 0) {
-      first_step = std::min(previous_step * previous_slope / slope, kStepMax);
-    }
-    // The search: trial points x + step d until dcsrch converges or warns.
-    bool accepted = false;
-    double step = first_step;
-    double trial_f = f;
-    if (slope < 0) {
-      MoreThuenteSearch search(f, slope, first_step);
-      for (int trials = 0; trials < settings.max_line_search; ++trials) {
-        step = search.step();
-        trial_x = x + step * d;
-        trial_f = cost(trial_x, trial_g);
-        ++result.evaluations;
-        const double trial_slope = trial_g.allFinite()
-                                       ? trial_g.dot(d)
-                                       : std::numeric_limits<double>::quiet_NaN();
-        if (search.Take(trial_f, trial_slope) != MoreThuenteSearch::Outcome::kEvaluate) {
-          accepted = true;
-          break;
-        }
-      }
-    }
+    const double first_step =
+        FirstTrialStep(settings, result.iterations, d, slope, previous_step, previous_slope);
+    const bool accepted = slope < 0 && SearchLine(cost, settings.max_line_search, x, f, d, slope,
+                                                  first_step, &trial, &result.evaluations);
     if (!accepted) {
       if (pairs.empty()) {
-        result.reason = StopReason::kLineSearchFailed;
-        result.message = "ABNORMAL_TERMINATION_IN_LNSRCH";
+        Stop(&result, StopReason::kLineSearchFailed, "ABNORMAL_TERMINATION_IN_LNSRCH");
         return result;
       }
       pairs.Clear();  // L-BFGS-B's RESTART_FROM_LNSRCH: steepest descent from the same x
       continue;
     }
     const double f_old = f;
-    const Eigen::VectorXd s = trial_x - x;
-    const Eigen::VectorXd y = trial_g - g;
-    x = trial_x;
-    g = trial_g;
-    f = trial_f;
+    const Eigen::VectorXd s = trial.x - x;
+    const Eigen::VectorXd y = trial.g - g;
+    x = trial.x;
+    g = trial.g;
+    f = trial.f;
     *fx_out = f;
     ++result.iterations;
     if (on_iterate) on_iterate(f, g);
-    if (result.iterations >= settings.max_iterations) {
-      result.reason = StopReason::kMaxIterations;
-      result.message = "STOP: TOTAL NO. of ITERATIONS REACHED LIMIT";
-      return result;
-    }
-    if (g.lpNorm<Eigen::Infinity>() <= settings.pgtol) {
-      result.reason = StopReason::kGradient;
-      result.message = "CONVERGENCE: NORM_OF_PROJECTED_GRADIENT_<=_PGTOL";
-      return result;
-    }
-    if (f_old - f <= settings.ftol * std::max({std::abs(f_old), std::abs(f), 1.0})) {
-      result.reason = StopReason::kRelativeCost;
-      result.message = "CONVERGENCE: REL_REDUCTION_OF_F_<=_FACTR*EPSMCH";
-      return result;
-    }
+    if (StopsAfterStep(settings, f_old, f, g, &result)) return result;
     const double curvature = s.dot(y);
-    if (curvature > kEps * (-slope * step)) pairs.Add(s, y);
-    previous_step = step;
+    if (curvature > kEps * (-slope * trial.step)) pairs.Add(s, y);
+    previous_step = trial.step;
     previous_slope = slope;
   }
 }

@@ -1,5 +1,7 @@
 #pragma once
 
+// SciPy's L-BFGS-B without bounds (the reference implementation's solver), as a function.
+
 #include <functional>
 #include <string>
 

@@ -1,5 +1,7 @@
 #pragma once
 
+// Why a solve stopped (StopReason) and the names records use for it.
+
 #include "common/config_archive.h"
 
 namespace warmstart::optimizer {

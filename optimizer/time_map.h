@@ -1,5 +1,7 @@
 #pragma once
 
+// The sigmoid map between unconstrained solver variables and bounded piece durations.
+
 #include <cmath>
 
 namespace warmstart::optimizer {

@@ -1,5 +1,7 @@
 #pragma once
 
+// The known map `solve` and tests plan on: the true world rasterised into an exact ESDF.
+
 #include <memory>
 
 #include "mapping/esdf.h"

@@ -1,5 +1,7 @@
 #pragma once
 
+// The warmstart.problem/1 file `warmstart solve` reads: a world, start, target and options.
+
 #include <optional>
 #include <string>
 

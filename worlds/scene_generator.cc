@@ -206,8 +206,10 @@ std::string UnknownScene(const std::string& scene_name) {
          " (known scenes: " + names + ")";
 }
 
-SceneParameters ResolveSceneParameters(const std::string& scene_name,
-                                       const SceneOverrides& overrides) {
+namespace {
+
+// The parameters of a scene before overrides; InputError for an unknown name.
+SceneParameters DefaultSceneParameters(const std::string& scene_name) {
   SceneParameters p;
   if (scene_name == "poles") {
     p.count = 13;
@@ -243,6 +245,13 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
       throw InputError(UnknownScene(scene_name));
     }
   }
+  return p;
+}
+
+// Applies `overrides` to *params, checking each; InputError naming the scene and the field.
+void ApplySceneOverrides(const std::string& scene_name, const SceneOverrides& overrides,
+                         SceneParameters* params) {
+  SceneParameters& p = *params;
   const std::string where = "scene \"" + scene_name + "\": ";
   if (overrides.count) {
     if (*overrides.count < 0) {
@@ -277,6 +286,14 @@ SceneParameters ResolveSceneParameters(const std::string& scene_name,
     }
     p.min_spacing_m = *overrides.min_spacing_m;
   }
+}
+
+}  // namespace
+
+SceneParameters ResolveSceneParameters(const std::string& scene_name,
+                                       const SceneOverrides& overrides) {
+  SceneParameters p = DefaultSceneParameters(scene_name);
+  ApplySceneOverrides(scene_name, overrides, &p);
   return p;
 }
 

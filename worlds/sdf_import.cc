@@ -2,225 +2,28 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <cmath>
-#include <cstdlib>
-#include <filesystem>
 #include <cctype>
-#include <iterator>
+#include <cmath>
 #include <fstream>
-#include <map>
-#include <optional>
-#include <sdf/Box.hh>
+#include <iterator>
 #include <sdf/Collision.hh>
-#include <sdf/Cylinder.hh>
 #include <sdf/Element.hh>
-#include <sdf/Geometry.hh>
 #include <sdf/Link.hh>
 #include <sdf/Mesh.hh>
 #include <sdf/Model.hh>
 #include <sdf/ParserConfig.hh>
-#include <sdf/Plane.hh>
 #include <sdf/Root.hh>
 #include <sdf/SemanticPose.hh>
-#include <sdf/Sphere.hh>
 #include <sdf/World.hh>
-#include <set>
-#include <sstream>
 
 #include "common/error.h"
+#include "worlds/sdf_geometry.h"
+#include "worlds/sdf_paths.h"
+#include "worlds/sdf_state.h"
 #include "worlds/triangle_mesh.h"
 
 namespace warmstart::worlds {
 namespace {
-
-constexpr double kAxisTolerance = 1e-6;
-constexpr double kScaleTolerance = 1e-9;
-constexpr char kModelScheme[] = "model://";
-
-Eigen::Isometry3d ToEigen(const ignition::math::Pose3d& pose) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(pose.Pos().X(), pose.Pos().Y(), pose.Pos().Z());
-  const auto& q = pose.Rot();
-  T.linear() = Eigen::Quaterniond(q.W(), q.X(), q.Y(), q.Z()).normalized().toRotationMatrix();
-  return T;
-}
-
-std::string GeometryName(sdf::GeometryType type) {
-  switch (type) {
-    case sdf::GeometryType::EMPTY:
-      return "empty";
-    case sdf::GeometryType::BOX:
-      return "box";
-    case sdf::GeometryType::CYLINDER:
-      return "cylinder";
-    case sdf::GeometryType::PLANE:
-      return "plane";
-    case sdf::GeometryType::SPHERE:
-      return "sphere";
-    case sdf::GeometryType::MESH:
-      return "mesh";
-    case sdf::GeometryType::HEIGHTMAP:
-      return "heightmap";
-    case sdf::GeometryType::CAPSULE:
-      return "capsule";
-    case sdf::GeometryType::ELLIPSOID:
-      return "ellipsoid";
-  }
-  return "unknown";
-}
-
-std::string FormatVector(const Eigen::Vector3d& v) {
-  std::ostringstream out;
-  out << v.x() << " " << v.y() << " " << v.z();
-  return out.str();
-}
-
-// The entries of a colon-separated list of directories, empty ones dropped.
-std::vector<std::string> SplitPathList(const char* list) {
-  std::vector<std::string> out;
-  if (list == nullptr) return out;
-  std::stringstream in(list);
-  std::string entry;
-  while (std::getline(in, entry, ':')) {
-    if (!entry.empty()) out.push_back(entry);
-  }
-  return out;
-}
-
-// ---- The saved <state> block ----------------------------------------------------------------
-
-// What a <state> block says about one model (Gazebo classic's ModelState): poses in the world.
-struct ModelState {
-  std::optional<Eigen::Isometry3d> T_world_model;
-  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
-  std::map<std::string, Eigen::Isometry3d> T_world_link;  // by link name
-  std::map<std::string, ModelState> models;               // nested models, by name
-};
-
-struct WorldState {
-  std::map<std::string, ModelState> models;  // top-level models, by name
-  std::set<std::string> deleted;             // names in <deletions>
-};
-
-class StateReader {
- public:
-  StateReader(std::string file, std::vector<std::string>* warnings)
-      : file_(std::move(file)), warnings_(warnings) {}
-
-  // The first <state> of the world element (Gazebo classic applies the first one only).
-  WorldState Read(const sdf::ElementPtr& world_element, const std::string& world_name) {
-    WorldState out;
-    sdf::ElementPtr state = world_element ? world_element->FindElement("state") : nullptr;
-    if (!state) return out;
-    int count = 0;
-    for (sdf::ElementPtr s = state; s; s = s->GetNextElement("state")) ++count;
-    const std::string state_world = state->Get<std::string>("world_name");
-    if (count > 1) {
-      Warn(std::to_string(count) + " <state> blocks; only the first (world_name \"" + state_world +
-           "\") is applied");
-    }
-    if (state_world != world_name) {
-      Warn("<state world_name=\"" + state_world + "\"> applied to world \"" + world_name + "\"");
-    }
-    for (sdf::ElementPtr m = state->FindElement("model"); m; m = m->GetNextElement("model")) {
-      const std::string name = m->Get<std::string>("name");
-      out.models[name] = ReadModel(m, name);
-    }
-    if (sdf::ElementPtr deletions = state->FindElement("deletions")) {
-      for (sdf::ElementPtr n = deletions->FindElement("name"); n; n = n->GetNextElement("name")) {
-        out.deleted.insert(n->Get<std::string>());
-      }
-    }
-    if (sdf::ElementPtr insertions = state->FindElement("insertions")) {
-      std::string names;
-      for (sdf::ElementPtr e = insertions->GetFirstElement(); e; e = e->GetNextElement()) {
-        names += (names.empty() ? "" : ", ") + e->GetName() + " " + e->Get<std::string>("name");
-      }
-      Warn("<insertions> ignored (" + names + ")");
-    }
-    return out;
-  }
-
- private:
-  void Warn(const std::string& what) { warnings_->push_back("saved <state>: " + what); }
-
-  ModelState ReadModel(const sdf::ElementPtr& element, const std::string& name) {
-    ModelState state;
-    state.T_world_model = Pose(element, "model " + name);
-    if (element->HasElement("scale")) {
-      const auto s = element->Get<ignition::math::Vector3d>("scale");
-      state.scale = Eigen::Vector3d(s.X(), s.Y(), s.Z());
-      if (!(state.scale.array() > 0).all() || !state.scale.allFinite()) {
-        throw InputError(file_ + ": <state> model " + name +
-                         ": <scale>: expected 3 numbers > 0, got " + FormatVector(state.scale));
-      }
-    }
-    for (sdf::ElementPtr l = element->FindElement("link"); l; l = l->GetNextElement("link")) {
-      const std::string link = l->Get<std::string>("name");
-      if (auto T = Pose(l, "link " + name + "::" + link)) state.T_world_link[link] = *T;
-    }
-    for (sdf::ElementPtr m = element->FindElement("model"); m; m = m->GetNextElement("model")) {
-      const std::string nested = m->Get<std::string>("name");
-      state.models[nested] = ReadModel(m, name + "::" + nested);
-    }
-    return state;
-  }
-
-  // The <pose> child of a state element: a pose in the world frame.
-  std::optional<Eigen::Isometry3d> Pose(const sdf::ElementPtr& element, const std::string& what) {
-    sdf::ElementPtr pose = element->FindElement("pose");
-    if (!pose) return std::nullopt;
-    const std::string relative_to = pose->Get<std::string>("relative_to");
-    if (!relative_to.empty() && relative_to != "world") {
-      Warn(what + ": <pose relative_to=\"" + relative_to + "\"> read as a pose in the world");
-    }
-    return ToEigen(pose->Get<ignition::math::Pose3d>());
-  }
-
-  std::string file_;
-  std::vector<std::string>* warnings_;
-};
-
-// ---- Models to obstacles --------------------------------------------------------------------
-
-Eigen::Isometry3d ScaleTranslation(Eigen::Isometry3d T, const Eigen::Vector3d& scale) {
-  T.translation() = scale.cwiseProduct(T.translation());
-  return T;
-}
-
-// Where a mesh <uri> points: model://NAME/... in the model search path, file://PATH, or a plain
-// path (relative ones against the SDF file that declared the mesh). InputError naming the URI and
-// what was searched when no such file exists.
-std::string ResolveMeshUri(const std::string& world_path, const std::string& uri,
-                           const std::string& declared_in,
-                           const std::vector<ModelSearchDirectory>& search) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> candidates;
-  if (uri.rfind(kModelScheme, 0) == 0) {
-    const std::string rest = uri.substr(std::string(kModelScheme).size());
-    for (const auto& d : search) {
-      candidates.push_back(fs::absolute(fs::path(d.directory) / rest).lexically_normal().string());
-    }
-  } else if (uri.find("://") != std::string::npos && uri.rfind("file://", 0) != 0) {
-    throw InputError(world_path + ": mesh <uri> " + uri +
-                     ": expected model://, file:// or a file path (nothing is downloaded)");
-  } else {
-    fs::path file(uri.rfind("file://", 0) == 0 ? uri.substr(7) : uri);
-    if (file.is_relative()) {
-      const fs::path base = fs::path(declared_in.empty() ? world_path : declared_in).parent_path();
-      file = base / file;
-    }
-    // Absolute, so that the message says which file was looked for, whatever the current folder.
-    candidates.push_back(fs::absolute(file).lexically_normal().string());
-  }
-  for (const auto& c : candidates) {
-    if (fs::is_regular_file(c)) return fs::path(c).lexically_normal().string();
-  }
-  std::string text = world_path + ": mesh <uri> " + uri + ": file not found; looked for ";
-  if (candidates.empty()) text += "nothing (no model directory: none given, GAZEBO_MODEL_PATH and SDF_PATH unset)";
-  for (size_t i = 0; i < candidates.size(); ++i) text += (i ? ", " : "") + candidates[i];
-  throw InputError(text);
-}
 
 class Importer {
  public:
@@ -312,36 +115,15 @@ class Importer {
     result_->warnings.push_back("model " + where + ": " + what);
   }
 
+
   void AddCollision(const sdf::Collision& collision, const Eigen::Isometry3d& T,
                     const Eigen::Vector3d& scale, const std::string& where) {
     const sdf::Geometry* geometry = collision.Geom();
     const sdf::GeometryType type = geometry->Type();
-    const Eigen::Matrix3d R = T.rotation();
-    const Eigen::Vector3d center = T.translation();
     const bool uniform_xy = std::abs(scale.x() - scale.y()) <= kScaleTolerance;
     const bool uniform = uniform_xy && std::abs(scale.y() - scale.z()) <= kScaleTolerance;
     if (type == sdf::GeometryType::BOX && geometry->BoxShape()) {
-      const auto s = geometry->BoxShape()->Size();
-      const Eigen::Vector3d size = scale.cwiseProduct(Eigen::Vector3d(s.X(), s.Y(), s.Z()));
-      for (int k = 0; k < 3; ++k) {
-        if (std::abs(std::abs(R(2, k)) - 1.0) > kAxisTolerance) continue;
-        // Local axis k is vertical; axes i and j are horizontal.
-        int i = (k + 1) % 3, j = (k + 2) % 3;
-        BoxObstacle b;
-        b.center = center;
-        b.size = Eigen::Vector3d(size(i), size(j), size(k));
-        b.yaw_rad = std::atan2(R(1, i), R(0, i));
-        result_->world.obstacles.push_back(b);
-        return;
-      }
-      BoxObstacle b;  // tilted: no local axis is vertical
-      b.center = center;
-      b.size = size;
-      const Eigen::Vector3d rpy = RollPitchYawFromRotation(R);
-      b.roll_rad = rpy.x();
-      b.pitch_rad = rpy.y();
-      b.yaw_rad = rpy.z();
-      result_->world.obstacles.push_back(b);
+      result_->world.obstacles.push_back(BoxFromSdf(*geometry->BoxShape(), T, scale));
       return;
     }
     if (type == sdf::GeometryType::CYLINDER && geometry->CylinderShape()) {
@@ -349,17 +131,7 @@ class Importer {
         Note(where, "cylinder scaled by (" + FormatVector(scale) +
                         "), x != y: radius scaled by the larger");
       }
-      CylinderObstacle c;
-      c.center = center;
-      c.radius = geometry->CylinderShape()->Radius() * std::max(scale.x(), scale.y());
-      c.height = geometry->CylinderShape()->Length() * scale.z();
-      if (std::abs(std::abs(R(2, 2)) - 1.0) > kAxisTolerance) {  // tilted out of the vertical
-        const Eigen::Vector3d rpy = RollPitchYawFromRotation(R);
-        c.roll_rad = rpy.x();
-        c.pitch_rad = rpy.y();
-        c.yaw_rad = rpy.z();
-      }
-      result_->world.obstacles.push_back(c);
+      result_->world.obstacles.push_back(CylinderFromSdf(*geometry->CylinderShape(), T, scale));
       return;
     }
     if (type == sdf::GeometryType::SPHERE && geometry->SphereShape()) {
@@ -367,17 +139,12 @@ class Importer {
         Note(where, "sphere scaled non-uniformly (" + FormatVector(scale) +
                         "): radius scaled by the largest factor");
       }
-      SphereObstacle s;
-      s.center = center;
-      s.radius = geometry->SphereShape()->Radius() * scale.maxCoeff();
-      result_->world.obstacles.push_back(s);
+      result_->world.obstacles.push_back(SphereFromSdf(*geometry->SphereShape(), T, scale));
       return;
     }
     if (type == sdf::GeometryType::PLANE && geometry->PlaneShape()) {
-      const auto n = geometry->PlaneShape()->Normal();
-      Eigen::Vector3d normal = R * Eigen::Vector3d(n.X(), n.Y(), n.Z()).normalized();
-      if (std::abs(normal.z() - 1.0) < kAxisTolerance) return;  // the ground: skipped by design
-      Warn(where, "non-horizontal plane");
+      // The ground is skipped by design, without a warning.
+      if (!IsGroundPlane(*geometry->PlaneShape(), T)) Warn(where, "non-horizontal plane");
       return;
     }
     if (type == sdf::GeometryType::MESH && geometry->MeshShape()) {
@@ -413,25 +180,6 @@ class Importer {
   std::vector<ModelSearchDirectory> search_;
 };
 
-std::string MissingModelMessage(const std::string& path, const std::string& uri,
-                                const std::vector<ModelSearchDirectory>& search) {
-  std::string name = uri.substr(std::string(kModelScheme).size());
-  name = name.substr(0, name.find('/'));
-  std::string text = path + ": <include> " + uri + ": model not found; searched ";
-  if (search.empty()) {
-    text += "no model directory (none given, GAZEBO_MODEL_PATH and SDF_PATH unset or empty)";
-  }
-  for (size_t i = 0; i < search.size(); ++i) {
-    text += (i ? ", " : "") + search[i].directory + " [" + search[i].origin + "]";
-    if (!std::filesystem::is_directory(search[i].directory)) text += " (not a directory)";
-  }
-  std::error_code ec;
-  text += ", then the current directory " + std::filesystem::current_path(ec).string() +
-          "; expected a directory " + name + "/ holding model.config in one of them (add its " +
-          "parent with --model-path DIR, a sweep scene's \"model_path\" or GAZEBO_MODEL_PATH)";
-  return text;
-}
-
 void ComputeBounds(World* world) {
   Eigen::Vector3d lo = world->start.cwiseMin(world->goal);
   Eigen::Vector3d hi = world->start.cwiseMax(world->goal);
@@ -445,17 +193,6 @@ void ComputeBounds(World* world) {
 }
 
 }  // namespace
-
-std::vector<ModelSearchDirectory> ModelSearchPath(const SdfImportOptions& options) {
-  std::vector<ModelSearchDirectory> out;
-  for (const auto& d : options.model_paths) {
-    if (!d.empty()) out.push_back({d, "model path"});
-  }
-  for (const char* variable : {"GAZEBO_MODEL_PATH", "SDF_PATH"}) {
-    for (const auto& d : SplitPathList(std::getenv(variable))) out.push_back({d, variable});
-  }
-  return out;
-}
 
 // libsdformat 12 terminates the process (std::stoi inside a noexcept path) on an <sdf version>
 // that is not "MAJOR.MINOR": checked here first. Found by the sdf_import fuzz target.

@@ -1,5 +1,7 @@
 #pragma once
 
+// Top views of worlds as SVG documents (`warmstart world show`).
+
 #include <string>
 
 #include "worlds/world.h"

@@ -4,7 +4,7 @@
 // geometric queries the rest of the stack needs (inside test, voxelisation, distances). Every
 // query works on the mesh in the world frame: a MeshSolid is built from world-frame vertices,
 // so callers transform the vertices once and never per query. Assimp types stay inside
-// triangle_mesh.cc.
+// mesh_loading.cc.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
