@@ -13,12 +13,14 @@
 #include "apps/commands.h"
 #include "common/error.h"
 #include "reports/calibration_table.h"
+#include "reports/cases_table.h"
 #include "reports/ompl_benchmark.h"
 #include "reports/planning_table.h"
 #include "reports/protocol_check.h"
 #include "reports/run_records.h"
 #include "reports/runs_csv.h"
 #include "reports/solves_table.h"
+#include "reports/tracking_table.h"
 
 namespace warmstart::apps {
 
@@ -93,9 +95,9 @@ void SolvesTables(const ReportOptions& opt, const std::vector<nlohmann::json>& r
       opt.cost_reference.empty() ? defaults.cost_reference : opt.cost_reference;
   const std::vector<std::string> starts = opt.starts.empty() ? defaults.starts : opt.starts;
   if (t == "solves" || t == "all") {
-    reports::SolvesOptions options{reference, cost_reference};
-    if (opt.format == "markdown") *text += reports::SolvesMarkdown(problems, options);
-    (*json)["solves"] = reports::SolvesJson(problems, options);
+    const auto table = reports::BuildSolvesTable(problems, {reference, cost_reference});
+    if (opt.format == "markdown") *text += reports::SolvesMarkdown(table);
+    (*json)["solves"] = reports::SolvesJson(table);
   }
   if (t == "cases" || (t == "all" && starts.size() >= 2)) {
     reports::CasesOptions options;

@@ -5,9 +5,11 @@
 #include <algorithm>
 
 #include "fuzz/fuzz_support.h"
+#include "reports/cases_table.h"
 #include "reports/planning_table.h"
 #include "reports/run_records.h"
 #include "reports/solves_table.h"
+#include "reports/tracking_table.h"
 
 namespace {
 
@@ -21,8 +23,9 @@ void Report(std::vector<nlohmann::json> runs) {
     const MultistartRoles roles = MultistartRolesOf(runs);
     const std::string& cost_reference = roles.cost_reference;
     const std::vector<std::string>& starts = roles.starts;
-    (void)SolvesMarkdown(problems, {reference, cost_reference});
-    (void)SolvesJson(problems, {reference, cost_reference}).dump();
+    const SolvesTable table = BuildSolvesTable(problems, {reference, cost_reference});
+    (void)SolvesMarkdown(table);
+    (void)SolvesJson(table).dump();
     if (starts.size() >= 2) {
       CasesOptions options;
       options.starts = starts;

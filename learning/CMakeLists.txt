@@ -1,11 +1,12 @@
-# warmstart_learning: the dataset format, the model's config and normalisation, the model card,
-# the registry entries of the neural initializers and the loader of the network library
-# (no libtorch).
+# warmstart_learning: the network's input encoding, the dataset format, the model's config and
+# normalisation, the model card, the registry entries of the neural initializers and the loader
+# of the network library (no libtorch).
 add_library(warmstart_learning
   dataset.cc
   fast_net.cc
   model_card.cc
   model_config.cc
+  network_input.cc
   neural_initializer_info.cc
   torch_library.cc
 )

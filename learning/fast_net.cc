@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "common/target_clones.h"
-#include "learning/dataset.h"
+#include "learning/network_input.h"
 
 namespace warmstart::learning {
 namespace {

@@ -285,6 +285,43 @@ SampleTensors StackSamples(const std::vector<DatasetSample>& samples,
 
 // ---- NeoModel ----------------------------------------------------------------------------
 
+namespace {
+
+// Reads the archive's "net" weights into `net`, which `path`'s metadata built: an InputError
+// when a tensor's shape is not the one the architecture expects.
+void LoadWeights(const std::string& path, torch::serialize::InputArchive* archive,
+                 NeoNetImpl& net) {
+  // Module::load replaces tensors whatever their shape: check them against the config's.
+  std::vector<std::pair<std::string, std::vector<int64_t>>> expected;
+  for (const auto& p : net.named_parameters()) {
+    expected.emplace_back(p.key(), p.value().sizes().vec());
+  }
+  for (const auto& b : net.named_buffers()) {
+    expected.emplace_back(b.key(), b.value().sizes().vec());
+  }
+  torch::serialize::InputArchive weights;
+  archive->read("net", weights);
+  net.load(weights);
+  auto shape_text = [](const std::vector<int64_t>& shape) {
+    std::string text = "[";
+    for (size_t i = 0; i < shape.size(); ++i) text += (i ? ", " : "") + std::to_string(shape[i]);
+    return text + "]";
+  };
+  auto check = [&](const std::string& name, const torch::Tensor& tensor) {
+    for (const auto& [key, shape] : expected) {
+      if (key != name || tensor.sizes().vec() == shape) continue;
+      throw InputError(path + ": the weights do not fit the architecture in its metadata: net." +
+                       name + " has shape " + shape_text(tensor.sizes().vec()) +
+                       ", the config expects " + shape_text(shape) +
+                       " (weights of another model config?)");
+    }
+  };
+  for (const auto& p : net.named_parameters()) check(p.key(), p.value());
+  for (const auto& b : net.named_buffers()) check(b.key(), b.value());
+}
+
+}  // namespace
+
 NeoModel::NeoModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
 NeoModel::NeoModel(const ModelConfig& config, uint64_t seed) : impl_(std::make_unique<Impl>()) {
@@ -344,33 +381,7 @@ NeoModel NeoModel::Load(const std::string& path) {
     norm.ExpectNoUnknownKeys();
     r.ExpectNoUnknownKeys();
     impl->net = NeoNet(impl->config);
-    // Module::load replaces tensors whatever their shape: check them against the config's.
-    std::vector<std::pair<std::string, std::vector<int64_t>>> expected;
-    for (const auto& p : impl->net->named_parameters()) {
-      expected.emplace_back(p.key(), p.value().sizes().vec());
-    }
-    for (const auto& b : impl->net->named_buffers()) {
-      expected.emplace_back(b.key(), b.value().sizes().vec());
-    }
-    torch::serialize::InputArchive weights;
-    archive.read("net", weights);
-    impl->net->load(weights);
-    auto shape_text = [](const std::vector<int64_t>& shape) {
-      std::string text = "[";
-      for (size_t i = 0; i < shape.size(); ++i) text += (i ? ", " : "") + std::to_string(shape[i]);
-      return text + "]";
-    };
-    auto check = [&](const std::string& name, const torch::Tensor& tensor) {
-      for (const auto& [key, shape] : expected) {
-        if (key != name || tensor.sizes().vec() == shape) continue;
-        throw InputError(path + ": the weights do not fit the architecture in its metadata: net." +
-                         name + " has shape " + shape_text(tensor.sizes().vec()) +
-                         ", the config expects " + shape_text(shape) +
-                         " (weights of another model config?)");
-      }
-    };
-    for (const auto& p : impl->net->named_parameters()) check(p.key(), p.value());
-    for (const auto& b : impl->net->named_buffers()) check(b.key(), b.value());
+    LoadWeights(path, &archive, *impl->net);
   } catch (const c10::Error& e) {
     throw InputError(path + ": cannot load the model (corrupt or not a warmstart NEO model): " +
                      e.what_without_backtrace());

@@ -1,12 +1,11 @@
-// The parts of model.h that need no libtorch: ModelConfig and InputNormalization (their JSON
-// form, read from a model's metadata, `warmstart train --model` and the model card, and the
-// normalisation statistics). In warmstart_learning, so readers and tools need not link torch.
+// learning/model_config.h: the normalisation statistics. In warmstart_learning, so readers and
+// tools need not link torch.
 
 #include <climits>
 #include <cmath>
 
 #include "common/error.h"
-#include "learning/model.h"
+#include "learning/model_config.h"
 
 namespace warmstart::learning {
 InputNormalization InputNormalization::Identity(double depth_scale_m) {

@@ -59,6 +59,11 @@ struct NeoModel::Impl {
   }
 };
 
+// The torch library's way into a model: the trainer trains its network in place.
+struct NeoModelAccess {
+  static NeoModel::Impl& Of(NeoModel& model) { return *model.impl_; }
+};
+
 // Stacks samples into tensors: depth N x 1 x H x W, inertial N x 24, waypoints N x D(M-1),
 // durations N x M.
 struct SampleTensors {

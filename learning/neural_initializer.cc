@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "common/error.h"
-#include "learning/dataset.h"
+#include "learning/network_input.h"
 #include "learning/model.h"
 #include "planning/guess_shapes.h"
 

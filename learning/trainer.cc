@@ -175,6 +175,34 @@ double ValidationLoss(NeoNetImpl& net, const SampleTensors& val, const TrainConf
   return sum / static_cast<double>(n);
 }
 
+// Sets the learning rate of every parameter group.
+void SetLearningRate(double lr, torch::optim::Adam* optimizer) {
+  for (auto& group : optimizer->param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+  }
+}
+
+// After an epoch: its validation loss (NaN without validation), whether it is the best so far
+// (without validation, always: the last is kept), and then the checkpoint to `out_path`.
+void ValidateAndCheckpoint(const NeoModel& model, NeoNetImpl& net, const SampleTensors& val,
+                           bool has_validation, const TrainConfig& config,
+                           const std::string& out_path, EpochStats* epoch, TrainResult* result) {
+  EpochStats& stats = *epoch;
+  stats.val_loss = std::numeric_limits<double>::quiet_NaN();
+  net.eval();
+  if (has_validation) {
+    stats.val_loss = ValidationLoss(net, val, config);
+    stats.best = stats.val_loss < result->best_val_loss;
+  } else {
+    stats.best = true;  // no validation: keep the last
+  }
+  if (stats.best) {
+    result->best_epoch = stats.epoch;
+    if (has_validation) result->best_val_loss = stats.val_loss;
+    model.Save(out_path);
+  }
+}
+
 }  // namespace
 
 TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& meta,
@@ -193,7 +221,7 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
   NeoModel model(model_config, config.seed);
   model.set_normalization(
       InputNormalization::FromSamples(*sets.train_samples, train_idx, meta.depth.max_range_m));
-  NeoNetImpl& net = *model.impl()->net;
+  NeoNetImpl& net = *NeoModelAccess::Of(model).net;
 
   const SampleTensors train = StackSamples(*sets.train_samples, train_idx, model_config);
   const SampleTensors val = StackSamples(*sets.val_samples, val_idx, model_config);
@@ -213,9 +241,7 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
   for (int epoch = 0; epoch < config.epochs; ++epoch) {
     const auto epoch_start = std::chrono::steady_clock::now();
     const double lr = LearningRate(config, epoch);
-    for (auto& group : optimizer.param_groups()) {
-      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    }
+    SetLearningRate(lr, &optimizer);
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     Shuffle(&order, &rng);
     const double loss_sum = TrainOneEpoch(net, optimizer, train, order, config);
@@ -226,26 +252,14 @@ TrainResult Train(const std::vector<DatasetSample>& samples, const DatasetMeta& 
     stats.epoch = epoch + 1;
     stats.learning_rate = lr;
     stats.train_loss = loss_sum / static_cast<double>(order.size());
-    stats.val_loss = std::numeric_limits<double>::quiet_NaN();
-    net.eval();
-    if (!val_idx.empty()) {
-      stats.val_loss = ValidationLoss(net, val, config);
-      stats.best = stats.val_loss < result.best_val_loss;
-    } else {
-      stats.best = true;  // no validation: keep the last
-    }
-    if (stats.best) {
-      result.best_epoch = stats.epoch;
-      if (!val_idx.empty()) result.best_val_loss = stats.val_loss;
-      model.Save(out_path);
-    }
+    ValidateAndCheckpoint(model, net, val, !val_idx.empty(), config, out_path, &stats, &result);
     stats.time_s = Seconds(epoch_start);
     result.epochs.push_back(stats);
     if (progress) progress(stats);
   }
   if (val_idx.empty()) result.best_val_loss = std::numeric_limits<double>::quiet_NaN();
   result.train_samples_per_s = train_time_s > 0 ? trained / train_time_s : 0;
-  model.impl()->RebuildFast();
+  NeoModelAccess::Of(model).RebuildFast();
   result.model = model.Describe();
   return result;
 }

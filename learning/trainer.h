@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "learning/dataset.h"
-#include "learning/model.h"
+#include "learning/model_config.h"
 
 namespace warmstart::learning {
 

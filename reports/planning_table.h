@@ -1,5 +1,10 @@
 #pragma once
 
+// The planning table of flight sweeps (warmstart.flight/1 records): per scene and planner,
+// success, trajectory cost, replanning time and iterations (the paper's Table planning_results),
+// with bootstrap intervals and paired comparisons against a reference planner; as Markdown,
+// LaTeX and JSON. The tracking study of the same records is reports/tracking_table.h.
+
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -52,6 +57,11 @@ struct PairedComparison : PairedChange {
   double wilcoxon_p_holm = std::numeric_limits<double>::quiet_NaN();
 };
 
+// The per-flight value record[key] x scale summarised over `flights` (records without a finite
+// value are left out).
+MetricSummary SummariseFlights(const std::vector<const nlohmann::json*>& flights, const char* key,
+                               double scale = 1.0);
+
 // Primary: over the flights both planners completed (both successful). Secondary: over every
 // pair of flights with a value, failures included.
 struct MetricComparison {
@@ -95,10 +105,13 @@ struct PlanningCell {
   MetricComparison iterations_vs_reference, replan_time_vs_reference, cost_vs_reference;
 };
 
+// The scene of the rows pooled over all scenes.
+inline constexpr char kAllScenes[] = "all";
+
 struct PlanningTable {
   std::string reference;
   std::string metric = "reference";   // the trajectory-cost metric (CostKeyOfMetric)
-  std::vector<std::string> scenes;    // in first-seen order, plus "all" at the end
+  std::vector<std::string> scenes;    // in first-seen order, plus kAllScenes at the end
   std::vector<std::string> planners;  // in first-seen order
   std::vector<PlanningCell> cells;    // scene-major
   const PlanningCell* Find(const std::string& scene, const std::string& planner) const;
@@ -115,9 +128,5 @@ std::string PlanningMarkdown(const PlanningTable& table);
 // booktabs, the layout of the paper's Table planning_results, best value per metric in bold.
 std::string PlanningLatex(const PlanningTable& table);
 nlohmann::json PlanningJson(const PlanningTable& table);
-
-// The tracking study: position and velocity RMSE and late splices per scene and planner.
-std::string TrackingMarkdown(const std::vector<nlohmann::json>& runs);
-nlohmann::json TrackingJson(const std::vector<nlohmann::json>& runs);
 
 }  // namespace warmstart::reports

@@ -99,6 +99,37 @@ void ValidateRecord(const nlohmann::json& r, const std::string& schema, const st
   }
 }
 
+// The record on the line at `where` (path:line): a JSON object with a known schema, the schema
+// of the lines before it (`*schema`, set by the first line), and a run key.
+nlohmann::json ParseRecordLine(const std::string& line, const std::string& where,
+                               std::string* schema_of_lines) {
+  std::string& schema = *schema_of_lines;
+  nlohmann::json record;
+  try {
+    record = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(where + ": not a JSON object");
+  }
+  if (!record.is_object() || !record.contains("schema") || !record["schema"].is_string()) {
+    throw InputError(where + ": expected a run record with a \"schema\"");
+  }
+  const std::string record_schema = record["schema"];
+  if (record_schema != "warmstart.flight/1" && record_schema != "warmstart.solves/1") {
+    throw InputError(where + ": schema: expected \"warmstart.flight/1\" or "
+                     "\"warmstart.solves/1\", got \"" + record_schema + "\"");
+  }
+  if (schema.empty()) schema = record_schema;
+  if (record_schema != schema) {
+    throw InputError(where + ": schema: expected \"" + schema +
+                     "\" like the lines before it (mixed-schema runs), got \"" +
+                     record_schema + "\"");
+  }
+  if (!record.contains("key") || !record["key"].is_string()) {
+    throw InputError(where + ": key: expected the run key string");
+  }
+  return record;
+}
+
 }  // namespace
 
 void AddOnce(std::vector<std::string>* list, const std::string& value) {
@@ -143,35 +174,13 @@ std::vector<nlohmann::json> LoadRuns(const std::vector<std::string>& directories
       begin = end + 1;
       if (line.empty()) continue;
       const std::string where = path + ":" + std::to_string(line_number);
-      nlohmann::json record;
-      try {
-        record = nlohmann::json::parse(line);
-      } catch (const nlohmann::json::exception&) {
-        throw InputError(where + ": not a JSON object");
-      }
-      if (!record.is_object() || !record.contains("schema") || !record["schema"].is_string()) {
-        throw InputError(where + ": expected a run record with a \"schema\"");
-      }
-      const std::string record_schema = record["schema"];
-      if (record_schema != "warmstart.flight/1" && record_schema != "warmstart.solves/1") {
-        throw InputError(where + ": schema: expected \"warmstart.flight/1\" or "
-                         "\"warmstart.solves/1\", got \"" + record_schema + "\"");
-      }
-      if (schema.empty()) schema = record_schema;
-      if (record_schema != schema) {
-        throw InputError(where + ": schema: expected \"" + schema +
-                         "\" like the lines before it (mixed-schema runs), got \"" +
-                         record_schema + "\"");
-      }
-      if (!record.contains("key") || !record["key"].is_string()) {
-        throw InputError(where + ": key: expected the run key string");
-      }
+      nlohmann::json record = ParseRecordLine(line, where, &schema);
       const std::string key = record["key"];
       auto [it, inserted] = seen.emplace(key, where);
       if (!inserted) {
         throw InputError(where + ": key: run \"" + key + "\" already recorded at " + it->second);
       }
-      ValidateRecord(record, record_schema, where);
+      ValidateRecord(record, schema, where);
       runs.push_back(std::move(record));
       if (directory_of_run) directory_of_run->push_back(d);
     }

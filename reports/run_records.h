@@ -1,5 +1,8 @@
 #pragma once
 
+// Sweep records (DIR/runs.jsonl) read strictly into JSON, and the small helpers the report
+// tables share over them: sweep order, default planner roles, values by key.
+
 #include <string>
 #include <vector>
 

@@ -1,5 +1,7 @@
 #pragma once
 
+// A sweep's records as one flat CSV table (`warmstart report --format csv`).
+
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>

@@ -49,34 +49,6 @@ Paired Compare(const std::vector<const SolvedProblem*>& mine,
   return ComparePaired(a, b, clusters);
 }
 
-struct SolvesCell {
-  std::string scene, planner;
-  int problems = 0, accepted = 0;
-  double iterations_mean = kNaN, iterations_median = kNaN;
-  double total_ms_mean = kNaN, total_cpu_ms_mean = kNaN, init_ms_mean = kNaN, cost_mean = kNaN;
-  double total_iterations_mean = kNaN, evaluations_mean = kNaN, attempts_mean = kNaN;
-  double opt_ms_mean = kNaN, opt_us_per_iteration = kNaN, opt_us_per_evaluation = kNaN;
-  double total_ms_median = kNaN, cost_median = kNaN;
-  double initial_gradient_norm_median = kNaN, first_line_search_evaluations_mean = kNaN;
-  double minor_faults_mean = kNaN, involuntary_switches_mean = kNaN;  // timing protocol only
-  int source_flights = 0;
-  // Cluster (source flight) bootstrap 95% intervals of the means.
-  Interval iterations_ci{kNaN, kNaN}, evaluations_ci{kNaN, kNaN}, total_ms_ci{kNaN, kNaN},
-      init_ms_ci{kNaN, kNaN}, opt_ms_ci{kNaN, kNaN}, cost_ci{kNaN, kNaN};
-  // Primary (problems both solved acceptably) and secondary (all problems) paired changes.
-  Paired iterations_vs_reference, time_vs_reference, opt_time_vs_reference;
-  Paired iterations_vs_reference_all, time_vs_reference_all, opt_time_vs_reference_all;
-  Paired cost_vs_cost_reference;
-  // The break-even initializer budget against the reference: per problem both have (accepted
-  // or not), the reference's total time minus this planner's optimizer time (ms), its mean
-  // with a cluster (source flight) bootstrap 95% interval: an initializer faster than that
-  // would break even.
-  double break_even_ms = kNaN;
-  Interval break_even_ci{kNaN, kNaN};
-  std::map<std::string, int> stop_reasons;  // problems per stop reason of the kept solve
-  bool is_reference = false, is_cost_reference = false;
-};
-
 // The problems `planner` solved in `scene` (in every scene for "all").
 std::vector<const SolvedProblem*> ProblemsOf(const std::vector<SolvedProblem>& problems,
                                              const std::string& scene, const std::string& planner) {
@@ -226,170 +198,47 @@ std::string ChangeText(const Paired& p) {
          PEquals(p.wilcoxon_p) + "; " + ClustersText(p.clusters, p.design_effect) + ")";
 }
 
-// Distances between corresponding samples of two paths; empty when they do not match.
-std::vector<double> SampleDistances(const SolvedProblem& a, const SolvedProblem& b) {
-  std::vector<double> out;
-  if (a.path.empty() || a.path.size() != b.path.size()) return out;
-  for (size_t i = 0; i < a.path.size(); ++i) {
-    double s = 0;
-    for (size_t k = 0; k < a.path[i].size() && k < b.path[i].size(); ++k) {
-      s += (a.path[i][k] - b.path[i][k]) * (a.path[i][k] - b.path[i][k]);
-    }
-    out.push_back(std::sqrt(s));
+// Problem `p` of solves record `r` (source flight `run`: scene, world seed, run seed).
+SolvedProblem ProblemOf(const nlohmann::json& r, const nlohmann::json& p, const std::string& run) {
+  const std::string scene = r.value("scene", "");
+  const std::string config_hash = r.value("config_hash", "");
+  SolvedProblem s;
+  s.scene = scene;
+  s.planner = r.value("planner", "");
+  s.initializer = r.value("initializer", "");
+  s.source_flight = run;
+  s.pair_key = (config_hash.empty() ? "" : config_hash + "|") + run + "|" +
+               std::to_string(p.value("index", 0));
+  s.label = scene + " seed " + std::to_string(r.value("world_seed", 0ull)) + ", replan " +
+            std::to_string(p.value("index", 0)) + " at t = " + Fixed(NumberAt(p, "sim_time_s"), 1) +
+            " s";
+  s.fingerprint = p.value("fingerprint", "");
+  s.accepted = p.value("accepted", false);
+  s.iterations = NumberAt(p, "iterations");
+  s.total_ms = NumberAt(p, "total_ms");
+  s.total_cpu_ms = NumberAt(p, "total_cpu_ms");
+  s.init_ms = NumberAt(p, "init_ms");
+  s.opt_ms = NumberAt(p, "opt_ms");
+  s.total_iterations = NumberAt(p, "total_iterations");
+  s.evaluations = NumberAt(p, "evaluations");
+  s.attempts = NumberAt(p, "attempts");
+  s.cost = p.contains("cost") ? NumberAt(p["cost"], "total") : kNaN;
+  s.lateral_offset_m = NumberAt(p, "lateral_offset_m");
+  s.guess_lateral_offset_m = NumberAt(p, "guess_lateral_offset_m");
+  s.initial_gradient_norm = NumberAt(p, "initial_gradient_norm");
+  s.first_line_search_evaluations = NumberAt(p, "first_line_search_evaluations");
+  if (p.contains("stop_reason") && p["stop_reason"].is_string()) {
+    s.stop_reason = p["stop_reason"].get<std::string>();
   }
-  return out;
-}
-
-// Largest / mean distance between corresponding samples (inf when the paths do not match).
-double MaxDistance(const SolvedProblem& a, const SolvedProblem& b) {
-  const std::vector<double> d = SampleDistances(a, b);
-  return d.empty() ? std::numeric_limits<double>::infinity() : *std::max_element(d.begin(), d.end());
-}
-
-double MeanDistance(const SolvedProblem& a, const SolvedProblem& b) {
-  const std::vector<double> d = SampleDistances(a, b);
-  return d.empty() ? std::numeric_limits<double>::infinity() : Mean(d);
-}
-
-struct Case {
-  std::string pair_key, scene;
-  double spread = 0;
-  std::vector<const SolvedProblem*> starts;                  // in options.starts order
-  std::vector<std::pair<std::string, const SolvedProblem*>> others;  // other planners
-};
-
-struct CasesAnalysis {
-  std::vector<std::string> others;   // planners that are not starts
-  std::vector<Case> eligible;        // every start accepted, in first-seen order
-  std::vector<const Case*> ranked;   // distinct optima, by spread
-  std::map<std::string, int> cheapest_start;   // start label -> problems where it is cheapest
-  std::map<std::string, int> reaches_best;     // other planner -> cost within 1% of the best
-  std::map<std::string, int> others_solved;    // other planner -> eligible problems it solved
-  int distinct = 0;
-};
-
-// The starts whose optimum `p` lands in (path within distinct_m on average, nearest first,
-// joined by " = "), or "none"; and the distance to the nearest.
-std::pair<std::string, double> LandsIn(const Case& c, const SolvedProblem& p,
-                                       const std::vector<std::string>& labels, double distinct_m) {
-  std::vector<std::pair<double, std::string>> near;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < c.starts.size(); ++i) {
-    const double d = MeanDistance(*c.starts[i], p);
-    nearest = std::min(nearest, d);
-    if (d <= distinct_m) near.emplace_back(d, labels[i]);
+  if (p.contains("path")) s.path = p["path"].get<std::vector<std::vector<double>>>();
+  if (p.contains("repeats")) {
+    s.repeats = p.value("repeats", 1);
+    s.total_min_ms = NumberAt(p, "total_min_ms");
+    s.total_max_ms = NumberAt(p, "total_max_ms");
+    s.minor_faults = NumberAt(p, "minor_faults");
+    s.involuntary_switches = NumberAt(p, "involuntary_switches");
   }
-  std::stable_sort(near.begin(), near.end(),
-                   [](const auto& x, const auto& y) { return x.first < y.first; });
-  std::string text;
-  for (const auto& [d, label] : near) text += (text.empty() ? "" : " = ") + label;
-  return {text.empty() ? "none" : text, nearest};
-}
-
-void RequireStartsSolved(const std::vector<SolvedProblem>& problems,
-                         const std::vector<std::string>& starts) {
-  for (const auto& label : starts) {
-    bool found = false;
-    for (const auto& p : problems) found = found || p.planner == label;
-    if (!found) {
-      throw InputError("cases table: no problems solved by start planner \"" + label + "\"");
-    }
-  }
-}
-
-// The case of problem `key` out of its results by planner, or false where a start has no
-// result (no finite cost or no path).
-bool MakeCase(const std::string& key, const std::map<std::string, const SolvedProblem*>& solved,
-              const std::vector<std::string>& starts, const std::vector<std::string>& others,
-              Case* out) {
-  Case& c = *out;
-  c.pair_key = key;
-  for (const auto& label : starts) {
-    auto it = solved.find(label);
-    if (it == solved.end() || !std::isfinite(it->second->cost) || it->second->path.empty()) {
-      return false;
-    }
-    c.starts.push_back(it->second);
-  }
-  c.scene = c.starts.front()->scene;
-  for (const auto& other : others) {
-    auto it = solved.find(other);
-    c.others.emplace_back(other, it == solved.end() ? nullptr : it->second);
-  }
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const auto* s : c.starts) {
-    lo = std::min(lo, s->cost);
-    hi = std::max(hi, s->cost);
-  }
-  c.spread = lo > 0 ? (hi - lo) / lo : 0;
-  return true;
-}
-
-// Counts `c` (an element of a->eligible): its cheapest start, the other planners that reach that
-// start's cost, and whether its starts end in distinct optima (then it is a candidate case).
-void CountCase(const Case& c, const CasesOptions& options, CasesAnalysis* a) {
-  size_t cheapest = 0;
-  for (size_t i = 1; i < c.starts.size(); ++i) {
-    if (c.starts[i]->cost < c.starts[cheapest]->cost) cheapest = i;
-  }
-  ++a->cheapest_start[options.starts[cheapest]];
-  for (const auto& [label, p] : c.others) {
-    if (p == nullptr || !p->accepted || !std::isfinite(p->cost)) continue;
-    ++a->others_solved[label];
-    if (p->cost <= 1.01 * c.starts[cheapest]->cost) ++a->reaches_best[label];
-  }
-  double separation = 0;
-  for (size_t i = 0; i < c.starts.size(); ++i) {
-    for (size_t j = i + 1; j < c.starts.size(); ++j) {
-      separation = std::max(separation, MaxDistance(*c.starts[i], *c.starts[j]));
-    }
-  }
-  if (separation > options.distinct_m) {
-    ++a->distinct;
-    a->ranked.push_back(&c);
-  }
-}
-
-// Cases where every start is flyable first (distinct feasible optima, as in the paper), then
-// those where a start ends in a rejected (colliding) optimum; each by cost spread. Keeps the
-// first `cases`.
-void RankCases(int cases, std::vector<const Case*>* ranked) {
-  auto all_accepted = [](const Case* c) {
-    return std::all_of(c->starts.begin(), c->starts.end(),
-                       [](const SolvedProblem* p) { return p->accepted; });
-  };
-  std::stable_sort(ranked->begin(), ranked->end(), [&](const Case* x, const Case* y) {
-    if (all_accepted(x) != all_accepted(y)) return all_accepted(x);
-    return x->spread > y->spread;
-  });
-  if (static_cast<int>(ranked->size()) > cases) ranked->resize(cases);
-}
-
-CasesAnalysis Analyse(const std::vector<SolvedProblem>& problems, const CasesOptions& options) {
-  if (options.starts.size() < 2) {
-    throw InputError("cases table: expected at least two start planners (e.g. the multistart "
-                     "expert's straight, left and right starts as separate planners)");
-  }
-  CasesAnalysis a;
-  std::map<std::string, std::map<std::string, const SolvedProblem*>> by_key;
-  std::vector<std::string> keys;
-  for (const auto& p : problems) {
-    if (std::find(options.starts.begin(), options.starts.end(), p.planner) == options.starts.end()) {
-      AddOnce(&a.others, p.planner);
-    }
-    if (!by_key.count(p.pair_key)) keys.push_back(p.pair_key);
-    by_key[p.pair_key][p.planner] = &p;
-  }
-  RequireStartsSolved(problems, options.starts);
-  for (const auto& key : keys) {
-    Case c;
-    if (MakeCase(key, by_key[key], options.starts, a.others, &c)) {
-      a.eligible.push_back(std::move(c));
-    }
-  }
-  for (const auto& c : a.eligible) CountCase(c, options, &a);
-  RankCases(options.cases, &a.ranked);
-  return a;
+  return s;
 }
 
 }  // namespace
@@ -402,48 +251,12 @@ std::vector<SolvedProblem> FlattenSolves(const std::vector<nlohmann::json>& runs
       throw InputError("solves tables: expected warmstart.solves/1 records (a sweep with "
                        "experiment \"solves\"), got \"" + r.value("schema", "") + "\"");
     }
-    const std::string scene = r.value("scene", "");
-    const std::string run = scene + "|" + std::to_string(r.value("world_seed", 0ull)) + "|" +
+    const std::string run = r.value("scene", "") + "|" +
+                            std::to_string(r.value("world_seed", 0ull)) + "|" +
                             std::to_string(r.value("run_seed", 0ull));
-    const std::string config_hash = r.value("config_hash", "");
     if (!r.contains("problems") || !r["problems"].is_array()) continue;  // an errored run
     for (const auto& p : r["problems"]) {
-      SolvedProblem s;
-      s.scene = scene;
-      s.planner = r.value("planner", "");
-      s.initializer = r.value("initializer", "");
-      s.source_flight = run;
-      s.pair_key = (config_hash.empty() ? "" : config_hash + "|") + run + "|" +
-                   std::to_string(p.value("index", 0));
-      s.label = scene + " seed " + std::to_string(r.value("world_seed", 0ull)) + ", replan " +
-                std::to_string(p.value("index", 0)) + " at t = " + Fixed(NumberAt(p, "sim_time_s"), 1) +
-                " s";
-      s.fingerprint = p.value("fingerprint", "");
-      s.accepted = p.value("accepted", false);
-      s.iterations = NumberAt(p, "iterations");
-      s.total_ms = NumberAt(p, "total_ms");
-      s.total_cpu_ms = NumberAt(p, "total_cpu_ms");
-      s.init_ms = NumberAt(p, "init_ms");
-      s.opt_ms = NumberAt(p, "opt_ms");
-      s.total_iterations = NumberAt(p, "total_iterations");
-      s.evaluations = NumberAt(p, "evaluations");
-      s.attempts = NumberAt(p, "attempts");
-      s.cost = p.contains("cost") ? NumberAt(p["cost"], "total") : kNaN;
-      s.lateral_offset_m = NumberAt(p, "lateral_offset_m");
-      s.guess_lateral_offset_m = NumberAt(p, "guess_lateral_offset_m");
-      s.initial_gradient_norm = NumberAt(p, "initial_gradient_norm");
-      s.first_line_search_evaluations = NumberAt(p, "first_line_search_evaluations");
-      if (p.contains("stop_reason") && p["stop_reason"].is_string()) {
-        s.stop_reason = p["stop_reason"].get<std::string>();
-      }
-      if (p.contains("path")) s.path = p["path"].get<std::vector<std::vector<double>>>();
-      if (p.contains("repeats")) {
-        s.repeats = p.value("repeats", 1);
-        s.total_min_ms = NumberAt(p, "total_min_ms");
-        s.total_max_ms = NumberAt(p, "total_max_ms");
-        s.minor_faults = NumberAt(p, "minor_faults");
-        s.involuntary_switches = NumberAt(p, "involuntary_switches");
-      }
+      SolvedProblem s = ProblemOf(r, p, run);
       auto [it, inserted] = fingerprints.emplace(s.pair_key, s.fingerprint);
       if (!inserted && it->second != s.fingerprint) {
         throw InputError("solves tables: problem " + s.pair_key + " differs between planners "
@@ -479,11 +292,19 @@ std::vector<TimingSpread> TimingSpreads(const std::vector<SolvedProblem>& proble
   return out;
 }
 
+SolvesTable BuildSolvesTable(const std::vector<SolvedProblem>& problems,
+                             const SolvesOptions& options) {
+  SolvesTable table;
+  table.options = options;
+  table.cells = BuildCells(problems, options);
+  table.timing_spreads = TimingSpreads(problems);
+  return table;
+}
+
 namespace {
 
 // The timing-spread section of the solves Markdown; empty without timed repeats.
-std::string TimingSpreadMarkdown(const std::vector<SolvedProblem>& problems) {
-  const std::vector<TimingSpread> spreads = TimingSpreads(problems);
+std::string TimingSpreadMarkdown(const std::vector<TimingSpread>& spreads) {
   if (spreads.empty()) return "";
   std::ostringstream s;
   s << "\n| Planner | Problems | Timed repeats | Run-to-run spread of total time, median | "
@@ -500,9 +321,9 @@ std::string TimingSpreadMarkdown(const std::vector<SolvedProblem>& problems) {
 
 }  // namespace
 
-std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const SolvesOptions& options) {
-  const auto cells = BuildCells(problems, options);
-  const std::string& ref = options.reference;
+std::string SolvesMarkdown(const SolvesTable& table) {
+  const std::vector<SolvesCell>& cells = table.cells;
+  const std::string& ref = table.options.reference;
   std::ostringstream s;
   auto ci = [](double mean, const Interval& i, int digits) {
     return Fixed(mean, digits) + " [" + Fixed(i.low, digits) + ", " + Fixed(i.high, digits) + "]";
@@ -510,7 +331,7 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
   s << "| Scene | Planner | Problems (source flights) | Accepted | Iterations [95% CI] (median) | Evaluations | "
        "Solves | Total time (ms) [95% CI] (median) | Initializer (ms) | Optimizer (ms) | "
        "us / iteration | us / evaluation | Cost [95% CI] (median) | vs "
-    << options.cost_reference << " |\n";
+    << table.options.cost_reference << " |\n";
   s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& c : cells) {
     s << "| " << c.scene << " | " << c.planner << " | " << c.problems << " ("
@@ -554,61 +375,66 @@ std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const Sol
        "number of clusters and the design effect (deff); the primary rows pair the problems "
        "both planners solved acceptably, the secondary rows all problems. Intervals of the "
        "means also resample source flights.\n";
-  s << TimingSpreadMarkdown(problems);
+  s << TimingSpreadMarkdown(table.timing_spreads);
   return s.str();
 }
 
-nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const SolvesOptions& options) {
+namespace {
+
+nlohmann::json CellJson(const SolvesCell& c) {
+  return {{"scene", c.scene},
+          {"planner", c.planner},
+          {"problems", c.problems},
+          {"source_flights", c.source_flights},
+          {"accepted", c.accepted},
+          {"initial_gradient_norm_median", JsonNumber(c.initial_gradient_norm_median)},
+          {"first_line_search_evaluations_mean",
+           JsonNumber(c.first_line_search_evaluations_mean)},
+          {"minor_faults_mean", JsonNumber(c.minor_faults_mean)},
+          {"involuntary_switches_mean", JsonNumber(c.involuntary_switches_mean)},
+          {"stop_reasons", c.stop_reasons},
+          {"iterations_mean", JsonNumber(c.iterations_mean)},
+          {"iterations_median", JsonNumber(c.iterations_median)},
+          {"total_ms_mean", JsonNumber(c.total_ms_mean)},
+          {"total_cpu_ms_mean", JsonNumber(c.total_cpu_ms_mean)},
+          {"init_ms_mean", JsonNumber(c.init_ms_mean)},
+          {"cost_mean", JsonNumber(c.cost_mean)},
+          {"cost_median", JsonNumber(c.cost_median)},
+          {"total_ms_median", JsonNumber(c.total_ms_median)},
+          {"iterations_bootstrap95", IntervalJson(c.iterations_ci)},
+          {"evaluations_bootstrap95", IntervalJson(c.evaluations_ci)},
+          {"total_ms_bootstrap95", IntervalJson(c.total_ms_ci)},
+          {"init_ms_bootstrap95", IntervalJson(c.init_ms_ci)},
+          {"opt_ms_bootstrap95", IntervalJson(c.opt_ms_ci)},
+          {"cost_bootstrap95", IntervalJson(c.cost_ci)},
+          {"total_iterations_mean", JsonNumber(c.total_iterations_mean)},
+          {"evaluations_mean", JsonNumber(c.evaluations_mean)},
+          {"attempts_mean", JsonNumber(c.attempts_mean)},
+          {"opt_ms_mean", JsonNumber(c.opt_ms_mean)},
+          {"opt_us_per_iteration", JsonNumber(c.opt_us_per_iteration)},
+          {"opt_us_per_evaluation", JsonNumber(c.opt_us_per_evaluation)},
+          {"iterations_vs_reference", PairedJson(c.iterations_vs_reference)},
+          {"time_vs_reference", PairedJson(c.time_vs_reference)},
+          {"opt_time_vs_reference", PairedJson(c.opt_time_vs_reference)},
+          {"iterations_vs_reference_all", PairedJson(c.iterations_vs_reference_all)},
+          {"time_vs_reference_all", PairedJson(c.time_vs_reference_all)},
+          {"opt_time_vs_reference_all", PairedJson(c.opt_time_vs_reference_all)},
+          {"cost_vs_cost_reference", PairedJson(c.cost_vs_cost_reference)},
+          {"break_even_ms", JsonNumber(c.break_even_ms)},
+          {"break_even_bootstrap95", IntervalJson(c.break_even_ci)}};
+}
+
+}  // namespace
+
+nlohmann::json SolvesJson(const SolvesTable& table) {
   nlohmann::json cells = nlohmann::json::array();
-  for (const auto& c : BuildCells(problems, options)) {
-    cells.push_back({{"scene", c.scene},
-                     {"planner", c.planner},
-                     {"problems", c.problems},
-                     {"source_flights", c.source_flights},
-                     {"accepted", c.accepted},
-                     {"initial_gradient_norm_median", JsonNumber(c.initial_gradient_norm_median)},
-                     {"first_line_search_evaluations_mean",
-                      JsonNumber(c.first_line_search_evaluations_mean)},
-                     {"minor_faults_mean", JsonNumber(c.minor_faults_mean)},
-                     {"involuntary_switches_mean", JsonNumber(c.involuntary_switches_mean)},
-                     {"stop_reasons", c.stop_reasons},
-                     {"iterations_mean", JsonNumber(c.iterations_mean)},
-                     {"iterations_median", JsonNumber(c.iterations_median)},
-                     {"total_ms_mean", JsonNumber(c.total_ms_mean)},
-                     {"total_cpu_ms_mean", JsonNumber(c.total_cpu_ms_mean)},
-                     {"init_ms_mean", JsonNumber(c.init_ms_mean)},
-                     {"cost_mean", JsonNumber(c.cost_mean)},
-                     {"cost_median", JsonNumber(c.cost_median)},
-                     {"total_ms_median", JsonNumber(c.total_ms_median)},
-                     {"iterations_bootstrap95", IntervalJson(c.iterations_ci)},
-                     {"evaluations_bootstrap95", IntervalJson(c.evaluations_ci)},
-                     {"total_ms_bootstrap95", IntervalJson(c.total_ms_ci)},
-                     {"init_ms_bootstrap95", IntervalJson(c.init_ms_ci)},
-                     {"opt_ms_bootstrap95", IntervalJson(c.opt_ms_ci)},
-                     {"cost_bootstrap95", IntervalJson(c.cost_ci)},
-                     {"total_iterations_mean", JsonNumber(c.total_iterations_mean)},
-                     {"evaluations_mean", JsonNumber(c.evaluations_mean)},
-                     {"attempts_mean", JsonNumber(c.attempts_mean)},
-                     {"opt_ms_mean", JsonNumber(c.opt_ms_mean)},
-                     {"opt_us_per_iteration", JsonNumber(c.opt_us_per_iteration)},
-                     {"opt_us_per_evaluation", JsonNumber(c.opt_us_per_evaluation)},
-                     {"iterations_vs_reference", PairedJson(c.iterations_vs_reference)},
-                     {"time_vs_reference", PairedJson(c.time_vs_reference)},
-                     {"opt_time_vs_reference", PairedJson(c.opt_time_vs_reference)},
-                     {"iterations_vs_reference_all", PairedJson(c.iterations_vs_reference_all)},
-                     {"time_vs_reference_all", PairedJson(c.time_vs_reference_all)},
-                     {"opt_time_vs_reference_all", PairedJson(c.opt_time_vs_reference_all)},
-                     {"cost_vs_cost_reference", PairedJson(c.cost_vs_cost_reference)},
-                     {"break_even_ms", JsonNumber(c.break_even_ms)},
-                     {"break_even_bootstrap95", IntervalJson(c.break_even_ci)}});
-  }
-  nlohmann::json out = {{"reference", options.reference},
-                        {"cost_reference", options.cost_reference},
+  for (const auto& c : table.cells) cells.push_back(CellJson(c));
+  nlohmann::json out = {{"reference", table.options.reference},
+                        {"cost_reference", table.options.cost_reference},
                         {"cells", cells}};
-  const std::vector<TimingSpread> spreads = TimingSpreads(problems);
-  if (!spreads.empty()) {
+  if (!table.timing_spreads.empty()) {
     nlohmann::json timing = nlohmann::json::array();
-    for (const auto& t : spreads) {
+    for (const auto& t : table.timing_spreads) {
       timing.push_back({{"planner", t.planner},
                         {"problems", t.problems},
                         {"repeats", t.repeats},
@@ -618,99 +444,6 @@ nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const Solv
     out["timing_spread"] = timing;
   }
   return out;
-}
-
-std::string CasesMarkdown(const std::vector<SolvedProblem>& problems, const CasesOptions& options) {
-  const CasesAnalysis a = Analyse(problems, options);
-  std::ostringstream s;
-  s << "| Case | Metric |";
-  for (const auto& label : options.starts) s << " " << label << " start |";
-  for (const auto& label : a.others) s << " " << label << " |";
-  s << "\n|---|---|";
-  for (size_t i = 0; i < options.starts.size() + a.others.size(); ++i) s << "---:|";
-  s << "\n";
-  int number = 0;
-  for (const Case* c : a.ranked) {
-    ++number;
-    double best_cost = std::numeric_limits<double>::infinity();
-    double best_time = best_cost;
-    for (const auto* p : c->starts) {
-      best_cost = std::min(best_cost, p->cost);
-      best_time = std::min(best_time, p->total_ms);
-    }
-    auto bold = [](const std::string& text, bool on) { return on ? "**" + text + "**" : text; };
-    s << "| Case " << number << " (" << c->starts.front()->label << ") | Trajectory cost |";
-    // Bold: the best of the starts (as the paper's table), not the other planners.
-    auto cost = [&](const SolvedProblem* p, bool is_start) {
-      if (p == nullptr) return std::string("-");
-      return bold(Fixed(p->cost, 2), is_start && p->cost == best_cost) +
-             (p->accepted ? "" : " (rejected)");
-    };
-    for (const auto* p : c->starts) s << " " << cost(p, true) << " |";
-    for (const auto& [label, p] : c->others) s << " " << cost(p, false) << " |";
-    s << "\n| | Computation time (ms) |";
-    for (const auto* p : c->starts) s << " " << bold(Fixed(p->total_ms, 3), p->total_ms == best_time) << " |";
-    for (const auto& [label, p] : c->others) s << " " << (p ? Fixed(p->total_ms, 3) : "-") << " |";
-    s << "\n| | Lands in |";
-    for (size_t i = 0; i < c->starts.size(); ++i) s << " |";
-    for (const auto& [label, p] : c->others) {
-      if (p == nullptr || p->path.empty()) {
-        s << " - |";
-        continue;
-      }
-      const auto [starts, distance] = LandsIn(*c, *p, options.starts, options.distinct_m);
-      s << " " << starts << " (" << Fixed(distance, 2) << " m) |";
-    }
-    s << "\n";
-  }
-  s << "\n(rejected): the flight would not fly it (map clearance below the vehicle radius).\n\n"
-    << a.eligible.size() << " problems solved by every start; " << a.distinct
-    << " of them with results in different local optima (two start paths more than "
-    << Fixed(options.distinct_m, 2) << " m apart). Cases: the " << a.ranked.size()
-    << " of those with the largest cost spread. Cheapest start:";
-  for (const auto& label : options.starts) {
-    s << " " << label << " " << (a.cheapest_start.count(label) ? a.cheapest_start.at(label) : 0);
-  }
-  s << ".";
-  for (const auto& label : a.others) {
-    const int solved = a.others_solved.count(label) ? a.others_solved.at(label) : 0;
-    const int best = a.reaches_best.count(label) ? a.reaches_best.at(label) : 0;
-    s << " " << label << " reaches the best start's cost (within 1%) in " << best << " of "
-      << solved << ".";
-  }
-  s << "\n";
-  return s.str();
-}
-
-nlohmann::json CasesJson(const std::vector<SolvedProblem>& problems, const CasesOptions& options) {
-  const CasesAnalysis a = Analyse(problems, options);
-  nlohmann::json cases = nlohmann::json::array();
-  for (const Case* c : a.ranked) {
-    nlohmann::json entry = {{"problem", c->pair_key},
-                            {"label", c->starts.front()->label},
-                            {"cost_spread", c->spread}};
-    for (size_t i = 0; i < c->starts.size(); ++i) {
-      entry["starts"][options.starts[i]] = {{"cost", c->starts[i]->cost},
-                                            {"total_ms", c->starts[i]->total_ms},
-                                            {"lateral_offset_m", c->starts[i]->lateral_offset_m}};
-    }
-    for (const auto& [label, p] : c->others) {
-      if (p == nullptr) continue;
-      const auto [start, distance] = LandsIn(*c, *p, options.starts, options.distinct_m);
-      entry["others"][label] = {{"cost", JsonNumber(p->cost)},
-                                {"total_ms", p->total_ms},
-                                {"lands_in", start},
-                                {"distance_m", JsonNumber(distance)}};
-    }
-    cases.push_back(entry);
-  }
-  return {{"starts", options.starts},
-          {"eligible_problems", a.eligible.size()},
-          {"distinct_optima_problems", a.distinct},
-          {"cheapest_start", a.cheapest_start},
-          {"reaches_best_start", a.reaches_best},
-          {"others_solved", a.others_solved},
-          {"cases", cases}};
 }
 
 }  // namespace warmstart::reports

@@ -1,12 +1,17 @@
 #pragma once
 
-// Tables of "solves" sweeps (warmstart.solves/1 records: the replanning problems of recorded
-// flights, each solved by every planner; see benchmarks/sweep/solves_runner.h).
+// The solves table of "solves" sweeps (warmstart.solves/1 records: the replanning problems of
+// recorded flights, each solved by every planner; see benchmarks/sweep/solves_runner.h): the
+// records flattened into problems, and per scene and planner their means and paired changes.
+// The multimodality study of the same problems is reports/cases_table.h.
 
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "reports/statistics.h"
 
 namespace warmstart::reports {
 
@@ -69,22 +74,46 @@ struct SolvesOptions {
   std::string reference;       // e.g. the uniform planner's label
   std::string cost_reference;  // e.g. the multistart expert's label
 };
-std::string SolvesMarkdown(const std::vector<SolvedProblem>& problems, const SolvesOptions& options);
-nlohmann::json SolvesJson(const std::vector<SolvedProblem>& problems, const SolvesOptions& options);
 
-// The multimodality study (the paper's Table cost_of_cases): among the problems every `starts`
-// planner returned a trajectory for (accepted or not: a start may end in a colliding optimum), those whose results lie in different local optima (two paths more than
-// distinct_m apart at some sample), ranked by the spread of their costs ((max - min) / min);
-// the first `cases` with the cost and time of each start, and for each other planner its cost,
-// time and the start whose optimum it lands in (nearest path, mean distance; "none" when that
-// is more than distinct_m). Ends with counts over all problems: how often each start is the
-// cheapest, and how often each other planner reaches (within 1%) the cheapest of the starts.
-struct CasesOptions {
-  std::vector<std::string> starts;  // planner labels, e.g. straight, left, right
-  int cases = 3;
-  double distinct_m = 0.3;
+// One scene (or "all") and planner of the solves table.
+struct SolvesCell {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::string scene, planner;
+  int problems = 0, accepted = 0;
+  double iterations_mean = kNaN, iterations_median = kNaN;
+  double total_ms_mean = kNaN, total_cpu_ms_mean = kNaN, init_ms_mean = kNaN, cost_mean = kNaN;
+  double total_iterations_mean = kNaN, evaluations_mean = kNaN, attempts_mean = kNaN;
+  double opt_ms_mean = kNaN, opt_us_per_iteration = kNaN, opt_us_per_evaluation = kNaN;
+  double total_ms_median = kNaN, cost_median = kNaN;
+  double initial_gradient_norm_median = kNaN, first_line_search_evaluations_mean = kNaN;
+  double minor_faults_mean = kNaN, involuntary_switches_mean = kNaN;  // timing protocol only
+  int source_flights = 0;
+  // Cluster (source flight) bootstrap 95% intervals of the means.
+  Interval iterations_ci{kNaN, kNaN}, evaluations_ci{kNaN, kNaN}, total_ms_ci{kNaN, kNaN},
+      init_ms_ci{kNaN, kNaN}, opt_ms_ci{kNaN, kNaN}, cost_ci{kNaN, kNaN};
+  // Primary (problems both solved acceptably) and secondary (all problems) paired changes.
+  PairedChange iterations_vs_reference, time_vs_reference, opt_time_vs_reference;
+  PairedChange iterations_vs_reference_all, time_vs_reference_all, opt_time_vs_reference_all;
+  PairedChange cost_vs_cost_reference;
+  // The break-even initializer budget against the reference: per problem both have (accepted
+  // or not), the reference's total time minus this planner's optimizer time (ms), its mean
+  // with a cluster (source flight) bootstrap 95% interval: an initializer faster than that
+  // would break even.
+  double break_even_ms = kNaN;
+  Interval break_even_ci{kNaN, kNaN};
+  std::map<std::string, int> stop_reasons;  // problems per stop reason of the kept solve
+  bool is_reference = false, is_cost_reference = false;
 };
-std::string CasesMarkdown(const std::vector<SolvedProblem>& problems, const CasesOptions& options);
-nlohmann::json CasesJson(const std::vector<SolvedProblem>& problems, const CasesOptions& options);
+
+struct SolvesTable {
+  SolvesOptions options;
+  std::vector<SolvesCell> cells;  // scene-major; scenes and planners in first-seen order
+  std::vector<TimingSpread> timing_spreads;  // empty without timed repeats
+};
+
+SolvesTable BuildSolvesTable(const std::vector<SolvedProblem>& problems,
+                             const SolvesOptions& options);
+std::string SolvesMarkdown(const SolvesTable& table);
+nlohmann::json SolvesJson(const SolvesTable& table);
 
 }  // namespace warmstart::reports

@@ -1,5 +1,9 @@
 #pragma once
 
+// The statistics of the report tables: means and medians, Wilson, bootstrap and Newcombe
+// intervals, cluster-aware paired comparisons (bootstrap, sign-flip permutation, Wilcoxon,
+// design effect), McNemar's exact test and Holm's adjustment.
+
 #include <cstdint>
 #include <limits>
 #include <string>

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "reports/cases_table.h"
 
 namespace warmstart::reports {
 namespace {
@@ -48,7 +49,14 @@ TEST(SolvesTableTest, MeansAndPairedChangesByHand) {
       Record("E", "multistart", {Problem(0, 40, 0.6, 8, true, 0), Problem(1, 40, 0.6, 12, true, 0)})};
   const auto problems = FlattenSolves(runs);
   ASSERT_EQ(problems.size(), 6u);
-  const nlohmann::json j = SolvesJson(problems, {"U", "E"});
+  const SolvesTable table = BuildSolvesTable(problems, {"U", "E"});
+  // One scene: no pooled "all" cells; U is the reference, E the cost reference.
+  ASSERT_EQ(table.cells.size(), 3u);
+  EXPECT_TRUE(table.cells[0].is_reference);
+  EXPECT_TRUE(table.cells[2].is_cost_reference);
+  EXPECT_EQ(table.cells[1].planner, "N");
+  EXPECT_DOUBLE_EQ(table.cells[1].iterations_mean, 12.5);
+  const nlohmann::json j = SolvesJson(table);
   const auto& n = j["cells"][1];
   EXPECT_EQ(n["planner"], "N");
   EXPECT_EQ(n["accepted"], 1);
@@ -67,7 +75,7 @@ TEST(SolvesTableTest, MeansAndPairedChangesByHand) {
   EXPECT_NEAR(n["opt_us_per_iteration"], 12.0, 1e-9);
   EXPECT_NEAR(n["opt_us_per_evaluation"], 6.0, 1e-9);
   EXPECT_DOUBLE_EQ(n["evaluations_mean"], 25.0);
-  const std::string md = SolvesMarkdown(problems, {"U", "E"});
+  const std::string md = SolvesMarkdown(table);
   // Both problems come from one source flight: one cluster, so the resamples of the mean all
   // draw {10, 15} together (the interval is the point); problem by problem it would be [10, 15].
   EXPECT_THAT(md, HasSubstr("| poles | N | 2 (1) | 0.500 | 12.50 [12.50, 12.50] (12.5) | "
@@ -102,12 +110,15 @@ TEST(SolvesTableTest, TimedRepeatsReportTheirRunToRunSpread) {
   EXPECT_EQ(spreads[0].repeats, 5);
   EXPECT_NEAR(spreads[0].median_relative_spread, 0.15, 1e-12);
   EXPECT_NEAR(spreads[0].p90_relative_spread, 0.2, 1e-12);
-  EXPECT_THAT(SolvesMarkdown(problems, {"U", ""}), HasSubstr("| U | 2 | 5 | 15.0% | 20.0% |"));
-  EXPECT_EQ(SolvesJson(problems, {"U", ""})["timing_spread"][0]["repeats"], 5);
+  const SolvesTable table = BuildSolvesTable(problems, {"U", ""});
+  ASSERT_EQ(table.timing_spreads.size(), 1u);
+  EXPECT_THAT(SolvesMarkdown(table), HasSubstr("| U | 2 | 5 | 15.0% | 20.0% |"));
+  EXPECT_EQ(SolvesJson(table)["timing_spread"][0]["repeats"], 5);
   const auto untimed = FlattenSolves({runs[1]});
   EXPECT_TRUE(TimingSpreads(untimed).empty());
-  EXPECT_EQ(SolvesMarkdown(untimed, {"", ""}).find("Run-to-run"), std::string::npos);
-  EXPECT_FALSE(SolvesJson(untimed, {"", ""}).contains("timing_spread"));
+  const SolvesTable untimed_table = BuildSolvesTable(untimed, {"", ""});
+  EXPECT_EQ(SolvesMarkdown(untimed_table).find("Run-to-run"), std::string::npos);
+  EXPECT_FALSE(SolvesJson(untimed_table).contains("timing_spread"));
 }
 
 TEST(SolvesTableTest, ProblemsThatDifferBetweenPlannersAreAnError) {
