@@ -5,7 +5,9 @@
 # one line per finding) when
 #   - a source file includes "folder/..." of a folder its row does not allow;
 #   - a row allows a folder of its own layer or above, or one the table does not list;
-#   - a .h/.cc file lies in a folder the table does not list.
+#   - a .h/.cc file lies in a folder the table does not list;
+#   - a header of a folder below the consumers (layer 7) is not named in that folder's row of the
+#     file table (rows `| `folder/` | `a.h`, `b.h` ... |`).
 cmake_minimum_required(VERSION 3.16)
 if(NOT DEFINED ROOT)
   message(FATAL_ERROR "usage: cmake -DROOT=<source root> -P check_layers.cmake")
@@ -32,6 +34,13 @@ endforeach()
 if(NOT folders)
   message(FATAL_ERROR "${table_file}: no layer table rows (| layer | `folder/` | may include | why |)")
 endif()
+
+# The file table: each folder's headers.
+foreach(line IN LISTS lines)
+  if(line MATCHES "^\\| *`([^`]+)/` *\\| *(.*)\\| *$")
+    set(files_${CMAKE_MATCH_1} "${CMAKE_MATCH_2}")
+  endif()
+endforeach()
 
 set(findings "")
 # What each folder may include.
@@ -92,6 +101,14 @@ foreach(source IN LISTS sources)
   if(owner STREQUAL "")
     list(APPEND findings "${source}: its folder is not in the layer table of docs/architecture.md")
     continue()
+  endif()
+  if(source MATCHES "\\.h$" AND layer_${owner} LESS 7)
+    string(LENGTH "${owner}/" prefix_length)
+    string(SUBSTRING "${source}" ${prefix_length} -1 name)
+    string(FIND "${files_${owner}}" "`${name}`" listed)
+    if(listed EQUAL -1)
+      list(APPEND findings "${source}: not named in the ${owner}/ row of docs/architecture.md's file table")
+    endif()
   endif()
   file(STRINGS "${ROOT}/${source}" includes REGEX "^[ \t]*#[ \t]*include[ \t]+\"[^\"]+\"")
   foreach(line IN LISTS includes)
