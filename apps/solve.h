@@ -12,6 +12,7 @@
 #include "planning/planner.h"
 #include "planning/registry.h"
 #include "sim/flight.h"
+#include "sim/plan_verdict.h"
 #include "worlds/problem_file.h"
 
 namespace warmstart::apps {
