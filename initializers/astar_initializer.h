@@ -1,5 +1,7 @@
 #pragma once
 
+// The `astar` initializer (the paper's Geo guess): A* on the map's grid, shortcut, resampled.
+
 #include <vector>
 
 #include <Eigen/Core>

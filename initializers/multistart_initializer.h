@@ -1,5 +1,8 @@
 #pragma once
 
+// The `multistart` initializer (the paper's expert): several sideways-shifted straight guesses,
+// each optimized, the cheapest kept.
+
 #include <vector>
 
 #include "common/config_archive.h"

@@ -1,5 +1,7 @@
 #pragma once
 
+// The `ompl` initializer: a geometric guess from a named OMPL 1.5 planner on the map.
+
 #include <string>
 #include <vector>
 

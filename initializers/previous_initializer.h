@@ -1,5 +1,7 @@
 #pragma once
 
+// The `previous` initializer: a warm start from the last accepted trajectory.
+
 #include "common/config_archive.h"
 #include "initializers/uniform_initializer.h"
 #include "planning/initializer.h"

@@ -1,5 +1,7 @@
 #pragma once
 
+// The `uniform` initializer (the paper's Baseline): a straight line with baseline durations.
+
 #include "common/config_archive.h"
 #include "planning/initializer.h"
 #include "planning/registry.h"

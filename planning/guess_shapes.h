@@ -1,5 +1,8 @@
 #pragma once
 
+// Shapes every initializer builds guesses from: baseline durations, clamping into the optimizer's
+// time bounds, straight-line waypoints.
+
 #include <functional>
 
 #include <Eigen/Core>

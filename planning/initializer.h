@@ -1,5 +1,8 @@
 #pragma once
 
+// The initializer interface: the Observation an initializer sees, its Deadline, what it returns
+// (InitResult, InitStatus) and the Initializer base class plugins derive from.
+
 #include <chrono>
 #include <map>
 #include <string>

@@ -1,5 +1,7 @@
 #pragma once
 
+// MakeInitializerInfo: the registry entry of an initializer class and its Serialize-declared config.
+
 #include <memory>
 #include <string>
 #include <type_traits>

@@ -1,5 +1,8 @@
 #pragma once
 
+// The Planner: an initializer, the optimizer, the paper's retry protocol and the fallback to the
+// uniform guess, for one replanning problem.
+
 #include <memory>
 #include <string>
 #include <vector>

@@ -1,5 +1,8 @@
 #pragma once
 
+// The initializer registry: what each entry knows (name, summary, defaults, factory) and the set a
+// program builds in main(), plugins included.
+
 #include <functional>
 #include <memory>
 #include <string>

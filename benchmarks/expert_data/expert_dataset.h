@@ -1,5 +1,8 @@
 #pragma once
 
+// Expert training datasets recorded by flight: the multistart expert flown through a scene, one
+// sample (observation and optimized waypoints and durations) per replan.
+
 #include <cstdint>
 #include <ostream>
 #include <string>
