@@ -58,6 +58,8 @@ foreach(module IN LISTS WARMSTART_MODULES)
 endforeach()
 
 add_subdirectory(apps)
+# The Python package, on top beside apps/ (docs/python.md).
+add_subdirectory(python)
 
 # The CMake package plugin authors use: find_package(warmstart) gives
 # warmstart::warmstart_planning (the initializer interface, with the optimizer and common types

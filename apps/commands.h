@@ -14,7 +14,7 @@ namespace warmstart::apps {
 
 // What every command may use: the initializer registry (built-ins plus --plugin libraries).
 struct AppContext {
-  InitializerRegistry registry;
+  const InitializerRegistry& registry;
   std::string command_line;  // argv joined by spaces, for provenance records
   std::vector<std::string> arguments;  // argv, for the child processes of `sweep --isolate`
 };

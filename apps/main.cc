@@ -1,113 +1,18 @@
-// The warmstart command-line tool: parses arguments and calls the libraries.
-#include <CLI/CLI.hpp>
-#include <cstring>
+// The warmstart command-line tool: the built-in initializers, then the command line (apps/cli.h).
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "apps/builtin_initializers.h"
-#include "apps/commands.h"
-#include "common/error.h"
-#include "warmstart_version.h"
-
-namespace {
-
-// Plugins must be loaded before the subcommands run (and before CLI11 parses their options), so
-// --plugin is read ahead of CLI11, wherever it stands: before or after the subcommand.
-std::vector<std::string> PluginPaths(int argc, char** argv) {
-  std::vector<std::string> paths;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--plugin") == 0 && i + 1 < argc) {
-      paths.push_back(argv[++i]);
-    } else if (std::strncmp(argv[i], "--plugin=", 9) == 0) {
-      paths.push_back(argv[i] + 9);
-    }
-  }
-  return paths;
-}
-
-}  // namespace
-
-const char* warmstart::apps::WarmstartVersion() {
-  return WARMSTART_VERSION "+" WARMSTART_GIT_REVISION;
-}
-
-namespace {
-
-// The top-level options, the version and the footer shared by every --help.
-void ConfigureApp(CLI::App* app, std::vector<std::string>* plugin_paths) {
-  app->require_subcommand(1);
-  app->set_version_flag("--version", std::string("warmstart ") + WARMSTART_VERSION + " (git " +
-                                         WARMSTART_GIT_REVISION + ")");
-  // Every option's --help line shows its default (subcommands inherit this).
-  app->option_defaults()->always_capture_default();
-  app->footer(
-      "Exit codes: 0 done; 1 a flight, solve or check did not succeed (recorded, e.g. fly's "
-      "failed flight, stress's crash counts), or an internal error; 2 bad input (a malformed "
-      "file, flag or value: the message names the file or flag, the key and what was "
-      "expected).");
-  app->add_option("--plugin", *plugin_paths,
-                  "shared library defining warmstart_register_initializers (repeatable)");
-}
-
-// Every subcommand group. The subcommands that make initializers take --plugin after their name
-// too (`warmstart list --plugin LIB`); PluginPaths has loaded the libraries already, so CLI11
-// only accepts it there (into `subcommand_plugin_paths`).
-void AddSubcommands(CLI::App* app, warmstart::apps::AppContext* context, int* exit_code,
-                    std::vector<std::string>* subcommand_plugin_paths) {
-  warmstart::apps::AddSolveCommand(app, context, exit_code);
-  warmstart::apps::AddFlyCommand(app, context, exit_code);
-  warmstart::apps::AddListCommand(app, context, exit_code);
-  warmstart::apps::AddWorldCommands(app, exit_code);
-  warmstart::apps::AddRenderCommand(app, exit_code);
-  warmstart::apps::AddReportCommand(app, exit_code);
-  warmstart::apps::AddMapCommand(app, exit_code);
-  warmstart::apps::AddSweepCommand(app, context, exit_code);
-  warmstart::apps::AddStressCommand(app, context, exit_code);
-  warmstart::apps::AddLearningCommands(app, context, exit_code);
-  for (const char* name : {"solve", "fly", "list", "sweep", "stress", "dataset"}) {
-    app->get_subcommand(name)->add_option(
-        "--plugin", *subcommand_plugin_paths,
-        "shared library defining warmstart_register_initializers (repeatable; also accepted "
-        "before the subcommand)");
-  }
-}
-
-}  // namespace
+#include "apps/cli.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"warmstart: benchmark harness for learned initialization of drone trajectory "
-               "optimization"};
-  std::vector<std::string> plugin_paths;
-  ConfigureApp(&app, &plugin_paths);
-  int exit_code = 0;
-  warmstart::apps::AppContext context;
-  for (int i = 0; i < argc; ++i) {
-    context.command_line += (i ? " " : "") + std::string(argv[i]);
-    context.arguments.push_back(argv[i]);
-  }
+  warmstart::InitializerRegistry registry;
   try {
-    warmstart::RegisterBuiltinInitializers(&context.registry);
-    for (const auto& path : PluginPaths(argc, argv)) {
-      warmstart::LoadInitializerPlugin(path, &context.registry);
-    }
+    warmstart::RegisterBuiltinInitializers(&registry);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   }
-  std::vector<std::string> subcommand_plugin_paths;
-  AddSubcommands(&app, &context, &exit_code, &subcommand_plugin_paths);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help and --version exit 0; a malformed command line is bad input.
-    return app.exit(e) == 0 ? 0 : 2;
-  } catch (const warmstart::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
-  return exit_code;
+  return warmstart::apps::RunCli(std::vector<std::string>(argv, argv + argc), registry);
 }

@@ -68,6 +68,10 @@ struct SolveSetup {
   sim::FlightConfig acceptance;
 };
 
+// The map, observation, optimizer config, retry protocol and acceptance check of `problem`
+// (read from opt.problem_file by `solve`, or made by the Python package), as `solve` uses them.
+SolveSetup PrepareSolve(const SolveOptions& opt, worlds::ProblemFile problem);
+
 // One initializer's solve of the problem.
 struct SolveRun {
   std::string name;

@@ -249,22 +249,6 @@ void PrintSolveSummary(const nlohmann::json& out, const PlanResult& result,
   std::cout << "\n";
 }
 
-SolveSetup PrepareSolve(const SolveOptions& opt) {
-  SolveSetup s;
-  s.problem = worlds::LoadProblemFile(opt.problem_file);
-  s.config = optimizer::OptimizerConfigFromJson(
-      JsonObjectReader(s.problem.optimizer_overrides, s.problem.source, "optimizer"), {});
-  worlds::CheckGuessDurations(s.problem, s.config.time_map.min_s, s.config.time_map.max_s);
-  s.map = BuildSolveMap(s.problem);
-  s.obs = ObservationOf(s.problem, s.map, opt.seed, s.config);
-  s.retry = RetryOf(opt, s.problem);
-  // The flights' own check, on the solve's own map.
-  s.acceptance.optimizer = s.config;
-  s.acceptance.accept_min_clearance_m = opt.accept_min_clearance_m;
-  s.acceptance.accept_max_speed_ratio = opt.accept_max_speed_ratio;
-  return s;
-}
-
 nlohmann::json HistoryToJson(const optimizer::IterationHistory& history) {
   std::vector<int> iteration(history.cost.size());
   for (size_t i = 0; i < iteration.size(); ++i) iteration[i] = static_cast<int>(i);
@@ -279,7 +263,7 @@ int RunSolve(const SolveOptions& opt, const InitializerRegistry& registry) {
     throw InputError("--all: give either --all or --initializer, not both");
   }
   const bool several = opt.all || opt.initializer.find(',') != std::string::npos;
-  const SolveSetup setup = PrepareSolve(opt);
+  const SolveSetup setup = PrepareSolve(opt, worlds::LoadProblemFile(opt.problem_file));
   if (several) return RunSolveComparison(opt, setup, registry);
   const SolveRun run = SolveWith(opt, setup, ChooseInitializer(opt, setup.problem, registry));
   if (!opt.output.empty()) {
@@ -303,6 +287,22 @@ nlohmann::json ParseParams(const SolveOptions& opt) {
   } catch (const nlohmann::json::exception& e) {
     throw InputError(std::string("--params: expected a JSON object: ") + e.what());
   }
+}
+
+SolveSetup PrepareSolve(const SolveOptions& opt, worlds::ProblemFile problem) {
+  SolveSetup s;
+  s.problem = std::move(problem);
+  s.config = optimizer::OptimizerConfigFromJson(
+      JsonObjectReader(s.problem.optimizer_overrides, s.problem.source, "optimizer"), {});
+  worlds::CheckGuessDurations(s.problem, s.config.time_map.min_s, s.config.time_map.max_s);
+  s.map = BuildSolveMap(s.problem);
+  s.obs = ObservationOf(s.problem, s.map, opt.seed, s.config);
+  s.retry = RetryOf(opt, s.problem);
+  // The flights' own check, on the solve's own map.
+  s.acceptance.optimizer = s.config;
+  s.acceptance.accept_min_clearance_m = opt.accept_min_clearance_m;
+  s.acceptance.accept_max_speed_ratio = opt.accept_max_speed_ratio;
+  return s;
 }
 
 // The registered initializer `name` with `params`, or "initial_guess": the problem's own guess.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/world_source.h"
 #include "common/json_reader.h"
 #include "worlds/scene_generator.h"
 #include "worlds/sdf_import.h"
@@ -74,30 +75,7 @@ std::string FormatBox(const AlignedBox& b) {
          Format(b.max.y()) + "] z [" + Format(b.min.z()) + ", " + Format(b.max.z()) + "] m";
 }
 
-nlohmann::json BoxJson(const AlignedBox& b) {
-  return {{"min", ToJson(b.min)}, {"max", ToJson(b.max)}};
-}
 
-nlohmann::json StatsJson(const std::string& file, const worlds::World& world,
-                         const worlds::WorldStats& s, const std::vector<std::string>& warnings) {
-  nlohmann::json by_type = nlohmann::json::object();
-  for (const auto& [type, count] : s.obstacles_by_type) by_type[type] = count;
-  return {{"schema", kWorldStatsSchema},
-          {"file", file},
-          {"name", world.name},
-          {"obstacle_count", s.obstacle_count},
-          {"obstacles_by_type", by_type},
-          {"bounds", BoxJson(s.bounds)},
-          {"obstacle_extent", s.obstacle_extent ? BoxJson(*s.obstacle_extent) : nlohmann::json()},
-          {"flight_plane",
-           {{"z_m", s.altitude_m},
-            {"grid_step_m", s.grid_step_m},
-            {"grid_cells", {s.grid_cells_x, s.grid_cells_y}},
-            {"samples", s.samples},
-            {"free_samples", s.free_samples},
-            {"free_fraction", s.free_fraction}}},
-          {"warnings", warnings}};
-}
 
 void PrintStats(const std::string& file, const worlds::World& world, const worlds::WorldStats& s) {
   std::cout << "world \"" << world.name << "\" (" << file << ")\n";
@@ -364,6 +342,31 @@ void AddDiffCommand(CLI::App* world, int* exit_code) {
 }
 
 }  // namespace
+
+nlohmann::json BoxJson(const AlignedBox& b) {
+  return {{"min", ToJson(b.min)}, {"max", ToJson(b.max)}};
+}
+
+nlohmann::json StatsJson(const std::string& file, const worlds::World& world,
+                         const worlds::WorldStats& s, const std::vector<std::string>& warnings) {
+  nlohmann::json by_type = nlohmann::json::object();
+  for (const auto& [type, count] : s.obstacles_by_type) by_type[type] = count;
+  return {{"schema", kWorldStatsSchema},
+          {"file", file},
+          {"name", world.name},
+          {"obstacle_count", s.obstacle_count},
+          {"obstacles_by_type", by_type},
+          {"bounds", BoxJson(s.bounds)},
+          {"obstacle_extent", s.obstacle_extent ? BoxJson(*s.obstacle_extent) : nlohmann::json()},
+          {"flight_plane",
+           {{"z_m", s.altitude_m},
+            {"grid_step_m", s.grid_step_m},
+            {"grid_cells", {s.grid_cells_x, s.grid_cells_y}},
+            {"samples", s.samples},
+            {"free_samples", s.free_samples},
+            {"free_fraction", s.free_fraction}}},
+          {"warnings", warnings}};
+}
 
 void AddWorldCommands(CLI::App* app, int* exit_code) {
   auto* world =

@@ -7,9 +7,12 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "common/error.h"
 #include "worlds/scene_generator.h"
 #include "worlds/world_file.h"
+#include "worlds/world_stats.h"
 
 namespace warmstart::apps {
 
@@ -37,5 +40,11 @@ inline worlds::World LoadWorldOption(const std::string& world_file, const std::s
   }
   throw InputError(command + ": give --world FILE or --scene NAME [--seed N]");
 }
+
+// The warmstart.world-stats/1 object of `world stats --json` (and of the Python World.stats()).
+nlohmann::json StatsJson(const std::string& file, const worlds::World& world,
+                         const worlds::WorldStats& s, const std::vector<std::string>& warnings);
+// {"min": [x, y, z], "max": [x, y, z]}.
+nlohmann::json BoxJson(const AlignedBox& b);
 
 }  // namespace warmstart::apps

@@ -6,7 +6,7 @@
 #   - a source file includes "folder/..." of a folder its row does not allow;
 #   - a row allows a folder of its own layer or above, or one the table does not list;
 #   - a .h/.cc file lies in a folder the table does not list;
-#   - a header of a folder below the consumers (layer 7) is not named in that folder's row of the
+#   - a header of a folder below the consumers (layer 8) is not named in that folder's row of the
 #     file table (rows `| `folder/` | `a.h`, `b.h` ... |`).
 cmake_minimum_required(VERSION 3.16)
 if(NOT DEFINED ROOT)
@@ -102,7 +102,7 @@ foreach(source IN LISTS sources)
     list(APPEND findings "${source}: its folder is not in the layer table of docs/architecture.md")
     continue()
   endif()
-  if(source MATCHES "\\.h$" AND layer_${owner} LESS 7)
+  if(source MATCHES "\\.h$" AND layer_${owner} LESS 8)
     string(LENGTH "${owner}/" prefix_length)
     string(SUBSTRING "${source}" ${prefix_length} -1 name)
     string(FIND "${files_${owner}}" "`${name}`" listed)
