@@ -96,6 +96,14 @@ void BindFly(py::module_& m) {
         "world; config: the flight config's sections (flight, vehicle, camera, map, optimizer, "
         "...). Returns the warmstart.flight/1 record (\"record\") and the flown and desired "
         "trajectories (\"flown\", \"desired\": t_s, position, velocity as arrays)");
+  m.def(
+      "without_wall_clock_fields",
+      [](const py::dict& record) {
+        return JsonToPython(sim::WithoutWallClockFields(PythonToJson(record, "record")));
+      },
+      py::arg("record"),
+      "a warmstart.flight/1 record without the fields that measure wall time (what two runs "
+      "of the same flight may differ in)");
 }
 
 }  // namespace warmstart::python

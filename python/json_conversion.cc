@@ -39,7 +39,11 @@ py::object JsonToPython(const nlohmann::json& json) {
 nlohmann::json PythonToJson(const py::handle& object, const std::string& source) {
   if (object.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(object)) return object.cast<bool>();
-  if (py::isinstance<py::int_>(object)) return object.cast<int64_t>();
+  if (py::isinstance<py::int_>(object)) {
+    // As a JSON file is parsed: a non-negative integer is unsigned.
+    const int64_t value = object.cast<int64_t>();
+    return value >= 0 ? nlohmann::json(static_cast<uint64_t>(value)) : nlohmann::json(value);
+  }
   if (py::isinstance<py::float_>(object)) return object.cast<double>();
   if (py::isinstance<py::str>(object)) return object.cast<std::string>();
   if (py::isinstance<py::dict>(object)) {

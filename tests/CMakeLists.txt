@@ -22,7 +22,7 @@ else()
   set(WARMSTART_TEST_PYTHON ${Python3_EXECUTABLE})
 endif()
 
-foreach(module common mapping optimizer planning worlds sensors initializers learning sim reports sweep stress expert_data apps exports)
+foreach(module common mapping optimizer planning worlds sensors initializers learning sim reports sweep stress expert_data apps exports python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
