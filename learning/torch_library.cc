@@ -18,6 +18,13 @@ std::vector<std::string> CandidatePaths() {
   if (const char* env = std::getenv("WARMSTART_TORCH_LIBRARY"); env != nullptr && *env) {
     paths.push_back(env);
   }
+  // Beside the module this code is in (the Python package's _core, which installs the library
+  // next to itself), then ../lib beside the running executable (an installed CLI).
+  Dl_info self{};
+  if (dladdr(reinterpret_cast<void*>(&CandidatePaths), &self) != 0 && self.dli_fname != nullptr) {
+    const std::filesystem::path module(self.dli_fname);
+    if (module.has_parent_path()) paths.push_back((module.parent_path() / kLibraryName).string());
+  }
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) paths.push_back((exe.parent_path().parent_path() / "lib" / kLibraryName).string());

@@ -45,3 +45,8 @@ install(TARGETS warmstart_python_core LIBRARY DESTINATION ${WARMSTART_PYTHON_INS
         COMPONENT python)
 install(FILES ${package_files} DESTINATION ${WARMSTART_PYTHON_INSTALL_DIR}/warmstart
         COMPONENT python)
+# The network library, beside the module that opens it (learning/torch_library.h).
+if(TARGET warmstart_learning_torch)
+  install(TARGETS warmstart_learning_torch LIBRARY
+          DESTINATION ${WARMSTART_PYTHON_INSTALL_DIR}/warmstart COMPONENT python)
+endif()

@@ -16,6 +16,7 @@ packages=(
   libassimp-dev
   clang-14 libclang-rt-14-dev
   python3 python3-matplotlib python3-pandas python3-plotly python3-numpy python3-scipy
+  python3-dev python3-pybind11 pybind11-dev python3-torch python3-pytest
   chromium
   libsqlite3-dev
   slurm-wlm munge

@@ -13,6 +13,8 @@ cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target warmstart
+# `import warmstart` from Debian's python3 (docs/python.md).
+bash scripts/install-python-package.sh build
 # --resume continues an interrupted run. Runs of another config (or of an older world generator)
 # cannot be resumed: they are moved aside, never mixed in or deleted.
 if ! ./build/apps/warmstart sweep benchmarks/configs/quick.json --out out/quick --jobs "$(nproc)" \

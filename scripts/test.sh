@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds (Release), runs the whole test suite, fuzzes the input parsers
-# briefly, then builds and runs the out-of-tree plugin example against the installed package.
+# Installs dependencies, builds (Release), installs the Python package, runs the whole test
+# suite, fuzzes the input parsers briefly, then builds and runs the out-of-tree plugin example
+# against the installed package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
+bash scripts/install-python-package.sh build
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 # The input parsers under libFuzzer (clang-14, ASan + UBSan), 20 s per target (docs/reliability.md).
 WARMSTART_FUZZ_SEED=1 bash scripts/fuzz.sh 20
