@@ -1,10 +1,14 @@
 // The command line as a function (apps/cli.h): the top-level options, plugins, subcommands.
+#include "apps/cli.h"
+
+#include <dlfcn.h>
+
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include "apps/cli.h"
 #include "apps/commands.h"
 #include "common/error.h"
 #include "warmstart_version.h"
@@ -76,6 +80,60 @@ void AddSubcommands(CLI::App* app, warmstart::apps::AppContext* context, int* ex
 
 namespace warmstart::apps {
 
+namespace {
+
+std::vector<std::string> PythonPluginCandidates() {
+  std::vector<std::string> paths;
+  if (const char* env = std::getenv("WARMSTART_PYTHON_PLUGIN"); env != nullptr && *env) {
+    paths.push_back(env);
+  }
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+#ifdef WARMSTART_PYTHON_PLUGIN_INSTALL_SUBDIR
+  if (!ec) {
+    paths.push_back((exe.parent_path().parent_path() / WARMSTART_PYTHON_PLUGIN_INSTALL_SUBDIR /
+                     "libwarmstart_python_plugin.so")
+                        .string());
+  }
+#endif
+#ifdef WARMSTART_PYTHON_PLUGIN_BUILD_PATH
+  paths.push_back(WARMSTART_PYTHON_PLUGIN_BUILD_PATH);
+#endif
+  return paths;
+}
+
+void LoadPythonFile(const std::string& path, InitializerRegistry* registry) {
+  if (!std::filesystem::exists(path)) throw InputError(path + ": no such Python file");
+  std::string tried;
+  for (const std::string& library : PythonPluginCandidates()) {
+    if (!std::filesystem::exists(library)) {
+      tried += (tried.empty() ? "" : ", ") + library;
+      continue;
+    }
+    void* handle = dlopen(library.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) throw InputError(library + ": cannot load: " + dlerror());
+    using Register = void (*)(InitializerRegistry*, const char*);
+    auto fn = reinterpret_cast<Register>(dlsym(handle, "warmstart_register_python_initializers"));
+    if (fn == nullptr) throw InputError(library + ": not the Python plugin library");
+    fn(registry, path.c_str());  // the library and its interpreter stay loaded
+    return;
+  }
+  throw InputError(path + ": Python initializers need the Python package's "
+                   "libwarmstart_python_plugin.so (built with python3-pybind11); tried " + tried +
+                   "; set WARMSTART_PYTHON_PLUGIN to its path");
+}
+
+}  // namespace
+
+void LoadPlugin(const std::string& path, InitializerRegistry* registry) {
+  const bool python = path.size() > 3 && path.compare(path.size() - 3, 3, ".py") == 0;
+  if (python) {
+    LoadPythonFile(path, registry);
+  } else {
+    LoadInitializerPlugin(path, registry);
+  }
+}
+
 int RunCli(const std::vector<std::string>& argv, const InitializerRegistry& builtin_registry) {
   CLI::App app{"warmstart: benchmark harness for learned initialization of drone trajectory "
                "optimization"};
@@ -84,7 +142,7 @@ int RunCli(const std::vector<std::string>& argv, const InitializerRegistry& buil
   int exit_code = 0;
   InitializerRegistry registry = builtin_registry;
   try {
-    for (const auto& path : PluginPaths(argv)) LoadInitializerPlugin(path, &registry);
+    for (const auto& path : PluginPaths(argv)) LoadPlugin(path, &registry);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -16,4 +16,11 @@ namespace warmstart::apps {
 // as "error: MESSAGE".
 int RunCli(const std::vector<std::string>& argv, const InitializerRegistry& registry);
 
+// `--plugin PATH`: a C++ plugin library (LoadInitializerPlugin), or a Python file (*.py) whose
+// @warmstart.initializer classes join the registry (run in an interpreter started in this
+// process by the Python package's libwarmstart_python_plugin.so, looked up in
+// $WARMSTART_PYTHON_PLUGIN, the installed package beside this executable, and the build tree).
+// Throws InputError naming the path.
+void LoadPlugin(const std::string& path, InitializerRegistry* registry);
+
 }  // namespace warmstart::apps

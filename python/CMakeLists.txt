@@ -14,7 +14,13 @@ if(NOT pybind11_FOUND)
 endif()
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/warmstart)
+# Where Debian's python3 looks for packages under the install prefix (/usr/local by default:
+# /usr/local/lib/python3.11/dist-packages).
+set(WARMSTART_PYTHON_INSTALL_DIR
+    lib/python${PYTHON_VERSION_MAJOR}.${PYTHON_VERSION_MINOR}/dist-packages
+    CACHE STRING "where `cmake --install` puts the Python package, relative to the prefix")
 file(GLOB binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(REMOVE_ITEM binding_sources ${CMAKE_CURRENT_SOURCE_DIR}/python_plugin.cc)
 pybind11_add_module(warmstart_python_core ${binding_sources})
 set_target_properties(warmstart_python_core PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
@@ -23,6 +29,20 @@ target_include_directories(warmstart_python_core PRIVATE ${PROJECT_SOURCE_DIR})
 if(TARGET warmstart_learning_torch)
   add_dependencies(warmstart_python_core warmstart_learning_torch)
 endif()
+
+# `warmstart --plugin FILE.py`: the interpreter embedded in a C++ program (python_plugin.cc).
+add_library(warmstart_python_plugin SHARED python_plugin.cc)
+set_target_properties(warmstart_python_plugin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+target_link_libraries(warmstart_python_plugin PRIVATE pybind11::embed warmstart_planning)
+target_include_directories(warmstart_python_plugin PRIVATE ${PROJECT_SOURCE_DIR})
+get_filename_component(libpython_real ${PYTHON_LIBRARY} REALPATH)
+get_filename_component(libpython_name ${libpython_real} NAME)
+target_compile_definitions(warmstart_python_plugin PRIVATE WARMSTART_LIBPYTHON="${libpython_name}")
+# The CLI's `--plugin FILE.py` opens it (apps/cli.h): installed under
+# lib/python3.X/dist-packages/warmstart beside bin/, or in this build tree.
+target_compile_definitions(warmstart_cli PRIVATE
+  WARMSTART_PYTHON_PLUGIN_BUILD_PATH="$<TARGET_FILE:warmstart_python_plugin>"
+  WARMSTART_PYTHON_PLUGIN_INSTALL_SUBDIR="${WARMSTART_PYTHON_INSTALL_DIR}/warmstart")
 
 # The pure-Python files, copied beside the module at every build.
 file(GLOB package_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/warmstart/*.py)
@@ -34,17 +54,15 @@ foreach(file IN LISTS package_files)
                      DEPENDS ${file} VERBATIM)
   list(APPEND copied_files ${package_dir}/${name})
 endforeach()
-add_custom_target(warmstart_python ALL DEPENDS ${copied_files} warmstart_python_core)
+add_custom_target(warmstart_python ALL DEPENDS ${copied_files} warmstart_python_core
+                  warmstart_python_plugin)
 
-# Where Debian's python3 looks for packages under the install prefix (/usr/local by default:
-# /usr/local/lib/python3.11/dist-packages).
-set(WARMSTART_PYTHON_INSTALL_DIR
-    lib/python${PYTHON_VERSION_MAJOR}.${PYTHON_VERSION_MINOR}/dist-packages
-    CACHE STRING "where `cmake --install` puts the Python package, relative to the prefix")
 install(TARGETS warmstart_python_core LIBRARY DESTINATION ${WARMSTART_PYTHON_INSTALL_DIR}/warmstart
         COMPONENT python)
 install(FILES ${package_files} DESTINATION ${WARMSTART_PYTHON_INSTALL_DIR}/warmstart
         COMPONENT python)
+install(TARGETS warmstart_python_plugin LIBRARY
+        DESTINATION ${WARMSTART_PYTHON_INSTALL_DIR}/warmstart COMPONENT python)
 # The network library, beside the module that opens it (learning/torch_library.h).
 if(TARGET warmstart_learning_torch)
   install(TARGETS warmstart_learning_torch LIBRARY

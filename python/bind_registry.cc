@@ -56,6 +56,9 @@ void BindRegistry(py::module_& m) {
       py::arg("defaults") = py::dict(),
       "adds a Python initializer class to the registry (use the @warmstart.initializer "
       "decorator)");
+  // For libwarmstart_python_plugin.so (python/python_plugin.cc), which copies the Python
+  // initializers into a C++ program's registry.
+  m.def("_registry_capsule", [] { return py::capsule(&PackageRegistry(), "warmstart.registry"); });
   m.def(
       "load_plugin",
       [](const std::string& path) { LoadInitializerPlugin(path, &PackageRegistry()); },

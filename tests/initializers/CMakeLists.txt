@@ -1,7 +1,7 @@
 set(init_test_libs warmstart_initializers GTest::gmock)
 # The contract suite runs every registered initializer, the network's included.
 warmstart_add_test(initializer_contract_test initializer_contract_test.cc
-                   LIBS warmstart_builtin_initializers GTest::gmock)
+                   LIBS warmstart_builtin_initializers warmstart_cli GTest::gmock)
 if(TARGET warmstart_learning_torch)
   # It writes a tiny model with NeoModel; the registry opens the library itself.
   target_link_libraries(initializer_contract_test PRIVATE warmstart_learning_torch)

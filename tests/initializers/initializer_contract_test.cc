@@ -1,7 +1,11 @@
 // One contract every registered initializer must honour, run over every name in the registry.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <sstream>
+
 #include "apps/builtin_initializers.h"
+#include "apps/cli.h"
 #include "planning/planner.h"
 #include "planning/registry.h"
 #include "tests/support/disc_map.h"
@@ -82,9 +86,22 @@ nlohmann::json ContractParams(const std::string& name) {
   return nlohmann::json::object();
 }
 
+// The built-in initializers, then those of the plugins named in $WARMSTART_CONTRACT_PLUGINS
+// (':'-separated; C++ libraries or Python files, as the CLI's --plugin), so that the same suite
+// runs a plugin's initializers (tests/python/CMakeLists.txt runs it over Python ones).
+void RegisterUnderTest(InitializerRegistry* registry) {
+  RegisterBuiltinInitializers(registry);
+  const char* plugins = std::getenv("WARMSTART_CONTRACT_PLUGINS");
+  if (plugins == nullptr) return;
+  std::stringstream list(plugins);
+  for (std::string path; std::getline(list, path, ':');) {
+    if (!path.empty()) apps::LoadPlugin(path, registry);
+  }
+}
+
 class InitializerContractTest : public ::testing::TestWithParam<std::string> {
  protected:
-  void SetUp() override { RegisterBuiltinInitializers(&registry_); }
+  void SetUp() override { RegisterUnderTest(&registry_); }
   std::unique_ptr<Initializer> MakeUnderTest() const {
     return registry_.Make(GetParam(), ContractParams(GetParam()));
   }
@@ -189,7 +206,7 @@ TEST_P(InitializerContractTest, ItsCandidatesOptimize) {
 
 std::vector<std::string> AllNames() {
   InitializerRegistry registry;
-  RegisterBuiltinInitializers(&registry);
+  RegisterUnderTest(&registry);
   std::vector<std::string> names;
   for (const auto& name : registry.Names()) {
     if (registry.Info(name).available) names.push_back(name);
