@@ -1,9 +1,12 @@
 // The package's registry (python/bindings.h): initializers(), register_initializer (what the
 // @warmstart.initializer decorator calls) and load_plugin.
+#include <chrono>
+
 #include <pybind11/stl.h>
 
 #include "apps/builtin_initializers.h"
 #include "python/bindings.h"
+#include "python/observation.h"
 #include "python/python_initializer.h"
 
 namespace warmstart::python {
@@ -31,6 +34,24 @@ py::dict InfoToDict(const InitializerInfo& info) {
   return out;
 }
 
+// Wall microseconds of each of `repetitions` Initialize calls of a fresh `name` on `observation`,
+// timed in C++ with the GIL released around the loop, as a flight's replans call it.
+std::vector<double> TimeInitializer(const std::string& name, const ObservationHandle& observation,
+                                    int repetitions, const py::object& params) {
+  const std::unique_ptr<Initializer> initializer = PackageRegistry().Make(
+      name, params.is_none() ? nlohmann::json::object() : PythonToJson(params, "params"), "params");
+  const Observation& obs = observation.get();
+  std::vector<double> us(static_cast<size_t>(std::max(repetitions, 0)));
+  py::gil_scoped_release release;
+  for (double& call_us : us) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const InitResult result = initializer->Initialize(obs, Deadline::Never());
+    call_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (result.status != InitStatus::kOk) throw std::runtime_error(name + ": " + result.message);
+  }
+  return us;
+}
+
 }  // namespace
 
 void BindRegistry(py::module_& m) {
@@ -56,6 +77,10 @@ void BindRegistry(py::module_& m) {
       py::arg("defaults") = py::dict(),
       "adds a Python initializer class to the registry (use the @warmstart.initializer "
       "decorator)");
+  m.def("time_initializer", &TimeInitializer, py::arg("name"), py::arg("observation"),
+        py::arg("repetitions") = 1000, py::arg("params") = py::none(),
+        "wall microseconds of each Initialize call of `name` on `observation` (a benchmark "
+        "hook: benchmarks/python/initializer_overhead.py)");
   // For libwarmstart_python_plugin.so (python/python_plugin.cc), which copies the Python
   // initializers into a C++ program's registry.
   m.def("_registry_capsule", [] { return py::capsule(&PackageRegistry(), "warmstart.registry"); });
