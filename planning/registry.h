@@ -29,6 +29,10 @@ struct InitializerInfo {
   // (e.g. `neural-raw`, the NN-only planner). Every Planner construction site honours it.
   bool optimize_candidates = true;
   std::string unavailable_reason;
+  // What this initializer's time (the records' init and replanning times) includes besides its
+  // own work, for its flight records' "init_time_includes" (e.g. a Python initializer's call
+  // into the interpreter); empty for C++ initializers, whose records do not have the key.
+  std::string time_includes;
   std::function<std::unique_ptr<Initializer>(JsonObjectReader params)> factory;
 };
 

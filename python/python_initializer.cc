@@ -111,6 +111,9 @@ InitializerInfo PythonInitializerInfo(const std::string& name, py::object cls, b
   info.summary = (summary.empty() ? name : summary) +
                  " (Python; its initializer time includes the Python call)";
   info.default_config = PythonToJson(defaults, name + ".defaults");
+  info.time_includes =
+      "the Python call: taking the GIL, the observation's wrapper, initialize() and the check "
+      "and conversion of what it returns";
   const SharedPyObject shared_cls = ShareWithoutGil(std::move(cls));
   const nlohmann::json default_config = info.default_config;
   info.factory = [name, shared_cls, reads_depth,

@@ -483,7 +483,9 @@ FlightResult Fly(const worlds::World& world, const InitializerRegistry& registry
                  const FlightInfo& info, const FlightConfig& config, FlightTrace* trace,
                  const ReplanCallback& on_replan) {
   const Planner planner = MakeFlightPlanner(registry, info.planner, info.planner_params, config);
-  return RunFlight(world, planner, config, info.run_seed, trace, on_replan);
+  FlightResult result = RunFlight(world, planner, config, info.run_seed, trace, on_replan);
+  result.init_time_includes = registry.Info(info.planner).time_includes;
+  return result;
 }
 
 }  // namespace warmstart::sim

@@ -126,6 +126,8 @@ struct FlightResult {
   double tracking_rmse_velocity_mps = 0;
   std::vector<LateSplice> late_splices;
   TimingBreakdown timing;
+  // InitializerInfo::time_includes of the planner's initializer (Fly sets it; empty: none).
+  std::string init_time_includes;
   Eigen::Vector3d final_position_m = Eigen::Vector3d::Zero();
   std::vector<ReplanRecord> replan_log;
 };

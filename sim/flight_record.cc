@@ -150,6 +150,7 @@ nlohmann::json FlightRecordToJson(const FlightResult& r, const FlightInfo& info,
   out["run_seed"] = info.run_seed;
   out["planner"] = info.planner;
   out["planner_params"] = info.planner_params;
+  if (!r.init_time_includes.empty()) out["init_time_includes"] = r.init_time_includes;
   out["config"] = ToJson(config);
   out["timing_breakdown_ms"] = TimingToJson(r.timing);
   out["replan_log"] = log;

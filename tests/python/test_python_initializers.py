@@ -79,6 +79,9 @@ def test_a_python_initializer_solves_and_its_time_includes_the_call():
     assert result["init_status"] == "ok" and not result["used_fallback"]
     assert result["record"]["init_metrics"]["python_call_ms"] > 0
     assert result["accepted"]
+    flight = warmstart.fly(scene="poles", seed=1, initializer="py-straight")["record"]
+    assert "Python call" in flight["init_time_includes"]
+    assert "init_time_includes" not in warmstart.fly(scene="poles", seed=1)["record"]
 
 
 @pytest.mark.parametrize("name, message", [("py-raises", "deliberately broken"),

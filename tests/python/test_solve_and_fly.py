@@ -115,7 +115,11 @@ def test_bad_input_raises_value_error_with_the_clis_message(tmp_path):
     assert 'did you mean "retry"' in str(raised.value)
     with pytest.raises(ValueError) as raised:
         warmstart.solve(warmstart.Problem.load(POLES), "nope")
-    assert str(raised.value) == cli_error("solve", "--problem", POLES, "--initializer", "nope")
+    # The known names differ by the Python initializers other tests registered.
+    from_cli = cli_error("solve", "--problem", POLES, "--initializer", "nope")
+    for message in (str(raised.value), from_cli):
+        assert message.startswith('unknown initializer "nope" (known: astar, ')
+        assert message.endswith("is it from a plugin? pass --plugin LIB")
 
 
 def test_worlds_maps_and_depth():
