@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Runs every command of the README's Usage block, in order, from a clean directory holding only
-the files the repository ships (examples/, benchmarks/configs/, scripts/, models/) and a link to
+the files the repository ships (examples/, benchmarks/configs/, scripts/, models/, the pure
+Python of python/warmstart/, which scripts/load_runs.py loads) and a link to
 the build directory, and checks that each exits 0.
 
 A command runs as written, first with its optional [parts] left out, then with them all in (the
@@ -62,7 +63,7 @@ def cut_cases(c):
 
 CUT_CONFIGS = {"benchmarks/configs/neural-solves.json": cut_neural_solves,
                "benchmarks/configs/paper-cases.json": cut_cases}
-SHIPPED = ["examples", "benchmarks/configs", "scripts", "models"]
+SHIPPED = ["examples", "benchmarks/configs", "scripts", "models", "python/warmstart"]
 
 
 def usage_lines(readme):
@@ -132,7 +133,8 @@ def main():
     shutil.rmtree(args.work, ignore_errors=True)
     os.makedirs(args.work)
     clean_directory(os.path.abspath(args.source), build, args.work)
-    env = dict(os.environ, PATH=os.path.dirname(binary) + os.pathsep + os.environ["PATH"])
+    env = dict(os.environ, PATH=os.path.dirname(binary) + os.pathsep + os.environ["PATH"],
+               PYTHONPATH=os.path.join(build, "python"))  # the Python package of this build
 
     failures, used = [], set()
     lines = usage_lines(os.path.join(args.source, "README.md"))
