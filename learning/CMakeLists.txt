@@ -6,6 +6,7 @@ add_library(warmstart_learning
   fast_net.cc
   model_card.cc
   model_config.cc
+  model_interface.cc
   network_input.cc
   neural_initializer_info.cc
   torch_library.cc
@@ -14,16 +15,18 @@ target_link_libraries(warmstart_learning PUBLIC warmstart_planning warmstart_com
                       PRIVATE ${CMAKE_DL_LIBS})
 
 # warmstart_learning_torch: the NEO network, training, inference and the `neural` and
-# `neural-raw` initializers; the only library that compiles <torch/torch.h> (model.cc,
-# trainer.cc), and its headers carry no torch types. A shared library that the CLI opens only
-# when it needs it (learning/torch_library.h); tests and benchmarks link it. Without libtorch the
-# two initializers are registered as unavailable (neural_initializer_info.cc).
+# `neural-raw` initializers, TorchScript modules; the only library that compiles <torch/torch.h>
+# (model.cc, trainer.cc) or <torch/script.h> (torchscript_model.cc), and its headers carry no
+# torch types. A shared library that the CLI opens only when it needs it
+# (learning/torch_library.h); tests and benchmarks link it. Without libtorch the two initializers
+# are registered as unavailable (neural_initializer_info.cc).
 find_package(Torch QUIET)
 if(Torch_FOUND)
   add_library(warmstart_learning_torch SHARED
     model.cc
     neural_initializer.cc
     torch_library_entry.cc
+    torchscript_model.cc
     trainer.cc
   )
   target_link_libraries(warmstart_learning_torch PUBLIC warmstart_learning

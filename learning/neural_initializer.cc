@@ -7,6 +7,8 @@
 #include "common/error.h"
 #include "learning/network_input.h"
 #include "learning/model.h"
+#include "learning/model_interface.h"
+#include "learning/torchscript_model.h"
 #include "planning/guess_shapes.h"
 
 namespace warmstart {
@@ -43,8 +45,20 @@ std::string ResolveModelPath(const std::string& model_path) {
 
 NeuralInitializer::NeuralInitializer(NeuralConfig config) : config_(std::move(config)) {
   learning::ConfigureTorchThreads(config_.threads);
-  model_ = std::make_shared<const learning::NeoModel>(
-      learning::NeoModel::Load(ResolveModelPath(config_.model_path)));
+  const std::string path = ResolveModelPath(config_.model_path);
+  const std::string card_path = learning::ModelCardPath(path);
+  if (const auto interface = learning::ReadTorchScriptCard(card_path)) {
+    torchscript_ = std::make_shared<const learning::TorchScriptModel>(
+        learning::TorchScriptModel::Load(path, card_path, *interface));
+    return;
+  }
+  try {
+    model_ = std::make_shared<const learning::NeoModel>(learning::NeoModel::Load(path));
+  } catch (const InputError& e) {
+    if (std::string(e.what()).find("not a warmstart NEO model") == std::string::npos) throw;
+    throw InputError(std::string(e.what()) + " (a TorchScript module needs its model card " +
+                     card_path + " with a \"torchscript\" section beside it, docs/formats.md)");
+  }
 }
 
 NeuralInitializer::~NeuralInitializer() = default;
@@ -52,20 +66,34 @@ NeuralInitializer::~NeuralInitializer() = default;
 InitResult NeuralInitializer::Initialize(const Observation& obs, const Deadline&) const {
   // Constant time (well under a millisecond): the deadline cannot expire inside; always answer.
   InitResult result;
-  const learning::ModelConfig& mc = model_->config();
-  if (obs.piece_count != mc.piece_count || obs.dimension != mc.dimension) {
+  const int model_pieces =
+      torchscript_ ? torchscript_->interface().piece_count : model_->config().piece_count;
+  const int model_dimension =
+      torchscript_ ? torchscript_->interface().dimension : model_->config().dimension;
+  if (obs.piece_count != model_pieces || obs.dimension != model_dimension) {
     result.status = InitStatus::kFailed;
-    result.message = "the model predicts M=" + std::to_string(mc.piece_count) +
-                     " D=" + std::to_string(mc.dimension) +
+    result.message = "the model predicts M=" + std::to_string(model_pieces) +
+                     " D=" + std::to_string(model_dimension) +
                      ", the problem has M=" + std::to_string(obs.piece_count) +
                      " D=" + std::to_string(obs.dimension);
     return result;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<float> depth = learning::DownsampleDepth(obs.depth, mc.depth_input);
-  const learning::InertialVector24 inertial = learning::InertialVector(obs);
-  const auto t1 = std::chrono::steady_clock::now();
-  std::vector<learning::BodyPrediction> predictions = model_->Predict(depth, inertial);
+  std::vector<learning::BodyPrediction> predictions;
+  std::chrono::steady_clock::time_point t1;
+  if (torchscript_) {
+    const learning::TorchScriptInterface& interface = torchscript_->interface();
+    const learning::NetworkInputs inputs =
+        learning::EncodeNetworkInputs(obs, interface.depth_input, interface.normalization);
+    t1 = std::chrono::steady_clock::now();
+    predictions = torchscript_->Predict(inputs);
+  } else {
+    const std::vector<float> depth =
+        learning::DownsampleDepth(obs.depth, model_->config().depth_input);
+    const learning::InertialVector24 inertial = learning::InertialVector(obs);
+    t1 = std::chrono::steady_clock::now();
+    predictions = model_->Predict(depth, inertial);
+  }
   result.metrics["inference_ms"] = MsSince(t1);
   result.metrics["preprocess_ms"] = std::chrono::duration<double, std::milli>(t1 - t0).count();
   result.metrics["depth_missing"] = obs.depth == nullptr ? 1.0 : 0.0;

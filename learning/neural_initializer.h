@@ -18,12 +18,17 @@ namespace warmstart {
 
 namespace learning {
 class NeoModel;
+class TorchScriptModel;
 }
 
 struct NeuralConfig {
-  // The model file (NeoModel::Save, `warmstart train --out`). A relative path is looked up in
+  // The model file (NeoModel::Save, `warmstart train --out`), or a TorchScript module
+  // (`torch.jit.save`) when the model card beside it (NAME.json for NAME.pt,
+  // learning::ModelCardPath) has a "torchscript" section naming its input encoding and output
+  // layout (learning/model_interface.h, docs/formats.md). A relative path is looked up in
   // order: the current directory, $WARMSTART_SOURCE_DIR, the source tree this binary was built
-  // from. A missing or corrupt file is an InputError when the initializer is made.
+  // from. A missing or corrupt file, or a card that does not fit its module, is an InputError
+  // when the initializer is made.
   std::string model_path = "models/neo-poles.pt";
   // libtorch intra-op threads for models with a pretrained encoder (the Eigen path is
   // single-threaded); process-wide, so every neural initializer of a process must agree
@@ -59,11 +64,14 @@ class NeuralInitializer : public Initializer {
   // Fails (kFailed, with a message) when the observation's M or D differ from the model's.
   // Metrics: inference_ms (network forward pass), preprocess_ms (downsampling), depth_missing.
   InitResult Initialize(const Observation& obs, const Deadline& deadline) const override;
-  const learning::NeoModel& model() const { return *model_; }
+  // The model: exactly one of these is set.
+  const learning::NeoModel* model() const { return model_.get(); }
+  const learning::TorchScriptModel* torchscript_model() const { return torchscript_.get(); }
 
  private:
   NeuralConfig config_;
   std::shared_ptr<const learning::NeoModel> model_;
+  std::shared_ptr<const learning::TorchScriptModel> torchscript_;
 };
 
 InitializerInfo NeuralInitializerInfo();

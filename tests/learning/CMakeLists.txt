@@ -6,6 +6,10 @@ if(TARGET warmstart_learning_torch)
   warmstart_add_test(trainer_test trainer_test.cc LIBS warmstart_learning_torch GTest::gmock)
   warmstart_add_test(neural_initializer_test neural_initializer_test.cc
                      LIBS warmstart_builtin_initializers warmstart_learning_torch GTest::gmock)
+  # Writes TorchScript modules with torch::jit::Module.
+  warmstart_add_test(torchscript_model_test torchscript_model_test.cc
+                     LIBS warmstart_builtin_initializers warmstart_learning_torch GTest::gmock
+                     "${TORCH_LIBRARIES}")
 endif()
 warmstart_add_test(fast_net_test fast_net_test.cc LIBS warmstart_learning)
 # Its reference conv must round each product as fast_net.cc does (no fused multiply-add).

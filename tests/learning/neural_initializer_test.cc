@@ -81,7 +81,8 @@ TEST(NeuralInitializerTest, ThePredictionIsTheModelsBodyFramePredictionMovedToTh
   EXPECT_EQ(result.metrics.count("inference_ms"), 1u);
   EXPECT_EQ(result.metrics.at("depth_missing"), 0.0);
 
-  const auto& model = init.model();
+  ASSERT_NE(init.model(), nullptr);
+  const auto& model = *init.model();
   const auto body = model.Predict(learning::DownsampleDepth(&depth, model.config().depth_input),
                                   learning::InertialVector(obs));
   const Eigen::MatrixXd expected = learning::WaypointsToWorld(obs, body[0].waypoints);
