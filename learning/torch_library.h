@@ -23,6 +23,10 @@ struct TorchLibrary {
                        const TrainConfig& config, const std::string& out_path,
                        const std::function<void(const EpochStats&)>& progress,
                        const std::vector<DatasetSample>* validation);
+  // NeoModel::Load(ResolveModelPath(model_path)): its libtorch forward (RawOutputs, the reference the Eigen fast
+  // path is built from) and its Predict (the fast path for small_resnet), for one sample's inputs.
+  void (*neo_outputs)(const std::string& model_path, const DatasetSample& sample,
+                      std::vector<float>* raw_outputs, std::vector<InitialGuess>* predictions);
 };
 
 // Opens the library once per process, from the first of: $WARMSTART_TORCH_LIBRARY, ../lib
