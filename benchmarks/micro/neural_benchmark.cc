@@ -2,19 +2,27 @@
 // (target <= 0.2 ms for the default small_resnet at 64 x 48; random weights time the same as
 // trained ones), the whole `neural` Initialize (640 x 480 downsampling, inertial vector,
 // forward pass, world transform) warm and after a cache eviction, one clock reading, and training
-// throughput.
-//   build/benchmarks/micro/neural_benchmark --benchmark_repetitions=10
+// throughput. The *Shipped benchmarks compare the shipped model (models/neo-poles.pt) on the
+// built-in Eigen fast path, on libtorch (C++ modules) and exported to TorchScript by Python
+// (warmstart.learning.export_torchscript; its path in $WARMSTART_TORCHSCRIPT_MODEL, else skipped):
+//   PYTHONPATH=build/python /usr/bin/python3 -c "from warmstart import learning;
+//       learning.export_torchscript('models/neo-poles.pt', '/tmp/neo-ts.pt')"
+//   WARMSTART_TORCHSCRIPT_MODEL=/tmp/neo-ts.pt taskset -c 1 build/benchmarks/micro/neural_benchmark
+//       --benchmark_filter=Shipped --benchmark_repetitions=10
 //       --benchmark_report_aggregates_only=true   (median over repetitions)
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 
 #include "learning/dataset.h"
 #include "learning/model.h"
+#include "learning/model_interface.h"
 #include "learning/neural_initializer.h"
+#include "learning/torchscript_model.h"
 #include "learning/trainer.h"
 
 namespace {
@@ -65,6 +73,75 @@ void BM_NeoPredictResNet18(benchmark::State& state) {
   PredictBenchmark(state, c);
 }
 BENCHMARK(BM_NeoPredictResNet18)->Unit(benchmark::kMicrosecond);
+
+std::string ShippedModelPath() { return ResolveModelPath("models/neo-poles.pt"); }
+
+// The shipped model's inputs: a random image, a fixed inertial vector.
+learning::NetworkInputs ShippedInputs(const learning::DepthInputConfig& depth_input) {
+  learning::ModelConfig c;
+  c.depth_input = depth_input;
+  learning::NetworkInputs in;
+  in.depth = RandomDepth(c);
+  const learning::InertialVector24 inertial = SomeInertial();
+  for (int i = 0; i < learning::kInertialSize; ++i) {
+    in.inertial[i] = in.raw_inertial[i] = static_cast<float>(inertial(i));
+  }
+  return in;
+}
+
+// The built-in inference path (`neural` on models/neo-poles.pt): the Eigen fast path.
+void BM_ShippedFastPath(benchmark::State& state) {
+  learning::ConfigureTorchThreads(1);
+  const learning::NeoModel model = learning::NeoModel::Load(ShippedModelPath());
+  const auto depth = RandomDepth(model.config());
+  const auto inertial = SomeInertial();
+  for (auto _ : state) {
+    auto out = model.Predict(depth, inertial);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_ShippedFastPath)->Unit(benchmark::kMicrosecond);
+
+// The same model's libtorch forward (C++ modules, batch of one, as RawOutputs).
+void BM_ShippedLibtorchForward(benchmark::State& state) {
+  learning::ConfigureTorchThreads(1);
+  const learning::NeoModel model = learning::NeoModel::Load(ShippedModelPath());
+  learning::DatasetSample sample;
+  sample.depth_m = RandomDepth(model.config());
+  const auto inertial = SomeInertial();
+  for (int i = 0; i < learning::kInertialSize; ++i) sample.inertial[i] = inertial(i);
+  sample.waypoints_body_m.assign(model.config().waypoint_values(), 0.0f);
+  sample.durations_s.assign(model.config().piece_count, 0.0f);
+  const std::vector<learning::DatasetSample> batch = {sample};
+  for (auto _ : state) {
+    auto out = model.RawOutputs(batch);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_ShippedLibtorchForward)->Unit(benchmark::kMicrosecond);
+
+// The shipped model exported to TorchScript, as `neural` runs it (forward and decoding).
+void BM_ShippedTorchScript(benchmark::State& state) {
+  const char* path = std::getenv("WARMSTART_TORCHSCRIPT_MODEL");
+  if (path == nullptr) {
+    state.SkipWithError("set WARMSTART_TORCHSCRIPT_MODEL to an export of models/neo-poles.pt");
+    return;
+  }
+  learning::ConfigureTorchThreads(1);
+  const std::string card = learning::ModelCardPath(path);
+  const auto interface = learning::ReadTorchScriptCard(card);
+  if (!interface) {
+    state.SkipWithError("no model card with a torchscript section beside the module");
+    return;
+  }
+  const auto model = learning::TorchScriptModel::Load(path, card, *interface);
+  const learning::NetworkInputs inputs = ShippedInputs(interface->depth_input);
+  for (auto _ : state) {
+    auto out = model.Predict(inputs);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_ShippedTorchScript)->Unit(benchmark::kMicrosecond);
 
 // Reads and writes `kib` KiB, so that the caches hold that instead of the network's weights and
 // buffers (as solves.timing.evict_cache_kib does before a cold solve).
