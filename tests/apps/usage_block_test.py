@@ -35,6 +35,9 @@ CUT_DOWN = {
     "--mirror":
         ("warmstart train --data data/poles-train --val-data data/poles-val "
          "--out models/my-model.pt --mirror --epochs 1", "the full training takes minutes"),
+    "/usr/bin/python3 examples/python/train_and_compare.py --out out/train-and-compare":
+        ("/usr/bin/python3 examples/python/train_and_compare.py --out out/train-and-compare "
+         "--quick", "3 minutes of expert flights and training"),
     "warmstart stress --problems 10000 --seed 1 --jobs 2":
         ("warmstart stress --problems 20 --seed 1 --jobs 2", "10000 problems take minutes"),
 }

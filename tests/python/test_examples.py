@@ -1,5 +1,6 @@
 """The examples in examples/python/ run (in their short modes), and a Python initializer flies the
 same through the CLI's --plugin as through the package."""
+import json
 import os
 import subprocess
 import sys
@@ -37,3 +38,17 @@ def test_a_python_initializer_flies_the_same_through_the_cli_plugin():
     strip = warmstart._core.without_wall_clock_fields
     assert strip(record) == strip(from_cli)
     assert {r["init_status"] for r in record["replan_log"]} == {"ok"}
+
+
+def test_train_and_compare_runs_end_to_end_in_its_quick_mode(tmp_path):
+    out = run_example("train_and_compare.py", "--quick", "--out", tmp_path / "tac")
+    for step in ("1. dataset:", "2. trained:", "3. exported", "4. solves sweep:",
+                 "5. against Baseline:"):
+        assert step in out
+    assert "PyTorch NEO (both accepted, primary): iterations" in out
+    card = json.loads((tmp_path / "tac" / "pytorch-neo.json").read_text())
+    assert card["trainer"] == "python" and "train_and_compare.py" in card["command_line"]
+    assert card["data"]["index_fnv1a64"] and card["training"]["best_epoch"] >= 1
+    # The sweep flew the exported module as `neural`: its records name the model file.
+    runs = (tmp_path / "tac" / "solves" / "runs.jsonl").read_text()
+    assert "pytorch-neo.pt" in runs
