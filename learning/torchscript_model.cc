@@ -20,30 +20,17 @@ struct TorchScriptModel::Impl {
         torch::from_blob(const_cast<float*>(inertial), {1, kInertialSize}, torch::kFloat32)};
     return module.forward(args).toTensor();
   }
+
+  // Runs the module once on its card's input size and returns how many values it gives for one
+  // input (its shape in *shape_out); an InputError naming the module and card when it cannot run
+  // or returns something that is not float32 [1, ...].
+  int64_t ProbeOutputValues(const std::string& module_path, const std::string& card_path,
+                            std::string* shape_out) const;
 };
 
-TorchScriptModel::TorchScriptModel(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
-
-TorchScriptModel TorchScriptModel::Load(const std::string& module_path,
-                                        const std::string& card_path,
-                                        const TorchScriptInterface& interface) {
-  if (!std::filesystem::is_regular_file(module_path)) {
-    throw InputError(module_path + ": model file not found");
-  }
-  auto impl = std::make_shared<Impl>();
-  impl->interface = interface;
-  try {
-    impl->module = torch::jit::load(module_path, torch::kCPU);
-  } catch (const c10::Error& e) {
-    throw InputError(module_path + ": cannot load the TorchScript module (its card " + card_path +
-                     " says it is one; write it with torch.jit.save): " +
-                     e.what_without_backtrace());
-  }
-  if (!impl->module.find_method("forward")) {
-    throw InputError(module_path + ": the TorchScript module has no forward method (its card " +
-                     card_path + " says it is a network)");
-  }
-  impl->module.eval();
+int64_t TorchScriptModel::Impl::ProbeOutputValues(const std::string& module_path,
+                                                  const std::string& card_path,
+                                                  std::string* shape_out) const {
   // The probe: "nothing seen" and a zero inertial vector, as encoded. Two passes, since the
   // profiling executor optimises the graph after the first.
   NetworkInputs probe;
@@ -53,11 +40,11 @@ TorchScriptModel TorchScriptModel::Load(const std::string& module_path,
   probe.inertial.fill(0.0f);
   probe.raw_inertial.fill(0.0f);
   int64_t values = 0;
-  std::string shape;
+  std::string& shape = *shape_out;
   try {
     torch::NoGradGuard no_grad;
     for (int pass = 0; pass < 2; ++pass) {
-      const torch::Tensor out = impl->Forward(probe.depth.data(), probe.inertial.data());
+      const torch::Tensor out = Forward(probe.depth.data(), probe.inertial.data());
       values = out.numel();
       shape = "[";
       for (int64_t i = 0; i < out.dim(); ++i) shape += (i ? ", " : "") + std::to_string(out.size(i));
@@ -81,6 +68,33 @@ TorchScriptModel TorchScriptModel::Load(const std::string& module_path,
                      card_path + " (torchscript.input.depth): " +
                      (c10 ? c10->what_without_backtrace() : e.what()));
   }
+  return values;
+}
+
+TorchScriptModel::TorchScriptModel(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+TorchScriptModel TorchScriptModel::Load(const std::string& module_path,
+                                        const std::string& card_path,
+                                        const TorchScriptInterface& interface) {
+  if (!std::filesystem::is_regular_file(module_path)) {
+    throw InputError(module_path + ": model file not found");
+  }
+  auto impl = std::make_shared<Impl>();
+  impl->interface = interface;
+  try {
+    impl->module = torch::jit::load(module_path, torch::kCPU);
+  } catch (const c10::Error& e) {
+    throw InputError(module_path + ": cannot load the TorchScript module (its card " + card_path +
+                     " says it is one; write it with torch.jit.save): " +
+                     e.what_without_backtrace());
+  }
+  if (!impl->module.find_method("forward")) {
+    throw InputError(module_path + ": the TorchScript module has no forward method (its card " +
+                     card_path + " says it is a network)");
+  }
+  impl->module.eval();
+  std::string shape;
+  const int64_t values = impl->ProbeOutputValues(module_path, card_path, &shape);
   if (values != interface.output_size()) {
     throw InputError(
         card_path + ": torchscript.output: the module " + module_path + " returns " +

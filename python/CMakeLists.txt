@@ -2,6 +2,12 @@
 # python/*.cc) and the pure-Python files of python/warmstart/, laid out together in
 # <build>/python/warmstart so that PYTHONPATH=<build>/python imports it from the build tree, and
 # installed (component "python") where Debian's python3 finds it.
+# Sanitizer and fuzzing builds instrument the libraries, which Debian's python3 cannot load.
+if(WARMSTART_SANITIZE OR WARMSTART_TSAN OR WARMSTART_FUZZ)
+  message(STATUS "warmstart: no Python package in sanitizer or fuzzing builds")
+  return()
+endif()
+
 # Debian's python3 (with its numpy and torch), not a python3 earlier on PATH.
 if(EXISTS /usr/bin/python3 AND NOT PYTHON_EXECUTABLE)
   set(PYTHON_EXECUTABLE /usr/bin/python3)

@@ -42,26 +42,10 @@ py::tuple Encode(const ObservationHandle& observation, const py::object& torchsc
   return py::make_tuple(depth, inertial);
 }
 
-// Every sample of a dataset directory as arrays (with their mirror images appended when asked),
-// read and checked by learning::DatasetReader.
-py::dict ReadDataset(const std::string& dir, bool mirror) {
-  std::unique_ptr<learning::DatasetReader> reader;
-  std::vector<learning::DatasetSample> samples;
-  {
-    py::gil_scoped_release release;
-    reader = std::make_unique<learning::DatasetReader>(dir);
-    samples = reader->ReadAll();
-    if (mirror) {
-      const learning::DatasetMeta& meta = reader->meta();
-      const size_t n = samples.size();
-      samples.reserve(2 * n);
-      for (size_t i = 0; i < n; ++i) {
-        samples.push_back(learning::MirrorSample(samples[i], meta.depth.width_px,
-                                                 meta.depth.height_px, meta.dimension));
-      }
-    }
-  }
-  const learning::DatasetMeta& meta = reader->meta();
+// The samples as arrays: depth [n, 1, H, W], inertial [n, 24], waypoints [n, D (M-1)] (body
+// frame), durations [n, M], and each sample's flight and replan index.
+py::dict SampleArrays(const std::vector<learning::DatasetSample>& samples,
+                      const learning::DatasetMeta& meta) {
   const py::ssize_t n = static_cast<py::ssize_t>(samples.size());
   const int h = meta.depth.height_px, w = meta.depth.width_px;
   const int wv = meta.waypoint_values(), m = meta.piece_count;
@@ -88,6 +72,37 @@ py::dict ReadDataset(const std::string& dir, bool mirror) {
       re[i] = s.replan_index;
     }
   }
+  py::dict out;
+  out["depth"] = depth;
+  out["inertial"] = inertial;
+  out["waypoints"] = waypoints;
+  out["durations"] = durations;
+  out["flight_index"] = flight;
+  out["replan_index"] = replan;
+  return out;
+}
+
+// Every sample of a dataset directory as arrays (with their mirror images appended when asked),
+// read and checked by learning::DatasetReader.
+py::dict ReadDataset(const std::string& dir, bool mirror) {
+  std::unique_ptr<learning::DatasetReader> reader;
+  std::vector<learning::DatasetSample> samples;
+  {
+    py::gil_scoped_release release;
+    reader = std::make_unique<learning::DatasetReader>(dir);
+    samples = reader->ReadAll();
+    if (mirror) {
+      const learning::DatasetMeta& meta = reader->meta();
+      const size_t n = samples.size();
+      samples.reserve(2 * n);
+      for (size_t i = 0; i < n; ++i) {
+        samples.push_back(learning::MirrorSample(samples[i], meta.depth.width_px,
+                                                 meta.depth.height_px, meta.dimension));
+      }
+    }
+  }
+  py::dict out = SampleArrays(samples, reader->meta());
+  const learning::DatasetMeta& meta = reader->meta();
   nlohmann::json meta_json = {
       {"depth", meta.depth.ToJson()},
       {"piece_count", meta.piece_count},
@@ -100,13 +115,6 @@ py::dict ReadDataset(const std::string& dir, bool mirror) {
       {"notes", meta.notes},
       {"sample_count", reader->sample_count()},
       {"dropped", reader->dropped()}};
-  py::dict out;
-  out["depth"] = depth;
-  out["inertial"] = inertial;
-  out["waypoints"] = waypoints;
-  out["durations"] = durations;
-  out["flight_index"] = flight;
-  out["replan_index"] = replan;
   out["meta"] = JsonToPython(meta_json);
   out["index_hash"] = reader->index_hash();
   out["dir"] = reader->dir();
