@@ -102,9 +102,20 @@ py::dict SolveToPython(const nlohmann::json& record) {
   return out;
 }
 
+// `map` (a warmstart.Map) in place of the problem's own: the solve sees it, and its record says
+// map_source "given".
+void UseGivenMap(const PyMap& map, apps::SolveSetup* setup) {
+  setup->map.map = map.map;
+  setup->map.policy = map.unknown_policy;
+  setup->map.depth_map_info = nullptr;
+  setup->problem.map_source = "given";
+  setup->obs.map = setup->map.map.get();
+}
+
 py::dict Solve(const worlds::ProblemFile& problem, const std::string& initializer,
                const py::object& params, const py::object& optimizer, uint64_t seed,
-               const py::object& retry, bool history, double init_budget_ms) {
+               const py::object& retry, bool history, double init_budget_ms,
+               const py::object& map) {
   apps::SolveOptions options;
   options.seed = seed;
   options.history = history;
@@ -122,6 +133,7 @@ py::dict Solve(const worlds::ProblemFile& problem, const std::string& initialize
     py::gil_scoped_release release;
     setup = Setup(options, std::move(patched));
   }
+  if (!map.is_none()) UseGivenMap(map.cast<const PyMap&>(), setup.get());
   chosen = apps::MakeChosen(initializer, params_json, "params", setup->problem, PackageRegistry());
   apps::SolveRun run;
   {
@@ -150,9 +162,10 @@ void BindSolve(py::module_& m) {
   m.def("solve", &Solve, py::arg("problem"), py::arg("initializer") = "uniform",
         py::arg("params") = py::none(), py::arg("optimizer") = py::none(), py::arg("seed") = 0,
         py::arg("retry") = py::none(), py::arg("history") = false,
-        py::arg("init_budget_ms") = 0.0,
+        py::arg("init_budget_ms") = 0.0, py::arg("map") = py::none(),
         "as `warmstart solve`: returns the warmstart.solve/1 record (\"record\"), its main "
-        "fields, and the initial guess, solution and samples as arrays");
+        "fields, and the initial guess, solution and samples as arrays; map: a warmstart.Map "
+        "the solve uses instead of the problem's (its record says map_source \"given\")");
   m.def(
       "observation_of",
       [](const worlds::ProblemFile& problem, uint64_t seed) {

@@ -65,12 +65,6 @@ py::array_t<float> RenderDepth(const PyWorld& world, const Eigen::Vector3d& posi
   return ImageArray(image);
 }
 
-// A map from depth frames or from the world, and what it is.
-struct PyMap {
-  std::shared_ptr<const mapping::EsdfMap> map;
-  std::string unknown_policy = "occupied";
-};
-
 Eigen::Isometry3d PoseOf(const py::handle& pose, int index) {
   const std::string where = "poses[" + std::to_string(index) + "]";
   const py::dict entry = py::cast<py::dict>(pose);

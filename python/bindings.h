@@ -4,9 +4,14 @@
 // classes and functions to the module, and what they share (the package's registry, the
 // conversions between JSON and Python objects).
 
+#include <memory>
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 #include <pybind11/pybind11.h>
 
+#include "mapping/esdf.h"
 #include "planning/registry.h"
 #include "worlds/world.h"
 
@@ -34,6 +39,12 @@ struct PyWorld {
   worlds::World world;
   std::string source;
   std::vector<std::string> warnings;
+};
+
+// warmstart.Map: a map from depth frames or from the world, and its unknown-cell policy.
+struct PyMap {
+  std::shared_ptr<const mapping::EsdfMap> map;
+  std::string unknown_policy = "occupied";
 };
 
 // The package's one registry: the built-in initializers, then the plugins and Python

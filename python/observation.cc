@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include "common/error.h"
+#include "mapping/esdf.h"
 
 namespace warmstart::python {
 
@@ -59,6 +60,24 @@ py::array_t<double> EsdfAt(const Observation& obs, const Eigen::MatrixXd& points
   return distances;
 }
 
+// The map snapshot's ESDF grid (distances, origin_m, resolution_m; (ny, nx) or (nz, ny, nx)),
+// or None for a map that is not a grid.
+py::object EsdfGrid(const Observation& obs) {
+  const auto* grid = dynamic_cast<const mapping::EsdfMap*>(obs.map);
+  if (grid == nullptr) return py::none();
+  const Eigen::Vector3i n = grid->geometry().size_cells;
+  std::vector<py::ssize_t> shape = grid->geometry().is_2d()
+                                       ? std::vector<py::ssize_t>{n.y(), n.x()}
+                                       : std::vector<py::ssize_t>{n.z(), n.y(), n.x()};
+  py::array_t<float> distances(shape);
+  std::copy(grid->distances_m().begin(), grid->distances_m().end(), distances.mutable_data());
+  py::dict out;
+  out["distances"] = distances;
+  out["origin_m"] = Eigen::Vector3d(grid->geometry().origin_m);
+  out["resolution_m"] = grid->resolution();
+  return std::move(out);
+}
+
 // The previous trajectory: its piece durations, the positions where pieces join (3 x (M+1)) and
 // the time on it that corresponds to the planning start; None when there is none.
 py::object PreviousOf(const Observation& obs) {
@@ -106,6 +125,10 @@ void BindObservation(py::module_& m) {
            py::arg("points"),
            "distance to the nearest obstacle of the map snapshot at each row of points (N x 3, "
            "or N x 2 on the start's altitude), metres")
+      .def_property_readonly(
+          "esdf_grid", [](const ObservationHandle& h) { return EsdfGrid(h.get()); },
+          "the map snapshot's ESDF as a grid: distances (metres, (ny, nx) or (nz, ny, nx)), "
+          "origin_m (min corner of cell 0), resolution_m; None for a map that is not a grid")
       .def_property_readonly(
           "map_resolution_m",
           [](const ObservationHandle& h) {

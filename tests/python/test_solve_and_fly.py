@@ -136,3 +136,23 @@ def test_worlds_maps_and_depth():
     assert (seen.occupancy == 1).any()
     points = np.array([[1.0, 0.0, 2.0], [2.0, 1.0, 2.0]])
     assert known.distance(points).shape == (2,)
+
+
+def test_a_solve_on_a_given_map_and_the_observations_esdf_grid():
+    problem = warmstart.Problem.load(POLES)
+    world = warmstart.World.load(source("examples", "problems", json.load(open(POLES))["world_file"]))
+    observation = warmstart.Observation.from_problem(problem)
+    grid = observation.esdf_grid
+    assert grid["distances"].ndim == 2 and grid["resolution_m"] > 0
+    # The distance at a cell centre is that cell's grid value.
+    j, i = 7, 11
+    centre = grid["origin_m"] + (np.array([i, j, 0]) + 0.5) * grid["resolution_m"]
+    centre[2] = observation.start["position"][2]
+    assert observation.esdf(centre[None, :])[0] == pytest.approx(grid["distances"][j, i], abs=1e-6)
+    # The world's known map, given, is the problem's own: the same solve.
+    same = warmstart.solve(problem, "uniform", map=warmstart.Map.from_world(world))
+    assert same["record"]["map_source"] == "given"
+    assert same["iterations"] == warmstart.solve(problem, "uniform")["iterations"]
+    seen = warmstart.Map.from_depth(world, [{"position": [0, 0, 2], "yaw_rad": 0.0}])
+    assert warmstart.solve(problem, "uniform", map=seen)["record"]["map_policy"] == \
+        seen.unknown_policy
