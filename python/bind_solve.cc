@@ -154,7 +154,8 @@ void BindSolve(py::module_& m) {
            "a problem in `world` (a World) from start to target (positions, or dicts of "
            "position, velocity, acceleration); map_source known or depth (then pose: "
            "{\"position\": [x, y, z], \"yaw_rad\": r}); optimizer: overrides")
-      .def_static("load", &worlds::LoadProblemFile, py::arg("path"))
+      .def_static("load", &worlds::LoadProblemFile, py::arg("path"),
+                  py::call_guard<py::gil_scoped_release>())
       .def_readonly("source", &worlds::ProblemFile::source)
       .def_readonly("map_source", &worlds::ProblemFile::map_source)
       .def_readonly("pieces", &worlds::ProblemFile::pieces)

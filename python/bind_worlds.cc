@@ -145,7 +145,7 @@ void BindWorld(py::module_& m) {
                   py::arg("model_path") = std::vector<std::string>{},
                   "a Gazebo .world/.sdf file; model_path: directories for model:// includes")
       .def("save", [](const PyWorld& w, const std::string& path) { worlds::SaveWorld(w.world, path); },
-           py::arg("path"), "writes it as warmstart.world/1 JSON")
+           py::arg("path"), py::call_guard<py::gil_scoped_release>(), "writes it as warmstart.world/1 JSON")
       .def("stats",
            [](const PyWorld& w, double grid_step_m) {
              worlds::WorldStats stats;
@@ -205,7 +205,8 @@ void BindMap(py::module_& m) {
            "interpolated ESDF at each row of points (N x 3), metres")
       .def("save", [](const PyMap& p, const std::string& path) {
              mapping::WriteJson(*p.map, p.unknown_policy, path);
-           }, py::arg("path"), "writes it as `warmstart map -o FILE.json` does");
+           }, py::arg("path"), py::call_guard<py::gil_scoped_release>(),
+           "writes it as `warmstart map -o FILE.json` does");
 }
 
 }  // namespace
