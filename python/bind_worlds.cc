@@ -11,6 +11,7 @@
 #include "mapping/map_io.h"
 #include "mapping/mapping_config.h"
 #include "mapping/occupancy_map.h"
+#include "python/arrays.h"
 #include "python/bindings.h"
 #include "sensors/depth_camera.h"
 #include "sensors/view_integration.h"
@@ -109,30 +110,8 @@ PyMap MapFromWorld(const PyWorld& world, double resolution_m, py::object altitud
           "occupied"};
 }
 
-// A grid's cells as an array: (ny, nx) for 2D maps, (nz, ny, nx) for 3D (index [k][j][i]).
-template <class T, class Source>
-py::array_t<T> GridArray(const mapping::EsdfMap& map, const Source& values) {
-  const Eigen::Vector3i n = map.geometry().size_cells;
-  std::vector<py::ssize_t> shape = map.geometry().is_2d()
-                                       ? std::vector<py::ssize_t>{n.y(), n.x()}
-                                       : std::vector<py::ssize_t>{n.z(), n.y(), n.x()};
-  py::array_t<T> out(shape);
-  std::copy(values.begin(), values.end(), out.mutable_data());
-  return out;
-}
-
 py::array_t<double> Distances(const PyMap& map, const Eigen::MatrixXd& points) {
-  if (points.cols() != 3) {
-    throw InputError("distance: points: expected an N x 3 array, got N x " +
-                     std::to_string(points.cols()));
-  }
-  py::array_t<double> out(points.rows());
-  double* d = out.mutable_data();
-  py::gil_scoped_release release;
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    d[i] = map.map->Distance(points.row(i).transpose(), nullptr);
-  }
-  return out;
+  return MapDistances(*map.map, points, std::nullopt, "distance");
 }
 
 void BindWorld(py::module_& m) {

@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "mapping/esdf.h"
+#include "python/arrays.h"
 
 namespace warmstart::python {
 
@@ -43,21 +44,7 @@ py::object DepthArray(const Observation& obs) {
 // The ESDF at each row of `points` (N x 3, or N x 2 on the start altitude's plane), metres.
 py::array_t<double> EsdfAt(const Observation& obs, const Eigen::MatrixXd& points) {
   if (obs.map == nullptr) throw InputError("esdf: this observation has no map");
-  if (points.cols() != 3 && points.cols() != 2) {
-    throw InputError("esdf: points: expected an N x 3 (or N x 2) array, got N x " +
-                     std::to_string(points.cols()));
-  }
-  py::array_t<double> distances(points.rows());
-  double* out = distances.mutable_data();
-  {
-    py::gil_scoped_release release;
-    for (Eigen::Index i = 0; i < points.rows(); ++i) {
-      const Eigen::Vector3d p(points(i, 0), points(i, 1),
-                              points.cols() == 3 ? points(i, 2) : obs.start.position.z());
-      out[i] = obs.map->Distance(p, nullptr);
-    }
-  }
-  return distances;
+  return MapDistances(*obs.map, points, obs.start.position.z(), "esdf");
 }
 
 // The map snapshot's ESDF grid (distances, origin_m, resolution_m; (ny, nx) or (nz, ny, nx)),
@@ -65,14 +52,8 @@ py::array_t<double> EsdfAt(const Observation& obs, const Eigen::MatrixXd& points
 py::object EsdfGrid(const Observation& obs) {
   const auto* grid = dynamic_cast<const mapping::EsdfMap*>(obs.map);
   if (grid == nullptr) return py::none();
-  const Eigen::Vector3i n = grid->geometry().size_cells;
-  std::vector<py::ssize_t> shape = grid->geometry().is_2d()
-                                       ? std::vector<py::ssize_t>{n.y(), n.x()}
-                                       : std::vector<py::ssize_t>{n.z(), n.y(), n.x()};
-  py::array_t<float> distances(shape);
-  std::copy(grid->distances_m().begin(), grid->distances_m().end(), distances.mutable_data());
   py::dict out;
-  out["distances"] = distances;
+  out["distances"] = GridArray<float>(*grid, grid->distances_m());
   out["origin_m"] = Eigen::Vector3d(grid->geometry().origin_m);
   out["resolution_m"] = grid->resolution();
   return std::move(out);
