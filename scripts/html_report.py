@@ -31,15 +31,17 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from debian_python import require  # noqa: E402
+
+if __name__ == "__main__":
+    require(("plotly", "python3-plotly"), ("pandas", "python3-pandas"))
+
+import plotly  # noqa: E402
+import plotly.graph_objects as go  # noqa: E402
+import plotly.io as pio  # noqa: E402
+
 from load_runs import frame_of, read_records  # noqa: E402
 from report_helpers import box_corners, ordered, wilson  # noqa: E402
-
-try:
-    import plotly
-    import plotly.graph_objects as go
-    import plotly.io as pio
-except ImportError:
-    sys.exit("html_report: needs python3-plotly (scripts/install-deps.sh installs it)")
 
 COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
            "#7f7f7f", "#bcbd22", "#17becf"]

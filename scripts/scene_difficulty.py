@@ -630,7 +630,8 @@ def as_hard(c):
     return f"{c['seeds_as_hard']}/{c['seeds']}"
 
 
-def markdown(result):
+def summary_lines(result):
+    """The report's header and the per-scene summary table."""
     L = []
     L.append("# Scene difficulty: this project's scenes vs the paper's\n")
     L.append(f"Command: `{result['command']}`  ")
@@ -665,58 +666,77 @@ def markdown(result):
                  f"{sum(1 for x in c.values() if x['verdict'] == 'paper harder')} | "
                  f"{sum(1 for x in c.values() if x['verdict'] == 'paper easier')} |")
     L.append("")
+    return L
 
+
+def scene_source_lines(name, s):
+    """One scene's heading and where its descriptions come from: this project, the paper's
+    text, the reference generator and the reference world."""
+    L = []
+    pt = s["paper_text"]
+    L.append(f"## {name} (paper {pt['name']}, scene {pt['scene_id']})\n")
+    L.append(f"- This project (`world list`): {s.get('project_description') or '-'}")
+    extra = ""
+    if "obstacle_count" in pt:
+        extra = (f": {pt['obstacle_count']} obstacles, widths {pt['width_range_m'][0]:g}-"
+                 f"{pt['width_range_m'][1]:g} m, centres x 3..27, y -5..5, min spacing "
+                 f"{pt['min_spacing_m']:g} m")
+    L.append(f"- Paper text: {pt['text']}{extra}"
+             + (f" (Table obs_setting, line {pt['table_line']})." if "table_line" in pt
+                else "."))
+    g = s.get("reference_generator")
+    if g:
+        L.append(f"- Reference generator (Worlds_description.md @"
+                 f"{REFERENCE_GENERATOR['worlds_description']['commit'][:7]}): sizes "
+                 f"{g['size_range_m'][0]:g}-{g['size_range_m'][1]:g} m, x "
+                 f"{g['pose_x_m'][0]:g}..{g['pose_x_m'][1]:g}, y {g['pose_y_m'][0]:g}.."
+                 f"{g['pose_y_m'][1]:g}, clearance {g['clearance_m']:g} m along x or y; "
+                 f"{REFERENCE_GENERATOR['rule']['behaviour'].split(';')[0]} "
+                 f"(generate_worlds.py @{REFERENCE_GENERATOR['rule']['commit'][:7]}).")
+    rw = s.get("reference_world")
+    if rw:
+        L.append(f"- Paper world measured: `{rw.get('file')}` @{str(rw.get('commit'))[:7]}"
+                 + (f" ({rw['note']})" if rw.get("note") else "") + ".")
+    L.append("")
+    return L
+
+
+def scene_measure_lines(s):
+    """One scene's table of measures, ours (over the seeds) beside the paper world's, and what
+    differs."""
+    L = []
+    L.append("| measure | ours mean | ours min | ours max | paper world | paper vs our "
+             "seeds | our seeds as hard |")
+    L.append("|---|---|---|---|---|---|---|")
+    a, p, c = s["ours"]["aggregate"], s.get("paper_world_measures") or {}, s["comparison"]
+    for key, label, unit, _, source in MEASURES:
+        v = a.get(key)
+        if v is None and p.get(key) is None:
+            continue
+        lab = f"{label} ({unit})" if unit else label
+        L.append(f"| {lab} [{source}] | {fmt(v['mean'] if v else None, key)} | "
+                 f"{fmt(v['min'] if v else None, key)} | {fmt(v['max'] if v else None, key)}"
+                 f" | {fmt(p.get(key), key)} | "
+                 f"{c[key]['paper_vs_our_seeds'] + ': ' + c[key]['verdict'] if key in c else '-'}"
+                 f" | {as_hard(c.get(key))} |")
+    types = a.get("obstacles_by_type_mean") or {}
+    ptypes = p.get("obstacles_by_type") or {}
+    L.append(f"| obstacle types [world stats] | "
+             f"{', '.join(f'{t} {n:g}' for t, n in types.items()) or '-'} | | | "
+             f"{', '.join(f'{t} {n}' for t, n in ptypes.items()) or '-'} | | |")
+    L.append("")
+    L.append(f"**What differs.** {s['what_differs']}\n")
+    return L
+
+
+def markdown(result):
+    L = summary_lines(result)
     for name, s in result["scenes"].items():
-        pt = s["paper_text"]
-        L.append(f"## {name} (paper {pt['name']}, scene {pt['scene_id']})\n")
-        L.append(f"- This project (`world list`): {s.get('project_description') or '-'}")
-        extra = ""
-        if "obstacle_count" in pt:
-            extra = (f": {pt['obstacle_count']} obstacles, widths {pt['width_range_m'][0]:g}-"
-                     f"{pt['width_range_m'][1]:g} m, centres x 3..27, y -5..5, min spacing "
-                     f"{pt['min_spacing_m']:g} m")
-        L.append(f"- Paper text: {pt['text']}{extra}"
-                 + (f" (Table obs_setting, line {pt['table_line']})." if "table_line" in pt
-                    else "."))
-        g = s.get("reference_generator")
-        if g:
-            L.append(f"- Reference generator (Worlds_description.md @"
-                     f"{REFERENCE_GENERATOR['worlds_description']['commit'][:7]}): sizes "
-                     f"{g['size_range_m'][0]:g}-{g['size_range_m'][1]:g} m, x "
-                     f"{g['pose_x_m'][0]:g}..{g['pose_x_m'][1]:g}, y {g['pose_y_m'][0]:g}.."
-                     f"{g['pose_y_m'][1]:g}, clearance {g['clearance_m']:g} m along x or y; "
-                     f"{REFERENCE_GENERATOR['rule']['behaviour'].split(';')[0]} "
-                     f"(generate_worlds.py @{REFERENCE_GENERATOR['rule']['commit'][:7]}).")
-        rw = s.get("reference_world")
-        if rw:
-            L.append(f"- Paper world measured: `{rw.get('file')}` @{str(rw.get('commit'))[:7]}"
-                     + (f" ({rw['note']})" if rw.get("note") else "") + ".")
-        L.append("")
-        L.append("| measure | ours mean | ours min | ours max | paper world | paper vs our "
-                 "seeds | our seeds as hard |")
-        L.append("|---|---|---|---|---|---|---|")
-        a, p, c = s["ours"]["aggregate"], s.get("paper_world_measures") or {}, s["comparison"]
-        for key, label, unit, _, source in MEASURES:
-            v = a.get(key)
-            if v is None and p.get(key) is None:
-                continue
-            lab = f"{label} ({unit})" if unit else label
-            L.append(f"| {lab} [{source}] | {fmt(v['mean'] if v else None, key)} | "
-                     f"{fmt(v['min'] if v else None, key)} | {fmt(v['max'] if v else None, key)}"
-                     f" | {fmt(p.get(key), key)} | "
-                     f"{c[key]['paper_vs_our_seeds'] + ': ' + c[key]['verdict'] if key in c else '-'}"
-                     f" | {as_hard(c.get(key))} |")
-        types = a.get("obstacles_by_type_mean") or {}
-        ptypes = p.get("obstacles_by_type") or {}
-        L.append(f"| obstacle types [world stats] | "
-                 f"{', '.join(f'{t} {n:g}' for t, n in types.items()) or '-'} | | | "
-                 f"{', '.join(f'{t} {n}' for t, n in ptypes.items()) or '-'} | | |")
-        L.append("")
-        L.append(f"**What differs.** {s['what_differs']}\n")
+        L += scene_source_lines(name, s) + scene_measure_lines(s)
     return "\n".join(L) + "\n"
 
 
-def main(argv=None):
+def parse_arguments(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bin", default="./build/apps/warmstart", help="the warmstart binary")
     ap.add_argument("--seeds", default="1-20", help="world seeds: N, N-M or a comma list")
@@ -727,7 +747,75 @@ def main(argv=None):
     ap.add_argument("--out-json", help="write the JSON result here")
     ap.add_argument("--measure", nargs="+", metavar="WORLD",
                     help="print the measures of these world files as JSON and exit")
-    args = ap.parse_args(argv)
+    return ap.parse_args(argv)
+
+
+def result_header(args, argv, seeds, ref):
+    """The result's settings and sources, before any scene is measured."""
+    return {"schema": SCHEMA,
+            "command": " ".join(shlex.quote(a) for a in
+                                ["scripts/scene_difficulty.py"] + list(
+                                    sys.argv[1:] if argv is None else argv)),
+            "bin": args.bin, "seeds": seeds, "seeds_text": args.seeds,
+            "window_m": dict(zip(("x_min", "x_max", "y_min", "y_max"), WINDOW)),
+            "near_line_m": NEAR_LINE_M, "narrow_gap_m": NARROW_GAP_M,
+            "paper_text_source": PAPER_TEXT_SOURCE, "paper_common": PAPER_COMMON,
+            "reference_repo": REFERENCE_REPO, "reference_generator": REFERENCE_GENERATOR,
+            "reference": {"file": os.path.relpath(args.reference, REPO_ROOT)
+                          if args.reference.startswith(REPO_ROOT) else args.reference,
+                          "source": ref.get("source")},
+            "measures": [{"key": k, "label": l, "unit": u, "harder_when": h, "from": src}
+                         for k, l, u, h, src in MEASURES],
+            "scenes": {}}
+
+
+def reference_generator_of(ref_name):
+    """The reference generator's settings for a random reference world, else None."""
+    if not (ref_name and ref_name.startswith("rand_world_")):
+        return None
+    n = ref_name.rsplit("_", 1)[-1]
+    wd = REFERENCE_GENERATOR["worlds_description"]
+    return {"size_range_m": wd["size_range_m"][n], "pose_x_m": wd["pose_x_m"],
+            "pose_y_m": wd["pose_y_m"], "clearance_m": wd["clearance_m"]}
+
+
+def scene_result(binary, scene, seeds, ref, descriptions, tmp):
+    """One scene measured over the seeds, beside the paper's text and reference world."""
+    per_seed = [measure_scene_seed(binary, scene, s, tmp) for s in seeds]
+    agg = aggregate(per_seed)
+    ref_name = REFERENCE_WORLD_OF.get(scene)
+    rw = ref["worlds"].get(ref_name) if ref_name else None
+    paper = rw.get("measures") if rw else None
+    comparison = compare(agg, paper, per_seed)
+    return {
+        "project_description": descriptions.get(scene),
+        "paper_text": PAPER_SCENE_TEXT.get(scene, {"scene_id": "-", "name": scene,
+                                                   "text": "not a paper scene"}),
+        "reference_generator": reference_generator_of(ref_name),
+        "reference_world": ({k: v for k, v in rw.items() if k != "measures"}
+                            if rw else None),
+        "paper_world_measures": paper,
+        "ours": {"aggregate": agg, "per_seed": per_seed},
+        "comparison": comparison,
+        "what_differs": what_differs(scene, comparison, len(seeds),
+                                     rw.get("file") if rw else "-"),
+    }
+
+
+def write_outputs(args, result):
+    if args.out_json:
+        with open(args.out_json, "w") as f:
+            json.dump(result, f, indent=2)
+            f.write("\n")
+    if args.out_md:
+        with open(args.out_md, "w") as f:
+            f.write(markdown(result))
+    if not args.out_json and not args.out_md:
+        sys.stdout.write(markdown(result))
+
+
+def main(argv=None):
+    args = parse_arguments(argv)
     try:
         check_binary(args.bin)
         if args.measure:
@@ -739,48 +827,11 @@ def main(argv=None):
         ref = load_reference(args.reference)
         t0 = time.monotonic()
         descriptions = scene_descriptions(args.bin)
-        result = {"schema": SCHEMA,
-                  "command": " ".join(shlex.quote(a) for a in
-                                      ["scripts/scene_difficulty.py"] + list(
-                                          sys.argv[1:] if argv is None else argv)),
-                  "bin": args.bin, "seeds": seeds, "seeds_text": args.seeds,
-                  "window_m": dict(zip(("x_min", "x_max", "y_min", "y_max"), WINDOW)),
-                  "near_line_m": NEAR_LINE_M, "narrow_gap_m": NARROW_GAP_M,
-                  "paper_text_source": PAPER_TEXT_SOURCE, "paper_common": PAPER_COMMON,
-                  "reference_repo": REFERENCE_REPO, "reference_generator": REFERENCE_GENERATOR,
-                  "reference": {"file": os.path.relpath(args.reference, REPO_ROOT)
-                                if args.reference.startswith(REPO_ROOT) else args.reference,
-                                "source": ref.get("source")},
-                  "measures": [{"key": k, "label": l, "unit": u, "harder_when": h, "from": src}
-                               for k, l, u, h, src in MEASURES],
-                  "scenes": {}}
+        result = result_header(args, argv, seeds, ref)
         with tempfile.TemporaryDirectory() as tmp:
             for scene in scenes:
-                per_seed = [measure_scene_seed(args.bin, scene, s, tmp) for s in seeds]
-                agg = aggregate(per_seed)
-                ref_name = REFERENCE_WORLD_OF.get(scene)
-                rw = ref["worlds"].get(ref_name) if ref_name else None
-                paper = rw.get("measures") if rw else None
-                comparison = compare(agg, paper, per_seed)
-                n = ref_name and ref_name.rsplit("_", 1)[-1]
-                gen = None
-                if ref_name and ref_name.startswith("rand_world_"):
-                    wd = REFERENCE_GENERATOR["worlds_description"]
-                    gen = {"size_range_m": wd["size_range_m"][n], "pose_x_m": wd["pose_x_m"],
-                           "pose_y_m": wd["pose_y_m"], "clearance_m": wd["clearance_m"]}
-                result["scenes"][scene] = {
-                    "project_description": descriptions.get(scene),
-                    "paper_text": PAPER_SCENE_TEXT.get(scene, {"scene_id": "-", "name": scene,
-                                                               "text": "not a paper scene"}),
-                    "reference_generator": gen,
-                    "reference_world": ({k: v for k, v in rw.items() if k != "measures"}
-                                        if rw else None),
-                    "paper_world_measures": paper,
-                    "ours": {"aggregate": agg, "per_seed": per_seed},
-                    "comparison": comparison,
-                    "what_differs": what_differs(scene, comparison, len(seeds),
-                                                 rw.get("file") if rw else "-"),
-                }
+                result["scenes"][scene] = scene_result(args.bin, scene, seeds, ref,
+                                                       descriptions, tmp)
         result["elapsed_s"] = round(time.monotonic() - t0, 2)
     except InputError as e:
         print(f"scene_difficulty.py: {e}", file=sys.stderr)
@@ -788,15 +839,7 @@ def main(argv=None):
     except CommandError as e:
         print(f"scene_difficulty.py: {e}", file=sys.stderr)
         return 1
-    if args.out_json:
-        with open(args.out_json, "w") as f:
-            json.dump(result, f, indent=2)
-            f.write("\n")
-    if args.out_md:
-        with open(args.out_md, "w") as f:
-            f.write(markdown(result))
-    if not args.out_json and not args.out_md:
-        sys.stdout.write(markdown(result))
+    write_outputs(args, result)
     print(f"scene_difficulty.py: {len(scenes)} scenes x {len(seeds)} seeds in "
           f"{result['elapsed_s']:.1f} s", file=sys.stderr)
     return 0

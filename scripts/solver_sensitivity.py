@@ -451,38 +451,41 @@ KEY_SOLVERS = {"default": "this project's solver",
                             "tolerance"}
 
 
-def verdicts(solvers):
-    """Per solver, whether NEO's 95% interval for its iteration change against Baseline lies
-    below 0 (sign) and contains the paper's value (size); the per-solver verdicts are primary,
-    the overall sentences count them (no multiplicity adjustment)."""
-    measured = [(e["solver"], neo_iterations(e)) for e in solvers if neo_iterations(e)]
-    missing = [e["solver"] for e in solvers if not neo_iterations(e)]
-    not_measured = f" Not measured: {names(missing)}." if missing else ""
-    paper = PAPER_NEO_ITERATION_CHANGE
+def solvers_where(labels, test, n):
+    """'k of n solvers (a, b)': the solvers whose label passes `test`."""
+    hit = [s for s in labels if test(labels[s])]
+    return f"{len(hit)} of {n} solvers" + (f" ({names(hit)})" if hit else "")
+
+
+def sign_verdict(measured, not_measured):
+    """Per solver, whether NEO's 95% interval lies below 0; the overall verdict and its
+    sentence."""
     n = len(measured)
-
-    def under(labels, test):
-        hit = [s for s in labels if test(labels[s])]
-        return f"{len(hit)} of {n} solvers" + (f" ({names(hit)})" if hit else "")
-
     sign = {}
     for s, (rc, lo, hi) in measured:
         sign[s] = "fewer" if hi < 0 else ("more" if lo > 0 else "inconclusive")
-    sign_verdict = overall(list(sign.values()), "fewer", "more")
+    verdict = overall(list(sign.values()), "fewer", "more")
     negative = [s for s, (rc, _, _) in measured if rc < 0]
     head = "Sign of NEO's iteration change against Baseline (negative: fewer iterations): "
-    if sign_verdict == "holds":
-        sign_sentence = (f"{head}**holds under all {n}** measured solvers: NEO's 95% interval "
-                         "lies below 0 under each (per solver: the table below).")
+    if verdict == "holds":
+        sentence = (f"{head}**holds under all {n}** measured solvers: NEO's 95% interval "
+                    "lies below 0 under each (per solver: the table below).")
     else:
-        sign_sentence = (
+        sentence = (
             f"{head}NEO's 95% interval lies below 0 under "
-            f"{under(sign, lambda x: x == 'fewer')}; above 0 (more iterations) under "
-            f"{under(sign, lambda x: x == 'more')}; it contains 0 under "
-            f"{under(sign, lambda x: x == 'inconclusive')} ({chance_misses(n, 'negative')}; "
-            "per solver: the table below).")
-    sign_sentence += f" The point estimate is negative under {len(negative)} of {n}.{not_measured}"
+            f"{solvers_where(sign, lambda x: x == 'fewer', n)}; above 0 (more iterations) under "
+            f"{solvers_where(sign, lambda x: x == 'more', n)}; it contains 0 under "
+            f"{solvers_where(sign, lambda x: x == 'inconclusive', n)} "
+            f"({chance_misses(n, 'negative')}; per solver: the table below).")
+    sentence += f" The point estimate is negative under {len(negative)} of {n}.{not_measured}"
+    return {"verdict": verdict, "per_solver": sign, "sentence": sentence}
 
+
+def size_verdict(measured, not_measured):
+    """Per solver, whether NEO's 95% interval contains the paper's iteration change; the counts
+    and their sentence."""
+    paper = PAPER_NEO_ITERATION_CHANGE
+    n = len(measured)
     size = {}
     for s, (rc, lo, hi) in measured:
         if hi < paper:
@@ -497,17 +500,22 @@ def verdicts(solvers):
               "larger_reduction": sum(1 for x in size.values() if "larger" in x),
               "inconclusive": sum(1 for x in size.values() if x == "inconclusive")}
     outside = counts["smaller_reduction"] + counts["larger_reduction"]
-    size_sentence = (
+    sentence = (
         f"Size: the paper's NEO iteration change of {pct(paper)} (Table planning_results) lies "
         f"inside NEO's 95% interval (which excludes 0) under "
-        f"{under(size, lambda x: x == 'holds')}; outside it under {outside} of {n}: the interval "
-        f"lies above it (a smaller reduction) under {under(size, lambda x: 'smaller' in x)}, "
-        f"below it (a larger reduction) under {under(size, lambda x: 'larger' in x)}; it "
-        f"contains both the paper's value and 0 under "
-        f"{under(size, lambda x: x == 'inconclusive')} ({chance_misses(n, pct(paper))}; per "
-        f"solver: the table below).{not_measured}")
+        f"{solvers_where(size, lambda x: x == 'holds', n)}; outside it under {outside} of {n}: "
+        f"the interval lies above it (a smaller reduction) under "
+        f"{solvers_where(size, lambda x: 'smaller' in x, n)}, below it (a larger reduction) "
+        f"under {solvers_where(size, lambda x: 'larger' in x, n)}; it contains both the "
+        f"paper's value and 0 under {solvers_where(size, lambda x: x == 'inconclusive', n)} "
+        f"({chance_misses(n, pct(paper))}; per solver: the table below).{not_measured}")
+    return {"paper_change": paper, "per_solver": size, "counts": counts, "sentence": sentence}
 
-    by_name = {e["solver"]: e for e in solvers}
+
+def key_solvers_verdict(by_name, size):
+    """NEO's iteration change under the default and the reference solver, each against the
+    paper's value."""
+    paper = PAPER_NEO_ITERATION_CHANGE
     key, parts = {}, []
     for s in KEY_SOLVERS:
         e = by_name.get(s)
@@ -524,9 +532,13 @@ def verdicts(solvers):
                      + ("contains" if inside else "excludes") + f" {pct(paper)}"
                      + ("" if inside else
                         f" (a {'smaller' if lo > paper else 'larger'} reduction)"))
-    key_sentence = ("Default and reference solvers: NEO's iteration change against Baseline is "
-                    + "; and ".join(parts) + ".")
+    sentence = ("Default and reference solvers: NEO's iteration change against Baseline is "
+                + "; and ".join(parts) + ".")
+    return dict(key, sentence=sentence)
 
+
+def all_pairs_verdict(by_name):
+    """The key solvers' iteration change over all pairs beside the accepted pairs only."""
     all_pairs, parts = {}, []
     for s in KEY_SOLVERS:
         vs = (by_name[s]["vs_baseline"]["NEO"] if s in by_name else {})
@@ -534,18 +546,28 @@ def verdicts(solvers):
         all_pairs[s] = {"accepted_pairs": accepted, "all_pairs": everything}
         parts.append(f"{interval_text(everything)} under {s} (accepted pairs: "
                      f"{interval_text(accepted)})")
-    all_pairs_sentence = (
+    sentence = (
         "The changes above pair only the problems both planners' results were accepted in, which "
         "conditions on the outcome; over all pairs, accepted or not (`<metric>_all_pairs` in "
         "the JSON), NEO's iteration change is " + " and ".join(parts) + ".")
+    return dict(all_pairs, sentence=sentence)
 
+
+def verdicts(solvers):
+    """Per solver, whether NEO's 95% interval for its iteration change against Baseline lies
+    below 0 (sign) and contains the paper's value (size); the per-solver verdicts are primary,
+    the overall sentences count them (no multiplicity adjustment)."""
+    measured = [(e["solver"], neo_iterations(e)) for e in solvers if neo_iterations(e)]
+    missing = [e["solver"] for e in solvers if not neo_iterations(e)]
+    not_measured = f" Not measured: {names(missing)}." if missing else ""
+    size = size_verdict(measured, not_measured)
+    by_name = {e["solver"]: e for e in solvers}
     closest, closest_sentence = closest_verdict(solvers)
     return {
-        "sign": {"verdict": sign_verdict, "per_solver": sign, "sentence": sign_sentence},
-        "size": {"paper_change": paper, "per_solver": size, "counts": counts,
-                 "sentence": size_sentence},
-        "key_solvers": dict(key, sentence=key_sentence),
-        "all_pairs": dict(all_pairs, sentence=all_pairs_sentence),
+        "sign": sign_verdict(measured, not_measured),
+        "size": size,
+        "key_solvers": key_solvers_verdict(by_name, size["per_solver"]),
+        "all_pairs": all_pairs_verdict(by_name),
         "closest": dict(closest, paper_range=list(PAPER_BASELINE_ITERATIONS),
                         sentence=closest_sentence),
         "not_measured": missing,
@@ -698,8 +720,8 @@ def size_sentence(cov):
     return text
 
 
-def markdown(result):
-    solvers = [e for e in result["solvers"] if e["planners"][REFERENCE]["problems"]]
+def verdict_lines(result, solvers):
+    """The title, the coverage, the verdict sentences and the per-solver verdict table."""
     v = result["verdicts"]
     out = ["# Solver sensitivity of the iteration claim (issue 28)\n",
            f"Generated by `scripts/solver_sensitivity.py` from {', '.join(result['sources'])}; "
@@ -718,10 +740,15 @@ def markdown(result):
                        v["size"]["per_solver"].get(e["solver"], "not measured")]
                       for e in solvers]))
     out.append(PER_SOLVE_DEFINITION + "\n")
+    return out
+
+
+def left_out_lines(result, solvers):
+    """What the changes leave out: runs that threw, unpaired problems, dropped resamples."""
+    out = []
     if result["errors"]:
         out.append(f"Runs that threw, left out ({len(result['errors'])}): " + "; ".join(
             f"{e['planner']} ({e['key']}): {e['error'][:120]}" for e in result["errors"]) + "\n")
-
     unpaired = [f"{c}|{e['solver']} {e['vs_baseline'][c]['unpaired']}" for e in solvers
                 for c in CANDIDATES if e["vs_baseline"][c]["unpaired"]
                 and e["planners"][c]["problems"]]
@@ -738,7 +765,13 @@ def markdown(result):
     if dropped:
         out.append("Bootstrap resamples left out of an interval because Baseline's sum in them "
                    "is zero (no ratio): " + ", ".join(dropped) + ".\n")
-    out.append("## Mean iterations per problem / per solve (all problems), acceptance share\n")
+    return out
+
+
+def change_tables(solvers):
+    """The means per planner, each metric's change against Baseline and the acceptance
+    difference."""
+    out = ["## Mean iterations per problem / per solve (all problems), acceptance share\n"]
     out.append(table(["solver"] + PLANNER_NAMES, [
         [e["solver"]] + [f"{num(e['planners'][p].get('iterations_mean'))} / "
                          f"{num(e['planners'][p].get('iterations_per_solve_mean'))} "
@@ -763,9 +796,14 @@ def markdown(result):
         rows.append(row)
     out.append(table(["solver", "Baseline accepted"] + [f"{c} - Baseline" for c in CANDIDATES],
                      rows))
+    return out
+
+
+def baseline_and_stop_tables(result, solvers):
+    """Baseline's iterations per scene against the paper's range, and the stop reasons."""
     scenes = result["coverage"]["scenes"]
-    out.append(f"## Baseline iterations per solve / per problem, per scene (paper, per solve: "
-               f"{PAPER_BASELINE_RANGE_TEXT})\n")
+    out = [f"## Baseline iterations per solve / per problem, per scene (paper, per solve: "
+           f"{PAPER_BASELINE_RANGE_TEXT})\n"]
     out.append(table(["solver"] + scenes + ["all", "distance to the paper's range, per solve / "
                                             "per problem", "scenes in range, per solve / per "
                                             "problem"],
@@ -784,9 +822,14 @@ def markdown(result):
                                        for r in reasons]
                       + [f"{100 * e['line_search_failed_share'][REFERENCE]:.1f}%"]
                       for e in solvers]))
+    return out
+
+
+def method_lines(result, solvers):
+    """How the changes and means are computed, and what each solver is."""
     missing = [e["solver"] for e in result["solvers"] if not e["planners"][REFERENCE]["problems"]]
     s = result["settings"]
-    out.append(
+    return [
         "Changes: per solver, each planner against Baseline under the same solver, over the "
         "problems of the same source flight (same index and fingerprint) that both planners' "
         "results were accepted in: the ratio of the paired means minus one, with a 95% "
@@ -800,9 +843,16 @@ def markdown(result):
         "kept solve's; \"none\": nothing was optimized. The JSON beside this file also has "
         "the changes over all pairs, accepted or not ("
         "`<metric>_all_pairs`)." + (f" Solvers without records: {', '.join(missing)}."
-                                    if missing else "") + "\n")
-    out.append("Solvers: " + "; ".join(f"**{e['solver']}**: {e['description']}"
-                                       for e in solvers) + ".\n")
+                                    if missing else "") + "\n",
+        "Solvers: " + "; ".join(f"**{e['solver']}**: {e['description']}"
+                                for e in solvers) + ".\n"]
+
+
+def markdown(result):
+    solvers = [e for e in result["solvers"] if e["planners"][REFERENCE]["problems"]]
+    out = (verdict_lines(result, solvers) + left_out_lines(result, solvers)
+           + change_tables(solvers) + baseline_and_stop_tables(result, solvers)
+           + method_lines(result, solvers))
     return "\n".join(out)
 
 

@@ -5,28 +5,21 @@ history per optimized initializer, and a record without a history is refused wit
 
   solve_history_plot_test.py --bin build/apps/warmstart --source . --work DIR
 """
-import argparse
 import importlib.util
 import json
 import os
-import shutil
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "support"))
+sys.path.insert(0, os.path.join(HERE, "..", "exports"))
+from export_test_support import test_arguments  # noqa: E402
 from script_test import FAILURES, check  # noqa: E402
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True)
-    parser.add_argument("--source", required=True)
-    parser.add_argument("--work", required=True)
-    args = parser.parse_args()
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
+    args = test_arguments(__doc__)
     problem = os.path.join(args.source, "examples", "problems", "poles.json")
     script = os.path.join(args.source, "scripts", "plot_report.py")
     figures = os.path.join(args.work, "figures")

@@ -14,13 +14,15 @@ An entry of these tables that matches no line of the README is a failure, so the
 
   usage_block_test.py --bin build/apps/warmstart --source . --work DIR
 """
-import argparse
 import json
 import os
 import re
 import shutil
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "exports"))
+from export_test_support import test_arguments  # noqa: E402
 
 CUT_DOWN = {
     "warmstart dataset --scene poles --seed 101 --world-seeds 80 --flights 960 --jobs 2 "
@@ -125,16 +127,9 @@ def clean_directory(source, build, work):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--bin", required=True)
-    parser.add_argument("--source", required=True)
-    parser.add_argument("--work", required=True)
-    args = parser.parse_args()
+    args = test_arguments(__doc__)
     binary = os.path.abspath(args.bin)
     build = os.path.dirname(os.path.dirname(binary))
-    shutil.rmtree(args.work, ignore_errors=True)
-    os.makedirs(args.work)
     clean_directory(os.path.abspath(args.source), build, args.work)
     env = dict(os.environ, PATH=os.path.dirname(binary) + os.pathsep + os.environ["PATH"],
                PYTHONPATH=os.path.join(build, "python"))  # the Python package of this build

@@ -23,3 +23,10 @@ add_test(NAME exports.html_size
          COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/html_size_test.py
                  --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
                  --work ${CMAKE_CURRENT_BINARY_DIR}/html-size-work)
+# The C++ (report) and Python (load_runs) mixed-rules checks name the same differing keys, with
+# the same values, on one real sweep copied into three directories that differ in several kinds
+# of keys (rules, camera.num_threads, planners' own keys, sweep.json keys, no sweep.json).
+add_test(NAME exports.rule_keys_agree
+         COMMAND ${WARMSTART_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/rule_keys_agree_test.py
+                 --bin $<TARGET_FILE:warmstart> --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/rule-keys-agree-work)
