@@ -15,7 +15,8 @@
 // names the source, the key path and what was expected, and unknown keys are rejected, listing
 // every key the struct visits or asks about with Has(), and the near misses). Keys
 // that are absent keep the struct's current values, so the same code reads a whole file, a
-// sweep section, a problem's overrides or one `--set`. JsonWriteArchive writes every field.
+// sweep section, a problem's overrides or one `--set`. JsonWriteArchive writes every field
+// (a std::optional field only when it is set).
 // Checks that need the whole struct stay in the struct's Validate().
 
 #include <array>
@@ -71,6 +72,10 @@ template <typename T>
 struct IsVector : std::false_type {};
 template <typename T>
 struct IsVector<std::vector<T>> : std::true_type {};
+template <typename T>
+struct IsOptional : std::false_type {};
+template <typename T>
+struct IsOptional<std::optional<T>> : std::true_type {};
 
 // The names of an enum's values, in the order an error lists them.
 template <class E>
@@ -211,6 +216,21 @@ class JsonReadArchive {
   void Visit(const char* key, std::array<double, N>* v, Positive) {
     ReadArray(key, v, "numbers > 0", [](double x) { return x > 0; });
   }
+  // A pair of numbers, JSON [first, second].
+  void Visit(const char* key, std::pair<double, double>* v) {
+    if (!r_->Has(key)) return;
+    const Eigen::VectorXd read = r_->Vector(key, 2);
+    *v = {read[0], read[1]};
+  }
+  // An optional field: an absent key leaves it as it is (nullopt in a fresh struct), a present
+  // one is read as a T, with the same options, over its value (or a default T).
+  template <class T, class... Options>
+  void Visit(const char* key, std::optional<T>* v, const Options&... options) {
+    if (!r_->Has(key)) return;
+    T value = v->value_or(T{});
+    Visit(key, &value, options...);
+    *v = std::move(value);
+  }
   void Visit(const char* key, std::string* v) { *v = r_->String(key, *v); }
   void Visit(const char* key, Eigen::Vector3d* v) { *v = r_->Vector3(key, *v); }
   void Visit(const char* key, Eigen::Vector3d* v, Positive) {
@@ -297,7 +317,9 @@ class JsonWriteArchive {
 
   template <class T, class... Options>
   void Visit(const char* key, T* v, const Options&... options) {
-    if constexpr (std::is_enum_v<T>) {
+    if constexpr (IsOptional<T>::value) {  // written only when set
+      if (v->has_value()) Visit(key, &**v, options...);
+    } else if constexpr (std::is_enum_v<T>) {
       static_assert(sizeof...(Options) == 1, "Visit: an enum needs its EnumNames");
       json_[key] = std::string((options.Name(*v), ...));
     } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
@@ -318,7 +340,7 @@ class JsonWriteArchive {
       } else {
         json_[key] = *v;
       }
-    } else {  // numbers, strings, arrays of them
+    } else {  // numbers, strings, arrays of them, pairs (as [first, second])
       json_[key] = *v;
     }
   }

@@ -4,6 +4,7 @@
 // the same inputs give a byte-identical world on every platform (std::mt19937_64 plus our own
 // uniform and choice functions; no std::*_distribution).
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -20,12 +21,25 @@ struct Region2d {
   double x_min_m = 0, x_max_m = 0, y_min_m = 0, y_max_m = 0;
 };
 
-// Optional changes to a scene family's parameters, for making new families.
+// Optional changes to a scene family's parameters, for making new families. As JSON (a sweep
+// scene's "overrides"): {"count": n, "width_range_m": [min, max], "region": [x_min, x_max, y_min,
+// y_max], "min_spacing_m": d}, every key optional; ResolveSceneParameters checks the values.
 struct SceneOverrides {
   std::optional<int> count;                                // number of obstacles
   std::optional<std::pair<double, double>> width_range_m;  // footprint width [min, max]
   std::optional<Region2d> region;                          // where obstacle centres are drawn
   std::optional<double> min_spacing_m;                     // minimum gap between footprints
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("count", &count);
+    a->Visit("width_range_m", &width_range_m);
+    std::optional<std::array<double, 4>> corners;  // the region as [x_min, x_max, y_min, y_max]
+    if (region) corners = {{region->x_min_m, region->x_max_m, region->y_min_m, region->y_max_m}};
+    a->Visit("region", &corners);
+    if (corners) region = Region2d{(*corners)[0], (*corners)[1], (*corners)[2], (*corners)[3]};
+    a->Visit("min_spacing_m", &min_spacing_m);
+  }
 };
 
 // The parameters a generator runs with (a family's defaults with the overrides applied).

@@ -2,8 +2,8 @@
 
 #include <iostream>
 
+#include "common/config_archive.h"
 #include "common/error.h"
-#include "common/json_reader.h"
 #include "sim/flight.h"
 #include "sim/flight_config.h"
 #include "sim/flight_record.h"
@@ -50,25 +50,6 @@ std::shared_ptr<const PlannerFlightConfigs> CheckPlanners(const SweepConfig& con
   return flights;
 }
 
-worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
-                                              const std::string& source,
-                                              const std::string& path) {
-  JsonObjectReader r(json, source, path);
-  worlds::SceneOverrides overrides;
-  if (r.Has("count")) overrides.count = r.Integer("count");
-  if (r.Has("width_range_m")) {
-    const Eigen::VectorXd w = r.Vector("width_range_m", 2);
-    overrides.width_range_m = std::make_pair(w(0), w(1));
-  }
-  if (r.Has("region")) {
-    const Eigen::VectorXd g = r.Vector("region", 4);
-    overrides.region = worlds::Region2d{g(0), g(1), g(2), g(3)};
-  }
-  if (r.Has("min_spacing_m")) overrides.min_spacing_m = r.Number("min_spacing_m");
-  r.ExpectNoUnknownKeys();
-  return overrides;
-}
-
 worlds::World GenerateOrLoadWorld(const RunSpec& spec, const std::string& source,
                                   std::vector<std::string>* warnings) {
   if (!spec.scene.world_file.empty()) {
@@ -81,10 +62,10 @@ worlds::World GenerateOrLoadWorld(const RunSpec& spec, const std::string& source
     throw InputError(source + ": " + (path.empty() ? "" : path + ".scene: ") +
                      worlds::UnknownScene(spec.scene.generator));
   }
-  return worlds::GenerateScene(
-      spec.scene.generator, spec.world_seed,
-      SceneOverridesFromJson(spec.scene.overrides, source,
-                             (path.empty() ? "scenes." + spec.scene.label : path) + ".overrides"));
+  worlds::SceneOverrides overrides;
+  ApplyJson(spec.scene.overrides, source, &overrides,
+            (path.empty() ? "scenes." + spec.scene.label : path) + ".overrides");
+  return worlds::GenerateScene(spec.scene.generator, spec.world_seed, overrides);
 }
 
 std::shared_ptr<const SceneWorlds> CheckSceneWorlds(const SweepConfig& config) {

@@ -16,12 +16,6 @@
 
 namespace warmstart::sweep {
 
-// Scene generator overrides from JSON: {"count": n, "width_range_m": [min, max],
-// "region": [x_min, x_max, y_min, y_max], "min_spacing_m": d}, every key optional, strict.
-worlds::SceneOverrides SceneOverridesFromJson(const nlohmann::json& json,
-                                              const std::string& source,
-                                              const std::string& path);
-
 // The world of one run, made anew: the generator with the run's world seed, or the world file
 // read (warmstart.world/1 JSON, or a .world / .sdf file imported with the scene's model_path;
 // its import warnings are appended to `warnings` when that is not null).

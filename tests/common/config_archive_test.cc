@@ -3,7 +3,9 @@
 #include "common/config_archive.h"
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -84,6 +86,82 @@ TEST(ConfigArchiveTest, NoSuggestionForAFarMiss) {
   const std::string error = ErrorApplying({{"colour", 1}});
   EXPECT_THAT(error, HasSubstr("c.json: colour: unknown key (known keys: counts,"));
   EXPECT_THAT(error, ::testing::Not(HasSubstr("did you mean")));
+}
+
+// Optional fields: set only by a key that is given, checked with the field's options, written
+// only when set.
+struct Optionals {
+  std::optional<int> count;
+  std::optional<double> gap_m;
+  std::optional<std::pair<double, double>> range_m;
+  std::optional<Inner> inner;
+
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("count", &count, AtLeast{1});
+    a->Visit("gap_m", &gap_m, Positive());
+    a->Visit("range_m", &range_m);
+    a->Visit("inner", &inner);
+  }
+};
+
+TEST(ConfigArchiveTest, AnAbsentOptionalKeyLeavesTheFieldUnset) {
+  Optionals config;
+  ApplyJson({{"count", 3}}, "o.json", &config);
+  ASSERT_TRUE(config.count.has_value());
+  EXPECT_EQ(*config.count, 3);
+  EXPECT_FALSE(config.gap_m.has_value());
+  EXPECT_FALSE(config.range_m.has_value());
+  EXPECT_FALSE(config.inner.has_value());
+  // A later patch without the key keeps the value set before.
+  ApplyJson({{"gap_m", 0.5}}, "o.json", &config);
+  EXPECT_EQ(config.count, 3);
+  EXPECT_EQ(config.gap_m, 0.5);
+}
+
+TEST(ConfigArchiveTest, APresentOptionalKeyIsReadAsItsType) {
+  Optionals config;
+  ApplyJson({{"range_m", {0.5, 0.8}}, {"inner", {{"gain", 4}}}}, "o.json", &config);
+  ASSERT_TRUE(config.range_m.has_value());
+  EXPECT_EQ(config.range_m->first, 0.5);
+  EXPECT_EQ(config.range_m->second, 0.8);
+  ASSERT_TRUE(config.inner.has_value());
+  EXPECT_EQ(config.inner->gain, 4);
+}
+
+TEST(ConfigArchiveTest, AnInvalidOptionalValueNamesTheKeyAndKeepsTheConfig) {
+  Optionals config;
+  const auto error_of = [&](const nlohmann::json& patch) {
+    return ErrorOf([&] { ApplyJson(patch, "o.json", &config, "scenes[2].overrides"); });
+  };
+  EXPECT_THAT(error_of({{"count", 0}}),
+              HasSubstr("o.json: scenes[2].overrides.count: expected an integer >= 1, got 0"));
+  EXPECT_THAT(error_of({{"gap_m", -1}}),
+              HasSubstr("o.json: scenes[2].overrides.gap_m: expected a number > 0"));
+  EXPECT_THAT(error_of({{"range_m", {1, 2, 3}}}),
+              HasSubstr("o.json: scenes[2].overrides.range_m: expected an array of 2 finite "
+                        "numbers"));
+  EXPECT_THAT(error_of({{"inner", {{"gian", 1}}}}),
+              HasSubstr("o.json: scenes[2].overrides.inner.gian: unknown key"));
+  EXPECT_THAT(error_of({{"cont", 1}}),
+              HasSubstr("(known keys: count, gap_m, inner, range_m)"));
+  EXPECT_FALSE(config.count.has_value());
+}
+
+TEST(ConfigArchiveTest, AnOptionalIsWrittenOnlyWhenSet) {
+  Optionals config;
+  EXPECT_EQ(WriteJson(config), nlohmann::json::object());
+  EXPECT_TRUE(IsDefault(config));
+  config.count = 2;
+  config.range_m = std::make_pair(0.5, 0.8);
+  config.inner = Inner{3};
+  const nlohmann::json written = WriteJson(config);
+  EXPECT_EQ(written, nlohmann::json::parse(R"({"count": 2, "range_m": [0.5, 0.8],
+                                                "inner": {"gain": 3}})"));
+  // What is written reads back as the same config.
+  Optionals read;
+  ApplyJson(written, "o.json", &read);
+  EXPECT_EQ(WriteJson(read), written);
 }
 
 TEST(NearMissesTest, WithinTwoEditsClosestFirstTiesByName) {

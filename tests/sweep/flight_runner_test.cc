@@ -1,6 +1,7 @@
 // World files in sweeps: warmstart.world/1 JSON and Gazebo .world files (with includes found
 // through the scene's model_path) load through GenerateOrLoadWorld and CheckSceneWorlds. The up-front
 // checks of the planner entries name the sweep file and the entry's key path.
+// A generated scene's overrides reach its generator.
 #include "benchmarks/sweep/flight_runner.h"
 
 #include <gmock/gmock.h>
@@ -11,11 +12,13 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/builtin_initializers.h"
 #include "benchmarks/sweep/solves_runner.h"
 #include "common/error.h"
+#include "worlds/world_json.h"
 #include "tests/support/cube_mesh.h"
 #include "tests/support/error_of.h"
 #include "tests/support/my_box_model.h"
@@ -191,6 +194,32 @@ TEST(SweepPlannerCheckTest, BadScenesNameTheSweepFileAndTheEntry) {
   EXPECT_THAT(error_of({"forest", overrides}),
               HasSubstr("s.json: scenes[1].overrides.cont: unknown key, did you mean "
                         "\"count\"?"));
+}
+
+// A scene's "overrides" reach the generator: every key, read through the config archive.
+TEST(SweepSceneOverridesTest, EveryOverrideReachesTheGenerator) {
+  RunSpec spec;
+  spec.scene.label = spec.scene.generator = "poles";
+  spec.scene.path = "scenes[0]";
+  spec.scene.overrides = {{"count", 4},
+                          {"width_range_m", {0.6, 0.7}},
+                          {"region", {5, 20, -3, 3}},
+                          {"min_spacing_m", 1.0}};
+  spec.world_seed = 7;
+  worlds::SceneOverrides expected;
+  expected.count = 4;
+  expected.width_range_m = std::make_pair(0.6, 0.7);
+  expected.region = worlds::Region2d{5, 20, -3, 3};
+  expected.min_spacing_m = 1.0;
+  const worlds::World world = GenerateOrLoadWorld(spec, "s.json");
+  EXPECT_EQ(world.obstacles.size(), 4u);
+  EXPECT_EQ(worlds::WorldToJson(world),
+            worlds::WorldToJson(worlds::GenerateScene("poles", 7, expected)));
+
+  spec.scene.overrides = {{"region", {5, 20, -3}}};
+  EXPECT_THAT(testing::ErrorOf([&] { GenerateOrLoadWorld(spec, "s.json"); }),
+              HasSubstr("s.json: scenes[0].overrides.region: expected an array of 4 finite "
+                        "numbers"));
 }
 
 }  // namespace
