@@ -37,22 +37,12 @@ void AddSweepCommand(CLI::App* app, AppContext* context, int* exit_code) {
     options.isolate = opt->isolate;
     options.run_timeout_s = opt->run_timeout_s;
     options.child_command = context->arguments;
-    const auto slash = opt->shard.find('/');
-    try {
-      if (slash == std::string::npos) throw std::invalid_argument("no slash");
-      options.shard_index = std::stoi(opt->shard.substr(0, slash));
-      options.shard_count = std::stoi(opt->shard.substr(slash + 1));
-    } catch (const std::exception&) {
-      throw InputError("--shard: expected K/N (e.g. 2/4), got \"" + opt->shard + "\"");
-    }
+    sweep::ParseShard(opt->shard, "--shard", &options);
     const sweep::RunFunction run = config.experiment == "solves"
                                        ? sweep::MakeSolvesRunFunction(config, context->registry)
                                        : sweep::MakeFlightRunFunction(config, context->registry);
     const sweep::SweepSummary summary = sweep::RunSweep(config, options, run, std::cerr);
-    std::cerr << "sweep " << config.name << ": " << summary.ran << " runs in " << summary.wall_s
-              << " s (" << summary.skipped << " already recorded), " << summary.failed
-              << " unsuccessful, " << summary.errors << " errors\n"
-              << "wrote " << opt->out_dir << "/runs.jsonl\n";
+    std::cerr << sweep::SweepSummaryText(config, summary, opt->out_dir);
     *exit_code = 0;
   });
 }

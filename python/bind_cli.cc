@@ -70,14 +70,7 @@ py::dict RunSweepFromPython(py::object config, const std::string& out_dir, int j
   options.out_dir = out_dir;
   options.jobs = jobs;
   options.resume = resume;
-  const auto slash = shard.find('/');
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no slash");
-    options.shard_index = std::stoi(shard.substr(0, slash));
-    options.shard_count = std::stoi(shard.substr(slash + 1));
-  } catch (const std::exception&) {
-    throw InputError("shard: expected \"K/N\" (e.g. \"2/4\"), got \"" + shard + "\"");
-  }
+  sweep::ParseShard(shard, "shard", &options);
   if (jobs < 1) throw InputError("jobs: expected an integer >= 1, got " + std::to_string(jobs));
   const InitializerRegistry registry = PackageRegistry();  // copied with the GIL held
   sweep::SweepSummary summary;
@@ -88,10 +81,7 @@ py::dict RunSweepFromPython(py::object config, const std::string& out_dir, int j
                                        ? sweep::MakeSolvesRunFunction(sweep_config, registry)
                                        : sweep::MakeFlightRunFunction(sweep_config, registry);
     summary = sweep::RunSweep(sweep_config, options, run, std::cerr);
-    std::cerr << "sweep " << sweep_config.name << ": " << summary.ran << " runs in "
-              << summary.wall_s << " s (" << summary.skipped << " already recorded), "
-              << summary.failed << " unsuccessful, " << summary.errors << " errors\n"
-              << "wrote " << out_dir << "/runs.jsonl\n";
+    std::cerr << sweep::SweepSummaryText(sweep_config, summary, out_dir);
   }
   py::dict out;
   out["name"] = sweep_config.name;

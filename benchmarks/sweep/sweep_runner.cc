@@ -195,6 +195,27 @@ void WriteSweepRecord(const SweepConfig& config, const SweepOptions& options,
 
 }  // namespace
 
+void ParseShard(const std::string& text, const std::string& flag, SweepOptions* options) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    options->shard_index = std::stoi(text.substr(0, slash));
+    options->shard_count = std::stoi(text.substr(slash + 1));
+  } catch (const std::exception&) {
+    throw InputError(flag + ": expected K/N (e.g. 2/4), got \"" + text + "\"");
+  }
+}
+
+std::string SweepSummaryText(const SweepConfig& config, const SweepSummary& summary,
+                             const std::string& out_dir) {
+  std::ostringstream text;
+  text << "sweep " << config.name << ": " << summary.ran << " runs in " << summary.wall_s
+       << " s (" << summary.skipped << " already recorded), " << summary.failed
+       << " unsuccessful, " << summary.errors << " errors\n"
+       << "wrote " << out_dir << "/runs.jsonl\n";
+  return text.str();
+}
+
 nlohmann::json RunEnvironment() {
   char host[256] = {0};
   gethostname(host, sizeof(host) - 1);

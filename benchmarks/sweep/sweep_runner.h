@@ -58,6 +58,14 @@ struct SweepSummary {
 SweepSummary RunSweep(const SweepConfig& config, const SweepOptions& options,
                       const RunFunction& run, std::ostream& progress);
 
+// "K/N" into options->shard_index and shard_count; an InputError naming `flag` otherwise.
+void ParseShard(const std::string& text, const std::string& flag, SweepOptions* options);
+
+// The two lines a sweep ends with: "sweep NAME: R runs in S s (K already recorded), F
+// unsuccessful, E errors" and "wrote OUT/runs.jsonl".
+std::string SweepSummaryText(const SweepConfig& config, const SweepSummary& summary,
+                             const std::string& out_dir);
+
 // Where the sweep ran: git revision, build type, host, CPU.
 nlohmann::json RunEnvironment();
 
